@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.20)
+
+# VTK 9.1 as Debian ships it drags in MPI::MPI_C, so C must be enabled alongside C++.
+project(SegmentedRayCast VERSION 0.1.0 LANGUAGES C CXX
+  DESCRIPTION "Ray casting through segmented image objects (Bullitt & Aylward, IEEE TMI 2002)")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SEGRC_WITH_ITK "Build the ITK file I/O (Logic) and the programs that use it" ON)
+option(SEGRC_WITH_VTK "Read VTK PolyData centrelines (and, later, render through VTK)" ON)
+option(SEGRC_BUILD_TESTING "Build the GoogleTest suite" ON)
+option(SEGRC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SEGRC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(SEGRC_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+  "Optional real data sets used by tests that skip when it is absent")
+
+include(GNUInstallDirs)
+include(GenerateExportHeader)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+if(NOT TARGET glm::glm AND TARGET glm)
+  add_library(glm::glm ALIAS glm)
+endif()
+
+# Warnings and sanitizers travel as INTERFACE targets so that every target opts in the same way.
+add_library(segrc_warnings INTERFACE)
+target_compile_options(segrc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion)
+add_library(segrc_sanitizers INTERFACE)
+if(SEGRC_SANITIZE)
+  target_compile_options(segrc_sanitizers INTERFACE -fsanitize=address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(segrc_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+
+if(SEGRC_WITH_VTK)
+  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy)
+endif()
+if(SEGRC_WITH_ITK)
+  find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIOMeta ITKIONRRD ITKIONIFTI
+    ITKIOGIPL ITKIOVTK ITKIOGDCM ITKImageGrid ITKMetaIO)
+endif()
+
+add_subdirectory(SegmentedRayCast/Core)
+if(SEGRC_WITH_ITK)
+  add_subdirectory(Logic)
+  add_subdirectory(SegmentedRayCast/CLI)
+endif()
+add_subdirectory(Widgets)
+
+if(SEGRC_BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(Testing)
+endif()
+
+# Install/export so that another project can find_package(SegmentedRayCast) and link Core and Logic.
+include(CMakePackageConfigHelpers)
+set(SEGRC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/SegmentedRayCast)
+install(EXPORT SegmentedRayCastTargets NAMESPACE SegmentedRayCast:: DESTINATION ${SEGRC_CMAKE_DIR})
+configure_package_config_file(cmake/SegmentedRayCastConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/SegmentedRayCastConfig.cmake INSTALL_DESTINATION ${SEGRC_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/SegmentedRayCastConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/SegmentedRayCastConfig.cmake
+  ${PROJECT_BINARY_DIR}/SegmentedRayCastConfigVersion.cmake DESTINATION ${SEGRC_CMAKE_DIR})

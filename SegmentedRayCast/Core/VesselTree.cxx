@@ -1,0 +1,197 @@
+#include "VesselTree.h"
+
+#include <cmath>
+
+#include "Error.h"
+
+namespace segrc
+{
+
+namespace
+{
+std::string TubeLabel(const Tube& tube)
+{
+  std::string label = "tube " + std::to_string(tube.id);
+  if (!tube.name.empty())
+  {
+    label += " (\"" + tube.name + "\")";
+  }
+  return label;
+}
+} // namespace
+
+VesselTree VesselTree::Build(std::vector<Tube> tubes, const std::string& source,
+  const TreeValidation& validation)
+{
+  VesselTree tree;
+  tree.tubes_ = std::move(tubes);
+  const std::size_t n = tree.tubes_.size();
+  for (std::size_t t = 0; t < n; ++t)
+  {
+    const Tube& tube = tree.tubes_[t];
+    if (!tree.indexOfId_.emplace(tube.id, t).second)
+    {
+      throw Error(source + ": two tubes have the id " + std::to_string(tube.id));
+    }
+    for (std::size_t p = 0; p < tube.points.size(); ++p)
+    {
+      const TubePoint& point = tube.points[p];
+      const glm::dvec3& x = point.positionInWorld;
+      if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+      {
+        throw Error(source + ": " + TubeLabel(tube) + " point " + std::to_string(p) +
+          " has a position that is not a finite number");
+      }
+      const double r = point.radiusInMm;
+      if (validation.requirePositiveRadii && !(r > 0.0 && std::isfinite(r)))
+      {
+        throw Error(source + ": " + TubeLabel(tube) + " point " + std::to_string(p) +
+          " has radius " + std::to_string(r) + "; radii must be positive finite numbers");
+      }
+    }
+  }
+  tree.children_.assign(n, {});
+  for (std::size_t t = 0; t < n; ++t)
+  {
+    const Tube& tube = tree.tubes_[t];
+    if (tube.parentId == -1)
+    {
+      continue;
+    }
+    const auto parent = tree.indexOfId_.find(tube.parentId);
+    if (parent == tree.indexOfId_.end())
+    {
+      throw Error(source + ": " + TubeLabel(tube) + " names parent " +
+        std::to_string(tube.parentId) + ", but no tube has that id");
+    }
+    const Tube& parentTube = tree.tubes_[parent->second];
+    if (tube.parentPoint >= static_cast<int>(parentTube.points.size()))
+    {
+      throw Error(source + ": " + TubeLabel(tube) + " attaches at point " +
+        std::to_string(tube.parentPoint) + " of its parent, which has only " +
+        std::to_string(parentTube.points.size()) + " points");
+    }
+    tree.children_[parent->second].push_back(tube.id);
+  }
+  // A cycle shows up as a walk up the parent links that takes more steps than there are tubes.
+  for (std::size_t t = 0; t < n; ++t)
+  {
+    std::size_t steps = 0;
+    int id = tree.tubes_[t].id;
+    while (tree.tubes_[tree.IndexOf(id)].parentId != -1)
+    {
+      id = tree.tubes_[tree.IndexOf(id)].parentId;
+      if (++steps > n)
+      {
+        throw Error(source + ": the parent links of " + TubeLabel(tree.tubes_[t]) +
+          " form a cycle, so the tubes are not a tree");
+      }
+    }
+  }
+  tree.visible_.assign(n, 1);
+  return tree;
+}
+
+std::size_t VesselTree::IndexOf(int id) const
+{
+  const auto it = indexOfId_.find(id);
+  if (it == indexOfId_.end())
+  {
+    throw Error("vessel tree: no tube has the id " + std::to_string(id));
+  }
+  return it->second;
+}
+
+const Tube* VesselTree::FindTube(int id) const
+{
+  const auto it = indexOfId_.find(id);
+  return it == indexOfId_.end() ? nullptr : &tubes_[it->second];
+}
+
+std::size_t VesselTree::PointCount() const
+{
+  std::size_t count = 0;
+  for (const Tube& tube : tubes_)
+  {
+    count += tube.points.size();
+  }
+  return count;
+}
+
+std::vector<int> VesselTree::Roots() const
+{
+  std::vector<int> roots;
+  for (const Tube& tube : tubes_)
+  {
+    if (tube.parentId == -1)
+    {
+      roots.push_back(tube.id);
+    }
+  }
+  return roots;
+}
+
+const std::vector<int>& VesselTree::Children(int id) const
+{
+  return children_[IndexOf(id)];
+}
+
+std::vector<int> VesselTree::Subtree(int id) const
+{
+  std::vector<int> subtree{ id };
+  IndexOf(id); // throws for an unknown id
+  for (std::size_t next = 0; next < subtree.size(); ++next)
+  {
+    for (const int child : children_[IndexOf(subtree[next])])
+    {
+      subtree.push_back(child);
+    }
+  }
+  return subtree;
+}
+
+int VesselTree::RootOf(int id) const
+{
+  while (tubes_[IndexOf(id)].parentId != -1)
+  {
+    id = tubes_[IndexOf(id)].parentId;
+  }
+  return id;
+}
+
+void VesselTree::SetTubeVisible(int id, bool visible)
+{
+  visible_[IndexOf(id)] = visible ? 1 : 0;
+}
+
+bool VesselTree::IsTubeVisible(int id) const
+{
+  return visible_[IndexOf(id)] != 0;
+}
+
+void VesselTree::SetSubtreeVisible(int id, bool visible)
+{
+  for (const int member : Subtree(id))
+  {
+    SetTubeVisible(member, visible);
+  }
+}
+
+bool VesselTree::IsSubtreeVisible(int id) const
+{
+  for (const int member : Subtree(id))
+  {
+    if (!IsTubeVisible(member))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+void VesselTree::ShowAll()
+{
+  visible_.assign(tubes_.size(), 1);
+}
+
+} // namespace segrc

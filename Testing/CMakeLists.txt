@@ -1,0 +1,8 @@
+include(GoogleTest)
+add_subdirectory(Core)
+if(SEGRC_WITH_ITK)
+  add_subdirectory(Logic)
+endif()
+if(SEGRC_BUILD_BENCHMARKS)
+  add_subdirectory(Benchmark)
+endif()
