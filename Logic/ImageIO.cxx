@@ -1,0 +1,233 @@
+#include "ImageIO.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include <itkIdentityTransform.h>
+#include <itkNearestNeighborInterpolateImageFunction.h>
+#include <itkResampleImageFilter.h>
+
+#include "Error.h"
+#include "ItkSupport.h"
+#include "LabelDescriptionIO.h"
+#include "Parallel.h"
+
+namespace segrc
+{
+
+namespace
+{
+using itkbridge::OpenedImage;
+using IOComponent = itk::IOComponentEnum;
+
+// Hands the ITK buffer to the core: the shared_ptr keeps the ITK image alive, nothing is copied.
+template <typename T>
+Volume AdoptVolume(typename itk::Image<T, 3>::Pointer image)
+{
+  const Grid grid = itkbridge::GridOf(image.GetPointer());
+  const T* data = image->GetBufferPointer();
+  auto owner = std::make_shared<typename itk::Image<T, 3>::Pointer>(image);
+  return Volume(grid, ScalarTypeOf<T>::value, std::move(owner), data);
+}
+
+LabelMap AdoptLabels(itk::Image<std::uint16_t, 3>::Pointer image)
+{
+  const Grid grid = itkbridge::GridOf(image.GetPointer());
+  const std::uint16_t* data = image->GetBufferPointer();
+  auto owner = std::make_shared<itk::Image<std::uint16_t, 3>::Pointer>(image);
+  return LabelMap(grid, std::move(owner), data);
+}
+
+std::string Describe(const Grid& g)
+{
+  std::ostringstream s;
+  s << g.dims.x << "x" << g.dims.y << "x" << g.dims.z << " voxels of " << g.spacing.x << " x "
+    << g.spacing.y << " x " << g.spacing.z << " mm at (" << g.origin.x << ", " << g.origin.y << ", "
+    << g.origin.z << ")";
+  return s.str();
+}
+
+// Converts label values to uint16, rejecting negative, too large or fractional values. The first
+// offending voxel in memory order is reported, whatever the thread count.
+template <typename T>
+LabelMap ToLabels(typename itk::Image<T, 3>::Pointer image, const std::string& path)
+{
+  const Grid grid = itkbridge::GridOf(image.GetPointer());
+  const std::size_t n = grid.VoxelCount();
+  const T* in = image->GetBufferPointer();
+  auto out = std::make_shared<std::vector<std::uint16_t>>(n);
+  const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>(n / 65536 + 1, 64));
+  std::vector<std::size_t> firstBad(chunks, n);
+  ParallelFor(chunks,
+    [&](std::size_t c)
+    {
+      for (std::size_t v = n * c / chunks; v < n * (c + 1) / chunks; ++v)
+      {
+        const double value = static_cast<double>(in[v]);
+        if (!(value >= 0.0 && value <= 65535.0) || std::floor(value) != value)
+        {
+          firstBad[c] = v;
+          return;
+        }
+        (*out)[v] = static_cast<std::uint16_t>(value);
+      }
+    });
+  const std::size_t bad = *std::min_element(firstBad.begin(), firstBad.end());
+  if (bad < n)
+  {
+    const glm::ivec3 at = grid.IndexFromLinear(bad);
+    std::ostringstream message;
+    message << path << ": voxel (" << at.x << ", " << at.y << ", " << at.z << ") holds "
+            << static_cast<double>(in[bad])
+            << "; label values must be whole numbers from 0 to 65535";
+    throw Error(message.str());
+  }
+  return LabelMap::FromVector(grid, std::move(out));
+}
+
+LabelMap ReadLabelVoxels(const OpenedImage& opened)
+{
+  switch (opened.io->GetComponentType())
+  {
+    case IOComponent::USHORT:
+      return AdoptLabels(itkbridge::Read<std::uint16_t>(opened));
+    case IOComponent::UCHAR:
+      return ToLabels<std::uint8_t>(itkbridge::Read<std::uint8_t>(opened), opened.path);
+    case IOComponent::CHAR:
+    case IOComponent::SHORT:
+      return ToLabels<std::int16_t>(itkbridge::Read<std::int16_t>(opened), opened.path);
+    case IOComponent::INT:
+      return ToLabels<std::int32_t>(itkbridge::Read<std::int32_t>(opened), opened.path);
+    case IOComponent::UINT:
+      return ToLabels<std::uint32_t>(itkbridge::Read<std::uint32_t>(opened), opened.path);
+    case IOComponent::FLOAT:
+      return ToLabels<float>(itkbridge::Read<float>(opened), opened.path);
+    default: // 64-bit integers and double: double holds every valid label exactly
+      return ToLabels<double>(itkbridge::Read<double>(opened), opened.path);
+  }
+}
+
+// Conservative test: the image block's corners, taken into the label map's index space, span a
+// box that must meet the label map's block.
+bool Overlaps(const Grid& labels, const Grid& image)
+{
+  glm::dvec3 lo(std::numeric_limits<double>::infinity());
+  glm::dvec3 hi(-std::numeric_limits<double>::infinity());
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const glm::dvec3 index((corner & 1) ? image.dims.x - 0.5 : -0.5,
+      (corner & 2) ? image.dims.y - 0.5 : -0.5, (corner & 4) ? image.dims.z - 0.5 : -0.5);
+    const glm::dvec3 inLabels = labels.IndexFromWorld(image.WorldFromIndex(index));
+    lo = glm::min(lo, inLabels);
+    hi = glm::max(hi, inLabels);
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    if (hi[a] < -0.5 || lo[a] > labels.dims[a] - 0.5)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+LabelMap ResampleOnto(const LabelMap& labels, const Grid& target)
+{
+  using ImageType = itk::Image<std::uint16_t, 3>;
+  auto resample = itk::ResampleImageFilter<ImageType, ImageType>::New();
+  resample->SetInput(itkbridge::Wrap(labels.GetGrid(), labels.Voxels()));
+  resample->SetTransform(itk::IdentityTransform<double, 3>::New());
+  resample->SetInterpolator(itk::NearestNeighborInterpolateImageFunction<ImageType, double>::New());
+  resample->SetDefaultPixelValue(0);
+  ImageType::SizeType size;
+  ImageType::SpacingType spacing;
+  ImageType::PointType origin;
+  ImageType::DirectionType direction;
+  for (unsigned a = 0; a < 3; ++a)
+  {
+    size[a] = static_cast<itk::SizeValueType>(target.dims[static_cast<int>(a)]);
+    spacing[a] = target.spacing[static_cast<int>(a)];
+    origin[a] = target.origin[static_cast<int>(a)];
+    for (unsigned b = 0; b < 3; ++b)
+    {
+      direction[a][b] = target.direction[static_cast<int>(b)][static_cast<int>(a)];
+    }
+  }
+  resample->SetSize(size);
+  resample->SetOutputSpacing(spacing);
+  resample->SetOutputOrigin(origin);
+  resample->SetOutputDirection(direction);
+  resample->Update();
+  ImageType::Pointer out = resample->GetOutput();
+  out->DisconnectPipeline();
+  return AdoptLabels(out);
+}
+} // namespace
+
+Volume ReadVolume(const std::string& path)
+{
+  const OpenedImage opened = itkbridge::OpenScalarImage(path, "image");
+  switch (opened.io->GetComponentType())
+  {
+    case IOComponent::UCHAR:
+      return AdoptVolume<std::uint8_t>(itkbridge::Read<std::uint8_t>(opened));
+    case IOComponent::SHORT:
+      return AdoptVolume<std::int16_t>(itkbridge::Read<std::int16_t>(opened));
+    case IOComponent::USHORT:
+      return AdoptVolume<std::uint16_t>(itkbridge::Read<std::uint16_t>(opened));
+    default:
+      return AdoptVolume<float>(itkbridge::Read<float>(opened));
+  }
+}
+
+LabelMap ReadLabelMap(const std::string& path, const LabelMapReadOptions& options,
+  std::vector<std::string>& warnings)
+{
+  // Read the descriptions first: a bad description file should fail before the big read.
+  std::vector<LabelObject> described;
+  if (!options.descriptionPath.empty())
+  {
+    described = ReadLabelDescriptions(options.descriptionPath);
+  }
+  const OpenedImage opened = itkbridge::OpenScalarImage(path, "label map");
+  LabelMap labels = ReadLabelVoxels(opened);
+  labels.GetGrid().Validate(path.c_str());
+  if (options.imageGrid && !labels.GetGrid().SameGeometry(*options.imageGrid))
+  {
+    if (!Overlaps(labels.GetGrid(), *options.imageGrid))
+    {
+      throw Error(path + ": the label map does not overlap the image at all (label map: " +
+        Describe(labels.GetGrid()) + "; image: " + Describe(*options.imageGrid) + ")");
+    }
+    warnings.push_back(path + ": the label map's grid (" + Describe(labels.GetGrid()) +
+      ") differs from the image's (" + Describe(*options.imageGrid) +
+      "); it was resampled onto the image grid (nearest neighbour, physical space)");
+    labels = ResampleOnto(labels, *options.imageGrid);
+  }
+  labels.DiscoverObjects(described);
+  if (labels.Objects().empty())
+  {
+    warnings.push_back(path + ": the label map is empty (every voxel is 0 on the image grid)");
+  }
+  return labels;
+}
+
+void WriteVolume(const Volume& volume, const std::string& path)
+{
+  volume.Visit(
+    [&](const auto* data)
+    {
+      using T = std::remove_const_t<std::remove_pointer_t<decltype(data)>>;
+      itkbridge::Write<T>(itkbridge::Wrap<T>(volume.GetGrid(), data).GetPointer(), path);
+    });
+}
+
+void WriteLabelMap(const LabelMap& labels, const std::string& path)
+{
+  itkbridge::Write<std::uint16_t>(itkbridge::Wrap(labels.GetGrid(), labels.Voxels()).GetPointer(), path);
+}
+
+} // namespace segrc

@@ -1,0 +1,44 @@
+#pragma once
+/// @file ImageIO.h
+/// @brief Reading and writing image volumes and label maps with ITK (kept out of this header).
+///
+/// Formats: MetaImage (.mha/.mhd), NRRD (.nrrd/.nhdr), NIfTI (.nii/.nii.gz, qform/sform and
+/// scl_slope/scl_inter honoured), GIPL (.gipl/.gipl.gz), VTK legacy structured points (.vtk), and
+/// DICOM series (pass the folder). Any scalar pixel type.
+
+#include <string>
+#include <vector>
+
+#include "LabelMap.h"
+#include "Volume.h"
+#include "segrc_logic_export.h"
+
+namespace segrc
+{
+
+/// Reads a scalar volume. uint8, int16, uint16 and float32 pixels are kept as they are, without a
+/// second copy of the buffer ITK decoded into; other types become float32. Throws segrc::Error,
+/// naming the file, for a missing or unreadable file, an unknown format, a vector/RGB image or a
+/// 4-D image with more than one volume.
+SEGRC_LOGIC_EXPORT Volume ReadVolume(const std::string& path);
+
+/// Where ReadLabelMap puts the label map.
+struct LabelMapReadOptions
+{
+  /// The image grid to put the labels on. When the file's grid differs, the labels are resampled
+  /// onto it (nearest neighbour, in physical space) with a warning; no overlap is an error.
+  const Grid* imageGrid = nullptr;
+  /// An ITK-SNAP label description file with names and colours; empty for the default palette.
+  std::string descriptionPath;
+};
+
+/// Reads a label map: integer pixels of any type in 0..65535, or floating-point pixels that are
+/// all whole numbers in that range. Warnings (resampling, an empty map) are appended to `warnings`.
+SEGRC_LOGIC_EXPORT LabelMap ReadLabelMap(const std::string& path, const LabelMapReadOptions& options,
+  std::vector<std::string>& warnings);
+
+/// Writes a volume or a label map in the format the file name's extension names.
+SEGRC_LOGIC_EXPORT void WriteVolume(const Volume& volume, const std::string& path);
+SEGRC_LOGIC_EXPORT void WriteLabelMap(const LabelMap& labels, const std::string& path);
+
+} // namespace segrc

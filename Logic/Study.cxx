@@ -1,0 +1,87 @@
+#include "Study.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include "Error.h"
+#include "ImageIO.h"
+#include "LabelDescriptionIO.h"
+
+namespace segrc
+{
+
+Study LoadStudy(const StudyFiles& files)
+{
+  if (files.image.empty())
+  {
+    throw Error("no image given: a study needs a grey image (MRA, CT)");
+  }
+  Study study;
+  study.files = files;
+  study.image = ReadVolume(files.image);
+  if (!files.labels.empty())
+  {
+    LabelMapReadOptions options;
+    options.imageGrid = &study.image.GetGrid();
+    options.descriptionPath = files.labelDescriptions;
+    study.labels = ReadLabelMap(files.labels, options, study.warnings);
+  }
+  else if (!files.labelDescriptions.empty())
+  {
+    study.warnings.push_back(files.labelDescriptions + ": label descriptions given without a label map; ignored");
+  }
+  if (!files.tubes.empty())
+  {
+    TubeReadOptions options = files.tubeOptions;
+    if (options.radiusUnit == RadiusUnit::Voxel && options.voxelSizeInMm <= 0.0)
+    {
+      options.voxelSizeInMm = study.image.GetGrid().SmallestSpacing();
+    }
+    study.tubes = ReadTubeTree(files.tubes, options);
+    for (std::string& w : CheckTubesAgainstImage(study.tubes, study.image.GetGrid(), files.tubes))
+    {
+      study.warnings.push_back(std::move(w));
+    }
+  }
+  return study;
+}
+
+StudyFiles PhantomFiles(const std::string& folder)
+{
+  const std::filesystem::path dir(folder);
+  StudyFiles files;
+  files.image = (dir / "phantom-image.mha").string();
+  files.labels = (dir / "phantom-labels.nrrd").string();
+  files.labelDescriptions = (dir / "phantom-labels.txt").string();
+  files.tubes = (dir / "phantom-vessels.tre").string();
+  return files;
+}
+
+StudyFiles WritePhantom(const Phantom& phantom, const std::string& folder)
+{
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec)
+  {
+    throw Error(folder + ": cannot create the folder: " + ec.message());
+  }
+  const StudyFiles files = PhantomFiles(folder);
+  WriteVolume(phantom.image, files.image);
+  WriteLabelMap(phantom.labels, files.labels);
+  WriteLabelDescriptions(phantom.labels.Objects(), files.labelDescriptions);
+  WriteTubeTree(phantom.tubes, files.tubes);
+  const std::string guide = (std::filesystem::path(folder) / "phantom-contents.txt").string();
+  std::ofstream out(guide);
+  out << "SegmentedRayCast built-in phantom: what each structure shows\n";
+  for (const PhantomFeature& f : phantom.features)
+  {
+    out << "- " << f.name << ": " << f.shows << "\n";
+  }
+  if (!out)
+  {
+    throw Error(guide + ": writing failed");
+  }
+  return files;
+}
+
+} // namespace segrc

@@ -1,0 +1,46 @@
+#pragma once
+/// @file Study.h
+/// @brief A study as the user names it: image, optional label map and vessel tree, loaded together.
+
+#include <string>
+#include <vector>
+
+#include "LabelMap.h"
+#include "Phantom.h"
+#include "TubeTreeIO.h"
+#include "VesselTree.h"
+#include "Volume.h"
+#include "segrc_logic_export.h"
+
+namespace segrc
+{
+
+struct StudyFiles
+{
+  std::string image;
+  std::string labels;            ///< optional
+  std::string labelDescriptions; ///< optional ITK-SNAP label description file
+  std::string tubes;             ///< optional .tre / .vtp / .vtk
+  TubeReadOptions tubeOptions;   ///< voxelSizeInMm 0 means the image's smallest spacing
+};
+
+struct Study
+{
+  StudyFiles files;
+  Volume image;
+  LabelMap labels; ///< on the image grid (resampled if it was not)
+  VesselTree tubes;
+  std::vector<std::string> warnings;
+};
+
+/// Loads every file named in `files`; throws segrc::Error naming the first bad file.
+SEGRC_LOGIC_EXPORT Study LoadStudy(const StudyFiles& files);
+
+/// Paths of the phantom's files in a folder, as WritePhantom writes them.
+SEGRC_LOGIC_EXPORT StudyFiles PhantomFiles(const std::string& folder);
+
+/// Writes the phantom as standard files (MetaImage image, NRRD label map, ITK-SNAP label
+/// descriptions, .tre tubes) plus a text file describing each structure; returns their paths.
+SEGRC_LOGIC_EXPORT StudyFiles WritePhantom(const Phantom& phantom, const std::string& folder);
+
+} // namespace segrc

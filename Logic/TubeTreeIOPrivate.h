@@ -1,0 +1,26 @@
+#pragma once
+// Private to Logic: the pieces the .tre and the centreline readers share.
+
+#include <string>
+#include <vector>
+
+#include "TubeTreeIO.h"
+
+namespace segrc
+{
+
+/// Converts to LPS mm as the options say, rebuilds parent links for centreline files (which
+/// have none), and builds (validates) the tree.
+VesselTree FinishTree(std::vector<Tube> tubes, const std::string& path, const TubeReadOptions& options,
+  bool linkCenterlines = false);
+
+VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options);
+/// Defined only when the project is built with VTK.
+VesselTree ReadCenterlineFile(const std::string& path, const TubeReadOptions& options);
+
+/// Parent links for lines that lost them: a line whose first point lies on or next to another
+/// line (within max(tolerance, that line's radius there)) becomes its child at the nearest point.
+/// Ties between two lines that start at the same place go to the earlier one as the parent.
+void LinkCenterlines(std::vector<Tube>& tubes, double toleranceInMm);
+
+} // namespace segrc

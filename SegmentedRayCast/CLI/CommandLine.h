@@ -1,0 +1,32 @@
+#pragma once
+// A small option parser shared by the command-line programs: `--name value` and `--flag`.
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace segrc::cli
+{
+
+class CommandLine
+{
+public:
+  /// `valued` options take a value, `flags` do not. Throws segrc::Error for an unknown option
+  /// or a missing value.
+  CommandLine(int argc, char** argv, const std::set<std::string>& valued, const std::set<std::string>& flags);
+
+  bool Has(const std::string& name) const { return values_.count(name) || flags_.count(name); }
+  std::string Get(const std::string& name, const std::string& fallback = "") const;
+  double GetNumber(const std::string& name, double fallback) const;
+  int GetInt(const std::string& name, int fallback) const;
+
+private:
+  std::map<std::string, std::string> values_;
+  std::set<std::string> flags_;
+};
+
+/// Parses "256x256x100" (or "256,256,100") into three positive sizes.
+std::vector<int> ParseSize(const std::string& text, const std::string& option);
+
+} // namespace segrc::cli
