@@ -50,6 +50,7 @@ endif()
 if(SEGRC_WITH_ITK)
   find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIOMeta ITKIONRRD ITKIONIFTI
     ITKIOGIPL ITKIOVTK ITKIOGDCM ITKImageGrid ITKMetaIO)
+  find_package(ZLIB REQUIRED) # to check that a .nii.gz is complete (see Logic/ItkSupport.cxx)
 endif()
 
 add_subdirectory(SegmentedRayCast/Core)

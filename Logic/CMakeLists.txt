@@ -20,7 +20,7 @@ target_include_directories(segrc_logic PUBLIC
 # ITK's include directories come through its targets; UseITK.cmake's directory-wide factory
 # registration is not used (ItkSupport.cxx registers the formats it needs explicitly).
 target_link_libraries(segrc_logic PUBLIC segrc_core
-  PRIVATE ${ITK_LIBRARIES} $<BUILD_INTERFACE:segrc_warnings> $<BUILD_INTERFACE:segrc_sanitizers>)
+  PRIVATE ${ITK_LIBRARIES} ZLIB::ZLIB $<BUILD_INTERFACE:segrc_warnings> $<BUILD_INTERFACE:segrc_sanitizers>)
 target_include_directories(segrc_logic SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
 if(SEGRC_WITH_VTK)
   target_link_libraries(segrc_logic PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)

@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <type_traits>
 
 #include <itkIdentityTransform.h>
 #include <itkNearestNeighborInterpolateImageFunction.h>
@@ -21,16 +22,27 @@ namespace segrc
 namespace
 {
 using itkbridge::OpenedImage;
-using IOComponent = itk::IOComponentEnum;
 
-// Hands the ITK buffer to the core: the shared_ptr keeps the ITK image alive, nothing is copied.
 template <typename T>
-Volume AdoptVolume(typename itk::Image<T, 3>::Pointer image)
+constexpr bool kKeptAsIs = std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::int16_t> ||
+  std::is_same_v<T, std::uint16_t> || std::is_same_v<T, float>;
+
+// Other pixel types become float32, in one parallel pass; the file's buffer is freed afterwards.
+template <typename T>
+Volume ToFloatVolume(const itkbridge::Pixels<T>& pixels)
 {
-  const Grid grid = itkbridge::GridOf(image.GetPointer());
-  const T* data = image->GetBufferPointer();
-  auto owner = std::make_shared<typename itk::Image<T, 3>::Pointer>(image);
-  return Volume(grid, ScalarTypeOf<T>::value, std::move(owner), data);
+  const std::size_t n = pixels.grid.VoxelCount();
+  auto out = std::make_shared<std::vector<float>>(n);
+  const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>(n / 65536 + 1, 64));
+  ParallelFor(chunks,
+    [&](std::size_t c)
+    {
+      for (std::size_t v = n * c / chunks; v < n * (c + 1) / chunks; ++v)
+      {
+        (*out)[v] = static_cast<float>(pixels.data[v]);
+      }
+    });
+  return Volume::FromVector(pixels.grid, std::move(out));
 }
 
 LabelMap AdoptLabels(itk::Image<std::uint16_t, 3>::Pointer image)
@@ -53,61 +65,52 @@ std::string Describe(const Grid& g)
 // Converts label values to uint16, rejecting negative, too large or fractional values. The first
 // offending voxel in memory order is reported, whatever the thread count.
 template <typename T>
-LabelMap ToLabels(typename itk::Image<T, 3>::Pointer image, const std::string& path)
+LabelMap ToLabels(const itkbridge::Pixels<T>& pixels, const std::string& path)
 {
-  const Grid grid = itkbridge::GridOf(image.GetPointer());
-  const std::size_t n = grid.VoxelCount();
-  const T* in = image->GetBufferPointer();
-  auto out = std::make_shared<std::vector<std::uint16_t>>(n);
-  const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>(n / 65536 + 1, 64));
-  std::vector<std::size_t> firstBad(chunks, n);
-  ParallelFor(chunks,
-    [&](std::size_t c)
-    {
-      for (std::size_t v = n * c / chunks; v < n * (c + 1) / chunks; ++v)
-      {
-        const double value = static_cast<double>(in[v]);
-        if (!(value >= 0.0 && value <= 65535.0) || std::floor(value) != value)
-        {
-          firstBad[c] = v;
-          return;
-        }
-        (*out)[v] = static_cast<std::uint16_t>(value);
-      }
-    });
-  const std::size_t bad = *std::min_element(firstBad.begin(), firstBad.end());
-  if (bad < n)
+  if constexpr (std::is_same_v<T, std::uint16_t>)
   {
-    const glm::ivec3 at = grid.IndexFromLinear(bad);
-    std::ostringstream message;
-    message << path << ": voxel (" << at.x << ", " << at.y << ", " << at.z << ") holds "
-            << static_cast<double>(in[bad])
-            << "; label values must be whole numbers from 0 to 65535";
-    throw Error(message.str());
+    return LabelMap(pixels.grid, pixels.owner, pixels.data); // already labels: adopt, no copy
   }
-  return LabelMap::FromVector(grid, std::move(out));
+  else
+  {
+    const Grid& grid = pixels.grid;
+    const std::size_t n = grid.VoxelCount();
+    const T* in = pixels.data;
+    auto out = std::make_shared<std::vector<std::uint16_t>>(n);
+    const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>(n / 65536 + 1, 64));
+    std::vector<std::size_t> firstBad(chunks, n);
+    ParallelFor(chunks,
+      [&](std::size_t c)
+      {
+        for (std::size_t v = n * c / chunks; v < n * (c + 1) / chunks; ++v)
+        {
+          const auto value = static_cast<double>(in[v]);
+          if (!(value >= 0.0 && value <= 65535.0) || std::floor(value) != value)
+          {
+            firstBad[c] = v;
+            return;
+          }
+          (*out)[v] = static_cast<std::uint16_t>(value);
+        }
+      });
+    const std::size_t bad = *std::min_element(firstBad.begin(), firstBad.end());
+    if (bad < n)
+    {
+      const glm::ivec3 at = grid.IndexFromLinear(bad);
+      std::ostringstream message;
+      message << path << ": voxel (" << at.x << ", " << at.y << ", " << at.z << ") holds "
+              << static_cast<double>(in[bad])
+              << "; label values must be whole numbers from 0 to 65535";
+      throw Error(message.str());
+    }
+    return LabelMap::FromVector(grid, std::move(out));
+  }
 }
 
 LabelMap ReadLabelVoxels(const OpenedImage& opened)
 {
-  switch (opened.io->GetComponentType())
-  {
-    case IOComponent::USHORT:
-      return AdoptLabels(itkbridge::Read<std::uint16_t>(opened));
-    case IOComponent::UCHAR:
-      return ToLabels<std::uint8_t>(itkbridge::Read<std::uint8_t>(opened), opened.path);
-    case IOComponent::CHAR:
-    case IOComponent::SHORT:
-      return ToLabels<std::int16_t>(itkbridge::Read<std::int16_t>(opened), opened.path);
-    case IOComponent::INT:
-      return ToLabels<std::int32_t>(itkbridge::Read<std::int32_t>(opened), opened.path);
-    case IOComponent::UINT:
-      return ToLabels<std::uint32_t>(itkbridge::Read<std::uint32_t>(opened), opened.path);
-    case IOComponent::FLOAT:
-      return ToLabels<float>(itkbridge::Read<float>(opened), opened.path);
-    default: // 64-bit integers and double: double holds every valid label exactly
-      return ToLabels<double>(itkbridge::Read<double>(opened), opened.path);
-  }
+  return itkbridge::DispatchComponent(opened.io->GetComponentType(),
+    [&](auto tag) { return ToLabels(itkbridge::ReadPixels<decltype(tag)>(opened), opened.path); });
 }
 
 // Conservative test: the image block's corners, taken into the label map's index space, span a
@@ -167,20 +170,32 @@ LabelMap ResampleOnto(const LabelMap& labels, const Grid& target)
 }
 } // namespace
 
-Volume ReadVolume(const std::string& path)
+void RegisterImageFormats()
+{
+  itkbridge::RegisterImageFormats();
+}
+
+Volume ReadVolume(const std::string& path, std::vector<std::string>* warnings)
 {
   const OpenedImage opened = itkbridge::OpenScalarImage(path, "image");
-  switch (opened.io->GetComponentType())
+  if (warnings)
   {
-    case IOComponent::UCHAR:
-      return AdoptVolume<std::uint8_t>(itkbridge::Read<std::uint8_t>(opened));
-    case IOComponent::SHORT:
-      return AdoptVolume<std::int16_t>(itkbridge::Read<std::int16_t>(opened));
-    case IOComponent::USHORT:
-      return AdoptVolume<std::uint16_t>(itkbridge::Read<std::uint16_t>(opened));
-    default:
-      return AdoptVolume<float>(itkbridge::Read<float>(opened));
+    warnings->insert(warnings->end(), opened.warnings.begin(), opened.warnings.end());
   }
+  return itkbridge::DispatchComponent(opened.io->GetComponentType(),
+    [&](auto tag) -> Volume
+    {
+      using T = decltype(tag);
+      const itkbridge::Pixels<T> pixels = itkbridge::ReadPixels<T>(opened);
+      if constexpr (kKeptAsIs<T>)
+      {
+        return Volume(pixels.grid, ScalarTypeOf<T>::value, pixels.owner, pixels.data);
+      }
+      else
+      {
+        return ToFloatVolume(pixels);
+      }
+    });
 }
 
 LabelMap ReadLabelMap(const std::string& path, const LabelMapReadOptions& options,
@@ -193,6 +208,7 @@ LabelMap ReadLabelMap(const std::string& path, const LabelMapReadOptions& option
     described = ReadLabelDescriptions(options.descriptionPath);
   }
   const OpenedImage opened = itkbridge::OpenScalarImage(path, "label map");
+  warnings.insert(warnings.end(), opened.warnings.begin(), opened.warnings.end());
   LabelMap labels = ReadLabelVoxels(opened);
   labels.GetGrid().Validate(path.c_str());
   if (options.imageGrid && !labels.GetGrid().SameGeometry(*options.imageGrid))

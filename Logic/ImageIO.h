@@ -20,7 +20,8 @@ namespace segrc
 /// second copy of the buffer ITK decoded into; other types become float32. Throws segrc::Error,
 /// naming the file, for a missing or unreadable file, an unknown format, a vector/RGB image or a
 /// 4-D image with more than one volume.
-SEGRC_LOGIC_EXPORT Volume ReadVolume(const std::string& path);
+/// Warnings (a header read in a repaired form, say) are appended to `warnings` when given.
+SEGRC_LOGIC_EXPORT Volume ReadVolume(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
 /// Where ReadLabelMap puts the label map.
 struct LabelMapReadOptions
@@ -36,6 +37,10 @@ struct LabelMapReadOptions
 /// all whole numbers in that range. Warnings (resampling, an empty map) are appended to `warnings`.
 SEGRC_LOGIC_EXPORT LabelMap ReadLabelMap(const std::string& path, const LabelMapReadOptions& options,
   std::vector<std::string>& warnings);
+
+/// Registers ITK's image formats with ITK's global factory list. Every reader and writer here
+/// does it first; a host that also calls ITK's own readers or writers may call it up front.
+SEGRC_LOGIC_EXPORT void RegisterImageFormats();
 
 /// Writes a volume or a label map in the format the file name's extension names.
 SEGRC_LOGIC_EXPORT void WriteVolume(const Volume& volume, const std::string& path);

@@ -1,5 +1,9 @@
 #include "ItkSupport.h"
 
+#include <zlib.h>
+
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -9,7 +13,6 @@
 #include <itkGDCMImageIOFactory.h>
 #include <itkGDCMSeriesFileNames.h>
 #include <itkGiplImageIOFactory.h>
-#include <itkImageFileReader.h>
 #include <itkImageFileWriter.h>
 #include <itkImageIOFactory.h>
 #include <itkImageSeriesReader.h>
@@ -74,6 +77,69 @@ std::vector<std::string> DicomSeries(const std::string& folder)
 }
 } // namespace
 
+namespace
+{
+// teem (ITK's NRRD library) rejects a header that gives per-axis "spacings" together with a
+// "space" field, though VTK and many writers produce it (VTK's own headsq sample does). For a
+// detached header, read a copy without the "space" line, with its data file paths made absolute.
+bool RepairNrrdSpacingWithSpace(OpenedImage& opened)
+{
+  namespace fs = std::filesystem;
+  std::ifstream in(opened.path);
+  std::vector<std::string> lines;
+  std::string line;
+  bool hasSpace = false;
+  bool hasSpacings = false;
+  bool attached = true;
+  bool listFollows = false;
+  const fs::path folder = fs::absolute(opened.path).parent_path();
+  while (std::getline(in, line))
+  {
+    if (line.empty() && !listFollows)
+    {
+      break; // an attached header ends at a blank line, and the data follows
+    }
+    if (listFollows)
+    {
+      lines.push_back((folder / line).string());
+      continue;
+    }
+    if (line.rfind("space:", 0) == 0)
+    {
+      hasSpace = true;
+      continue;
+    }
+    hasSpacings = hasSpacings || line.rfind("spacings:", 0) == 0;
+    if (line.rfind("data file:", 0) == 0 || line.rfind("datafile:", 0) == 0)
+    {
+      attached = false;
+      std::string value = line.substr(line.find(':') + 1);
+      value.erase(0, value.find_first_not_of(' '));
+      listFollows = value.rfind("LIST", 0) == 0;
+      line = listFollows ? line : "data file: " + (folder / value).string();
+    }
+    lines.push_back(line);
+  }
+  if (!hasSpace || !hasSpacings || attached)
+  {
+    return false;
+  }
+  const fs::path copy = fs::temp_directory_path() /
+    ("segrc-" + std::to_string(std::hash<std::string>{}(opened.path) ^ reinterpret_cast<std::uintptr_t>(&opened)) + ".nhdr");
+  std::ofstream out(copy);
+  for (const std::string& l : lines)
+  {
+    out << l << "\n";
+  }
+  out.close();
+  opened.readFrom = copy.string();
+  opened.scratch = std::shared_ptr<const void>(nullptr, [copy](const void*) { std::error_code ec; fs::remove(copy, ec); });
+  opened.warnings.push_back(opened.path + ": the NRRD header gives \"spacings\" with a \"space\" field, which "
+    "strict NRRD readers reject; it was read without the space field (identity directions)");
+  return true;
+}
+} // namespace
+
 OpenedImage OpenScalarImage(const std::string& path, const char* role)
 {
   RegisterImageFormats();
@@ -106,6 +172,7 @@ OpenedImage OpenScalarImage(const std::string& path, const char* role)
                          "GIPL, VTK structured points or a DICOM series folder)");
     }
   }
+  opened.readFrom = headerFile;
   try
   {
     opened.io->SetFileName(headerFile);
@@ -113,7 +180,20 @@ OpenedImage OpenScalarImage(const std::string& path, const char* role)
   }
   catch (const itk::ExceptionObject& e)
   {
-    throw Error(path + ": cannot read the image header: " + ItkMessage(e));
+    const std::string message = ItkMessage(e);
+    if (message.find("SpacingStatusScalarWithSpace") == std::string::npos || !RepairNrrdSpacingWithSpace(opened))
+    {
+      throw Error(path + ": cannot read the image header: " + message);
+    }
+    try
+    {
+      opened.io->SetFileName(opened.readFrom);
+      opened.io->ReadImageInformation();
+    }
+    catch (const itk::ExceptionObject& again)
+    {
+      throw Error(path + ": cannot read the image header: " + ItkMessage(again));
+    }
   }
   const itk::ImageIOBase& io = *opened.io;
   if (io.GetNumberOfComponents() != 1)
@@ -137,31 +217,204 @@ OpenedImage OpenScalarImage(const std::string& path, const char* role)
   return opened;
 }
 
+namespace
+{
+// The tail of the buffer is primed with this pattern before the read; if the same bytes (or
+// their byte-swapped form, for big-endian files swapped in place) are still there afterwards,
+// the file did not supply them.
+constexpr std::size_t kTailBytes = 64;
+
+std::uint8_t TailByte(std::size_t i)
+{
+  return static_cast<std::uint8_t>((i * 0x9Du + 0x3Bu) ^ (i >> 3) ^ 0xA5u);
+}
+
+bool TailUntouched(const std::uint8_t* tail, std::size_t bytes, std::size_t elementSize)
+{
+  bool asWritten = true;
+  bool swapped = true;
+  for (std::size_t i = 0; i < bytes; ++i)
+  {
+    asWritten = asWritten && tail[i] == TailByte(i);
+    const std::size_t element = i / elementSize * elementSize;
+    const std::size_t mirrored = element + (elementSize - 1 - (i - element));
+    swapped = swapped && tail[i] == TailByte(mirrored);
+  }
+  return asWritten || swapped;
+}
+
+// NIfTI: ITK's reader zero-fills what a short file lacks, so check the size first: vox_offset +
+// the voxel payload must be there (.nii), or be the size the gzip trailer records (.nii.gz).
+void CheckNiftiComplete(const std::string& path)
+{
+  const bool gz = path.size() > 7 && path.compare(path.size() - 7, 7, ".nii.gz") == 0;
+  const bool plain = path.size() > 4 && path.compare(path.size() - 4, 4, ".nii") == 0;
+  if (!gz && !plain)
+  {
+    return; // .hdr/.img pairs: the payload is a separate file
+  }
+  std::uint8_t header[540] = {};
+  gzFile in = gzopen(path.c_str(), "rb");
+  const int got = in ? gzread(in, header, sizeof(header)) : -1;
+  if (in)
+  {
+    gzclose(in);
+  }
+  if (got < 348)
+  {
+    throw Error(path + ": the file is too short to hold a NIfTI header");
+  }
+  auto read = [&](std::size_t offset, std::size_t size, bool swap)
+  {
+    std::uint64_t value = 0;
+    for (std::size_t b = 0; b < size; ++b)
+    {
+      const std::size_t at = swap ? offset + size - 1 - b : offset + b;
+      value |= static_cast<std::uint64_t>(header[at]) << (8 * b);
+    }
+    return value;
+  };
+  const auto sizeofHdr = static_cast<std::uint32_t>(read(0, 4, false));
+  const bool swap = sizeofHdr != 348 && sizeofHdr != 540;
+  const bool nifti2 = static_cast<std::uint32_t>(read(0, 4, swap)) == 540;
+  std::uint64_t voxels = 1;
+  double voxOffset = 0;
+  std::uint64_t bitpix = 0;
+  if (nifti2)
+  {
+    const auto ndim = static_cast<std::int64_t>(read(16, 8, swap));
+    for (std::int64_t d = 1; d <= ndim && d <= 7; ++d)
+    {
+      voxels *= std::max<std::uint64_t>(1, read(16 + 8 * static_cast<std::size_t>(d), 8, swap));
+    }
+    bitpix = read(14, 2, swap);
+    voxOffset = static_cast<double>(read(168, 8, swap));
+  }
+  else
+  {
+    const auto ndim = static_cast<std::int16_t>(read(40, 2, swap));
+    for (int d = 1; d <= ndim && d <= 7; ++d)
+    {
+      voxels *= std::max<std::uint64_t>(1, static_cast<std::int16_t>(read(40 + 2 * static_cast<std::size_t>(d), 2, swap)));
+    }
+    bitpix = read(72, 2, swap);
+    const auto bits = static_cast<std::uint32_t>(read(108, 4, swap));
+    float offset = 0;
+    std::memcpy(&offset, &bits, 4);
+    voxOffset = offset;
+  }
+  const auto expected = static_cast<std::uint64_t>(voxOffset) + voxels * bitpix / 8;
+  std::uint64_t actual = 0;
+  if (plain)
+  {
+    actual = std::filesystem::file_size(path);
+    if (actual < expected)
+    {
+      throw Error(path + ": the file ends before its pixel data does (" + std::to_string(actual) +
+        " of " + std::to_string(expected) + " bytes; truncated file?)");
+    }
+    return;
+  }
+  std::ifstream raw(path, std::ios::binary | std::ios::ate);
+  const auto size = static_cast<std::streamoff>(raw.tellg());
+  std::uint8_t trailer[4] = {};
+  raw.seekg(size - 4);
+  raw.read(reinterpret_cast<char*>(trailer), 4);
+  actual = static_cast<std::uint64_t>(trailer[0]) | (static_cast<std::uint64_t>(trailer[1]) << 8) |
+    (static_cast<std::uint64_t>(trailer[2]) << 16) | (static_cast<std::uint64_t>(trailer[3]) << 24);
+  if (actual != (expected & 0xFFFFFFFFull))
+  {
+    throw Error(path + ": the gzip stream is incomplete or corrupt (it should hold " +
+      std::to_string(expected) + " bytes; truncated file?)");
+  }
+}
+
 template <typename T>
-typename itk::Image<T, 3>::Pointer Read(const OpenedImage& opened)
+Pixels<T> ReadDicomSeries(const OpenedImage& opened)
 {
   using ImageType = itk::Image<T, 3>;
+  auto reader = itk::ImageSeriesReader<ImageType>::New();
+  reader->SetImageIO(opened.io);
+  reader->SetFileNames(opened.dicomFiles);
+  reader->Update();
+  typename ImageType::Pointer image = reader->GetOutput();
+  image->DisconnectPipeline();
+  Pixels<T> pixels;
+  pixels.grid = GridOf(image.GetPointer());
+  pixels.data = image->GetBufferPointer();
+  pixels.owner = std::make_shared<typename ImageType::Pointer>(image);
+  return pixels;
+}
+
+Grid GridOfHeader(const itk::ImageIOBase& io)
+{
+  Grid grid;
+  const unsigned n = std::min(3u, io.GetNumberOfDimensions());
+  for (unsigned a = 0; a < n; ++a)
+  {
+    const int ia = static_cast<int>(a);
+    grid.dims[ia] = static_cast<int>(io.GetDimensions(a));
+    grid.spacing[ia] = io.GetSpacing(a);
+    grid.origin[ia] = io.GetOrigin(a);
+    const std::vector<double> axis = io.GetDirection(a);
+    for (unsigned r = 0; r < n && r < axis.size(); ++r)
+    {
+      grid.direction[ia][static_cast<int>(r)] = axis[r];
+    }
+  }
+  for (unsigned a = n; a < 3; ++a)
+  {
+    grid.dims[static_cast<int>(a)] = 1;
+  }
+  return grid;
+}
+} // namespace
+
+template <typename T>
+Pixels<T> ReadPixels(const OpenedImage& opened)
+{
   try
   {
-    typename ImageType::Pointer image;
     if (!opened.dicomFiles.empty())
     {
-      auto reader = itk::ImageSeriesReader<ImageType>::New();
-      reader->SetImageIO(opened.io);
-      reader->SetFileNames(opened.dicomFiles);
-      reader->Update();
-      image = reader->GetOutput();
+      return ReadDicomSeries<T>(opened);
     }
-    else
+    itk::ImageIOBase& io = *opened.io;
+    if (std::string(io.GetNameOfClass()) == "NiftiImageIO")
     {
-      auto reader = itk::ImageFileReader<ImageType>::New();
-      reader->SetImageIO(opened.io);
-      reader->SetFileName(opened.path);
-      reader->Update();
-      image = reader->GetOutput();
+      CheckNiftiComplete(opened.path);
     }
-    image->DisconnectPipeline();
-    return image;
+    Pixels<T> pixels;
+    pixels.grid = GridOfHeader(io);
+    pixels.grid.Validate(opened.path.c_str());
+    const std::size_t count = pixels.grid.VoxelCount();
+    if (static_cast<std::size_t>(io.GetImageSizeInBytes()) != count * sizeof(T))
+    {
+      throw Error(opened.path + ": the header's pixel size does not match its pixel type");
+    }
+    std::shared_ptr<T[]> buffer(new T[count]);
+    auto* bytes = reinterpret_cast<std::uint8_t*>(buffer.get());
+    const std::size_t total = count * sizeof(T);
+    const std::size_t tail = std::min(kTailBytes, total);
+    for (std::size_t i = 0; i < tail; ++i)
+    {
+      bytes[total - tail + i] = TailByte(i);
+    }
+    itk::ImageIORegion region(io.GetNumberOfDimensions());
+    for (unsigned d = 0; d < io.GetNumberOfDimensions(); ++d)
+    {
+      region.SetIndex(d, 0);
+      region.SetSize(d, io.GetDimensions(d));
+    }
+    io.SetIORegion(region);
+    io.Read(buffer.get());
+    if (TailUntouched(bytes + total - tail, tail, sizeof(T)))
+    {
+      throw Error(opened.path + ": the file ends before its pixel data does (truncated or corrupt file)");
+    }
+    pixels.data = buffer.get();
+    pixels.owner = std::move(buffer);
+    return pixels;
   }
   catch (const itk::ExceptionObject& e)
   {
@@ -187,16 +440,19 @@ void Write(const itk::Image<T, 3>* image, const std::string& path)
   }
 }
 
-#define SEGRC_INSTANTIATE(T)                                                                       \
-  template itk::Image<T, 3>::Pointer Read<T>(const OpenedImage&);                                  \
-  template void Write<T>(const itk::Image<T, 3>*, const std::string&);
-SEGRC_INSTANTIATE(std::uint8_t)
-SEGRC_INSTANTIATE(std::int16_t)
-SEGRC_INSTANTIATE(std::uint16_t)
-SEGRC_INSTANTIATE(std::int32_t)
-SEGRC_INSTANTIATE(std::uint32_t)
-SEGRC_INSTANTIATE(float)
-SEGRC_INSTANTIATE(double)
-#undef SEGRC_INSTANTIATE
+template Pixels<std::uint8_t> ReadPixels(const OpenedImage&);
+template Pixels<std::int8_t> ReadPixels(const OpenedImage&);
+template Pixels<std::uint16_t> ReadPixels(const OpenedImage&);
+template Pixels<std::int16_t> ReadPixels(const OpenedImage&);
+template Pixels<std::uint32_t> ReadPixels(const OpenedImage&);
+template Pixels<std::int32_t> ReadPixels(const OpenedImage&);
+template Pixels<std::uint64_t> ReadPixels(const OpenedImage&);
+template Pixels<std::int64_t> ReadPixels(const OpenedImage&);
+template Pixels<float> ReadPixels(const OpenedImage&);
+template Pixels<double> ReadPixels(const OpenedImage&);
+template void Write(const itk::Image<std::uint8_t, 3>*, const std::string&);
+template void Write(const itk::Image<std::int16_t, 3>*, const std::string&);
+template void Write(const itk::Image<std::uint16_t, 3>*, const std::string&);
+template void Write(const itk::Image<float, 3>*, const std::string&);
 
 } // namespace segrc::itkbridge

@@ -2,6 +2,8 @@
 // Private to Logic: the bridge between ITK images and the core's Grid, and the checks every
 // reader makes before it trusts a file. Only Logic's .cxx files include this.
 
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,12 +27,58 @@ struct OpenedImage
   ImageIOPointer io;
   std::vector<std::string> dicomFiles; // non-empty for a DICOM series folder
   std::string path;
+  std::string readFrom;                // the header ITK reads: `path`, or a repaired copy of it
+  std::shared_ptr<const void> scratch; // removes the repaired copy when the last user is done
+  std::vector<std::string> warnings;
 };
 OpenedImage OpenScalarImage(const std::string& path, const char* role);
 
-/// Reads the image as pixel type T (ITK converts from the file's type when they differ).
+/// Pixels read from a file, kept alive by `owner`.
 template <typename T>
-typename itk::Image<T, 3>::Pointer Read(const OpenedImage& opened);
+struct Pixels
+{
+  Grid grid;
+  std::shared_ptr<const void> owner;
+  const T* data = nullptr;
+};
+
+/// Reads the pixels in the file's own component type T (the caller dispatches on it), straight
+/// into a buffer the core can adopt: no conversion, no second copy. A file that ends before its
+/// pixel data does is an error, even where ITK's reader only prints a message (MetaImage, NIfTI,
+/// GIPL and VTK in ITK 5.2 do).
+template <typename T>
+Pixels<T> ReadPixels(const OpenedImage& opened);
+
+/// Calls f(T{}) with T the C++ type of an ITK component type.
+template <typename F>
+decltype(auto) DispatchComponent(itk::IOComponentEnum component, F&& f)
+{
+  switch (component)
+  {
+    case itk::IOComponentEnum::UCHAR:
+      return f(std::uint8_t{});
+    case itk::IOComponentEnum::CHAR:
+      return f(std::int8_t{});
+    case itk::IOComponentEnum::USHORT:
+      return f(std::uint16_t{});
+    case itk::IOComponentEnum::SHORT:
+      return f(std::int16_t{});
+    case itk::IOComponentEnum::UINT:
+      return f(std::uint32_t{});
+    case itk::IOComponentEnum::INT:
+      return f(std::int32_t{});
+    case itk::IOComponentEnum::ULONG:
+    case itk::IOComponentEnum::ULONGLONG:
+      return f(std::uint64_t{});
+    case itk::IOComponentEnum::LONG:
+    case itk::IOComponentEnum::LONGLONG:
+      return f(std::int64_t{});
+    case itk::IOComponentEnum::FLOAT:
+      return f(float{});
+    default:
+      return f(double{});
+  }
+}
 
 template <typename T>
 Grid GridOf(const itk::Image<T, 3>* image)

@@ -18,7 +18,7 @@ Study LoadStudy(const StudyFiles& files)
   }
   Study study;
   study.files = files;
-  study.image = ReadVolume(files.image);
+  study.image = ReadVolume(files.image, &study.warnings);
   if (!files.labels.empty())
   {
     LabelMapReadOptions options;

@@ -98,6 +98,19 @@ bool IsBinary(const std::string& path)
 
 VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
 {
+  // MetaIO reads a file that is not a scene at all as one empty tube, so check the first line.
+  {
+    std::ifstream in(path);
+    std::string first;
+    while (std::getline(in, first) && first.find_first_not_of(" \t\r") == std::string::npos)
+    {
+    }
+    const auto start = first.find_first_not_of(" \t");
+    if (start == std::string::npos || first.compare(start, 10, "ObjectType") != 0)
+    {
+      throw Error(path + ": not a MetaIO scene (.tre) file: it should start with \"ObjectType = Scene\"");
+    }
+  }
   MetaScene scene;
   if (!scene.Read(path.c_str()))
   {

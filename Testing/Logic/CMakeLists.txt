@@ -1,0 +1,14 @@
+add_executable(segrc_logic_tests
+  TestCenterlineIO.cxx TestImageIO.cxx TestLabelMapIO.cxx TestPrograms.cxx TestSharedData.cxx
+  TestTubeTreeIO.cxx TestSupport.cxx TestSupport.h)
+# The tests write their own bad files with ITK (vector, 4-D, truncated) and VTK (centrelines).
+target_link_libraries(segrc_logic_tests PRIVATE segrc_logic segrc_core GTest::gtest_main ${ITK_LIBRARIES}
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy segrc_sanitizers)
+target_include_directories(segrc_logic_tests SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
+target_compile_definitions(segrc_logic_tests PRIVATE
+  SEGRC_SHARED_DATA_DIR="${SEGRC_SHARED_DATA_DIR}"
+  SEGRC_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  SEGRC_INFO_PROGRAM="$<TARGET_FILE:segrc_info>"
+  SEGRC_PHANTOM_PROGRAM="$<TARGET_FILE:segrc_phantom>")
+add_dependencies(segrc_logic_tests segrc_info segrc_phantom)
+gtest_discover_tests(segrc_logic_tests DISCOVERY_TIMEOUT 60)
