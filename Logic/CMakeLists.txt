@@ -16,7 +16,8 @@ generate_export_header(segrc_logic BASE_NAME segrc_logic)
 target_include_directories(segrc_logic PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/SegmentedRayCast>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/SegmentedRayCast>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # ITK's include directories come through its targets; UseITK.cmake's directory-wide factory
 # registration is not used (ItkSupport.cxx registers the formats it needs explicitly).
 target_link_libraries(segrc_logic PUBLIC segrc_core

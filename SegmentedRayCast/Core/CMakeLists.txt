@@ -1,8 +1,9 @@
 # segrc_core: the data model and the method, plain C++17 + GLM. It must never see VTK or ITK.
-set(headers BoundaryVoxels.h Error.h Grid.h LabelMap.h Parallel.h Phantom.h VesselTree.h Volume.h)
+set(headers BoundaryVoxels.h Camera.h DepthBuffers.h Error.h Grid.h LabelMap.h Parallel.h Phantom.h Renderer.h
+  Scene.h TransferFunction.h VesselTree.h Volume.h)
 add_library(segrc_core SHARED
-  BoundaryVoxels.cxx Grid.cxx LabelMap.cxx Parallel.cxx Phantom.cxx VesselTree.cxx Volume.cxx
-  ${headers})
+  BoundaryVoxels.cxx Camera.cxx DepthBuffers.cxx Grid.cxx LabelMap.cxx Parallel.cxx Phantom.cxx RayCasting.cxx
+  RayCasting.h Renderer.cxx Scene.cxx TransferFunction.cxx VesselTree.cxx Volume.cxx ${headers})
 add_library(SegmentedRayCast::Core ALIAS segrc_core)
 set_target_properties(segrc_core PROPERTIES EXPORT_NAME Core OUTPUT_NAME SegmentedRayCastCore
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -10,7 +11,8 @@ generate_export_header(segrc_core BASE_NAME segrc_core)
 target_include_directories(segrc_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/SegmentedRayCast>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/SegmentedRayCast>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(segrc_core PUBLIC glm::glm Threads::Threads
   PRIVATE $<BUILD_INTERFACE:segrc_warnings> $<BUILD_INTERFACE:segrc_sanitizers>)
 

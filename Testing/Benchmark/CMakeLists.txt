@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(segrc_bench_boundary BenchBoundaryVoxels.cxx)
+target_link_libraries(segrc_bench_boundary PRIVATE segrc_core benchmark::benchmark segrc_warnings)

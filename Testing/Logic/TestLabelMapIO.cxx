@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -23,7 +24,8 @@ Grid SmallGrid()
   return g;
 }
 
-// Writes an image of pixel type T with the given values at voxel (1,1,1) and (5,4,3).
+// Writes an image of pixel type T with value a at voxel (1,1,1) and b at (5,4,3), or at the far
+// corner when the grid is smaller than that.
 template <typename T>
 std::string WriteLabels(const std::string& path, T a, T b, const Grid& g = SmallGrid())
 {
@@ -37,7 +39,7 @@ std::string WriteLabels(const std::string& path, T a, T b, const Grid& g = Small
   image->SetOrigin(std::array<double, 3>{ g.origin.x, g.origin.y, g.origin.z }.data());
   image->Allocate(true);
   image->SetPixel({ 1, 1, 1 }, a);
-  image->SetPixel({ 5, 4, 3 }, b);
+  image->SetPixel({ std::min(5, g.dims.x - 1), std::min(4, g.dims.y - 1), std::min(3, g.dims.z - 1) }, b);
   auto writer = itk::ImageFileWriter<ImageType>::New();
   writer->SetInput(image);
   writer->SetFileName(path);
@@ -132,8 +134,8 @@ TEST(LabelMapIO, OtherGridIsResampledWithAWarning)
         int expected = 0;
         if (n == glm::ivec3(1, 1, 1))
           expected = 4;
-        else if (n == glm::ivec3(5, 4, 3))
-          expected = 6; // outside the coarse grid: never hit
+        else if (n == glm::ivec3(4, 3, 2))
+          expected = 6;
         // Voxels whose centre falls on a cell border are ambiguous; skip them.
         const glm::dvec3 frac = glm::abs(c - glm::floor(c) - 0.5);
         if (glm::min(glm::min(frac.x, frac.y), frac.z) < 1e-6)

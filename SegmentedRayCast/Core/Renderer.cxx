@@ -1,0 +1,254 @@
+#include "Renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+#include "DepthBuffers.h"
+#include "Error.h"
+#include "Parallel.h"
+#include "RayCasting.h"
+
+namespace segrc
+{
+
+double DefaultSampleStep(const Volume& image)
+{
+  return 0.5 * image.GetGrid().SmallestSpacing();
+}
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point start)
+{
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// The transfer function an object composites with: its own, or a ramp in its colour over the
+// upper three quarters of the image's range.
+std::vector<TransferFunction> TransferFunctions(const Scene& scene)
+{
+  std::vector<TransferFunction> result;
+  const Volume::Range range = scene.ImageRange();
+  for (const SceneObject& o : scene.Objects())
+  {
+    result.push_back(o.transfer.Empty()
+        ? TransferFunction::Ramp(range.min + 0.25f * (range.max - range.min), range.max, glm::vec3(o.color), 0.5f)
+        : o.transfer);
+  }
+  return result;
+}
+
+// Casts the rays of one band of rows through the marked pixels.
+template <typename T>
+std::size_t CastBand(const T* data, const raycast::Block& block, const ViewFrame& view, const DepthBuffers& buffers,
+  const RenderSettings& settings, const std::vector<TransferFunction>& transfer, double step, int y0, int y1,
+  Frame& frame)
+{
+  std::size_t samples = 0;
+  for (int y = y0; y <= y1; ++y)
+  {
+    for (int x = 0; x < frame.width; ++x)
+    {
+      const std::size_t p = frame.Index(x, y);
+      if (buffers.object[p] < 0)
+      {
+        continue;
+      }
+      const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
+      frame.depth[p] = static_cast<float>(buffers.front[p] * glm::dot(ray.direction, view.forward));
+      const std::optional<Interval> span = block.Clip(ray, { buffers.front[p], buffers.back[p] });
+      if (!span)
+      {
+        continue;
+      }
+      const glm::dvec3 o = block.IndexOrigin(ray);
+      const glm::dvec3 d = block.IndexDirection(ray);
+      switch (settings.compositing)
+      {
+        case Compositing::MaximumIntensity:
+        {
+          raycast::MaximumPolicy mip;
+          const std::size_t n = raycast::March(data, block.dims, o, d, *span, step, mip);
+          frame.value[p] = n ? mip.value : 0.0f;
+          samples += n;
+          break;
+        }
+        case Compositing::MinimumIntensity:
+        {
+          raycast::MinimumPolicy minip;
+          const std::size_t n = raycast::March(data, block.dims, o, d, *span, step, minip);
+          frame.value[p] = n ? minip.value : 0.0f;
+          samples += n;
+          break;
+        }
+        case Compositing::Alpha:
+        {
+          raycast::AlphaPolicy alpha(transfer[static_cast<std::size_t>(buffers.object[p])], step);
+          samples += raycast::March(data, block.dims, o, d, *span, step, alpha);
+          const glm::vec4 c = alpha.color;
+          frame.rgba[p] = c.a > 0.0f ? glm::vec4(glm::vec3(c) / c.a, c.a) : glm::vec4(0.0f);
+          break;
+        }
+      }
+    }
+  }
+  return samples;
+}
+} // namespace
+
+Frame Render(const Scene& scene, const RenderSettings& settings)
+{
+  const Camera& camera = settings.camera;
+  camera.Validate();
+  if (scene.Image().Empty())
+  {
+    throw Error("render: the scene has no image");
+  }
+  const double step = settings.sampleStepMm > 0.0 ? settings.sampleStepMm : DefaultSampleStep(scene.Image());
+  if (!std::isfinite(step) || step < 1e-3 * DefaultSampleStep(scene.Image()))
+  {
+    throw Error("render: the sample step must be a positive number of mm, not absurdly small");
+  }
+
+  Frame frame;
+  frame.width = camera.width;
+  frame.height = camera.height;
+  const std::size_t pixels = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+  frame.value.assign(pixels, 0.0f);
+  frame.depth.assign(pixels, std::numeric_limits<float>::infinity());
+  if (settings.compositing == Compositing::Alpha)
+  {
+    frame.rgba.assign(pixels, glm::vec4(0.0f));
+  }
+
+  auto start = Clock::now();
+  const std::vector<Sphere> spheres = scene.GatherSpheres(settings.labelMarginMm, settings.tubeFactor);
+  frame.stats.spheres = spheres.size();
+  frame.stats.gatherMs = MsSince(start);
+
+  start = Clock::now();
+  DepthBuffers buffers;
+  RasterizeSpheres(camera, scene, spheres, settings.mode == RenderMode::Deep, buffers);
+  frame.stats.rasterMs = MsSince(start);
+
+  start = Clock::now();
+  const ViewFrame view(camera);
+  const raycast::Block block(scene.Image().GetGrid());
+  const std::vector<TransferFunction> transfer =
+    settings.compositing == Compositing::Alpha ? TransferFunctions(scene) : std::vector<TransferFunction>{};
+  const int bandCount = std::min(frame.height, 64);
+  std::vector<std::size_t> samples(static_cast<std::size_t>(bandCount), 0);
+  ParallelFor(samples.size(),
+    [&](std::size_t b)
+    {
+      const int y0 = static_cast<int>(static_cast<long>(b) * frame.height / bandCount);
+      const int y1 = static_cast<int>(static_cast<long>(b + 1) * frame.height / bandCount) - 1;
+      samples[b] = scene.Image().Visit(
+        [&](const auto* data) { return CastBand(data, block, view, buffers, settings, transfer, step, y0, y1, frame); });
+    });
+  frame.stats.castMs = MsSince(start);
+  for (const std::size_t s : samples)
+  {
+    frame.stats.samples += s;
+  }
+  frame.object = std::move(buffers.object);
+  frame.point = std::move(buffers.point);
+  frame.stats.markedPixels = static_cast<std::size_t>(std::count_if(frame.object.begin(), frame.object.end(), [](std::int32_t o) { return o >= 0; }));
+  frame.stats.bufferBytes = buffers.MemoryBytes() + frame.value.capacity() * sizeof(float) +
+    frame.depth.capacity() * sizeof(float) + frame.rgba.capacity() * sizeof(glm::vec4) +
+    frame.object.capacity() * sizeof(std::int32_t) + frame.point.capacity() * sizeof(std::uint32_t);
+  return frame;
+}
+
+PickResult Pick(const Frame& frame, const Camera& camera, int x, int y)
+{
+  PickResult result;
+  if (x < 0 || y < 0 || x >= frame.width || y >= frame.height)
+  {
+    return result;
+  }
+  const std::size_t p = frame.Index(x, y);
+  if (frame.object[p] < 0)
+  {
+    return result;
+  }
+  const ViewFrame view(camera);
+  const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
+  result.hit = true;
+  result.object = frame.object[p];
+  result.point = frame.point[p];
+  result.depth = frame.depth[p];
+  result.world = ray.At(view.TAtDepth(ray, result.depth));
+  return result;
+}
+
+namespace
+{
+std::uint8_t Byte(double unit)
+{
+  return static_cast<std::uint8_t>(std::lround(std::clamp(unit, 0.0, 1.0) * 255.0));
+}
+
+double Windowed(float value, double window, double level)
+{
+  return (static_cast<double>(value) - (level - 0.5 * window)) / std::max(window, 1e-12);
+}
+} // namespace
+
+std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double level)
+{
+  std::vector<std::uint8_t> grey(frame.value.size(), 0);
+  for (std::size_t p = 0; p < grey.size(); ++p)
+  {
+    if (frame.object[p] < 0)
+    {
+      continue;
+    }
+    if (!frame.rgba.empty())
+    {
+      const glm::vec4& c = frame.rgba[p];
+      grey[p] = Byte(c.a * (0.299 * c.r + 0.587 * c.g + 0.114 * c.b));
+    }
+    else
+    {
+      grey[p] = Byte(Windowed(frame.value[p], window, level));
+    }
+  }
+  return grey;
+}
+
+std::vector<std::uint8_t> ToRgba8(const Frame& frame, const Scene& scene, double window, double level)
+{
+  std::vector<std::uint8_t> rgba(frame.value.size() * 4, 0);
+  for (std::size_t p = 0; p < frame.value.size(); ++p)
+  {
+    if (frame.object[p] < 0)
+    {
+      continue;
+    }
+    glm::dvec4 c;
+    if (!frame.rgba.empty())
+    {
+      const glm::vec4& f = frame.rgba[p];
+      c = glm::dvec4(glm::dvec3(f) * static_cast<double>(f.a), 1.0);
+    }
+    else
+    {
+      const glm::vec4 tint = scene.Object(static_cast<std::size_t>(frame.object[p])).color;
+      c = glm::dvec4(glm::dvec3(tint) * std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0), 1.0);
+    }
+    for (int k = 0; k < 4; ++k)
+    {
+      rgba[4 * p + static_cast<std::size_t>(k)] = Byte(c[k]);
+    }
+  }
+  return rgba;
+}
+
+} // namespace segrc

@@ -1,0 +1,109 @@
+#pragma once
+/// @file Renderer.h
+/// @brief One frame of segmented ray casting: the spheres of the drawn objects go into the
+/// modified z-buffer, then rays are cast only through the pixels it marks.
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "Camera.h"
+#include "Scene.h"
+#include "segrc_core_export.h"
+
+namespace segrc
+{
+
+/// Superficial: each ray samples only the span of its nearest sphere (a shell of image data at
+/// the object's surface). Deep: from the owning object's front to its back, through the object.
+enum class RenderMode
+{
+  Superficial,
+  Deep
+};
+
+/// How samples along a ray combine: maximum or minimum intensity, or front-to-back alpha
+/// compositing through each object's transfer function.
+enum class Compositing
+{
+  MaximumIntensity,
+  MinimumIntensity,
+  Alpha
+};
+
+struct RenderSettings
+{
+  Camera camera;
+  RenderMode mode = RenderMode::Deep;
+  Compositing compositing = Compositing::MaximumIntensity;
+  /// Distance between samples along a ray (mm); 0 means half the image's smallest spacing.
+  double sampleStepMm = 0.0;
+  /// Dilation: added to every label sphere's radius (mm) ...
+  double labelMarginMm = 0.0;
+  /// ... and multiplying every tube radius. Objects may override both (SceneObject::dilation).
+  double tubeFactor = 1.0;
+};
+
+/// What a frame cost: counts and milliseconds per phase, and the memory of its buffers.
+struct FrameStats
+{
+  std::size_t spheres = 0;
+  std::size_t markedPixels = 0;
+  std::size_t samples = 0;
+  double gatherMs = 0.0;
+  double rasterMs = 0.0;
+  double castMs = 0.0;
+  std::size_t bufferBytes = 0; ///< the z-buffers plus this frame's outputs
+};
+
+/// @brief A rendered frame, row-major with row 0 at the bottom (VTK display order).
+///
+/// value: the MIP/MinIP value (0 where nothing is drawn, or where the owner's span holds no
+/// sample inside the image block: samples lie at multiples of the step along each ray); rgba: alpha compositing's colour (straight alpha), empty for MIP/MinIP;
+/// depth: view depth (mm along the direction of projection) of the owning object's front,
+/// +infinity where nothing is drawn; object: scene object index or -1; point: its point id.
+struct Frame
+{
+  int width = 0;
+  int height = 0;
+  std::vector<float> value;
+  std::vector<glm::vec4> rgba;
+  std::vector<float> depth;
+  std::vector<std::int32_t> object;
+  std::vector<std::uint32_t> point;
+  FrameStats stats;
+
+  std::size_t Index(int x, int y) const
+  {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+  }
+};
+
+/// Half the image's smallest spacing: the default sample step.
+SEGRC_CORE_EXPORT double DefaultSampleStep(const Volume& image);
+
+/// Renders one frame, in parallel over fixed bands of rows; the frame is bit-identical on any
+/// thread count. Throws segrc::Error for a bad camera or sample step.
+SEGRC_CORE_EXPORT Frame Render(const Scene& scene, const RenderSettings& settings);
+
+/// What is under a pixel, straight from the buffers (constant time).
+struct PickResult
+{
+  bool hit = false;
+  std::int32_t object = -1;
+  std::uint32_t point = 0;       ///< voxel linear index (labels) or point index in the tube
+  glm::dvec3 world{ 0.0 };       ///< where the pixel's ray enters the owning object (LPS mm)
+  double depth = 0.0;            ///< view depth of that point (mm)
+};
+SEGRC_CORE_EXPORT PickResult Pick(const Frame& frame, const Camera& camera, int x, int y);
+
+/// Window/level to 8-bit grey (one byte per pixel): level - window/2 maps to 0, level + window/2
+/// to 255. For alpha-composited frames the grey is the luminance of the colour over black.
+SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double level);
+/// Window/level to 8-bit RGBA: MIP/MinIP grey tinted with the owning object's colour; alpha
+/// compositing's colour over black, as it is.
+SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToRgba8(const Frame& frame, const Scene& scene, double window, double level);
+
+} // namespace segrc

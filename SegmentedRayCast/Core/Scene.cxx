@@ -1,0 +1,167 @@
+#include "Scene.h"
+
+#include "Error.h"
+
+namespace segrc
+{
+
+Scene::Scene(Volume image)
+  : image_(std::move(image))
+  , imageRange_(image_.Empty() ? Volume::Range{} : image_.ComputeRange())
+{
+  labelGrid_ = image_.GetGrid();
+}
+
+void Scene::SetLabels(const LabelMap& labels, BoundaryVoxels boundary)
+{
+  if (!labels.GetGrid().SameGeometry(image_.GetGrid()))
+  {
+    throw Error("scene: the label map must lie on the image grid (resample it first)");
+  }
+  if (boundary.objects.size() != labels.Objects().size())
+  {
+    throw Error("scene: the boundary voxels do not belong to this label map");
+  }
+  labelGrid_ = labels.GetGrid();
+  boundary_ = std::move(boundary);
+  // Label objects go first; keep any tube objects after them.
+  std::vector<SceneObject> tubes;
+  for (const SceneObject& o : objects_)
+  {
+    if (o.kind == ObjectKind::Tube)
+    {
+      tubes.push_back(o);
+    }
+  }
+  objects_.clear();
+  boundaryObjectOf_.clear();
+  for (std::size_t i = 0; i < labels.Objects().size(); ++i)
+  {
+    const LabelObject& l = labels.Objects()[i];
+    SceneObject o;
+    o.kind = ObjectKind::Label;
+    o.label = l.label;
+    o.name = l.name;
+    o.color = l.color;
+    objects_.push_back(o);
+    boundaryObjectOf_.push_back(static_cast<int>(i));
+  }
+  for (const SceneObject& o : tubes)
+  {
+    objects_.push_back(o);
+    boundaryObjectOf_.push_back(-1);
+  }
+}
+
+void Scene::SetTubes(VesselTree tree)
+{
+  tree_ = std::move(tree);
+  std::vector<SceneObject> kept;
+  std::vector<int> keptBoundary;
+  for (std::size_t i = 0; i < objects_.size(); ++i)
+  {
+    if (objects_[i].kind == ObjectKind::Label)
+    {
+      kept.push_back(objects_[i]);
+      keptBoundary.push_back(boundaryObjectOf_[i]);
+    }
+  }
+  objects_ = std::move(kept);
+  boundaryObjectOf_ = std::move(keptBoundary);
+  for (const Tube& t : tree_.Tubes())
+  {
+    SceneObject o;
+    o.kind = ObjectKind::Tube;
+    o.tubeId = t.id;
+    o.name = t.name.empty() ? "tube " + std::to_string(t.id) : t.name;
+    o.color = t.color;
+    objects_.push_back(o);
+    boundaryObjectOf_.push_back(-1);
+  }
+}
+
+int Scene::FindLabelObject(std::uint16_t label) const
+{
+  for (std::size_t i = 0; i < objects_.size(); ++i)
+  {
+    if (objects_[i].kind == ObjectKind::Label && objects_[i].label == label)
+    {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+int Scene::FindTubeObject(int tubeId) const
+{
+  for (std::size_t i = 0; i < objects_.size(); ++i)
+  {
+    if (objects_[i].kind == ObjectKind::Tube && objects_[i].tubeId == tubeId)
+    {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+bool Scene::IsDrawn(std::size_t object) const
+{
+  const SceneObject& o = objects_.at(object);
+  return o.visible && (o.kind == ObjectKind::Label || tree_.IsTubeVisible(o.tubeId));
+}
+
+std::vector<Sphere> Scene::GatherSpheres(double labelMarginMm, double tubeFactor) const
+{
+  std::vector<Sphere> spheres;
+  const double voxelRadius = VoxelSphereRadius();
+  for (std::size_t i = 0; i < objects_.size(); ++i)
+  {
+    if (!IsDrawn(i))
+    {
+      continue;
+    }
+    const SceneObject& o = objects_[i];
+    const auto object = static_cast<std::uint32_t>(i);
+    if (o.kind == ObjectKind::Label)
+    {
+      const BoundaryObject& b = boundary_.objects[static_cast<std::size_t>(boundaryObjectOf_[i])];
+      const double r = voxelRadius + (o.dilation >= 0.0 ? o.dilation : labelMarginMm);
+      if (!(r > 0.0))
+      {
+        continue;
+      }
+      for (std::uint32_t k = b.first; k < b.first + b.count; ++k)
+      {
+        const std::uint32_t v = boundary_.indices[k];
+        spheres.push_back({ labelGrid_.WorldFromIndex(glm::dvec3(labelGrid_.IndexFromLinear(v))), r, object, v });
+      }
+    }
+    else
+    {
+      const Tube& t = *tree_.FindTube(o.tubeId);
+      const double factor = o.dilation >= 0.0 ? o.dilation : tubeFactor;
+      for (std::size_t p = 0; p < t.points.size(); ++p)
+      {
+        const double r = t.points[p].radiusInMm * factor;
+        if (r > 0.0)
+        {
+          spheres.push_back({ t.points[p].positionInWorld, r, object, static_cast<std::uint32_t>(p) });
+        }
+      }
+    }
+  }
+  return spheres;
+}
+
+Sphere Scene::PointSphere(std::uint32_t object, std::uint32_t point) const
+{
+  const SceneObject& o = objects_.at(object);
+  if (o.kind == ObjectKind::Label)
+  {
+    return { labelGrid_.WorldFromIndex(glm::dvec3(labelGrid_.IndexFromLinear(point))), VoxelSphereRadius(), object, point };
+  }
+  const TubePoint& p = tree_.FindTube(o.tubeId)->points.at(point);
+  return { p.positionInWorld, p.radiusInMm, object, point };
+}
+
+} // namespace segrc

@@ -1,0 +1,110 @@
+#pragma once
+/// @file Scene.h
+/// @brief What the renderer draws: the image, its segmented objects and their display state.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "BoundaryVoxels.h"
+#include "LabelMap.h"
+#include "TransferFunction.h"
+#include "VesselTree.h"
+#include "Volume.h"
+#include "segrc_core_export.h"
+
+namespace segrc
+{
+
+enum class ObjectKind
+{
+  Label, ///< a label map object, seen as the spheres of its boundary voxels
+  Tube   ///< one vessel tube, seen as the spheres of its centreline points
+};
+
+/// One object of the scene and its display state.
+struct SceneObject
+{
+  ObjectKind kind = ObjectKind::Label;
+  std::uint16_t label = 0; ///< for Label objects
+  int tubeId = -1;         ///< for Tube objects
+  std::string name;
+  glm::vec4 color{ 1.0f };
+  bool visible = true;
+  /// Per-object dilation overriding the frame's: a margin in mm for labels, a radius factor for
+  /// tubes. Negative means "use the frame's value".
+  double dilation = -1.0;
+  /// For alpha compositing; empty means the scene's default ramp in the object's colour.
+  TransferFunction transfer;
+};
+
+/// A point seen as a sphere: world centre, radius (mm), owning object and the point's id there
+/// (the voxel's linear index for labels, the point's index in the tube for tubes).
+struct Sphere
+{
+  glm::dvec3 center{ 0.0 };
+  double radius = 0.0;
+  std::uint32_t object = 0;
+  std::uint32_t point = 0;
+};
+
+/// @brief The image plus its objects: label objects first (in label order), then one object per
+/// tube (in the tree's order). Object indices are stable for the life of the scene; they are
+/// what the id buffer holds.
+///
+/// The scene keeps the boundary voxels it is given (4 bytes each) and a copy of the vessel
+/// tree (whose visibility it uses), and refers to the image and the label map's grid, which must
+/// outlive it. Nothing here depends on the camera: dilation and visibility are read each frame.
+class SEGRC_CORE_EXPORT Scene
+{
+public:
+  Scene() = default;
+  explicit Scene(Volume image);
+
+  /// Adds the objects of a label map, with the boundary voxels extracted from it.
+  void SetLabels(const LabelMap& labels, BoundaryVoxels boundary);
+  /// Adds one object per tube of `tree`.
+  void SetTubes(VesselTree tree);
+
+  const Volume& Image() const { return image_; }
+  /// The image's intensity range, found once when the scene is made.
+  Volume::Range ImageRange() const { return imageRange_; }
+  const std::vector<SceneObject>& Objects() const { return objects_; }
+  SceneObject& Object(std::size_t index) { return objects_.at(index); }
+  const SceneObject& Object(std::size_t index) const { return objects_.at(index); }
+  /// Index of the object of a label value or a tube id; -1 when there is none.
+  int FindLabelObject(std::uint16_t label) const;
+  int FindTubeObject(int tubeId) const;
+
+  VesselTree& Tubes() { return tree_; }
+  const VesselTree& Tubes() const { return tree_; }
+  const BoundaryVoxels& Boundary() const { return boundary_; }
+
+  /// Radius of a boundary voxel's sphere before dilation: half the voxel's diagonal.
+  double VoxelSphereRadius() const { return labelGrid_.HalfVoxelDiagonal(); }
+
+  /// True when the object would draw: visible, and for a tube also visible in the tree.
+  bool IsDrawn(std::size_t object) const;
+
+  /// The spheres of every drawn object with radii dilated: a label's radius grows by its margin
+  /// (mm, the object's own or `labelMarginMm`), a tube's is multiplied by its factor (the object's
+  /// own or `tubeFactor`). Spheres of radius <= 0 are left out.
+  std::vector<Sphere> GatherSpheres(double labelMarginMm, double tubeFactor) const;
+
+  /// The world centre and undilated radius of an object's point (as Sphere::point names it).
+  Sphere PointSphere(std::uint32_t object, std::uint32_t point) const;
+
+private:
+  Volume image_;
+  Volume::Range imageRange_;
+  Grid labelGrid_;
+  BoundaryVoxels boundary_;
+  VesselTree tree_;
+  std::vector<SceneObject> objects_;
+  std::vector<int> boundaryObjectOf_; // scene object -> index into boundary_.objects, or -1
+};
+
+} // namespace segrc
