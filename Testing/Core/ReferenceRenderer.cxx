@@ -1,0 +1,201 @@
+#include "ReferenceRenderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+namespace segrc::test
+{
+
+namespace
+{
+constexpr double kPi = 3.14159265358979323846;
+
+struct RefRay
+{
+  glm::dvec3 o, d;
+};
+
+// vtkCamera's conventions, from scratch: vertical view angle, parallel scale = half height.
+RefRay PixelRay(const Camera& c, int x, int y)
+{
+  const glm::dvec3 f = glm::normalize(c.focalPoint - c.position);
+  const glm::dvec3 r = glm::normalize(glm::cross(f, c.viewUp));
+  const glm::dvec3 u = glm::cross(r, f);
+  const double aspect = static_cast<double>(c.width) / c.height;
+  const double nx = (2.0 * (x + 0.5) / c.width - 1.0) * aspect;
+  const double ny = 2.0 * (y + 0.5) / c.height - 1.0;
+  if (c.parallel)
+    return { c.position + nx * c.parallelScale * r + ny * c.parallelScale * u, f };
+  const double t = std::tan(c.viewAngle * kPi / 360.0);
+  return { c.position, glm::normalize(f + nx * t * r + ny * t * u) };
+}
+
+struct RefSphere
+{
+  glm::dvec3 c;
+  double r;
+  int object;
+  std::uint32_t point;
+  bool tube;
+};
+
+std::vector<RefSphere> Spheres(const Scene& scene, const LabelMap& labels, const RenderSettings& s)
+{
+  std::vector<RefSphere> out;
+  const Grid& g = labels.Empty() ? scene.Image().GetGrid() : labels.GetGrid();
+  const double voxelRadius = 0.5 * std::sqrt(g.spacing.x * g.spacing.x + g.spacing.y * g.spacing.y + g.spacing.z * g.spacing.z);
+  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+  {
+    const SceneObject& obj = scene.Objects()[o];
+    if (!obj.visible)
+      continue;
+    const double dilation = obj.dilation >= 0.0 ? obj.dilation : (obj.kind == ObjectKind::Label ? s.labelMarginMm : s.tubeFactor);
+    if (obj.kind == ObjectKind::Label)
+    {
+      for (int k = 0; k < g.dims.z; ++k)
+        for (int j = 0; j < g.dims.y; ++j)
+          for (int i = 0; i < g.dims.x; ++i)
+          {
+            if (labels.At(i, j, k) != obj.label)
+              continue;
+            const bool face = i == 0 || j == 0 || k == 0 || i == g.dims.x - 1 || j == g.dims.y - 1 || k == g.dims.z - 1;
+            const bool boundary = face || labels.At(i - 1, j, k) != obj.label || labels.At(i + 1, j, k) != obj.label ||
+              labels.At(i, j - 1, k) != obj.label || labels.At(i, j + 1, k) != obj.label ||
+              labels.At(i, j, k - 1) != obj.label || labels.At(i, j, k + 1) != obj.label;
+            if (boundary && voxelRadius + dilation > 0)
+              out.push_back({ g.WorldFromIndex({ i, j, k }), voxelRadius + dilation, static_cast<int>(o),
+                static_cast<std::uint32_t>(g.LinearIndex(i, j, k)), false });
+          }
+    }
+    else
+    {
+      if (!scene.Tubes().IsTubeVisible(obj.tubeId))
+        continue;
+      const Tube& t = *scene.Tubes().FindTube(obj.tubeId);
+      for (std::size_t p = 0; p < t.points.size(); ++p)
+        if (t.points[p].radiusInMm * dilation > 0)
+          out.push_back({ t.points[p].positionInWorld, t.points[p].radiusInMm * dilation, static_cast<int>(o),
+            static_cast<std::uint32_t>(p), true });
+    }
+  }
+  return out;
+}
+
+// The ray's span inside the box of voxel centres, from points taken into index space.
+bool BlockSpan(const Grid& g, const RefRay& ray, double& lo, double& hi)
+{
+  const glm::dvec3 a = g.IndexFromWorld(ray.o);
+  const glm::dvec3 b = g.IndexFromWorld(ray.o + ray.d); // index per unit t
+  const glm::dvec3 d = b - a;
+  for (int k = 0; k < 3; ++k)
+  {
+    if (std::abs(d[k]) < 1e-15)
+    {
+      if (a[k] < 0 || a[k] > g.dims[k] - 1)
+        return false;
+      continue;
+    }
+    const double t0 = (0 - a[k]) / d[k];
+    const double t1 = (g.dims[k] - 1 - a[k]) / d[k];
+    lo = std::max(lo, std::min(t0, t1));
+    hi = std::min(hi, std::max(t0, t1));
+  }
+  return lo <= hi;
+}
+
+// Samples at t = k * step inside [lo, hi].
+void Sample(const Volume& image, const RefRay& ray, double lo, double hi, double step, bool maximum, ReferencePixel& px)
+{
+  double best = maximum ? -1e300 : 1e300;
+  for (double k = std::ceil(lo / step); k * step <= hi; k += 1.0)
+  {
+    const double v = image.SampleAtWorld(ray.o + k * step * ray.d);
+    best = maximum ? std::max(best, v) : std::min(best, v);
+    ++px.samples;
+  }
+  px.value = px.samples ? best : 0.0;
+}
+} // namespace
+
+std::vector<ReferencePixel> ReferenceRender(const Scene& scene, const LabelMap& labels, const RenderSettings& s)
+{
+  const Camera& c = s.camera;
+  const std::vector<RefSphere> spheres = Spheres(scene, labels, s);
+  const double step = s.sampleStepMm > 0 ? s.sampleStepMm : 0.5 * scene.Image().GetGrid().SmallestSpacing();
+  const glm::dvec3 f = glm::normalize(c.focalPoint - c.position);
+  std::vector<ReferencePixel> out(static_cast<std::size_t>(c.width * c.height));
+  for (int y = 0; y < c.height; ++y)
+    for (int x = 0; x < c.width; ++x)
+    {
+      const RefRay ray = PixelRay(c, x, y);
+      const double cosine = glm::dot(ray.d, f);
+      const double tNear = c.clipNear / cosine;
+      const double tFar = c.clipFar / cosine;
+      ReferencePixel& px = out[static_cast<std::size_t>(y * c.width + x)];
+      double front = std::numeric_limits<double>::infinity();
+      double back = 0;
+      auto span = [&](const RefSphere& sp, double& lo, double& hi)
+      {
+        const glm::dvec3 w = sp.c - ray.o;
+        const double tc = glm::dot(w, ray.d);
+        const double miss2 = glm::dot(w, w) - tc * tc;
+        if (miss2 > sp.r * sp.r)
+          return false;
+        const double half = sp.tube ? sp.r : std::sqrt(sp.r * sp.r - miss2);
+        lo = std::max(tc - half, tNear);
+        hi = std::min(tc + half, tFar);
+        return lo <= hi;
+      };
+      for (const RefSphere& sp : spheres)
+      {
+        double lo, hi;
+        if (!span(sp, lo, hi))
+          continue;
+        const bool better = lo < front || (lo == front && (sp.object < px.object || (sp.object == px.object && sp.point < px.point)));
+        if (px.object < 0 || better)
+        {
+          front = lo;
+          back = hi;
+          px.object = sp.object;
+          px.point = sp.point;
+        }
+      }
+      if (px.object < 0)
+        continue;
+      if (s.mode == RenderMode::Deep)
+        for (const RefSphere& sp : spheres)
+        {
+          double lo, hi;
+          if (sp.object == px.object && span(sp, lo, hi))
+            back = std::max(back, hi);
+        }
+      px.depth = front * cosine;
+      double lo = front, hi = back;
+      if (BlockSpan(scene.Image().GetGrid(), ray, lo, hi))
+        Sample(scene.Image(), ray, lo, hi, step, s.compositing != Compositing::MinimumIntensity, px);
+    }
+  return out;
+}
+
+std::vector<double> ReferenceBlockMip(const Volume& image, const RenderSettings& s)
+{
+  const Camera& c = s.camera;
+  const double step = s.sampleStepMm > 0 ? s.sampleStepMm : 0.5 * image.GetGrid().SmallestSpacing();
+  std::vector<double> out(static_cast<std::size_t>(c.width * c.height), 0.0);
+  for (int y = 0; y < c.height; ++y)
+    for (int x = 0; x < c.width; ++x)
+    {
+      const RefRay ray = PixelRay(c, x, y);
+      double lo = 0, hi = 1e300;
+      ReferencePixel px;
+      if (BlockSpan(image.GetGrid(), ray, lo, hi))
+        Sample(image, ray, lo, hi, step, true, px);
+      out[static_cast<std::size_t>(y * c.width + x)] = px.value;
+    }
+  return out;
+}
+
+} // namespace segrc::test

@@ -1,0 +1,363 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "BoundaryVoxels.h"
+#include "Error.h"
+#include "Parallel.h"
+#include "ReferenceRenderer.h"
+#include "Renderer.h"
+
+using namespace segrc;
+
+namespace
+{
+// A small random scene: an oblique, anisotropic grid of random intensities, three label blobs
+// and a two-tube vessel tree running through them.
+struct RandomScene
+{
+  LabelMap labels;
+  Scene scene;
+};
+
+RandomScene MakeRandomScene(unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Grid g;
+  g.dims = { 22, 18, 14 };
+  g.spacing = { 1.0, 1.25, 0.8 };
+  g.origin = { -10.0, -11.0, -5.0 };
+  g.direction = glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(25.0), glm::dvec3(0.2, 0.3, 1.0)));
+  auto values = std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount());
+  for (auto& v : *values)
+    v = static_cast<std::uint16_t>(unit(rng) * 1000.0);
+  auto labelVoxels = std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 0);
+  for (int blob = 0; blob < 3; ++blob)
+  {
+    const glm::dvec3 c(3 + unit(rng) * 16, 3 + unit(rng) * 12, 3 + unit(rng) * 8);
+    const double r = 2.0 + unit(rng) * 3.0;
+    for (int k = 0; k < g.dims.z; ++k)
+      for (int j = 0; j < g.dims.y; ++j)
+        for (int i = 0; i < g.dims.x; ++i)
+          if (glm::distance(glm::dvec3(i, j, k), c) < r)
+            (*labelVoxels)[g.LinearIndex(i, j, k)] = static_cast<std::uint16_t>(blob + 1);
+  }
+  RandomScene s{ LabelMap::FromVector(g, labelVoxels), Scene(Volume::FromVector(g, values)) };
+  s.labels.DiscoverObjects();
+  s.scene.SetLabels(s.labels, ExtractBoundaryVoxels(s.labels));
+  std::vector<Tube> tubes(2);
+  for (int t = 0; t < 2; ++t)
+  {
+    tubes[static_cast<std::size_t>(t)].id = t + 1;
+    tubes[static_cast<std::size_t>(t)].parentId = t == 0 ? -1 : 1;
+    tubes[static_cast<std::size_t>(t)].parentPoint = t == 0 ? -1 : 5;
+    glm::dvec3 p = g.WorldFromIndex({ 2 + unit(rng) * 6, 2 + unit(rng) * 6, 2 + unit(rng) * 4 });
+    const glm::dvec3 heading = glm::normalize(glm::dvec3(unit(rng) - 0.3, unit(rng) - 0.3, unit(rng) - 0.5));
+    for (int k = 0; k < 12; ++k)
+    {
+      tubes[static_cast<std::size_t>(t)].points.push_back({ p, 0.6 + unit(rng) * 1.2 });
+      p += 1.0 * heading + 0.4 * glm::dvec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+    }
+  }
+  s.scene.SetTubes(VesselTree::Build(tubes, "random"));
+  return s;
+}
+
+Camera RandomCamera(std::mt19937& rng, bool parallel)
+{
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Camera c;
+  c.focalPoint = { unit(rng) * 2, unit(rng) * 2, unit(rng) * 2 };
+  glm::dvec3 dir = glm::normalize(glm::dvec3(unit(rng), unit(rng), unit(rng)));
+  c.position = c.focalPoint + 60.0 * dir;
+  c.viewUp = glm::normalize(glm::cross(dir, glm::dvec3(unit(rng), unit(rng), unit(rng))));
+  c.viewAngle = 30.0;
+  c.parallel = parallel;
+  c.parallelScale = 16.0;
+  c.clipNear = 30.0;
+  c.clipFar = 95.0;
+  c.width = 41; // odd and non-square on purpose
+  c.height = 36;
+  return c;
+}
+
+void ExpectMatchesReference(const RandomScene& s, const RenderSettings& settings)
+{
+  const Frame frame = Render(s.scene, settings);
+  const auto reference = test::ReferenceRender(s.scene, s.labels, settings);
+  std::size_t covered = 0;
+  for (int y = 0; y < frame.height; ++y)
+    for (int x = 0; x < frame.width; ++x)
+    {
+      const std::size_t p = frame.Index(x, y);
+      const test::ReferencePixel& r = reference[p];
+      ASSERT_EQ(frame.object[p], r.object) << "pixel " << x << "," << y;
+      if (r.object < 0)
+        continue;
+      ++covered;
+      EXPECT_EQ(frame.point[p], r.point) << "pixel " << x << "," << y;
+      EXPECT_NEAR(frame.depth[p], r.depth, 1e-4 * std::max(1.0, r.depth)) << "pixel " << x << "," << y;
+      // The renderer interpolates in float from index-space steps, the reference in double from
+      // world positions: 1e-3 relative covers float rounding of 0..1000 data.
+      EXPECT_NEAR(frame.value[p], r.value, 1e-3 * std::max(1.0, std::abs(r.value))) << "pixel " << x << "," << y;
+    }
+  EXPECT_GT(covered, 20u);
+}
+} // namespace
+
+TEST(Renderer, MatchesBruteForceReference)
+{
+  for (unsigned seed = 1; seed <= 6; ++seed)
+  {
+    RandomScene s = MakeRandomScene(seed);
+    std::mt19937 rng(seed * 7919);
+    for (const bool parallel : { false, true })
+      for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
+      {
+        SCOPED_TRACE(testing::Message() << "seed " << seed << (parallel ? " parallel" : " perspective")
+                                        << (mode == RenderMode::Deep ? " deep" : " superficial"));
+        RenderSettings settings;
+        settings.camera = RandomCamera(rng, parallel);
+        settings.mode = mode;
+        settings.labelMarginMm = seed % 2 ? 0.0 : 1.5;
+        settings.tubeFactor = seed % 3 ? 1.0 : 1.6;
+        settings.compositing = seed == 4 ? Compositing::MinimumIntensity : Compositing::MaximumIntensity;
+        ExpectMatchesReference(s, settings);
+      }
+  }
+}
+
+TEST(Renderer, HiddenObjectsAndSubtreesCastNoRay)
+{
+  RandomScene s = MakeRandomScene(11);
+  std::mt19937 rng(5);
+  RenderSettings settings;
+  settings.camera = RandomCamera(rng, false);
+  s.scene.Object(1).visible = false;                    // a label object
+  s.scene.Tubes().SetSubtreeVisible(1, false);          // both tubes
+  const Frame frame = Render(s.scene, settings);
+  for (const std::int32_t o : frame.object)
+  {
+    EXPECT_NE(o, 1);
+    if (o >= 0)
+    {
+      EXPECT_EQ(s.scene.Object(static_cast<std::size_t>(o)).kind, ObjectKind::Label);
+    }
+  }
+  ExpectMatchesReference(s, settings);
+  s.scene.Tubes().SetTubeVisible(2, true); // the child alone comes back
+  const Frame again = Render(s.scene, settings);
+  const int child = s.scene.FindTubeObject(2);
+  EXPECT_NE(std::find(again.object.begin(), again.object.end(), child), again.object.end());
+  EXPECT_EQ(std::find(again.object.begin(), again.object.end(), s.scene.FindTubeObject(1)), again.object.end());
+}
+
+TEST(Renderer, OneSphereHasTheKnownDiscAndDepth)
+{
+  Grid g;
+  g.dims = { 9, 9, 9 };
+  g.origin = { -4, -4, -4 };
+  auto values = std::make_shared<std::vector<std::uint8_t>>(g.VoxelCount(), 10);
+  Scene scene(Volume::FromVector(g, values));
+  Tube t;
+  t.id = 1;
+  t.points = { { { 0.5, -0.25, 1.0 }, 3.0 } };
+  scene.SetTubes(VesselTree::Build({ t }, "one"));
+  RenderSettings s;
+  s.camera.parallel = true;
+  s.camera.parallelScale = 8.0;
+  s.camera.position = { 0, 0, 50 };
+  s.camera.focalPoint = { 0, 0, 0 };
+  s.camera.clipNear = 1;
+  s.camera.clipFar = 100;
+  s.camera.width = s.camera.height = 64; // 0.25 mm pixels
+  for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
+  {
+    s.mode = mode;
+    const Frame f = Render(scene, s);
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x)
+      {
+        const double wx = -8.0 + (x + 0.5) * 0.25;
+        const double wy = -8.0 + (y + 0.5) * 0.25;
+        const double d2 = (wx - 0.5) * (wx - 0.5) + (wy + 0.25) * (wy + 0.25);
+        const std::size_t p = f.Index(x, y);
+        ASSERT_EQ(f.object[p] == 0, d2 <= 9.0) << x << "," << y;
+        if (f.object[p] == 0)
+        {
+          // Tube sphere: front at the centre's depth minus r (49 - 3), wherever the disc is hit.
+          EXPECT_NEAR(f.depth[p], 46.0, 1e-5);
+          EXPECT_FLOAT_EQ(f.value[p], 10.0f); // constant volume: MIP is the constant
+        }
+      }
+  }
+}
+
+TEST(Renderer, LabelCoveringTheVolumeIsAPlainBlockMip)
+{
+  Grid g;
+  g.dims = { 12, 10, 8 };
+  g.spacing = { 1.0, 0.9, 1.3 };
+  g.origin = { -5, -4, -5 };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto values = std::make_shared<std::vector<float>>(g.VoxelCount());
+  for (auto& v : *values)
+    v = static_cast<float>(unit(rng) * 100.0);
+  LabelMap labels = LabelMap::FromVector(g, std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 1));
+  labels.DiscoverObjects();
+  Scene scene(Volume::FromVector(g, values));
+  scene.SetLabels(labels, ExtractBoundaryVoxels(labels));
+  for (const bool parallel : { true, false })
+  {
+    std::mt19937 cameraRng(parallel ? 1 : 2);
+    RenderSettings s;
+    s.camera = RandomCamera(cameraRng, parallel);
+    s.camera.clipNear = 1.0;
+    s.mode = RenderMode::Deep;
+    const Frame f = Render(scene, s);
+    const std::vector<double> block = test::ReferenceBlockMip(scene.Image(), s);
+    std::size_t compared = 0;
+    for (std::size_t p = 0; p < block.size(); ++p)
+    {
+      if (block[p] > 0.0)
+      {
+        ASSERT_EQ(f.object[p], 0);
+        EXPECT_NEAR(f.value[p], block[p], 1e-3) << p;
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 100u);
+  }
+}
+
+TEST(Renderer, LargerDilationNeverLowersDeepMip)
+{
+  RandomScene s = MakeRandomScene(21);
+  for (std::size_t o = 1; o < s.scene.Objects().size(); ++o)
+    s.scene.Object(o).visible = false; // one visible object
+  std::mt19937 rng(8);
+  RenderSettings settings;
+  settings.camera = RandomCamera(rng, false);
+  Frame previous = Render(s.scene, settings);
+  for (const double margin : { 0.5, 1.0, 2.0, 3.0 })
+  {
+    settings.labelMarginMm = margin;
+    const Frame f = Render(s.scene, settings);
+    for (std::size_t p = 0; p < f.value.size(); ++p)
+      ASSERT_GE(f.value[p], previous.value[p]) << "margin " << margin << " pixel " << p;
+    previous = f;
+  }
+}
+
+TEST(Renderer, PickingReturnsTheNearestObject)
+{
+  RandomScene s = MakeRandomScene(31);
+  std::mt19937 rng(13);
+  RenderSettings settings;
+  settings.camera = RandomCamera(rng, false);
+  const Frame f = Render(s.scene, settings);
+  const auto reference = test::ReferenceRender(s.scene, s.labels, settings);
+  for (int y = 0; y < f.height; y += 3)
+    for (int x = 0; x < f.width; x += 3)
+    {
+      const PickResult pick = Pick(f, settings.camera, x, y);
+      const test::ReferencePixel& r = reference[f.Index(x, y)];
+      ASSERT_EQ(pick.hit, r.object >= 0);
+      if (!pick.hit)
+        continue;
+      EXPECT_EQ(pick.object, r.object);
+      EXPECT_EQ(pick.point, r.point);
+      EXPECT_NEAR(settings.camera.ViewDepth(pick.world), r.depth, 1e-3);
+      // The picked world point lies on the surface of the picked sphere.
+      const Sphere sphere = s.scene.PointSphere(static_cast<std::uint32_t>(pick.object), pick.point);
+      const bool tube = s.scene.Object(static_cast<std::size_t>(pick.object)).kind == ObjectKind::Tube;
+      if (!tube)
+      {
+        EXPECT_NEAR(glm::distance(pick.world, sphere.center), sphere.radius, 1e-3);
+      }
+    }
+  EXPECT_FALSE(Pick(f, settings.camera, -1, 0).hit);
+}
+
+TEST(Renderer, BitIdenticalOnAnyThreadCount)
+{
+  RandomScene s = MakeRandomScene(41);
+  std::mt19937 rng(17);
+  RenderSettings settings;
+  settings.camera = RandomCamera(rng, false);
+  settings.camera.width = 97;
+  settings.camera.height = 70;
+  settings.compositing = Compositing::Alpha;
+  const unsigned saved = GetThreadCount();
+  SetThreadCount(1);
+  const Frame one = Render(s.scene, settings);
+  for (unsigned threads : { 2u, 5u })
+  {
+    SetThreadCount(threads);
+    const Frame many = Render(s.scene, settings);
+    EXPECT_EQ(0, std::memcmp(one.rgba.data(), many.rgba.data(), one.rgba.size() * sizeof(glm::vec4)));
+    EXPECT_EQ(0, std::memcmp(one.depth.data(), many.depth.data(), one.depth.size() * sizeof(float)));
+    EXPECT_EQ(one.object, many.object);
+  }
+  SetThreadCount(saved);
+}
+
+TEST(Renderer, AlphaCompositingSeesInsideBrightParenchyma)
+{
+  // A bright slab (500) hides a dark core (100) from MIP; an opacity ramp that shows low values
+  // and makes high ones nearly transparent reveals it.
+  Grid g;
+  g.dims = { 16, 16, 16 };
+  auto values = std::make_shared<std::vector<std::int16_t>>(g.VoxelCount(), 500);
+  for (int k = 6; k < 10; ++k)
+    for (int j = 6; j < 10; ++j)
+      for (int i = 6; i < 10; ++i)
+        (*values)[g.LinearIndex(i, j, k)] = 100;
+  LabelMap labels = LabelMap::FromVector(g, std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 1));
+  labels.DiscoverObjects();
+  Scene scene(Volume::FromVector(g, values));
+  scene.SetLabels(labels, ExtractBoundaryVoxels(labels));
+  scene.Object(0).transfer = TransferFunction({ { 100, { 1, 0, 0, 0.8f } }, { 500, { 1, 1, 1, 0.01f } } });
+  RenderSettings s;
+  s.camera.parallel = true;
+  s.camera.parallelScale = 10;
+  s.camera.position = { 7.5, 7.5, 60 };
+  s.camera.focalPoint = { 7.5, 7.5, 7.5 };
+  s.camera.clipFar = 200;
+  s.camera.width = s.camera.height = 40;
+  s.compositing = Compositing::MaximumIntensity;
+  const Frame mip = Render(scene, s);
+  s.compositing = Compositing::Alpha;
+  const Frame alpha = Render(scene, s);
+  const std::size_t centre = mip.Index(20, 20);
+  const std::size_t edge = mip.Index(20, 12); // over the slab, away from the core
+  EXPECT_FLOAT_EQ(mip.value[centre], 500.0f); // MIP cannot see the core
+  EXPECT_GT(alpha.rgba[centre].a, 0.5f);
+  EXPECT_LT(alpha.rgba[centre].b, 0.5f);      // red core shows through
+  EXPECT_GT(alpha.rgba[edge].b, 0.9f);        // white slab elsewhere
+  EXPECT_LT(alpha.rgba[edge].a, alpha.rgba[centre].a);
+}
+
+TEST(Renderer, RejectsBadCameraAndStep)
+{
+  RandomScene s = MakeRandomScene(2);
+  RenderSettings settings;
+  settings.camera.position = settings.camera.focalPoint;
+  EXPECT_THROW(Render(s.scene, settings), Error);
+  settings.camera = Camera();
+  settings.camera.width = 0;
+  EXPECT_THROW(Render(s.scene, settings), Error);
+  settings.camera = Camera();
+  settings.sampleStepMm = 1e-9;
+  EXPECT_THROW(Render(s.scene, settings), Error);
+}
