@@ -45,7 +45,10 @@ if(SEGRC_SANITIZE)
 endif()
 
 if(SEGRC_WITH_VTK)
-  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy)
+  # All components in one call at the top: VTK's imported targets and the X11/GLEW targets they
+  # need must live in the same directory scope.
+  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonSystem IOXML IOLegacy
+    RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2)
 endif()
 if(SEGRC_WITH_ITK)
   find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIOMeta ITKIONRRD ITKIONIFTI

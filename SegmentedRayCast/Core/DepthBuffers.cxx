@@ -157,6 +157,22 @@ void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vecto
     }
   }
 
+  // Pixel (x, y)'s ray, without building it: perspective rays leave the eye along
+  // D = forward + ax[x] right + by[y] up (|D|^2 = 1 + ax^2 + by^2, as the axes are orthonormal);
+  // parallel rays leave the point ax[x] right + by[y] up of the camera plane along forward.
+  // Per sphere, its offsets along the three axes are computed once; per pixel the test is a few
+  // multiply-adds, and square roots are taken only on a hit.
+  std::vector<double> ax(static_cast<std::size_t>(width));
+  std::vector<double> by(static_cast<std::size_t>(height));
+  for (int x = 0; x < width; ++x)
+  {
+    ax[static_cast<std::size_t>(x)] = (2.0 * (x + 0.5) / width - 1.0) * view.halfWidth;
+  }
+  for (int y = 0; y < height; ++y)
+  {
+    by[static_cast<std::size_t>(y)] = (2.0 * (y + 0.5) / height - 1.0) * view.halfHeight;
+  }
+
   ParallelFor(bands.size(),
     [&](std::size_t b)
     {
@@ -164,38 +180,52 @@ void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vecto
       const auto bi = static_cast<long>(b);
       const int y0 = static_cast<int>((bi * height + bandCount - 1) / bandCount);
       const int y1 = static_cast<int>(((bi + 1) * height + bandCount - 1) / bandCount) - 1;
-      std::vector<Ray> rays(static_cast<std::size_t>(width) * static_cast<std::size_t>(y1 - y0 + 1));
-      std::vector<double> tNear(rays.size());
-      std::vector<double> tFar(rays.size());
-      for (int y = y0; y <= y1; ++y)
-      {
-        for (int x = 0; x < width; ++x)
-        {
-          const std::size_t k = static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
-          rays[k] = view.RayThrough(x + 0.5, y + 0.5);
-          tNear[k] = view.TAtDepth(rays[k], camera.clipNear);
-          tFar[k] = view.TAtDepth(rays[k], camera.clipFar);
-        }
-      }
       auto visit = [&](auto&& onHit)
       {
         for (const std::uint32_t s : bands[b])
         {
           const Sphere& sphere = spheres[s];
-          const PixelRect& r = rects[s];
+          const PixelRect& rect = rects[s];
           const bool tube = isTube[sphere.object] != 0;
-          for (int y = std::max(y0, r.y0); y <= std::min(y1, r.y1); ++y)
+          const glm::dvec3 w = sphere.center - view.position;
+          const double wf = glm::dot(w, view.forward);
+          const double wr = glm::dot(w, view.right);
+          const double wu = glm::dot(w, view.up);
+          const double ww = glm::dot(w, w);
+          const double r2 = sphere.radius * sphere.radius;
+          for (int y = std::max(y0, rect.y0); y <= std::min(y1, rect.y1); ++y)
           {
-            for (int x = r.x0; x <= r.x1; ++x)
+            const double v = by[static_cast<std::size_t>(y)];
+            for (int x = rect.x0; x <= rect.x1; ++x)
             {
-              const std::size_t k = static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
-              const std::optional<Interval> hit = SphereInterval(rays[k], sphere, tube);
-              if (!hit)
+              const double u = ax[static_cast<std::size_t>(x)];
+              double tc = 0.0;
+              double miss2 = 0.0;
+              double scale = 1.0; // t per unit of view depth: 1 / dot(direction, forward)
+              if (view.parallel)
+              {
+                tc = wf;
+                miss2 = (wr - u) * (wr - u) + (wu - v) * (wu - v);
+              }
+              else
+              {
+                const double dd = 1.0 + u * u + v * v;
+                const double wd = wf + u * wr + v * wu;
+                miss2 = ww - wd * wd / dd;
+                if (miss2 > r2)
+                {
+                  continue;
+                }
+                scale = std::sqrt(dd);
+                tc = wd / scale;
+              }
+              if (miss2 > r2)
               {
                 continue;
               }
-              const double lo = std::max(hit->lo, tNear[k]);
-              const double hi = std::min(hit->hi, tFar[k]);
+              const double half = tube ? sphere.radius : std::sqrt(r2 - miss2);
+              const double lo = std::max(tc - half, camera.clipNear * scale);
+              const double hi = std::min(tc + half, camera.clipFar * scale);
               if (lo > hi)
               {
                 continue;

@@ -104,6 +104,12 @@ std::size_t CastBand(const T* data, const raycast::Block& block, const ViewFrame
 
 Frame Render(const Scene& scene, const RenderSettings& settings)
 {
+  FrameRenderer renderer;
+  return renderer.Render(scene, settings);
+}
+
+const Frame& FrameRenderer::Render(const Scene& scene, const RenderSettings& settings)
+{
   const Camera& camera = settings.camera;
   camera.Validate();
   if (scene.Image().Empty())
@@ -116,7 +122,8 @@ Frame Render(const Scene& scene, const RenderSettings& settings)
     throw Error("render: the sample step must be a positive number of mm, not absurdly small");
   }
 
-  Frame frame;
+  Frame& frame = frame_;
+  frame.stats = FrameStats();
   frame.width = camera.width;
   frame.height = camera.height;
   const std::size_t pixels = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
@@ -126,14 +133,19 @@ Frame Render(const Scene& scene, const RenderSettings& settings)
   {
     frame.rgba.assign(pixels, glm::vec4(0.0f));
   }
+  else
+  {
+    frame.rgba.clear();
+  }
 
   auto start = Clock::now();
-  const std::vector<Sphere> spheres = scene.GatherSpheres(settings.labelMarginMm, settings.tubeFactor);
+  std::vector<Sphere>& spheres = spheres_;
+  scene.GatherSpheres(settings.labelMarginMm, settings.tubeFactor, spheres);
   frame.stats.spheres = spheres.size();
   frame.stats.gatherMs = MsSince(start);
 
   start = Clock::now();
-  DepthBuffers buffers;
+  DepthBuffers& buffers = buffers_;
   RasterizeSpheres(camera, scene, spheres, settings.mode == RenderMode::Deep, buffers);
   frame.stats.rasterMs = MsSince(start);
 
@@ -157,8 +169,8 @@ Frame Render(const Scene& scene, const RenderSettings& settings)
   {
     frame.stats.samples += s;
   }
-  frame.object = std::move(buffers.object);
-  frame.point = std::move(buffers.point);
+  frame.object.assign(buffers.object.begin(), buffers.object.end());
+  frame.point.assign(buffers.point.begin(), buffers.point.end());
   frame.stats.markedPixels = static_cast<std::size_t>(std::count_if(frame.object.begin(), frame.object.end(), [](std::int32_t o) { return o >= 0; }));
   frame.stats.bufferBytes = buffers.MemoryBytes() + frame.value.capacity() * sizeof(float) +
     frame.depth.capacity() * sizeof(float) + frame.rgba.capacity() * sizeof(glm::vec4) +

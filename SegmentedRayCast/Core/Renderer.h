@@ -10,6 +10,7 @@
 #include <glm/vec4.hpp>
 
 #include "Camera.h"
+#include "DepthBuffers.h"
 #include "Scene.h"
 #include "segrc_core_export.h"
 
@@ -84,8 +85,23 @@ struct Frame
 /// Half the image's smallest spacing: the default sample step.
 SEGRC_CORE_EXPORT double DefaultSampleStep(const Volume& image);
 
-/// Renders one frame, in parallel over fixed bands of rows; the frame is bit-identical on any
-/// thread count. Throws segrc::Error for a bad camera or sample step.
+/// @brief Renders frames, keeping its z-buffers and its frame from one call to the next, so an
+/// interactive view pays no allocation (and no page faults) per frame.
+class SEGRC_CORE_EXPORT FrameRenderer
+{
+public:
+  /// Renders one frame, in parallel over fixed bands of rows; the frame is bit-identical on any
+  /// thread count. The reference stays valid until the next call. Throws segrc::Error for a bad
+  /// camera or sample step.
+  const Frame& Render(const Scene& scene, const RenderSettings& settings);
+
+private:
+  std::vector<Sphere> spheres_;
+  DepthBuffers buffers_;
+  Frame frame_;
+};
+
+/// One frame with fresh buffers (FrameRenderer::Render for a single frame).
 SEGRC_CORE_EXPORT Frame Render(const Scene& scene, const RenderSettings& settings);
 
 /// What is under a pixel, straight from the buffers (constant time).

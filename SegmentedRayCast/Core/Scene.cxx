@@ -110,9 +110,9 @@ bool Scene::IsDrawn(std::size_t object) const
   return o.visible && (o.kind == ObjectKind::Label || tree_.IsTubeVisible(o.tubeId));
 }
 
-std::vector<Sphere> Scene::GatherSpheres(double labelMarginMm, double tubeFactor) const
+void Scene::GatherSpheres(double labelMarginMm, double tubeFactor, std::vector<Sphere>& spheres) const
 {
-  std::vector<Sphere> spheres;
+  spheres.clear();
   const double voxelRadius = VoxelSphereRadius();
   for (std::size_t i = 0; i < objects_.size(); ++i)
   {
@@ -150,7 +150,6 @@ std::vector<Sphere> Scene::GatherSpheres(double labelMarginMm, double tubeFactor
       }
     }
   }
-  return spheres;
 }
 
 Sphere Scene::PointSphere(std::uint32_t object, std::uint32_t point) const

@@ -91,8 +91,9 @@ public:
 
   /// The spheres of every drawn object with radii dilated: a label's radius grows by its margin
   /// (mm, the object's own or `labelMarginMm`), a tube's is multiplied by its factor (the object's
-  /// own or `tubeFactor`). Spheres of radius <= 0 are left out.
-  std::vector<Sphere> GatherSpheres(double labelMarginMm, double tubeFactor) const;
+  /// own or `tubeFactor`). Spheres of radius <= 0 are left out. `spheres` is cleared first and
+  /// keeps its capacity, so a renderer can reuse it from frame to frame.
+  void GatherSpheres(double labelMarginMm, double tubeFactor, std::vector<Sphere>& spheres) const;
 
   /// The world centre and undilated radius of an object's point (as Sphere::point names it).
   Sphere PointSphere(std::uint32_t object, std::uint32_t point) const;
