@@ -115,6 +115,211 @@ bool Precedes(double t, std::uint32_t object, std::uint32_t point, double bestT,
 }
 } // namespace
 
+namespace
+{
+// One band of rows. Pixel (x, y)'s ray is never built: perspective rays leave the eye along
+// D = forward + ax[x] right + by[y] up (|D|^2 = 1 + ax^2 + by^2, the axes being orthonormal);
+// parallel rays leave the point ax[x] right + by[y] up of the camera plane along forward. Per
+// sphere, its offsets along the three axes are found once; per pixel the test is a few
+// multiply-adds, and square roots are taken only on a hit.
+//
+// Columns of 8 pixels (the band's height tall) are tiles with a conservative bound: the largest
+// front view depth once every pixel is covered (a sphere starting behind it cannot win a pixel),
+// and the smallest back view depth of the owned pixels (a sphere ending before it cannot extend
+// any). Culling only skips work that would change nothing, so the buffers are the same with it.
+class BandRasterizer
+{
+public:
+  static constexpr int kTile = 8;
+
+  BandRasterizer(const ViewFrame& view, const Camera& camera, const std::vector<Sphere>& spheres,
+    const std::vector<PixelRect>& rects, const std::vector<char>& isTube, const std::vector<double>& ax,
+    const std::vector<double>& by, int y0, int y1, DepthBuffers& buffers)
+    : view_(view)
+    , camera_(camera)
+    , spheres_(spheres)
+    , rects_(rects)
+    , isTube_(isTube)
+    , ax_(ax)
+    , by_(by)
+    , y0_(y0)
+    , y1_(y1)
+    , buffers_(buffers)
+  {
+    const auto tiles = static_cast<std::size_t>((view.width + kTile - 1) / kTile);
+    frontMax_.assign(tiles, -std::numeric_limits<double>::infinity());
+    uncovered_.assign(tiles, 0);
+    for (std::size_t t = 0; t < tiles; ++t)
+    {
+      const int columns = std::min(kTile, view.width - static_cast<int>(t) * kTile);
+      uncovered_[t] = columns * (y1 - y0 + 1);
+    }
+    backMin_.assign(tiles, std::numeric_limits<double>::infinity());
+  }
+
+  bool FrontCulled(const PixelRect& r, double nearestDepth) const
+  {
+    for (int t = r.x0 / kTile; t <= r.x1 / kTile; ++t)
+    {
+      if (uncovered_[static_cast<std::size_t>(t)] > 0 || !(frontMax_[static_cast<std::size_t>(t)] < nearestDepth))
+      {
+        return false;
+      }
+    }
+    return r.x0 <= r.x1;
+  }
+
+  bool BackCulled(const PixelRect& r, double farthestDepth) const
+  {
+    for (int t = r.x0 / kTile; t <= r.x1 / kTile; ++t)
+    {
+      if (!(farthestDepth <= backMin_[static_cast<std::size_t>(t)]))
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void Front(std::uint32_t s)
+  {
+    Visit(s,
+      [&](std::size_t p, int x, const Sphere& sphere, double lo, double hi, double scale)
+      {
+        if (Precedes(lo, sphere.object, sphere.point, buffers_.front[p], buffers_.object[p], buffers_.point[p]))
+        {
+          const auto t = static_cast<std::size_t>(x / kTile);
+          if (buffers_.object[p] < 0)
+          {
+            --uncovered_[t];
+            frontMax_[t] = std::max(frontMax_[t], lo / scale);
+          }
+          buffers_.front[p] = lo;
+          buffers_.back[p] = hi;
+          buffers_.object[p] = static_cast<std::int32_t>(sphere.object);
+          buffers_.point[p] = sphere.point;
+          buffers_.radius[p] = static_cast<float>(sphere.radius);
+        }
+      });
+  }
+
+  void Back(std::uint32_t s)
+  {
+    Visit(s,
+      [&](std::size_t p, int, const Sphere& sphere, double, double hi, double)
+      {
+        if (buffers_.object[p] == static_cast<std::int32_t>(sphere.object))
+        {
+          buffers_.back[p] = std::max(buffers_.back[p], hi);
+        }
+      });
+  }
+
+  void RefreshBackTiles()
+  {
+    std::fill(backMin_.begin(), backMin_.end(), std::numeric_limits<double>::infinity());
+    for (int y = y0_; y <= y1_; ++y)
+    {
+      for (int x = 0; x < view_.width; ++x)
+      {
+        const std::size_t p = Pixel(x, y);
+        if (buffers_.object[p] >= 0)
+        {
+          double& m = backMin_[static_cast<std::size_t>(x / kTile)];
+          m = std::min(m, buffers_.back[p] / Scale(x, y));
+        }
+      }
+    }
+  }
+
+private:
+  std::size_t Pixel(int x, int y) const
+  {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(view_.width) + static_cast<std::size_t>(x);
+  }
+
+  // t per unit of view depth along pixel (x, y)'s ray.
+  double Scale(int x, int y) const
+  {
+    if (view_.parallel)
+    {
+      return 1.0;
+    }
+    const double u = ax_[static_cast<std::size_t>(x)];
+    const double v = by_[static_cast<std::size_t>(y)];
+    return std::sqrt(1.0 + u * u + v * v);
+  }
+
+  template <typename OnHit>
+  void Visit(std::uint32_t s, OnHit&& onHit)
+  {
+    const Sphere& sphere = spheres_[s];
+    const PixelRect& rect = rects_[s];
+    const bool tube = isTube_[sphere.object] != 0;
+    const glm::dvec3 w = sphere.center - view_.position;
+    const double wf = glm::dot(w, view_.forward);
+    const double wr = glm::dot(w, view_.right);
+    const double wu = glm::dot(w, view_.up);
+    const double ww = glm::dot(w, w);
+    const double r2 = sphere.radius * sphere.radius;
+    for (int y = std::max(y0_, rect.y0); y <= std::min(y1_, rect.y1); ++y)
+    {
+      const double v = by_[static_cast<std::size_t>(y)];
+      for (int x = rect.x0; x <= rect.x1; ++x)
+      {
+        const double u = ax_[static_cast<std::size_t>(x)];
+        double tc = 0.0;
+        double miss2 = 0.0;
+        double scale = 1.0;
+        if (view_.parallel)
+        {
+          tc = wf;
+          miss2 = (wr - u) * (wr - u) + (wu - v) * (wu - v);
+        }
+        else
+        {
+          const double dd = 1.0 + u * u + v * v;
+          const double wd = wf + u * wr + v * wu;
+          miss2 = ww - wd * wd / dd;
+          if (miss2 > r2)
+          {
+            continue;
+          }
+          scale = std::sqrt(dd);
+          tc = wd / scale;
+        }
+        if (miss2 > r2)
+        {
+          continue;
+        }
+        const double half = tube ? sphere.radius : std::sqrt(r2 - miss2);
+        const double lo = std::max(tc - half, camera_.clipNear * scale);
+        const double hi = std::min(tc + half, camera_.clipFar * scale);
+        if (lo > hi)
+        {
+          continue;
+        }
+        onHit(Pixel(x, y), x, sphere, lo, hi, scale);
+      }
+    }
+  }
+
+  const ViewFrame& view_;
+  const Camera& camera_;
+  const std::vector<Sphere>& spheres_;
+  const std::vector<PixelRect>& rects_;
+  const std::vector<char>& isTube_;
+  const std::vector<double>& ax_;
+  const std::vector<double>& by_;
+  int y0_;
+  int y1_;
+  DepthBuffers& buffers_;
+  std::vector<double> frontMax_;
+  std::vector<int> uncovered_;
+  std::vector<double> backMin_;
+};
+} // namespace
+
 void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vector<Sphere>& spheres, bool deep,
   DepthBuffers& buffers)
 {
@@ -132,6 +337,7 @@ void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vecto
   // Footprints, then sphere lists per band of rows (fixed bands: the split never depends on
   // the thread count, and the per-pixel rule makes the result independent of order anyway).
   std::vector<PixelRect> rects(spheres.size());
+  std::vector<double> centreDepth(spheres.size());
   ParallelFor((spheres.size() + 4095) / 4096,
     [&](std::size_t chunk)
     {
@@ -139,6 +345,7 @@ void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vecto
       for (std::size_t s = chunk * 4096; s < end; ++s)
       {
         rects[s] = Footprint(view, camera, spheres[s]);
+        centreDepth[s] = glm::dot(spheres[s].center - view.position, view.forward);
       }
     });
   const int bandCount = std::min(height, 64);
@@ -157,11 +364,7 @@ void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vecto
     }
   }
 
-  // Pixel (x, y)'s ray, without building it: perspective rays leave the eye along
-  // D = forward + ax[x] right + by[y] up (|D|^2 = 1 + ax^2 + by^2, as the axes are orthonormal);
-  // parallel rays leave the point ax[x] right + by[y] up of the camera plane along forward.
-  // Per sphere, its offsets along the three axes are computed once; per pixel the test is a few
-  // multiply-adds, and square roots are taken only on a hit.
+  // Screen offsets of each column and row at unit depth (perspective) or in mm (parallel).
   std::vector<double> ax(static_cast<std::size_t>(width));
   std::vector<double> by(static_cast<std::size_t>(height));
   for (int x = 0; x < width; ++x)
@@ -180,83 +383,38 @@ void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vecto
       const auto bi = static_cast<long>(b);
       const int y0 = static_cast<int>((bi * height + bandCount - 1) / bandCount);
       const int y1 = static_cast<int>(((bi + 1) * height + bandCount - 1) / bandCount) - 1;
-      auto visit = [&](auto&& onHit)
+      BandRasterizer band(view, camera, spheres, rects, isTube, ax, by, y0, y1, buffers);
+      std::vector<std::uint32_t>& list = bands[b];
+      // Front to back, so that the first spheres hide the rest and the tiles can cull them.
+      std::sort(list.begin(), list.end(), [&](std::uint32_t i, std::uint32_t j)
+        { return centreDepth[i] - spheres[i].radius < centreDepth[j] - spheres[j].radius ||
+                 (centreDepth[i] - spheres[i].radius == centreDepth[j] - spheres[j].radius && i < j); });
+      for (const std::uint32_t s : list)
       {
-        for (const std::uint32_t s : bands[b])
+        if (!band.FrontCulled(rects[s], centreDepth[s] - spheres[s].radius))
         {
-          const Sphere& sphere = spheres[s];
-          const PixelRect& rect = rects[s];
-          const bool tube = isTube[sphere.object] != 0;
-          const glm::dvec3 w = sphere.center - view.position;
-          const double wf = glm::dot(w, view.forward);
-          const double wr = glm::dot(w, view.right);
-          const double wu = glm::dot(w, view.up);
-          const double ww = glm::dot(w, w);
-          const double r2 = sphere.radius * sphere.radius;
-          for (int y = std::max(y0, rect.y0); y <= std::min(y1, rect.y1); ++y)
-          {
-            const double v = by[static_cast<std::size_t>(y)];
-            for (int x = rect.x0; x <= rect.x1; ++x)
-            {
-              const double u = ax[static_cast<std::size_t>(x)];
-              double tc = 0.0;
-              double miss2 = 0.0;
-              double scale = 1.0; // t per unit of view depth: 1 / dot(direction, forward)
-              if (view.parallel)
-              {
-                tc = wf;
-                miss2 = (wr - u) * (wr - u) + (wu - v) * (wu - v);
-              }
-              else
-              {
-                const double dd = 1.0 + u * u + v * v;
-                const double wd = wf + u * wr + v * wu;
-                miss2 = ww - wd * wd / dd;
-                if (miss2 > r2)
-                {
-                  continue;
-                }
-                scale = std::sqrt(dd);
-                tc = wd / scale;
-              }
-              if (miss2 > r2)
-              {
-                continue;
-              }
-              const double half = tube ? sphere.radius : std::sqrt(r2 - miss2);
-              const double lo = std::max(tc - half, camera.clipNear * scale);
-              const double hi = std::min(tc + half, camera.clipFar * scale);
-              if (lo > hi)
-              {
-                continue;
-              }
-              onHit(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x), sphere, lo, hi);
-            }
-          }
+          band.Front(s);
         }
-      };
-      visit(
-        [&](std::size_t p, const Sphere& sphere, double lo, double hi)
-        {
-          if (Precedes(lo, sphere.object, sphere.point, buffers.front[p], buffers.object[p], buffers.point[p]))
-          {
-            buffers.front[p] = lo;
-            buffers.back[p] = hi;
-            buffers.object[p] = static_cast<std::int32_t>(sphere.object);
-            buffers.point[p] = sphere.point;
-            buffers.radius[p] = static_cast<float>(sphere.radius);
-          }
-        });
-      if (deep)
+      }
+      if (!deep)
       {
-        visit(
-          [&](std::size_t p, const Sphere& sphere, double, double hi)
-          {
-            if (buffers.object[p] == static_cast<std::int32_t>(sphere.object))
-            {
-              buffers.back[p] = std::max(buffers.back[p], hi);
-            }
-          });
+        return;
+      }
+      // Back to front for the owner's far side; tile minima are refreshed now and then.
+      std::sort(list.begin(), list.end(), [&](std::uint32_t i, std::uint32_t j)
+        { return centreDepth[i] + spheres[i].radius > centreDepth[j] + spheres[j].radius ||
+                 (centreDepth[i] + spheres[i].radius == centreDepth[j] + spheres[j].radius && i < j); });
+      for (std::size_t k = 0; k < list.size(); ++k)
+      {
+        if (k % 1024 == 0)
+        {
+          band.RefreshBackTiles();
+        }
+        const std::uint32_t s = list[k];
+        if (!band.BackCulled(rects[s], centreDepth[s] + spheres[s].radius))
+        {
+          band.Back(s);
+        }
       }
     });
 }
