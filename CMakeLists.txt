@@ -52,7 +52,7 @@ if(SEGRC_WITH_VTK)
 endif()
 if(SEGRC_WITH_ITK)
   find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIOMeta ITKIONRRD ITKIONIFTI
-    ITKIOGIPL ITKIOVTK ITKIOGDCM ITKImageGrid ITKMetaIO)
+    ITKIOGIPL ITKIOVTK ITKIOGDCM ITKIOPNG ITKImageGrid ITKMetaIO)
   find_package(ZLIB REQUIRED) # to check that a .nii.gz is complete (see Logic/ItkSupport.cxx)
 endif()
 

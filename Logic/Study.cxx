@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "BoundaryVoxels.h"
 #include "Error.h"
 #include "ImageIO.h"
 #include "LabelDescriptionIO.h"
@@ -44,6 +45,20 @@ Study LoadStudy(const StudyFiles& files)
     }
   }
   return study;
+}
+
+Scene MakeScene(const Study& study)
+{
+  Scene scene(study.image);
+  if (!study.labels.Empty())
+  {
+    scene.SetLabels(study.labels, ExtractBoundaryVoxels(study.labels));
+  }
+  if (!study.tubes.Empty())
+  {
+    scene.SetTubes(study.tubes);
+  }
+  return scene;
 }
 
 StudyFiles PhantomFiles(const std::string& folder)

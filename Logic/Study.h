@@ -7,6 +7,7 @@
 
 #include "LabelMap.h"
 #include "Phantom.h"
+#include "Scene.h"
 #include "TubeTreeIO.h"
 #include "VesselTree.h"
 #include "Volume.h"
@@ -35,6 +36,10 @@ struct Study
 
 /// Loads every file named in `files`; throws segrc::Error naming the first bad file.
 SEGRC_LOGIC_EXPORT Study LoadStudy(const StudyFiles& files);
+
+/// The renderer's scene for a study: the image, the label map's objects with their boundary
+/// voxels (extracted here), and one object per tube.
+SEGRC_LOGIC_EXPORT Scene MakeScene(const Study& study);
 
 /// Paths of the phantom's files in a folder, as WritePhantom writes them.
 SEGRC_LOGIC_EXPORT StudyFiles PhantomFiles(const std::string& folder);

@@ -1,9 +1,9 @@
 # Command-line programs. They see Core and Logic only (no VTK rendering, no GL).
-add_library(segrc_cli_support STATIC CommandLine.cxx CommandLine.h)
+add_library(segrc_cli_support STATIC CommandLine.cxx CommandLine.h StudyOptions.cxx StudyOptions.h)
 target_include_directories(segrc_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(segrc_cli_support PUBLIC segrc_core PRIVATE segrc_warnings segrc_sanitizers)
+target_link_libraries(segrc_cli_support PUBLIC segrc_core segrc_logic PRIVATE segrc_warnings segrc_sanitizers)
 
-foreach(program Info Phantom)
+foreach(program Info Phantom Render)
   string(TOLOWER ${program} lower)
   add_executable(segrc_${lower} SegmentedRayCast${program}.cxx)
   target_link_libraries(segrc_${lower} PRIVATE segrc_logic segrc_cli_support segrc_warnings segrc_sanitizers)

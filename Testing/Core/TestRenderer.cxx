@@ -361,3 +361,50 @@ TEST(Renderer, RejectsBadCameraAndStep)
   settings.sampleStepMm = 1e-9;
   EXPECT_THROW(Render(s.scene, settings), Error);
 }
+
+TEST(Renderer, PerObjectDilationOverridesTheFramesValue)
+{
+  RandomScene s = MakeRandomScene(51);
+  std::mt19937 rng(19);
+  RenderSettings global;
+  global.camera = RandomCamera(rng, true);
+  global.labelMarginMm = 2.0;
+  global.tubeFactor = 1.5;
+  const Frame all = Render(s.scene, global);
+  RenderSettings plain = global;
+  plain.labelMarginMm = 0.0;
+  plain.tubeFactor = 1.0;
+  for (std::size_t o = 0; o < s.scene.Objects().size(); ++o)
+    s.scene.Object(o).dilation = s.scene.Object(o).kind == ObjectKind::Label ? 2.0 : 1.5;
+  const Frame each = Render(s.scene, plain);
+  EXPECT_EQ(all.object, each.object);
+  EXPECT_EQ(0, std::memcmp(all.value.data(), each.value.data(), all.value.size() * sizeof(float)));
+  ExpectMatchesReference(s, plain);
+}
+
+TEST(Renderer, WindowLevelMapsToEightBits)
+{
+  Frame f;
+  f.width = 4;
+  f.height = 1;
+  f.value = { 0.0f, 100.0f, 150.0f, 300.0f };
+  f.object = { -1, 0, 0, 0 };
+  f.depth.assign(4, 1.0f);
+  f.point.assign(4, 0);
+  const std::vector<std::uint8_t> grey = ToGrey8(f, 100.0, 150.0); // 100 -> 0, 200 -> 255
+  EXPECT_EQ(grey, (std::vector<std::uint8_t>{ 0, 0, 128, 255 }));
+  Grid g;
+  g.dims = { 2, 2, 2 };
+  Scene scene(Volume::FromVector(g, std::make_shared<std::vector<std::uint8_t>>(8, 1)));
+  Tube t;
+  t.id = 1;
+  t.color = { 1.0f, 0.5f, 0.0f, 1.0f };
+  t.points = { { { 0, 0, 0 }, 1.0 } };
+  scene.SetTubes(VesselTree::Build({ t }, "t"));
+  const std::vector<std::uint8_t> rgba = ToRgba8(f, scene, 100.0, 150.0);
+  EXPECT_EQ(rgba[4 * 3 + 0], 255);
+  EXPECT_EQ(rgba[4 * 3 + 1], 128);
+  EXPECT_EQ(rgba[4 * 3 + 2], 0);
+  EXPECT_EQ(rgba[4 * 3 + 3], 255);
+  EXPECT_EQ(rgba[3], 0); // nothing drawn: transparent
+}

@@ -9,6 +9,7 @@ target_compile_definitions(segrc_logic_tests PRIVATE
   SEGRC_SHARED_DATA_DIR="${SEGRC_SHARED_DATA_DIR}"
   SEGRC_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   SEGRC_INFO_PROGRAM="$<TARGET_FILE:segrc_info>"
-  SEGRC_PHANTOM_PROGRAM="$<TARGET_FILE:segrc_phantom>")
-add_dependencies(segrc_logic_tests segrc_info segrc_phantom)
+  SEGRC_PHANTOM_PROGRAM="$<TARGET_FILE:segrc_phantom>"
+  SEGRC_RENDER_PROGRAM="$<TARGET_FILE:segrc_render>")
+add_dependencies(segrc_logic_tests segrc_info segrc_phantom segrc_render)
 gtest_discover_tests(segrc_logic_tests DISCOVERY_TIMEOUT 60)

@@ -1,8 +1,16 @@
 // The command-line programs, run as a user runs them: exit codes and what they print.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <string>
+#include <vector>
 
+#include <glm/geometric.hpp>
+#include <itkImageFileReader.h>
+
+#include "Renderer.h"
+#include "Study.h"
 #include "TestSupport.h"
 
 namespace
@@ -48,4 +56,108 @@ TEST(Programs, InfoRejectsABadTubeFileAndKeepsTheMessage)
     "PointDim = x y z r\nNPoints = 2\nPoints = \n0 0 0 1\n0 0 1 -2\n");
   EXPECT_EQ(segrc::test::Run(kInfo + " --phantom " + dir + " --tubes " + tre, out), 1);
   EXPECT_NE(out.find(tre + ": tube 4 point 1 has radius -2"), std::string::npos) << out;
+}
+
+namespace
+{
+const std::string kRender = SEGRC_RENDER_PROGRAM;
+
+// A 2-D image written by segrc_render, as a flat array in file order (top row first).
+template <typename T>
+std::vector<T> ReadBuffer(const std::string& path, int& width, int& height)
+{
+  using ImageType = itk::Image<T, 2>;
+  auto reader = itk::ImageFileReader<ImageType>::New();
+  reader->SetFileName(path);
+  reader->Update();
+  const auto size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
+  width = static_cast<int>(size[0]);
+  height = static_cast<int>(size[1]);
+  const T* p = reader->GetOutput()->GetBufferPointer();
+  return std::vector<T>(p, p + size[0] * size[1]);
+}
+} // namespace
+
+TEST(Programs, RenderRawBuffersMatchTheCoreRenderer)
+{
+  const std::string dir = segrc::test::ScratchDir("programs-render");
+  std::string out;
+  ASSERT_EQ(segrc::test::Run(kPhantom + " --size 64x64x32 --output " + dir, out), 0) << out;
+  ASSERT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --position 10,-300,40 --focal 0,0,0 --up 0,0,1" +
+              " --view-angle 25 --size 80x60 --mode superficial --margin 1 --hide-subtree 2 --output " + dir +
+              "/r.png --values " + dir + "/v.nrrd --depth " + dir + "/d.mha --ids " + dir + "/i.nrrd", out), 0) << out;
+  EXPECT_NE(out.find("wrote " + dir + "/r.png"), std::string::npos) << out;
+
+  const segrc::Study study = segrc::LoadStudy(segrc::PhantomFiles(dir));
+  segrc::Scene scene = segrc::MakeScene(study);
+  scene.Tubes().SetSubtreeVisible(2, false);
+  segrc::RenderSettings s;
+  s.camera.position = { 10, -300, 40 };
+  s.camera.focalPoint = { 0, 0, 0 };
+  s.camera.viewUp = { 0, 0, 1 };
+  s.camera.viewAngle = 25;
+  s.camera.width = 80;
+  s.camera.height = 60;
+  const double distance = glm::length(s.camera.position);
+  s.camera.clipNear = 1e-3 * distance;
+  s.camera.clipFar = distance + 4.0 * glm::length(glm::dvec3(study.image.GetGrid().dims) * study.image.GetGrid().spacing);
+  s.mode = segrc::RenderMode::Superficial;
+  s.labelMarginMm = 1.0;
+  const segrc::Frame frame = segrc::Render(scene, s);
+
+  int w = 0, h = 0;
+  const auto values = ReadBuffer<float>(dir + "/v.nrrd", w, h);
+  ASSERT_EQ(w, 80);
+  ASSERT_EQ(h, 60);
+  const auto depth = ReadBuffer<float>(dir + "/d.mha", w, h);
+  const auto ids = ReadBuffer<std::int32_t>(dir + "/i.nrrd", w, h);
+  std::size_t drawn = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+    {
+      const std::size_t file = static_cast<std::size_t>(h - 1 - y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      const std::size_t p = frame.Index(x, y);
+      ASSERT_EQ(ids[file], frame.object[p]) << x << "," << y;
+      EXPECT_EQ(values[file], frame.value[p]);
+      EXPECT_EQ(depth[file], frame.depth[p]);
+      drawn += frame.object[p] >= 0 ? 1 : 0;
+    }
+  EXPECT_GT(drawn, 100u);
+  // The hidden subtree owns no pixel.
+  for (const int tube : study.tubes.Subtree(2))
+    EXPECT_EQ(std::count(ids.begin(), ids.end(), scene.FindTubeObject(tube)), 0);
+}
+
+TEST(Programs, RenderTurntableWritesNumberedFrames)
+{
+  const std::string dir = segrc::test::ScratchDir("programs-turntable");
+  std::string out;
+  ASSERT_EQ(segrc::test::Run(kPhantom + " --size 32x32x16 --output " + dir, out), 0) << out;
+  ASSERT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --size 40x40 --turntable 3 --output " + dir + "/t.png", out), 0) << out;
+  for (const char* f : { "/t-000.png", "/t-001.png", "/t-002.png" })
+    EXPECT_TRUE(std::filesystem::exists(dir + f)) << f;
+  EXPECT_NE(out.find("3/3 frames"), std::string::npos) << out;
+}
+
+TEST(Programs, RenderErrorsAreClear)
+{
+  const std::string dir = segrc::test::ScratchDir("programs-render-bad");
+  std::string out;
+  ASSERT_EQ(segrc::test::Run(kPhantom + " --size 32x32x16 --output " + dir, out), 0) << out;
+  const std::string base = kRender + " --phantom " + dir + " --output " + dir + "/x.png";
+  EXPECT_EQ(segrc::test::Run(base + " --view sideways", out), 1);
+  EXPECT_NE(out.find("unknown view \"sideways\""), std::string::npos) << out;
+  EXPECT_EQ(segrc::test::Run(base + " --size 0x10", out), 1);
+  EXPECT_NE(out.find("--size"), std::string::npos) << out;
+  EXPECT_EQ(segrc::test::Run(base + " --size 64", out), 1);
+  EXPECT_NE(out.find("width and a height"), std::string::npos) << out;
+  EXPECT_EQ(segrc::test::Run(base + " --hide liver", out), 1);
+  EXPECT_NE(out.find("no object \"liver\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"kidney\""), std::string::npos) << out; // says what there is
+  EXPECT_EQ(segrc::test::Run(base + " --hide-subtree 99", out), 1);
+  EXPECT_NE(out.find("no tube has the id 99"), std::string::npos) << out;
+  EXPECT_EQ(segrc::test::Run(base + " --mode sideways", out), 1);
+  EXPECT_EQ(segrc::test::Run(base + " --position 1,2 --focal 0,0,0", out), 1);
+  EXPECT_NE(out.find("three numbers"), std::string::npos) << out;
+  EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir, out), 2);
 }

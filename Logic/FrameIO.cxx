@@ -1,0 +1,100 @@
+#include "FrameIO.h"
+
+#include <functional>
+
+#include <itkImage.h>
+#include <itkImageFileWriter.h>
+#include <itkPNGImageIOFactory.h>
+#include <itkRGBAPixel.h>
+
+#include "Error.h"
+#include "ImageIO.h"
+
+namespace segrc
+{
+
+namespace
+{
+template <typename Pixel>
+void Write2D(const std::string& path, int width, int height, const std::function<Pixel(std::size_t)>& at)
+{
+  using ImageType = itk::Image<Pixel, 2>;
+  auto image = ImageType::New();
+  typename ImageType::RegionType region;
+  region.SetSize(0, static_cast<itk::SizeValueType>(width));
+  region.SetSize(1, static_cast<itk::SizeValueType>(height));
+  image->SetRegions(region);
+  image->Allocate();
+  Pixel* out = image->GetBufferPointer();
+  for (int y = 0; y < height; ++y)
+  {
+    for (int x = 0; x < width; ++x)
+    {
+      // Frame row 0 is the bottom; file row 0 is the top.
+      const auto from = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+      const auto to = static_cast<std::size_t>(height - 1 - y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+      out[to] = at(from);
+    }
+  }
+  auto writer = itk::ImageFileWriter<ImageType>::New();
+  writer->SetInput(image);
+  writer->SetFileName(path);
+  writer->SetUseCompression(true);
+  try
+  {
+    writer->Update();
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    throw Error(path + ": writing failed: " + e.GetDescription());
+  }
+}
+} // namespace
+
+void WritePng(const std::vector<std::uint8_t>& pixels, int width, int height, int channels, const std::string& path)
+{
+  RegisterImageFormats();
+  itk::PNGImageIOFactory::RegisterOneFactory();
+  if (pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels))
+  {
+    throw Error(path + ": the picture's size does not match its pixels");
+  }
+  if (channels == 1)
+  {
+    Write2D<std::uint8_t>(path, width, height, [&](std::size_t p) { return pixels[p]; });
+    return;
+  }
+  Write2D<itk::RGBAPixel<std::uint8_t>>(path, width, height,
+    [&](std::size_t p)
+    {
+      itk::RGBAPixel<std::uint8_t> c;
+      for (unsigned k = 0; k < 4; ++k)
+      {
+        c[k] = pixels[4 * p + k];
+      }
+      return c;
+    });
+}
+
+void WriteFrameBuffer(const Frame& frame, const std::string& buffer, const std::string& path)
+{
+  RegisterImageFormats();
+  if (buffer == "value")
+  {
+    Write2D<float>(path, frame.width, frame.height, [&](std::size_t p) { return frame.value[p]; });
+  }
+  else if (buffer == "depth")
+  {
+    Write2D<float>(path, frame.width, frame.height, [&](std::size_t p) { return frame.depth[p]; });
+  }
+  else if (buffer == "id")
+  {
+    Write2D<std::int32_t>(path, frame.width, frame.height, [&](std::size_t p) { return frame.object[p]; });
+  }
+  else
+  {
+    throw Error("unknown frame buffer \"" + buffer + "\" (value, depth or id)");
+  }
+}
+
+} // namespace segrc

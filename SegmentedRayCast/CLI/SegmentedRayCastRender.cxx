@@ -1,0 +1,307 @@
+// segrc_render: the headless batch renderer. Renders a study (or the built-in phantom) through its
+// segmented objects with no display, and writes PNG pictures, turntable series and the raw value,
+// depth and id buffers.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "CommandLine.h"
+#include "Error.h"
+#include "FrameIO.h"
+#include "Parallel.h"
+#include "Renderer.h"
+#include "StandardViews.h"
+#include "Study.h"
+#include "StudyOptions.h"
+
+namespace
+{
+using namespace segrc;
+
+const char* const kUsage = R"(usage: segrc_render (--phantom DIR | --image FILE [--labels FILE] [--tubes FILE] ...)
+                    --output FILE.png [options]
+
+Scene:
+  --mode          superficial | deep (default deep)
+  --compositing   mip | minip | alpha (default mip)
+  --margin MM     label dilation in mm (default 0)
+  --tube-factor F tube radius factor (default 1)
+  --hide LIST     objects to hide: label values, label names or tube ids as tube:ID, comma-separated
+  --hide-subtree LIST  tube ids whose whole subtree is hidden
+  --step MM       sample step along rays (default half the smallest spacing)
+  --window W --level L   grey mapping (default: the image's range)
+  --grey          grey PNG instead of grey tinted by each object's colour
+  --transparent   leave the background transparent (default: opaque black)
+Camera (a named view, or an explicit camera):
+  --view NAME     anterior | posterior | left | right | superior | inferior (default anterior)
+  --position X,Y,Z --focal X,Y,Z [--up X,Y,Z]   world mm (LPS)
+  --view-angle DEG      perspective view angle (default 30)
+  --parallel-scale MM   parallel projection with this half-height
+  --zoom F        magnify by F (divides the view angle or parallel scale, as vtkCamera::Zoom)
+  --size WxH      image size in pixels (default 512x512)
+Outputs:
+  --output FILE.png     the picture
+  --turntable N         N pictures around the view-up axis, FILE-000.png ... (progress on stderr)
+  --values FILE --depth FILE --ids FILE   raw float value, depth (mm) and int32 id buffers as
+                        NRRD (.nrrd) or MetaImage (.mha), top row first like the PNG
+
+Study options:
+)";
+
+glm::dvec3 ParseVector(const std::string& text, const std::string& option)
+{
+  std::istringstream in(text);
+  glm::dvec3 v(0.0);
+  char comma = 0;
+  in >> v.x >> comma >> v.y >> comma >> v.z;
+  if (!in || comma != ',' || !std::isfinite(v.x + v.y + v.z))
+  {
+    throw Error("--" + option + " needs three numbers like 10,-20.5,30, not \"" + text + "\"");
+  }
+  return v;
+}
+
+std::vector<std::string> SplitList(const std::string& text)
+{
+  std::vector<std::string> items;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, ','))
+  {
+    if (!item.empty())
+    {
+      items.push_back(item);
+    }
+  }
+  return items;
+}
+
+int ParseId(const std::string& text, const std::string& option)
+{
+  char* end = nullptr;
+  const long value = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0')
+  {
+    throw Error("--" + option + ": \"" + text + "\" is not a tube id");
+  }
+  return static_cast<int>(value);
+}
+
+void Hide(Scene& scene, const cli::CommandLine& args)
+{
+  for (const std::string& name : SplitList(args.Get("hide")))
+  {
+    int object = -1;
+    if (name.rfind("tube:", 0) == 0)
+    {
+      object = scene.FindTubeObject(ParseId(name.substr(5), "hide"));
+    }
+    else
+    {
+      for (std::size_t o = 0; o < scene.Objects().size() && object < 0; ++o)
+      {
+        const SceneObject& so = scene.Objects()[o];
+        if (so.kind == ObjectKind::Label && (so.name == name || std::to_string(so.label) == name))
+        {
+          object = static_cast<int>(o);
+        }
+      }
+    }
+    if (object < 0)
+    {
+      std::string known;
+      for (const SceneObject& so : scene.Objects())
+      {
+        if (so.kind == ObjectKind::Label)
+        {
+          known += (known.empty() ? "" : ", ") + std::to_string(so.label) + " \"" + so.name + "\"";
+        }
+      }
+      throw Error("--hide: no object \"" + name + "\" (labels: " + (known.empty() ? "none" : known) +
+        "; tubes as tube:ID)");
+    }
+    scene.Object(static_cast<std::size_t>(object)).visible = false;
+  }
+  for (const std::string& id : SplitList(args.Get("hide-subtree")))
+  {
+    const int tube = ParseId(id, "hide-subtree");
+    if (!scene.Tubes().FindTube(tube))
+    {
+      throw Error("--hide-subtree: no tube has the id " + id);
+    }
+    scene.Tubes().SetSubtreeVisible(tube, false);
+  }
+}
+
+Camera CameraFromOptions(const cli::CommandLine& args, const Grid& grid)
+{
+  const std::vector<int> size = cli::ParseSize(args.Get("size", "512x512"), "size");
+  if (size.size() != 2 || size[0] > 16384 || size[1] > 16384)
+  {
+    throw Error("--size needs a width and a height up to 16384, like 512x512");
+  }
+  const std::string viewName = args.Get("view", "anterior");
+  const std::optional<StandardView> view = ParseStandardView(viewName);
+  if (!view)
+  {
+    throw Error("--view: unknown view \"" + viewName + "\" (anterior, posterior, left, right, superior, inferior)");
+  }
+  Camera camera = MakeStandardView(grid, *view, size[0], size[1]);
+  if (args.Has("position") || args.Has("focal"))
+  {
+    if (!args.Has("position") || !args.Has("focal"))
+    {
+      throw Error("an explicit camera needs both --position and --focal");
+    }
+    camera.position = ParseVector(args.Get("position"), "position");
+    camera.focalPoint = ParseVector(args.Get("focal"), "focal");
+    camera.viewUp = args.Has("up") ? ParseVector(args.Get("up"), "up") : glm::dvec3(0, 0, 1);
+    const double distance = glm::length(camera.position - camera.focalPoint);
+    camera.clipNear = 1e-3 * distance;
+    camera.clipFar = distance + 4.0 * glm::length(glm::dvec3(grid.dims) * grid.spacing);
+  }
+  camera.viewAngle = args.GetNumber("view-angle", camera.viewAngle);
+  if (args.Has("parallel-scale"))
+  {
+    camera.parallel = true;
+    camera.parallelScale = args.GetNumber("parallel-scale", camera.parallelScale);
+  }
+  const double zoom = args.GetNumber("zoom", 1.0);
+  if (!(zoom > 0.0))
+  {
+    throw Error("--zoom must be positive");
+  }
+  camera.parallelScale /= zoom;
+  camera.viewAngle /= zoom;
+  camera.Validate();
+  return camera;
+}
+
+std::string NumberedPath(const std::string& path, int frame)
+{
+  const std::filesystem::path p(path);
+  char number[16];
+  std::snprintf(number, sizeof(number), "-%03d", frame);
+  return (p.parent_path() / (p.stem().string() + number + p.extension().string())).string();
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  try
+  {
+    std::set<std::string> valued = cli::StudyOptionNames();
+    for (const char* o : { "output", "mode", "compositing", "margin", "tube-factor", "hide", "hide-subtree", "step",
+           "window", "level", "view", "position", "focal", "up", "view-angle", "parallel-scale", "size", "turntable",
+           "values", "depth", "ids", "zoom" })
+    {
+      valued.insert(o);
+    }
+    const cli::CommandLine args(argc, argv, valued, { "help", "grey", "transparent" });
+    if (args.Has("help"))
+    {
+      std::cout << kUsage << cli::kStudyUsage;
+      return 0;
+    }
+    if (!args.Has("output") && !args.Has("values") && !args.Has("depth") && !args.Has("ids"))
+    {
+      std::cerr << "segrc_render: give --output FILE.png (or a raw buffer output)\n" << kUsage << cli::kStudyUsage;
+      return 2;
+    }
+    SetThreadCount(static_cast<unsigned>(std::max(0, args.GetInt("threads", 0))));
+    const StudyFiles files = cli::StudyFromOptions(args);
+    if (files.image.empty())
+    {
+      throw Error("give --image FILE or --phantom DIR");
+    }
+
+    RenderSettings settings;
+    const std::string mode = args.Get("mode", "deep");
+    if (mode != "deep" && mode != "superficial")
+    {
+      throw Error("--mode must be superficial or deep, not \"" + mode + "\"");
+    }
+    settings.mode = mode == "deep" ? RenderMode::Deep : RenderMode::Superficial;
+    const std::string compositing = args.Get("compositing", "mip");
+    if (compositing == "mip")
+      settings.compositing = Compositing::MaximumIntensity;
+    else if (compositing == "minip")
+      settings.compositing = Compositing::MinimumIntensity;
+    else if (compositing == "alpha")
+      settings.compositing = Compositing::Alpha;
+    else
+      throw Error("--compositing must be mip, minip or alpha, not \"" + compositing + "\"");
+    settings.labelMarginMm = args.GetNumber("margin", 0.0);
+    settings.tubeFactor = args.GetNumber("tube-factor", 1.0);
+    settings.sampleStepMm = args.GetNumber("step", 0.0);
+    if (settings.labelMarginMm < 0.0 || settings.tubeFactor <= 0.0 || settings.sampleStepMm < 0.0)
+    {
+      throw Error("--margin and --step must not be negative and --tube-factor must be positive");
+    }
+    const int turntable = args.GetInt("turntable", 0);
+    if (turntable < 0 || turntable > 3600)
+    {
+      throw Error("--turntable needs 0 to 3600 frames");
+    }
+
+    const Study study = LoadStudy(files);
+    for (const std::string& w : study.warnings)
+    {
+      std::cerr << "segrc_render: warning: " << w << "\n";
+    }
+    Scene scene = MakeScene(study);
+    Hide(scene, args);
+    settings.camera = CameraFromOptions(args, study.image.GetGrid());
+    const Volume::Range range = scene.ImageRange();
+    const double window = args.GetNumber("window", std::max(1e-6, static_cast<double>(range.max - range.min)));
+    const double level = args.GetNumber("level", 0.5 * (range.min + range.max));
+
+    FrameRenderer renderer;
+    const int frames = std::max(1, turntable);
+    for (int f = 0; f < frames; ++f)
+    {
+      RenderSettings s = settings;
+      s.camera = turntable ? Azimuth(settings.camera, 360.0 * f / frames) : settings.camera;
+      const Frame& frame = renderer.Render(scene, s);
+      auto name = [&](const std::string& path) { return turntable ? NumberedPath(path, f) : path; };
+      if (args.Has("output"))
+      {
+        const std::string out = name(args.Get("output"));
+        if (args.Has("grey"))
+          WritePng(ToGrey8(frame, window, level), frame.width, frame.height, 1, out);
+        else
+        {
+          std::vector<std::uint8_t> rgba = ToRgba8(frame, scene, window, level);
+          for (std::size_t a = 3; !args.Has("transparent") && a < rgba.size(); a += 4)
+          {
+            rgba[a] = 255;
+          }
+          WritePng(rgba, frame.width, frame.height, 4, out);
+        }
+        std::cout << (turntable ? "frame " + std::to_string(f + 1) + "/" + std::to_string(frames) + ": " : "")
+                  << "wrote " << out << " (" << frame.width << "x" << frame.height << ", " << frame.stats.markedPixels
+                  << " pixels cast, " << frame.stats.gatherMs + frame.stats.rasterMs + frame.stats.castMs << " ms)\n";
+      }
+      if (args.Has("values"))
+        WriteFrameBuffer(frame, "value", name(args.Get("values")));
+      if (args.Has("depth"))
+        WriteFrameBuffer(frame, "depth", name(args.Get("depth")));
+      if (args.Has("ids"))
+        WriteFrameBuffer(frame, "id", name(args.Get("ids")));
+      if (turntable)
+        std::cerr << "\rsegrc_render: " << f + 1 << "/" << frames << " frames" << (f + 1 == frames ? "\n" : "") << std::flush;
+    }
+    return 0;
+  }
+  catch (const Error& e)
+  {
+    std::cerr << "segrc_render: error: " << e.what() << "\n";
+    return 1;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "segrc_render: unexpected failure: " << e.what() << "\n";
+    return 1;
+  }
+}
