@@ -1,4 +1,5 @@
-// VTK PolyData centrelines (VMTK, TubeTK exports): one tube per polyline, radius from a point array.
+// VTK PolyData centrelines (VMTK, TubeTK exports): one tube per polyline, radius from a point
+// array.
 #include <algorithm>
 #include <sstream>
 
@@ -79,9 +80,9 @@ vtkSmartPointer<vtkPolyData> ReadPolyData(const std::string& path, bool xml)
 vtkDataArray* FindRadius(vtkPolyData* poly, const std::string& path, const std::string& requested)
 {
   vtkPointData* pd = poly->GetPointData();
-  const std::vector<std::string> names = requested.empty()
-    ? std::vector<std::string>{ "Radius", "MaximumInscribedSphereRadius" }
-    : std::vector<std::string>{ requested };
+  const std::vector<std::string> names =
+    requested.empty() ? std::vector<std::string>{ "Radius", "MaximumInscribedSphereRadius" }
+                      : std::vector<std::string>{ requested };
   for (const std::string& name : names)
   {
     vtkDataArray* array = pd->GetArray(name.c_str());
@@ -95,7 +96,8 @@ vtkDataArray* FindRadius(vtkPolyData* poly, const std::string& path, const std::
   {
     available << (a ? ", " : "") << (pd->GetArrayName(a) ? pd->GetArrayName(a) : "(unnamed)");
   }
-  throw Error(path + ": no one-component point array named " +
+  throw Error(
+    path + ": no one-component point array named " +
     (requested.empty() ? std::string("Radius or MaximumInscribedSphereRadius") : requested) +
     " holds the radius (point arrays: " + (available.str().empty() ? "none" : available.str()) +
     "); name the radius array with the radius-array option");
@@ -104,7 +106,8 @@ vtkDataArray* FindRadius(vtkPolyData* poly, const std::string& path, const std::
 
 VesselTree ReadCenterlineFile(const std::string& path, const TubeReadOptions& options)
 {
-  const bool xml = path.size() >= 4 && (path.substr(path.size() - 4) == ".vtp" || path.substr(path.size() - 4) == ".VTP");
+  const bool xml = path.size() >= 4 && (path.substr(path.size() - 4) == ".vtp" ||
+                                        path.substr(path.size() - 4) == ".VTP");
   vtkSmartPointer<vtkPolyData> poly = ReadPolyData(path, xml);
   vtkCellArray* lines = poly->GetLines();
   if (!lines || lines->GetNumberOfCells() == 0)

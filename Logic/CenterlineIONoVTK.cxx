@@ -7,7 +7,8 @@ namespace segrc
 
 VesselTree ReadCenterlineFile(const std::string& path, const TubeReadOptions&)
 {
-  throw Error(path + ": reading .vtp/.vtk centrelines needs VTK; this build has SEGRC_WITH_VTK=OFF");
+  throw Error(path +
+              ": reading .vtp/.vtk centrelines needs VTK; this build has SEGRC_WITH_VTK=OFF");
 }
 
 } // namespace segrc

@@ -15,8 +15,11 @@ namespace segrc
 
 namespace
 {
-template <typename Pixel>
-void Write2D(const std::string& path, int width, int height, const std::function<Pixel(std::size_t)>& at)
+template<typename Pixel>
+void Write2D(const std::string& path,
+             int width,
+             int height,
+             const std::function<Pixel(std::size_t)>& at)
 {
   using ImageType = itk::Image<Pixel, 2>;
   auto image = ImageType::New();
@@ -31,8 +34,10 @@ void Write2D(const std::string& path, int width, int height, const std::function
     for (int x = 0; x < width; ++x)
     {
       // Frame row 0 is the bottom; file row 0 is the top.
-      const auto from = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
-      const auto to = static_cast<std::size_t>(height - 1 - y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+      const auto from =
+        static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+      const auto to = static_cast<std::size_t>(height - 1 - y) * static_cast<std::size_t>(width) +
+                      static_cast<std::size_t>(x);
       out[to] = at(from);
     }
   }
@@ -51,11 +56,16 @@ void Write2D(const std::string& path, int width, int height, const std::function
 }
 } // namespace
 
-void WritePng(const std::vector<std::uint8_t>& pixels, int width, int height, int channels, const std::string& path)
+void WritePng(const std::vector<std::uint8_t>& pixels,
+              int width,
+              int height,
+              int channels,
+              const std::string& path)
 {
   RegisterImageFormats();
   itk::PNGImageIOFactory::RegisterOneFactory();
-  if (pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels))
+  if (pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+                         static_cast<std::size_t>(channels))
   {
     throw Error(path + ": the picture's size does not match its pixels");
   }
@@ -64,16 +74,18 @@ void WritePng(const std::vector<std::uint8_t>& pixels, int width, int height, in
     Write2D<std::uint8_t>(path, width, height, [&](std::size_t p) { return pixels[p]; });
     return;
   }
-  Write2D<itk::RGBAPixel<std::uint8_t>>(path, width, height,
-    [&](std::size_t p)
-    {
-      itk::RGBAPixel<std::uint8_t> c;
-      for (unsigned k = 0; k < 4; ++k)
-      {
-        c[k] = pixels[4 * p + k];
-      }
-      return c;
-    });
+  Write2D<itk::RGBAPixel<std::uint8_t>>(path,
+                                        width,
+                                        height,
+                                        [&](std::size_t p)
+                                        {
+                                          itk::RGBAPixel<std::uint8_t> c;
+                                          for (unsigned k = 0; k < 4; ++k)
+                                          {
+                                            c[k] = pixels[4 * p + k];
+                                          }
+                                          return c;
+                                        });
 }
 
 void WriteFrameBuffer(const Frame& frame, const std::string& buffer, const std::string& path)
@@ -89,7 +101,8 @@ void WriteFrameBuffer(const Frame& frame, const std::string& buffer, const std::
   }
   else if (buffer == "id")
   {
-    Write2D<std::int32_t>(path, frame.width, frame.height, [&](std::size_t p) { return frame.object[p]; });
+    Write2D<std::int32_t>(
+      path, frame.width, frame.height, [&](std::size_t p) { return frame.object[p]; });
   }
   else
   {

@@ -16,12 +16,17 @@ namespace segrc
 {
 
 /// Writes 8-bit grey (1 channel) or RGBA (4 channels) pixels, bottom row first, as a PNG.
-SEGRC_LOGIC_EXPORT void WritePng(const std::vector<std::uint8_t>& pixels, int width, int height, int channels,
-  const std::string& path);
+SEGRC_LOGIC_EXPORT void WritePng(const std::vector<std::uint8_t>& pixels,
+                                 int width,
+                                 int height,
+                                 int channels,
+                                 const std::string& path);
 
 /// Writes a frame's buffer as a 2-D image (NRRD, MetaImage, or any 2-D format ITK writes, by
 /// extension): "value" (float32 MIP/MinIP value), "depth" (float32 view depth in mm, +inf where
 /// nothing is drawn) or "id" (int32 scene object index, -1 where nothing is drawn).
-SEGRC_LOGIC_EXPORT void WriteFrameBuffer(const Frame& frame, const std::string& buffer, const std::string& path);
+SEGRC_LOGIC_EXPORT void WriteFrameBuffer(const Frame& frame,
+                                         const std::string& buffer,
+                                         const std::string& path);
 
 } // namespace segrc

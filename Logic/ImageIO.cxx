@@ -23,25 +23,25 @@ namespace
 {
 using itkbridge::OpenedImage;
 
-template <typename T>
+template<typename T>
 constexpr bool kKeptAsIs = std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::int16_t> ||
-  std::is_same_v<T, std::uint16_t> || std::is_same_v<T, float>;
+                           std::is_same_v<T, std::uint16_t> || std::is_same_v<T, float>;
 
 // Other pixel types become float32, in one parallel pass; the file's buffer is freed afterwards.
-template <typename T>
+template<typename T>
 Volume ToFloatVolume(const itkbridge::Pixels<T>& pixels)
 {
   const std::size_t n = pixels.grid.VoxelCount();
   auto out = std::make_shared<std::vector<float>>(n);
   const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>(n / 65536 + 1, 64));
   ParallelFor(chunks,
-    [&](std::size_t c)
-    {
-      for (std::size_t v = n * c / chunks; v < n * (c + 1) / chunks; ++v)
-      {
-        (*out)[v] = static_cast<float>(pixels.data[v]);
-      }
-    });
+              [&](std::size_t c)
+              {
+                for (std::size_t v = n * c / chunks; v < n * (c + 1) / chunks; ++v)
+                {
+                  (*out)[v] = static_cast<float>(pixels.data[v]);
+                }
+              });
   return Volume::FromVector(pixels.grid, std::move(out));
 }
 
@@ -64,7 +64,7 @@ std::string Describe(const Grid& g)
 
 // Converts label values to uint16, rejecting negative, too large or fractional values. The first
 // offending voxel in memory order is reported, whatever the thread count.
-template <typename T>
+template<typename T>
 LabelMap ToLabels(const itkbridge::Pixels<T>& pixels, const std::string& path)
 {
   if constexpr (std::is_same_v<T, std::uint16_t>)
@@ -80,19 +80,19 @@ LabelMap ToLabels(const itkbridge::Pixels<T>& pixels, const std::string& path)
     const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>(n / 65536 + 1, 64));
     std::vector<std::size_t> firstBad(chunks, n);
     ParallelFor(chunks,
-      [&](std::size_t c)
-      {
-        for (std::size_t v = n * c / chunks; v < n * (c + 1) / chunks; ++v)
-        {
-          const auto value = static_cast<double>(in[v]);
-          if (!(value >= 0.0 && value <= 65535.0) || std::floor(value) != value)
-          {
-            firstBad[c] = v;
-            return;
-          }
-          (*out)[v] = static_cast<std::uint16_t>(value);
-        }
-      });
+                [&](std::size_t c)
+                {
+                  for (std::size_t v = n * c / chunks; v < n * (c + 1) / chunks; ++v)
+                  {
+                    const auto value = static_cast<double>(in[v]);
+                    if (!(value >= 0.0 && value <= 65535.0) || std::floor(value) != value)
+                    {
+                      firstBad[c] = v;
+                      return;
+                    }
+                    (*out)[v] = static_cast<std::uint16_t>(value);
+                  }
+                });
     const std::size_t bad = *std::min_element(firstBad.begin(), firstBad.end());
     if (bad < n)
     {
@@ -109,7 +109,8 @@ LabelMap ToLabels(const itkbridge::Pixels<T>& pixels, const std::string& path)
 
 LabelMap ReadLabelVoxels(const OpenedImage& opened)
 {
-  return itkbridge::DispatchComponent(opened.io->GetComponentType(),
+  return itkbridge::DispatchComponent(
+    opened.io->GetComponentType(),
     [&](auto tag) { return ToLabels(itkbridge::ReadPixels<decltype(tag)>(opened), opened.path); });
 }
 
@@ -122,7 +123,8 @@ bool Overlaps(const Grid& labels, const Grid& image)
   for (int corner = 0; corner < 8; ++corner)
   {
     const glm::dvec3 index((corner & 1) ? image.dims.x - 0.5 : -0.5,
-      (corner & 2) ? image.dims.y - 0.5 : -0.5, (corner & 4) ? image.dims.z - 0.5 : -0.5);
+                           (corner & 2) ? image.dims.y - 0.5 : -0.5,
+                           (corner & 4) ? image.dims.z - 0.5 : -0.5);
     const glm::dvec3 inLabels = labels.IndexFromWorld(image.WorldFromIndex(index));
     lo = glm::min(lo, inLabels);
     hi = glm::max(hi, inLabels);
@@ -182,7 +184,8 @@ Volume ReadVolume(const std::string& path, std::vector<std::string>* warnings)
   {
     warnings->insert(warnings->end(), opened.warnings.begin(), opened.warnings.end());
   }
-  return itkbridge::DispatchComponent(opened.io->GetComponentType(),
+  return itkbridge::DispatchComponent(
+    opened.io->GetComponentType(),
     [&](auto tag) -> Volume
     {
       using T = decltype(tag);
@@ -198,8 +201,9 @@ Volume ReadVolume(const std::string& path, std::vector<std::string>* warnings)
     });
 }
 
-LabelMap ReadLabelMap(const std::string& path, const LabelMapReadOptions& options,
-  std::vector<std::string>& warnings)
+LabelMap ReadLabelMap(const std::string& path,
+                      const LabelMapReadOptions& options,
+                      std::vector<std::string>& warnings)
 {
   // Read the descriptions first: a bad description file should fail before the big read.
   std::vector<LabelObject> described;
@@ -216,9 +220,10 @@ LabelMap ReadLabelMap(const std::string& path, const LabelMapReadOptions& option
     if (!Overlaps(labels.GetGrid(), *options.imageGrid))
     {
       throw Error(path + ": the label map does not overlap the image at all (label map: " +
-        Describe(labels.GetGrid()) + "; image: " + Describe(*options.imageGrid) + ")");
+                  Describe(labels.GetGrid()) + "; image: " + Describe(*options.imageGrid) + ")");
     }
-    warnings.push_back(path + ": the label map's grid (" + Describe(labels.GetGrid()) +
+    warnings.push_back(
+      path + ": the label map's grid (" + Describe(labels.GetGrid()) +
       ") differs from the image's (" + Describe(*options.imageGrid) +
       "); it was resampled onto the image grid (nearest neighbour, physical space)");
     labels = ResampleOnto(labels, *options.imageGrid);
@@ -243,7 +248,8 @@ void WriteVolume(const Volume& volume, const std::string& path)
 
 void WriteLabelMap(const LabelMap& labels, const std::string& path)
 {
-  itkbridge::Write<std::uint16_t>(itkbridge::Wrap(labels.GetGrid(), labels.Voxels()).GetPointer(), path);
+  itkbridge::Write<std::uint16_t>(itkbridge::Wrap(labels.GetGrid(), labels.Voxels()).GetPointer(),
+                                  path);
 }
 
 } // namespace segrc

@@ -21,7 +21,8 @@ namespace segrc
 /// naming the file, for a missing or unreadable file, an unknown format, a vector/RGB image or a
 /// 4-D image with more than one volume.
 /// Warnings (a header read in a repaired form, say) are appended to `warnings` when given.
-SEGRC_LOGIC_EXPORT Volume ReadVolume(const std::string& path, std::vector<std::string>* warnings = nullptr);
+SEGRC_LOGIC_EXPORT Volume ReadVolume(const std::string& path,
+                                     std::vector<std::string>* warnings = nullptr);
 
 /// Where ReadLabelMap puts the label map.
 struct LabelMapReadOptions
@@ -35,8 +36,9 @@ struct LabelMapReadOptions
 
 /// Reads a label map: integer pixels of any type in 0..65535, or floating-point pixels that are
 /// all whole numbers in that range. Warnings (resampling, an empty map) are appended to `warnings`.
-SEGRC_LOGIC_EXPORT LabelMap ReadLabelMap(const std::string& path, const LabelMapReadOptions& options,
-  std::vector<std::string>& warnings);
+SEGRC_LOGIC_EXPORT LabelMap ReadLabelMap(const std::string& path,
+                                         const LabelMapReadOptions& options,
+                                         std::vector<std::string>& warnings);
 
 /// Registers ITK's image formats with ITK's global factory list. Every reader and writer here
 /// does it first; a host that also calls ITK's own readers or writers may call it up front.

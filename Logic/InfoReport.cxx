@@ -27,7 +27,8 @@ void WriteGeometry(const Grid& g, std::ostream& out)
       << "  direction    ";
   for (int r = 0; r < 3; ++r)
   {
-    out << (r ? " | " : "") << g.direction[0][r] << " " << g.direction[1][r] << " " << g.direction[2][r];
+    out << (r ? " | " : "") << g.direction[0][r] << " " << g.direction[1][r] << " "
+        << g.direction[2][r];
   }
   glm::dvec3 lo(std::numeric_limits<double>::infinity());
   glm::dvec3 hi(-std::numeric_limits<double>::infinity());
@@ -48,12 +49,16 @@ void WriteLabels(const Study& study, std::ostream& out)
   out << "\nLabel map: " << study.files.labels << "\n";
   const auto start = std::chrono::steady_clock::now();
   const BoundaryVoxels boundary = ExtractBoundaryVoxels(labels);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  out << "  " << labels.Objects().size() << " objects; labels take 2 bytes/voxel (" << MiB(labels.MemoryBytes())
-      << " MiB); " << boundary.indices.size() << " boundary voxels at 4 bytes each ("
-      << MiB(boundary.MemoryBytes()) << " MiB), extracted in " << ms << " ms\n";
-  out << "  " << std::setw(6) << "label" << "  " << std::left << std::setw(20) << "name" << std::right
-      << std::setw(10) << "voxels" << std::setw(10) << "boundary" << "  index bounds (i, j, k)      world bounds (LPS mm)\n";
+  const double ms =
+    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  out << "  " << labels.Objects().size() << " objects; labels take 2 bytes/voxel ("
+      << MiB(labels.MemoryBytes()) << " MiB); " << boundary.indices.size()
+      << " boundary voxels at 4 bytes each (" << MiB(boundary.MemoryBytes())
+      << " MiB), extracted in " << ms << " ms\n";
+  out << "  " << std::setw(6) << "label"
+      << "  " << std::left << std::setw(20) << "name" << std::right << std::setw(10) << "voxels"
+      << std::setw(10) << "boundary"
+      << "  index bounds (i, j, k)      world bounds (LPS mm)\n";
   const Grid& g = labels.GetGrid();
   for (std::size_t o = 0; o < boundary.objects.size(); ++o)
   {
@@ -62,11 +67,12 @@ void WriteLabels(const Study& study, std::ostream& out)
     const glm::dvec3 w1 = g.WorldFromIndex(glm::dvec3(b.boundsMax));
     const glm::dvec3 lo = glm::min(w0, w1);
     const glm::dvec3 hi = glm::max(w0, w1);
-    out << "  " << std::setw(6) << b.label << "  " << std::left << std::setw(20) << labels.Objects()[o].name
-        << std::right << std::setw(10) << b.voxelCount << std::setw(10) << b.count << "  [" << b.boundsMin.x
-        << ".." << b.boundsMax.x << ", " << b.boundsMin.y << ".." << b.boundsMax.y << ", " << b.boundsMin.z
-        << ".." << b.boundsMax.z << "]  (" << lo.x << ", " << lo.y << ", " << lo.z << ") .. (" << hi.x
-        << ", " << hi.y << ", " << hi.z << ")\n";
+    out << "  " << std::setw(6) << b.label << "  " << std::left << std::setw(20)
+        << labels.Objects()[o].name << std::right << std::setw(10) << b.voxelCount << std::setw(10)
+        << b.count << "  [" << b.boundsMin.x << ".." << b.boundsMax.x << ", " << b.boundsMin.y
+        << ".." << b.boundsMax.y << ", " << b.boundsMin.z << ".." << b.boundsMax.z << "]  (" << lo.x
+        << ", " << lo.y << ", " << lo.z << ") .. (" << hi.x << ", " << hi.y << ", " << hi.z
+        << ")\n";
   }
 }
 
@@ -119,8 +125,9 @@ void WriteTubes(const Study& study, std::ostream& out)
       s.Add(*tree.FindTube(id));
     }
     const Tube& r = *tree.FindTube(root);
-    out << "  tree at tube " << root << (r.name.empty() ? "" : " (\"" + r.name + "\")") << ": " << s.tubes
-        << " tubes, " << s.points << " points, radius " << s.minRadius << " .. " << s.maxRadius << " mm\n";
+    out << "  tree at tube " << root << (r.name.empty() ? "" : " (\"" + r.name + "\")") << ": "
+        << s.tubes << " tubes, " << s.points << " points, radius " << s.minRadius << " .. "
+        << s.maxRadius << " mm\n";
   }
 }
 } // namespace
@@ -132,8 +139,9 @@ void WriteInfoReport(const Study& study, std::ostream& out)
   out << "Image: " << study.files.image << "\n";
   WriteGeometry(image.GetGrid(), out);
   const Volume::Range range = image.ComputeRange();
-  out << "  pixel type   " << ScalarTypeName(image.GetScalarType()) << " (" << BytesPerVoxel(image.GetScalarType())
-      << " bytes/voxel, " << MiB(image.MemoryBytes()) << " MiB)\n"
+  out << "  pixel type   " << ScalarTypeName(image.GetScalarType()) << " ("
+      << BytesPerVoxel(image.GetScalarType()) << " bytes/voxel, " << MiB(image.MemoryBytes())
+      << " MiB)\n"
       << "  intensities  " << range.min << " .. " << range.max << "\n";
   if (!study.labels.Empty())
   {

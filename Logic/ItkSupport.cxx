@@ -30,15 +30,15 @@ void RegisterImageFormats()
 {
   static std::once_flag once;
   std::call_once(once,
-    []
-    {
-      itk::MetaImageIOFactory::RegisterOneFactory();
-      itk::NrrdImageIOFactory::RegisterOneFactory();
-      itk::NiftiImageIOFactory::RegisterOneFactory();
-      itk::GiplImageIOFactory::RegisterOneFactory();
-      itk::VTKImageIOFactory::RegisterOneFactory();
-      itk::GDCMImageIOFactory::RegisterOneFactory();
-    });
+                 []
+                 {
+                   itk::MetaImageIOFactory::RegisterOneFactory();
+                   itk::NrrdImageIOFactory::RegisterOneFactory();
+                   itk::NiftiImageIOFactory::RegisterOneFactory();
+                   itk::GiplImageIOFactory::RegisterOneFactory();
+                   itk::VTKImageIOFactory::RegisterOneFactory();
+                   itk::GDCMImageIOFactory::RegisterOneFactory();
+                 });
 }
 
 namespace
@@ -124,8 +124,11 @@ bool RepairNrrdSpacingWithSpace(OpenedImage& opened)
   {
     return false;
   }
-  const fs::path copy = fs::temp_directory_path() /
-    ("segrc-" + std::to_string(std::hash<std::string>{}(opened.path) ^ reinterpret_cast<std::uintptr_t>(&opened)) + ".nhdr");
+  const fs::path copy =
+    fs::temp_directory_path() / ("segrc-" +
+                                 std::to_string(std::hash<std::string>{}(opened.path) ^
+                                                reinterpret_cast<std::uintptr_t>(&opened)) +
+                                 ".nhdr");
   std::ofstream out(copy);
   for (const std::string& l : lines)
   {
@@ -133,8 +136,15 @@ bool RepairNrrdSpacingWithSpace(OpenedImage& opened)
   }
   out.close();
   opened.readFrom = copy.string();
-  opened.scratch = std::shared_ptr<const void>(nullptr, [copy](const void*) { std::error_code ec; fs::remove(copy, ec); });
-  opened.warnings.push_back(opened.path + ": the NRRD header gives \"spacings\" with a \"space\" field, which "
+  opened.scratch = std::shared_ptr<const void>(nullptr,
+                                               [copy](const void*)
+                                               {
+                                                 std::error_code ec;
+                                                 fs::remove(copy, ec);
+                                               });
+  opened.warnings.push_back(
+    opened.path +
+    ": the NRRD header gives \"spacings\" with a \"space\" field, which "
     "strict NRRD readers reject; it was read without the space field (identity directions)");
   return true;
 }
@@ -181,7 +191,8 @@ OpenedImage OpenScalarImage(const std::string& path, const char* role)
   catch (const itk::ExceptionObject& e)
   {
     const std::string message = ItkMessage(e);
-    if (message.find("SpacingStatusScalarWithSpace") == std::string::npos || !RepairNrrdSpacingWithSpace(opened))
+    if (message.find("SpacingStatusScalarWithSpace") == std::string::npos ||
+        !RepairNrrdSpacingWithSpace(opened))
     {
       throw Error(path + ": cannot read the image header: " + message);
     }
@@ -210,8 +221,8 @@ OpenedImage OpenScalarImage(const std::string& path, const char* role)
     if (io.GetDimensions(d) > 1)
     {
       throw Error(path + ": the " + role + " is a " + std::to_string(io.GetNumberOfDimensions()) +
-        "-D image (" + std::to_string(io.GetDimensions(d)) +
-        " volumes along axis " + std::to_string(d + 1) + "); a single 3-D volume is needed");
+                  "-D image (" + std::to_string(io.GetDimensions(d)) + " volumes along axis " +
+                  std::to_string(d + 1) + "); a single 3-D volume is needed");
     }
   }
   return opened;
@@ -295,7 +306,8 @@ void CheckNiftiComplete(const std::string& path)
     const auto ndim = static_cast<std::int16_t>(read(40, 2, swap));
     for (int d = 1; d <= ndim && d <= 7; ++d)
     {
-      voxels *= std::max<std::uint64_t>(1, static_cast<std::int16_t>(read(40 + 2 * static_cast<std::size_t>(d), 2, swap)));
+      voxels *= std::max<std::uint64_t>(
+        1, static_cast<std::int16_t>(read(40 + 2 * static_cast<std::size_t>(d), 2, swap)));
     }
     bitpix = read(72, 2, swap);
     const auto bits = static_cast<std::uint32_t>(read(108, 4, swap));
@@ -311,7 +323,7 @@ void CheckNiftiComplete(const std::string& path)
     if (actual < expected)
     {
       throw Error(path + ": the file ends before its pixel data does (" + std::to_string(actual) +
-        " of " + std::to_string(expected) + " bytes; truncated file?)");
+                  " of " + std::to_string(expected) + " bytes; truncated file?)");
     }
     return;
   }
@@ -321,15 +333,16 @@ void CheckNiftiComplete(const std::string& path)
   raw.seekg(size - 4);
   raw.read(reinterpret_cast<char*>(trailer), 4);
   actual = static_cast<std::uint64_t>(trailer[0]) | (static_cast<std::uint64_t>(trailer[1]) << 8) |
-    (static_cast<std::uint64_t>(trailer[2]) << 16) | (static_cast<std::uint64_t>(trailer[3]) << 24);
+           (static_cast<std::uint64_t>(trailer[2]) << 16) |
+           (static_cast<std::uint64_t>(trailer[3]) << 24);
   if (actual != (expected & 0xFFFFFFFFull))
   {
     throw Error(path + ": the gzip stream is incomplete or corrupt (it should hold " +
-      std::to_string(expected) + " bytes; truncated file?)");
+                std::to_string(expected) + " bytes; truncated file?)");
   }
 }
 
-template <typename T>
+template<typename T>
 Pixels<T> ReadDicomSeries(const OpenedImage& opened)
 {
   using ImageType = itk::Image<T, 3>;
@@ -370,7 +383,7 @@ Grid GridOfHeader(const itk::ImageIOBase& io)
 }
 } // namespace
 
-template <typename T>
+template<typename T>
 Pixels<T> ReadPixels(const OpenedImage& opened)
 {
   try
@@ -410,7 +423,8 @@ Pixels<T> ReadPixels(const OpenedImage& opened)
     io.Read(buffer.get());
     if (TailUntouched(bytes + total - tail, tail, sizeof(T)))
     {
-      throw Error(opened.path + ": the file ends before its pixel data does (truncated or corrupt file)");
+      throw Error(opened.path +
+                  ": the file ends before its pixel data does (truncated or corrupt file)");
     }
     pixels.data = buffer.get();
     pixels.owner = std::move(buffer);
@@ -418,11 +432,12 @@ Pixels<T> ReadPixels(const OpenedImage& opened)
   }
   catch (const itk::ExceptionObject& e)
   {
-    throw Error(opened.path + ": reading the pixels failed (truncated or corrupt file?): " + ItkMessage(e));
+    throw Error(opened.path +
+                ": reading the pixels failed (truncated or corrupt file?): " + ItkMessage(e));
   }
 }
 
-template <typename T>
+template<typename T>
 void Write(const itk::Image<T, 3>* image, const std::string& path)
 {
   RegisterImageFormats();

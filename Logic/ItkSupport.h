@@ -34,7 +34,7 @@ struct OpenedImage
 OpenedImage OpenScalarImage(const std::string& path, const char* role);
 
 /// Pixels read from a file, kept alive by `owner`.
-template <typename T>
+template<typename T>
 struct Pixels
 {
   Grid grid;
@@ -46,11 +46,11 @@ struct Pixels
 /// into a buffer the core can adopt: no conversion, no second copy. A file that ends before its
 /// pixel data does is an error, even where ITK's reader only prints a message (MetaImage, NIfTI,
 /// GIPL and VTK in ITK 5.2 do).
-template <typename T>
+template<typename T>
 Pixels<T> ReadPixels(const OpenedImage& opened);
 
 /// Calls f(T{}) with T the C++ type of an ITK component type.
-template <typename F>
+template<typename F>
 decltype(auto) DispatchComponent(itk::IOComponentEnum component, F&& f)
 {
   switch (component)
@@ -80,7 +80,7 @@ decltype(auto) DispatchComponent(itk::IOComponentEnum component, F&& f)
   }
 }
 
-template <typename T>
+template<typename T>
 Grid GridOf(const itk::Image<T, 3>* image)
 {
   Grid grid;
@@ -99,7 +99,7 @@ Grid GridOf(const itk::Image<T, 3>* image)
   return grid;
 }
 
-template <typename T>
+template<typename T>
 void SetGeometry(itk::Image<T, 3>* image, const Grid& grid)
 {
   typename itk::Image<T, 3>::SpacingType spacing;
@@ -120,7 +120,7 @@ void SetGeometry(itk::Image<T, 3>* image, const Grid& grid)
 }
 
 /// Wraps a core buffer as an ITK image without copying it (ITK does not free it).
-template <typename T>
+template<typename T>
 typename itk::Image<T, 3>::Pointer Wrap(const Grid& grid, const T* data)
 {
   auto image = itk::Image<T, 3>::New();
@@ -137,7 +137,7 @@ typename itk::Image<T, 3>::Pointer Wrap(const Grid& grid, const T* data)
 }
 
 /// Writes an ITK image, turning ITK's exceptions into segrc::Error naming the file.
-template <typename T>
+template<typename T>
 void Write(const itk::Image<T, 3>* image, const std::string& path);
 
 } // namespace segrc::itkbridge

@@ -38,7 +38,7 @@ std::vector<LabelObject> ReadLabelDescriptions(const std::string& path)
     if (!fields || close == std::string::npos || index < 0 || index > 65535)
     {
       throw Error(path + ": line " + std::to_string(lineNumber) +
-        " is not an ITK-SNAP label description (IDX R G B A VIS MSH \"LABEL\")");
+                  " is not an ITK-SNAP label description (IDX R G B A VIS MSH \"LABEL\")");
     }
     if (index == 0)
     {
@@ -48,8 +48,9 @@ std::vector<LabelObject> ReadLabelDescriptions(const std::string& path)
     object.label = static_cast<std::uint16_t>(index);
     object.name = line.substr(open + 1, close - open - 1);
     object.color = { static_cast<float>(std::clamp(r, 0.0, 255.0) / 255.0),
-      static_cast<float>(std::clamp(g, 0.0, 255.0) / 255.0),
-      static_cast<float>(std::clamp(b, 0.0, 255.0) / 255.0), static_cast<float>(std::clamp(a, 0.0, 1.0)) };
+                     static_cast<float>(std::clamp(g, 0.0, 255.0) / 255.0),
+                     static_cast<float>(std::clamp(b, 0.0, 255.0) / 255.0),
+                     static_cast<float>(std::clamp(a, 0.0, 1.0)) };
     objects.push_back(object);
   }
   return objects;

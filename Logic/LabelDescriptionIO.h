@@ -16,6 +16,7 @@ namespace segrc
 SEGRC_LOGIC_EXPORT std::vector<LabelObject> ReadLabelDescriptions(const std::string& path);
 
 /// Writes objects as an ITK-SNAP description file that ITK-SNAP and this reader both accept.
-SEGRC_LOGIC_EXPORT void WriteLabelDescriptions(const std::vector<LabelObject>& objects, const std::string& path);
+SEGRC_LOGIC_EXPORT void WriteLabelDescriptions(const std::vector<LabelObject>& objects,
+                                               const std::string& path);
 
 } // namespace segrc

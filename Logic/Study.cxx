@@ -29,7 +29,8 @@ Study LoadStudy(const StudyFiles& files)
   }
   else if (!files.labelDescriptions.empty())
   {
-    study.warnings.push_back(files.labelDescriptions + ": label descriptions given without a label map; ignored");
+    study.warnings.push_back(files.labelDescriptions +
+                             ": label descriptions given without a label map; ignored");
   }
   if (!files.tubes.empty())
   {

@@ -63,8 +63,9 @@ std::vector<long> PointRowsPerTube(const std::string& path)
     {
       continue;
     }
-    if (line.find('=') != std::string::npos && !std::isdigit(static_cast<unsigned char>(line[first])) &&
-      line[first] != '-' && line[first] != '.')
+    if (line.find('=') != std::string::npos &&
+        !std::isdigit(static_cast<unsigned char>(line[first])) && line[first] != '-' &&
+        line[first] != '.')
     {
       inPoints = line.compare(first, 6, "Points") == 0;
       if (inPoints)
@@ -108,7 +109,8 @@ VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
     const auto start = first.find_first_not_of(" \t");
     if (start == std::string::npos || first.compare(start, 10, "ObjectType") != 0)
     {
-      throw Error(path + ": not a MetaIO scene (.tre) file: it should start with \"ObjectType = Scene\"");
+      throw Error(path +
+                  ": not a MetaIO scene (.tre) file: it should start with \"ObjectType = Scene\"");
     }
   }
   MetaScene scene;
@@ -142,8 +144,8 @@ VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
       if (rows[t] < tubes[t]->NPoints())
       {
         throw Error(path + ": tube " + std::to_string(tubes[t]->ID()) + " declares NPoints = " +
-          std::to_string(tubes[t]->NPoints()) + " but the file holds only " +
-          std::to_string(rows[t]) + " point rows (truncated file?)");
+                    std::to_string(tubes[t]->NPoints()) + " but the file holds only " +
+                    std::to_string(rows[t]) + " point rows (truncated file?)");
       }
     }
   }
@@ -163,16 +165,17 @@ VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
     }
     if (static_cast<int>(meta->GetPoints().size()) != meta->NPoints())
     {
-      throw Error(path + ": tube " + std::to_string(tube.id) + " declares NPoints = " +
-        std::to_string(meta->NPoints()) + " but " + std::to_string(meta->GetPoints().size()) +
-        " points could be read (truncated file?)");
+      throw Error(path + ": tube " + std::to_string(tube.id) +
+                  " declares NPoints = " + std::to_string(meta->NPoints()) + " but " +
+                  std::to_string(meta->GetPoints().size()) +
+                  " points could be read (truncated file?)");
     }
     const std::string dims = std::string(" ") + meta->PointDim() + " ";
     if (dims.find(" x ") == std::string::npos || dims.find(" y ") == std::string::npos ||
-      dims.find(" z ") == std::string::npos)
+        dims.find(" z ") == std::string::npos)
     {
-      throw Error(path + ": tube " + std::to_string(tube.id) + " has PointDim \"" + meta->PointDim() +
-        "\", which lacks an x, y or z column");
+      throw Error(path + ": tube " + std::to_string(tube.id) + " has PointDim \"" +
+                  meta->PointDim() + "\", which lacks an x, y or z column");
     }
 
     // Walk up the parent chain: the nearest Tube ancestor is the tree parent; every node on the
@@ -188,12 +191,12 @@ VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
       if (it == nodes.end())
       {
         throw Error(path + ": tube " + std::to_string(tube.id) + " has ParentID " +
-          std::to_string(parent) + ", but no object in the file has that ID");
+                    std::to_string(parent) + ", but no object in the file has that ID");
       }
       if (++steps > nodes.size())
       {
         throw Error(path + ": the ParentID links above tube " + std::to_string(tube.id) +
-          " form a cycle, so the tubes are not a tree");
+                    " form a cycle, so the tubes are not a tree");
       }
       const SceneNode& node = it->second;
       if (parentTube < 0 && std::string(node.object->ObjectTypeName()) == "Tube")
@@ -212,8 +215,10 @@ VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
 
     // ElementSpacing scales positions and radii into the object's space (as ITK's converter
     // does); the radius then takes the transform's mean scale.
-    const glm::dvec3 spacing(meta->ElementSpacing()[0], meta->ElementSpacing()[1], meta->ElementSpacing()[2]);
-    const double scale = (glm::length(matrix[0]) + glm::length(matrix[1]) + glm::length(matrix[2])) / 3.0;
+    const glm::dvec3 spacing(
+      meta->ElementSpacing()[0], meta->ElementSpacing()[1], meta->ElementSpacing()[2]);
+    const double scale =
+      (glm::length(matrix[0]) + glm::length(matrix[1]) + glm::length(matrix[2])) / 3.0;
     for (const TubePnt* p : meta->GetPoints())
     {
       const glm::dvec3 local(p->m_X[0] * spacing.x, p->m_X[1] * spacing.y, p->m_X[2] * spacing.z);

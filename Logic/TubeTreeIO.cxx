@@ -20,11 +20,16 @@ namespace
 std::string LowerExtension(const std::string& path)
 {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(),
+                 ext.end(),
+                 ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
-double FractionInside(const VesselTree& tree, const Grid& image, glm::dvec3 (*map)(const glm::dvec3&, const Grid&))
+double FractionInside(const VesselTree& tree,
+                      const Grid& image,
+                      glm::dvec3 (*map)(const glm::dvec3&, const Grid&))
 {
   std::size_t inside = 0;
   std::size_t total = 0;
@@ -48,8 +53,10 @@ std::string Percent(double fraction)
 }
 } // namespace
 
-VesselTree FinishTree(std::vector<Tube> tubes, const std::string& path, const TubeReadOptions& options,
-  bool linkCenterlines)
+VesselTree FinishTree(std::vector<Tube> tubes,
+                      const std::string& path,
+                      const TubeReadOptions& options,
+                      bool linkCenterlines)
 {
   if (options.radiusUnit == RadiusUnit::Voxel && !(options.voxelSizeInMm > 0.0))
   {
@@ -88,7 +95,8 @@ void LinkCenterlines(std::vector<Tube>& tubes, double toleranceInMm)
       {
         return true;
       }
-      const auto it = std::find_if(tubes.begin(), tubes.end(), [&](const Tube& t) { return t.id == id; });
+      const auto it =
+        std::find_if(tubes.begin(), tubes.end(), [&](const Tube& t) { return t.id == id; });
       id = it->parentId;
     }
     return false;
@@ -158,18 +166,20 @@ VesselTree ReadTubeTree(const std::string& path, const TubeReadOptions& options)
     return ReadCenterlineFile(path, options);
   }
   throw Error(path + ": unknown vessel tree format \"" + ext +
-    "\" (expected .tre, or .vtp/.vtk centrelines)");
+              "\" (expected .tre, or .vtp/.vtk centrelines)");
 }
 
-std::vector<std::string> CheckTubesAgainstImage(const VesselTree& tree, const Grid& image,
-  const std::string& path)
+std::vector<std::string> CheckTubesAgainstImage(const VesselTree& tree,
+                                                const Grid& image,
+                                                const std::string& path)
 {
   std::vector<std::string> warnings;
   if (tree.Empty())
   {
     return warnings;
   }
-  const double asIs = FractionInside(tree, image, [](const glm::dvec3& p, const Grid&) { return p; });
+  const double asIs =
+    FractionInside(tree, image, [](const glm::dvec3& p, const Grid&) { return p; });
   if (asIs >= 0.5)
   {
     return warnings;
@@ -181,21 +191,30 @@ std::vector<std::string> CheckTubesAgainstImage(const VesselTree& tree, const Gr
   };
   const Guess guesses[] = {
     { "the file is probably in RAS (x and y negated); read it with the RAS option",
-      FractionInside(tree, image, [](const glm::dvec3& p, const Grid&) { return glm::dvec3(-p.x, -p.y, p.z); }) },
+      FractionInside(tree,
+                     image,
+                     [](const glm::dvec3& p, const Grid&)
+                     { return glm::dvec3(-p.x, -p.y, p.z); }) },
     { "the positions are probably voxel indices, not mm",
-      FractionInside(tree, image, [](const glm::dvec3& p, const Grid& g) { return g.WorldFromIndex(p); }) },
+      FractionInside(
+        tree, image, [](const glm::dvec3& p, const Grid& g) { return g.WorldFromIndex(p); }) },
     { "the positions are probably RAS voxel indices",
-      FractionInside(tree, image, [](const glm::dvec3& p, const Grid& g) { return g.WorldFromIndex(glm::dvec3(-p.x, -p.y, p.z)); }) },
+      FractionInside(tree,
+                     image,
+                     [](const glm::dvec3& p, const Grid& g)
+                     { return g.WorldFromIndex(glm::dvec3(-p.x, -p.y, p.z)); }) },
   };
   const Guess* best = &guesses[0];
   for (const Guess& g : guesses)
   {
     best = g.fraction > best->fraction ? &g : best;
   }
-  std::string message = path + ": " + Percent(1.0 - asIs) + " of the tube points fall outside the image";
+  std::string message =
+    path + ": " + Percent(1.0 - asIs) + " of the tube points fall outside the image";
   if (best->fraction >= 0.5)
   {
-    message += "; " + std::string(best->cause) + " (then " + Percent(best->fraction) + " fall inside)";
+    message +=
+      "; " + std::string(best->cause) + " (then " + Percent(best->fraction) + " fall inside)";
   }
   else
   {

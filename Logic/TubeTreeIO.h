@@ -46,7 +46,8 @@ struct TubeReadOptions
 /// objects) or .vtp/.vtk (PolyData, one tube per polyline). Points end up in world mm (LPS).
 /// Throws segrc::Error naming the file for unreadable files, bad radii, a ParentID that names no
 /// object, parent cycles and truncated point lists.
-SEGRC_LOGIC_EXPORT VesselTree ReadTubeTree(const std::string& path, const TubeReadOptions& options = {});
+SEGRC_LOGIC_EXPORT VesselTree ReadTubeTree(const std::string& path,
+                                           const TubeReadOptions& options = {});
 
 /// Writes a .tre file (Scene → Group → Tube) that TubeTK, ITK and ReadTubeTree read back.
 SEGRC_LOGIC_EXPORT void WriteTubeTree(const VesselTree& tree, const std::string& path);
@@ -54,6 +55,7 @@ SEGRC_LOGIC_EXPORT void WriteTubeTree(const VesselTree& tree, const std::string&
 /// Checks a tree against the image it belongs to: when most points fall outside the image,
 /// returns a warning that says so and names the likely cause (RAS vs LPS, voxel vs mm).
 SEGRC_LOGIC_EXPORT std::vector<std::string> CheckTubesAgainstImage(const VesselTree& tree,
-  const Grid& image, const std::string& path);
+                                                                   const Grid& image,
+                                                                   const std::string& path);
 
 } // namespace segrc

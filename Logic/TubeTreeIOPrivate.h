@@ -11,8 +11,10 @@ namespace segrc
 
 /// Converts to LPS mm as the options say, rebuilds parent links for centreline files (which
 /// have none), and builds (validates) the tree.
-VesselTree FinishTree(std::vector<Tube> tubes, const std::string& path, const TubeReadOptions& options,
-  bool linkCenterlines = false);
+VesselTree FinishTree(std::vector<Tube> tubes,
+                      const std::string& path,
+                      const TubeReadOptions& options,
+                      bool linkCenterlines = false);
 
 VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options);
 /// Defined only when the project is built with VTK.

@@ -9,8 +9,10 @@
 namespace segrc::cli
 {
 
-CommandLine::CommandLine(int argc, char** argv, const std::set<std::string>& valued,
-  const std::set<std::string>& flags)
+CommandLine::CommandLine(int argc,
+                         char** argv,
+                         const std::set<std::string>& valued,
+                         const std::set<std::string>& flags)
 {
   for (int a = 1; a < argc; ++a)
   {

@@ -14,7 +14,10 @@ class CommandLine
 public:
   /// `valued` options take a value, `flags` do not. Throws segrc::Error for an unknown option
   /// or a missing value.
-  CommandLine(int argc, char** argv, const std::set<std::string>& valued, const std::set<std::string>& flags);
+  CommandLine(int argc,
+              char** argv,
+              const std::set<std::string>& valued,
+              const std::set<std::string>& flags);
 
   bool Has(const std::string& name) const { return values_.count(name) || flags_.count(name); }
   std::string Get(const std::string& name, const std::string& fallback = "") const;

@@ -11,10 +11,11 @@
 
 namespace
 {
-const char* const kUsage = "usage: segrc_info --image FILE [--labels FILE] [--label-names FILE] [--tubes FILE]\n"
-                          "                  [--tube-frame LPS|RAS] [--tube-radius mm|voxel] [--voxel-size MM]\n"
-                          "                  [--radius-array NAME] [--threads N]\n"
-                          "       segrc_info --phantom DIR\n\n";
+const char* const kUsage =
+  "usage: segrc_info --image FILE [--labels FILE] [--label-names FILE] [--tubes FILE]\n"
+  "                  [--tube-frame LPS|RAS] [--tube-radius mm|voxel] [--voxel-size MM]\n"
+  "                  [--radius-array NAME] [--threads N]\n"
+  "       segrc_info --phantom DIR\n\n";
 }
 
 int main(int argc, char** argv)
@@ -32,7 +33,8 @@ int main(int argc, char** argv)
     const StudyFiles files = cli::StudyFromOptions(args);
     if (files.image.empty())
     {
-      std::cerr << "segrc_info: give --image FILE (or --phantom DIR)\n" << kUsage << cli::kStudyUsage;
+      std::cerr << "segrc_info: give --image FILE (or --phantom DIR)\n"
+                << kUsage << cli::kStudyUsage;
       return 2;
     }
     const Study study = LoadStudy(files);

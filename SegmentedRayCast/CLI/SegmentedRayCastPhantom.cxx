@@ -8,7 +8,8 @@
 
 namespace
 {
-const char* const kUsage = R"(usage: segrc_phantom --output DIR [--large | --size NXxNYxNZ] [--seed N]
+const char* const kUsage =
+  R"(usage: segrc_phantom --output DIR [--large | --size NXxNYxNZ] [--seed N]
 
 Writes DIR/phantom-image.mha (int16), DIR/phantom-labels.nrrd (uint16), DIR/phantom-labels.txt
 (ITK-SNAP label names), DIR/phantom-vessels.tre (TubeTK tubes) and DIR/phantom-contents.txt.
@@ -51,8 +52,9 @@ int main(int argc, char** argv)
     const int seed = args.GetInt("seed", 2002);
     const Phantom phantom = MakePhantom(dims, static_cast<unsigned>(seed));
     const StudyFiles files = WritePhantom(phantom, args.Get("output"));
-    std::cout << "phantom " << dims.x << "x" << dims.y << "x" << dims.z << " written:\n  " << files.image
-              << "\n  " << files.labels << "\n  " << files.labelDescriptions << "\n  " << files.tubes << "\n";
+    std::cout << "phantom " << dims.x << "x" << dims.y << "x" << dims.z << " written:\n  "
+              << files.image << "\n  " << files.labels << "\n  " << files.labelDescriptions
+              << "\n  " << files.tubes << "\n";
     for (const PhantomFeature& f : phantom.features)
     {
       std::cout << "  - " << f.name << ": " << f.shows << "\n";

@@ -19,7 +19,8 @@ namespace
 {
 using namespace segrc;
 
-const char* const kUsage = R"(usage: segrc_render (--phantom DIR | --image FILE [--labels FILE] [--tubes FILE] ...)
+const char* const kUsage =
+  R"(usage: segrc_render (--phantom DIR | --image FILE [--labels FILE] [--tubes FILE] ...)
                     --output FILE.png [options]
 
 Scene:
@@ -118,8 +119,8 @@ void Hide(Scene& scene, const cli::CommandLine& args)
           known += (known.empty() ? "" : ", ") + std::to_string(so.label) + " \"" + so.name + "\"";
         }
       }
-      throw Error("--hide: no object \"" + name + "\" (labels: " + (known.empty() ? "none" : known) +
-        "; tubes as tube:ID)");
+      throw Error("--hide: no object \"" + name +
+                  "\" (labels: " + (known.empty() ? "none" : known) + "; tubes as tube:ID)");
     }
     scene.Object(static_cast<std::size_t>(object)).visible = false;
   }
@@ -145,7 +146,8 @@ Camera CameraFromOptions(const cli::CommandLine& args, const Grid& grid)
   const std::optional<StandardView> view = ParseStandardView(viewName);
   if (!view)
   {
-    throw Error("--view: unknown view \"" + viewName + "\" (anterior, posterior, left, right, superior, inferior)");
+    throw Error("--view: unknown view \"" + viewName +
+                "\" (anterior, posterior, left, right, superior, inferior)");
   }
   Camera camera = MakeStandardView(grid, *view, size[0], size[1]);
   if (args.Has("position") || args.Has("focal"))
@@ -192,9 +194,12 @@ int main(int argc, char** argv)
   try
   {
     std::set<std::string> valued = cli::StudyOptionNames();
-    for (const char* o : { "output", "mode", "compositing", "margin", "tube-factor", "hide", "hide-subtree", "step",
-           "window", "level", "view", "position", "focal", "up", "view-angle", "parallel-scale", "size", "turntable",
-           "values", "depth", "ids", "zoom" })
+    for (const char* o : { "output",      "mode",      "compositing",  "margin",
+                           "tube-factor", "hide",      "hide-subtree", "step",
+                           "window",      "level",     "view",         "position",
+                           "focal",       "up",        "view-angle",   "parallel-scale",
+                           "size",        "turntable", "values",       "depth",
+                           "ids",         "zoom" })
     {
       valued.insert(o);
     }
@@ -206,7 +211,8 @@ int main(int argc, char** argv)
     }
     if (!args.Has("output") && !args.Has("values") && !args.Has("depth") && !args.Has("ids"))
     {
-      std::cerr << "segrc_render: give --output FILE.png (or a raw buffer output)\n" << kUsage << cli::kStudyUsage;
+      std::cerr << "segrc_render: give --output FILE.png (or a raw buffer output)\n"
+                << kUsage << cli::kStudyUsage;
       return 2;
     }
     SetThreadCount(static_cast<unsigned>(std::max(0, args.GetInt("threads", 0))));
@@ -254,7 +260,8 @@ int main(int argc, char** argv)
     Hide(scene, args);
     settings.camera = CameraFromOptions(args, study.image.GetGrid());
     const Volume::Range range = scene.ImageRange();
-    const double window = args.GetNumber("window", std::max(1e-6, static_cast<double>(range.max - range.min)));
+    const double window =
+      args.GetNumber("window", std::max(1e-6, static_cast<double>(range.max - range.min)));
     const double level = args.GetNumber("level", 0.5 * (range.min + range.max));
 
     FrameRenderer renderer;
@@ -279,9 +286,12 @@ int main(int argc, char** argv)
           }
           WritePng(rgba, frame.width, frame.height, 4, out);
         }
-        std::cout << (turntable ? "frame " + std::to_string(f + 1) + "/" + std::to_string(frames) + ": " : "")
-                  << "wrote " << out << " (" << frame.width << "x" << frame.height << ", " << frame.stats.markedPixels
-                  << " pixels cast, " << frame.stats.gatherMs + frame.stats.rasterMs + frame.stats.castMs << " ms)\n";
+        std::cout << (turntable
+                        ? "frame " + std::to_string(f + 1) + "/" + std::to_string(frames) + ": "
+                        : "")
+                  << "wrote " << out << " (" << frame.width << "x" << frame.height << ", "
+                  << frame.stats.markedPixels << " pixels cast, "
+                  << frame.stats.gatherMs + frame.stats.rasterMs + frame.stats.castMs << " ms)\n";
       }
       if (args.Has("values"))
         WriteFrameBuffer(frame, "value", name(args.Get("values")));
@@ -290,7 +300,8 @@ int main(int argc, char** argv)
       if (args.Has("ids"))
         WriteFrameBuffer(frame, "id", name(args.Get("ids")));
       if (turntable)
-        std::cerr << "\rsegrc_render: " << f + 1 << "/" << frames << " frames" << (f + 1 == frames ? "\n" : "") << std::flush;
+        std::cerr << "\rsegrc_render: " << f + 1 << "/" << frames << " frames"
+                  << (f + 1 == frames ? "\n" : "") << std::flush;
     }
     return 0;
   }

@@ -5,7 +5,8 @@
 namespace segrc::cli
 {
 
-const char* const kStudyUsage = R"(  --image        grey volume: .mha/.mhd, .nrrd/.nhdr, .nii/.nii.gz, .gipl, .vtk, or a DICOM folder
+const char* const kStudyUsage =
+  R"(  --image        grey volume: .mha/.mhd, .nrrd/.nhdr, .nii/.nii.gz, .gipl, .vtk, or a DICOM folder
   --phantom DIR  the files segrc_phantom wrote into DIR (other options override them)
   --labels       label map (0 = background, 1..65535 = objects); resampled onto the image grid
                  if it lies on another grid
@@ -21,8 +22,8 @@ const char* const kStudyUsage = R"(  --image        grey volume: .mha/.mhd, .nrr
 
 std::set<std::string> StudyOptionNames()
 {
-  return { "image", "labels", "label-names", "tubes", "tube-frame", "tube-radius", "voxel-size", "radius-array",
-    "threads", "phantom" };
+  return { "image",       "labels",     "label-names",  "tubes",   "tube-frame",
+           "tube-radius", "voxel-size", "radius-array", "threads", "phantom" };
 }
 
 StudyFiles StudyFromOptions(const CommandLine& args)

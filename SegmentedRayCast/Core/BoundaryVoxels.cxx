@@ -37,8 +37,11 @@ struct SlabResult
   std::uint16_t unknownLabel = 0;
 };
 
-void ScanSlab(const LabelMap& labels, const std::vector<std::uint32_t>& objectOfLabel, int kBegin,
-  int kEnd, SlabResult& out)
+void ScanSlab(const LabelMap& labels,
+              const std::vector<std::uint32_t>& objectOfLabel,
+              int kBegin,
+              int kEnd,
+              SlabResult& out)
 {
   const glm::ivec3 n = labels.GetGrid().dims;
   const std::uint16_t* p = labels.Voxels();
@@ -70,8 +73,8 @@ void ScanSlab(const LabelMap& labels, const std::vector<std::uint32_t>& objectOf
         out.boundsMax[object] = glm::max(out.boundsMax[object], glm::ivec3(i, j, k));
         // The face tests come first so that the neighbour reads below never leave the block.
         const bool boundary = yzFace || i == 0 || i == n.x - 1 || p[v - 1] != label ||
-          p[v + 1] != label || p[v - nx] != label || p[v + nx] != label || p[v - nxy] != label ||
-          p[v + nxy] != label;
+                              p[v + 1] != label || p[v - nx] != label || p[v + nx] != label ||
+                              p[v - nxy] != label || p[v + nxy] != label;
         if (boundary)
         {
           out.boundary.push_back(static_cast<std::uint32_t>(v));
@@ -103,24 +106,26 @@ BoundaryVoxels ExtractBoundaryVoxels(const LabelMap& labels)
   const int slabCount = std::min(nz, 64);
   std::vector<SlabResult> slabs(static_cast<std::size_t>(slabCount));
   ParallelFor(slabs.size(),
-    [&](std::size_t s)
-    {
-      SlabResult& slab = slabs[s];
-      slab.boundaryCount.assign(objectCount, 0);
-      slab.voxelCount.assign(objectCount, 0);
-      slab.boundsMin.assign(objectCount, glm::ivec3(std::numeric_limits<int>::max()));
-      slab.boundsMax.assign(objectCount, glm::ivec3(-1));
-      const auto begin = static_cast<int>(static_cast<long>(nz) * static_cast<long>(s) / slabCount);
-      const auto end = static_cast<int>(static_cast<long>(nz) * static_cast<long>(s + 1) / slabCount);
-      ScanSlab(labels, objectOfLabel, begin, end, slab);
-    });
+              [&](std::size_t s)
+              {
+                SlabResult& slab = slabs[s];
+                slab.boundaryCount.assign(objectCount, 0);
+                slab.voxelCount.assign(objectCount, 0);
+                slab.boundsMin.assign(objectCount, glm::ivec3(std::numeric_limits<int>::max()));
+                slab.boundsMax.assign(objectCount, glm::ivec3(-1));
+                const auto begin =
+                  static_cast<int>(static_cast<long>(nz) * static_cast<long>(s) / slabCount);
+                const auto end =
+                  static_cast<int>(static_cast<long>(nz) * static_cast<long>(s + 1) / slabCount);
+                ScanSlab(labels, objectOfLabel, begin, end, slab);
+              });
 
   for (const SlabResult& slab : slabs)
   {
     if (slab.unknownLabel != 0)
     {
       throw Error("label map: voxel label " + std::to_string(slab.unknownLabel) +
-        " is not among the map's objects");
+                  " is not among the map's objects");
     }
   }
   result.objects.resize(objectCount);
@@ -164,14 +169,14 @@ BoundaryVoxels ExtractBoundaryVoxels(const LabelMap& labels)
   result.indices.resize(total);
   const std::uint16_t* p = labels.Voxels();
   ParallelFor(slabs.size(),
-    [&](std::size_t s)
-    {
-      std::vector<std::uint32_t>& offset = slabOffsets[s];
-      for (const std::uint32_t v : slabs[s].boundary)
-      {
-        result.indices[offset[objectOfLabel[p[v]]]++] = v;
-      }
-    });
+              [&](std::size_t s)
+              {
+                std::vector<std::uint32_t>& offset = slabOffsets[s];
+                for (const std::uint32_t v : slabs[s].boundary)
+                {
+                  result.indices[offset[objectOfLabel[p[v]]]++] = v;
+                }
+              });
   return result;
 }
 

@@ -17,10 +17,10 @@ namespace segrc
 struct BoundaryObject
 {
   std::uint16_t label = 0;
-  std::uint32_t first = 0;         ///< offset of the object's first boundary voxel in `indices`
-  std::uint32_t count = 0;         ///< number of boundary voxels
-  std::uint64_t voxelCount = 0;    ///< all voxels of the object, interior included
-  glm::ivec3 boundsMin{ 0 };       ///< inclusive index bounding box
+  std::uint32_t first = 0;      ///< offset of the object's first boundary voxel in `indices`
+  std::uint32_t count = 0;      ///< number of boundary voxels
+  std::uint64_t voxelCount = 0; ///< all voxels of the object, interior included
+  glm::ivec3 boundsMin{ 0 };    ///< inclusive index bounding box
   glm::ivec3 boundsMax{ -1 };
 };
 

@@ -135,7 +135,8 @@ void Camera::Validate() const
   }
   if (parallel ? !(parallelScale > 0.0) : !(viewAngle > 0.0 && viewAngle < 180.0))
   {
-    throw Error("camera: the view angle must be in (0, 180) degrees and the parallel scale positive");
+    throw Error(
+      "camera: the view angle must be in (0, 180) degrees and the parallel scale positive");
   }
   if (!(clipNear >= 0.0 && clipFar > clipNear))
   {

@@ -32,7 +32,8 @@ struct SEGRC_CORE_EXPORT ViewFrame
 
   glm::dvec3 position, forward, right, up;
   bool parallel;
-  double halfWidth;  ///< at unit depth (perspective) or in mm (parallel): tan(angle/2)*aspect or scale*aspect
+  double halfWidth;  ///< at unit depth (perspective) or in mm (parallel): tan(angle/2)*aspect or
+                     ///< scale*aspect
   double halfHeight; ///< tan(angle/2) or parallelScale
   int width, height;
 };

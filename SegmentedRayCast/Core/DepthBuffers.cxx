@@ -44,8 +44,8 @@ void DepthBuffers::Reset(int w, int h)
 std::size_t DepthBuffers::MemoryBytes() const
 {
   return front.capacity() * sizeof(double) + back.capacity() * sizeof(double) +
-    object.capacity() * sizeof(std::int32_t) + point.capacity() * sizeof(std::uint32_t) +
-    radius.capacity() * sizeof(float);
+         object.capacity() * sizeof(std::int32_t) + point.capacity() * sizeof(std::uint32_t) +
+         radius.capacity() * sizeof(float);
 }
 
 namespace
@@ -100,8 +100,12 @@ PixelRect Footprint(const ViewFrame& view, const Camera& camera, const Sphere& s
   return rect;
 }
 
-bool Precedes(double t, std::uint32_t object, std::uint32_t point, double bestT, std::int32_t bestObject,
-  std::uint32_t bestPoint)
+bool Precedes(double t,
+              std::uint32_t object,
+              std::uint32_t point,
+              double bestT,
+              std::int32_t bestObject,
+              std::uint32_t bestPoint)
 {
   if (t != bestT)
   {
@@ -132,9 +136,16 @@ class BandRasterizer
 public:
   static constexpr int kTile = 8;
 
-  BandRasterizer(const ViewFrame& view, const Camera& camera, const std::vector<Sphere>& spheres,
-    const std::vector<PixelRect>& rects, const std::vector<char>& isTube, const std::vector<double>& ax,
-    const std::vector<double>& by, int y0, int y1, DepthBuffers& buffers)
+  BandRasterizer(const ViewFrame& view,
+                 const Camera& camera,
+                 const std::vector<Sphere>& spheres,
+                 const std::vector<PixelRect>& rects,
+                 const std::vector<char>& isTube,
+                 const std::vector<double>& ax,
+                 const std::vector<double>& by,
+                 int y0,
+                 int y1,
+                 DepthBuffers& buffers)
     : view_(view)
     , camera_(camera)
     , spheres_(spheres)
@@ -161,7 +172,8 @@ public:
   {
     for (int t = r.x0 / kTile; t <= r.x1 / kTile; ++t)
     {
-      if (uncovered_[static_cast<std::size_t>(t)] > 0 || !(frontMax_[static_cast<std::size_t>(t)] < nearestDepth))
+      if (uncovered_[static_cast<std::size_t>(t)] > 0 ||
+          !(frontMax_[static_cast<std::size_t>(t)] < nearestDepth))
       {
         return false;
       }
@@ -184,35 +196,40 @@ public:
   void Front(std::uint32_t s)
   {
     Visit(s,
-      [&](std::size_t p, int x, const Sphere& sphere, double lo, double hi, double scale)
-      {
-        if (Precedes(lo, sphere.object, sphere.point, buffers_.front[p], buffers_.object[p], buffers_.point[p]))
-        {
-          const auto t = static_cast<std::size_t>(x / kTile);
-          if (buffers_.object[p] < 0)
+          [&](std::size_t p, int x, const Sphere& sphere, double lo, double hi, double scale)
           {
-            --uncovered_[t];
-            frontMax_[t] = std::max(frontMax_[t], lo / scale);
-          }
-          buffers_.front[p] = lo;
-          buffers_.back[p] = hi;
-          buffers_.object[p] = static_cast<std::int32_t>(sphere.object);
-          buffers_.point[p] = sphere.point;
-          buffers_.radius[p] = static_cast<float>(sphere.radius);
-        }
-      });
+            if (Precedes(lo,
+                         sphere.object,
+                         sphere.point,
+                         buffers_.front[p],
+                         buffers_.object[p],
+                         buffers_.point[p]))
+            {
+              const auto t = static_cast<std::size_t>(x / kTile);
+              if (buffers_.object[p] < 0)
+              {
+                --uncovered_[t];
+                frontMax_[t] = std::max(frontMax_[t], lo / scale);
+              }
+              buffers_.front[p] = lo;
+              buffers_.back[p] = hi;
+              buffers_.object[p] = static_cast<std::int32_t>(sphere.object);
+              buffers_.point[p] = sphere.point;
+              buffers_.radius[p] = static_cast<float>(sphere.radius);
+            }
+          });
   }
 
   void Back(std::uint32_t s)
   {
     Visit(s,
-      [&](std::size_t p, int, const Sphere& sphere, double, double hi, double)
-      {
-        if (buffers_.object[p] == static_cast<std::int32_t>(sphere.object))
-        {
-          buffers_.back[p] = std::max(buffers_.back[p], hi);
-        }
-      });
+          [&](std::size_t p, int, const Sphere& sphere, double, double hi, double)
+          {
+            if (buffers_.object[p] == static_cast<std::int32_t>(sphere.object))
+            {
+              buffers_.back[p] = std::max(buffers_.back[p], hi);
+            }
+          });
   }
 
   void RefreshBackTiles()
@@ -235,7 +252,8 @@ public:
 private:
   std::size_t Pixel(int x, int y) const
   {
-    return static_cast<std::size_t>(y) * static_cast<std::size_t>(view_.width) + static_cast<std::size_t>(x);
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(view_.width) +
+           static_cast<std::size_t>(x);
   }
 
   // t per unit of view depth along pixel (x, y)'s ray.
@@ -250,7 +268,7 @@ private:
     return std::sqrt(1.0 + u * u + v * v);
   }
 
-  template <typename OnHit>
+  template<typename OnHit>
   void Visit(std::uint32_t s, OnHit&& onHit)
   {
     const Sphere& sphere = spheres_[s];
@@ -320,8 +338,11 @@ private:
 };
 } // namespace
 
-void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vector<Sphere>& spheres, bool deep,
-  DepthBuffers& buffers)
+void RasterizeSpheres(const Camera& camera,
+                      const Scene& scene,
+                      const std::vector<Sphere>& spheres,
+                      bool deep,
+                      DepthBuffers& buffers)
 {
   const ViewFrame view(camera);
   const int width = camera.width;
@@ -339,15 +360,15 @@ void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vecto
   std::vector<PixelRect> rects(spheres.size());
   std::vector<double> centreDepth(spheres.size());
   ParallelFor((spheres.size() + 4095) / 4096,
-    [&](std::size_t chunk)
-    {
-      const std::size_t end = std::min(spheres.size(), (chunk + 1) * 4096);
-      for (std::size_t s = chunk * 4096; s < end; ++s)
-      {
-        rects[s] = Footprint(view, camera, spheres[s]);
-        centreDepth[s] = glm::dot(spheres[s].center - view.position, view.forward);
-      }
-    });
+              [&](std::size_t chunk)
+              {
+                const std::size_t end = std::min(spheres.size(), (chunk + 1) * 4096);
+                for (std::size_t s = chunk * 4096; s < end; ++s)
+                {
+                  rects[s] = Footprint(view, camera, spheres[s]);
+                  centreDepth[s] = glm::dot(spheres[s].center - view.position, view.forward);
+                }
+              });
   const int bandCount = std::min(height, 64);
   auto bandOf = [&](int y) { return static_cast<int>(static_cast<long>(y) * bandCount / height); };
   std::vector<std::vector<std::uint32_t>> bands(static_cast<std::size_t>(bandCount));
@@ -376,7 +397,8 @@ void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vecto
     by[static_cast<std::size_t>(y)] = (2.0 * (y + 0.5) / height - 1.0) * view.halfHeight;
   }
 
-  ParallelFor(bands.size(),
+  ParallelFor(
+    bands.size(),
     [&](std::size_t b)
     {
       // Rows of this band: all y with bandOf(y) == b.
@@ -386,9 +408,15 @@ void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vecto
       BandRasterizer band(view, camera, spheres, rects, isTube, ax, by, y0, y1, buffers);
       std::vector<std::uint32_t>& list = bands[b];
       // Front to back, so that the first spheres hide the rest and the tiles can cull them.
-      std::sort(list.begin(), list.end(), [&](std::uint32_t i, std::uint32_t j)
-        { return centreDepth[i] - spheres[i].radius < centreDepth[j] - spheres[j].radius ||
-                 (centreDepth[i] - spheres[i].radius == centreDepth[j] - spheres[j].radius && i < j); });
+      std::sort(list.begin(),
+                list.end(),
+                [&](std::uint32_t i, std::uint32_t j)
+                {
+                  return centreDepth[i] - spheres[i].radius < centreDepth[j] - spheres[j].radius ||
+                         (centreDepth[i] - spheres[i].radius ==
+                            centreDepth[j] - spheres[j].radius &&
+                          i < j);
+                });
       for (const std::uint32_t s : list)
       {
         if (!band.FrontCulled(rects[s], centreDepth[s] - spheres[s].radius))
@@ -401,9 +429,15 @@ void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vecto
         return;
       }
       // Back to front for the owner's far side; tile minima are refreshed now and then.
-      std::sort(list.begin(), list.end(), [&](std::uint32_t i, std::uint32_t j)
-        { return centreDepth[i] + spheres[i].radius > centreDepth[j] + spheres[j].radius ||
-                 (centreDepth[i] + spheres[i].radius == centreDepth[j] + spheres[j].radius && i < j); });
+      std::sort(list.begin(),
+                list.end(),
+                [&](std::uint32_t i, std::uint32_t j)
+                {
+                  return centreDepth[i] + spheres[i].radius > centreDepth[j] + spheres[j].radius ||
+                         (centreDepth[i] + spheres[i].radius ==
+                            centreDepth[j] + spheres[j].radius &&
+                          i < j);
+                });
       for (std::size_t k = 0; k < list.size(); ++k)
       {
         if (k % 1024 == 0)

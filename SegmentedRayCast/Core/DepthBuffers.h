@@ -24,7 +24,9 @@ struct Interval
 /// Where a ray crosses a point's sphere. Label spheres give the exact chord; tube spheres give the
 /// segment of length 2r centred on the skeleton point's depth along the ray (the paper's
 /// superficial sampling for tubes). Empty when the ray passes farther than r from the centre.
-SEGRC_CORE_EXPORT std::optional<Interval> SphereInterval(const Ray& ray, const Sphere& sphere, bool tube);
+SEGRC_CORE_EXPORT std::optional<Interval> SphereInterval(const Ray& ray,
+                                                         const Sphere& sphere,
+                                                         bool tube);
 
 /// @brief Per-pixel buffers, one array each (structure of arrays), row-major with row 0 at the
 /// bottom. `object` is -1 where no sphere covers the pixel.
@@ -50,7 +52,10 @@ struct SEGRC_CORE_EXPORT DepthBuffers
 /// the sphere with the smallest entry t; ties go to the smaller object index, then point id, so
 /// the result does not depend on sphere order or thread count. In deep mode a second pass
 /// extends `back` over all spheres of the owning object.
-SEGRC_CORE_EXPORT void RasterizeSpheres(const Camera& camera, const Scene& scene, const std::vector<Sphere>& spheres,
-  bool deep, DepthBuffers& buffers);
+SEGRC_CORE_EXPORT void RasterizeSpheres(const Camera& camera,
+                                        const Scene& scene,
+                                        const std::vector<Sphere>& spheres,
+                                        bool deep,
+                                        DepthBuffers& buffers);
 
 } // namespace segrc

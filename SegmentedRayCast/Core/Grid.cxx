@@ -17,8 +17,9 @@ glm::ivec3 Grid::IndexFromLinear(std::size_t linear) const
 {
   const auto nx = static_cast<std::size_t>(dims.x);
   const auto nxy = nx * static_cast<std::size_t>(dims.y);
-  return { static_cast<int>(linear % nx), static_cast<int>((linear % nxy) / nx),
-    static_cast<int>(linear / nxy) };
+  return { static_cast<int>(linear % nx),
+           static_cast<int>((linear % nxy) / nx),
+           static_cast<int>(linear / nxy) };
 }
 
 glm::dvec3 Grid::WorldFromIndex(const glm::dvec3& index) const
@@ -54,7 +55,7 @@ bool Grid::SameGeometry(const Grid& other, double tolerance) const
   for (int a = 0; a < 3; ++a)
   {
     if (std::abs(spacing[a] - other.spacing[a]) > tolerance * scale ||
-      std::abs(origin[a] - other.origin[a]) > tolerance * scale)
+        std::abs(origin[a] - other.origin[a]) > tolerance * scale)
     {
       return false;
     }
@@ -85,7 +86,7 @@ void Grid::Validate(const char* what) const
   if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0)
   {
     throw Error(name + ": the grid has no voxels (dimensions " + std::to_string(dims.x) + " x " +
-      std::to_string(dims.y) + " x " + std::to_string(dims.z) + ")");
+                std::to_string(dims.y) + " x " + std::to_string(dims.z) + ")");
   }
   if (VoxelCount() >= std::numeric_limits<std::uint32_t>::max())
   {

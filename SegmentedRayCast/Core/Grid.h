@@ -30,13 +30,14 @@ struct SEGRC_CORE_EXPORT Grid
   std::size_t VoxelCount() const
   {
     return static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y) *
-      static_cast<std::size_t>(dims.z);
+           static_cast<std::size_t>(dims.z);
   }
   std::size_t LinearIndex(int i, int j, int k) const
   {
     return static_cast<std::size_t>(i) +
-      static_cast<std::size_t>(dims.x) *
-      (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims.y) * static_cast<std::size_t>(k));
+           static_cast<std::size_t>(dims.x) *
+             (static_cast<std::size_t>(j) +
+              static_cast<std::size_t>(dims.y) * static_cast<std::size_t>(k));
   }
   glm::ivec3 IndexFromLinear(std::size_t linear) const;
 
@@ -48,7 +49,7 @@ struct SEGRC_CORE_EXPORT Grid
   bool ContainsIndex(const glm::ivec3& index) const
   {
     return index.x >= 0 && index.y >= 0 && index.z >= 0 && index.x < dims.x && index.y < dims.y &&
-      index.z < dims.z;
+           index.z < dims.z;
   }
   /// True when the continuous index lies inside the block of voxels, faces included
   /// (each voxel reaches half a voxel beyond its centre).

@@ -47,8 +47,7 @@ glm::vec4 DefaultLabelColor(std::uint16_t label)
   return { static_cast<float>(c.r), static_cast<float>(c.g), static_cast<float>(c.b), 1.0f };
 }
 
-LabelMap::LabelMap(const Grid& grid, std::shared_ptr<const void> owner,
-  const std::uint16_t* voxels)
+LabelMap::LabelMap(const Grid& grid, std::shared_ptr<const void> owner, const std::uint16_t* voxels)
   : grid_(grid)
   , owner_(std::move(owner))
   , voxels_(voxels)
@@ -60,8 +59,7 @@ LabelMap::LabelMap(const Grid& grid, std::shared_ptr<const void> owner,
   }
 }
 
-LabelMap LabelMap::FromVector(const Grid& grid,
-  std::shared_ptr<std::vector<std::uint16_t>> voxels)
+LabelMap LabelMap::FromVector(const Grid& grid, std::shared_ptr<std::vector<std::uint16_t>> voxels)
 {
   if (voxels->size() != grid.VoxelCount())
   {
@@ -73,8 +71,11 @@ LabelMap LabelMap::FromVector(const Grid& grid,
 
 const LabelObject* LabelMap::FindObject(std::uint16_t label) const
 {
-  const auto it = std::lower_bound(objects_.begin(), objects_.end(), label,
-    [](const LabelObject& o, std::uint16_t l) { return o.label < l; });
+  const auto it =
+    std::lower_bound(objects_.begin(),
+                     objects_.end(),
+                     label,
+                     [](const LabelObject& o, std::uint16_t l) { return o.label < l; });
   return it != objects_.end() && it->label == label ? &*it : nullptr;
 }
 
@@ -85,14 +86,14 @@ void LabelMap::DiscoverObjects(const std::vector<LabelObject>& described)
   const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>(n / 262144 + 1, 64));
   std::vector<std::vector<bool>> present(chunks, std::vector<bool>(65536, false));
   ParallelFor(chunks,
-    [&](std::size_t c)
-    {
-      std::vector<bool>& seen = present[c];
-      for (std::size_t v = n * c / chunks; v < n * (c + 1) / chunks; ++v)
-      {
-        seen[voxels_[v]] = true;
-      }
-    });
+              [&](std::size_t c)
+              {
+                std::vector<bool>& seen = present[c];
+                for (std::size_t v = n * c / chunks; v < n * (c + 1) / chunks; ++v)
+                {
+                  seen[voxels_[v]] = true;
+                }
+              });
   objects_.clear();
   for (std::size_t label = 1; label < 65536; ++label)
   {

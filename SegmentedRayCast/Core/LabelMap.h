@@ -50,7 +50,8 @@ public:
   const LabelObject* FindObject(std::uint16_t label) const;
 
   /// Scans the voxels (in parallel) and gives every label that occurs an object, keeping the names
-  /// and colours of `described` where they list that label. Labels described but absent are dropped.
+  /// and colours of `described` where they list that label. Labels described but absent are
+  /// dropped.
   void DiscoverObjects(const std::vector<LabelObject>& described = {});
 
 private:

@@ -25,8 +25,10 @@ struct Vessel
 };
 
 // A polyline with points about every `step` mm and the radius tapering from r0 to r1.
-std::vector<TubePoint> Polyline(const std::vector<glm::dvec3>& corners, double r0, double r1,
-  double step = 0.5)
+std::vector<TubePoint> Polyline(const std::vector<glm::dvec3>& corners,
+                                double r0,
+                                double r1,
+                                double step = 0.5)
 {
   double total = 0.0;
   for (std::size_t c = 1; c < corners.size(); ++c)
@@ -43,7 +45,8 @@ std::vector<TubePoint> Polyline(const std::vector<glm::dvec3>& corners, double r
     {
       const double f = static_cast<double>(s) / n;
       const double along = (travelled + f * length) / total;
-      points.push_back({ corners[c - 1] + f * (corners[c] - corners[c - 1]), r0 + (r1 - r0) * along });
+      points.push_back(
+        { corners[c - 1] + f * (corners[c] - corners[c - 1]), r0 + (r1 - r0) * along });
     }
     travelled += length;
   }
@@ -51,14 +54,19 @@ std::vector<TubePoint> Polyline(const std::vector<glm::dvec3>& corners, double r
 }
 
 // A helix of `turns` turns and helix radius `coil` around the axis from a to b.
-std::vector<TubePoint> Helix(const glm::dvec3& a, const glm::dvec3& b, double coil, double turns,
-  double radius)
+std::vector<TubePoint> Helix(const glm::dvec3& a,
+                             const glm::dvec3& b,
+                             double coil,
+                             double turns,
+                             double radius)
 {
   const glm::dvec3 axis = b - a;
   const glm::dvec3 w = glm::normalize(axis);
-  const glm::dvec3 u = glm::normalize(glm::cross(w, std::abs(w.z) < 0.9 ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0)));
+  const glm::dvec3 u =
+    glm::normalize(glm::cross(w, std::abs(w.z) < 0.9 ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0)));
   const glm::dvec3 v = glm::cross(w, u);
-  const double pathLength = glm::length(axis) * std::sqrt(1.0 + std::pow(2 * kPi * coil * turns / glm::length(axis), 2));
+  const double pathLength =
+    glm::length(axis) * std::sqrt(1.0 + std::pow(2 * kPi * coil * turns / glm::length(axis), 2));
   const int n = static_cast<int>(std::ceil(pathLength / 0.5));
   std::vector<TubePoint> points;
   for (int s = 0; s <= n; ++s)
@@ -67,7 +75,8 @@ std::vector<TubePoint> Helix(const glm::dvec3& a, const glm::dvec3& b, double co
     const double phase = 2 * kPi * turns * t;
     // The coil grows from zero so that the helix leaves its parent's end point smoothly.
     const double ramp = std::min(1.0, 4.0 * t);
-    points.push_back({ a + t * axis + ramp * coil * (std::sin(phase) * u + (1 - std::cos(phase)) * v), radius });
+    points.push_back(
+      { a + t * axis + ramp * coil * (std::sin(phase) * u + (1 - std::cos(phase)) * v), radius });
   }
   return points;
 }
@@ -105,7 +114,11 @@ double GaussianNoise(std::uint64_t seed, std::uint64_t voxel)
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
 }
 
-Tube MakeTube(int id, const char* name, int parentId, int parentPoint, std::vector<TubePoint> points)
+Tube MakeTube(int id,
+              const char* name,
+              int parentId,
+              int parentPoint,
+              std::vector<TubePoint> points)
 {
   Tube tube;
   tube.id = id;
@@ -121,29 +134,50 @@ std::vector<Tube> TreeTubes(const PhantomLayout& l)
 {
   const glm::dvec3 fork{ 0, 0, 5 };
   std::vector<Tube> tubes;
-  tubes.push_back(MakeTube(PhantomTube::Trunk, "trunk", -1, -1, Polyline({ { 0, 0, -48 }, fork }, 3.5, 3.0)));
+  tubes.push_back(
+    MakeTube(PhantomTube::Trunk, "trunk", -1, -1, Polyline({ { 0, 0, -48 }, fork }, 3.5, 3.0)));
   const int forkPoint = static_cast<int>(tubes[0].points.size()) - 1;
   const glm::dvec3 leftEnd{ -28, 2, 22 };
   const glm::dvec3 rightEnd{ 28, -4, 18 };
-  tubes.push_back(MakeTube(PhantomTube::LeftBranch, "left branch", PhantomTube::Trunk, forkPoint,
-    Polyline({ fork, { -12, 0, 14 }, leftEnd }, 2.6, 2.2)));
-  tubes.push_back(MakeTube(PhantomTube::RightBranch, "right branch", PhantomTube::Trunk, forkPoint,
-    Polyline({ fork, { 12, -2, 12 }, rightEnd }, 2.6, 2.2)));
+  tubes.push_back(MakeTube(PhantomTube::LeftBranch,
+                           "left branch",
+                           PhantomTube::Trunk,
+                           forkPoint,
+                           Polyline({ fork, { -12, 0, 14 }, leftEnd }, 2.6, 2.2)));
+  tubes.push_back(MakeTube(PhantomTube::RightBranch,
+                           "right branch",
+                           PhantomTube::Trunk,
+                           forkPoint,
+                           Polyline({ fork, { 12, -2, 12 }, rightEnd }, 2.6, 2.2)));
   const auto& right = tubes.back().points;
   const int rightEndPoint = static_cast<int>(right.size()) - 1;
   const int rightMid = rightEndPoint / 2;
   const glm::dvec3 renalStart = right[static_cast<std::size_t>(rightMid)].positionInWorld;
-  tubes.push_back(MakeTube(PhantomTube::Tortuous, "tortuous branch", PhantomTube::RightBranch,
-    rightEndPoint, Helix(rightEnd, { 22, -36, 42 }, 4.0, 3.5, 1.5)));
+  tubes.push_back(MakeTube(PhantomTube::Tortuous,
+                           "tortuous branch",
+                           PhantomTube::RightBranch,
+                           rightEndPoint,
+                           Helix(rightEnd, { 22, -36, 42 }, 4.0, 3.5, 1.5)));
   const int leftEndPoint = static_cast<int>(tubes[1].points.size()) - 1;
-  tubes.push_back(MakeTube(PhantomTube::LeftUpper, "left upper", PhantomTube::LeftBranch,
-    leftEndPoint, Polyline({ leftEnd, { -36, -12, 34 }, { -40, -22, 44 } }, 1.9, 1.4)));
-  tubes.push_back(MakeTube(PhantomTube::LeftLower, "left lower", PhantomTube::LeftBranch,
-    leftEndPoint, Polyline({ leftEnd, { -20, -20, 30 }, { -10, -32, 38 } }, 1.8, 1.3)));
+  tubes.push_back(MakeTube(PhantomTube::LeftUpper,
+                           "left upper",
+                           PhantomTube::LeftBranch,
+                           leftEndPoint,
+                           Polyline({ leftEnd, { -36, -12, 34 }, { -40, -22, 44 } }, 1.9, 1.4)));
+  tubes.push_back(MakeTube(PhantomTube::LeftLower,
+                           "left lower",
+                           PhantomTube::LeftBranch,
+                           leftEndPoint,
+                           Polyline({ leftEnd, { -20, -20, 30 }, { -10, -32, 38 } }, 1.8, 1.3)));
   // The renal vessel ends inside the hilum, the part the kidney's segmentation leaves out.
   const glm::dvec3 hilumInner = l.hilumCentre + glm::dvec3(5, 0, 0);
-  tubes.push_back(MakeTube(PhantomTube::Renal, "renal", PhantomTube::RightBranch, rightMid,
-    Polyline({ renalStart, { 20, 15, 6 }, l.hilumCentre - glm::dvec3(6, 0, 0), hilumInner }, 2.0, 1.8)));
+  tubes.push_back(MakeTube(
+    PhantomTube::Renal,
+    "renal",
+    PhantomTube::RightBranch,
+    rightMid,
+    Polyline(
+      { renalStart, { 20, 15, 6 }, l.hilumCentre - glm::dvec3(6, 0, 0), hilumInner }, 2.0, 1.8)));
   return tubes;
 }
 
@@ -152,9 +186,15 @@ std::vector<Vessel> ImageOnlyVessels(const PhantomLayout& l)
   std::vector<Vessel> vessels;
   const glm::dvec3 c = l.organCentre;
   // Brighter vessels inside the organ's parenchyma.
-  vessels.push_back({ Polyline({ c + glm::dvec3(-20, 0, -10), c + glm::dvec3(20, 5, 10) }, 1.2, 1.0), l.organVessel });
-  vessels.push_back({ Polyline({ c + glm::dvec3(0, -20, -12), c + glm::dvec3(0, 18, 12) }, 1.0, 1.0), l.organVessel });
-  vessels.push_back({ Polyline({ c + glm::dvec3(-25, 10, 8), c + glm::dvec3(12, -10, -5) }, 1.0, 0.8), l.organVessel });
+  vessels.push_back(
+    { Polyline({ c + glm::dvec3(-20, 0, -10), c + glm::dvec3(20, 5, 10) }, 1.2, 1.0),
+      l.organVessel });
+  vessels.push_back(
+    { Polyline({ c + glm::dvec3(0, -20, -12), c + glm::dvec3(0, 18, 12) }, 1.0, 1.0),
+      l.organVessel });
+  vessels.push_back(
+    { Polyline({ c + glm::dvec3(-25, 10, 8), c + glm::dvec3(12, -10, -5) }, 1.0, 0.8),
+      l.organVessel });
   // The missed vessel: an arc around the organ's -x side, a fixed gap from its surface in the
   // y = centre plane (the ellipse there has semi-axes x and z).
   std::vector<glm::dvec3> arc;
@@ -162,7 +202,9 @@ std::vector<Vessel> ImageOnlyVessels(const PhantomLayout& l)
   for (int s = -8; s <= 8; ++s)
   {
     const double phi = 0.06 * s;
-    const glm::dvec3 onSurface{ -l.organSemiAxes.x * std::cos(phi), 0, l.organSemiAxes.z * std::sin(phi) };
+    const glm::dvec3 onSurface{ -l.organSemiAxes.x * std::cos(phi),
+                                0,
+                                l.organSemiAxes.z * std::sin(phi) };
     const glm::dvec3 normal = glm::normalize(onSurface / (l.organSemiAxes * l.organSemiAxes));
     arc.push_back(c + onSurface + d * normal);
   }
@@ -172,8 +214,12 @@ std::vector<Vessel> ImageOnlyVessels(const PhantomLayout& l)
 
 // Max-composites a tube into the slab [kBegin, kEnd) of the image, blending one voxel of
 // partial volume at its wall.
-void DrawTube(const std::vector<TubePoint>& points, double intensity, const Grid& grid, int kBegin,
-  int kEnd, std::int16_t* image)
+void DrawTube(const std::vector<TubePoint>& points,
+              double intensity,
+              const Grid& grid,
+              int kBegin,
+              int kEnd,
+              std::int16_t* image)
 {
   const double h = glm::length(grid.spacing) / std::sqrt(3.0);
   for (std::size_t s = 1; s < points.size(); ++s)
@@ -185,8 +231,10 @@ void DrawTube(const std::vector<TubePoint>& points, double intensity, const Grid
     glm::dvec3 hi = glm::max(a.positionInWorld, b.positionInWorld) + reach;
     const glm::dvec3 i0 = grid.IndexFromWorld(lo);
     const glm::dvec3 i1 = grid.IndexFromWorld(hi);
-    const glm::ivec3 from = glm::max(glm::ivec3(glm::floor(glm::min(i0, i1))), glm::ivec3(0, 0, kBegin));
-    const glm::ivec3 to = glm::min(glm::ivec3(glm::ceil(glm::max(i0, i1))), glm::ivec3(grid.dims.x - 1, grid.dims.y - 1, kEnd - 1));
+    const glm::ivec3 from =
+      glm::max(glm::ivec3(glm::floor(glm::min(i0, i1))), glm::ivec3(0, 0, kBegin));
+    const glm::ivec3 to = glm::min(glm::ivec3(glm::ceil(glm::max(i0, i1))),
+                                   glm::ivec3(grid.dims.x - 1, grid.dims.y - 1, kEnd - 1));
     const glm::dvec3 ab = b.positionInWorld - a.positionInWorld;
     const double abLength2 = std::max(glm::dot(ab, ab), 1e-12);
     for (int k = from.z; k <= to.z; ++k)
@@ -236,70 +284,77 @@ Phantom MakePhantom(const glm::ivec3& dims, unsigned seed, const PhantomLayout& 
   const double h = glm::length(grid.spacing) / std::sqrt(3.0);
 
   // The tail runs along +i from the tumour's surface, on one row of voxels.
-  const glm::dvec3 tailStart = grid.IndexFromWorld(l.tumourCentre + glm::dvec3(l.tumourRadius - 0.5 * grid.spacing.x, 0, 0));
-  const glm::dvec3 tailEnd = grid.IndexFromWorld(l.tumourCentre + glm::dvec3(l.tumourRadius + l.tailLength, 0, 0));
-  const glm::ivec3 tailRow(0, static_cast<int>(std::lround(tailStart.y)), static_cast<int>(std::lround(tailStart.z)));
+  const glm::dvec3 tailStart =
+    grid.IndexFromWorld(l.tumourCentre + glm::dvec3(l.tumourRadius - 0.5 * grid.spacing.x, 0, 0));
+  const glm::dvec3 tailEnd =
+    grid.IndexFromWorld(l.tumourCentre + glm::dvec3(l.tumourRadius + l.tailLength, 0, 0));
+  const glm::ivec3 tailRow(
+    0, static_cast<int>(std::lround(tailStart.y)), static_cast<int>(std::lround(tailStart.z)));
   const int tailFirst = static_cast<int>(std::lround(tailStart.x));
   const int tailLast = static_cast<int>(std::lround(tailEnd.x));
 
   ParallelFor(static_cast<std::size_t>(dims.z),
-    [&](std::size_t slice)
-    {
-      const int k = static_cast<int>(slice);
-      for (int j = 0; j < dims.y; ++j)
-      {
-        for (int i = 0; i < dims.x; ++i)
-        {
-          const glm::dvec3 p = grid.WorldFromIndex({ i, j, k });
-          const std::size_t v = grid.LinearIndex(i, j, k);
-          double value = l.background;
-          std::uint16_t label = 0;
-          const double organ = EllipsoidDistance(p, l.organCentre, l.organSemiAxes);
-          value += Coverage(organ, h) * (l.parenchyma - value);
-          label = organ < 0 ? 1 : label;
-          const double kidney = EllipsoidDistance(p, l.kidneyCentre, l.kidneySemiAxes);
-          const double hilum = glm::distance(p, l.hilumCentre) - l.hilumRadius;
-          value += Coverage(kidney, h) * (l.kidneyCortex - value);
-          value += Coverage(std::max(kidney, hilum), h) * (l.sinusFat - value);
-          label = (kidney < 0 && hilum >= 0) ? 2 : label;
-          const double tumour = glm::distance(p, l.tumourCentre) - l.tumourRadius;
-          const bool tail = j == tailRow.y && k == tailRow.z && i >= tailFirst && i <= tailLast;
-          value += (tail ? 1.0 : Coverage(tumour, h)) * (l.tumour - value);
-          label = (tumour < 0 || tail) ? 3 : label;
-          (*image)[v] = static_cast<std::int16_t>(std::lround(value));
-          (*labels)[v] = label;
-        }
-      }
-    });
+              [&](std::size_t slice)
+              {
+                const int k = static_cast<int>(slice);
+                for (int j = 0; j < dims.y; ++j)
+                {
+                  for (int i = 0; i < dims.x; ++i)
+                  {
+                    const glm::dvec3 p = grid.WorldFromIndex({ i, j, k });
+                    const std::size_t v = grid.LinearIndex(i, j, k);
+                    double value = l.background;
+                    std::uint16_t label = 0;
+                    const double organ = EllipsoidDistance(p, l.organCentre, l.organSemiAxes);
+                    value += Coverage(organ, h) * (l.parenchyma - value);
+                    label = organ < 0 ? 1 : label;
+                    const double kidney = EllipsoidDistance(p, l.kidneyCentre, l.kidneySemiAxes);
+                    const double hilum = glm::distance(p, l.hilumCentre) - l.hilumRadius;
+                    value += Coverage(kidney, h) * (l.kidneyCortex - value);
+                    value += Coverage(std::max(kidney, hilum), h) * (l.sinusFat - value);
+                    label = (kidney < 0 && hilum >= 0) ? 2 : label;
+                    const double tumour = glm::distance(p, l.tumourCentre) - l.tumourRadius;
+                    const bool tail =
+                      j == tailRow.y && k == tailRow.z && i >= tailFirst && i <= tailLast;
+                    value += (tail ? 1.0 : Coverage(tumour, h)) * (l.tumour - value);
+                    label = (tumour < 0 || tail) ? 3 : label;
+                    (*image)[v] = static_cast<std::int16_t>(std::lround(value));
+                    (*labels)[v] = label;
+                  }
+                }
+              });
 
   // Vessels by slabs of slices; max-compositing makes the result independent of the split.
   const int slabs = std::min(dims.z, 32);
   ParallelFor(static_cast<std::size_t>(slabs),
-    [&](std::size_t s)
-    {
-      const int kBegin = static_cast<int>(dims.z * static_cast<long>(s) / slabs);
-      const int kEnd = static_cast<int>(dims.z * static_cast<long>(s + 1) / slabs);
-      for (const Tube& tube : tubes)
-      {
-        DrawTube(tube.points, l.vessel, grid, kBegin, kEnd, image->data());
-      }
-      for (const Vessel& vessel : vessels)
-      {
-        DrawTube(vessel.points, vessel.intensity, grid, kBegin, kEnd, image->data());
-      }
-    });
+              [&](std::size_t s)
+              {
+                const int kBegin = static_cast<int>(dims.z * static_cast<long>(s) / slabs);
+                const int kEnd = static_cast<int>(dims.z * static_cast<long>(s + 1) / slabs);
+                for (const Tube& tube : tubes)
+                {
+                  DrawTube(tube.points, l.vessel, grid, kBegin, kEnd, image->data());
+                }
+                for (const Vessel& vessel : vessels)
+                {
+                  DrawTube(vessel.points, vessel.intensity, grid, kBegin, kEnd, image->data());
+                }
+              });
 
   ParallelFor(static_cast<std::size_t>(dims.z),
-    [&](std::size_t slice)
-    {
-      const std::size_t first = slice * static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y);
-      const std::size_t last = first + static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y);
-      for (std::size_t v = first; v < last; ++v)
-      {
-        const double noisy = (*image)[v] + l.noiseSigma * GaussianNoise(seed, v);
-        (*image)[v] = static_cast<std::int16_t>(std::clamp<long>(std::lround(noisy), 0, 32767));
-      }
-    });
+              [&](std::size_t slice)
+              {
+                const std::size_t first =
+                  slice * static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y);
+                const std::size_t last =
+                  first + static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y);
+                for (std::size_t v = first; v < last; ++v)
+                {
+                  const double noisy = (*image)[v] + l.noiseSigma * GaussianNoise(seed, v);
+                  (*image)[v] =
+                    static_cast<std::int16_t>(std::clamp<long>(std::lround(noisy), 0, 32767));
+                }
+              });
 
   phantom.image = Volume::FromVector(grid, image);
   phantom.labels = LabelMap::FromVector(grid, labels);
@@ -310,12 +365,21 @@ Phantom MakePhantom(const glm::ivec3& dims, unsigned seed, const PhantomLayout& 
   });
   phantom.tubes = VesselTree::Build(tubes, "phantom");
   phantom.features = {
-    { "vessel tree (tubes 1-7)", "a branching tree bright as in TOF MRA, with parent links; hide a subtree by its root" },
-    { "tortuous branch (tube 4)", "a helix: gaps between dilated spheres in superficial mode, continuous in deep mode" },
-    { "organ (label 1)", "parenchyma with brighter vessels inside it: deep MIP shows them, superficial shows the shell" },
-    { "missed vessel (image only)", "runs 2 mm outside the organ's -x side, in no label and no tube: dilate the organ by 3 mm to see it" },
-    { "kidney (label 2)", "its segmentation leaves out the hilum (sinus fat and the renal vessel, tube 7): dilation reveals them" },
-    { "tumour (label 3)", "a sphere with a tail one voxel thick along +x: every tail voxel is a boundary voxel" },
+    { "vessel tree (tubes 1-7)",
+      "a branching tree bright as in TOF MRA, with parent links; hide a subtree by its root" },
+    { "tortuous branch (tube 4)",
+      "a helix: gaps between dilated spheres in superficial mode, continuous in deep mode" },
+    { "organ (label 1)",
+      "parenchyma with brighter vessels inside it: deep MIP shows them, superficial shows the "
+      "shell" },
+    { "missed vessel (image only)",
+      "runs 2 mm outside the organ's -x side, in no label and no tube: dilate the organ by 3 mm to "
+      "see it" },
+    { "kidney (label 2)",
+      "its segmentation leaves out the hilum (sinus fat and the renal vessel, tube 7): dilation "
+      "reveals them" },
+    { "tumour (label 3)",
+      "a sphere with a tail one voxel thick along +x: every tail voxel is a boundary voxel" },
     { "noise", "Gaussian, sigma 15, on a background of 60" },
   };
   return phantom;

@@ -70,7 +70,8 @@ struct Phantom
 /// Builds the phantom on a dims grid covering layout.fieldOfView; identical for a given `dims`
 /// and `seed` on any thread count. 256x256x100 is the default and 512x512x108 the large size.
 SEGRC_CORE_EXPORT Phantom MakePhantom(const glm::ivec3& dims = { 256, 256, 100 },
-  unsigned seed = 2002, const PhantomLayout& layout = {});
+                                      unsigned seed = 2002,
+                                      const PhantomLayout& layout = {});
 
 /// The tube ids of the phantom's vessel tree, for tests and documentation.
 namespace PhantomTube
@@ -78,10 +79,10 @@ namespace PhantomTube
 constexpr int Trunk = 1;
 constexpr int LeftBranch = 2;
 constexpr int RightBranch = 3;
-constexpr int Tortuous = 4;   ///< a helical branch of RightBranch
-constexpr int LeftUpper = 5;  ///< children of LeftBranch
+constexpr int Tortuous = 4;  ///< a helical branch of RightBranch
+constexpr int LeftUpper = 5; ///< children of LeftBranch
 constexpr int LeftLower = 6;
-constexpr int Renal = 7;      ///< enters the kidney's hilum; child of RightBranch
+constexpr int Renal = 7; ///< enters the kidney's hilum; child of RightBranch
 } // namespace PhantomTube
 
 } // namespace segrc

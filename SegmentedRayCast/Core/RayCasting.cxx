@@ -12,8 +12,9 @@ Block::Block(const Grid& grid)
   , dims(grid.dims)
 {
   // index = diag(1 / spacing) * direction^T * (world - origin)
-  const glm::dmat3 inverseSpacing(glm::dvec3(1.0 / grid.spacing.x, 0, 0), glm::dvec3(0, 1.0 / grid.spacing.y, 0),
-    glm::dvec3(0, 0, 1.0 / grid.spacing.z));
+  const glm::dmat3 inverseSpacing(glm::dvec3(1.0 / grid.spacing.x, 0, 0),
+                                  glm::dvec3(0, 1.0 / grid.spacing.y, 0),
+                                  glm::dvec3(0, 0, 1.0 / grid.spacing.z));
   indexFromWorld = inverseSpacing * glm::transpose(grid.direction);
 }
 

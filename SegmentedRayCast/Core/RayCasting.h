@@ -34,7 +34,7 @@ struct Block
 };
 
 /// Trilinear interpolation at a continuous index that lies inside the block (up to rounding).
-template <typename T>
+template<typename T>
 inline float SampleInside(const T* data, const glm::ivec3& n, const glm::dvec3& p)
 {
   int i[3];
@@ -47,12 +47,20 @@ inline float SampleInside(const T* data, const glm::ivec3& n, const glm::dvec3& 
   }
   const std::size_t sx = n.x > 1 ? 1 : 0;
   const std::size_t sy = n.y > 1 ? static_cast<std::size_t>(n.x) : 0;
-  const std::size_t sz = n.z > 1 ? static_cast<std::size_t>(n.x) * static_cast<std::size_t>(n.y) : 0;
-  const T* q = data + static_cast<std::size_t>(i[0]) + static_cast<std::size_t>(n.x) * (static_cast<std::size_t>(i[1]) + static_cast<std::size_t>(n.y) * static_cast<std::size_t>(i[2]));
-  const float c00 = static_cast<float>(q[0]) + w[0] * (static_cast<float>(q[sx]) - static_cast<float>(q[0]));
-  const float c10 = static_cast<float>(q[sy]) + w[0] * (static_cast<float>(q[sy + sx]) - static_cast<float>(q[sy]));
-  const float c01 = static_cast<float>(q[sz]) + w[0] * (static_cast<float>(q[sz + sx]) - static_cast<float>(q[sz]));
-  const float c11 = static_cast<float>(q[sz + sy]) + w[0] * (static_cast<float>(q[sz + sy + sx]) - static_cast<float>(q[sz + sy]));
+  const std::size_t sz =
+    n.z > 1 ? static_cast<std::size_t>(n.x) * static_cast<std::size_t>(n.y) : 0;
+  const T* q = data + static_cast<std::size_t>(i[0]) +
+               static_cast<std::size_t>(n.x) *
+                 (static_cast<std::size_t>(i[1]) +
+                  static_cast<std::size_t>(n.y) * static_cast<std::size_t>(i[2]));
+  const float c00 =
+    static_cast<float>(q[0]) + w[0] * (static_cast<float>(q[sx]) - static_cast<float>(q[0]));
+  const float c10 =
+    static_cast<float>(q[sy]) + w[0] * (static_cast<float>(q[sy + sx]) - static_cast<float>(q[sy]));
+  const float c01 =
+    static_cast<float>(q[sz]) + w[0] * (static_cast<float>(q[sz + sx]) - static_cast<float>(q[sz]));
+  const float c11 = static_cast<float>(q[sz + sy]) +
+                    w[0] * (static_cast<float>(q[sz + sy + sx]) - static_cast<float>(q[sz + sy]));
   const float c0 = c00 + w[1] * (c10 - c00);
   const float c1 = c01 + w[1] * (c11 - c01);
   return c0 + w[2] * (c1 - c0);
@@ -105,9 +113,14 @@ struct AlphaPolicy
 /// feeding the policy; returns the number of samples taken. Anchoring the samples to the ray,
 /// not to the span's start, means a larger span samples a superset of the same points: dilation
 /// never lowers a MIP, and nothing flickers while a margin changes.
-template <typename T, typename Policy>
-std::size_t March(const T* data, const glm::ivec3& dims, const glm::dvec3& indexOrigin, const glm::dvec3& indexDirection,
-  const Interval& span, double step, Policy& policy)
+template<typename T, typename Policy>
+std::size_t March(const T* data,
+                  const glm::ivec3& dims,
+                  const glm::dvec3& indexOrigin,
+                  const glm::dvec3& indexDirection,
+                  const Interval& span,
+                  double step,
+                  Policy& policy)
 {
   const double first = std::ceil(span.lo / step);
   const double last = std::floor(span.hi / step);

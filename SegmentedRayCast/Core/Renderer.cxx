@@ -37,18 +37,27 @@ std::vector<TransferFunction> TransferFunctions(const Scene& scene)
   const Volume::Range range = scene.ImageRange();
   for (const SceneObject& o : scene.Objects())
   {
-    result.push_back(o.transfer.Empty()
-        ? TransferFunction::Ramp(range.min + 0.25f * (range.max - range.min), range.max, glm::vec3(o.color), 0.5f)
+    result.push_back(
+      o.transfer.Empty()
+        ? TransferFunction::Ramp(
+            range.min + 0.25f * (range.max - range.min), range.max, glm::vec3(o.color), 0.5f)
         : o.transfer);
   }
   return result;
 }
 
 // Casts the rays of one band of rows through the marked pixels.
-template <typename T>
-std::size_t CastBand(const T* data, const raycast::Block& block, const ViewFrame& view, const DepthBuffers& buffers,
-  const RenderSettings& settings, const std::vector<TransferFunction>& transfer, double step, int y0, int y1,
-  Frame& frame)
+template<typename T>
+std::size_t CastBand(const T* data,
+                     const raycast::Block& block,
+                     const ViewFrame& view,
+                     const DepthBuffers& buffers,
+                     const RenderSettings& settings,
+                     const std::vector<TransferFunction>& transfer,
+                     double step,
+                     int y0,
+                     int y1,
+                     Frame& frame)
 {
   std::size_t samples = 0;
   for (int y = y0; y <= y1; ++y)
@@ -116,7 +125,8 @@ const Frame& FrameRenderer::Render(const Scene& scene, const RenderSettings& set
   {
     throw Error("render: the scene has no image");
   }
-  const double step = settings.sampleStepMm > 0.0 ? settings.sampleStepMm : DefaultSampleStep(scene.Image());
+  const double step =
+    settings.sampleStepMm > 0.0 ? settings.sampleStepMm : DefaultSampleStep(scene.Image());
   if (!std::isfinite(step) || step < 1e-3 * DefaultSampleStep(scene.Image()))
   {
     throw Error("render: the sample step must be a positive number of mm, not absurdly small");
@@ -126,7 +136,8 @@ const Frame& FrameRenderer::Render(const Scene& scene, const RenderSettings& set
   frame.stats = FrameStats();
   frame.width = camera.width;
   frame.height = camera.height;
-  const std::size_t pixels = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+  const std::size_t pixels =
+    static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
   frame.value.assign(pixels, 0.0f);
   frame.depth.assign(pixels, std::numeric_limits<float>::infinity());
   if (settings.compositing == Compositing::Alpha)
@@ -152,17 +163,20 @@ const Frame& FrameRenderer::Render(const Scene& scene, const RenderSettings& set
   start = Clock::now();
   const ViewFrame view(camera);
   const raycast::Block block(scene.Image().GetGrid());
-  const std::vector<TransferFunction> transfer =
-    settings.compositing == Compositing::Alpha ? TransferFunctions(scene) : std::vector<TransferFunction>{};
+  const std::vector<TransferFunction> transfer = settings.compositing == Compositing::Alpha
+                                                   ? TransferFunctions(scene)
+                                                   : std::vector<TransferFunction>{};
   const int bandCount = std::min(frame.height, 64);
   std::vector<std::size_t> samples(static_cast<std::size_t>(bandCount), 0);
-  ParallelFor(samples.size(),
+  ParallelFor(
+    samples.size(),
     [&](std::size_t b)
     {
       const int y0 = static_cast<int>(static_cast<long>(b) * frame.height / bandCount);
       const int y1 = static_cast<int>(static_cast<long>(b + 1) * frame.height / bandCount) - 1;
       samples[b] = scene.Image().Visit(
-        [&](const auto* data) { return CastBand(data, block, view, buffers, settings, transfer, step, y0, y1, frame); });
+        [&](const auto* data)
+        { return CastBand(data, block, view, buffers, settings, transfer, step, y0, y1, frame); });
     });
   frame.stats.castMs = MsSince(start);
   for (const std::size_t s : samples)
@@ -171,8 +185,10 @@ const Frame& FrameRenderer::Render(const Scene& scene, const RenderSettings& set
   }
   frame.object.assign(buffers.object.begin(), buffers.object.end());
   frame.point.assign(buffers.point.begin(), buffers.point.end());
-  frame.stats.markedPixels = static_cast<std::size_t>(std::count_if(frame.object.begin(), frame.object.end(), [](std::int32_t o) { return o >= 0; }));
-  frame.stats.bufferBytes = buffers.MemoryBytes() + frame.value.capacity() * sizeof(float) +
+  frame.stats.markedPixels = static_cast<std::size_t>(
+    std::count_if(frame.object.begin(), frame.object.end(), [](std::int32_t o) { return o >= 0; }));
+  frame.stats.bufferBytes =
+    buffers.MemoryBytes() + frame.value.capacity() * sizeof(float) +
     frame.depth.capacity() * sizeof(float) + frame.rgba.capacity() * sizeof(glm::vec4) +
     frame.object.capacity() * sizeof(std::int32_t) + frame.point.capacity() * sizeof(std::uint32_t);
   return frame;
@@ -235,7 +251,10 @@ std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double leve
   return grey;
 }
 
-std::vector<std::uint8_t> ToRgba8(const Frame& frame, const Scene& scene, double window, double level)
+std::vector<std::uint8_t> ToRgba8(const Frame& frame,
+                                  const Scene& scene,
+                                  double window,
+                                  double level)
 {
   std::vector<std::uint8_t> rgba(frame.value.size() * 4, 0);
   for (std::size_t p = 0; p < frame.value.size(); ++p)
@@ -253,7 +272,8 @@ std::vector<std::uint8_t> ToRgba8(const Frame& frame, const Scene& scene, double
     else
     {
       const glm::vec4 tint = scene.Object(static_cast<std::size_t>(frame.object[p])).color;
-      c = glm::dvec4(glm::dvec3(tint) * std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0), 1.0);
+      c = glm::dvec4(
+        glm::dvec3(tint) * std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0), 1.0);
     }
     for (int k = 0; k < 4; ++k)
     {

@@ -62,9 +62,10 @@ struct FrameStats
 /// @brief A rendered frame, row-major with row 0 at the bottom (VTK display order).
 ///
 /// value: the MIP/MinIP value (0 where nothing is drawn, or where the owner's span holds no
-/// sample inside the image block: samples lie at multiples of the step along each ray); rgba: alpha compositing's colour (straight alpha), empty for MIP/MinIP;
-/// depth: view depth (mm along the direction of projection) of the owning object's front,
-/// +infinity where nothing is drawn; object: scene object index or -1; point: its point id.
+/// sample inside the image block: samples lie at multiples of the step along each ray); rgba: alpha
+/// compositing's colour (straight alpha), empty for MIP/MinIP; depth: view depth (mm along the
+/// direction of projection) of the owning object's front, +infinity where nothing is drawn; object:
+/// scene object index or -1; point: its point id.
 struct Frame
 {
   int width = 0;
@@ -78,7 +79,8 @@ struct Frame
 
   std::size_t Index(int x, int y) const
   {
-    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+           static_cast<std::size_t>(x);
   }
 };
 
@@ -109,17 +111,22 @@ struct PickResult
 {
   bool hit = false;
   std::int32_t object = -1;
-  std::uint32_t point = 0;       ///< voxel linear index (labels) or point index in the tube
-  glm::dvec3 world{ 0.0 };       ///< where the pixel's ray enters the owning object (LPS mm)
-  double depth = 0.0;            ///< view depth of that point (mm)
+  std::uint32_t point = 0; ///< voxel linear index (labels) or point index in the tube
+  glm::dvec3 world{ 0.0 }; ///< where the pixel's ray enters the owning object (LPS mm)
+  double depth = 0.0;      ///< view depth of that point (mm)
 };
 SEGRC_CORE_EXPORT PickResult Pick(const Frame& frame, const Camera& camera, int x, int y);
 
 /// Window/level to 8-bit grey (one byte per pixel): level - window/2 maps to 0, level + window/2
 /// to 255. For alpha-composited frames the grey is the luminance of the colour over black.
-SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double level);
+SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToGrey8(const Frame& frame,
+                                                    double window,
+                                                    double level);
 /// Window/level to 8-bit RGBA: MIP/MinIP grey tinted with the owning object's colour; alpha
 /// compositing's colour over black, as it is.
-SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToRgba8(const Frame& frame, const Scene& scene, double window, double level);
+SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToRgba8(const Frame& frame,
+                                                    const Scene& scene,
+                                                    double window,
+                                                    double level);
 
 } // namespace segrc

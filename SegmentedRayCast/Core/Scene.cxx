@@ -110,7 +110,9 @@ bool Scene::IsDrawn(std::size_t object) const
   return o.visible && (o.kind == ObjectKind::Label || tree_.IsTubeVisible(o.tubeId));
 }
 
-void Scene::GatherSpheres(double labelMarginMm, double tubeFactor, std::vector<Sphere>& spheres) const
+void Scene::GatherSpheres(double labelMarginMm,
+                          double tubeFactor,
+                          std::vector<Sphere>& spheres) const
 {
   spheres.clear();
   const double voxelRadius = VoxelSphereRadius();
@@ -133,7 +135,8 @@ void Scene::GatherSpheres(double labelMarginMm, double tubeFactor, std::vector<S
       for (std::uint32_t k = b.first; k < b.first + b.count; ++k)
       {
         const std::uint32_t v = boundary_.indices[k];
-        spheres.push_back({ labelGrid_.WorldFromIndex(glm::dvec3(labelGrid_.IndexFromLinear(v))), r, object, v });
+        spheres.push_back(
+          { labelGrid_.WorldFromIndex(glm::dvec3(labelGrid_.IndexFromLinear(v))), r, object, v });
       }
     }
     else
@@ -145,7 +148,8 @@ void Scene::GatherSpheres(double labelMarginMm, double tubeFactor, std::vector<S
         const double r = t.points[p].radiusInMm * factor;
         if (r > 0.0)
         {
-          spheres.push_back({ t.points[p].positionInWorld, r, object, static_cast<std::uint32_t>(p) });
+          spheres.push_back(
+            { t.points[p].positionInWorld, r, object, static_cast<std::uint32_t>(p) });
         }
       }
     }
@@ -157,7 +161,10 @@ Sphere Scene::PointSphere(std::uint32_t object, std::uint32_t point) const
   const SceneObject& o = objects_.at(object);
   if (o.kind == ObjectKind::Label)
   {
-    return { labelGrid_.WorldFromIndex(glm::dvec3(labelGrid_.IndexFromLinear(point))), VoxelSphereRadius(), object, point };
+    return { labelGrid_.WorldFromIndex(glm::dvec3(labelGrid_.IndexFromLinear(point))),
+             VoxelSphereRadius(),
+             object,
+             point };
   }
   const TubePoint& p = tree_.FindTube(o.tubeId)->points.at(point);
   return { p.positionInWorld, p.radiusInMm, object, point };

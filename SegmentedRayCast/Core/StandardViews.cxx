@@ -11,7 +11,10 @@ namespace segrc
 std::optional<StandardView> ParseStandardView(const std::string& name)
 {
   std::string n = name;
-  std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(n.begin(),
+                 n.end(),
+                 n.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (n == "anterior" || n == "a")
     return StandardView::Anterior;
   if (n == "posterior" || n == "p")
@@ -33,8 +36,9 @@ Camera MakeStandardView(const Grid& grid, StandardView view, int width, int heig
   glm::dvec3 hi(-1e300);
   for (int c = 0; c < 8; ++c)
   {
-    const glm::dvec3 corner = grid.WorldFromIndex(
-      { (c & 1) ? grid.dims.x - 0.5 : -0.5, (c & 2) ? grid.dims.y - 0.5 : -0.5, (c & 4) ? grid.dims.z - 0.5 : -0.5 });
+    const glm::dvec3 corner = grid.WorldFromIndex({ (c & 1) ? grid.dims.x - 0.5 : -0.5,
+                                                    (c & 2) ? grid.dims.y - 0.5 : -0.5,
+                                                    (c & 4) ? grid.dims.z - 0.5 : -0.5 });
     lo = glm::min(lo, corner);
     hi = glm::max(hi, corner);
   }
@@ -71,7 +75,8 @@ Camera MakeStandardView(const Grid& grid, StandardView view, int width, int heig
   camera.height = height;
   // The bounding sphere fits the smaller of the two fields of view.
   const double aspect = static_cast<double>(width) / height;
-  const double halfAngle = std::atan(std::tan(15.0 * 3.14159265358979323846 / 180.0) * std::min(1.0, aspect));
+  const double halfAngle =
+    std::atan(std::tan(15.0 * 3.14159265358979323846 / 180.0) * std::min(1.0, aspect));
   const double distance = radius / std::sin(halfAngle);
   camera.focalPoint = centre;
   camera.position = centre + distance * from;
@@ -88,7 +93,8 @@ Camera Azimuth(const Camera& camera, double degrees)
   const glm::dvec3 k = camera.Up();
   const glm::dvec3 v = camera.position - camera.focalPoint;
   // Rodrigues' rotation of v about the unit axis k.
-  const glm::dvec3 rotated = v * std::cos(a) + glm::cross(k, v) * std::sin(a) + k * glm::dot(k, v) * (1.0 - std::cos(a));
+  const glm::dvec3 rotated =
+    v * std::cos(a) + glm::cross(k, v) * std::sin(a) + k * glm::dot(k, v) * (1.0 - std::cos(a));
   Camera turned = camera;
   turned.position = camera.focalPoint + rotated;
   turned.viewUp = k;

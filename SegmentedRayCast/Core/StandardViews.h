@@ -30,7 +30,10 @@ SEGRC_CORE_EXPORT std::optional<StandardView> ParseStandardView(const std::strin
 
 /// A perspective camera (30 degree view angle) looking at the centre of the grid's block from the
 /// named side, far enough that the whole block fits, with the clipping range around the block.
-SEGRC_CORE_EXPORT Camera MakeStandardView(const Grid& grid, StandardView view, int width, int height);
+SEGRC_CORE_EXPORT Camera MakeStandardView(const Grid& grid,
+                                          StandardView view,
+                                          int width,
+                                          int height);
 
 /// The camera turned about the axis through its focal point along its view-up by `degrees`
 /// (VTK's Azimuth).

@@ -20,8 +20,9 @@ std::string TubeLabel(const Tube& tube)
 }
 } // namespace
 
-VesselTree VesselTree::Build(std::vector<Tube> tubes, const std::string& source,
-  const TreeValidation& validation)
+VesselTree VesselTree::Build(std::vector<Tube> tubes,
+                             const std::string& source,
+                             const TreeValidation& validation)
 {
   VesselTree tree;
   tree.tubes_ = std::move(tubes);
@@ -40,13 +41,13 @@ VesselTree VesselTree::Build(std::vector<Tube> tubes, const std::string& source,
       if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
       {
         throw Error(source + ": " + TubeLabel(tube) + " point " + std::to_string(p) +
-          " has a position that is not a finite number");
+                    " has a position that is not a finite number");
       }
       const double r = point.radiusInMm;
       if (validation.requirePositiveRadii && !(r > 0.0 && std::isfinite(r)))
       {
         throw Error(source + ": " + TubeLabel(tube) + " point " + std::to_string(p) +
-          " has radius " + std::to_string(r) + "; radii must be positive finite numbers");
+                    " has radius " + std::to_string(r) + "; radii must be positive finite numbers");
       }
     }
   }
@@ -62,14 +63,14 @@ VesselTree VesselTree::Build(std::vector<Tube> tubes, const std::string& source,
     if (parent == tree.indexOfId_.end())
     {
       throw Error(source + ": " + TubeLabel(tube) + " names parent " +
-        std::to_string(tube.parentId) + ", but no tube has that id");
+                  std::to_string(tube.parentId) + ", but no tube has that id");
     }
     const Tube& parentTube = tree.tubes_[parent->second];
     if (tube.parentPoint >= static_cast<int>(parentTube.points.size()))
     {
       throw Error(source + ": " + TubeLabel(tube) + " attaches at point " +
-        std::to_string(tube.parentPoint) + " of its parent, which has only " +
-        std::to_string(parentTube.points.size()) + " points");
+                  std::to_string(tube.parentPoint) + " of its parent, which has only " +
+                  std::to_string(parentTube.points.size()) + " points");
     }
     tree.children_[parent->second].push_back(tube.id);
   }
@@ -84,7 +85,7 @@ VesselTree VesselTree::Build(std::vector<Tube> tubes, const std::string& source,
       if (++steps > n)
       {
         throw Error(source + ": the parent links of " + TubeLabel(tree.tubes_[t]) +
-          " form a cycle, so the tubes are not a tree");
+                    " form a cycle, so the tubes are not a tree");
       }
     }
   }

@@ -44,8 +44,8 @@ struct TreeValidation
 /// @brief A forest of tubes with parent/child queries and visibility.
 ///
 /// Built once and validated: ids are unique, every parentId names a tube, parent links form no
-/// cycle, radii are positive (unless told otherwise) and parentPoint is within the parent. Tubes keep
-/// the order they were given in; Children() and Subtree() list tubes in that order.
+/// cycle, radii are positive (unless told otherwise) and parentPoint is within the parent. Tubes
+/// keep the order they were given in; Children() and Subtree() list tubes in that order.
 ///
 /// Visibility is per tube. A subtree is shown or hidden by setting every tube in it, so hiding a
 /// subtree and then showing one of its branches shows just that branch, as a user would expect.
@@ -54,8 +54,9 @@ class SEGRC_CORE_EXPORT VesselTree
 public:
   VesselTree() = default;
   /// Validates `tubes`; throws segrc::Error starting with `source` (a file name) when they are bad.
-  static VesselTree Build(std::vector<Tube> tubes, const std::string& source,
-    const TreeValidation& validation = {});
+  static VesselTree Build(std::vector<Tube> tubes,
+                          const std::string& source,
+                          const TreeValidation& validation = {});
 
   const std::vector<Tube>& Tubes() const { return tubes_; }
   bool Empty() const { return tubes_.empty(); }

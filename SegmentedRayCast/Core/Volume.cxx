@@ -42,8 +42,10 @@ const char* ScalarTypeName(ScalarType type)
   }
 }
 
-Volume::Volume(const Grid& grid, ScalarType type, std::shared_ptr<const void> owner,
-  const void* data)
+Volume::Volume(const Grid& grid,
+               ScalarType type,
+               std::shared_ptr<const void> owner,
+               const void* data)
   : grid_(grid)
   , type_(type)
   , owner_(std::move(owner))
@@ -64,7 +66,7 @@ float Volume::Value(int i, int j, int k) const
 
 namespace
 {
-template <typename T>
+template<typename T>
 float Trilinear(const T* p, const glm::ivec3& dims, const glm::dvec3& index)
 {
   // Clamp to the block of voxel centres; then split into a cell corner and weights.
@@ -108,20 +110,20 @@ Volume::Range Volume::ComputeRange() const
     [&](const auto* p)
     {
       ParallelFor(chunks,
-        [&](std::size_t c)
-        {
-          const std::size_t begin = n * c / chunks;
-          const std::size_t end = n * (c + 1) / chunks;
-          float lo = std::numeric_limits<float>::infinity();
-          float hi = -std::numeric_limits<float>::infinity();
-          for (std::size_t v = begin; v < end; ++v)
-          {
-            const auto value = static_cast<float>(p[v]);
-            lo = std::min(lo, value);
-            hi = std::max(hi, value);
-          }
-          partial[c] = { lo, hi };
-        });
+                  [&](std::size_t c)
+                  {
+                    const std::size_t begin = n * c / chunks;
+                    const std::size_t end = n * (c + 1) / chunks;
+                    float lo = std::numeric_limits<float>::infinity();
+                    float hi = -std::numeric_limits<float>::infinity();
+                    for (std::size_t v = begin; v < end; ++v)
+                    {
+                      const auto value = static_cast<float>(p[v]);
+                      lo = std::min(lo, value);
+                      hi = std::max(hi, value);
+                    }
+                    partial[c] = { lo, hi };
+                  });
     });
   Range range = partial[0];
   for (const Range& r : partial)

@@ -29,24 +29,24 @@ enum class ScalarType
 SEGRC_CORE_EXPORT std::size_t BytesPerVoxel(ScalarType type);
 SEGRC_CORE_EXPORT const char* ScalarTypeName(ScalarType type);
 
-template <typename T>
+template<typename T>
 struct ScalarTypeOf;
-template <>
+template<>
 struct ScalarTypeOf<std::uint8_t>
 {
   static constexpr ScalarType value = ScalarType::UInt8;
 };
-template <>
+template<>
 struct ScalarTypeOf<std::int16_t>
 {
   static constexpr ScalarType value = ScalarType::Int16;
 };
-template <>
+template<>
 struct ScalarTypeOf<std::uint16_t>
 {
   static constexpr ScalarType value = ScalarType::UInt16;
 };
-template <>
+template<>
 struct ScalarTypeOf<float>
 {
   static constexpr ScalarType value = ScalarType::Float32;
@@ -68,7 +68,7 @@ public:
   Volume(const Grid& grid, ScalarType type, std::shared_ptr<const void> owner, const void* data);
 
   /// Builds a volume that owns a copy-free moved-in vector.
-  template <typename T>
+  template<typename T>
   static Volume FromVector(const Grid& grid, std::shared_ptr<std::vector<T>> values)
   {
     const void* data = values->data();
@@ -81,7 +81,7 @@ public:
   std::size_t MemoryBytes() const { return grid_.VoxelCount() * BytesPerVoxel(type_); }
 
   /// Typed access; T must match GetScalarType().
-  template <typename T>
+  template<typename T>
   const T* Data() const
   {
     return type_ == ScalarTypeOf<T>::value ? static_cast<const T*>(data_) : nullptr;
@@ -106,7 +106,7 @@ public:
   Range ComputeRange() const;
 
   /// Calls f(const T* data) with the typed pixel pointer.
-  template <typename F>
+  template<typename F>
   decltype(auto) Visit(F&& f) const
   {
     switch (type_)

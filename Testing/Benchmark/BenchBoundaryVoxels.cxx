@@ -28,7 +28,8 @@ void BM_ExtractBoundaryVoxels(benchmark::State& state)
     benchmark::DoNotOptimize(b.indices.data());
   }
   const double voxels = static_cast<double>(labels.GetGrid().VoxelCount());
-  state.counters["voxels_per_s"] = benchmark::Counter(voxels, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["voxels_per_s"] =
+    benchmark::Counter(voxels, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["boundary_voxels"] = static_cast<double>(boundary);
   state.counters["boundary_MiB"] = static_cast<double>(bytes) / (1024.0 * 1024.0);
   state.counters["labels_MiB"] = static_cast<double>(labels.MemoryBytes()) / (1024.0 * 1024.0);

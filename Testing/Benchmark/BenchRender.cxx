@@ -76,7 +76,9 @@ public:
     data_->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
     data_->SetOrigin(g.origin.x, g.origin.y, g.origin.z);
     vtkNew<vtkShortArray> scalars;
-    scalars->SetArray(const_cast<std::int16_t*>(image.Data<std::int16_t>()), static_cast<vtkIdType>(g.VoxelCount()), 1);
+    scalars->SetArray(const_cast<std::int16_t*>(image.Data<std::int16_t>()),
+                      static_cast<vtkIdType>(g.VoxelCount()),
+                      1);
     data_->GetPointData()->SetScalars(scalars);
     mapper_->SetInputData(data_);
     mapper_->SetBlendModeToMaximumIntensity();
@@ -207,14 +209,28 @@ int main(int argc, char** argv)
   scene.SetLabels(phantom.labels, ExtractBoundaryVoxels(phantom.labels));
   scene.SetTubes(phantom.tubes);
   const double step = DefaultSampleStep(phantom.image);
-  std::printf("phantom %dx%dx%d, int16, %.1f MiB; %zu boundary voxels, %zu tube points; sample step %.3f mm\n",
-    dims.x, dims.y, dims.z, static_cast<double>(phantom.image.MemoryBytes()) / 1048576.0, scene.Boundary().indices.size(),
-    phantom.tubes.PointCount(), step);
+  std::printf("phantom %dx%dx%d, int16, %.1f MiB; %zu boundary voxels, %zu tube points; sample "
+              "step %.3f mm\n",
+              dims.x,
+              dims.y,
+              dims.z,
+              static_cast<double>(phantom.image.MemoryBytes()) / 1048576.0,
+              scene.Boundary().indices.size(),
+              phantom.tubes.PointCount(),
+              step);
 
   VtkBlockMip vtk(phantom.image, step);
   std::map<std::string, std::vector<double>> ratios;
-  std::printf("\n%-44s %9s %9s %12s %9s %8s %9s\n", "case", "ms/frame", "spheres", "Msamples/s", "vtk ms", "ratio", "buf MiB");
-  const std::vector<int> sizes = options.quick ? std::vector<int>{ 512 } : std::vector<int>{ 512, 1024 };
+  std::printf("\n%-44s %9s %9s %12s %9s %8s %9s\n",
+              "case",
+              "ms/frame",
+              "spheres",
+              "Msamples/s",
+              "vtk ms",
+              "ratio",
+              "buf MiB");
+  const std::vector<int> sizes =
+    options.quick ? std::vector<int>{ 512 } : std::vector<int>{ 512, 1024 };
   for (const int size : sizes)
   {
     const Camera camera = StandardView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 });
@@ -231,14 +247,20 @@ int main(int argc, char** argv)
           s.tubeFactor = dilated ? 2.0 : 1.0;
           SetKinds(scene, kind == 0, kind == 1);
           const Result r = Time(scene, s, options.frames);
-          const std::string name = std::string(mode == RenderMode::Deep ? "deep" : "superficial") + " " +
-            (kind == 0 ? "labels" : "tubes") + (dilated ? (kind == 0 ? " +3mm" : " x2") : "") + " " +
-            std::to_string(size) + "^2";
+          const std::string name = std::string(mode == RenderMode::Deep ? "deep" : "superficial") +
+                                   " " + (kind == 0 ? "labels" : "tubes") +
+                                   (dilated ? (kind == 0 ? " +3mm" : " x2") : "") + " " +
+                                   std::to_string(size) + "^2";
           const double ratio = vtkMs / r.ms;
           ratios[mode == RenderMode::Deep ? "deep" : "superficial"].push_back(ratio);
-          std::printf("%-44s %9.2f %9zu %12.1f %9.1f %8.1f %9.1f\n", name.c_str(), r.ms, r.frame.stats.spheres,
-            static_cast<double>(r.frame.stats.samples) / (r.ms * 1000.0), vtkMs, ratio,
-            static_cast<double>(r.frame.stats.bufferBytes) / 1048576.0);
+          std::printf("%-44s %9.2f %9zu %12.1f %9.1f %8.1f %9.1f\n",
+                      name.c_str(),
+                      r.ms,
+                      r.frame.stats.spheres,
+                      static_cast<double>(r.frame.stats.samples) / (r.ms * 1000.0),
+                      vtkMs,
+                      ratio,
+                      static_cast<double>(r.frame.stats.bufferBytes) / 1048576.0);
         }
   }
 
@@ -250,8 +272,13 @@ int main(int argc, char** argv)
     RenderSettings s;
     s.camera = StandardView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 });
     const Result r = Time(scene, s, options.frames);
-    std::printf("  %4d^2: %8.2f ms (gather %.2f, z-buffer %.2f, cast %.2f), %zu marked pixels\n", size, r.ms,
-      r.frame.stats.gatherMs, r.frame.stats.rasterMs, r.frame.stats.castMs, r.frame.stats.markedPixels);
+    std::printf("  %4d^2: %8.2f ms (gather %.2f, z-buffer %.2f, cast %.2f), %zu marked pixels\n",
+                size,
+                r.ms,
+                r.frame.stats.gatherMs,
+                r.frame.stats.rasterMs,
+                r.frame.stats.castMs,
+                r.frame.stats.markedPixels);
   }
   for (const double dilation : { 0.0, 1.5, 3.0, 6.0 })
   {
@@ -260,8 +287,11 @@ int main(int argc, char** argv)
     s.mode = RenderMode::Superficial;
     s.labelMarginMm = dilation;
     const Result r = Time(scene, s, options.frames);
-    std::printf("  superficial, margin %.1f mm: %8.2f ms, %zu spheres, %zu marked pixels\n", dilation, r.ms,
-      r.frame.stats.spheres, r.frame.stats.markedPixels);
+    std::printf("  superficial, margin %.1f mm: %8.2f ms, %zu spheres, %zu marked pixels\n",
+                dilation,
+                r.ms,
+                r.frame.stats.spheres,
+                r.frame.stats.markedPixels);
   }
 
   // The real UNC vessel networks over a grey volume made from their own vessel masks.
@@ -278,7 +308,8 @@ int main(int argc, char** argv)
       const Study study = LoadStudy(files);
       const Grid& g = study.image.GetGrid();
       auto grey = std::make_shared<std::vector<std::int16_t>>(g.VoxelCount());
-      study.image.Visit([&](const auto* mask)
+      study.image.Visit(
+        [&](const auto* mask)
         {
           for (std::size_t v = 0; v < grey->size(); ++v)
             (*grey)[v] = static_cast<std::int16_t>(mask[v] > 0 ? 700 : 60);
@@ -295,11 +326,18 @@ int main(int argc, char** argv)
         s.camera = camera;
         s.mode = mode;
         const Result r = Time(uncScene, s, options.frames);
-        std::printf("  %s %-12s %8.2f ms, %zu spheres, vtk %.1f ms, ratio %.1f\n", id,
-          mode == RenderMode::Deep ? "deep" : "superficial", r.ms, r.frame.stats.spheres, vtkMs, vtkMs / r.ms);
+        std::printf("  %s %-12s %8.2f ms, %zu spheres, vtk %.1f ms, ratio %.1f\n",
+                    id,
+                    mode == RenderMode::Deep ? "deep" : "superficial",
+                    r.ms,
+                    r.frame.stats.spheres,
+                    vtkMs,
+                    vtkMs / r.ms);
       }
     }
   }
-  std::printf("\nratio_vs_vtk superficial=%.1f deep=%.1f\n", GeometricMean(ratios["superficial"]), GeometricMean(ratios["deep"]));
+  std::printf("\nratio_vs_vtk superficial=%.1f deep=%.1f\n",
+              GeometricMean(ratios["superficial"]),
+              GeometricMean(ratios["deep"]));
   return 0;
 }

@@ -46,13 +46,16 @@ std::vector<RefSphere> Spheres(const Scene& scene, const LabelMap& labels, const
 {
   std::vector<RefSphere> out;
   const Grid& g = labels.Empty() ? scene.Image().GetGrid() : labels.GetGrid();
-  const double voxelRadius = 0.5 * std::sqrt(g.spacing.x * g.spacing.x + g.spacing.y * g.spacing.y + g.spacing.z * g.spacing.z);
+  const double voxelRadius = 0.5 * std::sqrt(g.spacing.x * g.spacing.x + g.spacing.y * g.spacing.y +
+                                             g.spacing.z * g.spacing.z);
   for (std::size_t o = 0; o < scene.Objects().size(); ++o)
   {
     const SceneObject& obj = scene.Objects()[o];
     if (!obj.visible)
       continue;
-    const double dilation = obj.dilation >= 0.0 ? obj.dilation : (obj.kind == ObjectKind::Label ? s.labelMarginMm : s.tubeFactor);
+    const double dilation = obj.dilation >= 0.0
+                              ? obj.dilation
+                              : (obj.kind == ObjectKind::Label ? s.labelMarginMm : s.tubeFactor);
     if (obj.kind == ObjectKind::Label)
     {
       for (int k = 0; k < g.dims.z; ++k)
@@ -61,13 +64,18 @@ std::vector<RefSphere> Spheres(const Scene& scene, const LabelMap& labels, const
           {
             if (labels.At(i, j, k) != obj.label)
               continue;
-            const bool face = i == 0 || j == 0 || k == 0 || i == g.dims.x - 1 || j == g.dims.y - 1 || k == g.dims.z - 1;
-            const bool boundary = face || labels.At(i - 1, j, k) != obj.label || labels.At(i + 1, j, k) != obj.label ||
+            const bool face = i == 0 || j == 0 || k == 0 || i == g.dims.x - 1 ||
+                              j == g.dims.y - 1 || k == g.dims.z - 1;
+            const bool boundary =
+              face || labels.At(i - 1, j, k) != obj.label || labels.At(i + 1, j, k) != obj.label ||
               labels.At(i, j - 1, k) != obj.label || labels.At(i, j + 1, k) != obj.label ||
               labels.At(i, j, k - 1) != obj.label || labels.At(i, j, k + 1) != obj.label;
             if (boundary && voxelRadius + dilation > 0)
-              out.push_back({ g.WorldFromIndex({ i, j, k }), voxelRadius + dilation, static_cast<int>(o),
-                static_cast<std::uint32_t>(g.LinearIndex(i, j, k)), false });
+              out.push_back({ g.WorldFromIndex({ i, j, k }),
+                              voxelRadius + dilation,
+                              static_cast<int>(o),
+                              static_cast<std::uint32_t>(g.LinearIndex(i, j, k)),
+                              false });
           }
     }
     else
@@ -77,8 +85,11 @@ std::vector<RefSphere> Spheres(const Scene& scene, const LabelMap& labels, const
       const Tube& t = *scene.Tubes().FindTube(obj.tubeId);
       for (std::size_t p = 0; p < t.points.size(); ++p)
         if (t.points[p].radiusInMm * dilation > 0)
-          out.push_back({ t.points[p].positionInWorld, t.points[p].radiusInMm * dilation, static_cast<int>(o),
-            static_cast<std::uint32_t>(p), true });
+          out.push_back({ t.points[p].positionInWorld,
+                          t.points[p].radiusInMm * dilation,
+                          static_cast<int>(o),
+                          static_cast<std::uint32_t>(p),
+                          true });
     }
   }
   return out;
@@ -107,7 +118,13 @@ bool BlockSpan(const Grid& g, const RefRay& ray, double& lo, double& hi)
 }
 
 // Samples at t = k * step inside [lo, hi].
-void Sample(const Volume& image, const RefRay& ray, double lo, double hi, double step, bool maximum, ReferencePixel& px)
+void Sample(const Volume& image,
+            const RefRay& ray,
+            double lo,
+            double hi,
+            double step,
+            bool maximum,
+            ReferencePixel& px)
 {
   double best = maximum ? -1e300 : 1e300;
   for (double k = std::ceil(lo / step); k * step <= hi; k += 1.0)
@@ -120,11 +137,14 @@ void Sample(const Volume& image, const RefRay& ray, double lo, double hi, double
 }
 } // namespace
 
-std::vector<ReferencePixel> ReferenceRender(const Scene& scene, const LabelMap& labels, const RenderSettings& s)
+std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
+                                            const LabelMap& labels,
+                                            const RenderSettings& s)
 {
   const Camera& c = s.camera;
   const std::vector<RefSphere> spheres = Spheres(scene, labels, s);
-  const double step = s.sampleStepMm > 0 ? s.sampleStepMm : 0.5 * scene.Image().GetGrid().SmallestSpacing();
+  const double step =
+    s.sampleStepMm > 0 ? s.sampleStepMm : 0.5 * scene.Image().GetGrid().SmallestSpacing();
   const glm::dvec3 f = glm::normalize(c.focalPoint - c.position);
   std::vector<ReferencePixel> out(static_cast<std::size_t>(c.width * c.height));
   for (int y = 0; y < c.height; ++y)
@@ -154,7 +174,9 @@ std::vector<ReferencePixel> ReferenceRender(const Scene& scene, const LabelMap& 
         double lo, hi;
         if (!span(sp, lo, hi))
           continue;
-        const bool better = lo < front || (lo == front && (sp.object < px.object || (sp.object == px.object && sp.point < px.point)));
+        const bool better =
+          lo < front || (lo == front && (sp.object < px.object ||
+                                         (sp.object == px.object && sp.point < px.point)));
         if (px.object < 0 || better)
         {
           front = lo;
@@ -175,7 +197,8 @@ std::vector<ReferencePixel> ReferenceRender(const Scene& scene, const LabelMap& 
       px.depth = front * cosine;
       double lo = front, hi = back;
       if (BlockSpan(scene.Image().GetGrid(), ray, lo, hi))
-        Sample(scene.Image(), ray, lo, hi, step, s.compositing != Compositing::MinimumIntensity, px);
+        Sample(
+          scene.Image(), ray, lo, hi, step, s.compositing != Compositing::MinimumIntensity, px);
     }
   return out;
 }

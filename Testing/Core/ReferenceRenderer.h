@@ -22,7 +22,9 @@ struct ReferencePixel
 
 /// MIP/MinIP only. The reference finds each object's spheres itself: boundary voxels straight
 /// from the label map by the paper's definition, tube points from the tree.
-std::vector<ReferencePixel> ReferenceRender(const Scene& scene, const LabelMap& labels, const RenderSettings& settings);
+std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
+                                            const LabelMap& labels,
+                                            const RenderSettings& settings);
 
 /// MIP through the whole image block, every pixel whose ray meets it.
 std::vector<double> ReferenceBlockMip(const Volume& image, const RenderSettings& settings);

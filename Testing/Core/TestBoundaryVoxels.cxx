@@ -24,7 +24,8 @@ std::map<std::uint16_t, std::vector<std::uint32_t>> BruteForce(const LabelMap& l
 {
   std::map<std::uint16_t, std::vector<std::uint32_t>> result;
   const Grid& g = labels.GetGrid();
-  const glm::ivec3 offsets[6] = { { 1, 0, 0 }, { -1, 0, 0 }, { 0, 1, 0 }, { 0, -1, 0 }, { 0, 0, 1 }, { 0, 0, -1 } };
+  const glm::ivec3 offsets[6] = { { 1, 0, 0 },  { -1, 0, 0 }, { 0, 1, 0 },
+                                  { 0, -1, 0 }, { 0, 0, 1 },  { 0, 0, -1 } };
   for (int k = 0; k < g.dims.z; ++k)
     for (int j = 0; j < g.dims.y; ++j)
       for (int i = 0; i < g.dims.x; ++i)
@@ -88,7 +89,7 @@ void ExpectMatchesBruteForce(const LabelMap& labels, const BoundaryVoxels& extra
     const auto it = expected.find(object.label);
     ASSERT_NE(it, expected.end()) << "label " << object.label;
     const std::vector<std::uint32_t> got(extracted.indices.begin() + object.first,
-      extracted.indices.begin() + object.first + object.count);
+                                         extracted.indices.begin() + object.first + object.count);
     EXPECT_EQ(got, it->second) << "label " << object.label;
     total += object.count;
   }
@@ -100,7 +101,9 @@ TEST(BoundaryVoxels, MatchesBruteForceOnRandomLabelMaps)
 {
   for (unsigned seed = 1; seed <= 12; ++seed)
   {
-    const glm::ivec3 dims(7 + static_cast<int>(seed % 5) * 3, 9 + static_cast<int>(seed % 3) * 4, 5 + static_cast<int>(seed % 4) * 3);
+    const glm::ivec3 dims(7 + static_cast<int>(seed % 5) * 3,
+                          9 + static_cast<int>(seed % 3) * 4,
+                          5 + static_cast<int>(seed % 4) * 3);
     const LabelMap labels = RandomLabels(seed, dims);
     SCOPED_TRACE(seed);
     ExpectMatchesBruteForce(labels, segrc::ExtractBoundaryVoxels(labels));
@@ -182,7 +185,8 @@ TEST(BoundaryVoxels, EmptyLabelMapHasNoObjects)
 {
   Grid g;
   g.dims = { 4, 4, 4 };
-  LabelMap labels = LabelMap::FromVector(g, std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 0));
+  LabelMap labels =
+    LabelMap::FromVector(g, std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 0));
   labels.DiscoverObjects();
   const BoundaryVoxels b = segrc::ExtractBoundaryVoxels(labels);
   EXPECT_TRUE(b.objects.empty());

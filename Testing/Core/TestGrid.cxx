@@ -18,8 +18,8 @@ Grid ObliqueGrid()
   g.spacing = { 0.5, 0.75, 2.0 };
   g.origin = { -10.0, 4.0, 7.5 };
   // 30 degrees about z, then 10 about x: a proper rotation.
-  const glm::dmat4 r = glm::rotate(glm::rotate(glm::dmat4(1.0), glm::radians(30.0), { 0, 0, 1 }),
-    glm::radians(10.0), { 1, 0, 0 });
+  const glm::dmat4 r = glm::rotate(
+    glm::rotate(glm::dmat4(1.0), glm::radians(30.0), { 0, 0, 1 }), glm::radians(10.0), { 1, 0, 0 });
   g.direction = glm::dmat3(r);
   return g;
 }
@@ -45,7 +45,8 @@ TEST(Grid, WorldFromIndexFollowsItkConvention)
 TEST(Grid, IndexFromWorldInvertsWorldFromIndex)
 {
   const Grid g = ObliqueGrid();
-  for (const glm::dvec3 index : { glm::dvec3(0, 0, 0), glm::dvec3(9, 19, 4), glm::dvec3(3.25, -1.5, 2.75) })
+  for (const glm::dvec3 index :
+       { glm::dvec3(0, 0, 0), glm::dvec3(9, 19, 4), glm::dvec3(3.25, -1.5, 2.75) })
   {
     const glm::dvec3 back = g.IndexFromWorld(g.WorldFromIndex(index));
     for (int a = 0; a < 3; ++a)

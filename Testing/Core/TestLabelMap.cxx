@@ -46,5 +46,6 @@ TEST(LabelMap, RejectsWrongSize)
 {
   Grid g;
   g.dims = { 4, 4, 2 };
-  EXPECT_THROW(LabelMap::FromVector(g, std::make_shared<std::vector<std::uint16_t>>(5)), segrc::Error);
+  EXPECT_THROW(LabelMap::FromVector(g, std::make_shared<std::vector<std::uint16_t>>(5)),
+               segrc::Error);
 }

@@ -40,7 +40,10 @@ void ShowOnly(Scene& scene, std::initializer_list<int> objects)
 }
 
 // Parallel view of `centre` from `from` (a unit direction), 0.4 mm pixels.
-Camera View(const glm::dvec3& centre, const glm::dvec3& from, const glm::dvec3& up, double halfHeight = 40.0)
+Camera View(const glm::dvec3& centre,
+            const glm::dvec3& from,
+            const glm::dvec3& up,
+            double halfHeight = 40.0)
 {
   Camera c;
   c.parallel = true;
@@ -97,7 +100,8 @@ TEST(PaperCases, DilatingTheOrganRevealsTheMissedVessel)
   PhantomScene& s = Shared();
   const auto& l = s.phantom.layout;
   ShowOnly(s.scene, { s.scene.FindLabelObject(1) });
-  const glm::dvec3 vessel = l.organCentre - glm::dvec3(l.organSemiAxes.x + l.missedVesselGap + l.missedVesselRadius, 0, 0);
+  const glm::dvec3 vessel =
+    l.organCentre - glm::dvec3(l.organSemiAxes.x + l.missedVesselGap + l.missedVesselRadius, 0, 0);
   RenderSettings settings;
   settings.mode = RenderMode::Deep;
   settings.camera = View(l.organCentre, { 0, -1, 0 }, { 0, 0, 1 }, 50.0); // look along +y

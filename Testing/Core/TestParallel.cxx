@@ -36,13 +36,13 @@ TEST(Parallel, RethrowsOnTheCaller)
   segrc::SetThreadCount(3);
   std::atomic<int> ran{ 0 };
   EXPECT_THROW(segrc::ParallelFor(30,
-                 [&](std::size_t i)
-                 {
-                   ++ran;
-                   if (i == 17)
-                     throw std::runtime_error("boom");
-                 }),
-    std::runtime_error);
+                                  [&](std::size_t i)
+                                  {
+                                    ++ran;
+                                    if (i == 17)
+                                      throw std::runtime_error("boom");
+                                  }),
+               std::runtime_error);
   EXPECT_GE(ran.load(), 1);
 }
 

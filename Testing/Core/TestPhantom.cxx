@@ -94,8 +94,10 @@ TEST(Phantom, VesselTreeHasBranchesAndParentLinks)
   const segrc::Tube* trunk = p.tubes.FindTube(segrc::PhantomTube::Trunk);
   ASSERT_TRUE(left && trunk);
   // A child starts where it attaches to its parent.
-  EXPECT_LT(glm::distance(left->points.front().positionInWorld,
-              trunk->points[static_cast<std::size_t>(left->parentPoint)].positionInWorld), 1e-9);
+  EXPECT_LT(
+    glm::distance(left->points.front().positionInWorld,
+                  trunk->points[static_cast<std::size_t>(left->parentPoint)].positionInWorld),
+    1e-9);
   // Vessels are bright along their centreline (TOF MRA).
   const auto& mid = trunk->points[trunk->points.size() / 2].positionInWorld;
   EXPECT_GT(MeanAt(p, mid), 500.0);
@@ -109,7 +111,8 @@ TEST(Phantom, TortuousBranchCoils)
   double path = 0;
   for (std::size_t i = 1; i < t->points.size(); ++i)
     path += glm::distance(t->points[i - 1].positionInWorld, t->points[i].positionInWorld);
-  const double chord = glm::distance(t->points.front().positionInWorld, t->points.back().positionInWorld);
+  const double chord =
+    glm::distance(t->points.front().positionInWorld, t->points.back().positionInWorld);
   EXPECT_GT(path / chord, 1.5);
 }
 
@@ -146,7 +149,8 @@ TEST(Phantom, TumourTailIsOneVoxelThick)
   const glm::dvec3 onTail = l.tumourCentre + glm::dvec3(l.tumourRadius + 0.5 * l.tailLength, 0, 0);
   const glm::ivec3 c = NearestIndex(p, onTail);
   EXPECT_EQ(p.labels.At(c.x, c.y, c.z), 3);
-  for (const glm::ivec3 o : { glm::ivec3(0, 1, 0), glm::ivec3(0, -1, 0), glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1) })
+  for (const glm::ivec3 o :
+       { glm::ivec3(0, 1, 0), glm::ivec3(0, -1, 0), glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1) })
     EXPECT_EQ(p.labels.At(c.x + o.x, c.y + o.y, c.z + o.z), 0);
   EXPECT_GT(p.image.Value(c.x, c.y, c.z), l.tumour - 80);
   // Every tail voxel is a boundary voxel of the tumour.
@@ -155,19 +159,21 @@ TEST(Phantom, TumourTailIsOneVoxelThick)
   const segrc::BoundaryObject* tumour = b.FindObject(3);
   ASSERT_NE(tumour, nullptr);
   const auto v = static_cast<std::uint32_t>(p.labels.GetGrid().LinearIndex(c.x, c.y, c.z));
-  EXPECT_TRUE(std::binary_search(b.indices.begin() + tumour->first, b.indices.begin() + tumour->first + tumour->count, v));
+  EXPECT_TRUE(std::binary_search(
+    b.indices.begin() + tumour->first, b.indices.begin() + tumour->first + tumour->count, v));
 }
 
 TEST(Phantom, MissedVesselIsBesideTheOrganInNoLabel)
 {
   const Phantom& p = Standard();
   const auto& l = p.layout;
-  const glm::dvec3 vessel = l.organCentre -
-    glm::dvec3(l.organSemiAxes.x + l.missedVesselGap + l.missedVesselRadius, 0, 0);
+  const glm::dvec3 vessel =
+    l.organCentre - glm::dvec3(l.organSemiAxes.x + l.missedVesselGap + l.missedVesselRadius, 0, 0);
   EXPECT_EQ(LabelAt(p, vessel), 0);
   EXPECT_GT(MeanAt(p, vessel), 450.0);
   // Between the organ and the vessel there is background.
-  const glm::dvec3 gap = l.organCentre - glm::dvec3(l.organSemiAxes.x + 0.5 * l.missedVesselGap, 0, 0);
+  const glm::dvec3 gap =
+    l.organCentre - glm::dvec3(l.organSemiAxes.x + 0.5 * l.missedVesselGap, 0, 0);
   EXPECT_LT(MeanAt(p, gap), l.parenchyma);
   // It is in no tube either.
   for (const segrc::Tube& t : p.tubes.Tubes())

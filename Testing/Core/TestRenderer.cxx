@@ -36,7 +36,8 @@ RandomScene MakeRandomScene(unsigned seed)
   g.dims = { 22, 18, 14 };
   g.spacing = { 1.0, 1.25, 0.8 };
   g.origin = { -10.0, -11.0, -5.0 };
-  g.direction = glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(25.0), glm::dvec3(0.2, 0.3, 1.0)));
+  g.direction =
+    glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(25.0), glm::dvec3(0.2, 0.3, 1.0)));
   auto values = std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount());
   for (auto& v : *values)
     v = static_cast<std::uint16_t>(unit(rng) * 1000.0);
@@ -61,7 +62,8 @@ RandomScene MakeRandomScene(unsigned seed)
     tubes[static_cast<std::size_t>(t)].parentId = t == 0 ? -1 : 1;
     tubes[static_cast<std::size_t>(t)].parentPoint = t == 0 ? -1 : 5;
     glm::dvec3 p = g.WorldFromIndex({ 2 + unit(rng) * 6, 2 + unit(rng) * 6, 2 + unit(rng) * 4 });
-    const glm::dvec3 heading = glm::normalize(glm::dvec3(unit(rng) - 0.3, unit(rng) - 0.3, unit(rng) - 0.5));
+    const glm::dvec3 heading =
+      glm::normalize(glm::dvec3(unit(rng) - 0.3, unit(rng) - 0.3, unit(rng) - 0.5));
     for (int k = 0; k < 12; ++k)
     {
       tubes[static_cast<std::size_t>(t)].points.push_back({ p, 0.6 + unit(rng) * 1.2 });
@@ -105,10 +107,12 @@ void ExpectMatchesReference(const RandomScene& s, const RenderSettings& settings
         continue;
       ++covered;
       EXPECT_EQ(frame.point[p], r.point) << "pixel " << x << "," << y;
-      EXPECT_NEAR(frame.depth[p], r.depth, 1e-4 * std::max(1.0, r.depth)) << "pixel " << x << "," << y;
+      EXPECT_NEAR(frame.depth[p], r.depth, 1e-4 * std::max(1.0, r.depth))
+        << "pixel " << x << "," << y;
       // The renderer interpolates in float from index-space steps, the reference in double from
       // world positions: 1e-3 relative covers float rounding of 0..1000 data.
-      EXPECT_NEAR(frame.value[p], r.value, 1e-3 * std::max(1.0, std::abs(r.value))) << "pixel " << x << "," << y;
+      EXPECT_NEAR(frame.value[p], r.value, 1e-3 * std::max(1.0, std::abs(r.value)))
+        << "pixel " << x << "," << y;
     }
   EXPECT_GT(covered, 20u);
 }
@@ -123,14 +127,16 @@ TEST(Renderer, MatchesBruteForceReference)
     for (const bool parallel : { false, true })
       for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
       {
-        SCOPED_TRACE(testing::Message() << "seed " << seed << (parallel ? " parallel" : " perspective")
-                                        << (mode == RenderMode::Deep ? " deep" : " superficial"));
+        SCOPED_TRACE(testing::Message()
+                     << "seed " << seed << (parallel ? " parallel" : " perspective")
+                     << (mode == RenderMode::Deep ? " deep" : " superficial"));
         RenderSettings settings;
         settings.camera = RandomCamera(rng, parallel);
         settings.mode = mode;
         settings.labelMarginMm = seed % 2 ? 0.0 : 1.5;
         settings.tubeFactor = seed % 3 ? 1.0 : 1.6;
-        settings.compositing = seed == 4 ? Compositing::MinimumIntensity : Compositing::MaximumIntensity;
+        settings.compositing =
+          seed == 4 ? Compositing::MinimumIntensity : Compositing::MaximumIntensity;
         ExpectMatchesReference(s, settings);
       }
   }
@@ -142,8 +148,8 @@ TEST(Renderer, HiddenObjectsAndSubtreesCastNoRay)
   std::mt19937 rng(5);
   RenderSettings settings;
   settings.camera = RandomCamera(rng, false);
-  s.scene.Object(1).visible = false;                    // a label object
-  s.scene.Tubes().SetSubtreeVisible(1, false);          // both tubes
+  s.scene.Object(1).visible = false;           // a label object
+  s.scene.Tubes().SetSubtreeVisible(1, false); // both tubes
   const Frame frame = Render(s.scene, settings);
   for (const std::int32_t o : frame.object)
   {
@@ -158,7 +164,8 @@ TEST(Renderer, HiddenObjectsAndSubtreesCastNoRay)
   const Frame again = Render(s.scene, settings);
   const int child = s.scene.FindTubeObject(2);
   EXPECT_NE(std::find(again.object.begin(), again.object.end(), child), again.object.end());
-  EXPECT_EQ(std::find(again.object.begin(), again.object.end(), s.scene.FindTubeObject(1)), again.object.end());
+  EXPECT_EQ(std::find(again.object.begin(), again.object.end(), s.scene.FindTubeObject(1)),
+            again.object.end());
 }
 
 TEST(Renderer, OneSphereHasTheKnownDiscAndDepth)
@@ -213,7 +220,8 @@ TEST(Renderer, LabelCoveringTheVolumeIsAPlainBlockMip)
   auto values = std::make_shared<std::vector<float>>(g.VoxelCount());
   for (auto& v : *values)
     v = static_cast<float>(unit(rng) * 100.0);
-  LabelMap labels = LabelMap::FromVector(g, std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 1));
+  LabelMap labels =
+    LabelMap::FromVector(g, std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 1));
   labels.DiscoverObjects();
   Scene scene(Volume::FromVector(g, values));
   scene.SetLabels(labels, ExtractBoundaryVoxels(labels));
@@ -279,8 +287,10 @@ TEST(Renderer, PickingReturnsTheNearestObject)
       EXPECT_EQ(pick.point, r.point);
       EXPECT_NEAR(settings.camera.ViewDepth(pick.world), r.depth, 1e-3);
       // The picked world point lies on the surface of the picked sphere.
-      const Sphere sphere = s.scene.PointSphere(static_cast<std::uint32_t>(pick.object), pick.point);
-      const bool tube = s.scene.Object(static_cast<std::size_t>(pick.object)).kind == ObjectKind::Tube;
+      const Sphere sphere =
+        s.scene.PointSphere(static_cast<std::uint32_t>(pick.object), pick.point);
+      const bool tube =
+        s.scene.Object(static_cast<std::size_t>(pick.object)).kind == ObjectKind::Tube;
       if (!tube)
       {
         EXPECT_NEAR(glm::distance(pick.world, sphere.center), sphere.radius, 1e-3);
@@ -305,8 +315,10 @@ TEST(Renderer, BitIdenticalOnAnyThreadCount)
   {
     SetThreadCount(threads);
     const Frame many = Render(s.scene, settings);
-    EXPECT_EQ(0, std::memcmp(one.rgba.data(), many.rgba.data(), one.rgba.size() * sizeof(glm::vec4)));
-    EXPECT_EQ(0, std::memcmp(one.depth.data(), many.depth.data(), one.depth.size() * sizeof(float)));
+    EXPECT_EQ(0,
+              std::memcmp(one.rgba.data(), many.rgba.data(), one.rgba.size() * sizeof(glm::vec4)));
+    EXPECT_EQ(0,
+              std::memcmp(one.depth.data(), many.depth.data(), one.depth.size() * sizeof(float)));
     EXPECT_EQ(one.object, many.object);
   }
   SetThreadCount(saved);
@@ -323,11 +335,13 @@ TEST(Renderer, AlphaCompositingSeesInsideBrightParenchyma)
     for (int j = 6; j < 10; ++j)
       for (int i = 6; i < 10; ++i)
         (*values)[g.LinearIndex(i, j, k)] = 100;
-  LabelMap labels = LabelMap::FromVector(g, std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 1));
+  LabelMap labels =
+    LabelMap::FromVector(g, std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 1));
   labels.DiscoverObjects();
   Scene scene(Volume::FromVector(g, values));
   scene.SetLabels(labels, ExtractBoundaryVoxels(labels));
-  scene.Object(0).transfer = TransferFunction({ { 100, { 1, 0, 0, 0.8f } }, { 500, { 1, 1, 1, 0.01f } } });
+  scene.Object(0).transfer =
+    TransferFunction({ { 100, { 1, 0, 0, 0.8f } }, { 500, { 1, 1, 1, 0.01f } } });
   RenderSettings s;
   s.camera.parallel = true;
   s.camera.parallelScale = 10;
@@ -343,8 +357,8 @@ TEST(Renderer, AlphaCompositingSeesInsideBrightParenchyma)
   const std::size_t edge = mip.Index(20, 12); // over the slab, away from the core
   EXPECT_FLOAT_EQ(mip.value[centre], 500.0f); // MIP cannot see the core
   EXPECT_GT(alpha.rgba[centre].a, 0.5f);
-  EXPECT_LT(alpha.rgba[centre].b, 0.5f);      // red core shows through
-  EXPECT_GT(alpha.rgba[edge].b, 0.9f);        // white slab elsewhere
+  EXPECT_LT(alpha.rgba[centre].b, 0.5f); // red core shows through
+  EXPECT_GT(alpha.rgba[edge].b, 0.9f);   // white slab elsewhere
   EXPECT_LT(alpha.rgba[edge].a, alpha.rgba[centre].a);
 }
 

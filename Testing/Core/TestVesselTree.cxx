@@ -27,7 +27,8 @@ Tube T(int id, int parent, int parentPoint = -1, double radius = 1.0)
 // 1 -> {2, 3}, 2 -> {4, 5}, 5 -> {6}; 10 -> {11}
 std::vector<Tube> Forest()
 {
-  return { T(1, -1), T(2, 1, 3), T(3, 1, 3), T(4, 2, 0), T(5, 2, 1), T(6, 5, 2), T(10, -1), T(11, 10) };
+  return { T(1, -1),   T(2, 1, 3), T(3, 1, 3), T(4, 2, 0),
+           T(5, 2, 1), T(6, 5, 2), T(10, -1),  T(11, 10) };
 }
 
 std::string BuildError(std::vector<Tube> tubes)

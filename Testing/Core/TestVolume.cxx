@@ -27,7 +27,7 @@ double Linear(double i, double j, double k)
   return 3.0 * i - 2.0 * j + 5.0 * k + 100.0;
 }
 
-template <typename T>
+template<typename T>
 Volume LinearVolume()
 {
   const Grid g = SmallGrid();
@@ -67,7 +67,10 @@ TEST(Volume, SharesPixelsWithoutCopy)
 TEST(Volume, TrilinearReproducesLinearFunctions)
 {
   const Volume v = LinearVolume<float>();
-  for (const glm::dvec3 p : { glm::dvec3(0, 0, 0), glm::dvec3(1.5, 0.5, 2.5), glm::dvec3(2.25, 1.75, 3.125), glm::dvec3(3, 2, 4) })
+  for (const glm::dvec3 p : { glm::dvec3(0, 0, 0),
+                              glm::dvec3(1.5, 0.5, 2.5),
+                              glm::dvec3(2.25, 1.75, 3.125),
+                              glm::dvec3(3, 2, 4) })
   {
     EXPECT_NEAR(v.SampleAtIndex(p), Linear(p.x, p.y, p.z), 1e-4) << p.x << " " << p.y << " " << p.z;
   }

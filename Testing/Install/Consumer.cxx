@@ -16,8 +16,10 @@ int main(int argc, char** argv)
   const segrc::StudyFiles files = segrc::WritePhantom(phantom, argv[1]);
   const segrc::Study study = segrc::LoadStudy(files);
   const segrc::BoundaryVoxels boundary = segrc::ExtractBoundaryVoxels(study.labels);
-  const bool ok = study.labels.Objects().size() == 3 && study.tubes.Tubes().size() == 7 && !boundary.indices.empty();
-  std::cout << "consumer: " << study.labels.Objects().size() << " objects, " << study.tubes.Tubes().size()
-            << " tubes, " << boundary.indices.size() << " boundary voxels: " << (ok ? "ok" : "WRONG") << "\n";
+  const bool ok = study.labels.Objects().size() == 3 && study.tubes.Tubes().size() == 7 &&
+                  !boundary.indices.empty();
+  std::cout << "consumer: " << study.labels.Objects().size() << " objects, "
+            << study.tubes.Tubes().size() << " tubes, " << boundary.indices.size()
+            << " boundary voxels: " << (ok ? "ok" : "WRONG") << "\n";
   return ok ? 0 : 1;
 }

@@ -107,6 +107,8 @@ TEST(CenterlineIO, BadFiles)
   const std::string dir = test::ScratchDir("centerlines-bad");
   const std::string notXml = test::WriteText(dir + "/bad.vtp", "<VTKFile type=\"PolyData\"><oops");
   EXPECT_NE(test::ErrorOf([&] { ReadTubeTree(notXml); }).find(notXml), std::string::npos);
-  const std::string notLegacy = test::WriteText(dir + "/bad.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET STRUCTURED_POINTS\n");
-  EXPECT_NE(test::ErrorOf([&] { ReadTubeTree(notLegacy); }).find("not a VTK legacy PolyData"), std::string::npos);
+  const std::string notLegacy = test::WriteText(
+    dir + "/bad.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET STRUCTURED_POINTS\n");
+  EXPECT_NE(test::ErrorOf([&] { ReadTubeTree(notLegacy); }).find("not a VTK legacy PolyData"),
+            std::string::npos);
 }

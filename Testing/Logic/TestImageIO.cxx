@@ -28,11 +28,12 @@ Grid ObliqueGrid()
   g.dims = { 9, 7, 5 };
   g.spacing = { 0.5, 0.8, 2.5 };
   g.origin = { -12.0, 30.5, 4.0 };
-  g.direction = glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(20.0), glm::dvec3(0.3, 1.0, 0.2)));
+  g.direction =
+    glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(20.0), glm::dvec3(0.3, 1.0, 0.2)));
   return g;
 }
 
-template <typename T>
+template<typename T>
 Volume Ramp(const Grid& g)
 {
   auto values = std::make_shared<std::vector<T>>(g.VoxelCount());
@@ -173,7 +174,8 @@ TEST(ImageIO, ReadsADicomFolder)
     itk::EncapsulateMetaData<std::string>(d, "0020|000e", "1.2.826.0.1.3680043.2.1125.1.2");
     itk::EncapsulateMetaData<std::string>(d, "0020|0013", std::to_string(k + 1));
     itk::EncapsulateMetaData<std::string>(d, "0020|0037", "1\\0\\0\\0\\1\\0");
-    itk::EncapsulateMetaData<std::string>(d, "0020|0032", "-5\\10\\" + std::to_string(20.0 + 1.5 * k));
+    itk::EncapsulateMetaData<std::string>(
+      d, "0020|0032", "-5\\10\\" + std::to_string(20.0 + 1.5 * k));
     itk::EncapsulateMetaData<std::string>(d, "0018|0050", "1.5");
     dictionaries.push_back(&d);
   }
@@ -207,7 +209,8 @@ TEST(ImageIO, UnknownFormat)
   const std::string message = test::ErrorOf([&] { ReadVolume(path); });
   EXPECT_NE(message.find(path), std::string::npos) << message;
   EXPECT_NE(message.find("unknown or unsupported image format"), std::string::npos) << message;
-  const std::string corrupt = test::WriteText(dir + "/bad.mha", "ObjectType = Image\nNDims = 3\nDimSize = 4 4\nElementDataFile = LOCAL\n");
+  const std::string corrupt = test::WriteText(
+    dir + "/bad.mha", "ObjectType = Image\nNDims = 3\nDimSize = 4 4\nElementDataFile = LOCAL\n");
   EXPECT_NE(test::ErrorOf([&] { ReadVolume(corrupt); }).find(corrupt), std::string::npos);
 }
 
@@ -266,7 +269,14 @@ TEST(ImageIO, TruncatedPixelDataIsAnError)
   image->Allocate();
   for (std::size_t v = 0; v < 32 * 32 * 8; ++v)
     image->GetBufferPointer()[v] = static_cast<std::int16_t>(v % 1000);
-  for (const char* name : { "raw.mha", "zip.mha", "raw.nii", "zip.nii.gz", "raw.nrrd", "zip.nrrd", "raw.gipl", "raw.vtk" })
+  for (const char* name : { "raw.mha",
+                            "zip.mha",
+                            "raw.nii",
+                            "zip.nii.gz",
+                            "raw.nrrd",
+                            "zip.nrrd",
+                            "raw.gipl",
+                            "raw.vtk" })
   {
     SCOPED_TRACE(name);
     const std::string path = dir + "/" + name;

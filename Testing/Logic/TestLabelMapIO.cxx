@@ -26,20 +26,22 @@ Grid SmallGrid()
 
 // Writes an image of pixel type T with value a at voxel (1,1,1) and b at (5,4,3), or at the far
 // corner when the grid is smaller than that.
-template <typename T>
+template<typename T>
 std::string WriteLabels(const std::string& path, T a, T b, const Grid& g = SmallGrid())
 {
   using ImageType = itk::Image<T, 3>;
   auto image = ImageType::New();
   typename ImageType::RegionType region;
-  region.SetSize({ static_cast<itk::SizeValueType>(g.dims.x), static_cast<itk::SizeValueType>(g.dims.y),
-    static_cast<itk::SizeValueType>(g.dims.z) });
+  region.SetSize({ static_cast<itk::SizeValueType>(g.dims.x),
+                   static_cast<itk::SizeValueType>(g.dims.y),
+                   static_cast<itk::SizeValueType>(g.dims.z) });
   image->SetRegions(region);
   image->SetSpacing(std::array<double, 3>{ g.spacing.x, g.spacing.y, g.spacing.z }.data());
   image->SetOrigin(std::array<double, 3>{ g.origin.x, g.origin.y, g.origin.z }.data());
   image->Allocate(true);
   image->SetPixel({ 1, 1, 1 }, a);
-  image->SetPixel({ std::min(5, g.dims.x - 1), std::min(4, g.dims.y - 1), std::min(3, g.dims.z - 1) }, b);
+  image->SetPixel(
+    { std::min(5, g.dims.x - 1), std::min(4, g.dims.y - 1), std::min(3, g.dims.z - 1) }, b);
   auto writer = itk::ImageFileWriter<ImageType>::New();
   writer->SetInput(image);
   writer->SetFileName(path);
@@ -47,8 +49,10 @@ std::string WriteLabels(const std::string& path, T a, T b, const Grid& g = Small
   return path;
 }
 
-LabelMap Read(const std::string& path, std::vector<std::string>& warnings, const Grid* grid = nullptr,
-  const std::string& names = "")
+LabelMap Read(const std::string& path,
+              std::vector<std::string>& warnings,
+              const Grid* grid = nullptr,
+              const std::string& names = "")
 {
   LabelMapReadOptions options;
   options.imageGrid = grid;
@@ -90,8 +94,14 @@ TEST(LabelMapIO, NegativeAndHugeLabelsAreAnError)
 {
   const std::string dir = test::ScratchDir("label-range");
   std::vector<std::string> warnings;
-  EXPECT_NE(test::ErrorOf([&] { Read(WriteLabels<std::int16_t>(dir + "/neg.mha", -1, 2), warnings); }).find("0 to 65535"), std::string::npos);
-  EXPECT_NE(test::ErrorOf([&] { Read(WriteLabels<std::int32_t>(dir + "/big.mha", 70000, 2), warnings); }).find("70000"), std::string::npos);
+  EXPECT_NE(
+    test::ErrorOf([&] { Read(WriteLabels<std::int16_t>(dir + "/neg.mha", -1, 2), warnings); })
+      .find("0 to 65535"),
+    std::string::npos);
+  EXPECT_NE(
+    test::ErrorOf([&] { Read(WriteLabels<std::int32_t>(dir + "/big.mha", 70000, 2), warnings); })
+      .find("70000"),
+    std::string::npos);
 }
 
 TEST(LabelMapIO, EmptyLabelMapIsAWarning)
@@ -160,16 +170,18 @@ TEST(LabelMapIO, NoOverlapIsAnError)
 TEST(LabelMapIO, ItkSnapDescriptions)
 {
   const std::string dir = test::ScratchDir("label-names");
-  const std::string names = test::WriteText(dir + "/names.txt",
-    "################################################\n"
-    "# ITK-SnAP Label Description File\n"
-    "#  IDX   -R-  -G-  -B-  -A--  VIS MSH  LABEL\n"
-    "    0     0    0    0        0  0  0    \"Clear Label\"\n"
-    "    3   255    0    0        1  1  1    \"left ventricle\"\n"
-    "  200     0  255  128      0.5  1  0    \"vessel\"\n"
-    "   17     9    9    9        1  1  1    \"not in the map\"\n");
+  const std::string names =
+    test::WriteText(dir + "/names.txt",
+                    "################################################\n"
+                    "# ITK-SnAP Label Description File\n"
+                    "#  IDX   -R-  -G-  -B-  -A--  VIS MSH  LABEL\n"
+                    "    0     0    0    0        0  0  0    \"Clear Label\"\n"
+                    "    3   255    0    0        1  1  1    \"left ventricle\"\n"
+                    "  200     0  255  128      0.5  1  0    \"vessel\"\n"
+                    "   17     9    9    9        1  1  1    \"not in the map\"\n");
   std::vector<std::string> warnings;
-  const LabelMap labels = Read(WriteLabels<std::uint8_t>(dir + "/l.nrrd", 3, 200), warnings, nullptr, names);
+  const LabelMap labels =
+    Read(WriteLabels<std::uint8_t>(dir + "/l.nrrd", 3, 200), warnings, nullptr, names);
   ASSERT_EQ(labels.Objects().size(), 2u);
   EXPECT_EQ(labels.Objects()[0].name, "left ventricle");
   EXPECT_FLOAT_EQ(labels.Objects()[0].color.r, 1.0f);
@@ -186,8 +198,10 @@ TEST(LabelMapIO, ItkSnapDescriptions)
 TEST(LabelMapIO, BadDescriptionFileNamesTheLine)
 {
   const std::string dir = test::ScratchDir("label-names-bad");
-  const std::string names = test::WriteText(dir + "/names.txt", "# header\n  1 255 0 0 1 1 1 \"ok\"\n  2 oops\n");
+  const std::string names =
+    test::WriteText(dir + "/names.txt", "# header\n  1 255 0 0 1 1 1 \"ok\"\n  2 oops\n");
   const std::string message = test::ErrorOf([&] { ReadLabelDescriptions(names); });
   EXPECT_NE(message.find("names.txt: line 3"), std::string::npos) << message;
-  EXPECT_NE(test::ErrorOf([&] { ReadLabelDescriptions(dir + "/absent.txt"); }).find("absent.txt"), std::string::npos);
+  EXPECT_NE(test::ErrorOf([&] { ReadLabelDescriptions(dir + "/absent.txt"); }).find("absent.txt"),
+            std::string::npos);
 }

@@ -26,7 +26,14 @@ TEST(Programs, PhantomThenInfo)
   ASSERT_EQ(segrc::test::Run(kPhantom + " --size 64x64x32 --output " + dir, out), 0) << out;
   EXPECT_NE(out.find("phantom-vessels.tre"), std::string::npos) << out;
   ASSERT_EQ(segrc::test::Run(kInfo + " --phantom " + dir, out), 0) << out;
-  for (const char* expected : { "64 x 64 x 32", "int16", "organ", "kidney", "tumour", "7 tubes", "roots: 1", "boundary voxels" })
+  for (const char* expected : { "64 x 64 x 32",
+                                "int16",
+                                "organ",
+                                "kidney",
+                                "tumour",
+                                "7 tubes",
+                                "roots: 1",
+                                "boundary voxels" })
     EXPECT_NE(out.find(expected), std::string::npos) << expected << "\n" << out;
   EXPECT_EQ(out.find("warning"), std::string::npos) << out;
 }
@@ -51,9 +58,11 @@ TEST(Programs, InfoRejectsABadTubeFileAndKeepsTheMessage)
   const std::string dir = segrc::test::ScratchDir("programs-badtube");
   std::string out;
   ASSERT_EQ(segrc::test::Run(kPhantom + " --size 32x32x16 --output " + dir, out), 0) << out;
-  const std::string tre = segrc::test::WriteText(dir + "/bad.tre",
-    "ObjectType = Scene\nNDims = 3\nNObjects = 1\nObjectType = Tube\nNDims = 3\nID = 4\nParentID = -1\n"
-    "PointDim = x y z r\nNPoints = 2\nPoints = \n0 0 0 1\n0 0 1 -2\n");
+  const std::string tre =
+    segrc::test::WriteText(dir + "/bad.tre",
+                           "ObjectType = Scene\nNDims = 3\nNObjects = 1\nObjectType = Tube\nNDims "
+                           "= 3\nID = 4\nParentID = -1\n"
+                           "PointDim = x y z r\nNPoints = 2\nPoints = \n0 0 0 1\n0 0 1 -2\n");
   EXPECT_EQ(segrc::test::Run(kInfo + " --phantom " + dir + " --tubes " + tre, out), 1);
   EXPECT_NE(out.find(tre + ": tube 4 point 1 has radius -2"), std::string::npos) << out;
 }
@@ -63,7 +72,7 @@ namespace
 const std::string kRender = SEGRC_RENDER_PROGRAM;
 
 // A 2-D image written by segrc_render, as a flat array in file order (top row first).
-template <typename T>
+template<typename T>
 std::vector<T> ReadBuffer(const std::string& path, int& width, int& height)
 {
   using ImageType = itk::Image<T, 2>;
@@ -83,9 +92,15 @@ TEST(Programs, RenderRawBuffersMatchTheCoreRenderer)
   const std::string dir = segrc::test::ScratchDir("programs-render");
   std::string out;
   ASSERT_EQ(segrc::test::Run(kPhantom + " --size 64x64x32 --output " + dir, out), 0) << out;
-  ASSERT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --position 10,-300,40 --focal 0,0,0 --up 0,0,1" +
-              " --view-angle 25 --size 80x60 --mode superficial --margin 1 --hide-subtree 2 --output " + dir +
-              "/r.png --values " + dir + "/v.nrrd --depth " + dir + "/d.mha --ids " + dir + "/i.nrrd", out), 0) << out;
+  ASSERT_EQ(
+    segrc::test::Run(
+      kRender + " --phantom " + dir + " --position 10,-300,40 --focal 0,0,0 --up 0,0,1" +
+        " --view-angle 25 --size 80x60 --mode superficial --margin 1 --hide-subtree 2 --output " +
+        dir + "/r.png --values " + dir + "/v.nrrd --depth " + dir + "/d.mha --ids " + dir +
+        "/i.nrrd",
+      out),
+    0)
+    << out;
   EXPECT_NE(out.find("wrote " + dir + "/r.png"), std::string::npos) << out;
 
   const segrc::Study study = segrc::LoadStudy(segrc::PhantomFiles(dir));
@@ -100,7 +115,8 @@ TEST(Programs, RenderRawBuffersMatchTheCoreRenderer)
   s.camera.height = 60;
   const double distance = glm::length(s.camera.position);
   s.camera.clipNear = 1e-3 * distance;
-  s.camera.clipFar = distance + 4.0 * glm::length(glm::dvec3(study.image.GetGrid().dims) * study.image.GetGrid().spacing);
+  s.camera.clipFar = distance + 4.0 * glm::length(glm::dvec3(study.image.GetGrid().dims) *
+                                                  study.image.GetGrid().spacing);
   s.mode = segrc::RenderMode::Superficial;
   s.labelMarginMm = 1.0;
   const segrc::Frame frame = segrc::Render(scene, s);
@@ -115,7 +131,8 @@ TEST(Programs, RenderRawBuffersMatchTheCoreRenderer)
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
     {
-      const std::size_t file = static_cast<std::size_t>(h - 1 - y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      const std::size_t file = static_cast<std::size_t>(h - 1 - y) * static_cast<std::size_t>(w) +
+                               static_cast<std::size_t>(x);
       const std::size_t p = frame.Index(x, y);
       ASSERT_EQ(ids[file], frame.object[p]) << x << "," << y;
       EXPECT_EQ(values[file], frame.value[p]);
@@ -133,7 +150,11 @@ TEST(Programs, RenderTurntableWritesNumberedFrames)
   const std::string dir = segrc::test::ScratchDir("programs-turntable");
   std::string out;
   ASSERT_EQ(segrc::test::Run(kPhantom + " --size 32x32x16 --output " + dir, out), 0) << out;
-  ASSERT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --size 40x40 --turntable 3 --output " + dir + "/t.png", out), 0) << out;
+  ASSERT_EQ(segrc::test::Run(kRender + " --phantom " + dir +
+                               " --size 40x40 --turntable 3 --output " + dir + "/t.png",
+                             out),
+            0)
+    << out;
   for (const char* f : { "/t-000.png", "/t-001.png", "/t-002.png" })
     EXPECT_TRUE(std::filesystem::exists(dir + f)) << f;
   EXPECT_NE(out.find("3/3 frames"), std::string::npos) << out;

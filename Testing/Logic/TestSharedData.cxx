@@ -13,7 +13,9 @@ using namespace segrc;
 
 namespace
 {
-LabelMap ReadLabels(const std::string& path, const Grid* grid = nullptr, const std::string& names = "")
+LabelMap ReadLabels(const std::string& path,
+                    const Grid* grid = nullptr,
+                    const std::string& names = "")
 {
   std::vector<std::string> warnings;
   LabelMapReadOptions options;
@@ -33,9 +35,12 @@ TEST(SharedData, ItkSnapMrCropHasEightLabelsWithTheirCounts)
   EXPECT_EQ(image.GetGrid().dims, glm::ivec3(78, 110, 64));
   EXPECT_EQ(image.GetScalarType(), ScalarType::Int16);
   EXPECT_FLOAT_EQ(image.ComputeRange().max, 269.0f);
-  const LabelMap labels = ReadLabels(dir + "/MRIcrop-seg.gipl.gz", &image.GetGrid(), dir + "/MRIcrop-seg.label");
-  const std::map<int, std::uint64_t> counts = { { 1, 18138 }, { 2, 2633 }, { 3, 4775 }, { 4, 2250 },
-    { 5, 2548 }, { 6, 1047 }, { 7, 7661 }, { 8, 16841 } };
+  const LabelMap labels =
+    ReadLabels(dir + "/MRIcrop-seg.gipl.gz", &image.GetGrid(), dir + "/MRIcrop-seg.label");
+  const std::map<int, std::uint64_t> counts = {
+    { 1, 18138 }, { 2, 2633 }, { 3, 4775 }, { 4, 2250 },
+    { 5, 2548 },  { 6, 1047 }, { 7, 7661 }, { 8, 16841 }
+  };
   ASSERT_EQ(labels.Objects().size(), 8u);
   EXPECT_EQ(labels.Objects()[0].name, "vent-lat");
   EXPECT_EQ(labels.Objects()[7].name, "corpus-callosum");
@@ -94,7 +99,9 @@ TEST(SharedData, UncVesselMasksFromUint16AndFloat32Nifti)
 {
   const std::string dir = test::SharedData("tubetk_unc_mra");
   SEGRC_REQUIRE_SHARED(dir);
-  const std::map<std::string, std::uint64_t> counts = { { "002", 71118 }, { "003", 73576 }, { "004", 71260 } };
+  const std::map<std::string, std::uint64_t> counts = { { "002", 71118 },
+                                                        { "003", 73576 },
+                                                        { "004", 71260 } };
   for (const auto& [id, count] : counts)
   {
     SCOPED_TRACE(id);
@@ -120,15 +127,17 @@ TEST(SharedData, UncVesselNetworksPointAndTubeCounts)
     std::size_t tubes;
     double inside;
   };
-  for (const Expected& e : { Expected{ "002", 110708, 236, 0.99 }, Expected{ "003", 123917, 319, 0.999 },
-         Expected{ "004", 111192, 258, 0.999 } })
+  for (const Expected& e : { Expected{ "002", 110708, 236, 0.99 },
+                             Expected{ "003", 123917, 319, 0.999 },
+                             Expected{ "004", 111192, 258, 0.999 } })
   {
     SCOPED_TRACE(e.id);
     const LabelMap mask = ReadLabels(dir + "/labels-" + std::string(e.id) + ".nii.gz");
     TubeReadOptions options;
     options.radiusUnit = RadiusUnit::Voxel; // radii are in voxels of the in-plane spacing
     options.voxelSizeInMm = mask.GetGrid().SmallestSpacing();
-    const VesselTree tree = ReadTubeTree(dir + "/VascularNetworkFixed-" + std::string(e.id) + ".vtp", options);
+    const VesselTree tree =
+      ReadTubeTree(dir + "/VascularNetworkFixed-" + std::string(e.id) + ".vtp", options);
     EXPECT_EQ(tree.PointCount(), e.points);
     EXPECT_EQ(tree.Tubes().size(), e.tubes);
     EXPECT_LT(tree.Roots().size(), e.tubes / 2); // links rebuilt for most tubes
@@ -186,6 +195,7 @@ TEST(SharedData, TubeTkTreFilesParseAndZeroRadiiAreRejected)
   ASSERT_EQ(tree.PointCount(), 4u);
   EXPECT_NEAR(tree.Tubes()[0].points[3].positionInWorld.x, 0.03, 1e-6);
   EXPECT_NEAR(tree.Tubes()[0].points[3].positionInWorld.y, 300.0, 1e-4);
-  for (const char* name : { "StraightTube_test0.tre", "StraightTube_test2.tre", "SinusTube_test0.tre" })
+  for (const char* name :
+       { "StraightTube_test0.tre", "StraightTube_test2.tre", "SinusTube_test0.tre" })
     EXPECT_GE(ReadTubeTree(dir + "/" + name, lenient).PointCount(), 2u) << name;
 }

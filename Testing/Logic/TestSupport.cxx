@@ -21,7 +21,8 @@ struct RegisterFormats : ::testing::Environment
 {
   void SetUp() override { segrc::RegisterImageFormats(); }
 };
-[[maybe_unused]] const auto* const registerFormats = ::testing::AddGlobalTestEnvironment(new RegisterFormats);
+[[maybe_unused]] const auto* const registerFormats =
+  ::testing::AddGlobalTestEnvironment(new RegisterFormats);
 } // namespace
 
 std::string ScratchDir(const std::string& name)

@@ -17,18 +17,27 @@ const char* const kHeader = "ObjectType = Scene\nNDims = 3\nNObjects = 3\n";
 
 std::string Group(const char* offset = "0 0 0")
 {
-  return std::string("ObjectType = Group\nNDims = 3\nID = 0\nTransformMatrix = 1 0 0 0 1 0 0 0 1\nOffset = ") +
-    offset + "\nCenterOfRotation = 0 0 0\nElementSpacing = 1 1 1\nEndGroup = \n";
+  return std::string("ObjectType = Group\nNDims = 3\nID = 0\nTransformMatrix = 1 0 0 0 1 0 0 0 "
+                     "1\nOffset = ") +
+         offset + "\nCenterOfRotation = 0 0 0\nElementSpacing = 1 1 1\nEndGroup = \n";
 }
 
 // A tube in the layout TubeTK writes; `rows` are the point lines after "Points =".
-std::string TubeText(int id, int parent, const std::string& rows, int npoints, const char* matrix = "1 0 0 0 1 0 0 0 1",
-  const char* offset = "0 0 0", const char* spacing = "1 1 1", int parentPoint = 0)
+std::string TubeText(int id,
+                     int parent,
+                     const std::string& rows,
+                     int npoints,
+                     const char* matrix = "1 0 0 0 1 0 0 0 1",
+                     const char* offset = "0 0 0",
+                     const char* spacing = "1 1 1",
+                     int parentPoint = 0)
 {
-  return "ObjectType = Tube\nObjectSubType = Vessel\nNDims = 3\nID = " + std::to_string(id) + "\nParentID = " +
-    std::to_string(parent) + "\nParentPoint = " + std::to_string(parentPoint) + "\nTransformMatrix = " + matrix +
-    "\nOffset = " + offset + "\nCenterOfRotation = 0 0 0\nElementSpacing = " + spacing +
-    "\nRoot = False\nArtery = True\nPointDim = x y z r\nNPoints = " + std::to_string(npoints) + "\nPoints = \n" + rows;
+  return "ObjectType = Tube\nObjectSubType = Vessel\nNDims = 3\nID = " + std::to_string(id) +
+         "\nParentID = " + std::to_string(parent) +
+         "\nParentPoint = " + std::to_string(parentPoint) + "\nTransformMatrix = " + matrix +
+         "\nOffset = " + offset + "\nCenterOfRotation = 0 0 0\nElementSpacing = " + spacing +
+         "\nRoot = False\nArtery = True\nPointDim = x y z r\nNPoints = " + std::to_string(npoints) +
+         "\nPoints = \n" + rows;
 }
 
 std::string Write(const std::string& name, const std::string& text)
@@ -49,7 +58,9 @@ TEST(TubeTreeIO, AppliesOffsetTransformAndSpacing)
 {
   // Tube 1: rotated 90 degrees about z, offset (10, 20, 30), spacing 2, inside a group offset by
   // (100, 0, 0). Tube 2 hangs from tube 1 with an identity transform of its own.
-  const std::string path = Write("transforms", kHeader + Group("100 0 0") +
+  const std::string path = Write(
+    "transforms",
+    kHeader + Group("100 0 0") +
       TubeText(1, 0, "1 0 0 0.5\n0 1 0 0.75\n", 2, "0 -1 0 1 0 0 0 0 1", "10 20 30", "2 2 2") +
       TubeText(2, 1, "0 0 0 1\n0 0 5 1\n", 2, "1 0 0 0 1 0 0 0 1", "0 0 0", "1 1 1", 1));
   const VesselTree tree = ReadTubeTree(path);
@@ -90,12 +101,14 @@ TEST(TubeTreeIO, PhantomRoundTrip)
       EXPECT_NEAR(t->points[p].radiusInMm, original.points[p].radiusInMm, 1e-5);
     }
   }
-  EXPECT_EQ(back.Subtree(PhantomTube::RightBranch), phantom.tubes.Subtree(PhantomTube::RightBranch));
+  EXPECT_EQ(back.Subtree(PhantomTube::RightBranch),
+            phantom.tubes.Subtree(PhantomTube::RightBranch));
 }
 
 TEST(TubeTreeIO, RasAndVoxelRadiusOptions)
 {
-  const std::string path = Write("frames", kHeader + Group() + TubeText(1, 0, "1 2 3 2\n4 5 6 2\n", 2));
+  const std::string path =
+    Write("frames", kHeader + Group() + TubeText(1, 0, "1 2 3 2\n4 5 6 2\n", 2));
   TubeReadOptions options;
   options.frame = CoordinateFrame::RAS;
   options.radiusUnit = RadiusUnit::Voxel;
@@ -109,8 +122,9 @@ TEST(TubeTreeIO, BadRadiiAreErrors)
 {
   for (const char* radius : { "-1", "0" })
   {
-    const std::string path = Write(std::string("radius") + radius,
-      kHeader + Group() + TubeText(1, 0, std::string("0 0 0 1\n0 0 1 ") + radius + "\n", 2));
+    const std::string path =
+      Write(std::string("radius") + radius,
+            kHeader + Group() + TubeText(1, 0, std::string("0 0 0 1\n0 0 1 ") + radius + "\n", 2));
     const std::string message = test::ErrorOf([&] { ReadTubeTree(path); });
     EXPECT_NE(message.find(path), std::string::npos) << message;
     EXPECT_NE(message.find("tube 1 point 1"), std::string::npos) << message;
@@ -120,7 +134,8 @@ TEST(TubeTreeIO, BadRadiiAreErrors)
 
 TEST(TubeTreeIO, NanRadiusIsAnError)
 {
-  const std::string path = Write("radius-nan", kHeader + Group() + TubeText(1, 0, "0 0 0 1\n0 0 1 nan\n", 2));
+  const std::string path =
+    Write("radius-nan", kHeader + Group() + TubeText(1, 0, "0 0 0 1\n0 0 1 nan\n", 2));
   const std::string message = test::ErrorOf([&] { ReadTubeTree(path); });
   EXPECT_NE(message.find(path), std::string::npos) << message;
   EXPECT_FALSE(message.empty());
@@ -128,8 +143,9 @@ TEST(TubeTreeIO, NanRadiusIsAnError)
 
 TEST(TubeTreeIO, ParentIdThatNamesNothing)
 {
-  const std::string path = Write("orphan", kHeader + Group() + TubeText(1, 0, "0 0 0 1\n0 0 1 1\n", 2) +
-      TubeText(2, 7, "0 0 0 1\n0 0 1 1\n", 2));
+  const std::string path = Write("orphan",
+                                 kHeader + Group() + TubeText(1, 0, "0 0 0 1\n0 0 1 1\n", 2) +
+                                   TubeText(2, 7, "0 0 0 1\n0 0 1 1\n", 2));
   const std::string message = test::ErrorOf([&] { ReadTubeTree(path); });
   EXPECT_NE(message.find(path), std::string::npos) << message;
   EXPECT_NE(message.find("ParentID 7"), std::string::npos) << message;
@@ -137,8 +153,9 @@ TEST(TubeTreeIO, ParentIdThatNamesNothing)
 
 TEST(TubeTreeIO, ParentCycle)
 {
-  const std::string path = Write("cycle", kHeader + Group() + TubeText(1, 2, "0 0 0 1\n0 0 1 1\n", 2) +
-      TubeText(2, 1, "0 0 0 1\n0 0 1 1\n", 2));
+  const std::string path = Write("cycle",
+                                 kHeader + Group() + TubeText(1, 2, "0 0 0 1\n0 0 1 1\n", 2) +
+                                   TubeText(2, 1, "0 0 0 1\n0 0 1 1\n", 2));
   const std::string message = test::ErrorOf([&] { ReadTubeTree(path); });
   EXPECT_NE(message.find(path), std::string::npos) << message;
   EXPECT_NE(message.find("cycle"), std::string::npos) << message;
@@ -146,7 +163,8 @@ TEST(TubeTreeIO, ParentCycle)
 
 TEST(TubeTreeIO, TruncatedPointList)
 {
-  const std::string path = Write("truncated", kHeader + Group() + TubeText(1, 0, "0 0 0 1\n0 0 1 1\n0 0 2", 5));
+  const std::string path =
+    Write("truncated", kHeader + Group() + TubeText(1, 0, "0 0 0 1\n0 0 1 1\n0 0 2", 5));
   const std::string message = test::ErrorOf([&] { ReadTubeTree(path); });
   EXPECT_NE(message.find(path), std::string::npos) << message;
   EXPECT_NE(message.find("NPoints = 5"), std::string::npos) << message;
@@ -154,14 +172,19 @@ TEST(TubeTreeIO, TruncatedPointList)
 
 TEST(TubeTreeIO, MissingAndUnknownFiles)
 {
-  EXPECT_NE(test::ErrorOf([] { ReadTubeTree("/no/such/vessels.tre"); }).find("/no/such/vessels.tre: no such file"), std::string::npos);
+  EXPECT_NE(test::ErrorOf([] { ReadTubeTree("/no/such/vessels.tre"); })
+              .find("/no/such/vessels.tre: no such file"),
+            std::string::npos);
   const std::string dir = test::ScratchDir("tre-unknown");
   const std::string csv = test::WriteText(dir + "/points.csv", "x,y,z,r\n");
-  EXPECT_NE(test::ErrorOf([&] { ReadTubeTree(csv); }).find("unknown vessel tree format"), std::string::npos);
+  EXPECT_NE(test::ErrorOf([&] { ReadTubeTree(csv); }).find("unknown vessel tree format"),
+            std::string::npos);
   const std::string garbage = test::WriteText(dir + "/garbage.tre", "this is not a scene\n");
-  EXPECT_NE(test::ErrorOf([&] { ReadTubeTree(garbage); }).find(garbage + ": not a MetaIO scene"), std::string::npos);
+  EXPECT_NE(test::ErrorOf([&] { ReadTubeTree(garbage); }).find(garbage + ": not a MetaIO scene"),
+            std::string::npos);
   const std::string empty = test::WriteText(dir + "/empty.tre", "");
-  EXPECT_NE(test::ErrorOf([&] { ReadTubeTree(empty); }).find(empty + ": not a MetaIO scene"), std::string::npos);
+  EXPECT_NE(test::ErrorOf([&] { ReadTubeTree(empty); }).find(empty + ": not a MetaIO scene"),
+            std::string::npos);
 }
 
 TEST(TubeTreeIO, WarnsWhenPointsFallOutsideTheImage)
@@ -175,7 +198,8 @@ TEST(TubeTreeIO, WarnsWhenPointsFallOutsideTheImage)
   std::vector<Tube> ras = phantom.tubes.Tubes();
   for (Tube& t : ras)
     for (TubePoint& p : t.points)
-      p.positionInWorld = glm::dvec3(-(p.positionInWorld.x + 150.0), -(p.positionInWorld.y + 150.0), p.positionInWorld.z);
+      p.positionInWorld = glm::dvec3(
+        -(p.positionInWorld.x + 150.0), -(p.positionInWorld.y + 150.0), p.positionInWorld.z);
   const VesselTree rasTree = VesselTree::Build(ras, "ras");
   const auto warnings = CheckTubesAgainstImage(rasTree, image, "v.tre");
   ASSERT_EQ(warnings.size(), 1u);
