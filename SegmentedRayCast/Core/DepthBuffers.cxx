@@ -145,6 +145,7 @@ public:
                  const std::vector<double>& by,
                  int y0,
                  int y1,
+                 const float* opaque,
                  DepthBuffers& buffers)
     : view_(view)
     , camera_(camera)
@@ -155,6 +156,7 @@ public:
     , by_(by)
     , y0_(y0)
     , y1_(y1)
+    , opaque_(opaque)
     , buffers_(buffers)
   {
     const auto tiles = static_cast<std::size_t>((view.width + kTile - 1) / kTile);
@@ -312,12 +314,14 @@ private:
         }
         const double half = tube ? sphere.radius : std::sqrt(r2 - miss2);
         const double lo = std::max(tc - half, camera_.clipNear * scale);
-        const double hi = std::min(tc + half, camera_.clipFar * scale);
+        const std::size_t pixel = Pixel(x, y);
+        const double farDepth = opaque_ ? std::min(camera_.clipFar, static_cast<double>(opaque_[pixel])) : camera_.clipFar;
+        const double hi = std::min(tc + half, farDepth * scale);
         if (lo > hi)
         {
           continue;
         }
-        onHit(Pixel(x, y), x, sphere, lo, hi, scale);
+        onHit(pixel, x, sphere, lo, hi, scale);
       }
     }
   }
@@ -331,6 +335,7 @@ private:
   const std::vector<double>& by_;
   int y0_;
   int y1_;
+  const float* opaque_;
   DepthBuffers& buffers_;
   std::vector<double> frontMax_;
   std::vector<int> uncovered_;
@@ -342,6 +347,7 @@ void RasterizeSpheres(const Camera& camera,
                       const Scene& scene,
                       const std::vector<Sphere>& spheres,
                       bool deep,
+                      const float* opaqueDepth,
                       DepthBuffers& buffers)
 {
   const ViewFrame view(camera);
@@ -405,7 +411,7 @@ void RasterizeSpheres(const Camera& camera,
       const auto bi = static_cast<long>(b);
       const int y0 = static_cast<int>((bi * height + bandCount - 1) / bandCount);
       const int y1 = static_cast<int>(((bi + 1) * height + bandCount - 1) / bandCount) - 1;
-      BandRasterizer band(view, camera, spheres, rects, isTube, ax, by, y0, y1, buffers);
+      BandRasterizer band(view, camera, spheres, rects, isTube, ax, by, y0, y1, opaqueDepth, buffers);
       std::vector<std::uint32_t>& list = bands[b];
       // Front to back, so that the first spheres hide the rest and the tiles can cull them.
       std::sort(list.begin(),

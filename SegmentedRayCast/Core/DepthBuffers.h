@@ -51,11 +51,13 @@ struct SEGRC_CORE_EXPORT DepthBuffers
 /// Fills the buffers from the spheres, in parallel over fixed bands of rows. A pixel belongs to
 /// the sphere with the smallest entry t; ties go to the smaller object index, then point id, so
 /// the result does not depend on sphere order or thread count. In deep mode a second pass
-/// extends `back` over all spheres of the owning object.
+/// extends `back` over all spheres of the owning object. `opaqueDepth`, when given, holds per
+/// pixel the view depth of opaque geometry: nothing behind it is drawn or sampled.
 SEGRC_CORE_EXPORT void RasterizeSpheres(const Camera& camera,
                                         const Scene& scene,
                                         const std::vector<Sphere>& spheres,
                                         bool deep,
+                                        const float* opaqueDepth,
                                         DepthBuffers& buffers);
 
 } // namespace segrc

@@ -157,7 +157,16 @@ const Frame& FrameRenderer::Render(const Scene& scene, const RenderSettings& set
 
   start = Clock::now();
   DepthBuffers& buffers = buffers_;
-  RasterizeSpheres(camera, scene, spheres, settings.mode == RenderMode::Deep, buffers);
+  if (settings.opaqueDepth && settings.opaqueDepth->size() != pixels)
+  {
+    throw Error("render: the opaque depth image does not match the viewport");
+  }
+  RasterizeSpheres(camera,
+                   scene,
+                   spheres,
+                   settings.mode == RenderMode::Deep,
+                   settings.opaqueDepth ? settings.opaqueDepth->data() : nullptr,
+                   buffers);
   frame.stats.rasterMs = MsSince(start);
 
   start = Clock::now();

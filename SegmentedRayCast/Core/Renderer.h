@@ -45,6 +45,10 @@ struct RenderSettings
   double labelMarginMm = 0.0;
   /// ... and multiplying every tube radius. Objects may override both (SceneObject::dilation).
   double tubeFactor = 1.0;
+  /// Optional, for composing with opaque geometry drawn first (surfaces, slices): per pixel
+  /// (row 0 at the bottom), the view depth in mm of what is already there. Spheres and samples
+  /// behind it are left out, as if the far clipping plane bent around the geometry. Not owned.
+  const std::vector<float>* opaqueDepth = nullptr;
 };
 
 /// What a frame cost: counts and milliseconds per phase, and the memory of its buffers.

@@ -422,3 +422,33 @@ TEST(Renderer, WindowLevelMapsToEightBits)
   EXPECT_EQ(rgba[4 * 3 + 3], 255);
   EXPECT_EQ(rgba[3], 0); // nothing drawn: transparent
 }
+
+TEST(Renderer, OpaqueDepthActsAsAFarClipPerPixel)
+{
+  RandomScene s = MakeRandomScene(61);
+  std::mt19937 rng(23);
+  RenderSettings clipped;
+  clipped.camera = RandomCamera(rng, false);
+  clipped.camera.clipFar = 62.0; // cuts through the scene (the camera is 60 mm from its centre)
+  RenderSettings withDepth = clipped;
+  withDepth.camera.clipFar = 95.0;
+  const std::vector<float> wall(static_cast<std::size_t>(clipped.camera.width * clipped.camera.height), 62.0f);
+  withDepth.opaqueDepth = &wall;
+  for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
+  {
+    clipped.mode = withDepth.mode = mode;
+    const Frame a = Render(s.scene, clipped);
+    const Frame b = Render(s.scene, withDepth);
+    EXPECT_EQ(a.object, b.object);
+    EXPECT_EQ(0, std::memcmp(a.value.data(), b.value.data(), a.value.size() * sizeof(float)));
+    ExpectMatchesReference(s, clipped);
+  }
+  // A wall in front of everything hides everything.
+  const std::vector<float> near(wall.size(), 31.0f);
+  withDepth.opaqueDepth = &near;
+  const Frame hidden = Render(s.scene, withDepth);
+  EXPECT_EQ(std::count(hidden.object.begin(), hidden.object.end(), -1), static_cast<long>(hidden.object.size()));
+  std::vector<float> wrong(3, 1.0f);
+  withDepth.opaqueDepth = &wrong;
+  EXPECT_THROW(Render(s.scene, withDepth), Error);
+}
