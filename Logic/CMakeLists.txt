@@ -1,7 +1,7 @@
 # segrc_logic: file I/O and the study. ITK (and VTK for .vtp centrelines) stay PRIVATE: no public
 # header includes them, so consumers of this shared library need neither.
-set(headers FrameIO.h ImageIO.h InfoReport.h LabelDescriptionIO.h Study.h TubeTreeIO.h)
-set(sources FrameIO.cxx ImageIO.cxx InfoReport.cxx ItkSupport.cxx LabelDescriptionIO.cxx Study.cxx TreFileIO.cxx
+set(headers FrameIO.h ImageIO.h InfoReport.h LabelDescriptionIO.h SegmentedRayCastLogic.h Study.h TubeTreeIO.h)
+set(sources FrameIO.cxx ImageIO.cxx InfoReport.cxx ItkSupport.cxx LabelDescriptionIO.cxx SegmentedRayCastLogic.cxx Study.cxx TreFileIO.cxx
   TubeTreeIO.cxx)
 if(SEGRC_WITH_VTK)
   list(APPEND sources CenterlineIO.cxx)

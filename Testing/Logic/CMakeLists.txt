@@ -1,6 +1,6 @@
 add_executable(segrc_logic_tests
   TestCenterlineIO.cxx TestImageIO.cxx TestLabelMapIO.cxx TestPrograms.cxx TestSharedData.cxx
-  TestTubeTreeIO.cxx TestSupport.cxx TestSupport.h)
+  TestTubeTreeIO.cxx TestSegmentedRayCastLogic.cxx TestSupport.cxx TestSupport.h)
 # The tests write their own bad files with ITK (vector, 4-D, truncated) and VTK (centrelines).
 target_link_libraries(segrc_logic_tests PRIVATE segrc_logic segrc_core GTest::gtest_main ${ITK_LIBRARIES}
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy segrc_sanitizers)
