@@ -37,6 +37,9 @@ endif()
 add_library(segrc_warnings INTERFACE)
 target_compile_options(segrc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion)
+# The same for code built on VTK's class macros, whose trailing semicolons -Wpedantic reports.
+add_library(segrc_vtk_warnings INTERFACE)
+target_compile_options(segrc_vtk_warnings INTERFACE -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion)
 add_library(segrc_sanitizers INTERFACE)
 if(SEGRC_SANITIZE)
   target_compile_options(segrc_sanitizers INTERFACE -fsanitize=address,undefined
@@ -47,8 +50,9 @@ endif()
 if(SEGRC_WITH_VTK)
   # All components in one call at the top: VTK's imported targets and the X11/GLEW targets they
   # need must live in the same directory scope.
-  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonSystem IOXML IOLegacy
-    RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2)
+  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonSystem IOXML IOLegacy IOImage
+    FiltersSources FiltersCore ImagingCore RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
+    RenderingImage RenderingAnnotation RenderingFreeType InteractionStyle InteractionWidgets)
 endif()
 if(SEGRC_WITH_ITK)
   find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIOMeta ITKIONRRD ITKIONIFTI
@@ -57,6 +61,9 @@ if(SEGRC_WITH_ITK)
 endif()
 
 add_subdirectory(SegmentedRayCast/Core)
+if(SEGRC_WITH_VTK)
+  add_subdirectory(SegmentedRayCast/Rendering)
+endif()
 if(SEGRC_WITH_ITK)
   add_subdirectory(Logic)
   add_subdirectory(SegmentedRayCast/CLI)

@@ -100,6 +100,8 @@ public:
   /// thread count. The reference stays valid until the next call. Throws segrc::Error for a bad
   /// camera or sample step.
   const Frame& Render(const Scene& scene, const RenderSettings& settings);
+  /// The last frame rendered (empty before the first).
+  const Frame& LastFrame() const { return frame_; }
 
 private:
   std::vector<Sphere> spheres_;

@@ -1,0 +1,291 @@
+#include "vtkSegmentedRayCastMapper.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkMath.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkShortArray.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnsignedShortArray.h>
+#include <vtkVolume.h>
+
+#include "vtkSegmentedRayCastConversions.h"
+
+vtkStandardNewMacro(vtkSegmentedRayCastMapper);
+
+//----------------------------------------------------------------------------
+vtkSegmentedRayCastMapper::vtkSegmentedRayCastMapper() = default;
+
+//----------------------------------------------------------------------------
+vtkSegmentedRayCastMapper::~vtkSegmentedRayCastMapper() = default;
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Scene: " << this->Scene << "\n"
+     << indent << "Window/Level: " << this->Window << " / " << this->Level << "\n"
+     << indent << "ComposeWithGeometry: " << this->ComposeWithGeometry << "\n";
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::SetScene(const segrc::Scene* scene)
+{
+  if (scene == this->Scene)
+  {
+    return;
+  }
+  this->Scene = scene;
+  // vtkVolume renders only a mapper with an input, so the grey image becomes one: a
+  // vtkImageData over the volume's own buffer (not copied, not freed by VTK).
+  if (scene && !scene->Image().Empty())
+  {
+    const segrc::Volume& image = scene->Image();
+    const segrc::Grid& g = image.GetGrid();
+    vtkNew<vtkImageData> data;
+    data->SetDimensions(g.dims.x, g.dims.y, g.dims.z);
+    data->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
+    data->SetOrigin(g.origin.x, g.origin.y, g.origin.z);
+    double direction[9];
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        direction[3 * r + c] = g.direction[c][r];
+      }
+    }
+    data->SetDirectionMatrix(direction);
+    vtkSmartPointer<vtkDataArray> scalars;
+    switch (image.GetScalarType())
+    {
+      case segrc::ScalarType::UInt8:
+        scalars = vtkSmartPointer<vtkUnsignedCharArray>::New();
+        break;
+      case segrc::ScalarType::Int16:
+        scalars = vtkSmartPointer<vtkShortArray>::New();
+        break;
+      case segrc::ScalarType::UInt16:
+        scalars = vtkSmartPointer<vtkUnsignedShortArray>::New();
+        break;
+      case segrc::ScalarType::Float32:
+        scalars = vtkSmartPointer<vtkFloatArray>::New();
+        break;
+    }
+    image.Visit([&](const auto* pixels)
+                { scalars->SetVoidArray(const_cast<void*>(static_cast<const void*>(pixels)), static_cast<vtkIdType>(g.VoxelCount()), 1); });
+    data->GetPointData()->SetScalars(scalars);
+    this->SetInputData(data);
+  }
+  else
+  {
+    this->SetInputData(static_cast<vtkImageData*>(nullptr));
+  }
+  this->Modified();
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::SetRenderSettings(const segrc::RenderSettings& settings)
+{
+  this->Settings = settings;
+  this->Settings.opaqueDepth = nullptr;
+  this->Modified();
+}
+
+//----------------------------------------------------------------------------
+int vtkSegmentedRayCastMapper::FillInputPortInformation(int port, vtkInformation* info)
+{
+  // Without a scene there is no input; that is not an error.
+  this->Superclass::FillInputPortInformation(port, info);
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::GetBounds(double bounds[6])
+{
+  const double* b = this->GetBounds();
+  std::copy(b, b + 6, bounds);
+}
+
+//----------------------------------------------------------------------------
+double* vtkSegmentedRayCastMapper::GetBounds()
+{
+  if (!this->Scene || this->Scene->Image().Empty())
+  {
+    vtkMath::UninitializeBounds(this->Bounds);
+    return this->Bounds;
+  }
+  // The block of voxel centres, as vtkImageData reports it.
+  const segrc::Grid& g = this->Scene->Image().GetGrid();
+  glm::dvec3 lo(1e300);
+  glm::dvec3 hi(-1e300);
+  for (int c = 0; c < 8; ++c)
+  {
+    const glm::dvec3 p =
+      g.WorldFromIndex({ (c & 1) ? g.dims.x - 1 : 0, (c & 2) ? g.dims.y - 1 : 0, (c & 4) ? g.dims.z - 1 : 0 });
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Bounds[2 * a] = lo[a];
+    this->Bounds[2 * a + 1] = hi[a];
+  }
+  return this->Bounds;
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastMapper::CaptureDepth(vtkRenderer* renderer, const segrc::Camera& camera)
+{
+  // As vtkFixedPointVolumeRayCastMapper does: only when opaque props were drawn before us.
+  if (!this->ComposeWithGeometry || renderer->GetNumberOfPropsRendered() == 0)
+  {
+    return false;
+  }
+  const std::size_t count = static_cast<std::size_t>(camera.width) * static_cast<std::size_t>(camera.height);
+  this->ZBuffer.resize(count);
+  const int x0 = this->LastOrigin[0];
+  const int y0 = this->LastOrigin[1];
+  if (!renderer->GetRenderWindow()->GetZbufferData(
+        x0, y0, x0 + camera.width - 1, y0 + camera.height - 1, this->ZBuffer.data()))
+  {
+    return false;
+  }
+  segrc::ViewDepthFromZBuffer(camera, this->ZBuffer.data(), count, this->OpaqueDepth);
+  return true;
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::ToPremultipliedRgba(const segrc::Frame& frame)
+{
+  const std::size_t count = frame.object.size();
+  this->Rgba.assign(4 * count, 0);
+  const double low = this->Level - 0.5 * this->Window;
+  for (std::size_t p = 0; p < count; ++p)
+  {
+    if (frame.object[p] < 0)
+    {
+      continue;
+    }
+    glm::dvec4 c(0.0);
+    if (!frame.rgba.empty())
+    {
+      const glm::vec4& f = frame.rgba[p];
+      c = glm::dvec4(glm::dvec3(f) * static_cast<double>(f.a), f.a);
+    }
+    else
+    {
+      const glm::vec4 tint = this->Scene->Object(static_cast<std::size_t>(frame.object[p])).color;
+      const double grey = std::clamp((frame.value[p] - low) / std::max(this->Window, 1e-12), 0.0, 1.0);
+      c = glm::dvec4(glm::dvec3(tint) * grey * static_cast<double>(tint.a), tint.a);
+    }
+    for (int k = 0; k < 4; ++k)
+    {
+      this->Rgba[4 * p + static_cast<std::size_t>(k)] =
+        static_cast<unsigned char>(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0));
+    }
+  }
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
+{
+  if (!this->Scene || this->Scene->Image().Empty())
+  {
+    return;
+  }
+  vtkRenderWindow* window = renderer->GetRenderWindow();
+
+  // Phase 1: the camera and viewport as VTK has them now.
+  int width = 0;
+  int height = 0;
+  renderer->GetTiledSizeAndOrigin(&width, &height, &this->LastOrigin[0], &this->LastOrigin[1]);
+  if (width <= 0 || height <= 0)
+  {
+    return;
+  }
+  segrc::RenderSettings settings = this->Settings;
+  settings.camera = segrc::CameraFromVtk(renderer->GetActiveCamera(), width, height);
+  this->LastCamera = settings.camera;
+  if (window && window->CheckAbortStatus())
+  {
+    return;
+  }
+
+  // Phase 2: the depth of the opaque geometry drawn so far.
+  settings.opaqueDepth = this->CaptureDepth(renderer, settings.camera) ? &this->OpaqueDepth : nullptr;
+  if (window && window->CheckAbortStatus())
+  {
+    return;
+  }
+
+  // Phase 3: the core renders.
+  try
+  {
+    this->ToPremultipliedRgba(this->Renderer.Render(*this->Scene, settings));
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "rendering failed: " << e.what());
+    return;
+  }
+  if (window && window->CheckAbortStatus())
+  {
+    return;
+  }
+
+  // Phase 4: over the frame (occlusion was resolved per pixel above). The blend is done here,
+  // pixel for pixel: vtkRayCastImageDisplayHelper draws through a linearly filtered texture whose
+  // texel centres drift by up to half a pixel across the viewport, which would smear object
+  // edges; reading and writing the pixels keeps each pixel exactly its own ray.
+  (void)volume;
+  const int x0 = this->LastOrigin[0];
+  const int y0 = this->LastOrigin[1];
+  this->Under->SetNumberOfComponents(4);
+  window->GetRGBACharPixelData(x0, y0, x0 + width - 1, y0 + height - 1, 0, this->Under);
+  unsigned char* under = this->Under->GetPointer(0);
+  const std::size_t count = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  for (std::size_t p = 0; p < count; ++p)
+  {
+    const unsigned a = this->Rgba[4 * p + 3];
+    if (a == 0)
+    {
+      continue;
+    }
+    for (std::size_t k = 0; k < 4; ++k)
+    {
+      // Premultiplied "over": out = src + (1 - src.a) * dst.
+      const unsigned src = this->Rgba[4 * p + k];
+      const unsigned dst = under[4 * p + k];
+      under[4 * p + k] = static_cast<unsigned char>(std::min(255u, src + (dst * (255u - a) + 127u) / 255u));
+    }
+  }
+  window->SetRGBACharPixelData(x0, y0, x0 + width - 1, y0 + height - 1, this->Under, 0, 0);
+}
+
+//----------------------------------------------------------------------------
+segrc::PickResult vtkSegmentedRayCastMapper::PickDisplay(int x, int y) const
+{
+  return segrc::Pick(this->Renderer.LastFrame(), this->LastCamera, x - this->LastOrigin[0], y - this->LastOrigin[1]);
+}
+
+//----------------------------------------------------------------------------
+const segrc::Frame& vtkSegmentedRayCastMapper::GetLastFrame() const
+{
+  return this->Renderer.LastFrame();
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::ReleaseGraphicsResources(vtkWindow*)
+{
+  // No graphics resources: the frame is blended into the window's pixels on the CPU.
+}

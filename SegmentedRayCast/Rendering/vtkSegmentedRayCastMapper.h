@@ -1,0 +1,100 @@
+#pragma once
+/// @file vtkSegmentedRayCastMapper.h
+
+#include <memory>
+#include <vector>
+
+#include <vtkNew.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkVolumeMapper.h>
+
+#include "Renderer.h"
+#include "segrc_rendering_export.h"
+
+
+/**
+ * @class vtkSegmentedRayCastMapper
+ * @brief Renders a segrc::Scene (ray casting only through segmented objects) into any VTK
+ * renderer, composed by depth with the opaque geometry drawn before it.
+ *
+ * Render() is a list of phases: read the vtkCamera and viewport as they are; capture the depth
+ * buffer of the opaque props already rendered (surfaces, image slices) and turn it into view
+ * depth, which ends every ray and hides every sphere behind it; render through the core; blend the
+ * result over the frame's pixels (premultiplied alpha, pixel for pixel). So volume-rendered pixels behind a
+ * surface are hidden, those in front are composited over it, and a partially opaque object
+ * (its colour's alpha below 1, or alpha compositing) lets the surfaces behind it show.
+ *
+ * The scene is not owned and is read at each render; call Modified() after changing it. The
+ * volume's own matrix is not applied (the scene is in world coordinates). MIP/MinIP pixels are
+ * grey through the window/level, tinted with the object's colour, at the object colour's alpha.
+ *
+ * @sa segrc::FrameRenderer, vtkFixedPointVolumeRayCastMapper
+ */
+class SEGRC_RENDERING_EXPORT vtkSegmentedRayCastMapper : public vtkVolumeMapper
+{
+public:
+  static vtkSegmentedRayCastMapper* New();
+  vtkTypeMacro(vtkSegmentedRayCastMapper, vtkVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The scene to draw (not owned; nullptr draws nothing). Its grey image also becomes the
+  /// mapper's input, as a vtkImageData over the same buffer (no copy).
+  void SetScene(const segrc::Scene* scene);
+  const segrc::Scene* GetScene() const { return this->Scene; }
+
+  /// Mode, compositing, dilation and sample step; the camera is taken from the renderer.
+  void SetRenderSettings(const segrc::RenderSettings& settings);
+  const segrc::RenderSettings& GetRenderSettings() const { return this->Settings; }
+
+  ///@{
+  /// Grey mapping of MIP/MinIP values.
+  vtkSetMacro(Window, double);
+  vtkGetMacro(Window, double);
+  vtkSetMacro(Level, double);
+  vtkGetMacro(Level, double);
+  ///@}
+
+  ///@{
+  /// Compose with the opaque geometry of the renderer (on by default).
+  vtkSetMacro(ComposeWithGeometry, bool);
+  vtkGetMacro(ComposeWithGeometry, bool);
+  vtkBooleanMacro(ComposeWithGeometry, bool);
+  ///@}
+
+  /// What the last frame shows at a display position (window pixels, origin bottom-left).
+  segrc::PickResult PickDisplay(int x, int y) const;
+  /// The last frame and its camera (valid after a render).
+  const segrc::Frame& GetLastFrame() const;
+  const segrc::Camera& GetLastCamera() const { return this->LastCamera; }
+
+  void Render(vtkRenderer* renderer, vtkVolume* volume) override;
+  double* GetBounds() override;
+  void GetBounds(double bounds[6]) override;
+  void ReleaseGraphicsResources(vtkWindow* window) override;
+
+protected:
+  vtkSegmentedRayCastMapper();
+  ~vtkSegmentedRayCastMapper() override;
+  /// The input follows the scene and is optional.
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+
+private:
+  vtkSegmentedRayCastMapper(const vtkSegmentedRayCastMapper&) = delete;
+  void operator=(const vtkSegmentedRayCastMapper&) = delete;
+
+  bool CaptureDepth(vtkRenderer* renderer, const segrc::Camera& camera);
+  void ToPremultipliedRgba(const segrc::Frame& frame);
+
+  const segrc::Scene* Scene = nullptr;
+  segrc::RenderSettings Settings;
+  double Window = 1.0;
+  double Level = 0.5;
+  bool ComposeWithGeometry = true;
+  segrc::FrameRenderer Renderer;
+  segrc::Camera LastCamera;
+  int LastOrigin[2] = { 0, 0 };
+  std::vector<float> ZBuffer;
+  std::vector<float> OpaqueDepth;
+  std::vector<unsigned char> Rgba;
+  vtkNew<vtkUnsignedCharArray> Under;
+};

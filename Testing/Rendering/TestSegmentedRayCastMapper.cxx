@@ -1,0 +1,294 @@
+// The render delegate in a real VTK window (offscreen, Mesa under Xvfb).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkImageActor.h>
+#include <vtkImageData.h>
+#include <vtkImageDifference.h>
+#include <vtkImageMapper3D.h>
+#include <vtkImageProperty.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+#include <vtkPNGWriter.h>
+#include <vtkPlaneSource.h>
+#include <vtkPointData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkShortArray.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkVolume.h>
+#include <vtkWindowToImageFilter.h>
+
+#include "BoundaryVoxels.h"
+#include "vtkSegmentedRayCastConversions.h"
+#include "vtkSegmentedRayCastMapper.h"
+
+using namespace segrc;
+
+namespace
+{
+constexpr int kSize = 128;
+
+// A 41^3 grid of 1 mm voxels centred on the origin; intensity 100 + 3x; one spherical object
+// of radius 10 (label 1).
+struct TestScene
+{
+  Volume image;
+  LabelMap labels;
+  Scene scene;
+};
+
+std::unique_ptr<TestScene> MakeScene(float alpha)
+{
+  auto t = std::make_unique<TestScene>();
+  Grid g;
+  g.dims = { 41, 41, 41 };
+  g.origin = { -20, -20, -20 };
+  auto values = std::make_shared<std::vector<std::int16_t>>(g.VoxelCount());
+  auto labels = std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount());
+  for (int k = 0; k < 41; ++k)
+    for (int j = 0; j < 41; ++j)
+      for (int i = 0; i < 41; ++i)
+      {
+        const glm::dvec3 p = g.WorldFromIndex({ i, j, k });
+        (*values)[g.LinearIndex(i, j, k)] = static_cast<std::int16_t>(100 + 3 * p.x);
+        (*labels)[g.LinearIndex(i, j, k)] = glm::length(p) <= 10.0 ? 1 : 0;
+      }
+  t->image = Volume::FromVector(g, values);
+  t->labels = LabelMap::FromVector(g, labels);
+  t->labels.DiscoverObjects({ { 1, "ball", { 1.0f, 0.2f, 0.2f, alpha } } });
+  t->scene = Scene(t->image);
+  t->scene.SetLabels(t->labels, ExtractBoundaryVoxels(t->labels));
+  return t;
+}
+
+struct View
+{
+  vtkNew<vtkRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkSegmentedRayCastMapper> mapper;
+  vtkNew<vtkVolume> volume;
+
+  explicit View(const Scene& scene)
+  {
+    window->SetOffScreenRendering(1);
+    window->SetMultiSamples(0); // the same picture everywhere
+    window->SetSize(kSize, kSize);
+    window->AddRenderer(renderer);
+    renderer->SetBackground(0, 0, 0);
+    mapper->SetScene(&scene);
+    mapper->SetWindow(300);
+    mapper->SetLevel(100);
+    RenderSettings s;
+    s.mode = RenderMode::Deep;
+    mapper->SetRenderSettings(s);
+    volume->SetMapper(mapper);
+    renderer->AddVolume(volume);
+    vtkCamera* c = renderer->GetActiveCamera();
+    c->ParallelProjectionOn();
+    c->SetParallelScale(25);
+    c->SetPosition(0, 0, 100);
+    c->SetFocalPoint(0, 0, 0);
+    c->SetViewUp(0, 1, 0);
+    c->SetClippingRange(50, 150);
+  }
+
+  // RGB of the rendered window, bottom row first.
+  std::vector<unsigned char> Pixels()
+  {
+    window->Render();
+    vtkNew<vtkUnsignedCharArray> rgb;
+    window->GetPixelData(0, 0, kSize - 1, kSize - 1, 0, rgb);
+    return std::vector<unsigned char>(rgb->GetPointer(0), rgb->GetPointer(0) + 3 * kSize * kSize);
+  }
+};
+
+// The core's frame for the same camera, premultiplied and put over `under` (RGB, 0..1).
+glm::dvec3 Expected(const Frame& f, const Scene& scene, int x, int y, const glm::dvec3& under)
+{
+  const std::size_t p = f.Index(x, y);
+  if (f.object[p] < 0)
+    return under;
+  const glm::vec4 tint = scene.Object(static_cast<std::size_t>(f.object[p])).color;
+  const double grey = std::clamp((f.value[p] - (100.0 - 150.0)) / 300.0, 0.0, 1.0);
+  return glm::dvec3(tint) * grey * static_cast<double>(tint.a) + (1.0 - tint.a) * under;
+}
+
+glm::dvec3 At(const std::vector<unsigned char>& rgb, int x, int y)
+{
+  const std::size_t p = 3 * (static_cast<std::size_t>(y) * kSize + static_cast<std::size_t>(x));
+  return glm::dvec3(rgb[p], rgb[p + 1], rgb[p + 2]) / 255.0;
+}
+
+void ExpectColor(const glm::dvec3& got, const glm::dvec3& want, double tolerance, int x, int y)
+{
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(got[c], want[c], tolerance) << "pixel " << x << "," << y << " channel " << c;
+}
+
+vtkNew<vtkActor> Quad(double x0, double x1, double z, const glm::dvec3& color)
+{
+  vtkNew<vtkPlaneSource> plane;
+  plane->SetOrigin(x0, -30, z);
+  plane->SetPoint1(x1, -30, z);
+  plane->SetPoint2(x0, 30, z);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputConnection(plane->GetOutputPort());
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(color.r, color.g, color.b);
+  actor->GetProperty()->LightingOff(); // flat colour: the test compares exact pixels
+  return actor;
+}
+} // namespace
+
+TEST(SegmentedRayCastMapper, DrawsTheCoreFrameInAVtkWindow)
+{
+  auto t = MakeScene(1.0f);
+  View view(t->scene);
+  const std::vector<unsigned char> rgb = view.Pixels();
+  const Frame f = Render(t->scene, [&] {
+    RenderSettings s = view.mapper->GetRenderSettings();
+    s.camera = CameraFromRenderer(view.renderer);
+    return s;
+  }());
+  std::size_t inside = 0;
+  for (int y = 0; y < kSize; y += 3)
+    for (int x = 0; x < kSize; x += 3)
+    {
+      ExpectColor(At(rgb, x, y), Expected(f, t->scene, x, y, glm::dvec3(0.0)), 1.5 / 255.0, x, y);
+      inside += f.object[f.Index(x, y)] >= 0 ? 1 : 0;
+    }
+  EXPECT_GT(inside, 100u);
+  // The delegate's own frame is the core's.
+  EXPECT_EQ(view.mapper->GetLastFrame().object, f.object);
+}
+
+TEST(SegmentedRayCastMapper, ComposesByDepthWithSurfaces)
+{
+  for (const float alpha : { 1.0f, 0.5f })
+  {
+    auto t = MakeScene(alpha);
+    View view(t->scene);
+    const glm::dvec3 green(0, 1, 0);
+    const glm::dvec3 blue(0, 0, 1);
+    view.renderer->AddActor(Quad(-30, 0, 20, green)); // in front of the ball, on the left
+    view.renderer->AddActor(Quad(0, 30, -20, blue));  // behind it, on the right
+    const std::vector<unsigned char> rgb = view.Pixels();
+    RenderSettings s = view.mapper->GetRenderSettings();
+    s.camera = CameraFromRenderer(view.renderer);
+    const Frame f = Render(t->scene, s); // nothing of the ball is behind the blue quad
+    const int mid = kSize / 2;
+    // Left of centre: the green quad hides the ball.
+    ExpectColor(At(rgb, mid - 10, mid), green, 1.5 / 255.0, mid - 10, mid);
+    // Right of centre, on the ball: the ball over blue; partly opaque lets blue show through.
+    ASSERT_GE(f.object[f.Index(mid + 10, mid)], 0);
+    ExpectColor(At(rgb, mid + 10, mid), Expected(f, t->scene, mid + 10, mid, blue), 2.0 / 255.0, mid + 10, mid);
+    if (alpha < 1.0f)
+      EXPECT_GT(At(rgb, mid + 10, mid).b, 0.45);
+    // Right, off the ball: blue.
+    ExpectColor(At(rgb, kSize - 5, mid), blue, 1.5 / 255.0, kSize - 5, mid);
+  }
+}
+
+TEST(SegmentedRayCastMapper, ComposesWithAnImageSliceAtFullOpacity)
+{
+  auto t = MakeScene(1.0f);
+  View view(t->scene);
+  // The grey image's slice k = 20 (z = 0): it cuts the ball in half.
+  vtkNew<vtkImageData> slice;
+  slice->SetDimensions(41, 41, 1);
+  slice->SetOrigin(-20, -20, 0);
+  vtkNew<vtkShortArray> scalars;
+  scalars->SetNumberOfTuples(41 * 41);
+  for (int j = 0; j < 41; ++j)
+    for (int i = 0; i < 41; ++i)
+      scalars->SetValue(j * 41 + i, static_cast<short>(t->image.Value(i, j, 20)));
+  slice->GetPointData()->SetScalars(scalars);
+  vtkNew<vtkImageActor> actor;
+  actor->GetMapper()->SetInputData(slice);
+  actor->GetProperty()->SetColorWindow(300);
+  actor->GetProperty()->SetColorLevel(100);
+  actor->GetProperty()->SetInterpolationTypeToNearest();
+  view.renderer->AddActor(actor);
+  const std::vector<unsigned char> rgb = view.Pixels();
+  // Expected: the ball only in front of z = 0 (view depth 100), over the slice.
+  RenderSettings s = view.mapper->GetRenderSettings();
+  s.camera = CameraFromRenderer(view.renderer);
+  const std::vector<float> sliceDepth(static_cast<std::size_t>(kSize * kSize), 100.0f);
+  s.opaqueDepth = &sliceDepth;
+  const Frame f = Render(t->scene, s);
+  const Frame whole = Render(t->scene, [&] { RenderSettings w = s; w.opaqueDepth = nullptr; return w; }());
+  const int mid = kSize / 2;
+  for (const int x : { mid - 12, mid, mid + 12 })
+  {
+    ASSERT_GE(f.object[f.Index(x, mid)], 0);
+    ExpectColor(At(rgb, x, mid), Expected(f, t->scene, x, mid, glm::dvec3(0.0)), 2.0 / 255.0, x, mid);
+  }
+  // The cut is real: the right half's MIP (values grow with x) now stops at the slice... and the
+  // left half differs from the uncut ball wherever the ball's back half held the maximum.
+  const glm::dvec3 edge = At(rgb, mid + 36, mid); // the slice itself (x = 14 mm), off the ball
+  EXPECT_GT(edge.r, 0.3);
+  EXPECT_NEAR(edge.r, edge.g, 1.5 / 255.0); // grey
+  EXPECT_EQ(f.object, whole.object);
+}
+
+TEST(SegmentedRayCastMapper, PicksFromTheIdBuffer)
+{
+  auto t = MakeScene(1.0f);
+  View view(t->scene);
+  view.Pixels();
+  const PickResult centre = view.mapper->PickDisplay(kSize / 2, kSize / 2);
+  ASSERT_TRUE(centre.hit);
+  EXPECT_EQ(centre.object, 0);
+  EXPECT_NEAR(centre.world.z, 10.0 + t->scene.VoxelSphereRadius(), 1.0); // the ball's front
+  EXPECT_FALSE(view.mapper->PickDisplay(2, 2).hit);
+  // The bounds are the image block's.
+  double b[6];
+  view.mapper->GetBounds(b);
+  EXPECT_DOUBLE_EQ(b[0], -20.0);
+  EXPECT_DOUBLE_EQ(b[5], 20.0);
+}
+
+TEST(SegmentedRayCastMapper, MatchesTheBaselineImage)
+{
+  // A perspective view of the ball behind a translucent-looking pair of quads, checked against
+  // a stored picture with vtkImageDifference (threshold 10 per the VTK test convention is far
+  // looser than needed; llvmpipe is deterministic, so 1.0 is used).
+  auto t = MakeScene(0.7f);
+  View view(t->scene);
+  view.renderer->GetActiveCamera()->ParallelProjectionOff();
+  view.renderer->GetActiveCamera()->SetPosition(40, 30, 90);
+  view.renderer->GetActiveCamera()->SetViewAngle(30);
+  view.renderer->GetActiveCamera()->SetClippingRange(40, 160);
+  view.renderer->AddActor(Quad(-30, 0, 5, { 0.2, 0.6, 0.2 }));
+  view.renderer->AddActor(Quad(0, 30, -15, { 0.2, 0.3, 0.8 }));
+  view.window->Render();
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(view.window);
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  const std::string out = std::string(SEGRC_RENDER_OUTPUT_DIR) + "/Composition.png";
+  std::filesystem::create_directories(SEGRC_RENDER_OUTPUT_DIR);
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetInputConnection(grab->GetOutputPort());
+  writer->SetFileName(out.c_str());
+  writer->Write();
+  const std::string baseline = std::string(SEGRC_BASELINE_DIR) + "/Composition.png";
+  ASSERT_TRUE(std::filesystem::exists(baseline)) << "no baseline: the picture is in " << out;
+  vtkNew<vtkPNGReader> reader;
+  reader->SetFileName(baseline.c_str());
+  vtkNew<vtkImageDifference> diff;
+  diff->SetInputConnection(grab->GetOutputPort());
+  diff->SetImageConnection(reader->GetOutputPort());
+  diff->Update();
+  EXPECT_LT(diff->GetThresholdedError(), 1.0) << "compare " << out << " with " << baseline;
+}
