@@ -1,0 +1,149 @@
+// segrc_viewer: a host viewer. It loads modules from the module path, opens a window, gives each
+// module the renderer and interactor, and loads the study named on the command line (or the
+// built-in phantom); or runs the modules' self-tests (exit code = the result).
+#include <iostream>
+
+#include <vtkCamera.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkWindowToImageFilter.h>
+
+#include "CommandLine.h"
+#include "Error.h"
+#include "ModuleLoader.h"
+#include "SegmentedRayCastLogic.h"
+#include "StudyOptions.h"
+
+namespace
+{
+const char* const kUsage = R"(usage: segrc_viewer [--module-path DIR[:DIR...]] [study options] [--size WxH]
+                    [--self-test] [--list-modules] [--screenshot FILE.png]
+
+  --module-path   where to look for modules (default: $SEGRC_MODULE_PATH, then ../lib/segrc-modules)
+  --self-test     run every module's self-tests and exit (0: all passed, 1: a test failed)
+  --list-modules  print each module's name, version, help and acknowledgement, and exit
+  --screenshot    render once offscreen, write the picture and exit
+  With no study options the built-in phantom (256x256x100) is shown.
+
+Study options:
+)";
+}
+
+int main(int argc, char** argv)
+{
+  using namespace segrc;
+  try
+  {
+    std::set<std::string> valued = cli::StudyOptionNames();
+    valued.insert({ "module-path", "size", "screenshot" });
+    const cli::CommandLine args(argc, argv, valued, { "help", "self-test", "list-modules" });
+    if (args.Has("help"))
+    {
+      std::cout << kUsage << cli::kStudyUsage;
+      return 0;
+    }
+    ModuleLoader loader;
+    std::vector<std::string> messages;
+    const std::vector<std::string> path = ModuleLoader::SearchPath(args.Get("module-path"), argv[0]);
+    loader.LoadFrom(path, messages);
+    for (const std::string& m : messages)
+    {
+      std::cerr << "segrc_viewer: " << m << "\n";
+    }
+    if (loader.Modules().empty())
+    {
+      std::string where;
+      for (const std::string& f : path)
+        where += (where.empty() ? "" : ":") + f;
+      throw Error("no module could be loaded from " + (where.empty() ? std::string("(empty module path)") : where));
+    }
+    if (args.Has("list-modules"))
+    {
+      for (plugin::Module* m : loader.Modules())
+      {
+        std::cout << m->Name() << " " << m->Version() << ": " << m->Title() << "\n  " << m->Help() << "\n  "
+                  << m->Acknowledgement() << "\n";
+      }
+      return 0;
+    }
+    if (args.Has("self-test"))
+    {
+      int failures = 0;
+      for (plugin::Module* m : loader.Modules())
+      {
+        std::cout << "self-tests of " << m->Name() << ":\n";
+        failures += m->RunSelfTests(std::cout);
+      }
+      std::cout << (failures ? "FAILED: " + std::to_string(failures) + " self-test(s)\n" : "all self-tests passed\n");
+      return failures ? 1 : 0;
+    }
+
+    const std::vector<int> size = cli::ParseSize(args.Get("size", "900x700"), "size");
+    if (size.size() != 2)
+    {
+      throw Error("--size needs a width and a height, like 900x700");
+    }
+    vtkNew<vtkRenderer> renderer;
+    renderer->SetBackground(0.05, 0.05, 0.08);
+    vtkNew<vtkRenderWindow> window;
+    window->SetSize(size[0], size[1]);
+    window->SetWindowName("SegmentedRayCast viewer");
+    window->AddRenderer(renderer);
+    window->SetMultiSamples(0);
+    const bool screenshot = args.Has("screenshot");
+    window->SetOffScreenRendering(screenshot ? 1 : 0);
+    vtkNew<vtkRenderWindowInteractor> interactor;
+    vtkNew<vtkInteractorStyleTrackballCamera> style;
+    interactor->SetInteractorStyle(style);
+    interactor->SetRenderWindow(window);
+    interactor->Initialize();
+
+    for (plugin::Module* m : loader.Modules())
+    {
+      m->AddToViewer(renderer, interactor);
+      const StudyFiles files = cli::StudyFromOptions(args);
+      if (files.image.empty())
+        m->Logic().LoadPhantom();
+      else
+        m->Logic().LoadStudy(files);
+      for (const std::string& w : m->Logic().Warnings())
+        std::cerr << "segrc_viewer: warning: " << w << "\n";
+    }
+    // An anterior view: patient's right on the left, superior up.
+    vtkCamera* camera = renderer->GetActiveCamera();
+    camera->SetFocalPoint(0, 0, 0);
+    camera->SetPosition(0, -1, 0);
+    camera->SetViewUp(0, 0, 1);
+    renderer->ResetCamera();
+    window->Render();
+    if (screenshot)
+    {
+      vtkNew<vtkWindowToImageFilter> grab;
+      grab->SetInput(window);
+      grab->ReadFrontBufferOff();
+      vtkNew<vtkPNGWriter> writer;
+      writer->SetInputConnection(grab->GetOutputPort());
+      writer->SetFileName(args.Get("screenshot").c_str());
+      writer->Write();
+      std::cout << "wrote " << args.Get("screenshot") << "\n";
+    }
+    else
+    {
+      interactor->Start();
+    }
+    for (plugin::Module* m : loader.Modules())
+    {
+      m->RemoveFromViewer();
+    }
+    return 0;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "segrc_viewer: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,94 @@
+#include "vtkSegmentedRayCastDilationWidget.h"
+
+#include <cmath>
+
+#include <vtkCoordinate.h>
+#include <vtkObjectFactory.h>
+#include <vtkProperty2D.h>
+#include <vtkRenderer.h>
+#include <vtkSliderRepresentation2D.h>
+#include <vtkTextProperty.h>
+
+vtkStandardNewMacro(vtkSegmentedRayCastDilationWidget);
+
+//----------------------------------------------------------------------------
+vtkSegmentedRayCastDilationWidget::vtkSegmentedRayCastDilationWidget()
+{
+  vtkSliderRepresentation2D* rep = vtkSliderRepresentation2D::New();
+  rep->GetPoint1Coordinate()->SetCoordinateSystemToNormalizedViewport();
+  rep->GetPoint2Coordinate()->SetCoordinateSystemToNormalizedViewport();
+  rep->SetSliderLength(0.02);
+  rep->SetSliderWidth(0.03);
+  rep->SetEndCapLength(0.01);
+  rep->SetTubeWidth(0.006);
+  rep->GetTitleProperty()->SetFontSize(14);
+  rep->GetTitleProperty()->ShadowOff();
+  rep->GetTitleProperty()->BoldOff();
+  rep->GetLabelProperty()->ShadowOff();
+  rep->SetLabelFormat("%.1f");
+  this->SetRepresentation(rep);
+  rep->Delete();
+  // Jump to a clicked point of the track rather than stepping towards it.
+  this->SetAnimationModeToJump();
+  this->SetQuantity(LabelMargin);
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastDilationWidget::SetQuantity(Quantity quantity)
+{
+  this->Which = quantity;
+  auto* rep = vtkSliderRepresentation2D::SafeDownCast(this->WidgetRep);
+  const double y = quantity == LabelMargin ? 0.10 : 0.21;
+  rep->GetPoint1Coordinate()->SetValue(0.55, y);
+  rep->GetPoint2Coordinate()->SetValue(0.95, y);
+  if (quantity == LabelMargin)
+  {
+    rep->SetTitleText("label margin (mm)");
+    rep->SetMinimumValue(0.0);
+    rep->SetMaximumValue(10.0);
+    rep->SetValue(0.0);
+  }
+  else
+  {
+    rep->SetTitleText("tube radius factor");
+    rep->SetMinimumValue(0.5);
+    rep->SetMaximumValue(4.0);
+    rep->SetValue(1.0);
+  }
+  this->Modified();
+}
+
+//----------------------------------------------------------------------------
+double vtkSegmentedRayCastDilationWidget::GetValue()
+{
+  return vtkSliderRepresentation2D::SafeDownCast(this->WidgetRep)->GetValue();
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastDilationWidget::SetValue(double value)
+{
+  vtkSliderRepresentation2D::SafeDownCast(this->WidgetRep)->SetValue(value);
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastDilationWidget::GetTrackDisplayPosition(double value, int position[2])
+{
+  auto* rep = vtkSliderRepresentation2D::SafeDownCast(this->WidgetRep);
+  vtkRenderer* renderer = this->CurrentRenderer ? this->CurrentRenderer : this->DefaultRenderer;
+  const int* p1 = rep->GetPoint1Coordinate()->GetComputedDisplayValue(renderer);
+  const int* p2 = rep->GetPoint2Coordinate()->GetComputedDisplayValue(renderer);
+  const double a1[2] = { static_cast<double>(p1[0]), static_cast<double>(p1[1]) };
+  const double a2[2] = { static_cast<double>(p2[0]), static_cast<double>(p2[1]) };
+  // The representation keeps its ends a cap length inside the two points.
+  const double cap = rep->GetEndCapLength();
+  const double t = cap + (1.0 - 2.0 * cap) * (value - rep->GetMinimumValue()) /
+      (rep->GetMaximumValue() - rep->GetMinimumValue());
+  position[0] = static_cast<int>(std::lround(a1[0] + t * (a2[0] - a1[0])));
+  position[1] = static_cast<int>(std::lround(a1[1] + t * (a2[1] - a1[1])));
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastDilationWidget::GetHandleDisplayPosition(int position[2])
+{
+  this->GetTrackDisplayPosition(this->GetValue(), position);
+}

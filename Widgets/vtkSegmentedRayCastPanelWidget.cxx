@@ -1,0 +1,352 @@
+#include "vtkSegmentedRayCastPanelWidget.h"
+
+#include <cstdlib>
+
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkObjectFactory.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+
+vtkStandardNewMacro(vtkSegmentedRayCastPanelWidget);
+
+namespace
+{
+void Style(vtkTextActor* actor, int size)
+{
+  vtkTextProperty* p = actor->GetTextProperty();
+  p->SetFontSize(size);
+  p->SetFontFamilyToCourier();
+  p->ShadowOff();
+  actor->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+}
+} // namespace
+
+//----------------------------------------------------------------------------
+vtkSegmentedRayCastPanelWidget::vtkSegmentedRayCastPanelWidget()
+{
+  this->EventCallbackCommand->SetCallback(vtkSegmentedRayCastPanelWidget::ProcessEvents);
+  // Before the interactor style, so clicks on the panel can be consumed.
+  this->Priority = 1.0f;
+  Style(this->Mode, 14);
+  Style(this->Readout, 13);
+  Style(this->Help, 15);
+  this->Mode->GetTextProperty()->SetColor(1.0, 1.0, 0.6);
+  this->Mode->SetPosition(0.02, 0.95);
+  this->Readout->SetPosition(0.02, 0.02);
+  this->Help->SetPosition(0.25, 0.35);
+  this->Help->GetTextProperty()->SetBackgroundColor(0.1, 0.1, 0.1);
+  this->Help->GetTextProperty()->SetBackgroundOpacity(0.85);
+  this->Help->SetVisibility(0);
+}
+
+//----------------------------------------------------------------------------
+vtkSegmentedRayCastPanelWidget::~vtkSegmentedRayCastPanelWidget() = default;
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::SetEntries(const std::vector<Entry>& entries)
+{
+  this->RemoveActors();
+  this->EntryActors.clear();
+  for (const Entry& e : entries)
+  {
+    auto actor = vtkSmartPointer<vtkTextActor>::New();
+    Style(actor, 13);
+    actor->SetInput(((e.visible ? "[x] " : "[ ] ") + e.name).c_str());
+    const double dim = e.visible ? 1.0 : 0.45;
+    actor->GetTextProperty()->SetColor(e.color[0] * dim, e.color[1] * dim, e.color[2] * dim);
+    this->EntryActors.push_back(actor);
+  }
+  this->Layout();
+  this->AddActors();
+  this->Modified();
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::Layout()
+{
+  // Top-left column under the mode line; long lists shrink their spacing to fit.
+  const double step = this->EntryActors.size() > 20 ? 0.85 / static_cast<double>(this->EntryActors.size()) : 0.04;
+  for (std::size_t i = 0; i < this->EntryActors.size(); ++i)
+  {
+    this->EntryActors[i]->SetPosition(0.02, 0.90 - step * static_cast<double>(i));
+  }
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::SetModeText(const std::string& text)
+{
+  this->Mode->SetInput(text.c_str());
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::SetReadout(const std::string& text)
+{
+  this->Readout->SetInput(text.c_str());
+}
+
+//----------------------------------------------------------------------------
+std::string vtkSegmentedRayCastPanelWidget::GetReadout() const
+{
+  const char* text = const_cast<vtkTextActor*>(this->Readout.GetPointer())->GetInput();
+  return text ? text : "";
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::SetShortcuts(const std::string& text)
+{
+  this->Help->SetInput(text.c_str());
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastPanelWidget::GetHelpVisible() const
+{
+  return const_cast<vtkTextActor*>(this->Help.GetPointer())->GetVisibility() != 0;
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::SetHelpVisible(bool visible)
+{
+  this->Help->SetVisibility(visible ? 1 : 0);
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::AddActors()
+{
+  if (!this->Enabled || !this->CurrentRenderer)
+  {
+    return;
+  }
+  for (auto& actor : this->EntryActors)
+  {
+    this->CurrentRenderer->AddActor2D(actor);
+  }
+  this->CurrentRenderer->AddActor2D(this->Mode);
+  this->CurrentRenderer->AddActor2D(this->Readout);
+  this->CurrentRenderer->AddActor2D(this->Help);
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::RemoveActors()
+{
+  if (!this->CurrentRenderer)
+  {
+    return;
+  }
+  for (auto& actor : this->EntryActors)
+  {
+    this->CurrentRenderer->RemoveActor2D(actor);
+  }
+  this->CurrentRenderer->RemoveActor2D(this->Mode);
+  this->CurrentRenderer->RemoveActor2D(this->Readout);
+  this->CurrentRenderer->RemoveActor2D(this->Help);
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::SetEnabled(int enabling)
+{
+  if (!this->Interactor)
+  {
+    vtkErrorMacro(<< "the panel needs an interactor before it is enabled");
+    return;
+  }
+  if (enabling && !this->Enabled)
+  {
+    if (!this->CurrentRenderer)
+    {
+      this->SetCurrentRenderer(this->Interactor->FindPokedRenderer(0, 0));
+    }
+    this->Enabled = 1;
+    for (const unsigned long event : { vtkCommand::LeftButtonPressEvent, vtkCommand::LeftButtonReleaseEvent,
+           vtkCommand::MouseMoveEvent, vtkCommand::KeyPressEvent })
+    {
+      this->Interactor->AddObserver(event, this->EventCallbackCommand, this->Priority);
+    }
+    this->AddActors();
+    this->InvokeEvent(vtkCommand::EnableEvent, nullptr);
+  }
+  else if (!enabling && this->Enabled)
+  {
+    this->Enabled = 0;
+    this->Interactor->RemoveObserver(this->EventCallbackCommand);
+    this->RemoveActors();
+    this->InvokeEvent(vtkCommand::DisableEvent, nullptr);
+  }
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::ProcessEvents(vtkObject*, unsigned long event, void* clientData, void*)
+{
+  auto* self = static_cast<vtkSegmentedRayCastPanelWidget*>(clientData);
+  switch (event)
+  {
+    case vtkCommand::LeftButtonPressEvent:
+      self->OnLeftPress();
+      break;
+    case vtkCommand::LeftButtonReleaseEvent:
+      self->OnLeftRelease();
+      break;
+    case vtkCommand::MouseMoveEvent:
+      self->OnMouseMove();
+      break;
+    case vtkCommand::KeyPressEvent:
+      self->OnKey();
+      break;
+    default:
+      break;
+  }
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastPanelWidget::Hits(vtkTextActor* actor, int x, int y)
+{
+  if (!this->CurrentRenderer || !actor->GetInput() || !*actor->GetInput())
+  {
+    return false;
+  }
+  double box[4];
+  actor->GetBoundingBox(this->CurrentRenderer, box);
+  const double* origin = actor->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
+  return x >= origin[0] + box[0] && x <= origin[0] + box[1] && y >= origin[1] + box[2] && y <= origin[1] + box[3];
+}
+
+//----------------------------------------------------------------------------
+int vtkSegmentedRayCastPanelWidget::EntryAt(int x, int y)
+{
+  for (std::size_t i = 0; i < this->EntryActors.size(); ++i)
+  {
+    if (this->Hits(this->EntryActors[i], x, y))
+    {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastPanelWidget::GetEntryDisplayPosition(int entry, int position[2])
+{
+  if (entry < 0 || entry >= static_cast<int>(this->EntryActors.size()) || !this->CurrentRenderer)
+  {
+    return false;
+  }
+  vtkTextActor* actor = this->EntryActors[static_cast<std::size_t>(entry)];
+  double box[4];
+  actor->GetBoundingBox(this->CurrentRenderer, box);
+  const double* origin = actor->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
+  position[0] = static_cast<int>(origin[0] + 0.5 * (box[0] + box[1]));
+  position[1] = static_cast<int>(origin[1] + 0.5 * (box[2] + box[3]));
+  return true;
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastPanelWidget::GetModeDisplayPosition(int position[2])
+{
+  if (!this->CurrentRenderer)
+  {
+    return false;
+  }
+  double box[4];
+  this->Mode->GetBoundingBox(this->CurrentRenderer, box);
+  const double* origin = this->Mode->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
+  position[0] = static_cast<int>(origin[0] + 0.5 * (box[0] + box[1]));
+  position[1] = static_cast<int>(origin[1] + 0.5 * (box[2] + box[3]));
+  return true;
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::OnLeftPress()
+{
+  int* p = this->Interactor->GetEventPosition();
+  this->PressPosition[0] = p[0];
+  this->PressPosition[1] = p[1];
+  this->Pressed = true;
+  this->PressConsumed = false;
+  int entry = this->EntryAt(p[0], p[1]);
+  if (entry >= 0)
+  {
+    this->PressConsumed = true;
+    this->InvokeEvent(ToggleObjectEvent, &entry);
+  }
+  else if (this->Hits(this->Mode, p[0], p[1]))
+  {
+    this->PressConsumed = true;
+    this->InvokeEvent(ToggleModeEvent, nullptr);
+  }
+  if (this->PressConsumed)
+  {
+    this->EventCallbackCommand->SetAbortFlag(1);
+    this->Interactor->Render();
+  }
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::OnLeftRelease()
+{
+  if (!this->Pressed)
+  {
+    return;
+  }
+  this->Pressed = false;
+  int* p = this->Interactor->GetEventPosition();
+  // A click, not the end of a drag: the picture under it is picked.
+  if (!this->PressConsumed && std::abs(p[0] - this->PressPosition[0]) <= 2 && std::abs(p[1] - this->PressPosition[1]) <= 2)
+  {
+    int position[2] = { p[0], p[1] };
+    this->InvokeEvent(PickEvent, position);
+    this->Interactor->Render();
+  }
+  if (this->PressConsumed)
+  {
+    this->EventCallbackCommand->SetAbortFlag(1);
+  }
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::OnMouseMove()
+{
+  int* p = this->Interactor->GetEventPosition();
+  int position[2] = { p[0], p[1] };
+  this->InvokeEvent(HoverEvent, position);
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::OnKey()
+{
+  const char key = this->Interactor->GetKeyCode();
+  double step = 0.0;
+  switch (key)
+  {
+    case 'd':
+      this->InvokeEvent(ToggleModeEvent, nullptr);
+      break;
+    case 'c':
+      this->InvokeEvent(CycleCompositingEvent, nullptr);
+      break;
+    case 'a':
+      this->InvokeEvent(ShowAllEvent, nullptr);
+      break;
+    case 'u':
+      this->InvokeEvent(UndoEvent, nullptr);
+      break;
+    case '+':
+    case '=':
+      step = 0.5;
+      this->InvokeEvent(MarginStepEvent, &step);
+      break;
+    case '-':
+      step = -0.5;
+      this->InvokeEvent(MarginStepEvent, &step);
+      break;
+    case 'h':
+      this->SetHelpVisible(!this->GetHelpVisible());
+      break;
+    default:
+      return; // not ours: let the style have it (r resets the camera, and so on)
+  }
+  this->EventCallbackCommand->SetAbortFlag(1);
+  this->Interactor->Render();
+}
