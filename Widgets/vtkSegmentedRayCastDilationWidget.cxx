@@ -73,18 +73,26 @@ void vtkSegmentedRayCastDilationWidget::SetValue(double value)
 //----------------------------------------------------------------------------
 void vtkSegmentedRayCastDilationWidget::GetTrackDisplayPosition(double value, int position[2])
 {
+  // The representation's own geometry (vtkSliderRepresentation2D): along the line from Point1 to
+  // Point2, in units of the viewport width, the knob's centre for t in [0, 1] lies at
+  // -X + cap + knob/2 + t (2X - 2 cap - knob) from the middle, with X half the line's length.
   auto* rep = vtkSliderRepresentation2D::SafeDownCast(this->WidgetRep);
   vtkRenderer* renderer = this->CurrentRenderer ? this->CurrentRenderer : this->DefaultRenderer;
   const int* p1 = rep->GetPoint1Coordinate()->GetComputedDisplayValue(renderer);
+  const double a[2] = { static_cast<double>(p1[0]), static_cast<double>(p1[1]) };
   const int* p2 = rep->GetPoint2Coordinate()->GetComputedDisplayValue(renderer);
-  const double a1[2] = { static_cast<double>(p1[0]), static_cast<double>(p1[1]) };
-  const double a2[2] = { static_cast<double>(p2[0]), static_cast<double>(p2[1]) };
-  // The representation keeps its ends a cap length inside the two points.
+  const double b[2] = { static_cast<double>(p2[0]), static_cast<double>(p2[1]) };
+  const double width = renderer->GetSize()[0];
+  const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+  const double halfX = 0.5 * length / width;
   const double cap = rep->GetEndCapLength();
-  const double t = cap + (1.0 - 2.0 * cap) * (value - rep->GetMinimumValue()) /
-      (rep->GetMaximumValue() - rep->GetMinimumValue());
-  position[0] = static_cast<int>(std::lround(a1[0] + t * (a2[0] - a1[0])));
-  position[1] = static_cast<int>(std::lround(a1[1] + t * (a2[1] - a1[1])));
+  const double knob = rep->GetSliderLength();
+  const double t = (value - rep->GetMinimumValue()) / (rep->GetMaximumValue() - rep->GetMinimumValue());
+  const double along = (-halfX + cap + 0.5 * knob + t * (2.0 * halfX - 2.0 * cap - knob)) * width;
+  const double ux = (b[0] - a[0]) / length;
+  const double uy = (b[1] - a[1]) / length;
+  position[0] = static_cast<int>(std::lround(0.5 * (a[0] + b[0]) + along * ux));
+  position[1] = static_cast<int>(std::lround(0.5 * (a[1] + b[1]) + along * uy));
 }
 
 //----------------------------------------------------------------------------

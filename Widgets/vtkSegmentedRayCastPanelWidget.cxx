@@ -165,6 +165,13 @@ void vtkSegmentedRayCastPanelWidget::SetEnabled(int enabling)
     {
       this->Interactor->AddObserver(event, this->EventCallbackCommand, this->Priority);
     }
+    // Interactor styles grab the mouse focus when a button goes down, so the release may never
+    // reach us; the style's end of interaction marks it instead.
+    this->InteractorStyle = this->Interactor->GetInteractorStyle();
+    if (this->InteractorStyle)
+    {
+      this->InteractorStyle->AddObserver(vtkCommand::EndInteractionEvent, this->EventCallbackCommand, this->Priority);
+    }
     this->AddActors();
     this->InvokeEvent(vtkCommand::EnableEvent, nullptr);
   }
@@ -172,6 +179,11 @@ void vtkSegmentedRayCastPanelWidget::SetEnabled(int enabling)
   {
     this->Enabled = 0;
     this->Interactor->RemoveObserver(this->EventCallbackCommand);
+    if (this->InteractorStyle)
+    {
+      this->InteractorStyle->RemoveObserver(this->EventCallbackCommand);
+      this->InteractorStyle = nullptr;
+    }
     this->RemoveActors();
     this->InvokeEvent(vtkCommand::DisableEvent, nullptr);
   }
@@ -187,6 +199,7 @@ void vtkSegmentedRayCastPanelWidget::ProcessEvents(vtkObject*, unsigned long eve
       self->OnLeftPress();
       break;
     case vtkCommand::LeftButtonReleaseEvent:
+    case vtkCommand::EndInteractionEvent:
       self->OnLeftRelease();
       break;
     case vtkCommand::MouseMoveEvent:

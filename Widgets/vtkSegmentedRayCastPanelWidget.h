@@ -90,6 +90,7 @@ private:
   vtkNew<vtkTextActor> Mode;
   vtkNew<vtkTextActor> Readout;
   vtkNew<vtkTextActor> Help;
+  vtkSmartPointer<vtkInteractorObserver> InteractorStyle;
   int PressPosition[2] = { 0, 0 };
   bool Pressed = false;
   bool PressConsumed = false;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <ostream>
 #include <sstream>
+#include <string>
 
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
@@ -84,24 +85,18 @@ const char* SegmentedRayCastModule::Shortcuts() const
          "  drag              rotate (r resets the camera)\n";
 }
 
-vtkSegmentedRayCastMapper* SegmentedRayCastModule::Mapper()
+vtkObject* SegmentedRayCastModule::ViewerObject(const char* role)
 {
-  return mapper_;
-}
-
-vtkSegmentedRayCastPanelWidget* SegmentedRayCastModule::Panel()
-{
-  return panel_;
-}
-
-vtkSegmentedRayCastDilationWidget* SegmentedRayCastModule::MarginSlider()
-{
-  return margin_;
-}
-
-vtkSegmentedRayCastDilationWidget* SegmentedRayCastModule::FactorSlider()
-{
-  return factor_;
+  const std::string r = role ? role : "";
+  if (r == "mapper")
+    return mapper_;
+  if (r == "panel")
+    return panel_;
+  if (r == "margin-slider")
+    return margin_;
+  if (r == "factor-slider")
+    return factor_;
+  return nullptr;
 }
 
 void SegmentedRayCastModule::AddToViewer(vtkRenderer* renderer, vtkRenderWindowInteractor* interactor)

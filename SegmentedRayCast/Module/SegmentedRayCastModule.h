@@ -43,11 +43,7 @@ public:
   void RemoveFromViewer() override;
   int RunSelfTests(std::ostream& log) override;
 
-  /// For tests and hosts that need them.
-  vtkSegmentedRayCastMapper* Mapper();
-  vtkSegmentedRayCastPanelWidget* Panel();
-  vtkSegmentedRayCastDilationWidget* MarginSlider();
-  vtkSegmentedRayCastDilationWidget* FactorSlider();
+  vtkObject* ViewerObject(const char* role) override;
 
 private:
   // What an entry of the panel's list stands for: a label object, or a whole vessel tree.

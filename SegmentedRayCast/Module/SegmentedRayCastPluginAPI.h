@@ -10,6 +10,7 @@
 
 #include <iosfwd>
 
+class vtkObject;
 class vtkRenderer;
 class vtkRenderWindowInteractor;
 
@@ -44,6 +45,9 @@ public:
   virtual void RemoveFromViewer() = 0;
   /// The shortcuts and what they do, one per line (shown by the help overlay).
   virtual const char* Shortcuts() const = 0;
+  /// The VTK objects the module put in the viewer, by role ("mapper", "panel", "margin-slider",
+  /// "factor-slider"), for hosts that script them and for tests; nullptr for an unknown role.
+  virtual vtkObject* ViewerObject(const char* role) = 0;
 
   /// Runs the module's self-tests, writing what each checks to `log`; returns the number that
   /// failed (0 = all passed).

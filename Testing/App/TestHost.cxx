@@ -1,0 +1,72 @@
+// The host side: finding, checking and running modules; no display needed.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#include "ModuleLoader.h"
+#include "SegmentedRayCastLogic.h"
+
+namespace
+{
+int RunCommand(const std::string& command, std::string& output)
+{
+  output.clear();
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buffer{};
+  while (pipe && std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe))
+    output += buffer.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+} // namespace
+
+TEST(Host, LoadsTheModuleFromItsPathAndRunsItsSelfTests)
+{
+  segrc::ModuleLoader loader;
+  std::vector<std::string> messages;
+  loader.LoadFrom({ SEGRC_MODULE_DIR }, messages);
+  ASSERT_EQ(loader.Modules().size(), 1u) << (messages.empty() ? "" : messages[0]);
+  segrc::plugin::Module& m = *loader.Modules()[0];
+  EXPECT_STREQ(m.Name(), "SegmentedRayCast");
+  EXPECT_NE(std::string(m.Acknowledgement()).find("Bullitt"), std::string::npos);
+  EXPECT_NE(std::string(m.Shortcuts()).find("subtree"), std::string::npos);
+  std::ostringstream log;
+  EXPECT_EQ(m.RunSelfTests(log), 0) << log.str();
+  EXPECT_NE(log.str().find("PASS"), std::string::npos);
+  // The logic the module provides works headless.
+  m.Logic().LoadPhantom({ 32, 32, 16 });
+  EXPECT_EQ(m.Logic().GetScene().Objects().size(), 10u);
+}
+
+TEST(Host, RefusesAModuleBuiltForAnotherInterfaceVersion)
+{
+  segrc::ModuleLoader loader;
+  std::vector<std::string> messages;
+  loader.LoadFrom({ SEGRC_BAD_MODULE_DIR }, messages);
+  EXPECT_TRUE(loader.Modules().empty());
+  ASSERT_EQ(messages.size(), 2u);
+  const std::string all = messages[0] + "\n" + messages[1];
+  EXPECT_NE(all.find("libsegrc_test_bad_module.so: refused: the module was built for module interface version 999, and "
+                     "this host speaks version 1"),
+            std::string::npos)
+    << all;
+  EXPECT_NE(all.find("libsegrc_test_not_a_module.so: not a SegmentedRayCast module"), std::string::npos) << all;
+}
+
+TEST(Host, ViewerSelfTestsAndErrors)
+{
+  const std::string viewer = SEGRC_VIEWER_PROGRAM;
+  std::string out;
+  EXPECT_EQ(RunCommand(viewer + " --module-path " + SEGRC_MODULE_DIR + " --self-test", out), 0) << out;
+  EXPECT_NE(out.find("all self-tests passed"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(viewer + " --module-path " + SEGRC_BAD_MODULE_DIR + " --self-test", out), 1) << out;
+  EXPECT_NE(out.find("interface version 999"), std::string::npos) << out;
+  EXPECT_NE(out.find("no module could be loaded"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(viewer + " --module-path /nowhere --list-modules", out), 1) << out;
+  EXPECT_EQ(RunCommand(viewer + " --module-path " + SEGRC_MODULE_DIR + " --list-modules", out), 0) << out;
+  EXPECT_NE(out.find("SegmentedRayCast 0.1.0"), std::string::npos) << out;
+}

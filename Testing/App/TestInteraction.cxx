@@ -1,0 +1,210 @@
+// Real VTK events into a window that hosts the module: clicks, a slider drag and key presses,
+// asserted on the logic's state and on the next frame.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+
+#include <vtkCamera.h>
+#include <vtkCommand.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkNew.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+
+#include "ModuleLoader.h"
+#include "SegmentedRayCastLogic.h"
+#include "vtkSegmentedRayCastDilationWidget.h"
+#include "vtkSegmentedRayCastMapper.h"
+#include "vtkSegmentedRayCastPanelWidget.h"
+
+using namespace segrc;
+
+namespace
+{
+struct Viewer
+{
+  ModuleLoader loader;
+  vtkNew<vtkRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkRenderWindowInteractor> interactor;
+  vtkNew<vtkInteractorStyleTrackballCamera> style;
+  plugin::Module* module = nullptr;
+  vtkSegmentedRayCastMapper* mapper = nullptr;
+  vtkSegmentedRayCastPanelWidget* panel = nullptr;
+  vtkSegmentedRayCastDilationWidget* margin = nullptr;
+
+  Viewer()
+  {
+    std::vector<std::string> messages;
+    loader.LoadFrom({ SEGRC_MODULE_DIR }, messages);
+    module = loader.Modules().at(0);
+    mapper = vtkSegmentedRayCastMapper::SafeDownCast(module->ViewerObject("mapper"));
+    panel = vtkSegmentedRayCastPanelWidget::SafeDownCast(module->ViewerObject("panel"));
+    margin = vtkSegmentedRayCastDilationWidget::SafeDownCast(module->ViewerObject("margin-slider"));
+    window->SetOffScreenRendering(1);
+    window->SetMultiSamples(0);
+    window->SetSize(400, 400);
+    window->AddRenderer(renderer);
+    interactor->SetRenderWindow(window);
+    interactor->SetInteractorStyle(style);
+    interactor->Initialize();
+    module->AddToViewer(renderer, interactor);
+    module->Logic().LoadPhantom({ 128, 128, 50 });
+    vtkCamera* c = renderer->GetActiveCamera();
+    c->SetFocalPoint(0, 0, 0);
+    c->SetPosition(0, -1, 0);
+    c->SetViewUp(0, 0, 1);
+    renderer->ResetCamera();
+    c->Zoom(2.0);
+    renderer->ResetCameraClippingRange();
+    window->Render();
+  }
+  ~Viewer() { module->RemoveFromViewer(); }
+
+  const Frame& LastFrame() { return mapper->GetLastFrame(); }
+  void Send(unsigned long event, int x, int y)
+  {
+    interactor->SetEventInformation(x, y);
+    interactor->InvokeEvent(event);
+  }
+  void Click(int x, int y)
+  {
+    Send(vtkCommand::MouseMoveEvent, x, y);
+    Send(vtkCommand::LeftButtonPressEvent, x, y);
+    Send(vtkCommand::LeftButtonReleaseEvent, x, y);
+  }
+  void Key(char key)
+  {
+    interactor->SetKeyEventInformation(0, 0, key, 0, nullptr);
+    interactor->InvokeEvent(vtkCommand::KeyPressEvent);
+  }
+  // A display position whose pixel the frame gives to `object`.
+  bool Find(int object, int& x, int& y)
+  {
+    const Frame& f = LastFrame();
+    for (int py = f.height / 4; py < f.height; ++py)
+      for (int px = 0; px < f.width; ++px)
+        if (f.object[f.Index(px, py)] == object)
+        {
+          x = px;
+          y = py;
+          return true;
+        }
+    return false;
+  }
+  std::size_t Count(int object)
+  {
+    const Frame& f = LastFrame();
+    return static_cast<std::size_t>(std::count(f.object.begin(), f.object.end(), object));
+  }
+};
+} // namespace
+
+TEST(Interaction, ClickingAVesselHidesItsSubtree)
+{
+  Viewer v;
+  const Scene& scene = v.module->Logic().GetScene();
+  const int right = scene.FindTubeObject(PhantomTube::RightBranch);
+  int x = 0, y = 0;
+  ASSERT_TRUE(v.Find(right, x, y));
+  v.Click(x, y);
+  for (const int tube : scene.Tubes().Subtree(PhantomTube::RightBranch))
+  {
+    EXPECT_FALSE(scene.Tubes().IsTubeVisible(tube));
+    EXPECT_EQ(v.Count(scene.FindTubeObject(tube)), 0u) << "tube " << tube; // the next frame
+  }
+  EXPECT_GT(v.Count(scene.FindTubeObject(PhantomTube::Trunk)), 0u);
+  v.Key('u'); // undo brings it back
+  EXPECT_TRUE(scene.Tubes().IsSubtreeVisible(PhantomTube::RightBranch));
+  EXPECT_GT(v.Count(right), 0u);
+}
+
+TEST(Interaction, ClickingAnObjectOrItsNameHidesIt)
+{
+  Viewer v;
+  const Scene& scene = v.module->Logic().GetScene();
+  const int organ = scene.FindLabelObject(1);
+  int x = 0, y = 0;
+  ASSERT_TRUE(v.Find(organ, x, y));
+  v.Click(x, y);
+  EXPECT_FALSE(scene.Object(static_cast<std::size_t>(organ)).visible);
+  EXPECT_EQ(v.Count(organ), 0u);
+  // The panel's list: entry 2 is the tumour.
+  int p[2];
+  ASSERT_TRUE(v.panel->GetEntryDisplayPosition(2, p));
+  const std::size_t tumour = static_cast<std::size_t>(scene.FindLabelObject(3));
+  v.Click(p[0], p[1]);
+  EXPECT_FALSE(scene.Object(tumour).visible);
+  v.Click(p[0], p[1]);
+  EXPECT_TRUE(scene.Object(tumour).visible);
+  v.Key('a'); // show all
+  EXPECT_TRUE(scene.Object(static_cast<std::size_t>(organ)).visible);
+}
+
+TEST(Interaction, DraggingTheSliderDilatesLive)
+{
+  Viewer v;
+  const std::size_t before = v.LastFrame().stats.markedPixels;
+  vtkSegmentedRayCastDilationWidget* slider = v.margin;
+  // Grab the knob (at 0 mm), drag it to 6 mm and on to 3 mm, release.
+  int knob[2], at6[2], at3[2];
+  slider->GetHandleDisplayPosition(knob);
+  slider->GetTrackDisplayPosition(6.0, at6);
+  slider->GetTrackDisplayPosition(3.0, at3);
+  v.Send(vtkCommand::MouseMoveEvent, knob[0], knob[1]);
+  v.Send(vtkCommand::LeftButtonPressEvent, knob[0], knob[1]);
+  v.Send(vtkCommand::MouseMoveEvent, at6[0], at6[1]);
+  const double pressed = v.module->Logic().GetLabelMargin();
+  v.Send(vtkCommand::MouseMoveEvent, (at6[0] + at3[0]) / 2, at3[1]);
+  const double dragging = v.module->Logic().GetLabelMargin(); // live, before the release
+  const std::size_t whileDragging = v.LastFrame().stats.markedPixels;
+  v.Send(vtkCommand::MouseMoveEvent, at3[0], at3[1]);
+  v.Send(vtkCommand::LeftButtonReleaseEvent, at3[0], at3[1]);
+  EXPECT_NEAR(pressed, 6.0, 0.4);
+  EXPECT_GT(dragging, 3.2);
+  EXPECT_LT(dragging, 5.8);
+  EXPECT_GT(whileDragging, before); // the frame followed the drag
+  EXPECT_NEAR(v.module->Logic().GetLabelMargin(), 3.0, 0.4);
+  EXPECT_GT(v.LastFrame().stats.markedPixels, before);
+  v.Key('-');
+  EXPECT_NEAR(v.module->Logic().GetLabelMargin(), slider->GetValue(), 1e-9);
+}
+
+TEST(Interaction, KeysSwitchModesAndShowHelp)
+{
+  Viewer v;
+  SegmentedRayCastLogic& logic = v.module->Logic();
+  EXPECT_EQ(logic.GetMode(), RenderMode::Deep);
+  v.Key('d');
+  EXPECT_EQ(logic.GetMode(), RenderMode::Superficial);
+  EXPECT_EQ(v.mapper->GetRenderSettings().mode, RenderMode::Superficial);
+  v.Key('c');
+  EXPECT_EQ(logic.GetCompositing(), Compositing::MinimumIntensity);
+  v.Key('c');
+  EXPECT_EQ(logic.GetCompositing(), Compositing::Alpha);
+  EXPECT_FALSE(v.LastFrame().rgba.empty()); // the next frame composites
+  int mode[2];
+  ASSERT_TRUE(v.panel->GetModeDisplayPosition(mode));
+  v.Click(mode[0], mode[1]);
+  EXPECT_EQ(logic.GetMode(), RenderMode::Deep);
+  EXPECT_FALSE(v.panel->GetHelpVisible());
+  v.Key('h');
+  EXPECT_TRUE(v.panel->GetHelpVisible());
+}
+
+TEST(Interaction, TheReadoutFollowsTheMouse)
+{
+  Viewer v;
+  const Scene& scene = v.module->Logic().GetScene();
+  int x = 0, y = 0;
+  ASSERT_TRUE(v.Find(scene.FindLabelObject(2), x, y));
+  v.Send(vtkCommand::MouseMoveEvent, x, y);
+  const std::string text = v.panel->GetReadout();
+  EXPECT_NE(text.find("kidney (label 2)"), std::string::npos) << text;
+  EXPECT_NE(text.find("LPS ("), std::string::npos) << text;
+  EXPECT_NE(text.find("RAS ("), std::string::npos) << text;
+  v.Send(vtkCommand::MouseMoveEvent, 2, 398);
+  EXPECT_EQ(v.panel->GetReadout(), "");
+}
