@@ -3,12 +3,12 @@
 #include <functional>
 
 #include <itkImage.h>
-#include <itkImageFileWriter.h>
 #include <itkPNGImageIOFactory.h>
 #include <itkRGBAPixel.h>
 
 #include "Error.h"
 #include "ImageIO.h"
+#include "ItkSupport.h"
 
 namespace segrc
 {
@@ -41,18 +41,7 @@ void Write2D(const std::string& path,
       out[to] = at(from);
     }
   }
-  auto writer = itk::ImageFileWriter<ImageType>::New();
-  writer->SetInput(image);
-  writer->SetFileName(path);
-  writer->SetUseCompression(true);
-  try
-  {
-    writer->Update();
-  }
-  catch (const itk::ExceptionObject& e)
-  {
-    throw Error(path + ": writing failed: " + e.GetDescription());
-  }
+  itkbridge::Write(image.GetPointer(), path);
 }
 } // namespace
 

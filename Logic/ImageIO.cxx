@@ -147,24 +147,16 @@ LabelMap ResampleOnto(const LabelMap& labels, const Grid& target)
   resample->SetTransform(itk::IdentityTransform<double, 3>::New());
   resample->SetInterpolator(itk::NearestNeighborInterpolateImageFunction<ImageType, double>::New());
   resample->SetDefaultPixelValue(0);
-  ImageType::SizeType size;
-  ImageType::SpacingType spacing;
-  ImageType::PointType origin;
-  ImageType::DirectionType direction;
+  // The target grid as an (unallocated) reference image: the filter copies its geometry.
+  auto reference = ImageType::New();
+  ImageType::RegionType region;
   for (unsigned a = 0; a < 3; ++a)
   {
-    size[a] = static_cast<itk::SizeValueType>(target.dims[static_cast<int>(a)]);
-    spacing[a] = target.spacing[static_cast<int>(a)];
-    origin[a] = target.origin[static_cast<int>(a)];
-    for (unsigned b = 0; b < 3; ++b)
-    {
-      direction[a][b] = target.direction[static_cast<int>(b)][static_cast<int>(a)];
-    }
+    region.SetSize(a, static_cast<itk::SizeValueType>(target.dims[static_cast<int>(a)]));
   }
-  resample->SetSize(size);
-  resample->SetOutputSpacing(spacing);
-  resample->SetOutputOrigin(origin);
-  resample->SetOutputDirection(direction);
+  reference->SetRegions(region);
+  itkbridge::SetGeometry(reference.GetPointer(), target);
+  resample->SetOutputParametersFromImage(reference);
   resample->Update();
   ImageType::Pointer out = resample->GetOutput();
   out->DisconnectPipeline();
@@ -242,14 +234,13 @@ void WriteVolume(const Volume& volume, const std::string& path)
     [&](const auto* data)
     {
       using T = std::remove_const_t<std::remove_pointer_t<decltype(data)>>;
-      itkbridge::Write<T>(itkbridge::Wrap<T>(volume.GetGrid(), data).GetPointer(), path);
+      itkbridge::Write(itkbridge::Wrap<T>(volume.GetGrid(), data).GetPointer(), path);
     });
 }
 
 void WriteLabelMap(const LabelMap& labels, const std::string& path)
 {
-  itkbridge::Write<std::uint16_t>(itkbridge::Wrap(labels.GetGrid(), labels.Voxels()).GetPointer(),
-                                  path);
+  itkbridge::Write(itkbridge::Wrap(labels.GetGrid(), labels.Voxels()).GetPointer(), path);
 }
 
 } // namespace segrc

@@ -13,7 +13,6 @@
 #include <itkGDCMImageIOFactory.h>
 #include <itkGDCMSeriesFileNames.h>
 #include <itkGiplImageIOFactory.h>
-#include <itkImageFileWriter.h>
 #include <itkImageIOFactory.h>
 #include <itkImageSeriesReader.h>
 #include <itkMetaImageIOFactory.h>
@@ -41,8 +40,6 @@ void RegisterImageFormats()
                  });
 }
 
-namespace
-{
 std::string ItkMessage(const itk::ExceptionObject& e)
 {
   std::string message = e.GetDescription();
@@ -53,6 +50,8 @@ std::string ItkMessage(const itk::ExceptionObject& e)
   return message;
 }
 
+namespace
+{
 std::vector<std::string> DicomSeries(const std::string& folder)
 {
   auto names = itk::GDCMSeriesFileNames::New();
@@ -437,24 +436,6 @@ Pixels<T> ReadPixels(const OpenedImage& opened)
   }
 }
 
-template<typename T>
-void Write(const itk::Image<T, 3>* image, const std::string& path)
-{
-  RegisterImageFormats();
-  auto writer = itk::ImageFileWriter<itk::Image<T, 3>>::New();
-  writer->SetInput(image);
-  writer->SetFileName(path);
-  writer->SetUseCompression(true);
-  try
-  {
-    writer->Update();
-  }
-  catch (const itk::ExceptionObject& e)
-  {
-    throw Error(path + ": writing failed: " + ItkMessage(e));
-  }
-}
-
 template Pixels<std::uint8_t> ReadPixels(const OpenedImage&);
 template Pixels<std::int8_t> ReadPixels(const OpenedImage&);
 template Pixels<std::uint16_t> ReadPixels(const OpenedImage&);
@@ -465,9 +446,5 @@ template Pixels<std::uint64_t> ReadPixels(const OpenedImage&);
 template Pixels<std::int64_t> ReadPixels(const OpenedImage&);
 template Pixels<float> ReadPixels(const OpenedImage&);
 template Pixels<double> ReadPixels(const OpenedImage&);
-template void Write(const itk::Image<std::uint8_t, 3>*, const std::string&);
-template void Write(const itk::Image<std::int16_t, 3>*, const std::string&);
-template void Write(const itk::Image<std::uint16_t, 3>*, const std::string&);
-template void Write(const itk::Image<float, 3>*, const std::string&);
 
 } // namespace segrc::itkbridge

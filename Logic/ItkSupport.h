@@ -8,8 +8,10 @@
 #include <vector>
 
 #include <itkImage.h>
+#include <itkImageFileWriter.h>
 #include <itkImageIOBase.h>
 
+#include "Error.h"
 #include "Grid.h"
 
 namespace segrc::itkbridge
@@ -136,8 +138,27 @@ typename itk::Image<T, 3>::Pointer Wrap(const Grid& grid, const T* data)
   return image;
 }
 
-/// Writes an ITK image, turning ITK's exceptions into segrc::Error naming the file.
-template<typename T>
-void Write(const itk::Image<T, 3>* image, const std::string& path);
+/// ITK's exception text without its trailing line breaks.
+std::string ItkMessage(const itk::ExceptionObject& e);
+
+/// Writes an ITK image of any pixel type and dimension in the format the extension names,
+/// compressed where the format can be, turning ITK's exceptions into segrc::Error naming the file.
+template<typename ImageType>
+void Write(const ImageType* image, const std::string& path)
+{
+  RegisterImageFormats();
+  auto writer = itk::ImageFileWriter<ImageType>::New();
+  writer->SetInput(image);
+  writer->SetFileName(path);
+  writer->SetUseCompression(true);
+  try
+  {
+    writer->Update();
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    throw Error(path + ": writing failed: " + ItkMessage(e));
+  }
+}
 
 } // namespace segrc::itkbridge

@@ -277,9 +277,9 @@ std::string SegmentedRayCastLogic::Describe(const PickResult& pick) const
   {
     s << " (label " << o.label << ")";
   }
-  s << "  intensity " << scene_->Image().SampleAtWorld(pick.world) << "  LPS (" << pick.world.x << ", "
-    << pick.world.y << ", " << pick.world.z << ")  RAS (" << -pick.world.x << ", " << -pick.world.y << ", "
-    << pick.world.z << ")";
+  s << "  intensity " << scene_->Image().SampleAtWorld(pick.world) << "  LPS (" << pick.world.x
+    << ", " << pick.world.y << ", " << pick.world.z << ")  RAS (" << -pick.world.x << ", "
+    << -pick.world.y << ", " << pick.world.z << ")";
   return s.str();
 }
 

@@ -87,7 +87,8 @@ void vtkSegmentedRayCastDilationWidget::GetTrackDisplayPosition(double value, in
   const double halfX = 0.5 * length / width;
   const double cap = rep->GetEndCapLength();
   const double knob = rep->GetSliderLength();
-  const double t = (value - rep->GetMinimumValue()) / (rep->GetMaximumValue() - rep->GetMinimumValue());
+  const double t =
+    (value - rep->GetMinimumValue()) / (rep->GetMaximumValue() - rep->GetMinimumValue());
   const double along = (-halfX + cap + 0.5 * knob + t * (2.0 * halfX - 2.0 * cap - knob)) * width;
   const double ux = (b[0] - a[0]) / length;
   const double uy = (b[1] - a[1]) / length;

@@ -69,7 +69,8 @@ void vtkSegmentedRayCastPanelWidget::SetEntries(const std::vector<Entry>& entrie
 void vtkSegmentedRayCastPanelWidget::Layout()
 {
   // Top-left column under the mode line; long lists shrink their spacing to fit.
-  const double step = this->EntryActors.size() > 20 ? 0.85 / static_cast<double>(this->EntryActors.size()) : 0.04;
+  const double step =
+    this->EntryActors.size() > 20 ? 0.85 / static_cast<double>(this->EntryActors.size()) : 0.04;
   for (std::size_t i = 0; i < this->EntryActors.size(); ++i)
   {
     this->EntryActors[i]->SetPosition(0.02, 0.90 - step * static_cast<double>(i));
@@ -160,8 +161,10 @@ void vtkSegmentedRayCastPanelWidget::SetEnabled(int enabling)
       this->SetCurrentRenderer(this->Interactor->FindPokedRenderer(0, 0));
     }
     this->Enabled = 1;
-    for (const unsigned long event : { vtkCommand::LeftButtonPressEvent, vtkCommand::LeftButtonReleaseEvent,
-           vtkCommand::MouseMoveEvent, vtkCommand::KeyPressEvent })
+    for (const unsigned long event : { vtkCommand::LeftButtonPressEvent,
+                                       vtkCommand::LeftButtonReleaseEvent,
+                                       vtkCommand::MouseMoveEvent,
+                                       vtkCommand::KeyPressEvent })
     {
       this->Interactor->AddObserver(event, this->EventCallbackCommand, this->Priority);
     }
@@ -170,7 +173,8 @@ void vtkSegmentedRayCastPanelWidget::SetEnabled(int enabling)
     this->InteractorStyle = this->Interactor->GetInteractorStyle();
     if (this->InteractorStyle)
     {
-      this->InteractorStyle->AddObserver(vtkCommand::EndInteractionEvent, this->EventCallbackCommand, this->Priority);
+      this->InteractorStyle->AddObserver(
+        vtkCommand::EndInteractionEvent, this->EventCallbackCommand, this->Priority);
     }
     this->AddActors();
     this->InvokeEvent(vtkCommand::EnableEvent, nullptr);
@@ -190,7 +194,10 @@ void vtkSegmentedRayCastPanelWidget::SetEnabled(int enabling)
 }
 
 //----------------------------------------------------------------------------
-void vtkSegmentedRayCastPanelWidget::ProcessEvents(vtkObject*, unsigned long event, void* clientData, void*)
+void vtkSegmentedRayCastPanelWidget::ProcessEvents(vtkObject*,
+                                                   unsigned long event,
+                                                   void* clientData,
+                                                   void*)
 {
   auto* self = static_cast<vtkSegmentedRayCastPanelWidget*>(clientData);
   switch (event)
@@ -222,8 +229,10 @@ bool vtkSegmentedRayCastPanelWidget::Hits(vtkTextActor* actor, int x, int y)
   }
   double box[4];
   actor->GetBoundingBox(this->CurrentRenderer, box);
-  const double* origin = actor->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
-  return x >= origin[0] + box[0] && x <= origin[0] + box[1] && y >= origin[1] + box[2] && y <= origin[1] + box[3];
+  const double* origin =
+    actor->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
+  return x >= origin[0] + box[0] && x <= origin[0] + box[1] && y >= origin[1] + box[2] &&
+         y <= origin[1] + box[3];
 }
 
 //----------------------------------------------------------------------------
@@ -249,7 +258,8 @@ bool vtkSegmentedRayCastPanelWidget::GetEntryDisplayPosition(int entry, int posi
   vtkTextActor* actor = this->EntryActors[static_cast<std::size_t>(entry)];
   double box[4];
   actor->GetBoundingBox(this->CurrentRenderer, box);
-  const double* origin = actor->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
+  const double* origin =
+    actor->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
   position[0] = static_cast<int>(origin[0] + 0.5 * (box[0] + box[1]));
   position[1] = static_cast<int>(origin[1] + 0.5 * (box[2] + box[3]));
   return true;
@@ -264,7 +274,8 @@ bool vtkSegmentedRayCastPanelWidget::GetModeDisplayPosition(int position[2])
   }
   double box[4];
   this->Mode->GetBoundingBox(this->CurrentRenderer, box);
-  const double* origin = this->Mode->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
+  const double* origin =
+    this->Mode->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
   position[0] = static_cast<int>(origin[0] + 0.5 * (box[0] + box[1]));
   position[1] = static_cast<int>(origin[1] + 0.5 * (box[2] + box[3]));
   return true;
@@ -306,7 +317,8 @@ void vtkSegmentedRayCastPanelWidget::OnLeftRelease()
   this->Pressed = false;
   int* p = this->Interactor->GetEventPosition();
   // A click, not the end of a drag: the picture under it is picked.
-  if (!this->PressConsumed && std::abs(p[0] - this->PressPosition[0]) <= 2 && std::abs(p[1] - this->PressPosition[1]) <= 2)
+  if (!this->PressConsumed && std::abs(p[0] - this->PressPosition[0]) <= 2 &&
+      std::abs(p[1] - this->PressPosition[1]) <= 2)
   {
     int position[2] = { p[0], p[1] };
     this->InvokeEvent(PickEvent, position);

@@ -75,7 +75,10 @@ private:
   vtkSegmentedRayCastPanelWidget(const vtkSegmentedRayCastPanelWidget&) = delete;
   void operator=(const vtkSegmentedRayCastPanelWidget&) = delete;
 
-  static void ProcessEvents(vtkObject* object, unsigned long event, void* clientData, void* callData);
+  static void ProcessEvents(vtkObject* object,
+                            unsigned long event,
+                            void* clientData,
+                            void* callData);
   void OnLeftPress();
   void OnLeftRelease();
   void OnMouseMove();

@@ -32,21 +32,24 @@ plugin::Module* ModuleLoader::Load(const std::string& path, std::vector<std::str
     messages.push_back(path + ": cannot be opened as a module: " + (why ? why : "unknown error"));
     return nullptr;
   }
-  auto version = reinterpret_cast<segrc_module_interface_version_fn>(dlsym(handle, "segrc_module_interface_version"));
+  auto version = reinterpret_cast<segrc_module_interface_version_fn>(
+    dlsym(handle, "segrc_module_interface_version"));
   auto create = reinterpret_cast<segrc_module_create_fn>(dlsym(handle, "segrc_module_create"));
   auto destroy = reinterpret_cast<segrc_module_destroy_fn>(dlsym(handle, "segrc_module_destroy"));
   if (!version || !create || !destroy)
   {
-    messages.push_back(path + ": not a SegmentedRayCast module (it lacks the segrc_module_* entry points)");
+    messages.push_back(
+      path + ": not a SegmentedRayCast module (it lacks the segrc_module_* entry points)");
     dlclose(handle);
     return nullptr;
   }
   const int theirs = version();
   if (theirs != plugin::kInterfaceVersion)
   {
-    messages.push_back(path + ": refused: the module was built for module interface version " + std::to_string(theirs) +
-      ", and this host speaks version " + std::to_string(plugin::kInterfaceVersion) +
-      "; rebuild the module against this host");
+    messages.push_back(path + ": refused: the module was built for module interface version " +
+                       std::to_string(theirs) + ", and this host speaks version " +
+                       std::to_string(plugin::kInterfaceVersion) +
+                       "; rebuild the module against this host");
     dlclose(handle);
     return nullptr;
   }
@@ -62,7 +65,8 @@ plugin::Module* ModuleLoader::Load(const std::string& path, std::vector<std::str
   return module;
 }
 
-void ModuleLoader::LoadFrom(const std::vector<std::string>& folders, std::vector<std::string>& messages)
+void ModuleLoader::LoadFrom(const std::vector<std::string>& folders,
+                            std::vector<std::string>& messages)
 {
   namespace fs = std::filesystem;
   for (const std::string& folder : folders)
@@ -88,7 +92,8 @@ void ModuleLoader::LoadFrom(const std::vector<std::string>& folders, std::vector
   }
 }
 
-std::vector<std::string> ModuleLoader::SearchPath(const std::string& explicitPath, const std::string& programPath)
+std::vector<std::string> ModuleLoader::SearchPath(const std::string& explicitPath,
+                                                  const std::string& programPath)
 {
   std::vector<std::string> folders;
   auto split = [&](const std::string& list)

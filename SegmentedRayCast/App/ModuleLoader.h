@@ -32,7 +32,8 @@ public:
 
   /// The folders to search: `explicitPath` (colon-separated) if given, else $SEGRC_MODULE_PATH,
   /// then the segrc-modules folder next to the host's own lib folder.
-  static std::vector<std::string> SearchPath(const std::string& explicitPath, const std::string& programPath);
+  static std::vector<std::string> SearchPath(const std::string& explicitPath,
+                                             const std::string& programPath);
 
 private:
   struct Opened

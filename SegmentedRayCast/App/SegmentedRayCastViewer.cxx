@@ -20,7 +20,8 @@
 
 namespace
 {
-const char* const kUsage = R"(usage: segrc_viewer [--module-path DIR[:DIR...]] [study options] [--size WxH]
+const char* const kUsage =
+  R"(usage: segrc_viewer [--module-path DIR[:DIR...]] [study options] [--size WxH]
                     [--self-test] [--list-modules] [--screenshot FILE.png]
 
   --module-path   where to look for modules (default: $SEGRC_MODULE_PATH, then ../lib/segrc-modules)
@@ -48,7 +49,8 @@ int main(int argc, char** argv)
     }
     ModuleLoader loader;
     std::vector<std::string> messages;
-    const std::vector<std::string> path = ModuleLoader::SearchPath(args.Get("module-path"), argv[0]);
+    const std::vector<std::string> path =
+      ModuleLoader::SearchPath(args.Get("module-path"), argv[0]);
     loader.LoadFrom(path, messages);
     for (const std::string& m : messages)
     {
@@ -59,14 +61,15 @@ int main(int argc, char** argv)
       std::string where;
       for (const std::string& f : path)
         where += (where.empty() ? "" : ":") + f;
-      throw Error("no module could be loaded from " + (where.empty() ? std::string("(empty module path)") : where));
+      throw Error("no module could be loaded from " +
+                  (where.empty() ? std::string("(empty module path)") : where));
     }
     if (args.Has("list-modules"))
     {
       for (plugin::Module* m : loader.Modules())
       {
-        std::cout << m->Name() << " " << m->Version() << ": " << m->Title() << "\n  " << m->Help() << "\n  "
-                  << m->Acknowledgement() << "\n";
+        std::cout << m->Name() << " " << m->Version() << ": " << m->Title() << "\n  " << m->Help()
+                  << "\n  " << m->Acknowledgement() << "\n";
       }
       return 0;
     }
@@ -78,7 +81,8 @@ int main(int argc, char** argv)
         std::cout << "self-tests of " << m->Name() << ":\n";
         failures += m->RunSelfTests(std::cout);
       }
-      std::cout << (failures ? "FAILED: " + std::to_string(failures) + " self-test(s)\n" : "all self-tests passed\n");
+      std::cout << (failures ? "FAILED: " + std::to_string(failures) + " self-test(s)\n"
+                             : "all self-tests passed\n");
       return failures ? 1 : 0;
     }
 

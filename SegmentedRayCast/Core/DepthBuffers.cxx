@@ -315,7 +315,9 @@ private:
         const double half = tube ? sphere.radius : std::sqrt(r2 - miss2);
         const double lo = std::max(tc - half, camera_.clipNear * scale);
         const std::size_t pixel = Pixel(x, y);
-        const double farDepth = opaque_ ? std::min(camera_.clipFar, static_cast<double>(opaque_[pixel])) : camera_.clipFar;
+        const double farDepth = opaque_
+                                  ? std::min(camera_.clipFar, static_cast<double>(opaque_[pixel]))
+                                  : camera_.clipFar;
         const double hi = std::min(tc + half, farDepth * scale);
         if (lo > hi)
         {
@@ -411,7 +413,8 @@ void RasterizeSpheres(const Camera& camera,
       const auto bi = static_cast<long>(b);
       const int y0 = static_cast<int>((bi * height + bandCount - 1) / bandCount);
       const int y1 = static_cast<int>(((bi + 1) * height + bandCount - 1) / bandCount) - 1;
-      BandRasterizer band(view, camera, spheres, rects, isTube, ax, by, y0, y1, opaqueDepth, buffers);
+      BandRasterizer band(
+        view, camera, spheres, rects, isTube, ax, by, y0, y1, opaqueDepth, buffers);
       std::vector<std::uint32_t>& list = bands[b];
       // Front to back, so that the first spheres hide the rest and the tiles can cull them.
       std::sort(list.begin(),

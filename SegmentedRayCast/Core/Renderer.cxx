@@ -78,24 +78,21 @@ std::size_t CastBand(const T* data,
       }
       const glm::dvec3 o = block.IndexOrigin(ray);
       const glm::dvec3 d = block.IndexDirection(ray);
+      // MIP and MinIP keep one value; no sample at all leaves the pixel at 0.
+      auto extreme = [&](auto policy)
+      {
+        const std::size_t n = raycast::March(data, block.dims, o, d, *span, step, policy);
+        frame.value[p] = n ? policy.value : 0.0f;
+        samples += n;
+      };
       switch (settings.compositing)
       {
         case Compositing::MaximumIntensity:
-        {
-          raycast::MaximumPolicy mip;
-          const std::size_t n = raycast::March(data, block.dims, o, d, *span, step, mip);
-          frame.value[p] = n ? mip.value : 0.0f;
-          samples += n;
+          extreme(raycast::MaximumPolicy{});
           break;
-        }
         case Compositing::MinimumIntensity:
-        {
-          raycast::MinimumPolicy minip;
-          const std::size_t n = raycast::March(data, block.dims, o, d, *span, step, minip);
-          frame.value[p] = n ? minip.value : 0.0f;
-          samples += n;
+          extreme(raycast::MinimumPolicy{});
           break;
-        }
         case Compositing::Alpha:
         {
           raycast::AlphaPolicy alpha(transfer[static_cast<std::size_t>(buffers.object[p])], step);

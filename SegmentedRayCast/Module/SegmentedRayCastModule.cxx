@@ -32,17 +32,22 @@ SegmentedRayCastModule::SegmentedRayCastModule()
   factor_->SetQuantity(vtkSegmentedRayCastDilationWidget::TubeFactor);
   callback_->SetCallback(&SegmentedRayCastModule::OnWidgetEvent);
   callback_->SetClientData(this);
-  for (const unsigned long e : { vtkSegmentedRayCastPanelWidget::ToggleObjectEvent, vtkSegmentedRayCastPanelWidget::ToggleModeEvent,
-         vtkSegmentedRayCastPanelWidget::CycleCompositingEvent, vtkSegmentedRayCastPanelWidget::ShowAllEvent,
-         vtkSegmentedRayCastPanelWidget::UndoEvent, vtkSegmentedRayCastPanelWidget::MarginStepEvent,
-         vtkSegmentedRayCastPanelWidget::PickEvent, vtkSegmentedRayCastPanelWidget::HoverEvent })
+  for (const unsigned long e : { vtkSegmentedRayCastPanelWidget::ToggleObjectEvent,
+                                 vtkSegmentedRayCastPanelWidget::ToggleModeEvent,
+                                 vtkSegmentedRayCastPanelWidget::CycleCompositingEvent,
+                                 vtkSegmentedRayCastPanelWidget::ShowAllEvent,
+                                 vtkSegmentedRayCastPanelWidget::UndoEvent,
+                                 vtkSegmentedRayCastPanelWidget::MarginStepEvent,
+                                 vtkSegmentedRayCastPanelWidget::PickEvent,
+                                 vtkSegmentedRayCastPanelWidget::HoverEvent })
   {
     panel_->AddObserver(e, callback_);
   }
   margin_->AddObserver(vtkCommand::InteractionEvent, callback_);
   factor_->AddObserver(vtkCommand::InteractionEvent, callback_);
   panel_->SetShortcuts(Shortcuts());
-  logicObserver_ = logic_.AddObserver([this](SegmentedRayCastLogic::Change c) { OnLogicChange(c); });
+  logicObserver_ =
+    logic_.AddObserver([this](SegmentedRayCastLogic::Change c) { OnLogicChange(c); });
 }
 
 SegmentedRayCastModule::~SegmentedRayCastModule()
@@ -58,16 +63,20 @@ const char* SegmentedRayCastModule::Version() const
 
 const char* SegmentedRayCastModule::Help() const
 {
-  return "Volume-renders the grey image only through segmented objects: label map objects seen as the "
-         "spheres of their boundary voxels, and vessel tubes seen as spheres along their centrelines. "
+  return "Volume-renders the grey image only through segmented objects: label map objects seen as "
+         "the "
+         "spheres of their boundary voxels, and vessel tubes seen as spheres along their "
+         "centrelines. "
          "Turn objects off, click a vessel to hide its subtree, and dilate margins to see what the "
-         "segmentation missed. Superficial mode samples a shell at each object's surface; deep mode "
+         "segmentation missed. Superficial mode samples a shell at each object's surface; deep "
+         "mode "
          "casts through the whole object.";
 }
 
 const char* SegmentedRayCastModule::Acknowledgement() const
 {
-  return "The method of E. Bullitt and S. R. Aylward, \"Volume Rendering of Segmented Image Objects\", "
+  return "The method of E. Bullitt and S. R. Aylward, \"Volume Rendering of Segmented Image "
+         "Objects\", "
          "IEEE Transactions on Medical Imaging 21(8):998-1002, 2002.";
 }
 
@@ -99,7 +108,8 @@ vtkObject* SegmentedRayCastModule::ViewerObject(const char* role)
   return nullptr;
 }
 
-void SegmentedRayCastModule::AddToViewer(vtkRenderer* renderer, vtkRenderWindowInteractor* interactor)
+void SegmentedRayCastModule::AddToViewer(vtkRenderer* renderer,
+                                         vtkRenderWindowInteractor* interactor)
 {
   RemoveFromViewer();
   renderer_ = renderer;
@@ -136,12 +146,17 @@ void SegmentedRayCastModule::RemoveFromViewer()
   interactor_ = nullptr;
 }
 
-void SegmentedRayCastModule::OnWidgetEvent(vtkObject* caller, unsigned long event, void* clientData, void* callData)
+void SegmentedRayCastModule::OnWidgetEvent(vtkObject* caller,
+                                           unsigned long event,
+                                           void* clientData,
+                                           void* callData)
 {
   static_cast<SegmentedRayCastModule*>(clientData)->HandleWidgetEvent(caller, event, callData);
 }
 
-void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller, unsigned long event, void* callData)
+void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
+                                               unsigned long event,
+                                               void* callData)
 {
   if (!logic_.HasStudy() || syncing_)
   {
@@ -162,9 +177,11 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller, unsigned long 
     {
       const EntryTarget& t = entries_.at(static_cast<std::size_t>(*static_cast<int*>(callData)));
       if (t.rootTube >= 0)
-        logic_.SetSubtreeVisible(t.rootTube, !logic_.GetScene().Tubes().IsSubtreeVisible(t.rootTube));
+        logic_.SetSubtreeVisible(t.rootTube,
+                                 !logic_.GetScene().Tubes().IsSubtreeVisible(t.rootTube));
       else
-        logic_.SetObjectVisible(static_cast<std::size_t>(t.object), !logic_.IsObjectVisible(static_cast<std::size_t>(t.object)));
+        logic_.SetObjectVisible(static_cast<std::size_t>(t.object),
+                                !logic_.IsObjectVisible(static_cast<std::size_t>(t.object)));
       break;
     }
     case Panel::ToggleModeEvent:
@@ -180,7 +197,8 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller, unsigned long 
       logic_.UndoVisibility();
       break;
     case Panel::MarginStepEvent:
-      logic_.SetLabelMargin(std::clamp(logic_.GetLabelMargin() + *static_cast<double*>(callData), 0.0, 10.0));
+      logic_.SetLabelMargin(
+        std::clamp(logic_.GetLabelMargin() + *static_cast<double*>(callData), 0.0, 10.0));
       break;
     case Panel::PickEvent:
     {
@@ -242,8 +260,9 @@ void SegmentedRayCastModule::Sync()
   {
     const SceneObject& so = scene.Object(static_cast<std::size_t>(scene.FindTubeObject(root)));
     const std::size_t size = scene.Tubes().Subtree(root).size();
-    entries.push_back({ so.name + " (tree, " + std::to_string(size) + " tubes)", { so.color.r, so.color.g, so.color.b },
-      scene.Tubes().IsSubtreeVisible(root) });
+    entries.push_back({ so.name + " (tree, " + std::to_string(size) + " tubes)",
+                        { so.color.r, so.color.g, so.color.b },
+                        scene.Tubes().IsSubtreeVisible(root) });
     entries_.push_back({ -1, root });
   }
   panel_->SetEntries(entries);
@@ -251,10 +270,11 @@ void SegmentedRayCastModule::Sync()
   mode.setf(std::ios::fixed);
   mode.precision(1);
   mode << (logic_.GetMode() == RenderMode::Deep ? "deep" : "superficial") << " | "
-       << (logic_.GetCompositing() == Compositing::MaximumIntensity
-              ? "MIP"
-              : logic_.GetCompositing() == Compositing::MinimumIntensity ? "MinIP" : "alpha")
-       << " | margin " << logic_.GetLabelMargin() << " mm | tubes x" << logic_.GetTubeFactor() << "   (h: help)";
+       << (logic_.GetCompositing() == Compositing::MaximumIntensity   ? "MIP"
+           : logic_.GetCompositing() == Compositing::MinimumIntensity ? "MinIP"
+                                                                      : "alpha")
+       << " | margin " << logic_.GetLabelMargin() << " mm | tubes x" << logic_.GetTubeFactor()
+       << "   (h: help)";
   panel_->SetModeText(mode.str());
   syncing_ = false;
 }
@@ -297,12 +317,14 @@ int SegmentedRayCastModule::RunSelfTests(std::ostream& log)
   const Frame hidden = segrc::Render(scene, logic.Settings(camera));
   bool anyTube = false;
   for (const std::int32_t o : hidden.object)
-    anyTube = anyTube || (o >= 0 && scene.Object(static_cast<std::size_t>(o)).kind == ObjectKind::Tube);
+    anyTube =
+      anyTube || (o >= 0 && scene.Object(static_cast<std::size_t>(o)).kind == ObjectKind::Tube);
   check(!anyTube, "clicking the trunk hides the whole vessel tree");
   logic.SetLabelMargin(3.0);
   const Frame dilated = segrc::Render(scene, logic.Settings(camera));
   check(dilated.stats.markedPixels > hidden.stats.markedPixels, "a 3 mm margin covers more pixels");
-  check(logic.UndoVisibility() && logic.IsObjectVisible(static_cast<std::size_t>(trunk)), "undo brings the tree back");
+  check(logic.UndoVisibility() && logic.IsObjectVisible(static_cast<std::size_t>(trunk)),
+        "undo brings the tree back");
   return failures;
 }
 

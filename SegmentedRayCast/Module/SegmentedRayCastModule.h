@@ -53,7 +53,10 @@ private:
     int rootTube = -1;
   };
 
-  static void OnWidgetEvent(vtkObject* caller, unsigned long event, void* clientData, void* callData);
+  static void OnWidgetEvent(vtkObject* caller,
+                            unsigned long event,
+                            void* clientData,
+                            void* callData);
   void HandleWidgetEvent(vtkObject* caller, unsigned long event, void* callData);
   void OnLogicChange(SegmentedRayCastLogic::Change change);
   void Sync();

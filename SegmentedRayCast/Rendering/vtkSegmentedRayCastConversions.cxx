@@ -37,7 +37,10 @@ Camera CameraFromRenderer(vtkRenderer* renderer)
   return CameraFromVtk(renderer->GetActiveCamera(), width, height);
 }
 
-void ViewDepthFromZBuffer(const Camera& camera, const float* zbuffer, std::size_t count, std::vector<float>& depth)
+void ViewDepthFromZBuffer(const Camera& camera,
+                          const float* zbuffer,
+                          std::size_t count,
+                          std::vector<float>& depth)
 {
   const double n = camera.clipNear;
   const double f = camera.clipFar;

@@ -23,7 +23,9 @@ SEGRC_RENDERING_EXPORT Camera CameraFromRenderer(vtkRenderer* renderer);
 
 /// Depth-buffer values (0 near .. 1 far, as glReadPixels gives them) to view depth in mm along
 /// the direction of projection, for the camera's clipping range and projection.
-SEGRC_RENDERING_EXPORT void ViewDepthFromZBuffer(const Camera& camera, const float* zbuffer, std::size_t count,
+SEGRC_RENDERING_EXPORT void ViewDepthFromZBuffer(const Camera& camera,
+                                                 const float* zbuffer,
+                                                 std::size_t count,
                                                  std::vector<float>& depth);
 
 } // namespace segrc

@@ -80,8 +80,13 @@ void vtkSegmentedRayCastMapper::SetScene(const segrc::Scene* scene)
         scalars = vtkSmartPointer<vtkFloatArray>::New();
         break;
     }
-    image.Visit([&](const auto* pixels)
-                { scalars->SetVoidArray(const_cast<void*>(static_cast<const void*>(pixels)), static_cast<vtkIdType>(g.VoxelCount()), 1); });
+    image.Visit(
+      [&](const auto* pixels)
+      {
+        scalars->SetVoidArray(const_cast<void*>(static_cast<const void*>(pixels)),
+                              static_cast<vtkIdType>(g.VoxelCount()),
+                              1);
+      });
     data->GetPointData()->SetScalars(scalars);
     this->SetInputData(data);
   }
@@ -130,8 +135,8 @@ double* vtkSegmentedRayCastMapper::GetBounds()
   glm::dvec3 hi(-1e300);
   for (int c = 0; c < 8; ++c)
   {
-    const glm::dvec3 p =
-      g.WorldFromIndex({ (c & 1) ? g.dims.x - 1 : 0, (c & 2) ? g.dims.y - 1 : 0, (c & 4) ? g.dims.z - 1 : 0 });
+    const glm::dvec3 p = g.WorldFromIndex(
+      { (c & 1) ? g.dims.x - 1 : 0, (c & 2) ? g.dims.y - 1 : 0, (c & 4) ? g.dims.z - 1 : 0 });
     lo = glm::min(lo, p);
     hi = glm::max(hi, p);
   }
@@ -151,7 +156,8 @@ bool vtkSegmentedRayCastMapper::CaptureDepth(vtkRenderer* renderer, const segrc:
   {
     return false;
   }
-  const std::size_t count = static_cast<std::size_t>(camera.width) * static_cast<std::size_t>(camera.height);
+  const std::size_t count =
+    static_cast<std::size_t>(camera.width) * static_cast<std::size_t>(camera.height);
   this->ZBuffer.resize(count);
   const int x0 = this->LastOrigin[0];
   const int y0 = this->LastOrigin[1];
@@ -185,7 +191,8 @@ void vtkSegmentedRayCastMapper::ToPremultipliedRgba(const segrc::Frame& frame)
     else
     {
       const glm::vec4 tint = this->Scene->Object(static_cast<std::size_t>(frame.object[p])).color;
-      const double grey = std::clamp((frame.value[p] - low) / std::max(this->Window, 1e-12), 0.0, 1.0);
+      const double grey =
+        std::clamp((frame.value[p] - low) / std::max(this->Window, 1e-12), 0.0, 1.0);
       c = glm::dvec4(glm::dvec3(tint) * grey * static_cast<double>(tint.a), tint.a);
     }
     for (int k = 0; k < 4; ++k)
@@ -222,7 +229,8 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   }
 
   // Phase 2: the depth of the opaque geometry drawn so far.
-  settings.opaqueDepth = this->CaptureDepth(renderer, settings.camera) ? &this->OpaqueDepth : nullptr;
+  settings.opaqueDepth =
+    this->CaptureDepth(renderer, settings.camera) ? &this->OpaqueDepth : nullptr;
   if (window && window->CheckAbortStatus())
   {
     return;
@@ -266,7 +274,8 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       // Premultiplied "over": out = src + (1 - src.a) * dst.
       const unsigned src = this->Rgba[4 * p + k];
       const unsigned dst = under[4 * p + k];
-      under[4 * p + k] = static_cast<unsigned char>(std::min(255u, src + (dst * (255u - a) + 127u) / 255u));
+      under[4 * p + k] =
+        static_cast<unsigned char>(std::min(255u, src + (dst * (255u - a) + 127u) / 255u));
     }
   }
   window->SetRGBACharPixelData(x0, y0, x0 + width - 1, y0 + height - 1, this->Under, 0, 0);
@@ -275,7 +284,8 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 //----------------------------------------------------------------------------
 segrc::PickResult vtkSegmentedRayCastMapper::PickDisplay(int x, int y) const
 {
-  return segrc::Pick(this->Renderer.LastFrame(), this->LastCamera, x - this->LastOrigin[0], y - this->LastOrigin[1]);
+  return segrc::Pick(
+    this->Renderer.LastFrame(), this->LastCamera, x - this->LastOrigin[0], y - this->LastOrigin[1]);
 }
 
 //----------------------------------------------------------------------------

@@ -11,7 +11,6 @@
 #include "Renderer.h"
 #include "segrc_rendering_export.h"
 
-
 /**
  * @class vtkSegmentedRayCastMapper
  * @brief Renders a segrc::Scene (ray casting only through segmented objects) into any VTK
@@ -20,8 +19,8 @@
  * Render() is a list of phases: read the vtkCamera and viewport as they are; capture the depth
  * buffer of the opaque props already rendered (surfaces, image slices) and turn it into view
  * depth, which ends every ray and hides every sphere behind it; render through the core; blend the
- * result over the frame's pixels (premultiplied alpha, pixel for pixel). So volume-rendered pixels behind a
- * surface are hidden, those in front are composited over it, and a partially opaque object
+ * result over the frame's pixels (premultiplied alpha, pixel for pixel). So volume-rendered pixels
+ * behind a surface are hidden, those in front are composited over it, and a partially opaque object
  * (its colour's alpha below 1, or alpha compositing) lets the surfaces behind it show.
  *
  * The scene is not owned and is read at each render; call Modified() after changing it. The

@@ -50,23 +50,29 @@ TEST(Host, RefusesAModuleBuiltForAnotherInterfaceVersion)
   EXPECT_TRUE(loader.Modules().empty());
   ASSERT_EQ(messages.size(), 2u);
   const std::string all = messages[0] + "\n" + messages[1];
-  EXPECT_NE(all.find("libsegrc_test_bad_module.so: refused: the module was built for module interface version 999, and "
+  EXPECT_NE(all.find("libsegrc_test_bad_module.so: refused: the module was built for module "
+                     "interface version 999, and "
                      "this host speaks version 1"),
             std::string::npos)
     << all;
-  EXPECT_NE(all.find("libsegrc_test_not_a_module.so: not a SegmentedRayCast module"), std::string::npos) << all;
+  EXPECT_NE(all.find("libsegrc_test_not_a_module.so: not a SegmentedRayCast module"),
+            std::string::npos)
+    << all;
 }
 
 TEST(Host, ViewerSelfTestsAndErrors)
 {
   const std::string viewer = SEGRC_VIEWER_PROGRAM;
   std::string out;
-  EXPECT_EQ(RunCommand(viewer + " --module-path " + SEGRC_MODULE_DIR + " --self-test", out), 0) << out;
+  EXPECT_EQ(RunCommand(viewer + " --module-path " + SEGRC_MODULE_DIR + " --self-test", out), 0)
+    << out;
   EXPECT_NE(out.find("all self-tests passed"), std::string::npos) << out;
-  EXPECT_EQ(RunCommand(viewer + " --module-path " + SEGRC_BAD_MODULE_DIR + " --self-test", out), 1) << out;
+  EXPECT_EQ(RunCommand(viewer + " --module-path " + SEGRC_BAD_MODULE_DIR + " --self-test", out), 1)
+    << out;
   EXPECT_NE(out.find("interface version 999"), std::string::npos) << out;
   EXPECT_NE(out.find("no module could be loaded"), std::string::npos) << out;
   EXPECT_EQ(RunCommand(viewer + " --module-path /nowhere --list-modules", out), 1) << out;
-  EXPECT_EQ(RunCommand(viewer + " --module-path " + SEGRC_MODULE_DIR + " --list-modules", out), 0) << out;
+  EXPECT_EQ(RunCommand(viewer + " --module-path " + SEGRC_MODULE_DIR + " --list-modules", out), 0)
+    << out;
   EXPECT_NE(out.find("SegmentedRayCast 0.1.0"), std::string::npos) << out;
 }

@@ -432,7 +432,8 @@ TEST(Renderer, OpaqueDepthActsAsAFarClipPerPixel)
   clipped.camera.clipFar = 62.0; // cuts through the scene (the camera is 60 mm from its centre)
   RenderSettings withDepth = clipped;
   withDepth.camera.clipFar = 95.0;
-  const std::vector<float> wall(static_cast<std::size_t>(clipped.camera.width * clipped.camera.height), 62.0f);
+  const std::vector<float> wall(
+    static_cast<std::size_t>(clipped.camera.width * clipped.camera.height), 62.0f);
   withDepth.opaqueDepth = &wall;
   for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
   {
@@ -447,7 +448,8 @@ TEST(Renderer, OpaqueDepthActsAsAFarClipPerPixel)
   const std::vector<float> near(wall.size(), 31.0f);
   withDepth.opaqueDepth = &near;
   const Frame hidden = Render(s.scene, withDepth);
-  EXPECT_EQ(std::count(hidden.object.begin(), hidden.object.end(), -1), static_cast<long>(hidden.object.size()));
+  EXPECT_EQ(std::count(hidden.object.begin(), hidden.object.end(), -1),
+            static_cast<long>(hidden.object.size()));
   std::vector<float> wrong(3, 1.0f);
   withDepth.opaqueDepth = &wrong;
   EXPECT_THROW(Render(s.scene, withDepth), Error);

@@ -47,7 +47,8 @@ TEST(SegmentedRayCastLogic, ClickingAVesselHidesItsSubtreeAndUndoBringsItBack)
   ASSERT_TRUE(logic.HidePicked(pick));
   for (const int tube : scene.Tubes().Subtree(PhantomTube::RightBranch))
     EXPECT_FALSE(logic.IsObjectVisible(static_cast<std::size_t>(scene.FindTubeObject(tube))));
-  EXPECT_TRUE(logic.IsObjectVisible(static_cast<std::size_t>(scene.FindTubeObject(PhantomTube::LeftBranch))));
+  EXPECT_TRUE(
+    logic.IsObjectVisible(static_cast<std::size_t>(scene.FindTubeObject(PhantomTube::LeftBranch))));
   // A label object: the object alone.
   pick.object = scene.FindLabelObject(2);
   logic.HidePicked(pick);
@@ -69,7 +70,8 @@ TEST(SegmentedRayCastLogic, TheNextFrameShowsTheChange)
 {
   SegmentedRayCastLogic logic;
   logic.LoadPhantom({ 64, 64, 32 });
-  const Camera camera = MakeStandardView(logic.GetScene().Image().GetGrid(), StandardView::Anterior, 96, 96);
+  const Camera camera =
+    MakeStandardView(logic.GetScene().Image().GetGrid(), StandardView::Anterior, 96, 96);
   const Frame before = Render(logic.GetScene(), logic.Settings(camera));
   const int trunk = logic.GetScene().FindTubeObject(PhantomTube::Trunk);
   ASSERT_NE(std::count(before.object.begin(), before.object.end(), trunk), 0);
@@ -78,7 +80,10 @@ TEST(SegmentedRayCastLogic, TheNextFrameShowsTheChange)
   for (const SceneObject& o : logic.GetScene().Objects())
     if (o.kind == ObjectKind::Tube)
     {
-      EXPECT_EQ(std::count(after.object.begin(), after.object.end(), logic.GetScene().FindTubeObject(o.tubeId)), 0);
+      EXPECT_EQ(std::count(after.object.begin(),
+                           after.object.end(),
+                           logic.GetScene().FindTubeObject(o.tubeId)),
+                0);
     }
   logic.SetLabelMargin(3.0);
   const Frame dilated = Render(logic.GetScene(), logic.Settings(camera));

@@ -155,11 +155,13 @@ TEST(SegmentedRayCastMapper, DrawsTheCoreFrameInAVtkWindow)
   auto t = MakeScene(1.0f);
   View view(t->scene);
   const std::vector<unsigned char> rgb = view.Pixels();
-  const Frame f = Render(t->scene, [&] {
-    RenderSettings s = view.mapper->GetRenderSettings();
-    s.camera = CameraFromRenderer(view.renderer);
-    return s;
-  }());
+  const Frame f = Render(t->scene,
+                         [&]
+                         {
+                           RenderSettings s = view.mapper->GetRenderSettings();
+                           s.camera = CameraFromRenderer(view.renderer);
+                           return s;
+                         }());
   std::size_t inside = 0;
   for (int y = 0; y < kSize; y += 3)
     for (int x = 0; x < kSize; x += 3)
@@ -191,7 +193,11 @@ TEST(SegmentedRayCastMapper, ComposesByDepthWithSurfaces)
     ExpectColor(At(rgb, mid - 10, mid), green, 1.5 / 255.0, mid - 10, mid);
     // Right of centre, on the ball: the ball over blue; partly opaque lets blue show through.
     ASSERT_GE(f.object[f.Index(mid + 10, mid)], 0);
-    ExpectColor(At(rgb, mid + 10, mid), Expected(f, t->scene, mid + 10, mid, blue), 2.0 / 255.0, mid + 10, mid);
+    ExpectColor(At(rgb, mid + 10, mid),
+                Expected(f, t->scene, mid + 10, mid, blue),
+                2.0 / 255.0,
+                mid + 10,
+                mid);
     if (alpha < 1.0f)
       EXPECT_GT(At(rgb, mid + 10, mid).b, 0.45);
     // Right, off the ball: blue.
@@ -226,12 +232,19 @@ TEST(SegmentedRayCastMapper, ComposesWithAnImageSliceAtFullOpacity)
   const std::vector<float> sliceDepth(static_cast<std::size_t>(kSize * kSize), 100.0f);
   s.opaqueDepth = &sliceDepth;
   const Frame f = Render(t->scene, s);
-  const Frame whole = Render(t->scene, [&] { RenderSettings w = s; w.opaqueDepth = nullptr; return w; }());
+  const Frame whole = Render(t->scene,
+                             [&]
+                             {
+                               RenderSettings w = s;
+                               w.opaqueDepth = nullptr;
+                               return w;
+                             }());
   const int mid = kSize / 2;
   for (const int x : { mid - 12, mid, mid + 12 })
   {
     ASSERT_GE(f.object[f.Index(x, mid)], 0);
-    ExpectColor(At(rgb, x, mid), Expected(f, t->scene, x, mid, glm::dvec3(0.0)), 2.0 / 255.0, x, mid);
+    ExpectColor(
+      At(rgb, x, mid), Expected(f, t->scene, x, mid, glm::dvec3(0.0)), 2.0 / 255.0, x, mid);
   }
   // The cut is real: the right half's MIP (values grow with x) now stops at the slice... and the
   // left half differs from the uncut ball wherever the ball's back half held the maximum.
