@@ -281,20 +281,35 @@ private:
     const double wr = glm::dot(w, view_.right);
     const double wu = glm::dot(w, view_.up);
     const double ww = glm::dot(w, w);
-    const double r2 = sphere.radius * sphere.radius;
-    for (int y = std::max(y0_, rect.y0); y <= std::min(y1_, rect.y1); ++y)
+    const double radius = sphere.radius;
+    const double r2 = radius * radius;
+    // Locals, not members: the buffer writes in onHit could otherwise alias them (all double)
+    // and force a reload on every pixel.
+    const double* ax = ax_.data();
+    const double* by = by_.data();
+    const double clipNear = camera_.clipNear;
+    const double clipFar = camera_.clipFar;
+    const float* opaque = opaque_;
+    const bool parallel = view_.parallel;
+    const std::size_t width = static_cast<std::size_t>(view_.width);
+    const int yEnd = std::min(y1_, rect.y1);
+    for (int y = std::max(y0_, rect.y0); y <= yEnd; ++y)
     {
-      const double v = by_[static_cast<std::size_t>(y)];
+      const double v = by[y];
+      const std::size_t row = static_cast<std::size_t>(y) * width;
       for (int x = rect.x0; x <= rect.x1; ++x)
       {
-        const double u = ax_[static_cast<std::size_t>(x)];
-        double tc = 0.0;
+        const double u = ax[x];
+        double tc = wf;
         double miss2 = 0.0;
         double scale = 1.0;
-        if (view_.parallel)
+        if (parallel)
         {
-          tc = wf;
           miss2 = (wr - u) * (wr - u) + (wu - v) * (wu - v);
+          if (miss2 > r2)
+          {
+            continue;
+          }
         }
         else
         {
@@ -308,16 +323,11 @@ private:
           scale = std::sqrt(dd);
           tc = wd / scale;
         }
-        if (miss2 > r2)
-        {
-          continue;
-        }
-        const double half = tube ? sphere.radius : std::sqrt(r2 - miss2);
-        const double lo = std::max(tc - half, camera_.clipNear * scale);
-        const std::size_t pixel = Pixel(x, y);
-        const double farDepth = opaque_
-                                  ? std::min(camera_.clipFar, static_cast<double>(opaque_[pixel]))
-                                  : camera_.clipFar;
+        const double half = tube ? radius : std::sqrt(r2 - miss2);
+        const std::size_t pixel = row + static_cast<std::size_t>(x);
+        const double farDepth =
+          opaque ? std::min(clipFar, static_cast<double>(opaque[pixel])) : clipFar;
+        const double lo = std::max(tc - half, clipNear * scale);
         const double hi = std::min(tc + half, farDepth * scale);
         if (lo > hi)
         {
@@ -380,6 +390,8 @@ void RasterizeSpheres(const Camera& camera,
   const int bandCount = std::min(height, 64);
   auto bandOf = [&](int y) { return static_cast<int>(static_cast<long>(y) * bandCount / height); };
   std::vector<std::vector<std::uint32_t>> bands(static_cast<std::size_t>(bandCount));
+  double footprintArea = 0.0;
+  std::size_t footprints = 0;
   for (std::size_t s = 0; s < spheres.size(); ++s)
   {
     const PixelRect& r = rects[s];
@@ -387,9 +399,27 @@ void RasterizeSpheres(const Camera& camera,
     {
       continue;
     }
+    footprintArea += static_cast<double>(r.x1 - r.x0 + 1) * static_cast<double>(r.y1 - r.y0 + 1);
+    ++footprints;
     for (int b = bandOf(r.y0); b <= bandOf(r.y1); ++b)
     {
       bands[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(s));
+    }
+  }
+
+  // Sorting and tile culling pay only when spheres are large on screen (a margin, a close view);
+  // small ones are cheaper to draw than to sort. The buffers are the same either way.
+  const bool cull = footprints > 0 && footprintArea / static_cast<double>(footprints) > 64.0;
+  std::vector<double> nearest;
+  std::vector<double> farthest;
+  if (cull)
+  {
+    nearest.resize(spheres.size());
+    farthest.resize(spheres.size());
+    for (std::size_t s = 0; s < spheres.size(); ++s)
+    {
+      nearest[s] = centreDepth[s] - spheres[s].radius;
+      farthest[s] = centreDepth[s] + spheres[s].radius;
     }
   }
 
@@ -416,19 +446,29 @@ void RasterizeSpheres(const Camera& camera,
       BandRasterizer band(
         view, camera, spheres, rects, isTube, ax, by, y0, y1, opaqueDepth, buffers);
       std::vector<std::uint32_t>& list = bands[b];
+      if (!cull)
+      {
+        for (const std::uint32_t s : list)
+        {
+          band.Front(s);
+        }
+        if (deep)
+        {
+          for (const std::uint32_t s : list)
+          {
+            band.Back(s);
+          }
+        }
+        return;
+      }
       // Front to back, so that the first spheres hide the rest and the tiles can cull them.
       std::sort(list.begin(),
                 list.end(),
                 [&](std::uint32_t i, std::uint32_t j)
-                {
-                  return centreDepth[i] - spheres[i].radius < centreDepth[j] - spheres[j].radius ||
-                         (centreDepth[i] - spheres[i].radius ==
-                            centreDepth[j] - spheres[j].radius &&
-                          i < j);
-                });
+                { return nearest[i] < nearest[j] || (nearest[i] == nearest[j] && i < j); });
       for (const std::uint32_t s : list)
       {
-        if (!band.FrontCulled(rects[s], centreDepth[s] - spheres[s].radius))
+        if (!band.FrontCulled(rects[s], nearest[s]))
         {
           band.Front(s);
         }
@@ -441,12 +481,7 @@ void RasterizeSpheres(const Camera& camera,
       std::sort(list.begin(),
                 list.end(),
                 [&](std::uint32_t i, std::uint32_t j)
-                {
-                  return centreDepth[i] + spheres[i].radius > centreDepth[j] + spheres[j].radius ||
-                         (centreDepth[i] + spheres[i].radius ==
-                            centreDepth[j] + spheres[j].radius &&
-                          i < j);
-                });
+                { return farthest[i] > farthest[j] || (farthest[i] == farthest[j] && i < j); });
       for (std::size_t k = 0; k < list.size(); ++k)
       {
         if (k % 1024 == 0)
@@ -454,7 +489,7 @@ void RasterizeSpheres(const Camera& camera,
           band.RefreshBackTiles();
         }
         const std::uint32_t s = list[k];
-        if (!band.BackCulled(rects[s], centreDepth[s] + spheres[s].radius))
+        if (!band.BackCulled(rects[s], farthest[s]))
         {
           band.Back(s);
         }
