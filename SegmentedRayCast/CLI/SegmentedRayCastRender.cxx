@@ -14,6 +14,7 @@
 #include "StandardViews.h"
 #include "Study.h"
 #include "StudyOptions.h"
+#include "TransferFunctionPresets.h"
 
 namespace
 {
@@ -30,6 +31,7 @@ Scene:
   --tube-factor F tube radius factor (default 1)
   --hide LIST     objects to hide: label values, label names or tube ids as tube:ID, comma-separated
   --hide-subtree LIST  tube ids whose whole subtree is hidden
+  --preset NAME   transfer function for alpha compositing: ramp (default), bright, dark, xray
   --step MM       sample step along rays (default half the smallest spacing)
   --window W --level L   grey mapping (default: the image's range)
   --grey          grey PNG instead of grey tinted by each object's colour
@@ -194,12 +196,11 @@ int main(int argc, char** argv)
   try
   {
     std::set<std::string> valued = cli::StudyOptionNames();
-    for (const char* o : { "output",      "mode",      "compositing",  "margin",
-                           "tube-factor", "hide",      "hide-subtree", "step",
-                           "window",      "level",     "view",         "position",
-                           "focal",       "up",        "view-angle",   "parallel-scale",
-                           "size",        "turntable", "values",       "depth",
-                           "ids",         "zoom" })
+    for (const char* o :
+         { "output",       "mode",  "compositing", "margin",         "tube-factor", "hide",
+           "hide-subtree", "step",  "window",      "level",          "view",        "position",
+           "focal",        "up",    "view-angle",  "parallel-scale", "size",        "turntable",
+           "values",       "depth", "ids",         "zoom",           "preset" })
     {
       valued.insert(o);
     }
@@ -258,6 +259,22 @@ int main(int argc, char** argv)
     }
     Scene scene = MakeScene(study);
     Hide(scene, args);
+    if (args.Has("preset"))
+    {
+      const std::string preset = args.Get("preset");
+      const Volume::Range r = scene.ImageRange();
+      for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+      {
+        const std::optional<TransferFunction> tf =
+          MakeTransferFunctionPreset(preset, r.min, r.max, glm::vec3(scene.Object(o).color));
+        if (!tf)
+        {
+          throw Error("--preset: unknown transfer function \"" + preset +
+                      "\" (ramp, bright, dark, xray)");
+        }
+        scene.Object(o).transfer = *tf;
+      }
+    }
     settings.camera = CameraFromOptions(args, study.image.GetGrid());
     const Volume::Range range = scene.ImageRange();
     const double window =

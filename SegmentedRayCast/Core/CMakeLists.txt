@@ -1,9 +1,9 @@
 # segrc_core: the data model and the method, plain C++17 + GLM. It must never see VTK or ITK.
 set(headers BoundaryVoxels.h Camera.h DepthBuffers.h Error.h Grid.h LabelMap.h Parallel.h Phantom.h Renderer.h
-  Scene.h StandardViews.h TransferFunction.h VesselTree.h Volume.h)
+  Scene.h StandardViews.h TransferFunction.h TransferFunctionPresets.h VesselTree.h Volume.h)
 add_library(segrc_core SHARED
   BoundaryVoxels.cxx Camera.cxx DepthBuffers.cxx Grid.cxx LabelMap.cxx Parallel.cxx Phantom.cxx RayCasting.cxx
-  RayCasting.h Renderer.cxx Scene.cxx StandardViews.cxx TransferFunction.cxx VesselTree.cxx Volume.cxx ${headers})
+  RayCasting.h Renderer.cxx Scene.cxx StandardViews.cxx TransferFunction.cxx TransferFunctionPresets.cxx VesselTree.cxx Volume.cxx ${headers})
 add_library(SegmentedRayCast::Core ALIAS segrc_core)
 set_target_properties(segrc_core PROPERTIES EXPORT_NAME Core OUTPUT_NAME SegmentedRayCastCore
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

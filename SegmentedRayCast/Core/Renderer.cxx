@@ -11,6 +11,7 @@
 #include "Error.h"
 #include "Parallel.h"
 #include "RayCasting.h"
+#include "TransferFunctionPresets.h"
 
 namespace segrc
 {
@@ -29,19 +30,16 @@ double MsSince(Clock::time_point start)
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// The transfer function an object composites with: its own, or a ramp in its colour over the
-// upper three quarters of the image's range.
+// The transfer function an object composites with: its own, or the "ramp" preset in its colour.
 std::vector<TransferFunction> TransferFunctions(const Scene& scene)
 {
   std::vector<TransferFunction> result;
   const Volume::Range range = scene.ImageRange();
   for (const SceneObject& o : scene.Objects())
   {
-    result.push_back(
-      o.transfer.Empty()
-        ? TransferFunction::Ramp(
-            range.min + 0.25f * (range.max - range.min), range.max, glm::vec3(o.color), 0.5f)
-        : o.transfer);
+    result.push_back(o.transfer.Empty() ? *MakeTransferFunctionPreset(
+                                            "ramp", range.min, range.max, glm::vec3(o.color))
+                                        : o.transfer);
   }
   return result;
 }

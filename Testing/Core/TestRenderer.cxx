@@ -15,6 +15,7 @@
 #include "Parallel.h"
 #include "ReferenceRenderer.h"
 #include "Renderer.h"
+#include "TransferFunctionPresets.h"
 
 using namespace segrc;
 
@@ -453,4 +454,27 @@ TEST(Renderer, OpaqueDepthActsAsAFarClipPerPixel)
   std::vector<float> wrong(3, 1.0f);
   withDepth.opaqueDepth = &wrong;
   EXPECT_THROW(Render(s.scene, withDepth), Error);
+}
+
+TEST(Renderer, TransferFunctionPresets)
+{
+  for (const std::string& name : TransferFunctionPresetNames())
+  {
+    const auto tf = MakeTransferFunctionPreset(name, 0.0f, 1000.0f, { 1.0f, 0.5f, 0.25f });
+    ASSERT_TRUE(tf.has_value()) << name;
+    EXPECT_FALSE(tf->Empty());
+  }
+  EXPECT_FALSE(MakeTransferFunctionPreset("neon", 0.0f, 1.0f, glm::vec3(1.0f)).has_value());
+  // "dark" shows what is dark, "bright" what is bright.
+  const auto dark = *MakeTransferFunctionPreset("dark", 0.0f, 1000.0f, glm::vec3(1.0f));
+  const auto bright = *MakeTransferFunctionPreset("bright", 0.0f, 1000.0f, glm::vec3(1.0f));
+  EXPECT_GT(dark.Evaluate(100.0f).a, 0.5f);
+  EXPECT_FLOAT_EQ(dark.Evaluate(900.0f).a, 0.0f);
+  EXPECT_FLOAT_EQ(bright.Evaluate(100.0f).a, 0.0f);
+  EXPECT_GT(bright.Evaluate(900.0f).a, 0.5f);
+  // Between nodes the colour is interpolated linearly.
+  const TransferFunction tf({ { 0.0f, { 0, 0, 0, 0 } }, { 10.0f, { 1, 1, 1, 1 } } });
+  EXPECT_FLOAT_EQ(tf.Evaluate(2.5f).r, 0.25f);
+  EXPECT_FLOAT_EQ(tf.Evaluate(-5.0f).a, 0.0f);
+  EXPECT_FLOAT_EQ(tf.Evaluate(50.0f).a, 1.0f);
 }

@@ -178,6 +178,9 @@ TEST(Programs, RenderErrorsAreClear)
   EXPECT_EQ(segrc::test::Run(base + " --hide-subtree 99", out), 1);
   EXPECT_NE(out.find("no tube has the id 99"), std::string::npos) << out;
   EXPECT_EQ(segrc::test::Run(base + " --mode sideways", out), 1);
+  EXPECT_EQ(segrc::test::Run(base + " --compositing alpha --preset neon", out), 1);
+  EXPECT_NE(out.find("unknown transfer function \"neon\""), std::string::npos) << out;
+  EXPECT_EQ(segrc::test::Run(base + " --compositing alpha --preset dark", out), 0) << out;
   EXPECT_EQ(segrc::test::Run(base + " --position 1,2 --focal 0,0,0", out), 1);
   EXPECT_NE(out.find("three numbers"), std::string::npos) << out;
   EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir, out), 2);

@@ -23,6 +23,7 @@
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkShortArray.h>
+#include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkVolume.h>
 #include <vtkWindowToImageFilter.h>
@@ -148,6 +149,25 @@ vtkNew<vtkActor> Quad(double x0, double x1, double z, const glm::dvec3& color)
   actor->GetProperty()->LightingOff(); // flat colour: the test compares exact pixels
   return actor;
 }
+// The grey image's slice k = 20 (z = 0), at full opacity, as Slicer shows slices in 3-D.
+vtkSmartPointer<vtkImageActor> Slice(const Volume& image)
+{
+  vtkNew<vtkImageData> slice;
+  slice->SetDimensions(41, 41, 1);
+  slice->SetOrigin(-20, -20, 0);
+  vtkNew<vtkShortArray> scalars;
+  scalars->SetNumberOfTuples(41 * 41);
+  for (int j = 0; j < 41; ++j)
+    for (int i = 0; i < 41; ++i)
+      scalars->SetValue(j * 41 + i, static_cast<short>(image.Value(i, j, 20)));
+  slice->GetPointData()->SetScalars(scalars);
+  auto actor = vtkSmartPointer<vtkImageActor>::New();
+  actor->GetMapper()->SetInputData(slice);
+  actor->GetProperty()->SetColorWindow(300);
+  actor->GetProperty()->SetColorLevel(100);
+  actor->GetProperty()->SetInterpolationTypeToNearest();
+  return actor;
+}
 } // namespace
 
 TEST(SegmentedRayCastMapper, DrawsTheCoreFrameInAVtkWindow)
@@ -210,21 +230,7 @@ TEST(SegmentedRayCastMapper, ComposesWithAnImageSliceAtFullOpacity)
   auto t = MakeScene(1.0f);
   View view(t->scene);
   // The grey image's slice k = 20 (z = 0): it cuts the ball in half.
-  vtkNew<vtkImageData> slice;
-  slice->SetDimensions(41, 41, 1);
-  slice->SetOrigin(-20, -20, 0);
-  vtkNew<vtkShortArray> scalars;
-  scalars->SetNumberOfTuples(41 * 41);
-  for (int j = 0; j < 41; ++j)
-    for (int i = 0; i < 41; ++i)
-      scalars->SetValue(j * 41 + i, static_cast<short>(t->image.Value(i, j, 20)));
-  slice->GetPointData()->SetScalars(scalars);
-  vtkNew<vtkImageActor> actor;
-  actor->GetMapper()->SetInputData(slice);
-  actor->GetProperty()->SetColorWindow(300);
-  actor->GetProperty()->SetColorLevel(100);
-  actor->GetProperty()->SetInterpolationTypeToNearest();
-  view.renderer->AddActor(actor);
+  view.renderer->AddActor(Slice(t->image));
   const std::vector<unsigned char> rgb = view.Pixels();
   // Expected: the ball only in front of z = 0 (view depth 100), over the slice.
   RenderSettings s = view.mapper->GetRenderSettings();
@@ -273,9 +279,10 @@ TEST(SegmentedRayCastMapper, PicksFromTheIdBuffer)
 
 TEST(SegmentedRayCastMapper, MatchesTheBaselineImage)
 {
-  // A perspective view of the ball behind a translucent-looking pair of quads, checked against
-  // a stored picture with vtkImageDifference (threshold 10 per the VTK test convention is far
-  // looser than needed; llvmpipe is deterministic, so 1.0 is used).
+  // A perspective view of a partly opaque ball (alpha 0.7) with a surface in front of part of it,
+  // a surface behind it and an image slice through it, checked against a stored picture with
+  // vtkImageDifference. llvmpipe renders the same bits on every run, so the thresholded error
+  // must stay below 1 (VTK's tests allow 10).
   auto t = MakeScene(0.7f);
   View view(t->scene);
   view.renderer->GetActiveCamera()->ParallelProjectionOff();
@@ -284,6 +291,7 @@ TEST(SegmentedRayCastMapper, MatchesTheBaselineImage)
   view.renderer->GetActiveCamera()->SetClippingRange(40, 160);
   view.renderer->AddActor(Quad(-30, 0, 5, { 0.2, 0.6, 0.2 }));
   view.renderer->AddActor(Quad(0, 30, -15, { 0.2, 0.3, 0.8 }));
+  view.renderer->AddActor(Slice(t->image));
   view.window->Render();
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(view.window);
