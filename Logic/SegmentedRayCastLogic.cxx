@@ -66,6 +66,15 @@ const Scene& SegmentedRayCastLogic::GetScene() const
   return *scene_;
 }
 
+Scene& SegmentedRayCastLogic::MutableScene()
+{
+  if (!scene_)
+  {
+    throw Error("no study is loaded");
+  }
+  return *scene_;
+}
+
 const std::vector<std::string>& SegmentedRayCastLogic::Warnings() const
 {
   return GetStudy().warnings;
@@ -145,7 +154,7 @@ void SegmentedRayCastLogic::SetWindowLevel(double window, double level)
 
 void SegmentedRayCastLogic::SetTransferFunction(std::size_t object, TransferFunction transfer)
 {
-  scene_->Object(object).transfer = std::move(transfer);
+  MutableScene().Object(object).transfer = std::move(transfer);
   Notify(Change::Display);
 }
 
@@ -187,7 +196,7 @@ void SegmentedRayCastLogic::Remember()
 
 void SegmentedRayCastLogic::SetObjectVisible(std::size_t object, bool visible)
 {
-  if (scene_->Object(object).visible == visible)
+  if (MutableScene().Object(object).visible == visible)
   {
     return;
   }
@@ -203,6 +212,7 @@ bool SegmentedRayCastLogic::IsObjectVisible(std::size_t object) const
 
 void SegmentedRayCastLogic::SetSubtreeVisible(int tubeId, bool visible)
 {
+  MutableScene().Tubes().Subtree(tubeId); // throws for an unknown tube before anything changes
   Remember();
   scene_->Tubes().SetSubtreeVisible(tubeId, visible);
   Notify(Change::Visibility);
@@ -228,6 +238,7 @@ bool SegmentedRayCastLogic::HidePicked(const PickResult& pick)
 
 void SegmentedRayCastLogic::ShowAll()
 {
+  MutableScene();
   Remember();
   for (std::size_t o = 0; o < scene_->Objects().size(); ++o)
   {

@@ -90,6 +90,7 @@ private:
     std::vector<char> objects;
     std::vector<char> tubes;
   };
+  Scene& MutableScene(); // throws segrc::Error when no study is loaded
   VisibilityState Snapshot() const;
   void Restore(const VisibilityState& state);
   void Remember();

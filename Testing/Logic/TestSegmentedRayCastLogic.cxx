@@ -90,6 +90,19 @@ TEST(SegmentedRayCastLogic, TheNextFrameShowsTheChange)
   EXPECT_GT(dilated.stats.markedPixels, after.stats.markedPixels);
 }
 
+TEST(SegmentedRayCastLogic, NothingLoadedIsAClearError)
+{
+  SegmentedRayCastLogic logic;
+  EXPECT_FALSE(logic.HasStudy());
+  EXPECT_THROW(logic.GetScene(), Error);
+  EXPECT_THROW(logic.SetObjectVisible(0, false), Error);
+  EXPECT_THROW(logic.ShowAll(), Error);
+  EXPECT_FALSE(logic.UndoVisibility());
+  logic.LoadPhantom({ 32, 32, 16 });
+  EXPECT_THROW(logic.SetSubtreeVisible(999, false), Error);
+  EXPECT_FALSE(logic.UndoVisibility()); // the failed call left nothing to undo
+}
+
 TEST(SegmentedRayCastLogic, ABadFileKeepsTheStudy)
 {
   SegmentedRayCastLogic logic;
