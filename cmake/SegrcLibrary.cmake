@@ -1,0 +1,25 @@
+# segrc_add_library(<target> NAME <Name> [INSTALL] SOURCES ... HEADERS ...)
+# One shared library of the project: the alias SegmentedRayCast::<Name>, the file name
+# libSegmentedRayCast<Name>.so, a generated <target>_export.h, and its folder on the include
+# path. INSTALL also installs it with its headers into the exported package.
+function(segrc_add_library target)
+  cmake_parse_arguments(ARG "INSTALL" "NAME" "SOURCES;HEADERS" ${ARGN})
+  add_library(${target} SHARED ${ARG_SOURCES} ${ARG_HEADERS})
+  add_library(SegmentedRayCast::${ARG_NAME} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_NAME} OUTPUT_NAME SegmentedRayCast${ARG_NAME}
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  generate_export_header(${target} BASE_NAME ${target})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/SegmentedRayCast>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:segrc_sanitizers>)
+  if(ARG_INSTALL)
+    install(TARGETS ${target} EXPORT SegmentedRayCastTargets
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    install(FILES ${ARG_HEADERS} ${CMAKE_CURRENT_BINARY_DIR}/${target}_export.h
+      DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/SegmentedRayCast)
+  endif()
+endfunction()
