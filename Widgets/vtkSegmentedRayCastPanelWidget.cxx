@@ -221,18 +221,41 @@ void vtkSegmentedRayCastPanelWidget::ProcessEvents(vtkObject*,
 }
 
 //----------------------------------------------------------------------------
-bool vtkSegmentedRayCastPanelWidget::Hits(vtkTextActor* actor, int x, int y)
+bool vtkSegmentedRayCastPanelWidget::DisplayBox(vtkTextActor* actor, double box[4])
 {
   if (!this->CurrentRenderer || !actor->GetInput() || !*actor->GetInput())
   {
     return false;
   }
-  double box[4];
+  // The text's box is relative to its position; make it absolute display pixels.
   actor->GetBoundingBox(this->CurrentRenderer, box);
   const double* origin =
     actor->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
-  return x >= origin[0] + box[0] && x <= origin[0] + box[1] && y >= origin[1] + box[2] &&
-         y <= origin[1] + box[3];
+  box[0] += origin[0];
+  box[1] += origin[0];
+  box[2] += origin[1];
+  box[3] += origin[1];
+  return true;
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastPanelWidget::Hits(vtkTextActor* actor, int x, int y)
+{
+  double box[4];
+  return this->DisplayBox(actor, box) && x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3];
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastPanelWidget::Centre(vtkTextActor* actor, int position[2])
+{
+  double box[4];
+  if (!this->DisplayBox(actor, box))
+  {
+    return false;
+  }
+  position[0] = static_cast<int>(0.5 * (box[0] + box[1]));
+  position[1] = static_cast<int>(0.5 * (box[2] + box[3]));
+  return true;
 }
 
 //----------------------------------------------------------------------------
@@ -251,34 +274,14 @@ int vtkSegmentedRayCastPanelWidget::EntryAt(int x, int y)
 //----------------------------------------------------------------------------
 bool vtkSegmentedRayCastPanelWidget::GetEntryDisplayPosition(int entry, int position[2])
 {
-  if (entry < 0 || entry >= static_cast<int>(this->EntryActors.size()) || !this->CurrentRenderer)
-  {
-    return false;
-  }
-  vtkTextActor* actor = this->EntryActors[static_cast<std::size_t>(entry)];
-  double box[4];
-  actor->GetBoundingBox(this->CurrentRenderer, box);
-  const double* origin =
-    actor->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
-  position[0] = static_cast<int>(origin[0] + 0.5 * (box[0] + box[1]));
-  position[1] = static_cast<int>(origin[1] + 0.5 * (box[2] + box[3]));
-  return true;
+  return entry >= 0 && entry < static_cast<int>(this->EntryActors.size()) &&
+         this->Centre(this->EntryActors[static_cast<std::size_t>(entry)], position);
 }
 
 //----------------------------------------------------------------------------
 bool vtkSegmentedRayCastPanelWidget::GetModeDisplayPosition(int position[2])
 {
-  if (!this->CurrentRenderer)
-  {
-    return false;
-  }
-  double box[4];
-  this->Mode->GetBoundingBox(this->CurrentRenderer, box);
-  const double* origin =
-    this->Mode->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
-  position[0] = static_cast<int>(origin[0] + 0.5 * (box[0] + box[1]));
-  position[1] = static_cast<int>(origin[1] + 0.5 * (box[2] + box[3]));
-  return true;
+  return this->Centre(this->Mode, position);
 }
 
 //----------------------------------------------------------------------------

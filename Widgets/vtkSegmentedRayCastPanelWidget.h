@@ -84,7 +84,9 @@ private:
   void OnMouseMove();
   void OnKey();
   int EntryAt(int x, int y);
+  bool DisplayBox(vtkTextActor* actor, double box[4]);
   bool Hits(vtkTextActor* actor, int x, int y);
+  bool Centre(vtkTextActor* actor, int position[2]);
   void Layout();
   void AddActors();
   void RemoveActors();
