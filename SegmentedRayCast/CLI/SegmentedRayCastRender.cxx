@@ -1,6 +1,7 @@
 // segrc_render: the headless batch renderer. Renders a study (or the built-in phantom) through its
 // segmented objects with no display, and writes PNG pictures, turntable series and the raw value,
 // depth and id buffers.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -297,9 +298,22 @@ int main(int argc, char** argv)
         else
         {
           std::vector<std::uint8_t> rgba = ToRgba8(frame, scene, window, level);
-          for (std::size_t a = 3; !args.Has("transparent") && a < rgba.size(); a += 4)
+          // Premultiplied colour is the picture over black; PNG's own alpha is straight.
+          for (std::size_t a = 3; a < rgba.size(); a += 4)
           {
-            rgba[a] = 255;
+            const unsigned alpha = rgba[a];
+            if (!args.Has("transparent"))
+            {
+              rgba[a] = 255;
+            }
+            else if (alpha > 0)
+            {
+              for (std::size_t k = a - 3; k < a; ++k)
+              {
+                rgba[k] =
+                  static_cast<std::uint8_t>(std::min(255u, (rgba[k] * 255u + alpha / 2) / alpha));
+              }
+            }
           }
           WritePng(rgba, frame.width, frame.height, 4, out);
         }

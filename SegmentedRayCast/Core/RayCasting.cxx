@@ -18,10 +18,10 @@ Block::Block(const Grid& grid)
   indexFromWorld = inverseSpacing * glm::transpose(grid.direction);
 }
 
-std::optional<Interval> Block::Clip(const Ray& ray, const Interval& span) const
+std::optional<Interval> Block::Clip(const glm::dvec3& o,
+                                    const glm::dvec3& d,
+                                    const Interval& span) const
 {
-  const glm::dvec3 o = IndexOrigin(ray);
-  const glm::dvec3 d = IndexDirection(ray);
   double lo = span.lo;
   double hi = span.hi;
   for (int a = 0; a < 3; ++a)

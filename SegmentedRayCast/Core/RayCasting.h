@@ -23,8 +23,11 @@ namespace segrc::raycast
 struct Block
 {
   explicit Block(const Grid& grid);
-  /// The span of t where the ray is inside the block, intersected with `span`.
-  std::optional<Interval> Clip(const Ray& ray, const Interval& span) const;
+  /// The span of t where a ray, given in index space (IndexOrigin, IndexDirection), is inside the
+  /// block, intersected with `span`.
+  std::optional<Interval> Clip(const glm::dvec3& indexOrigin,
+                               const glm::dvec3& indexDirection,
+                               const Interval& span) const;
   glm::dvec3 IndexOrigin(const Ray& ray) const { return indexFromWorld * (ray.origin - origin); }
   glm::dvec3 IndexDirection(const Ray& ray) const { return indexFromWorld * ray.direction; }
 

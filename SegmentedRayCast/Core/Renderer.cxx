@@ -69,13 +69,13 @@ std::size_t CastBand(const T* data,
       }
       const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
       frame.depth[p] = static_cast<float>(buffers.front[p] * glm::dot(ray.direction, view.forward));
-      const std::optional<Interval> span = block.Clip(ray, { buffers.front[p], buffers.back[p] });
+      const glm::dvec3 o = block.IndexOrigin(ray);
+      const glm::dvec3 d = block.IndexDirection(ray);
+      const std::optional<Interval> span = block.Clip(o, d, { buffers.front[p], buffers.back[p] });
       if (!span)
       {
         continue;
       }
-      const glm::dvec3 o = block.IndexOrigin(ray);
-      const glm::dvec3 d = block.IndexDirection(ray);
       // MIP and MinIP keep one value; no sample at all leaves the pixel at 0.
       auto extreme = [&](auto policy)
       {
@@ -271,13 +271,13 @@ std::vector<std::uint8_t> ToRgba8(const Frame& frame,
     if (!frame.rgba.empty())
     {
       const glm::vec4& f = frame.rgba[p];
-      c = glm::dvec4(glm::dvec3(f) * static_cast<double>(f.a), 1.0);
+      c = glm::dvec4(glm::dvec3(f) * static_cast<double>(f.a), f.a);
     }
     else
     {
       const glm::vec4 tint = scene.Object(static_cast<std::size_t>(frame.object[p])).color;
-      c = glm::dvec4(
-        glm::dvec3(tint) * std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0), 1.0);
+      const double grey = std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0);
+      c = glm::dvec4(glm::dvec3(tint) * grey * static_cast<double>(tint.a), tint.a);
     }
     for (int k = 0; k < 4; ++k)
     {

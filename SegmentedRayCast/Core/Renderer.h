@@ -128,8 +128,9 @@ SEGRC_CORE_EXPORT PickResult Pick(const Frame& frame, const Camera& camera, int 
 SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToGrey8(const Frame& frame,
                                                     double window,
                                                     double level);
-/// Window/level to 8-bit RGBA: MIP/MinIP grey tinted with the owning object's colour; alpha
-/// compositing's colour over black, as it is.
+/// Window/level to 8-bit RGBA with premultiplied alpha, ready to lay over anything with
+/// "src + (1 - src.a) dst": MIP/MinIP grey tinted with the owning object's colour at that
+/// colour's alpha; alpha compositing's colour and opacity. Undrawn pixels are (0, 0, 0, 0).
 SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToRgba8(const Frame& frame,
                                                     const Scene& scene,
                                                     double window,

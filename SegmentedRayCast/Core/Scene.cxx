@@ -34,7 +34,6 @@ void Scene::SetLabels(const LabelMap& labels, BoundaryVoxels boundary)
     }
   }
   objects_.clear();
-  boundaryObjectOf_.clear();
   for (std::size_t i = 0; i < labels.Objects().size(); ++i)
   {
     const LabelObject& l = labels.Objects()[i];
@@ -44,30 +43,22 @@ void Scene::SetLabels(const LabelMap& labels, BoundaryVoxels boundary)
     o.name = l.name;
     o.color = l.color;
     objects_.push_back(o);
-    boundaryObjectOf_.push_back(static_cast<int>(i));
   }
-  for (const SceneObject& o : tubes)
-  {
-    objects_.push_back(o);
-    boundaryObjectOf_.push_back(-1);
-  }
+  objects_.insert(objects_.end(), tubes.begin(), tubes.end());
 }
 
 void Scene::SetTubes(VesselTree tree)
 {
   tree_ = std::move(tree);
   std::vector<SceneObject> kept;
-  std::vector<int> keptBoundary;
   for (std::size_t i = 0; i < objects_.size(); ++i)
   {
     if (objects_[i].kind == ObjectKind::Label)
     {
       kept.push_back(objects_[i]);
-      keptBoundary.push_back(boundaryObjectOf_[i]);
     }
   }
   objects_ = std::move(kept);
-  boundaryObjectOf_ = std::move(keptBoundary);
   for (const Tube& t : tree_.Tubes())
   {
     SceneObject o;
@@ -76,7 +67,6 @@ void Scene::SetTubes(VesselTree tree)
     o.name = t.name.empty() ? "tube " + std::to_string(t.id) : t.name;
     o.color = t.color;
     objects_.push_back(o);
-    boundaryObjectOf_.push_back(-1);
   }
 }
 
@@ -126,7 +116,8 @@ void Scene::GatherSpheres(double labelMarginMm,
     const auto object = static_cast<std::uint32_t>(i);
     if (o.kind == ObjectKind::Label)
     {
-      const BoundaryObject& b = boundary_.objects[static_cast<std::size_t>(boundaryObjectOf_[i])];
+      // Label objects come first, in the boundary voxels' own order.
+      const BoundaryObject& b = boundary_.objects[i];
       const double r = voxelRadius + (o.dilation >= 0.0 ? o.dilation : labelMarginMm);
       if (!(r > 0.0))
       {

@@ -105,7 +105,6 @@ private:
   BoundaryVoxels boundary_;
   VesselTree tree_;
   std::vector<SceneObject> objects_;
-  std::vector<int> boundaryObjectOf_; // scene object -> index into boundary_.objects, or -1
 };
 
 } // namespace segrc

@@ -171,39 +171,6 @@ bool vtkSegmentedRayCastMapper::CaptureDepth(vtkRenderer* renderer, const segrc:
 }
 
 //----------------------------------------------------------------------------
-void vtkSegmentedRayCastMapper::ToPremultipliedRgba(const segrc::Frame& frame)
-{
-  const std::size_t count = frame.object.size();
-  this->Rgba.assign(4 * count, 0);
-  const double low = this->Level - 0.5 * this->Window;
-  for (std::size_t p = 0; p < count; ++p)
-  {
-    if (frame.object[p] < 0)
-    {
-      continue;
-    }
-    glm::dvec4 c(0.0);
-    if (!frame.rgba.empty())
-    {
-      const glm::vec4& f = frame.rgba[p];
-      c = glm::dvec4(glm::dvec3(f) * static_cast<double>(f.a), f.a);
-    }
-    else
-    {
-      const glm::vec4 tint = this->Scene->Object(static_cast<std::size_t>(frame.object[p])).color;
-      const double grey =
-        std::clamp((frame.value[p] - low) / std::max(this->Window, 1e-12), 0.0, 1.0);
-      c = glm::dvec4(glm::dvec3(tint) * grey * static_cast<double>(tint.a), tint.a);
-    }
-    for (int k = 0; k < 4; ++k)
-    {
-      this->Rgba[4 * p + static_cast<std::size_t>(k)] =
-        static_cast<unsigned char>(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0));
-    }
-  }
-}
-
-//----------------------------------------------------------------------------
 void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 {
   if (!this->Scene || this->Scene->Image().Empty())
@@ -239,7 +206,8 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   // Phase 3: the core renders.
   try
   {
-    this->ToPremultipliedRgba(this->Renderer.Render(*this->Scene, settings));
+    this->Rgba = segrc::ToRgba8(
+      this->Renderer.Render(*this->Scene, settings), *this->Scene, this->Window, this->Level);
   }
   catch (const std::exception& e)
   {

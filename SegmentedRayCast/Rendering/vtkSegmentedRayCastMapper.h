@@ -82,7 +82,6 @@ private:
   void operator=(const vtkSegmentedRayCastMapper&) = delete;
 
   bool CaptureDepth(vtkRenderer* renderer, const segrc::Camera& camera);
-  void ToPremultipliedRgba(const segrc::Frame& frame);
 
   const segrc::Scene* Scene = nullptr;
   segrc::RenderSettings Settings;
@@ -94,6 +93,6 @@ private:
   int LastOrigin[2] = { 0, 0 };
   std::vector<float> ZBuffer;
   std::vector<float> OpaqueDepth;
-  std::vector<unsigned char> Rgba;
+  std::vector<std::uint8_t> Rgba;
   vtkNew<vtkUnsignedCharArray> Under;
 };
