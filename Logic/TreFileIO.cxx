@@ -1,6 +1,7 @@
 // .tre files through MetaIO's own scene classes rather than itk::SpatialObjectReader: the latter
 // has been seen (ITK 5.2.1) to drop a tube's Offset, and here every transform is applied by hand.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -48,35 +49,56 @@ SceneNode NodeOf(const MetaObject* object)
   return node;
 }
 
-// Counts the point rows in the file after each "Points =" line: MetaIO does not always report a
-// short point list, so a truncated file is caught here before it becomes a silent wrong tree.
-std::vector<long> PointRowsPerTube(const std::string& path)
+// Counts the point rows in the file after each "Points =" line, and checks that every value in
+// them is a finite number. MetaIO does not always report a short point list, and it reads a
+// value like "nan" as 0: both would become a silent wrong tree.
+std::vector<long> ScanPointRows(const std::string& path)
 {
   std::ifstream in(path);
   std::vector<long> rows;
   std::string line;
+  std::string id = "?";
   bool inPoints = false;
+  long lineNumber = 0;
   while (std::getline(in, line))
   {
+    ++lineNumber;
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos)
     {
       continue;
     }
-    if (line.find('=') != std::string::npos &&
-        !std::isdigit(static_cast<unsigned char>(line[first])) && line[first] != '-' &&
-        line[first] != '.')
+    if (line.find('=') != std::string::npos)
     {
       inPoints = line.compare(first, 6, "Points") == 0;
+      if (line.compare(first, 2, "ID") == 0 && line.find('=') < line.size())
+      {
+        std::istringstream value(line.substr(line.find('=') + 1));
+        value >> id;
+      }
       if (inPoints)
       {
         rows.push_back(0);
       }
       continue;
     }
-    if (inPoints)
+    if (!inPoints)
     {
-      ++rows.back();
+      continue;
+    }
+    ++rows.back();
+    std::istringstream tokens(line);
+    std::string token;
+    while (tokens >> token)
+    {
+      char* end = nullptr;
+      const double v = std::strtod(token.c_str(), &end);
+      if (*end != '\0' || !std::isfinite(v))
+      {
+        throw Error(path + ": line " + std::to_string(lineNumber) + " (tube " + id + ", point " +
+                    std::to_string(rows.back() - 1) + ") holds \"" + token +
+                    "\", which is not a finite number");
+      }
     }
   }
   return rows;
@@ -138,7 +160,7 @@ VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
   }
   if (!IsBinary(path))
   {
-    const std::vector<long> rows = PointRowsPerTube(path);
+    const std::vector<long> rows = ScanPointRows(path);
     for (std::size_t t = 0; t < tubes.size() && t < rows.size(); ++t)
     {
       if (rows[t] < tubes[t]->NPoints())

@@ -157,6 +157,17 @@ TEST(Programs, RenderTurntableWritesNumberedFrames)
     << out;
   for (const char* f : { "/t-000.png", "/t-001.png", "/t-002.png" })
     EXPECT_TRUE(std::filesystem::exists(dir + f)) << f;
+  // The camera really turns: the frames differ (raw ids, since a PNG could differ by encoding).
+  ASSERT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --size 40x40 --turntable 3 --ids " +
+                               dir + "/id.nrrd",
+                             out),
+            0)
+    << out;
+  int w = 0, h = 0;
+  const auto first = ReadBuffer<std::int32_t>(dir + "/id-000.nrrd", w, h);
+  const auto second = ReadBuffer<std::int32_t>(dir + "/id-001.nrrd", w, h);
+  EXPECT_GT(std::count_if(first.begin(), first.end(), [](std::int32_t o) { return o >= 0; }), 10);
+  EXPECT_NE(first, second);
   EXPECT_NE(out.find("3/3 frames"), std::string::npos) << out;
 }
 

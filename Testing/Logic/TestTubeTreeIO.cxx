@@ -134,11 +134,16 @@ TEST(TubeTreeIO, BadRadiiAreErrors)
 
 TEST(TubeTreeIO, NanRadiusIsAnError)
 {
+  // MetaIO itself would read "nan" as 0; the error must say what the file holds.
   const std::string path =
     Write("radius-nan", kHeader + Group() + TubeText(1, 0, "0 0 0 1\n0 0 1 nan\n", 2));
   const std::string message = test::ErrorOf([&] { ReadTubeTree(path); });
   EXPECT_NE(message.find(path), std::string::npos) << message;
-  EXPECT_FALSE(message.empty());
+  EXPECT_NE(message.find("tube 1, point 1"), std::string::npos) << message;
+  EXPECT_NE(message.find("\"nan\", which is not a finite number"), std::string::npos) << message;
+  const std::string inf =
+    Write("position-inf", kHeader + Group() + TubeText(1, 0, "0 0 0 1\ninf 0 1 1\n", 2));
+  EXPECT_NE(test::ErrorOf([&] { ReadTubeTree(inf); }).find("\"inf\""), std::string::npos);
 }
 
 TEST(TubeTreeIO, ParentIdThatNamesNothing)
