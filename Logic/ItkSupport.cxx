@@ -1,7 +1,5 @@
 #include "ItkSupport.h"
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
@@ -12,15 +10,21 @@
 #include <itkGDCMImageIO.h>
 #include <itkGDCMImageIOFactory.h>
 #include <itkGDCMSeriesFileNames.h>
+#include <itkGiplImageIO.h>
 #include <itkGiplImageIOFactory.h>
 #include <itkImageIOFactory.h>
 #include <itkImageSeriesReader.h>
+#include <itkMetaImageIO.h>
 #include <itkMetaImageIOFactory.h>
+#include <itkNiftiImageIO.h>
 #include <itkNiftiImageIOFactory.h>
+#include <itkNrrdImageIO.h>
 #include <itkNrrdImageIOFactory.h>
+#include <itkVTKImageIO.h>
 #include <itkVTKImageIOFactory.h>
 
 #include "Error.h"
+#include "ImageFileChecks.h"
 
 namespace segrc::itkbridge
 {
@@ -149,6 +153,42 @@ bool RepairNrrdSpacingWithSpace(OpenedImage& opened)
 }
 } // namespace
 
+namespace
+{
+ImageIOPointer ReaderFor(ImageFormat format, const std::string& path)
+{
+  ImageIOPointer io;
+  switch (format)
+  {
+    case ImageFormat::MetaImage:
+      io = itk::MetaImageIO::New().GetPointer();
+      break;
+    case ImageFormat::Nrrd:
+      io = itk::NrrdImageIO::New().GetPointer();
+      break;
+    case ImageFormat::Nifti:
+      io = itk::NiftiImageIO::New().GetPointer();
+      break;
+    case ImageFormat::Gipl:
+      io = itk::GiplImageIO::New().GetPointer();
+      break;
+    case ImageFormat::VtkLegacy:
+      io = itk::VTKImageIO::New().GetPointer();
+      break;
+    case ImageFormat::Other:
+      // DICOM files and whatever else ITK knows: its factory decides.
+      return itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
+  }
+  // CanReadFile also sets up the reader's state (GIPL's byte order, say).
+  if (!io->CanReadFile(path.c_str()))
+  {
+    throw Error(path + ": the file passed the project's header checks, but ITK's " +
+                ItkReaderName(format) + " reader does not recognise it");
+  }
+  return io;
+}
+} // namespace
+
 OpenedImage OpenScalarImage(const std::string& path, const char* role)
 {
   RegisterImageFormats();
@@ -174,7 +214,9 @@ OpenedImage OpenScalarImage(const std::string& path, const char* role)
     {
       throw Error(path + ": the file cannot be opened for reading (permissions?)");
     }
-    opened.io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
+    // The project checks the header and the pixel byte count itself, then hands the file to
+    // the ITK reader of the format it found (never to ITK's guess).
+    opened.io = ReaderFor(CheckImageFile(path), path);
     if (!opened.io)
     {
       throw Error(path + ": unknown or unsupported image format (expected MetaImage, NRRD, NIfTI, "
@@ -253,94 +295,6 @@ bool TailUntouched(const std::uint8_t* tail, std::size_t bytes, std::size_t elem
   return asWritten || swapped;
 }
 
-// NIfTI: ITK's reader zero-fills what a short file lacks, so check the size first: vox_offset +
-// the voxel payload must be there (.nii), or be the size the gzip trailer records (.nii.gz).
-void CheckNiftiComplete(const std::string& path)
-{
-  const bool gz = path.size() > 7 && path.compare(path.size() - 7, 7, ".nii.gz") == 0;
-  const bool plain = path.size() > 4 && path.compare(path.size() - 4, 4, ".nii") == 0;
-  if (!gz && !plain)
-  {
-    return; // .hdr/.img pairs: the payload is a separate file
-  }
-  std::uint8_t header[540] = {};
-  gzFile in = gzopen(path.c_str(), "rb");
-  const int got = in ? gzread(in, header, sizeof(header)) : -1;
-  if (in)
-  {
-    gzclose(in);
-  }
-  if (got < 348)
-  {
-    throw Error(path + ": the file is too short to hold a NIfTI header");
-  }
-  auto read = [&](std::size_t offset, std::size_t size, bool swap)
-  {
-    std::uint64_t value = 0;
-    for (std::size_t b = 0; b < size; ++b)
-    {
-      const std::size_t at = swap ? offset + size - 1 - b : offset + b;
-      value |= static_cast<std::uint64_t>(header[at]) << (8 * b);
-    }
-    return value;
-  };
-  const auto sizeofHdr = static_cast<std::uint32_t>(read(0, 4, false));
-  const bool swap = sizeofHdr != 348 && sizeofHdr != 540;
-  const bool nifti2 = static_cast<std::uint32_t>(read(0, 4, swap)) == 540;
-  std::uint64_t voxels = 1;
-  double voxOffset = 0;
-  std::uint64_t bitpix = 0;
-  if (nifti2)
-  {
-    const auto ndim = static_cast<std::int64_t>(read(16, 8, swap));
-    for (std::int64_t d = 1; d <= ndim && d <= 7; ++d)
-    {
-      voxels *= std::max<std::uint64_t>(1, read(16 + 8 * static_cast<std::size_t>(d), 8, swap));
-    }
-    bitpix = read(14, 2, swap);
-    voxOffset = static_cast<double>(read(168, 8, swap));
-  }
-  else
-  {
-    const auto ndim = static_cast<std::int16_t>(read(40, 2, swap));
-    for (int d = 1; d <= ndim && d <= 7; ++d)
-    {
-      voxels *= std::max<std::uint64_t>(
-        1, static_cast<std::int16_t>(read(40 + 2 * static_cast<std::size_t>(d), 2, swap)));
-    }
-    bitpix = read(72, 2, swap);
-    const auto bits = static_cast<std::uint32_t>(read(108, 4, swap));
-    float offset = 0;
-    std::memcpy(&offset, &bits, 4);
-    voxOffset = offset;
-  }
-  const auto expected = static_cast<std::uint64_t>(voxOffset) + voxels * bitpix / 8;
-  std::uint64_t actual = 0;
-  if (plain)
-  {
-    actual = std::filesystem::file_size(path);
-    if (actual < expected)
-    {
-      throw Error(path + ": the file ends before its pixel data does (" + std::to_string(actual) +
-                  " of " + std::to_string(expected) + " bytes; truncated file?)");
-    }
-    return;
-  }
-  std::ifstream raw(path, std::ios::binary | std::ios::ate);
-  const auto size = static_cast<std::streamoff>(raw.tellg());
-  std::uint8_t trailer[4] = {};
-  raw.seekg(size - 4);
-  raw.read(reinterpret_cast<char*>(trailer), 4);
-  actual = static_cast<std::uint64_t>(trailer[0]) | (static_cast<std::uint64_t>(trailer[1]) << 8) |
-           (static_cast<std::uint64_t>(trailer[2]) << 16) |
-           (static_cast<std::uint64_t>(trailer[3]) << 24);
-  if (actual != (expected & 0xFFFFFFFFull))
-  {
-    throw Error(path + ": the gzip stream is incomplete or corrupt (it should hold " +
-                std::to_string(expected) + " bytes; truncated file?)");
-  }
-}
-
 template<typename T>
 Pixels<T> ReadDicomSeries(const OpenedImage& opened)
 {
@@ -392,10 +346,6 @@ Pixels<T> ReadPixels(const OpenedImage& opened)
       return ReadDicomSeries<T>(opened);
     }
     itk::ImageIOBase& io = *opened.io;
-    if (std::string(io.GetNameOfClass()) == "NiftiImageIO")
-    {
-      CheckNiftiComplete(opened.path);
-    }
     Pixels<T> pixels;
     pixels.grid = GridOfHeader(io);
     pixels.grid.Validate(opened.path.c_str());

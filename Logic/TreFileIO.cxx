@@ -1,9 +1,12 @@
-// .tre files through MetaIO's own scene classes rather than itk::SpatialObjectReader: the latter
-// has been seen (ITK 5.2.1) to drop a tube's Offset, and here every transform is applied by hand.
+// .tre files (MetaIO scenes of Group and Tube objects, as TubeTK and ITK write them). Reading is
+// the project's own parser: MetaIO's reader trusts its header (NDims = -3 or NObjects = 2e9 hang
+// it, NPoints = 2147483647 allocates without end, a Group line in the wrong place is cast to a
+// Tube, short rows shift every later point), and reports most problems only on stdout. Here
+// every field is checked, every count is held against the bytes the file has before anything is
+// reserved, and every row must hold exactly its PointDim numbers. Writing goes through MetaIO.
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
+#include <cstring>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -16,6 +19,7 @@
 #include <metaTube.h>
 
 #include "Error.h"
+#include "FileChecks.h"
 #include "TubeTreeIO.h"
 #include "TubeTreeIOPrivate.h"
 
@@ -24,187 +28,413 @@ namespace segrc
 
 namespace
 {
-// One object of the scene with its transform to its parent: x_parent = matrix * x + offset.
-struct SceneNode
+using files::Integer;
+using files::Number;
+using files::Words;
+
+constexpr std::int64_t kMaxId = std::numeric_limits<std::int32_t>::max() - 1;
+
+// One object of the scene as the file gives it.
+struct TreObject
 {
-  const MetaObject* object = nullptr;
-  glm::dmat3 matrix{ 1.0 };
+  std::string type;
+  long line = 0; // where its ObjectType line is
+  std::map<std::string, std::string> fields;
+  std::vector<double> values; // NPoints x columns, row by row (tubes)
+  std::vector<std::string> columns;
+  int id = -1;
+  int parentId = -1;
+  glm::dmat3 matrix{ 1.0 }; // x_parent = matrix * x + offset
   glm::dvec3 offset{ 0.0 };
+  glm::dvec3 spacing{ 1.0 };
 };
 
-SceneNode NodeOf(const MetaObject* object)
+bool IsTube(const std::string& type)
 {
-  SceneNode node;
-  node.object = object;
-  const int n = object->NDims();
-  for (int r = 0; r < 3 && r < n; ++r)
-  {
-    node.offset[r] = object->Offset()[r];
-    for (int c = 0; c < 3 && c < n; ++c)
-    {
-      // MetaIO stores the matrix row by row.
-      node.matrix[c][r] = object->TransformMatrix()[r * n + c];
-    }
-  }
-  return node;
+  return type == "Tube" || type == "VesselTube" || type == "DTITube";
 }
 
-// Counts the point rows in the file after each "Points =" line, and checks that every value in
-// them is a finite number. MetaIO does not always report a short point list, and it reads a
-// value like "nan" as 0: both would become a silent wrong tree.
-std::vector<long> ScanPointRows(const std::string& path)
+// Walks the file line by line; the point rows (text) or bytes (binary) follow a "Points =" line.
+class TreParser
 {
-  std::ifstream in(path);
-  std::vector<long> rows;
-  std::string line;
-  std::string id = "?";
-  bool inPoints = false;
-  long lineNumber = 0;
-  while (std::getline(in, line))
+public:
+  TreParser(std::string path, std::string text)
+    : path_(std::move(path))
+    , text_(std::move(text))
   {
-    ++lineNumber;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos)
+  }
+
+  std::vector<TreObject> Parse()
+  {
+    std::vector<TreObject> objects;
+    std::string line;
+    while (NextLine(line))
     {
-      continue;
-    }
-    if (line.find('=') != std::string::npos)
-    {
-      inPoints = line.compare(first, 6, "Points") == 0;
-      if (line.compare(first, 2, "ID") == 0 && line.find('=') < line.size())
+      if (Blank(line))
       {
-        std::istringstream value(line.substr(line.find('=') + 1));
-        value >> id;
+        continue;
       }
-      if (inPoints)
+      const auto eq = line.find('=');
+      if (objects.empty() && (eq == std::string::npos || Trim(line.substr(0, eq)) != "ObjectType"))
       {
-        rows.push_back(0);
+        throw Error(
+          path_ + ": not a MetaIO scene (.tre) file: it should start with \"ObjectType = Scene\"");
       }
-      continue;
+      if (eq == std::string::npos)
+      {
+        Fail("is not \"Key = Value\" (a point row where none belongs, or NPoints is smaller "
+             "than the rows given?)");
+      }
+      const std::string key = Trim(line.substr(0, eq));
+      const std::string value = Trim(line.substr(eq + 1));
+      if (key == "ObjectType")
+      {
+        objects.push_back({});
+        objects.back().type = value;
+        objects.back().line = lineNumber_;
+        continue;
+      }
+      TreObject& object = objects.back();
+      if (!object.fields.emplace(key, value).second)
+      {
+        Fail("gives " + key + " a second time for the same object (lines out of order?)");
+      }
+      if (key == "Points")
+      {
+        ReadPoints(object);
+      }
     }
-    if (!inPoints)
+    return objects;
+  }
+
+private:
+  static bool Blank(const std::string& s)
+  {
+    return s.find_first_not_of(" \t\r") == std::string::npos;
+  }
+  static std::string Trim(const std::string& s)
+  {
+    const auto a = s.find_first_not_of(" \t\r");
+    return a == std::string::npos ? "" : s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+  }
+
+  bool NextLine(std::string& line)
+  {
+    if (at_ >= text_.size())
     {
-      continue;
+      return false;
     }
-    ++rows.back();
-    std::istringstream tokens(line);
-    std::string token;
-    while (tokens >> token)
+    const auto end = text_.find('\n', at_);
+    const std::size_t stop = end == std::string::npos ? text_.size() : end;
+    line.assign(text_, at_, stop - at_);
+    at_ = stop + 1;
+    ++lineNumber_;
+    return true;
+  }
+
+  [[noreturn]] void Fail(const std::string& what) const
+  {
+    throw Error(path_ + ": line " + std::to_string(lineNumber_) + " " + what);
+  }
+
+  std::string Field(const TreObject& o, const std::string& key) const
+  {
+    const auto it = o.fields.find(key);
+    if (it == o.fields.end())
     {
+      Fail("starts the point list, but the object (line " + std::to_string(o.line) + ") has no " +
+           key + " field");
+    }
+    return it->second;
+  }
+
+  void ReadPoints(TreObject& o)
+  {
+    o.columns = Words(Field(o, "PointDim"));
+    if (o.columns.empty() || o.columns.size() > 200)
+    {
+      Fail("PointDim must name 1 to 200 columns");
+    }
+    const std::int64_t count = Integer(path_,
+                                       "NPoints (line " + std::to_string(lineNumber_) + ")",
+                                       Field(o, "NPoints"),
+                                       0,
+                                       std::numeric_limits<std::int32_t>::max());
+    const auto columns = static_cast<std::int64_t>(o.columns.size());
+    const auto binary = o.fields.count("BinaryData") &&
+                        (o.fields["BinaryData"] == "True" || o.fields["BinaryData"] == "true");
+    const std::uint64_t left = text_.size() - std::min(at_, text_.size());
+    // Each value takes at least 2 characters as text ("0 "), 4 bytes as binary float32.
+    const std::uint64_t needed =
+      static_cast<std::uint64_t>(count) * static_cast<std::uint64_t>(columns) * (binary ? 4 : 2);
+    // (Text: the file's last value may end without a separator.)
+    if (needed > left + (binary ? 0 : 1))
+    {
+      Fail("declares NPoints = " + std::to_string(count) + " with " + std::to_string(columns) +
+           " columns, which needs at least " + std::to_string(needed) + " bytes; " +
+           std::to_string(left) + " are left in the file (truncated file, or a wrong NPoints?)");
+    }
+    o.values.reserve(static_cast<std::size_t>(count * columns));
+    if (binary)
+    {
+      if (o.fields.count("ElementType") && o.fields["ElementType"] != "MET_FLOAT")
+      {
+        Fail("binary points must be MET_FLOAT, not " + o.fields["ElementType"]);
+      }
+      for (std::int64_t v = 0; v < count * columns; ++v)
+      {
+        std::uint32_t bits = 0;
+        for (int b = 0; b < 4; ++b)
+        {
+          bits |= static_cast<std::uint32_t>(static_cast<unsigned char>(text_[at_++])) << (8 * b);
+        }
+        float f = 0;
+        std::memcpy(&f, &bits, 4);
+        o.values.push_back(f);
+      }
+      // The binary block ends its line.
+      const auto end = text_.find('\n', at_);
+      at_ = end == std::string::npos ? text_.size() : end + 1;
+    }
+    else
+    {
+      std::string line;
+      for (std::int64_t row = 0; row < count; ++row)
+      {
+        if (!NextLine(line) || line.find('=') != std::string::npos)
+        {
+          throw Error(path_ + ": the object at line " + std::to_string(o.line) +
+                      " declares NPoints = " + std::to_string(count) + " but the file holds only " +
+                      std::to_string(row) + " point rows (truncated file?)");
+        }
+        ReadRow(line,
+                columns,
+                "tube " + (o.fields.count("ID") ? o.fields["ID"] : "?") + ", point " +
+                  std::to_string(row));
+        o.values.insert(o.values.end(), row_.begin(), row_.end());
+      }
+    }
+  }
+
+  void ReadRow(const std::string& line, std::int64_t columns, const std::string& where)
+  {
+    row_.clear();
+    const char* p = line.c_str();
+    while (*p)
+    {
+      while (*p == ' ' || *p == '\t' || *p == '\r')
+      {
+        ++p;
+      }
+      if (!*p)
+      {
+        break;
+      }
       char* end = nullptr;
-      const double v = std::strtod(token.c_str(), &end);
-      if (*end != '\0' || !std::isfinite(v))
+      const double v = std::strtod(p, &end);
+      const bool separated = *end == '\0' || *end == ' ' || *end == '\t' || *end == '\r';
+      if (end == p || !separated || !std::isfinite(v))
       {
-        throw Error(path + ": line " + std::to_string(lineNumber) + " (tube " + id + ", point " +
-                    std::to_string(rows.back() - 1) + ") holds \"" + token +
-                    "\", which is not a finite number");
+        const char* stop = p;
+        while (*stop && *stop != ' ' && *stop != '\t')
+        {
+          ++stop;
+        }
+        Fail("(" + where + ") holds \"" + std::string(p, stop).substr(0, 40) +
+             "\", which is not a finite number");
+      }
+      row_.push_back(v);
+      p = end;
+    }
+    if (static_cast<std::int64_t>(row_.size()) != columns)
+    {
+      Fail("(" + where + ") holds " + std::to_string(row_.size()) +
+           " numbers, but PointDim names " + std::to_string(columns) + " columns");
+    }
+  }
+
+  std::string path_;
+  std::string text_;
+  std::size_t at_ = 0;
+  long lineNumber_ = 0;
+  std::vector<double> row_;
+};
+
+// The object's own fields: ids, NDims and its transform to its parent.
+void ReadTransform(TreObject& o, const std::string& path)
+{
+  const std::string where = " (object at line " + std::to_string(o.line) + ")";
+  auto field = [&](const char* key) -> const std::string*
+  {
+    const auto it = o.fields.find(key);
+    return it == o.fields.end() ? nullptr : &it->second;
+  };
+  if (const std::string* n = field("NDims"))
+  {
+    if (Integer(path, "NDims" + where, *n, 1, 10) != 3)
+    {
+      throw Error(path + ": NDims" + where + " is " + *n + "; only 3-D scenes are read");
+    }
+  }
+  if (const std::string* id = field("ID"))
+  {
+    o.id = static_cast<int>(Integer(path, "ID" + where, *id, -1, kMaxId));
+  }
+  if (const std::string* parent = field("ParentID"))
+  {
+    o.parentId = static_cast<int>(Integer(path, "ParentID" + where, *parent, -1, kMaxId));
+  }
+  auto vector = [&](std::initializer_list<const char*> keys, std::size_t count)
+  {
+    std::vector<double> v;
+    for (const char* key : keys)
+    {
+      if (const std::string* text = field(key))
+      {
+        const std::vector<std::string> words = Words(*text);
+        if (words.size() != count)
+        {
+          throw Error(path + ": " + key + where + " holds " + std::to_string(words.size()) +
+                      " numbers; " + std::to_string(count) + " are needed");
+        }
+        for (const std::string& w : words)
+        {
+          v.push_back(Number(path, key + where, w));
+        }
+      }
+    }
+    return v;
+  };
+  const std::vector<double> matrix = vector({ "TransformMatrix", "Rotation", "Orientation" }, 9);
+  for (std::size_t k = 0; k < matrix.size() && k < 9; ++k)
+  {
+    o.matrix[static_cast<int>(k % 3)][static_cast<int>(k / 3)] = matrix[k]; // row by row
+  }
+  const std::vector<double> offset = vector({ "Offset", "Position", "Origin" }, 3);
+  for (std::size_t k = 0; k < offset.size() && k < 3; ++k)
+  {
+    o.offset[static_cast<int>(k)] = offset[k];
+  }
+  const std::vector<double> spacing = vector({ "ElementSpacing" }, 3);
+  for (std::size_t k = 0; k < spacing.size() && k < 3; ++k)
+  {
+    o.spacing[static_cast<int>(k)] = spacing[k];
+  }
+}
+
+int Column(const TreObject& o, std::initializer_list<const char*> names)
+{
+  for (const char* name : names)
+  {
+    for (std::size_t c = 0; c < o.columns.size(); ++c)
+    {
+      if (o.columns[c] == name)
+      {
+        return static_cast<int>(c);
       }
     }
   }
-  return rows;
+  return -1;
 }
 
-bool IsBinary(const std::string& path)
+Tube MakeTube(const TreObject& o, const std::string& path)
 {
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line))
+  Tube tube;
+  tube.id = o.id;
+  const auto name = o.fields.find("Name");
+  tube.name = name == o.fields.end() ? "" : name->second;
+  const auto color = o.fields.find("Color");
+  if (color != o.fields.end())
   {
-    if (line.find("BinaryData") != std::string::npos && line.find("True") != std::string::npos)
+    const std::vector<std::string> c = Words(color->second);
+    for (std::size_t k = 0; k < 4 && k < c.size(); ++k)
     {
-      return true;
+      tube.color[static_cast<int>(k)] = static_cast<float>(Number(path, "Color", c[k]));
     }
   }
-  return false;
+  const auto parentPoint = o.fields.find("ParentPoint");
+  if (parentPoint != o.fields.end())
+  {
+    tube.parentPoint = static_cast<int>(Integer(
+      path, "ParentPoint", parentPoint->second, -1, std::numeric_limits<std::int32_t>::max()));
+  }
+  const int x = Column(o, { "x" });
+  const int y = Column(o, { "y" });
+  const int z = Column(o, { "z" });
+  const int r = Column(o, { "r", "R" });
+  if (x < 0 || y < 0 || z < 0 || r < 0)
+  {
+    throw Error(path + ": the tube at line " + std::to_string(o.line) +
+                " has a PointDim that lacks an x, y, z or r column");
+  }
+  const std::size_t columns = o.columns.size();
+  for (std::size_t p = 0; p * columns < o.values.size(); ++p)
+  {
+    const double* row = &o.values[p * columns];
+    tube.points.push_back({ { row[x], row[y], row[z] }, row[r] });
+  }
+  return tube;
 }
 } // namespace
 
 VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
 {
-  // MetaIO reads a file that is not a scene at all as one empty tube, so check the first line.
+  const std::string text = files::ReadSmallFile(path, files::MaxPayloadBytes());
+  std::vector<TreObject> objects = TreParser(path, text).Parse();
+  if (objects.empty() || objects.front().type != "Scene")
   {
-    std::ifstream in(path);
-    std::string first;
-    while (std::getline(in, first) && first.find_first_not_of(" \t\r") == std::string::npos)
-    {
-    }
-    const auto start = first.find_first_not_of(" \t");
-    if (start == std::string::npos || first.compare(start, 10, "ObjectType") != 0)
-    {
-      throw Error(path +
-                  ": not a MetaIO scene (.tre) file: it should start with \"ObjectType = Scene\"");
-    }
+    throw Error(path +
+                ": not a MetaIO scene (.tre) file: it should start with \"ObjectType = Scene\"");
   }
-  MetaScene scene;
-  if (!scene.Read(path.c_str()))
+  std::map<int, const TreObject*> nodes; // by ID: groups and tubes that other objects can name
+  std::vector<const TreObject*> tubes;
+  for (TreObject& object : objects)
   {
-    throw Error(path + ": not a readable MetaIO scene (.tre) file");
-  }
-  std::map<int, SceneNode> nodes; // by ID: groups and tubes that other objects can name
-  std::vector<const MetaTube*> tubes;
-  for (const MetaObject* object : *scene.GetObjectList())
-  {
-    const std::string type = object->ObjectTypeName();
-    if (type == "Tube")
+    ReadTransform(object, path);
+    if (IsTube(object.type))
     {
-      tubes.push_back(static_cast<const MetaTube*>(object));
+      if (!object.fields.count("Points"))
+      {
+        throw Error(path + ": the tube at line " + std::to_string(object.line) +
+                    " has no point list (\"Points =\")");
+      }
+      tubes.push_back(&object);
     }
-    if (object->ID() >= 0)
+    if (object.id >= 0 && &object != &objects.front() && !nodes.emplace(object.id, &object).second)
     {
-      nodes[object->ID()] = NodeOf(object);
+      throw Error(path + ": two objects have the ID " + std::to_string(object.id));
     }
   }
   if (tubes.empty())
   {
     throw Error(path + ": the file holds no Tube objects");
   }
-  if (!IsBinary(path))
-  {
-    const std::vector<long> rows = ScanPointRows(path);
-    for (std::size_t t = 0; t < tubes.size() && t < rows.size(); ++t)
-    {
-      if (rows[t] < tubes[t]->NPoints())
-      {
-        throw Error(path + ": tube " + std::to_string(tubes[t]->ID()) + " declares NPoints = " +
-                    std::to_string(tubes[t]->NPoints()) + " but the file holds only " +
-                    std::to_string(rows[t]) + " point rows (truncated file?)");
-      }
-    }
-  }
 
   // Tubes without an ID (-1, as some writers leave them) get fresh ids above every real one.
-  int nextId = nodes.empty() ? 1 : std::max(1, nodes.rbegin()->first + 1);
+  std::int64_t nextId = nodes.empty() ? 1 : std::max<std::int64_t>(1, nodes.rbegin()->first + 1);
   std::vector<Tube> result;
-  for (const MetaTube* meta : tubes)
+  for (const TreObject* meta : tubes)
   {
-    Tube tube;
-    tube.id = meta->ID() >= 0 ? meta->ID() : nextId++;
-    tube.name = meta->Name();
-    tube.parentPoint = meta->ParentPoint() >= 0 && meta->ParentID() >= 0 ? meta->ParentPoint() : -1;
-    for (int c = 0; c < 4; ++c)
+    Tube tube = MakeTube(*meta, path);
+    if (tube.id < 0)
     {
-      tube.color[c] = meta->Color()[c];
+      if (nextId > kMaxId)
+      {
+        throw Error(path + ": no tube id is left to give the tube at line " +
+                    std::to_string(meta->line) + " (the file uses the largest ids)");
+      }
+      tube.id = static_cast<int>(nextId++);
     }
-    if (static_cast<int>(meta->GetPoints().size()) != meta->NPoints())
+    if (meta->parentId < 0)
     {
-      throw Error(path + ": tube " + std::to_string(tube.id) +
-                  " declares NPoints = " + std::to_string(meta->NPoints()) + " but " +
-                  std::to_string(meta->GetPoints().size()) +
-                  " points could be read (truncated file?)");
-    }
-    const std::string dims = std::string(" ") + meta->PointDim() + " ";
-    if (dims.find(" x ") == std::string::npos || dims.find(" y ") == std::string::npos ||
-        dims.find(" z ") == std::string::npos)
-    {
-      throw Error(path + ": tube " + std::to_string(tube.id) + " has PointDim \"" +
-                  meta->PointDim() + "\", which lacks an x, y or z column");
+      tube.parentPoint = -1;
     }
 
     // Walk up the parent chain: the nearest Tube ancestor is the tree parent; every node on the
     // way (groups included) contributes its transform.
-    glm::dmat3 matrix = NodeOf(meta).matrix;
-    glm::dvec3 offset = NodeOf(meta).offset;
-    int parent = meta->ParentID();
+    glm::dmat3 matrix = meta->matrix;
+    glm::dvec3 offset = meta->offset;
+    int parent = meta->parentId;
     int parentTube = -1;
     std::size_t steps = 0;
     while (parent >= 0)
@@ -220,14 +450,14 @@ VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
         throw Error(path + ": the ParentID links above tube " + std::to_string(tube.id) +
                     " form a cycle, so the tubes are not a tree");
       }
-      const SceneNode& node = it->second;
-      if (parentTube < 0 && std::string(node.object->ObjectTypeName()) == "Tube")
+      const TreObject& node = *it->second;
+      if (parentTube < 0 && IsTube(node.type))
       {
         parentTube = parent;
       }
       offset = node.matrix * offset + node.offset;
       matrix = node.matrix * matrix;
-      parent = node.object->ParentID();
+      parent = node.parentId;
     }
     tube.parentId = parentTube;
     if (parentTube < 0)
@@ -237,14 +467,13 @@ VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
 
     // ElementSpacing scales positions and radii into the object's space (as ITK's converter
     // does); the radius then takes the transform's mean scale.
-    const glm::dvec3 spacing(
-      meta->ElementSpacing()[0], meta->ElementSpacing()[1], meta->ElementSpacing()[2]);
+    const glm::dvec3 spacing = meta->spacing;
     const double scale =
       (glm::length(matrix[0]) + glm::length(matrix[1]) + glm::length(matrix[2])) / 3.0;
-    for (const TubePnt* p : meta->GetPoints())
+    for (TubePoint& p : tube.points)
     {
-      const glm::dvec3 local(p->m_X[0] * spacing.x, p->m_X[1] * spacing.y, p->m_X[2] * spacing.z);
-      tube.points.push_back({ matrix * local + offset, p->m_R * spacing.x * scale });
+      p.positionInWorld = matrix * (p.positionInWorld * spacing) + offset;
+      p.radiusInMm *= spacing.x * scale;
     }
     result.push_back(std::move(tube));
   }

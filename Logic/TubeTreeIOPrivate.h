@@ -17,7 +17,7 @@ VesselTree FinishTree(std::vector<Tube> tubes,
                       bool linkCenterlines = false);
 
 VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options);
-/// Defined only when the project is built with VTK.
+/// .vtp (XML) or .vtk (legacy) PolyData, one tube per polyline.
 VesselTree ReadCenterlineFile(const std::string& path, const TubeReadOptions& options);
 
 /// Parent links for lines that lost them: a line whose first point lies on or next to another

@@ -120,25 +120,41 @@ double Camera::PixelsPerMm(double viewDepth) const
 
 void Camera::Validate() const
 {
-  if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
+  using L = CameraLimits;
+  if (width <= 0 || height <= 0 || width > L::kMaxSide || height > L::kMaxSide ||
+      static_cast<long>(width) * height > L::kMaxPixels)
   {
-    throw Error("camera: the viewport must be 1 to 16384 pixels each way");
+    throw Error("camera: the viewport is " + std::to_string(width) + "x" + std::to_string(height) +
+                " pixels; it must be 1 to " + std::to_string(L::kMaxSide) +
+                " pixels each way and at most " + std::to_string(L::kMaxPixels) +
+                " pixels in all (4096x4096)");
+  }
+  for (const glm::dvec3& v : { position, focalPoint, viewUp })
+  {
+    if (!(std::abs(v.x) <= L::kMaxCoordinate && std::abs(v.y) <= L::kMaxCoordinate &&
+          std::abs(v.z) <= L::kMaxCoordinate))
+    {
+      throw Error("camera: the position, focal point and view-up must be finite and within 1e8 mm");
+    }
   }
   const glm::dvec3 d = focalPoint - position;
-  if (!(glm::length(d) > 0.0) || !std::isfinite(glm::length(d)))
+  if (!(glm::length(d) > 1e-9))
   {
     throw Error("camera: the position and the focal point must differ");
   }
-  if (!(glm::length(glm::cross(glm::normalize(d), viewUp)) > 1e-9))
+  if (!(glm::length(glm::cross(glm::normalize(d), viewUp)) > 1e-9 * glm::length(viewUp)))
   {
     throw Error("camera: the view-up vector must not be parallel to the view direction");
   }
-  if (parallel ? !(parallelScale > 0.0) : !(viewAngle > 0.0 && viewAngle < 180.0))
+  if (parallel && !(parallelScale >= L::kMinParallelScale && parallelScale <= L::kMaxParallelScale))
   {
-    throw Error(
-      "camera: the view angle must be in (0, 180) degrees and the parallel scale positive");
+    throw Error("camera: the parallel scale must be 1e-4 to 1e7 mm (half the view's height)");
   }
-  if (!(clipNear >= 0.0 && clipFar > clipNear))
+  if (!parallel && !(viewAngle >= L::kMinViewAngle && viewAngle <= L::kMaxViewAngle))
+  {
+    throw Error("camera: the view angle must be 0.01 to 179 degrees");
+  }
+  if (!(clipNear >= 0.0 && clipFar > clipNear && std::isfinite(clipFar)))
   {
     throw Error("camera: the clipping range must satisfy 0 <= near < far");
   }

@@ -38,6 +38,19 @@ struct SEGRC_CORE_EXPORT ViewFrame
   int width, height;
 };
 
+/// What a camera may ask for (the README states these). The frame buffers cost 44 bytes a pixel,
+/// so the largest viewport needs about 740 MB.
+struct CameraLimits
+{
+  static constexpr int kMaxSide = 8192;             ///< pixels along either axis
+  static constexpr long kMaxPixels = 4096L * 4096L; ///< width x height
+  static constexpr double kMinViewAngle = 0.01;     ///< degrees
+  static constexpr double kMaxViewAngle = 179.0;    ///< degrees
+  static constexpr double kMinParallelScale = 1e-4; ///< mm
+  static constexpr double kMaxParallelScale = 1e7;  ///< mm
+  static constexpr double kMaxCoordinate = 1e8;     ///< |position|, |focal point|, mm
+};
+
 /// @brief The camera, as vtkCamera defines it, plus the viewport size in pixels.
 ///
 /// Perspective: rays leave `position`; `viewAngle` (degrees) is the vertical field of view.

@@ -87,16 +87,20 @@ PixelRect Footprint(const ViewFrame& view, const Camera& camera, const Sphere& s
     // The sphere reaches the eye plane: it may cover anything.
     return { 0, view.width - 1, 0, view.height - 1 };
   }
-  // Pixel i's centre is at i + 0.5; one pixel of slack on each side covers rounding.
-  PixelRect rect;
-  rect.x0 = std::max(0, static_cast<int>(std::floor(p.x - rx - 0.5)) - 1);
-  rect.x1 = std::min(view.width - 1, static_cast<int>(std::ceil(p.x + rx - 0.5)) + 1);
-  rect.y0 = std::max(0, static_cast<int>(std::floor(p.y - ry - 0.5)) - 1);
-  rect.y1 = std::min(view.height - 1, static_cast<int>(std::ceil(p.y + ry - 0.5)) + 1);
-  if (!std::isfinite(p.x) || !std::isfinite(p.y))
+  if (!std::isfinite(p.x + rx) || !std::isfinite(p.y + ry))
   {
     return {};
   }
+  // Pixel i's centre is at i + 0.5; one pixel of slack on each side covers rounding. The bounds
+  // are clamped to the viewport while still doubles: a far-off or tiny-angle projection would
+  // overflow an int.
+  auto clamp = [](double v, int hi)
+  { return static_cast<int>(std::min(std::max(v, -1.0), hi + 1.0)); };
+  PixelRect rect;
+  rect.x0 = std::max(0, clamp(std::floor(p.x - rx - 0.5), view.width) - 1);
+  rect.x1 = std::min(view.width - 1, clamp(std::ceil(p.x + rx - 0.5), view.width) + 1);
+  rect.y0 = std::max(0, clamp(std::floor(p.y - ry - 0.5), view.height) - 1);
+  rect.y1 = std::min(view.height - 1, clamp(std::ceil(p.y + ry - 0.5), view.height) + 1);
   return rect;
 }
 

@@ -2,6 +2,7 @@
 /// @file Error.h
 /// @brief The one exception type the project throws for bad input.
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -18,5 +19,14 @@ public:
   {
   }
 };
+
+/// A number as a message shows it: up to 6 significant digits, no trailing zeros ("0.8", "1e+30").
+inline std::string FormatNumber(double value)
+{
+  std::ostringstream s;
+  s.precision(6);
+  s << value;
+  return s.str();
+}
 
 } // namespace segrc

@@ -94,9 +94,17 @@ void Grid::Validate(const char* what) const
   }
   for (int a = 0; a < 3; ++a)
   {
-    if (!(spacing[a] > 0.0) || !std::isfinite(spacing[a]) || !std::isfinite(origin[a]))
+    // Bounds far beyond any scanner, so that world and index arithmetic stays well inside double
+    // and int range (a spacing of 1e-300 would make every index infinite).
+    if (!(spacing[a] >= 1e-6 && spacing[a] <= 1e6))
     {
-      throw Error(name + ": spacing must be positive and finite and the origin finite");
+      throw Error(name + ": the spacing along axis " + std::to_string(a + 1) + " is " +
+                  FormatNumber(spacing[a]) + " mm; it must be 1e-6 to 1e6 mm");
+    }
+    if (!(std::abs(origin[a]) <= 1e8))
+    {
+      throw Error(name + ": the origin (" + FormatNumber(origin[a]) + " mm along axis " +
+                  std::to_string(a + 1) + ") must be finite and within 1e8 mm");
     }
   }
   const glm::dmat3 shouldBeIdentity = glm::transpose(direction) * direction;

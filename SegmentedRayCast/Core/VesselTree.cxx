@@ -38,16 +38,20 @@ VesselTree VesselTree::Build(std::vector<Tube> tubes,
     {
       const TubePoint& point = tube.points[p];
       const glm::dvec3& x = point.positionInWorld;
-      if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+      // 1e6 mm (a kilometre) is far beyond any scan and keeps projections inside int range.
+      if (!(std::abs(x.x) <= kMaxTubeCoordinateMm && std::abs(x.y) <= kMaxTubeCoordinateMm &&
+            std::abs(x.z) <= kMaxTubeCoordinateMm))
       {
-        throw Error(source + ": " + TubeLabel(tube) + " point " + std::to_string(p) +
-                    " has a position that is not a finite number");
+        throw Error(source + ": " + TubeLabel(tube) + " point " + std::to_string(p) + " lies at (" +
+                    FormatNumber(x.x) + ", " + FormatNumber(x.y) + ", " + FormatNumber(x.z) +
+                    "); positions must be finite and within 1e6 mm");
       }
       const double r = point.radiusInMm;
-      if (validation.requirePositiveRadii && !(r > 0.0 && std::isfinite(r)))
+      if (!(std::abs(r) <= kMaxTubeCoordinateMm) || (validation.requirePositiveRadii && !(r > 0.0)))
       {
         throw Error(source + ": " + TubeLabel(tube) + " point " + std::to_string(p) +
-                    " has radius " + std::to_string(r) + "; radii must be positive finite numbers");
+                    " has radius " + FormatNumber(r) +
+                    "; radii must be positive finite numbers up to 1e6 mm");
       }
     }
   }

@@ -34,6 +34,9 @@ struct Tube
   std::vector<TubePoint> points;
 };
 
+/// The largest |coordinate| and radius a tube point may have, in mm.
+constexpr double kMaxTubeCoordinateMm = 1e6;
+
 /// How strictly VesselTree::Build checks its tubes.
 struct TreeValidation
 {

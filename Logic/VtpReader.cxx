@@ -1,0 +1,749 @@
+// VTK XML PolyData (.vtp), read by the project's own parser (see PolyLines.h for why). The file
+// is XML up to an optional <AppendedData> section; each DataArray is ascii text, inline base64
+// ("binary") or a block of the appended section, each binary block a header of UInt32 or UInt64
+// words (the byte count, or for zlib-compressed data the block table) followed by the data.
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "Error.h"
+#include "FileChecks.h"
+#include "PolyLines.h"
+
+namespace segrc
+{
+
+namespace
+{
+constexpr std::size_t kMaxElements = 100000;
+
+struct Element
+{
+  std::string name;
+  std::map<std::string, std::string> attributes;
+  std::size_t contentBegin = 0;
+  std::size_t contentEnd = 0;
+  int parent = -1;
+};
+
+// The elements of the XML part (before the appended data): names, attributes, content ranges.
+std::vector<Element> ScanXml(const std::string& path, const std::string& text, std::size_t end)
+{
+  std::vector<Element> elements;
+  std::vector<int> open;
+  std::size_t at = 0;
+  auto fail = [&](const std::string& what)
+  { throw Error(path + ": the XML is damaged near byte " + std::to_string(at) + ": " + what); };
+  while ((at = text.find('<', at)) != std::string::npos && at < end)
+  {
+    if (text.compare(at, 2, "<?") == 0 || text.compare(at, 4, "<!--") == 0)
+    {
+      const auto close = text.find(text[at + 1] == '?' ? "?>" : "-->", at);
+      if (close == std::string::npos)
+      {
+        fail("an unclosed comment or declaration");
+      }
+      at = close + 2;
+      continue;
+    }
+    if (text.compare(at, 2, "</") == 0)
+    {
+      const auto close = text.find('>', at);
+      if (close == std::string::npos || open.empty())
+      {
+        fail("a closing tag without an opening one");
+      }
+      std::string name = text.substr(at + 2, close - at - 2);
+      name.erase(name.find_last_not_of(" \t\r\n") + 1);
+      if (name != elements[static_cast<std::size_t>(open.back())].name)
+      {
+        fail("</" + name.substr(0, 40) + "> closes <" +
+             elements[static_cast<std::size_t>(open.back())].name + ">");
+      }
+      elements[static_cast<std::size_t>(open.back())].contentEnd = at;
+      open.pop_back();
+      at = close + 1;
+      continue;
+    }
+    if (elements.size() >= kMaxElements)
+    {
+      fail("more than " + std::to_string(kMaxElements) + " elements");
+    }
+    Element e;
+    e.parent = open.empty() ? -1 : open.back();
+    std::size_t i = at + 1;
+    while (i < end && (std::isalnum(static_cast<unsigned char>(text[i])) || text[i] == '_'))
+    {
+      e.name += text[i++];
+    }
+    if (e.name.empty())
+    {
+      fail("a tag without a name");
+    }
+    bool selfClosing = false;
+    for (;;)
+    {
+      while (i < end && std::isspace(static_cast<unsigned char>(text[i])))
+      {
+        ++i;
+      }
+      if (i >= end)
+      {
+        fail("an unfinished <" + e.name + "> tag");
+      }
+      if (text[i] == '>' || text.compare(i, 2, "/>") == 0)
+      {
+        selfClosing = text[i] == '/';
+        i += selfClosing ? 2 : 1;
+        break;
+      }
+      const std::size_t nameStart = i;
+      while (i < end && text[i] != '=' && !std::isspace(static_cast<unsigned char>(text[i])) &&
+             text[i] != '>')
+      {
+        ++i;
+      }
+      const std::string key = text.substr(nameStart, i - nameStart);
+      while (i < end && std::isspace(static_cast<unsigned char>(text[i])))
+      {
+        ++i;
+      }
+      if (i + 1 >= end || text[i] != '=')
+      {
+        fail("attribute " + key.substr(0, 40) + " of <" + e.name + "> has no value");
+      }
+      ++i;
+      while (i < end && std::isspace(static_cast<unsigned char>(text[i])))
+      {
+        ++i;
+      }
+      const char quote = i < end ? text[i] : '\0';
+      const auto close =
+        (quote == '"' || quote == '\'') ? text.find(quote, i + 1) : std::string::npos;
+      if (close == std::string::npos || close >= end)
+      {
+        fail("attribute " + key.substr(0, 40) + " of <" + e.name + "> is not quoted");
+      }
+      e.attributes[key] = text.substr(i + 1, close - i - 1);
+      i = close + 1;
+    }
+    e.contentBegin = i;
+    e.contentEnd = i;
+    elements.push_back(std::move(e));
+    if (!selfClosing)
+    {
+      open.push_back(static_cast<int>(elements.size() - 1));
+    }
+    at = i;
+  }
+  return elements;
+}
+
+struct TypeInfo
+{
+  std::size_t size;
+  char kind; // 'i' signed, 'u' unsigned, 'f' floating point
+};
+
+bool LookupType(const std::string& name, TypeInfo& info)
+{
+  static const std::map<std::string, TypeInfo> types = {
+    { "Int8", { 1, 'i' } },    { "UInt8", { 1, 'u' } },  { "Int16", { 2, 'i' } },
+    { "UInt16", { 2, 'u' } },  { "Int32", { 4, 'i' } },  { "UInt32", { 4, 'u' } },
+    { "Int64", { 8, 'i' } },   { "UInt64", { 8, 'u' } }, { "Float32", { 4, 'f' } },
+    { "Float64", { 8, 'f' } }, { "Char", { 1, 'i' } },   { "Int", { 4, 'i' } },
+    { "Float", { 4, 'f' } },   { "Double", { 8, 'f' } },
+  };
+  const auto it = types.find(name);
+  if (it == types.end())
+  {
+    return false;
+  }
+  info = it->second;
+  return true;
+}
+
+double Value(const unsigned char* p, const TypeInfo& t, bool swap)
+{
+  unsigned char b[8];
+  for (std::size_t k = 0; k < t.size; ++k)
+  {
+    b[k] = swap ? p[t.size - 1 - k] : p[k];
+  }
+  switch (t.kind)
+  {
+    case 'f':
+    {
+      if (t.size == 4)
+      {
+        float f = 0;
+        std::memcpy(&f, b, 4);
+        return f;
+      }
+      double d = 0;
+      std::memcpy(&d, b, 8);
+      return d;
+    }
+    case 'u':
+    {
+      std::uint64_t u = 0;
+      for (std::size_t k = 0; k < t.size; ++k)
+      {
+        u |= static_cast<std::uint64_t>(b[k]) << (8 * k);
+      }
+      return static_cast<double>(u);
+    }
+    default:
+    {
+      std::uint64_t u = 0;
+      for (std::size_t k = 0; k < t.size; ++k)
+      {
+        u |= static_cast<std::uint64_t>(b[k]) << (8 * k);
+      }
+      const unsigned shift = static_cast<unsigned>(64 - 8 * t.size);
+      return static_cast<double>(static_cast<std::int64_t>(u << shift) >> shift);
+    }
+  }
+}
+
+int Base64Digit(char c)
+{
+  if (c >= 'A' && c <= 'Z')
+    return c - 'A';
+  if (c >= 'a' && c <= 'z')
+    return c - 'a' + 26;
+  if (c >= '0' && c <= '9')
+    return c - '0' + 52;
+  if (c == '+')
+    return 62;
+  if (c == '/')
+    return 63;
+  return -1;
+}
+
+// Decodes base64 (no white space in `chars`), stopping at padding.
+std::string Base64(const std::string& path, const char* chars, std::size_t n)
+{
+  std::string out;
+  out.reserve(n / 4 * 3 + 3);
+  std::uint32_t group = 0;
+  int bits = 0;
+  for (std::size_t i = 0; i < n && chars[i] != '='; ++i)
+  {
+    const int d = Base64Digit(chars[i]);
+    if (d < 0)
+    {
+      throw Error(path + ": binary array data holds a character that is not base64");
+    }
+    group = (group << 6) | static_cast<std::uint32_t>(d);
+    bits += 6;
+    if (bits >= 8)
+    {
+      bits -= 8;
+      out += static_cast<char>((group >> bits) & 0xFF);
+    }
+  }
+  return out;
+}
+
+// One binary block: its header words and the bytes after them.
+struct Block
+{
+  std::vector<std::uint64_t> header;
+  std::string data;
+};
+
+class VtpFile
+{
+public:
+  explicit VtpFile(const std::string& path)
+    : path_(path)
+    , text_(files::ReadSmallFile(path, files::MaxPayloadBytes()))
+  {
+    const auto appended = text_.find("<AppendedData");
+    xmlEnd_ = appended == std::string::npos ? text_.size() : appended;
+    elements_ = ScanXml(path_, text_, xmlEnd_);
+    if (appended != std::string::npos)
+    {
+      const auto close = text_.find('>', appended);
+      const auto underscore = close == std::string::npos ? close : text_.find('_', close);
+      if (underscore == std::string::npos)
+      {
+        throw Error(path_ + ": the AppendedData section has no '_' where its data starts");
+      }
+      const std::string tag = text_.substr(appended, close - appended);
+      appendedBase64_ = tag.find("base64") != std::string::npos;
+      appendedStart_ = underscore + 1;
+    }
+    const Element* root = Child(-1, "VTKFile");
+    if (!root || Attribute(*root, "type") != "PolyData")
+    {
+      throw Error(path_ + ": not a VTK XML PolyData file (<VTKFile type=\"PolyData\">)");
+    }
+    swap_ = Attribute(*root, "byte_order") == "BigEndian";
+    const std::string header = Attribute(*root, "header_type");
+    if (!header.empty() && header != "UInt32" && header != "UInt64")
+    {
+      throw Error(path_ + ": header_type \"" + header.substr(0, 40) + "\" is not UInt32 or UInt64");
+    }
+    word_ = header == "UInt64" ? 8 : 4;
+    const std::string compressor = Attribute(*root, "compressor");
+    if (!compressor.empty() && compressor != "vtkZLibDataCompressor")
+    {
+      throw Error(path_ + ": compressor \"" + compressor.substr(0, 40) +
+                  "\" is not supported; save the file uncompressed or with zlib");
+    }
+    compressed_ = !compressor.empty();
+    root_ = static_cast<int>(root - elements_.data());
+  }
+
+  PolyLines Read()
+  {
+    PolyLines poly;
+    const Element* data = Child(root_, "PolyData");
+    if (!data)
+    {
+      throw Error(path_ + ": the file has no <PolyData> element");
+    }
+    bool first = true;
+    for (std::size_t p = 0; p < elements_.size(); ++p)
+    {
+      if (elements_[p].parent == Index(data) && elements_[p].name == "Piece")
+      {
+        ReadPiece(static_cast<int>(p), poly, first);
+        first = false;
+      }
+    }
+    CheckLineIds(poly, path_);
+    return poly;
+  }
+
+private:
+  int Index(const Element* e) const { return static_cast<int>(e - elements_.data()); }
+
+  const Element* Child(int parent,
+                       const std::string& name,
+                       const std::string& attributeName = "",
+                       const std::string& attributeValue = "") const
+  {
+    for (const Element& e : elements_)
+    {
+      if (e.parent == parent && e.name == name &&
+          (attributeName.empty() || Attribute(e, attributeName) == attributeValue))
+      {
+        return &e;
+      }
+    }
+    return nullptr;
+  }
+
+  static std::string Attribute(const Element& e, const std::string& key)
+  {
+    const auto it = e.attributes.find(key);
+    return it == e.attributes.end() ? "" : it->second;
+  }
+
+  std::int64_t Count(const Element& e, const std::string& key) const
+  {
+    const std::string value = Attribute(e, key);
+    return value.empty()
+             ? 0
+             : files::Integer(
+                 path_, key, value, 0, static_cast<std::int64_t>(files::MaxPayloadBytes() / 8));
+  }
+
+  void ReadPiece(int piece, PolyLines& poly, bool first)
+  {
+    const Element& e = elements_[static_cast<std::size_t>(piece)];
+    const auto points = static_cast<std::size_t>(Count(e, "NumberOfPoints"));
+    const auto lines = static_cast<std::size_t>(Count(e, "NumberOfLines"));
+    const auto base = static_cast<std::int64_t>(poly.points.size());
+    if (points > 0)
+    {
+      const Element* holder = Child(piece, "Points");
+      const Element* array = holder ? Child(Index(holder), "DataArray") : nullptr;
+      if (!array)
+      {
+        throw Error(path_ + ": a piece with " + std::to_string(points) + " points has no <Points>");
+      }
+      const std::vector<double> xyz = Decode(*array, "the points", points * 3);
+      for (std::size_t i = 0; i < points; ++i)
+      {
+        poly.points.push_back({ xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2] });
+      }
+    }
+    if (lines > 0)
+    {
+      const Element* holder = Child(piece, "Lines");
+      const Element* offsets =
+        holder ? Child(Index(holder), "DataArray", "Name", "offsets") : nullptr;
+      const Element* connectivity =
+        holder ? Child(Index(holder), "DataArray", "Name", "connectivity") : nullptr;
+      if (!offsets || !connectivity)
+      {
+        throw Error(path_ + ": a piece with " + std::to_string(lines) +
+                    " lines lacks their connectivity or offsets array");
+      }
+      const std::vector<double> ends = Decode(*offsets, "the line offsets", lines);
+      const double total = ends.back();
+      if (!(total >= 0 && total <= 8.0 * static_cast<double>(text_.size()) + 8))
+      {
+        throw Error(path_ + ": the line offsets end at " + FormatNumber(total) +
+                    ", more point ids than the file can hold");
+      }
+      const std::vector<double> ids =
+        Decode(*connectivity, "the line connectivity", static_cast<std::size_t>(total));
+      double begin = 0;
+      for (const double end : ends)
+      {
+        if (!(end >= begin && end <= total))
+        {
+          throw Error(path_ + ": the line offsets are not increasing (" + FormatNumber(end) +
+                      " after " + FormatNumber(begin) + ")");
+        }
+        std::vector<std::int64_t> line;
+        for (auto k = static_cast<std::size_t>(begin); k < static_cast<std::size_t>(end); ++k)
+        {
+          if (!(ids[k] >= 0.0 && ids[k] < static_cast<double>(points)))
+          {
+            throw Error(path_ + ": line " + std::to_string(poly.lines.size()) + " names point " +
+                        FormatNumber(ids[k]) + ", but its piece has " + std::to_string(points) +
+                        " points");
+          }
+          line.push_back(static_cast<std::int64_t>(ids[k]) + base);
+        }
+        poly.lines.push_back(std::move(line));
+        begin = end;
+      }
+    }
+    ReadPointData(piece, points, poly, first);
+  }
+
+  void ReadPointData(int piece, std::size_t points, PolyLines& poly, bool first)
+  {
+    const Element* holder = Child(piece, "PointData");
+    std::map<std::string, std::vector<double>> found;
+    for (std::size_t a = 0; holder && a < elements_.size(); ++a)
+    {
+      const Element& array = elements_[a];
+      if (array.parent != Index(holder) || array.name != "DataArray")
+      {
+        continue;
+      }
+      const std::string name = Attribute(array, "Name");
+      const std::string components = Attribute(array, "NumberOfComponents");
+      TypeInfo type{};
+      if (!LookupType(Attribute(array, "type"), type))
+      {
+        poly.otherArrays.push_back(name + " (" + Attribute(array, "type").substr(0, 20) + ")");
+        continue;
+      }
+      if (!components.empty() && components != "1")
+      {
+        poly.otherArrays.push_back(name + " (" + components.substr(0, 10) + " components)");
+        continue;
+      }
+      found[name] = Decode(array, "point array " + name.substr(0, 60), points);
+    }
+    if (first)
+    {
+      poly.pointArrays = std::move(found);
+      return;
+    }
+    for (auto it = poly.pointArrays.begin(); it != poly.pointArrays.end();)
+    {
+      const auto more = found.find(it->first);
+      if (more == found.end())
+      {
+        poly.otherArrays.push_back(it->first + " (not in every piece)");
+        it = poly.pointArrays.erase(it);
+        continue;
+      }
+      it->second.insert(it->second.end(), more->second.begin(), more->second.end());
+      ++it;
+    }
+  }
+
+  // The array's `count` values as doubles, whatever its format.
+  std::vector<double> Decode(const Element& array, const std::string& what, std::size_t count)
+  {
+    TypeInfo type{};
+    if (!LookupType(Attribute(array, "type"), type))
+    {
+      throw Error(path_ + ": " + what + " are of type \"" + Attribute(array, "type").substr(0, 20) +
+                  "\"; a number type (Int8 ... Float64) is needed");
+    }
+    files::CheckPayloadSize(path_, what, files::Multiply(path_, what, count, type.size));
+    const std::string format = Attribute(array, "format");
+    std::vector<double> values;
+    values.reserve(count);
+    if (format == "ascii" || format.empty())
+    {
+      const std::vector<std::string> words = files::Words(
+        std::string_view(text_).substr(array.contentBegin, array.contentEnd - array.contentBegin));
+      if (words.size() != count)
+      {
+        throw Error(path_ + ": " + what + " hold " + std::to_string(words.size()) + " values; " +
+                    std::to_string(count) + " are needed");
+      }
+      for (const std::string& w : words)
+      {
+        values.push_back(files::Number(path_, what, w));
+      }
+      return values;
+    }
+    Block block;
+    if (format == "binary")
+    {
+      std::string chars;
+      for (std::size_t i = array.contentBegin; i < array.contentEnd; ++i)
+      {
+        if (!std::isspace(static_cast<unsigned char>(text_[i])))
+        {
+          chars += text_[i];
+        }
+      }
+      block = FromBase64(chars.data(), chars.size(), what);
+    }
+    else if (format == "appended")
+    {
+      if (appendedStart_ == 0)
+      {
+        throw Error(path_ + ": " + what + " are appended, but the file has no appended data");
+      }
+      const std::uint64_t offset = static_cast<std::uint64_t>(files::Integer(
+        path_, "offset", Attribute(array, "offset"), 0, static_cast<std::int64_t>(text_.size())));
+      if (appendedStart_ + offset > text_.size())
+      {
+        throw Error(path_ + ": " + what + " start past the end of the file");
+      }
+      const char* start = text_.data() + appendedStart_ + offset;
+      const std::size_t left = text_.size() - appendedStart_ - offset;
+      block = appendedBase64_ ? FromBase64(start, Base64Length(start, left), what)
+                              : FromRaw(start, left, what);
+    }
+    else
+    {
+      throw Error(path_ + ": " + what + " have format \"" + format.substr(0, 20) +
+                  "\" (ascii, binary or appended expected)");
+    }
+    const std::string bytes = compressed_ ? Inflate(block, what) : block.data;
+    const std::uint64_t needed = static_cast<std::uint64_t>(count) * type.size;
+    if (bytes.size() != needed)
+    {
+      throw Error(path_ + ": " + what + " hold " + std::to_string(bytes.size()) + " bytes; " +
+                  std::to_string(needed) + " are needed (" + std::to_string(count) + " values)");
+    }
+    for (std::size_t v = 0; v < count; ++v)
+    {
+      values.push_back(
+        Value(reinterpret_cast<const unsigned char*>(bytes.data()) + v * type.size, type, swap_));
+      if (type.kind == 'f' && !std::isfinite(values.back()))
+      {
+        throw Error(path_ + ": " + what + " hold a value that is not a finite number");
+      }
+    }
+    return values;
+  }
+
+  std::size_t Base64Length(const char* p, std::size_t left) const
+  {
+    std::size_t n = 0;
+    while (n < left && (Base64Digit(p[n]) >= 0 || p[n] == '='))
+    {
+      ++n;
+    }
+    return n;
+  }
+
+  std::uint64_t Word(const std::string& bytes, std::size_t index) const
+  {
+    const TypeInfo t{ word_, 'u' };
+    return static_cast<std::uint64_t>(
+      Value(reinterpret_cast<const unsigned char*>(bytes.data()) + index * word_, t, swap_));
+  }
+
+  // The number of header words: one (the byte count), or 3 + the block count when compressed.
+  std::size_t HeaderWords(const std::string& firstWord, const std::string& what) const
+  {
+    if (!compressed_)
+    {
+      return 1;
+    }
+    const std::uint64_t blocks = Word(firstWord, 0);
+    if (blocks > text_.size())
+    {
+      throw Error(path_ + ": " + what + " claim " + std::to_string(blocks) +
+                  " compressed blocks, more than the file can hold");
+    }
+    return 3 + static_cast<std::size_t>(blocks);
+  }
+
+  Block FromRaw(const char* p, std::size_t left, const std::string& what) const
+  {
+    Block block;
+    if (left < word_)
+    {
+      throw Error(path_ + ": " + what + " end before their header does");
+    }
+    const std::size_t headerBytes = HeaderWords(std::string(p, word_), what) * word_;
+    if (left < headerBytes)
+    {
+      throw Error(path_ + ": " + what + " end before their header does");
+    }
+    const std::string header(p, headerBytes);
+    for (std::size_t w = 0; w < headerBytes / word_; ++w)
+    {
+      block.header.push_back(Word(header, w));
+    }
+    const std::uint64_t size = DataSize(block, what);
+    if (size > left - headerBytes)
+    {
+      throw Error(path_ + ": " + what + " need " + std::to_string(size) + " bytes; " +
+                  std::to_string(left - headerBytes) + " are left in the file (truncated file?)");
+    }
+    block.data.assign(p + headerBytes, static_cast<std::size_t>(size));
+    return block;
+  }
+
+  // Base64: the header may be encoded on its own (VTK does so) or run on into the data.
+  Block FromBase64(const char* p, std::size_t n, const std::string& what) const
+  {
+    Block block;
+    const std::string firstWord = Base64(path_, p, std::min<std::size_t>(n, 4 * ((word_ + 2) / 3)));
+    if (firstWord.size() < word_)
+    {
+      throw Error(path_ + ": " + what + " end before their header does");
+    }
+    const std::size_t headerBytes = HeaderWords(firstWord, what) * word_;
+    const std::size_t encoded = 4 * ((headerBytes + 2) / 3);
+    if (encoded > n)
+    {
+      throw Error(path_ + ": " + what + " end before their header does");
+    }
+    std::string header;
+    if (headerBytes % 3 == 0 || p[encoded - 1] == '=')
+    {
+      header = Base64(path_, p, encoded);
+      block.data = Base64(path_, p + encoded, n - encoded);
+    }
+    else
+    {
+      const std::string all = Base64(path_, p, n);
+      header = all.substr(0, std::min(all.size(), headerBytes));
+      block.data = all.size() > headerBytes ? all.substr(headerBytes) : "";
+    }
+    if (header.size() < headerBytes)
+    {
+      throw Error(path_ + ": " + what + " end before their header does");
+    }
+    for (std::size_t w = 0; w < headerBytes / word_; ++w)
+    {
+      block.header.push_back(Word(header, w));
+    }
+    const std::uint64_t size = DataSize(block, what);
+    if (size > block.data.size())
+    {
+      throw Error(path_ + ": " + what + " need " + std::to_string(size) + " bytes; " +
+                  std::to_string(block.data.size()) + " are there (truncated file?)");
+    }
+    block.data.resize(static_cast<std::size_t>(size));
+    return block;
+  }
+
+  // Bytes the block's data takes in the file: the byte count, or the compressed sizes' sum.
+  std::uint64_t DataSize(const Block& block, const std::string& what) const
+  {
+    if (!compressed_)
+    {
+      return block.header[0];
+    }
+    std::uint64_t sum = 0;
+    for (std::size_t b = 3; b < block.header.size(); ++b)
+    {
+      sum += std::min<std::uint64_t>(block.header[b], text_.size() + 1);
+      if (sum > text_.size())
+      {
+        throw Error(path_ + ": " + what + " claim more compressed bytes than the file holds");
+      }
+    }
+    return sum;
+  }
+
+  std::string Inflate(const Block& block, const std::string& what) const
+  {
+    const std::uint64_t blocks = block.header[0];
+    const std::uint64_t blockSize = block.header[1];
+    const std::uint64_t lastSize = block.header[2] == 0 ? blockSize : block.header[2];
+    if (blocks == 0)
+    {
+      return "";
+    }
+    if (blockSize == 0 || lastSize > blockSize)
+    {
+      throw Error(path_ + ": " + what + " have a damaged compression header");
+    }
+    const std::uint64_t total = files::Multiply(path_, what, blocks - 1, blockSize) + lastSize;
+    files::CheckPayloadSize(path_, what, total);
+    std::string out(static_cast<std::size_t>(total), '\0');
+    std::size_t in = 0;
+    std::size_t at = 0;
+    for (std::uint64_t b = 0; b < blocks; ++b)
+    {
+      const auto compressedSize = static_cast<std::size_t>(block.header[3 + b]);
+      uLongf size = static_cast<uLongf>(b + 1 == blocks ? lastSize : blockSize);
+      const uLongf expected = size;
+      const int status = uncompress(reinterpret_cast<Bytef*>(out.data() + at),
+                                    &size,
+                                    reinterpret_cast<const Bytef*>(block.data.data() + in),
+                                    static_cast<uLong>(compressedSize));
+      if (status != Z_OK || size != expected)
+      {
+        throw Error(path_ + ": " + what + ": compressed block " + std::to_string(b + 1) + " of " +
+                    std::to_string(blocks) + " is corrupt or has the wrong size");
+      }
+      in += compressedSize;
+      at += size;
+    }
+    return out;
+  }
+
+  std::string path_;
+  std::string text_;
+  std::size_t xmlEnd_ = 0;
+  std::vector<Element> elements_;
+  std::size_t appendedStart_ = 0;
+  bool appendedBase64_ = false;
+  bool swap_ = false;
+  bool compressed_ = false;
+  std::size_t word_ = 4;
+  int root_ = -1;
+};
+} // namespace
+
+PolyLines ReadVtpPolyLines(const std::string& path)
+{
+  return VtpFile(path).Read();
+}
+
+void CheckLineIds(const PolyLines& poly, const std::string& path)
+{
+  const auto n = static_cast<std::int64_t>(poly.points.size());
+  for (std::size_t l = 0; l < poly.lines.size(); ++l)
+  {
+    for (const std::int64_t id : poly.lines[l])
+    {
+      if (id < 0 || id >= n)
+      {
+        throw Error(path + ": line " + std::to_string(l) + " names point " + std::to_string(id) +
+                    ", but the file has " + std::to_string(n) + " points (ids 0 to " +
+                    std::to_string(n - 1) + ")");
+      }
+    }
+  }
+}
+
+} // namespace segrc
