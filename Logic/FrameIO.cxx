@@ -1,6 +1,7 @@
 #include "FrameIO.h"
 
 #include <functional>
+#include <mutex>
 
 #include <itkImage.h>
 #include <itkPNGImageIOFactory.h>
@@ -52,7 +53,10 @@ void WritePng(const std::vector<std::uint8_t>& pixels,
               const std::string& path)
 {
   RegisterImageFormats();
-  itk::PNGImageIOFactory::RegisterOneFactory();
+  // Once: every registration adds another factory to ITK's global list, which each later write
+  // then searches (a 3600-frame turntable slowed from 110 to 1 frame/s).
+  static std::once_flag once;
+  std::call_once(once, [] { itk::PNGImageIOFactory::RegisterOneFactory(); });
   if (pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
                          static_cast<std::size_t>(channels))
   {

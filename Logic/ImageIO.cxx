@@ -27,9 +27,40 @@ template<typename T>
 constexpr bool kKeptAsIs = std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::int16_t> ||
                            std::is_same_v<T, std::uint16_t> || std::is_same_v<T, float>;
 
+// The policy for NaN and infinite voxels of a grey image: they become NaN, which no MIP, MinIP
+// or alpha sample takes and the intensity range leaves out; the user is told how many there
+// are. An image with no finite voxel at all is an error.
+void MarkNonFinite(float* data,
+                   std::size_t n,
+                   const std::string& path,
+                   std::vector<std::string>* warnings)
+{
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < n; ++v)
+  {
+    if (!std::isfinite(data[v]))
+    {
+      data[v] = std::numeric_limits<float>::quiet_NaN();
+      ++count;
+    }
+  }
+  if (count == n)
+  {
+    throw Error(path + ": every voxel is NaN or infinite; the image holds no intensities");
+  }
+  if (count > 0 && warnings)
+  {
+    warnings->push_back(path + ": " + std::to_string(count) + " of " + std::to_string(n) +
+                        " voxels are NaN or infinite; they are left out of every picture and "
+                        "of the intensity range");
+  }
+}
+
 // Other pixel types become float32, in one parallel pass; the file's buffer is freed afterwards.
 template<typename T>
-Volume ToFloatVolume(const itkbridge::Pixels<T>& pixels)
+Volume ToFloatVolume(const itkbridge::Pixels<T>& pixels,
+                     const std::string& path,
+                     std::vector<std::string>* warnings)
 {
   const std::size_t n = pixels.grid.VoxelCount();
   auto out = std::make_shared<std::vector<float>>(n);
@@ -42,6 +73,10 @@ Volume ToFloatVolume(const itkbridge::Pixels<T>& pixels)
                   (*out)[v] = static_cast<float>(pixels.data[v]);
                 }
               });
+  if constexpr (std::is_floating_point_v<T>)
+  {
+    MarkNonFinite(out->data(), n, path, warnings); // doubles beyond float range became inf
+  }
   return Volume::FromVector(pixels.grid, std::move(out));
 }
 
@@ -184,11 +219,16 @@ Volume ReadVolume(const std::string& path, std::vector<std::string>* warnings)
       const itkbridge::Pixels<T> pixels = itkbridge::ReadPixels<T>(opened);
       if constexpr (kKeptAsIs<T>)
       {
+        if constexpr (std::is_same_v<T, float>)
+        {
+          // The buffer is the one this read allocated: marking it in place copies nothing.
+          MarkNonFinite(const_cast<float*>(pixels.data), pixels.grid.VoxelCount(), path, warnings);
+        }
         return Volume(pixels.grid, ScalarTypeOf<T>::value, pixels.owner, pixels.data);
       }
       else
       {
-        return ToFloatVolume(pixels);
+        return ToFloatVolume(pixels, path, warnings);
       }
     });
 }

@@ -6,17 +6,15 @@
 #include <sstream>
 
 #include "Error.h"
+#include "FileChecks.h"
 
 namespace segrc
 {
 
 std::vector<LabelObject> ReadLabelDescriptions(const std::string& path)
 {
-  std::ifstream in(path);
-  if (!in)
-  {
-    throw Error(path + ": cannot open the label description file");
-  }
+  // A folder or a device opens as an empty stream; the size check says what it is instead.
+  std::istringstream in(files::ReadSmallFile(path, 16u << 20));
   std::vector<LabelObject> objects;
   std::string line;
   int lineNumber = 0;

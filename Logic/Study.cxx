@@ -20,6 +20,14 @@ Study LoadStudy(const StudyFiles& files)
   Study study;
   study.files = files;
   study.image = ReadVolume(files.image, &study.warnings);
+  const glm::ivec3 dims = study.image.GetGrid().dims;
+  if (dims.x < 2 || dims.y < 2 || dims.z < 2)
+  {
+    throw Error(files.image + ": the image is " + std::to_string(dims.x) + "x" +
+                std::to_string(dims.y) + "x" + std::to_string(dims.z) +
+                " voxels; ray casting needs at least 2 voxels along each axis (a volume, not a "
+                "slice or a single voxel)");
+  }
   if (!files.labels.empty())
   {
     LabelMapReadOptions options;

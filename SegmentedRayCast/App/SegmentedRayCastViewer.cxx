@@ -1,6 +1,8 @@
 // segrc_viewer: a host viewer. It loads modules from the module path, opens a window, gives each
 // module the renderer and interactor, and loads the study named on the command line (or the
 // built-in phantom); or runs the modules' self-tests (exit code = the result).
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include <vtkCamera.h>
@@ -12,6 +14,7 @@
 #include <vtkRenderer.h>
 #include <vtkWindowToImageFilter.h>
 
+#include "Camera.h"
 #include "CommandLine.h"
 #include "Error.h"
 #include "ModuleLoader.h"
@@ -37,117 +40,141 @@ Study options:
 int main(int argc, char** argv)
 {
   using namespace segrc;
-  try
-  {
-    std::set<std::string> valued = cli::StudyOptionNames();
-    valued.insert({ "module-path", "size", "screenshot" });
-    const cli::CommandLine args(argc, argv, valued, { "help", "self-test", "list-modules" });
-    if (args.Has("help"))
+  return cli::RunProgram(
+    "segrc_viewer",
+    [&]
     {
-      std::cout << kUsage << cli::kStudyUsage;
-      return 0;
-    }
-    ModuleLoader loader;
-    std::vector<std::string> messages;
-    const std::vector<std::string> path =
-      ModuleLoader::SearchPath(args.Get("module-path"), argv[0]);
-    loader.LoadFrom(path, messages);
-    for (const std::string& m : messages)
-    {
-      std::cerr << "segrc_viewer: " << m << "\n";
-    }
-    if (loader.Modules().empty())
-    {
-      std::string where;
-      for (const std::string& f : path)
-        where += (where.empty() ? "" : ":") + f;
-      throw Error("no module could be loaded from " +
-                  (where.empty() ? std::string("(empty module path)") : where));
-    }
-    if (args.Has("list-modules"))
-    {
+      std::set<std::string> valued = cli::StudyOptionNames();
+      valued.insert({ "module-path", "size", "screenshot" });
+      const cli::CommandLine args(argc, argv, valued, { "help", "self-test", "list-modules" });
+      if (args.Has("help"))
+      {
+        std::cout << kUsage << cli::kStudyUsage;
+        return 0;
+      }
+      ModuleLoader loader;
+      std::vector<std::string> messages;
+      const std::vector<std::string> path =
+        ModuleLoader::SearchPath(args.Get("module-path"), argv[0]);
+      loader.LoadFrom(path, messages);
+      for (const std::string& m : messages)
+      {
+        std::cerr << "segrc_viewer: " << m << "\n";
+      }
+      if (loader.Modules().empty())
+      {
+        std::string where;
+        for (const std::string& f : path)
+          where += (where.empty() ? "" : ":") + f;
+        throw Error("no module could be loaded from " +
+                    (where.empty() ? std::string("(empty module path)") : where));
+      }
+      if (args.Has("list-modules"))
+      {
+        for (plugin::Module* m : loader.Modules())
+        {
+          std::cout << m->Name() << " " << m->Version() << ": " << m->Title() << "\n  " << m->Help()
+                    << "\n  " << m->Acknowledgement() << "\n";
+        }
+        return 0;
+      }
+      if (args.Has("self-test"))
+      {
+        int failures = 0;
+        for (plugin::Module* m : loader.Modules())
+        {
+          std::cout << "self-tests of " << m->Name() << ":\n";
+          failures += m->RunSelfTests(std::cout);
+        }
+        std::cout << (failures ? "FAILED: " + std::to_string(failures) + " self-test(s)\n"
+                               : "all self-tests passed\n");
+        return failures ? 1 : 0;
+      }
+
+      const std::vector<int> size = cli::ParseSize(args.Get("size", "900x700"), "size");
+      using L = CameraLimits;
+      if (size.size() != 2 || size[0] > L::kMaxSide || size[1] > L::kMaxSide ||
+          static_cast<long>(size[0]) * size[1] > L::kMaxPixels)
+      {
+        throw cli::UsageError("--size needs a width and a height, like 900x700, each at most " +
+                              std::to_string(L::kMaxSide) + " and together at most " +
+                              std::to_string(L::kMaxPixels) + " pixels");
+      }
+      const bool screenshot = args.Has("screenshot");
+      if (screenshot)
+      {
+        const std::filesystem::path folder =
+          std::filesystem::absolute(args.Get("screenshot")).parent_path();
+        if (!std::filesystem::is_directory(folder))
+        {
+          throw Error(args.Get("screenshot") + ": cannot write the screenshot: the folder " +
+                      folder.string() + " does not exist");
+        }
+      }
+      // VTK's X window crashes without a display; say so instead (xvfb-run gives one).
+      const char* display = std::getenv("DISPLAY");
+      if (!display || !*display)
+      {
+        throw Error("no display: DISPLAY is not set. Run the viewer in a desktop session, or "
+                    "without one under xvfb-run -a (which --screenshot and --self-test also need)");
+      }
+      vtkNew<vtkRenderer> renderer;
+      renderer->SetBackground(0.05, 0.05, 0.08);
+      vtkNew<vtkRenderWindow> window;
+      window->SetSize(size[0], size[1]);
+      window->SetWindowName("SegmentedRayCast viewer");
+      window->AddRenderer(renderer);
+      window->SetMultiSamples(0);
+      window->SetOffScreenRendering(screenshot ? 1 : 0);
+      vtkNew<vtkRenderWindowInteractor> interactor;
+      vtkNew<vtkInteractorStyleTrackballCamera> style;
+      interactor->SetInteractorStyle(style);
+      interactor->SetRenderWindow(window);
+      interactor->Initialize();
+
       for (plugin::Module* m : loader.Modules())
       {
-        std::cout << m->Name() << " " << m->Version() << ": " << m->Title() << "\n  " << m->Help()
-                  << "\n  " << m->Acknowledgement() << "\n";
+        m->AddToViewer(renderer, interactor);
+        const StudyFiles files = cli::StudyFromOptions(args);
+        if (files.image.empty())
+          m->Logic().LoadPhantom();
+        else
+          m->Logic().LoadStudy(files);
+        for (const std::string& w : m->Logic().Warnings())
+          std::cerr << "segrc_viewer: warning: " << w << "\n";
       }
-      return 0;
-    }
-    if (args.Has("self-test"))
-    {
-      int failures = 0;
-      for (plugin::Module* m : loader.Modules())
+      // An anterior view: patient's right on the left, superior up.
+      vtkCamera* camera = renderer->GetActiveCamera();
+      camera->SetFocalPoint(0, 0, 0);
+      camera->SetPosition(0, -1, 0);
+      camera->SetViewUp(0, 0, 1);
+      renderer->ResetCamera();
+      window->Render();
+      if (screenshot)
       {
-        std::cout << "self-tests of " << m->Name() << ":\n";
-        failures += m->RunSelfTests(std::cout);
+        vtkNew<vtkWindowToImageFilter> grab;
+        grab->SetInput(window);
+        grab->ReadFrontBufferOff();
+        vtkNew<vtkPNGWriter> writer;
+        writer->SetInputConnection(grab->GetOutputPort());
+        writer->SetFileName(args.Get("screenshot").c_str());
+        writer->Write();
+        if (writer->GetErrorCode() != 0 ||
+            !std::filesystem::is_regular_file(args.Get("screenshot")))
+        {
+          throw Error(args.Get("screenshot") + ": writing the screenshot failed (disk full, or no "
+                                               "permission?)");
+        }
+        std::cout << "wrote " << args.Get("screenshot") << "\n";
       }
-      std::cout << (failures ? "FAILED: " + std::to_string(failures) + " self-test(s)\n"
-                             : "all self-tests passed\n");
-      return failures ? 1 : 0;
-    }
-
-    const std::vector<int> size = cli::ParseSize(args.Get("size", "900x700"), "size");
-    if (size.size() != 2)
-    {
-      throw Error("--size needs a width and a height, like 900x700");
-    }
-    vtkNew<vtkRenderer> renderer;
-    renderer->SetBackground(0.05, 0.05, 0.08);
-    vtkNew<vtkRenderWindow> window;
-    window->SetSize(size[0], size[1]);
-    window->SetWindowName("SegmentedRayCast viewer");
-    window->AddRenderer(renderer);
-    window->SetMultiSamples(0);
-    const bool screenshot = args.Has("screenshot");
-    window->SetOffScreenRendering(screenshot ? 1 : 0);
-    vtkNew<vtkRenderWindowInteractor> interactor;
-    vtkNew<vtkInteractorStyleTrackballCamera> style;
-    interactor->SetInteractorStyle(style);
-    interactor->SetRenderWindow(window);
-    interactor->Initialize();
-
-    for (plugin::Module* m : loader.Modules())
-    {
-      m->AddToViewer(renderer, interactor);
-      const StudyFiles files = cli::StudyFromOptions(args);
-      if (files.image.empty())
-        m->Logic().LoadPhantom();
       else
-        m->Logic().LoadStudy(files);
-      for (const std::string& w : m->Logic().Warnings())
-        std::cerr << "segrc_viewer: warning: " << w << "\n";
-    }
-    // An anterior view: patient's right on the left, superior up.
-    vtkCamera* camera = renderer->GetActiveCamera();
-    camera->SetFocalPoint(0, 0, 0);
-    camera->SetPosition(0, -1, 0);
-    camera->SetViewUp(0, 0, 1);
-    renderer->ResetCamera();
-    window->Render();
-    if (screenshot)
-    {
-      vtkNew<vtkWindowToImageFilter> grab;
-      grab->SetInput(window);
-      grab->ReadFrontBufferOff();
-      vtkNew<vtkPNGWriter> writer;
-      writer->SetInputConnection(grab->GetOutputPort());
-      writer->SetFileName(args.Get("screenshot").c_str());
-      writer->Write();
-      std::cout << "wrote " << args.Get("screenshot") << "\n";
-    }
-    else
-    {
-      interactor->Start();
-    }
-    for (plugin::Module* m : loader.Modules())
-    {
-      m->RemoveFromViewer();
-    }
-    return 0;
-  }
-  catch (const std::exception& e)
-  {
-    std::cerr << "segrc_viewer: error: " << e.what() << "\n";
-    return 1;
-  }
+      {
+        interactor->Start();
+      }
+      for (plugin::Module* m : loader.Modules())
+      {
+        m->RemoveFromViewer();
+      }
+      return 0;
+    });
 }

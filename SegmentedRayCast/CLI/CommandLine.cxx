@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
+#include <new>
 #include <sstream>
 
 #include "Error.h"
@@ -19,7 +21,7 @@ CommandLine::CommandLine(int argc,
     const std::string arg = argv[a];
     if (arg.rfind("--", 0) != 0)
     {
-      throw Error("unexpected argument \"" + arg + "\" (options start with --; see --help)");
+      throw UsageError("unexpected argument \"" + arg + "\" (options start with --; see --help)");
     }
     const std::string name = arg.substr(2);
     if (flags.count(name))
@@ -28,15 +30,20 @@ CommandLine::CommandLine(int argc,
     }
     else if (valued.count(name))
     {
-      if (a + 1 >= argc)
+      // "--margin --output x.png": the next word is an option, not the margin.
+      const bool nextIsOption = a + 1 < argc && std::string(argv[a + 1]).rfind("--", 0) == 0 &&
+                                std::string(argv[a + 1]).size() > 2;
+      if (a + 1 >= argc || nextIsOption)
       {
-        throw Error("option --" + name + " needs a value");
+        throw UsageError(
+          "option --" + name + " needs a value" +
+          (nextIsOption ? std::string(" (it is followed by ") + argv[a + 1] + ")" : ""));
       }
       values_[name] = argv[++a];
     }
     else
     {
-      throw Error("unknown option --" + name + " (see --help)");
+      throw UsageError("unknown option --" + name + " (see --help)");
     }
   }
 }
@@ -58,7 +65,7 @@ double CommandLine::GetNumber(const std::string& name, double fallback) const
   const double value = std::strtod(it->second.c_str(), &end);
   if (end == it->second.c_str() || *end != '\0' || !std::isfinite(value))
   {
-    throw Error("option --" + name + " needs a number, not \"" + it->second + "\"");
+    throw UsageError("option --" + name + " needs a number, not \"" + it->second + "\"");
   }
   return value;
 }
@@ -68,7 +75,7 @@ int CommandLine::GetInt(const std::string& name, int fallback) const
   const double value = GetNumber(name, fallback);
   if (value != std::floor(value) || std::abs(value) > 1e9)
   {
-    throw Error("option --" + name + " needs a whole number");
+    throw UsageError("option --" + name + " needs a whole number");
   }
   return static_cast<int>(value);
 }
@@ -84,11 +91,45 @@ std::vector<int> ParseSize(const std::string& text, const std::string& option)
     const long value = std::strtol(part.c_str(), &end, 10);
     if (part.empty() || *end != '\0' || value <= 0 || value > 100000)
     {
-      throw Error("option --" + option + " needs sizes like 256x256x100, not \"" + text + "\"");
+      throw UsageError("option --" + option + " needs sizes like 256x256x100, not \"" + text +
+                       "\"");
     }
     size.push_back(static_cast<int>(value));
   }
   return size;
+}
+
+int RunProgram(const char* name, const std::function<int()>& body)
+{
+  try
+  {
+    return body();
+  }
+  catch (const UsageError& e)
+  {
+    std::cerr << name << ": error: " << e.what() << " (see --help)\n";
+    return 2;
+  }
+  catch (const Error& e)
+  {
+    std::cerr << name << ": error: " << e.what() << "\n";
+    return 1;
+  }
+  catch (const std::bad_alloc&)
+  {
+    std::cerr << name
+              << ": error: out of memory: the request needs more memory than this "
+                 "machine has free (a smaller --size or a smaller image helps)\n";
+    return 1;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << name
+              << ": error: an unexpected failure stopped the program (please report "
+                 "it): "
+              << e.what() << "\n";
+    return 1;
+  }
 }
 
 } // namespace segrc::cli

@@ -1,13 +1,29 @@
 #pragma once
 // A small option parser shared by the command-line programs: `--name value` and `--flag`.
 
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "Error.h"
+
 namespace segrc::cli
 {
+
+/// A request the program cannot take as given (an unknown option, a missing or malformed value,
+/// a value out of its range): the programs exit 2 for these, and 1 for bad input files.
+class UsageError : public Error
+{
+public:
+  using Error::Error;
+};
+
+/// The one error path of the programs: runs `body` and returns its exit code, or prints
+/// "NAME: error: MESSAGE" on stderr and returns 2 for a UsageError, 1 for any other error
+/// (bad input, a failed write, memory exhausted).
+int RunProgram(const char* name, const std::function<int()>& body);
 
 class CommandLine
 {

@@ -21,34 +21,26 @@ const char* const kUsage =
 int main(int argc, char** argv)
 {
   using namespace segrc;
-  try
-  {
-    const cli::CommandLine args(argc, argv, cli::StudyOptionNames(), { "help" });
-    if (args.Has("help"))
+  return cli::RunProgram(
+    "segrc_info",
+    [&]
     {
-      std::cout << kUsage << cli::kStudyUsage;
+      const cli::CommandLine args(argc, argv, cli::StudyOptionNames(), { "help" });
+      if (args.Has("help"))
+      {
+        std::cout << kUsage << cli::kStudyUsage;
+        return 0;
+      }
+      SetThreadCount(static_cast<unsigned>(std::max(0, args.GetInt("threads", 0))));
+      const StudyFiles files = cli::StudyFromOptions(args);
+      if (files.image.empty())
+      {
+        std::cerr << "segrc_info: give --image FILE (or --phantom DIR)\n"
+                  << kUsage << cli::kStudyUsage;
+        return 2;
+      }
+      const Study study = LoadStudy(files);
+      WriteInfoReport(study, std::cout);
       return 0;
-    }
-    SetThreadCount(static_cast<unsigned>(std::max(0, args.GetInt("threads", 0))));
-    const StudyFiles files = cli::StudyFromOptions(args);
-    if (files.image.empty())
-    {
-      std::cerr << "segrc_info: give --image FILE (or --phantom DIR)\n"
-                << kUsage << cli::kStudyUsage;
-      return 2;
-    }
-    const Study study = LoadStudy(files);
-    WriteInfoReport(study, std::cout);
-    return 0;
-  }
-  catch (const Error& e)
-  {
-    std::cerr << "segrc_info: error: " << e.what() << "\n";
-    return 1;
-  }
-  catch (const std::exception& e)
-  {
-    std::cerr << "segrc_info: unexpected failure: " << e.what() << "\n";
-    return 1;
-  }
+    });
 }

@@ -22,48 +22,45 @@ Writes DIR/phantom-image.mha (int16), DIR/phantom-labels.nrrd (uint16), DIR/phan
 int main(int argc, char** argv)
 {
   using namespace segrc;
-  try
-  {
-    const cli::CommandLine args(argc, argv, { "output", "size", "seed" }, { "large", "help" });
-    if (args.Has("help"))
+  return cli::RunProgram(
+    "segrc_phantom",
+    [&]
     {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (!args.Has("output"))
-    {
-      std::cerr << "segrc_phantom: give --output DIR\n" << kUsage;
-      return 2;
-    }
-    glm::ivec3 dims(256, 256, 100);
-    if (args.Has("large"))
-    {
-      dims = { 512, 512, 108 };
-    }
-    if (args.Has("size"))
-    {
-      const std::vector<int> size = cli::ParseSize(args.Get("size"), "size");
-      if (size.size() != 3)
+      const cli::CommandLine args(argc, argv, { "output", "size", "seed" }, { "large", "help" });
+      if (args.Has("help"))
       {
-        throw Error("--size needs three sizes, like 256x256x100");
+        std::cout << kUsage;
+        return 0;
       }
-      dims = { size[0], size[1], size[2] };
-    }
-    const int seed = args.GetInt("seed", 2002);
-    const Phantom phantom = MakePhantom(dims, static_cast<unsigned>(seed));
-    const StudyFiles files = WritePhantom(phantom, args.Get("output"));
-    std::cout << "phantom " << dims.x << "x" << dims.y << "x" << dims.z << " written:\n  "
-              << files.image << "\n  " << files.labels << "\n  " << files.labelDescriptions
-              << "\n  " << files.tubes << "\n";
-    for (const PhantomFeature& f : phantom.features)
-    {
-      std::cout << "  - " << f.name << ": " << f.shows << "\n";
-    }
-    return 0;
-  }
-  catch (const std::exception& e)
-  {
-    std::cerr << "segrc_phantom: error: " << e.what() << "\n";
-    return 1;
-  }
+      if (!args.Has("output"))
+      {
+        std::cerr << "segrc_phantom: give --output DIR\n" << kUsage;
+        return 2;
+      }
+      glm::ivec3 dims(256, 256, 100);
+      if (args.Has("large"))
+      {
+        dims = { 512, 512, 108 };
+      }
+      if (args.Has("size"))
+      {
+        const std::vector<int> size = cli::ParseSize(args.Get("size"), "size");
+        if (size.size() != 3)
+        {
+          throw cli::UsageError("--size needs three sizes, like 256x256x100");
+        }
+        dims = { size[0], size[1], size[2] };
+      }
+      const int seed = args.GetInt("seed", 2002);
+      const Phantom phantom = MakePhantom(dims, static_cast<unsigned>(seed));
+      const StudyFiles files = WritePhantom(phantom, args.Get("output"));
+      std::cout << "phantom " << dims.x << "x" << dims.y << "x" << dims.z << " written:\n  "
+                << files.image << "\n  " << files.labels << "\n  " << files.labelDescriptions
+                << "\n  " << files.tubes << "\n";
+      for (const PhantomFeature& f : phantom.features)
+      {
+        std::cout << "  - " << f.name << ": " << f.shows << "\n";
+      }
+      return 0;
+    });
 }

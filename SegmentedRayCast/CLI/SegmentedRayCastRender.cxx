@@ -61,7 +61,8 @@ glm::dvec3 ParseVector(const std::string& text, const std::string& option)
   in >> v.x >> comma >> v.y >> comma >> v.z;
   if (!in || comma != ',' || !std::isfinite(v.x + v.y + v.z))
   {
-    throw Error("--" + option + " needs three numbers like 10,-20.5,30, not \"" + text + "\"");
+    throw cli::UsageError("--" + option + " needs three numbers like 10,-20.5,30, not \"" + text +
+                          "\"");
   }
   return v;
 }
@@ -87,7 +88,7 @@ int ParseId(const std::string& text, const std::string& option)
   const long value = std::strtol(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0')
   {
-    throw Error("--" + option + ": \"" + text + "\" is not a tube id");
+    throw cli::UsageError("--" + option + ": \"" + text + "\" is not a tube id");
   }
   return static_cast<int>(value);
 }
@@ -122,8 +123,8 @@ void Hide(Scene& scene, const cli::CommandLine& args)
           known += (known.empty() ? "" : ", ") + std::to_string(so.label) + " \"" + so.name + "\"";
         }
       }
-      throw Error("--hide: no object \"" + name +
-                  "\" (labels: " + (known.empty() ? "none" : known) + "; tubes as tube:ID)");
+      throw cli::UsageError("--hide: no object \"" + name + "\" (labels: " +
+                            (known.empty() ? "none" : known) + "; tubes as tube:ID)");
     }
     scene.Object(static_cast<std::size_t>(object)).visible = false;
   }
@@ -132,7 +133,7 @@ void Hide(Scene& scene, const cli::CommandLine& args)
     const int tube = ParseId(id, "hide-subtree");
     if (!scene.Tubes().FindTube(tube))
     {
-      throw Error("--hide-subtree: no tube has the id " + id);
+      throw cli::UsageError("--hide-subtree: no tube has the id " + id);
     }
     scene.Tubes().SetSubtreeVisible(tube, false);
   }
@@ -141,23 +142,27 @@ void Hide(Scene& scene, const cli::CommandLine& args)
 Camera CameraFromOptions(const cli::CommandLine& args, const Grid& grid)
 {
   const std::vector<int> size = cli::ParseSize(args.Get("size", "512x512"), "size");
-  if (size.size() != 2 || size[0] > 16384 || size[1] > 16384)
+  using L = CameraLimits;
+  if (size.size() != 2 || size[0] > L::kMaxSide || size[1] > L::kMaxSide ||
+      static_cast<long>(size[0]) * size[1] > L::kMaxPixels)
   {
-    throw Error("--size needs a width and a height up to 16384, like 512x512");
+    throw cli::UsageError("--size needs a width and a height, like 512x512, each at most " +
+                          std::to_string(L::kMaxSide) + " and together at most " +
+                          std::to_string(L::kMaxPixels) + " pixels (4096x4096: about 740 MB)");
   }
   const std::string viewName = args.Get("view", "anterior");
   const std::optional<StandardView> view = ParseStandardView(viewName);
   if (!view)
   {
-    throw Error("--view: unknown view \"" + viewName +
-                "\" (anterior, posterior, left, right, superior, inferior)");
+    throw cli::UsageError("--view: unknown view \"" + viewName +
+                          "\" (anterior, posterior, left, right, superior, inferior)");
   }
   Camera camera = MakeStandardView(grid, *view, size[0], size[1]);
   if (args.Has("position") || args.Has("focal"))
   {
     if (!args.Has("position") || !args.Has("focal"))
     {
-      throw Error("an explicit camera needs both --position and --focal");
+      throw cli::UsageError("an explicit camera needs both --position and --focal");
     }
     camera.position = ParseVector(args.Get("position"), "position");
     camera.focalPoint = ParseVector(args.Get("focal"), "focal");
@@ -173,13 +178,22 @@ Camera CameraFromOptions(const cli::CommandLine& args, const Grid& grid)
     camera.parallelScale = args.GetNumber("parallel-scale", camera.parallelScale);
   }
   const double zoom = args.GetNumber("zoom", 1.0);
-  if (!(zoom > 0.0))
+  if (!(zoom >= 1e-3 && zoom <= 1e3))
   {
-    throw Error("--zoom must be positive");
+    throw cli::UsageError("--zoom must be 0.001 to 1000");
   }
   camera.parallelScale /= zoom;
   camera.viewAngle /= zoom;
-  camera.Validate();
+  try
+  {
+    camera.Validate();
+  }
+  catch (const Error& e)
+  {
+    throw cli::UsageError(std::string(e.what()) +
+                          " (from --view-angle, --parallel-scale, --zoom, --position, --focal "
+                          "and --up)");
+  }
   return camera;
 }
 
@@ -194,156 +208,164 @@ std::string NumberedPath(const std::string& path, int frame)
 
 int main(int argc, char** argv)
 {
-  try
-  {
-    std::set<std::string> valued = cli::StudyOptionNames();
-    for (const char* o :
-         { "output",       "mode",  "compositing", "margin",         "tube-factor", "hide",
-           "hide-subtree", "step",  "window",      "level",          "view",        "position",
-           "focal",        "up",    "view-angle",  "parallel-scale", "size",        "turntable",
-           "values",       "depth", "ids",         "zoom",           "preset" })
+  return cli::RunProgram(
+    "segrc_render",
+    [&]
     {
-      valued.insert(o);
-    }
-    const cli::CommandLine args(argc, argv, valued, { "help", "grey", "transparent" });
-    if (args.Has("help"))
-    {
-      std::cout << kUsage << cli::kStudyUsage;
-      return 0;
-    }
-    if (!args.Has("output") && !args.Has("values") && !args.Has("depth") && !args.Has("ids"))
-    {
-      std::cerr << "segrc_render: give --output FILE.png (or a raw buffer output)\n"
-                << kUsage << cli::kStudyUsage;
-      return 2;
-    }
-    SetThreadCount(static_cast<unsigned>(std::max(0, args.GetInt("threads", 0))));
-    const StudyFiles files = cli::StudyFromOptions(args);
-    if (files.image.empty())
-    {
-      throw Error("give --image FILE or --phantom DIR");
-    }
-
-    RenderSettings settings;
-    const std::string mode = args.Get("mode", "deep");
-    if (mode != "deep" && mode != "superficial")
-    {
-      throw Error("--mode must be superficial or deep, not \"" + mode + "\"");
-    }
-    settings.mode = mode == "deep" ? RenderMode::Deep : RenderMode::Superficial;
-    const std::string compositing = args.Get("compositing", "mip");
-    if (compositing == "mip")
-      settings.compositing = Compositing::MaximumIntensity;
-    else if (compositing == "minip")
-      settings.compositing = Compositing::MinimumIntensity;
-    else if (compositing == "alpha")
-      settings.compositing = Compositing::Alpha;
-    else
-      throw Error("--compositing must be mip, minip or alpha, not \"" + compositing + "\"");
-    settings.labelMarginMm = args.GetNumber("margin", 0.0);
-    settings.tubeFactor = args.GetNumber("tube-factor", 1.0);
-    settings.sampleStepMm = args.GetNumber("step", 0.0);
-    if (settings.labelMarginMm < 0.0 || settings.tubeFactor <= 0.0 || settings.sampleStepMm < 0.0)
-    {
-      throw Error("--margin and --step must not be negative and --tube-factor must be positive");
-    }
-    const int turntable = args.GetInt("turntable", 0);
-    if (turntable < 0 || turntable > 3600)
-    {
-      throw Error("--turntable needs 0 to 3600 frames");
-    }
-
-    const Study study = LoadStudy(files);
-    for (const std::string& w : study.warnings)
-    {
-      std::cerr << "segrc_render: warning: " << w << "\n";
-    }
-    Scene scene = MakeScene(study);
-    Hide(scene, args);
-    if (args.Has("preset"))
-    {
-      const std::string preset = args.Get("preset");
-      const Volume::Range r = scene.ImageRange();
-      for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+      std::set<std::string> valued = cli::StudyOptionNames();
+      for (const char* o :
+           { "output",       "mode",  "compositing", "margin",         "tube-factor", "hide",
+             "hide-subtree", "step",  "window",      "level",          "view",        "position",
+             "focal",        "up",    "view-angle",  "parallel-scale", "size",        "turntable",
+             "values",       "depth", "ids",         "zoom",           "preset" })
       {
-        const std::optional<TransferFunction> tf =
-          MakeTransferFunctionPreset(preset, r.min, r.max, glm::vec3(scene.Object(o).color));
-        if (!tf)
-        {
-          throw Error("--preset: unknown transfer function \"" + preset +
-                      "\" (ramp, bright, dark, xray)");
-        }
-        scene.Object(o).transfer = *tf;
+        valued.insert(o);
       }
-    }
-    settings.camera = CameraFromOptions(args, study.image.GetGrid());
-    const Volume::Range range = scene.ImageRange();
-    const double window =
-      args.GetNumber("window", std::max(1e-6, static_cast<double>(range.max - range.min)));
-    const double level = args.GetNumber("level", 0.5 * (range.min + range.max));
-
-    FrameRenderer renderer;
-    const int frames = std::max(1, turntable);
-    for (int f = 0; f < frames; ++f)
-    {
-      RenderSettings s = settings;
-      s.camera = turntable ? Azimuth(settings.camera, 360.0 * f / frames) : settings.camera;
-      const Frame& frame = renderer.Render(scene, s);
-      auto name = [&](const std::string& path) { return turntable ? NumberedPath(path, f) : path; };
-      if (args.Has("output"))
+      const cli::CommandLine args(argc, argv, valued, { "help", "grey", "transparent" });
+      if (args.Has("help"))
       {
-        const std::string out = name(args.Get("output"));
-        if (args.Has("grey"))
-          WritePng(ToGrey8(frame, window, level), frame.width, frame.height, 1, out);
-        else
+        std::cout << kUsage << cli::kStudyUsage;
+        return 0;
+      }
+      if (!args.Has("output") && !args.Has("values") && !args.Has("depth") && !args.Has("ids"))
+      {
+        std::cerr << "segrc_render: give --output FILE.png (or a raw buffer output)\n"
+                  << kUsage << cli::kStudyUsage;
+        return 2;
+      }
+      SetThreadCount(static_cast<unsigned>(std::max(0, args.GetInt("threads", 0))));
+      const StudyFiles files = cli::StudyFromOptions(args);
+      if (files.image.empty())
+      {
+        throw cli::UsageError("give --image FILE or --phantom DIR");
+      }
+
+      RenderSettings settings;
+      const std::string mode = args.Get("mode", "deep");
+      if (mode != "deep" && mode != "superficial")
+      {
+        throw cli::UsageError("--mode must be superficial or deep, not \"" + mode + "\"");
+      }
+      settings.mode = mode == "deep" ? RenderMode::Deep : RenderMode::Superficial;
+      const std::string compositing = args.Get("compositing", "mip");
+      if (compositing == "mip")
+        settings.compositing = Compositing::MaximumIntensity;
+      else if (compositing == "minip")
+        settings.compositing = Compositing::MinimumIntensity;
+      else if (compositing == "alpha")
+        settings.compositing = Compositing::Alpha;
+      else
+        throw cli::UsageError("--compositing must be mip, minip or alpha, not \"" + compositing +
+                              "\"");
+      settings.labelMarginMm = args.GetNumber("margin", 0.0);
+      settings.tubeFactor = args.GetNumber("tube-factor", 1.0);
+      settings.sampleStepMm = args.GetNumber("step", 0.0);
+      if (!(settings.labelMarginMm >= 0.0 && settings.labelMarginMm <= 1000.0) ||
+          !(settings.tubeFactor > 0.0 && settings.tubeFactor <= 100.0) ||
+          !(settings.sampleStepMm >= 0.0 && settings.sampleStepMm <= 1000.0))
+      {
+        throw cli::UsageError("--margin must be 0 to 1000 mm, --tube-factor above 0 and at most "
+                              "100, and --step 0 to 1000 mm");
+      }
+      const int turntable = args.GetInt("turntable", 0);
+      if (turntable < 0 || turntable > 3600)
+      {
+        throw cli::UsageError("--turntable needs 0 to 3600 frames");
+      }
+
+      const Study study = LoadStudy(files);
+      for (const std::string& w : study.warnings)
+      {
+        std::cerr << "segrc_render: warning: " << w << "\n";
+      }
+      Scene scene = MakeScene(study);
+      Hide(scene, args);
+      if (args.Has("preset"))
+      {
+        const std::string preset = args.Get("preset");
+        const Volume::Range r = scene.ImageRange();
+        for (std::size_t o = 0; o < scene.Objects().size(); ++o)
         {
-          std::vector<std::uint8_t> rgba = ToRgba8(frame, scene, window, level);
-          // Premultiplied colour is the picture over black; PNG's own alpha is straight.
-          for (std::size_t a = 3; a < rgba.size(); a += 4)
+          const std::optional<TransferFunction> tf =
+            MakeTransferFunctionPreset(preset, r.min, r.max, glm::vec3(scene.Object(o).color));
+          if (!tf)
           {
-            const unsigned alpha = rgba[a];
-            if (!args.Has("transparent"))
+            throw cli::UsageError("--preset: unknown transfer function \"" + preset +
+                                  "\" (ramp, bright, dark, xray)");
+          }
+          scene.Object(o).transfer = *tf;
+        }
+      }
+      settings.camera = CameraFromOptions(args, study.image.GetGrid());
+      const Volume::Range range = scene.ImageRange();
+      const double window =
+        args.GetNumber("window", std::max(1e-6, static_cast<double>(range.max - range.min)));
+      const double level = args.GetNumber("level", 0.5 * (range.min + range.max));
+      if (!(window > 0.0))
+      {
+        throw cli::UsageError("--window must be positive (the width of the grey range shown)");
+      }
+      const double spacing = study.image.GetGrid().SmallestSpacing();
+      if (settings.sampleStepMm > 0.0 && settings.sampleStepMm < spacing / 100.0)
+      {
+        throw cli::UsageError("--step " + FormatNumber(settings.sampleStepMm) +
+                              " mm is below a hundredth of the smallest voxel spacing (" +
+                              FormatNumber(spacing) + " mm); such frames would take hours");
+      }
+
+      FrameRenderer renderer;
+      const int frames = std::max(1, turntable);
+      for (int f = 0; f < frames; ++f)
+      {
+        RenderSettings s = settings;
+        s.camera = turntable ? Azimuth(settings.camera, 360.0 * f / frames) : settings.camera;
+        const Frame& frame = renderer.Render(scene, s);
+        auto name = [&](const std::string& path)
+        { return turntable ? NumberedPath(path, f) : path; };
+        if (args.Has("output"))
+        {
+          const std::string out = name(args.Get("output"));
+          if (args.Has("grey"))
+            WritePng(ToGrey8(frame, window, level), frame.width, frame.height, 1, out);
+          else
+          {
+            std::vector<std::uint8_t> rgba = ToRgba8(frame, scene, window, level);
+            // Premultiplied colour is the picture over black; PNG's own alpha is straight.
+            for (std::size_t a = 3; a < rgba.size(); a += 4)
             {
-              rgba[a] = 255;
-            }
-            else if (alpha > 0)
-            {
-              for (std::size_t k = a - 3; k < a; ++k)
+              const unsigned alpha = rgba[a];
+              if (!args.Has("transparent"))
               {
-                rgba[k] =
-                  static_cast<std::uint8_t>(std::min(255u, (rgba[k] * 255u + alpha / 2) / alpha));
+                rgba[a] = 255;
+              }
+              else if (alpha > 0)
+              {
+                for (std::size_t k = a - 3; k < a; ++k)
+                {
+                  rgba[k] =
+                    static_cast<std::uint8_t>(std::min(255u, (rgba[k] * 255u + alpha / 2) / alpha));
+                }
               }
             }
+            WritePng(rgba, frame.width, frame.height, 4, out);
           }
-          WritePng(rgba, frame.width, frame.height, 4, out);
+          std::cout << (turntable
+                          ? "frame " + std::to_string(f + 1) + "/" + std::to_string(frames) + ": "
+                          : "")
+                    << "wrote " << out << " (" << frame.width << "x" << frame.height << ", "
+                    << frame.stats.markedPixels << " pixels cast, "
+                    << frame.stats.gatherMs + frame.stats.rasterMs + frame.stats.castMs << " ms)\n";
         }
-        std::cout << (turntable
-                        ? "frame " + std::to_string(f + 1) + "/" + std::to_string(frames) + ": "
-                        : "")
-                  << "wrote " << out << " (" << frame.width << "x" << frame.height << ", "
-                  << frame.stats.markedPixels << " pixels cast, "
-                  << frame.stats.gatherMs + frame.stats.rasterMs + frame.stats.castMs << " ms)\n";
+        if (args.Has("values"))
+          WriteFrameBuffer(frame, "value", name(args.Get("values")));
+        if (args.Has("depth"))
+          WriteFrameBuffer(frame, "depth", name(args.Get("depth")));
+        if (args.Has("ids"))
+          WriteFrameBuffer(frame, "id", name(args.Get("ids")));
+        if (turntable)
+          std::cerr << "\rsegrc_render: " << f + 1 << "/" << frames << " frames"
+                    << (f + 1 == frames ? "\n" : "") << std::flush;
       }
-      if (args.Has("values"))
-        WriteFrameBuffer(frame, "value", name(args.Get("values")));
-      if (args.Has("depth"))
-        WriteFrameBuffer(frame, "depth", name(args.Get("depth")));
-      if (args.Has("ids"))
-        WriteFrameBuffer(frame, "id", name(args.Get("ids")));
-      if (turntable)
-        std::cerr << "\rsegrc_render: " << f + 1 << "/" << frames << " frames"
-                  << (f + 1 == frames ? "\n" : "") << std::flush;
-    }
-    return 0;
-  }
-  catch (const Error& e)
-  {
-    std::cerr << "segrc_render: error: " << e.what() << "\n";
-    return 1;
-  }
-  catch (const std::exception& e)
-  {
-    std::cerr << "segrc_render: unexpected failure: " << e.what() << "\n";
-    return 1;
-  }
+      return 0;
+    });
 }

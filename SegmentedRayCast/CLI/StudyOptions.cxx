@@ -40,16 +40,21 @@ StudyFiles StudyFromOptions(const CommandLine& args)
   const std::string frame = args.Get("tube-frame", "LPS");
   if (frame != "LPS" && frame != "RAS")
   {
-    throw Error("--tube-frame must be LPS or RAS, not \"" + frame + "\"");
+    throw UsageError("--tube-frame must be LPS or RAS, not \"" + frame + "\"");
   }
   files.tubeOptions.frame = frame == "RAS" ? CoordinateFrame::RAS : CoordinateFrame::LPS;
   const std::string unit = args.Get("tube-radius", "mm");
   if (unit != "mm" && unit != "voxel")
   {
-    throw Error("--tube-radius must be mm or voxel, not \"" + unit + "\"");
+    throw UsageError("--tube-radius must be mm or voxel, not \"" + unit + "\"");
   }
   files.tubeOptions.radiusUnit = unit == "voxel" ? RadiusUnit::Voxel : RadiusUnit::Millimetre;
   files.tubeOptions.voxelSizeInMm = args.GetNumber("voxel-size", 0.0);
+  if (args.Has("voxel-size") &&
+      !(files.tubeOptions.voxelSizeInMm > 0.0 && files.tubeOptions.voxelSizeInMm <= 1e6))
+  {
+    throw UsageError("--voxel-size must be a positive size in mm, not " + args.Get("voxel-size"));
+  }
   files.tubeOptions.radiusArray = args.Get("radius-array");
   return files;
 }

@@ -69,7 +69,8 @@ inline float SampleInside(const T* data, const glm::ivec3& n, const glm::dvec3& 
   return c0 + w[2] * (c1 - c0);
 }
 
-/// Maximum intensity: keeps the largest sample.
+/// Maximum intensity: keeps the largest sample. std::max(value, NaN) keeps value, so a sample
+/// that touches a non-finite (NaN-marked) voxel never wins; the same holds for the minimum.
 struct MaximumPolicy
 {
   float value = -std::numeric_limits<float>::infinity();
@@ -95,6 +96,10 @@ struct AlphaPolicy
   }
   void Add(float sample)
   {
+    if (!(sample == sample))
+    {
+      return; // NaN: a sample that touches a non-finite voxel adds nothing
+    }
     const glm::vec4 c = transfer->Evaluate(sample);
     if (c.a <= 0.0f)
     {

@@ -38,18 +38,19 @@ TEST(Programs, PhantomThenInfo)
   EXPECT_EQ(out.find("warning"), std::string::npos) << out;
 }
 
+// Usage errors (options) exit 2, input errors (files) exit 1, as the README says.
 TEST(Programs, InfoErrorsNameTheProblem)
 {
   std::string out;
   EXPECT_EQ(segrc::test::Run(kInfo + " --image /nowhere/mra.nrrd", out), 1);
   EXPECT_NE(out.find("/nowhere/mra.nrrd: no such file"), std::string::npos) << out;
-  EXPECT_EQ(segrc::test::Run(kInfo + " --image x.mha --bogus", out), 1);
+  EXPECT_EQ(segrc::test::Run(kInfo + " --image x.mha --bogus", out), 2);
   EXPECT_NE(out.find("unknown option --bogus"), std::string::npos) << out;
-  EXPECT_EQ(segrc::test::Run(kInfo + " --image x.mha --tube-frame XYZ", out), 1);
+  EXPECT_EQ(segrc::test::Run(kInfo + " --image x.mha --tube-frame XYZ", out), 2);
   EXPECT_NE(out.find("LPS or RAS"), std::string::npos) << out;
   EXPECT_EQ(segrc::test::Run(kInfo, out), 2);
   EXPECT_NE(out.find("usage"), std::string::npos) << out;
-  EXPECT_EQ(segrc::test::Run(kPhantom + " --output /tmp/x --size 8x8", out), 1);
+  EXPECT_EQ(segrc::test::Run(kPhantom + " --output /tmp/x --size 8x8", out), 2);
   EXPECT_NE(out.find("three sizes"), std::string::npos) << out;
 }
 
@@ -177,22 +178,22 @@ TEST(Programs, RenderErrorsAreClear)
   std::string out;
   ASSERT_EQ(segrc::test::Run(kPhantom + " --size 32x32x16 --output " + dir, out), 0) << out;
   const std::string base = kRender + " --phantom " + dir + " --output " + dir + "/x.png";
-  EXPECT_EQ(segrc::test::Run(base + " --view sideways", out), 1);
+  EXPECT_EQ(segrc::test::Run(base + " --view sideways", out), 2);
   EXPECT_NE(out.find("unknown view \"sideways\""), std::string::npos) << out;
-  EXPECT_EQ(segrc::test::Run(base + " --size 0x10", out), 1);
+  EXPECT_EQ(segrc::test::Run(base + " --size 0x10", out), 2);
   EXPECT_NE(out.find("--size"), std::string::npos) << out;
-  EXPECT_EQ(segrc::test::Run(base + " --size 64", out), 1);
+  EXPECT_EQ(segrc::test::Run(base + " --size 64", out), 2);
   EXPECT_NE(out.find("width and a height"), std::string::npos) << out;
-  EXPECT_EQ(segrc::test::Run(base + " --hide liver", out), 1);
+  EXPECT_EQ(segrc::test::Run(base + " --hide liver", out), 2);
   EXPECT_NE(out.find("no object \"liver\""), std::string::npos) << out;
   EXPECT_NE(out.find("\"kidney\""), std::string::npos) << out; // says what there is
-  EXPECT_EQ(segrc::test::Run(base + " --hide-subtree 99", out), 1);
+  EXPECT_EQ(segrc::test::Run(base + " --hide-subtree 99", out), 2);
   EXPECT_NE(out.find("no tube has the id 99"), std::string::npos) << out;
-  EXPECT_EQ(segrc::test::Run(base + " --mode sideways", out), 1);
-  EXPECT_EQ(segrc::test::Run(base + " --compositing alpha --preset neon", out), 1);
+  EXPECT_EQ(segrc::test::Run(base + " --mode sideways", out), 2);
+  EXPECT_EQ(segrc::test::Run(base + " --compositing alpha --preset neon", out), 2);
   EXPECT_NE(out.find("unknown transfer function \"neon\""), std::string::npos) << out;
   EXPECT_EQ(segrc::test::Run(base + " --compositing alpha --preset dark", out), 0) << out;
-  EXPECT_EQ(segrc::test::Run(base + " --position 1,2 --focal 0,0,0", out), 1);
+  EXPECT_EQ(segrc::test::Run(base + " --position 1,2 --focal 0,0,0", out), 2);
   EXPECT_NE(out.find("three numbers"), std::string::npos) << out;
   EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir, out), 2);
 }
