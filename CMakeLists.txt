@@ -16,7 +16,9 @@ option(SEGRC_WITH_ITK "Build the ITK file I/O (Logic) and the programs that use 
 option(SEGRC_WITH_VTK "Read VTK PolyData centrelines (and, later, render through VTK)" ON)
 option(SEGRC_BUILD_TESTING "Build the GoogleTest suite" ON)
 option(SEGRC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(SEGRC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# OFF; ON (AddressSanitizer + UndefinedBehaviorSanitizer); thread (ThreadSanitizer); fuzzer
+# (clang only: libFuzzer coverage + ASan + UBSan, and the fuzz targets in Testing/Fuzz).
+set(SEGRC_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON (address+undefined), thread or fuzzer")
 set(SEGRC_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
   "Optional real data sets used by tests that skip when it is absent")
 
@@ -42,7 +44,14 @@ target_compile_options(segrc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
 add_library(segrc_vtk_warnings INTERFACE)
 target_compile_options(segrc_vtk_warnings INTERFACE -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion)
 add_library(segrc_sanitizers INTERFACE)
-if(SEGRC_SANITIZE)
+if(SEGRC_SANITIZE STREQUAL "thread")
+  target_compile_options(segrc_sanitizers INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(segrc_sanitizers INTERFACE -fsanitize=thread)
+elseif(SEGRC_SANITIZE STREQUAL "fuzzer")
+  target_compile_options(segrc_sanitizers INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(segrc_sanitizers INTERFACE -fsanitize=address,undefined)
+elseif(SEGRC_SANITIZE)
   target_compile_options(segrc_sanitizers INTERFACE -fsanitize=address,undefined
     -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(segrc_sanitizers INTERFACE -fsanitize=address,undefined)
@@ -81,6 +90,9 @@ if(SEGRC_BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(Testing)
+endif()
+if(SEGRC_SANITIZE STREQUAL "fuzzer" AND SEGRC_WITH_ITK)
+  add_subdirectory(Testing/Fuzz)
 endif()
 
 # Install/export so that another project can find_package(SegmentedRayCast) and link Core and Logic.

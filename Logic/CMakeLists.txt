@@ -12,3 +12,7 @@ segrc_add_library(segrc_logic NAME Logic INSTALL
 target_link_libraries(segrc_logic PUBLIC segrc_core
   PRIVATE ${ITK_LIBRARIES} ZLIB::ZLIB $<BUILD_INTERFACE:segrc_warnings>)
 target_include_directories(segrc_logic SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # Debian's ITK headers accept only GCC; see the shim for why clang is safe (fuzzer build).
+  target_compile_options(segrc_logic PRIVATE -include ${PROJECT_SOURCE_DIR}/Testing/Fuzz/ItkClangShim.h)
+endif()

@@ -29,9 +29,15 @@ constexpr std::int64_t kMaxAxis = 1 << 20;
 constexpr std::size_t kMaxHeaderBytes = 1 << 20;
 constexpr std::size_t kMaxLine = 4000; // MetaIO and teem keep fields in fixed buffers
 
+// A header text as a message quotes it: at most 60 characters, anything unprintable as '?'.
 std::string Quote(const std::string& text)
 {
-  return "\"" + text.substr(0, 60) + (text.size() > 60 ? "..." : "") + "\"";
+  std::string shown = text.substr(0, 60);
+  for (char& c : shown)
+  {
+    c = std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  }
+  return "\"" + shown + (text.size() > 60 ? "..." : "") + "\"";
 }
 
 // The product of the sizes along the axes, each in 1..kMaxAxis, as a byte count of `typeSize`
@@ -179,8 +185,13 @@ void CheckMetaImage(const std::string& path)
     }
     if (eq == std::string::npos)
     {
-      throw Error(path + ": header line " + std::to_string(n + 1) + " (" + Quote(line) +
-                  ") is not \"Key = Value\"; the MetaImage header is damaged");
+      // Binary bytes where a header line belongs: the ElementDataFile line (always the last)
+      // was lost, and MetaIO would read the pixels as header text.
+      throw Error(path +
+                  ": the MetaImage header has no ElementDataFile line, so it is not known "
+                  "where the pixels are (line " +
+                  std::to_string(n + 1) + ", " + Quote(line) +
+                  ", is not \"Key = Value\"; damaged header?)");
     }
     const std::string key = Trim(line.substr(0, eq));
     if (!fields.emplace(key, Trim(line.substr(eq + 1))).second)
@@ -476,7 +487,9 @@ void CheckNrrd(const std::string& path)
     {
       continue;
     }
-    if (fields.count("data file") && Words(fields["data file"])[0] == "LIST")
+    const std::vector<std::string> source =
+      fields.count("data file") ? Words(fields["data file"]) : std::vector<std::string>{};
+    if (!source.empty() && source[0] == "LIST")
     {
       following.push_back(line);
       continue;

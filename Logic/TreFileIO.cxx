@@ -368,6 +368,11 @@ Tube MakeTube(const TreObject& o, const std::string& path)
                 " has a PointDim that lacks an x, y, z or r column");
   }
   const std::size_t columns = o.columns.size();
+  if (o.values.empty())
+  {
+    throw Error(path + ": the tube at line " + std::to_string(o.line) +
+                " has no points (NPoints = 0)");
+  }
   for (std::size_t p = 0; p * columns < o.values.size(); ++p)
   {
     const double* row = &o.values[p * columns];
@@ -385,6 +390,13 @@ VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
   {
     throw Error(path +
                 ": not a MetaIO scene (.tre) file: it should start with \"ObjectType = Scene\"");
+  }
+  // NObjects is only checked as a number: writers are loose with it, and MetaIO reads what is
+  // there rather than what it says (a truncated point list is caught by NPoints instead).
+  const auto declared = objects.front().fields.find("NObjects");
+  if (declared != objects.front().fields.end())
+  {
+    Integer(path, "NObjects", declared->second, 0, std::numeric_limits<std::int32_t>::max());
   }
   std::map<int, const TreObject*> nodes; // by ID: groups and tubes that other objects can name
   std::vector<const TreObject*> tubes;

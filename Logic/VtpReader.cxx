@@ -25,7 +25,7 @@ struct Element
   std::string name;
   std::map<std::string, std::string> attributes;
   std::size_t contentBegin = 0;
-  std::size_t contentEnd = 0;
+  std::size_t contentEnd = 0; // the element's own text: up to its first child or its end tag
   int parent = -1;
 };
 
@@ -63,7 +63,8 @@ std::vector<Element> ScanXml(const std::string& path, const std::string& text, s
         fail("</" + name.substr(0, 40) + "> closes <" +
              elements[static_cast<std::size_t>(open.back())].name + ">");
       }
-      elements[static_cast<std::size_t>(open.back())].contentEnd = at;
+      Element& closed = elements[static_cast<std::size_t>(open.back())];
+      closed.contentEnd = closed.contentEnd == std::string::npos ? at : closed.contentEnd;
       open.pop_back();
       at = close + 1;
       continue;
@@ -74,6 +75,12 @@ std::vector<Element> ScanXml(const std::string& path, const std::string& text, s
     }
     Element e;
     e.parent = open.empty() ? -1 : open.back();
+    if (e.parent >= 0)
+    {
+      // Text after a child (VTK's <InformationKey> inside a DataArray) is not the array's.
+      Element& parent = elements[static_cast<std::size_t>(e.parent)];
+      parent.contentEnd = parent.contentEnd == std::string::npos ? at : parent.contentEnd;
+    }
     std::size_t i = at + 1;
     while (i < end && (std::isalnum(static_cast<unsigned char>(text[i])) || text[i] == '_'))
     {
@@ -131,13 +138,23 @@ std::vector<Element> ScanXml(const std::string& path, const std::string& text, s
       i = close + 1;
     }
     e.contentBegin = i;
-    e.contentEnd = i;
+    e.contentEnd = selfClosing ? i : std::string::npos;
     elements.push_back(std::move(e));
     if (!selfClosing)
     {
       open.push_back(static_cast<int>(elements.size() - 1));
     }
     at = i;
+  }
+  // With appended data the scan stops inside <VTKFile>, before <AppendedData>.
+  if (!open.empty() && !(end < text.size() && open.size() == 1))
+  {
+    throw Error(path + ": the XML ends inside <" +
+                elements[static_cast<std::size_t>(open.back())].name + "> (truncated file?)");
+  }
+  for (const int e : open)
+  {
+    elements[static_cast<std::size_t>(e)].contentEnd = end;
   }
   return elements;
 }

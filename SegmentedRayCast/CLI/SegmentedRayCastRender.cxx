@@ -233,6 +233,21 @@ int main(int argc, char** argv)
                   << kUsage << cli::kStudyUsage;
         return 2;
       }
+      // Outputs go into folders that exist: said before the study is read and rendered.
+      for (const char* output : { "output", "values", "depth", "ids" })
+      {
+        if (!args.Has(output))
+        {
+          continue;
+        }
+        const std::filesystem::path folder =
+          std::filesystem::absolute(args.Get(output)).parent_path();
+        if (!std::filesystem::is_directory(folder))
+        {
+          throw Error(args.Get(output) + ": cannot write there: the folder " + folder.string() +
+                      " does not exist");
+        }
+      }
       SetThreadCount(static_cast<unsigned>(std::max(0, args.GetInt("threads", 0))));
       const StudyFiles files = cli::StudyFromOptions(args);
       if (files.image.empty())
