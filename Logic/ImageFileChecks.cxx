@@ -68,8 +68,19 @@ std::string DataPath(const std::string& header, const std::string& name)
 struct TextHeader
 {
   std::vector<std::string> lines;
-  std::uint64_t bytes = 0; // where the data starts (after the last header line's newline)
+  std::uint64_t bytes = 0;      // where the data starts (after the last header line's newline)
+  std::size_t binaryAtLine = 0; // the line that held binary bytes, when the header ran into them
 };
+
+void CheckNoBinary(const std::string& path, const TextHeader& header)
+{
+  if (header.binaryAtLine > 0)
+  {
+    throw Error(path + ": header line " + std::to_string(header.binaryAtLine) +
+                " holds a control character (binary data where the header should be: a "
+                "damaged header?)");
+  }
+}
 
 // Reads lines until `last(line)` says the header ends (inclusive), or a blank line when
 // `blankEnds`, or the end of the file.
@@ -94,6 +105,16 @@ TextHeader ReadTextHeader(const std::string& path, Last last, bool blankEnds)
     if (!line.empty() && line.back() == '\r')
     {
       line.pop_back();
+    }
+    // A control character: binary data where a header line should be. The header stops here;
+    // each format says what that means (a MetaImage header that lost its last line, say).
+    for (const char c : line)
+    {
+      if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f)
+      {
+        header.binaryAtLine = header.lines.size() + 1;
+        return header;
+      }
     }
     if (line.size() > kMaxLine)
     {
@@ -287,7 +308,7 @@ void CheckMetaImage(const std::string& path)
   }
   std::vector<std::string> dataFiles;
   std::uint64_t dataOffset = 0;
-  if (source[0] == "LOCAL")
+  if (source.size() == 1 && source[0] == "LOCAL")
   {
     dataFiles.push_back(path);
     dataOffset = header.bytes;
@@ -474,6 +495,7 @@ void CheckNrrd(const std::string& path)
 {
   const TextHeader header = ReadTextHeader(
     path, [](const std::string&) { return false; }, true);
+  CheckNoBinary(path, header);
   if (header.lines.empty() || header.lines[0].rfind("NRRD000", 0) != 0)
   {
     throw Error(path + ": not a NRRD file (it should start with NRRD0001 ... NRRD0005)");
@@ -956,6 +978,7 @@ void CheckVtkImage(const std::string& path)
 {
   const TextHeader header = ReadTextHeader(
     path, [](const std::string& line) { return line.rfind("LOOKUP_TABLE", 0) == 0; }, false);
+  CheckNoBinary(path, header);
   if (header.lines.size() < 4 || header.lines[0].rfind("# vtk DataFile", 0) != 0)
   {
     throw Error(path + ": not a VTK legacy file (it should start with \"# vtk DataFile\")");

@@ -21,7 +21,22 @@ namespace
 {
 // A trunk along z and two branches: one starting on the trunk's 6th point, one starting 0.4 mm
 // off the trunk's last point; a third line far away stays a root.
-void WriteCenterlines(const std::string& path, const char* radiusName, bool xml)
+// How the file is written: VTK's XML writer's data mode (ascii, binary, appended), compression,
+// base64-encoded appended data, 64-bit headers and byte order; or the legacy writer's type and
+// file version.
+struct WriterMode
+{
+  int xmlDataMode = 2; // vtkXMLWriter::Appended
+  bool compressed = true;
+  bool encodeAppended = false;
+  bool header64 = false;
+  bool bigEndian = false;
+  bool legacyBinary = false;
+  int legacyVersion = 51;
+};
+
+void WriteCenterlines(const std::string& path, const char* radiusName, bool xml,
+                      const WriterMode& mode = {})
 {
   vtkNew<vtkPoints> points;
   vtkNew<vtkDoubleArray> radius;
@@ -52,6 +67,16 @@ void WriteCenterlines(const std::string& path, const char* radiusName, bool xml)
     vtkNew<vtkXMLPolyDataWriter> writer;
     writer->SetInputData(poly);
     writer->SetFileName(path.c_str());
+    writer->SetDataMode(mode.xmlDataMode);
+    if (mode.compressed)
+      writer->SetCompressorTypeToZLib();
+    else
+      writer->SetCompressorTypeToNone();
+    writer->SetEncodeAppendedData(mode.encodeAppended);
+    if (mode.header64)
+      writer->SetHeaderTypeToUInt64();
+    if (mode.bigEndian)
+      writer->SetByteOrderToBigEndian();
     writer->Write();
   }
   else
@@ -59,6 +84,9 @@ void WriteCenterlines(const std::string& path, const char* radiusName, bool xml)
     vtkNew<vtkPolyDataWriter> writer;
     writer->SetInputData(poly);
     writer->SetFileName(path.c_str());
+    if (mode.legacyBinary)
+      writer->SetFileTypeToBinary();
+    writer->SetFileVersion(mode.legacyVersion);
     writer->Write();
   }
 }
@@ -80,6 +108,52 @@ TEST(CenterlineIO, OneTubePerPolylineWithRebuiltLinks)
     EXPECT_EQ(tree.FindTube(3)->parentId, 1);
     EXPECT_EQ(tree.FindTube(3)->parentPoint, 9);
     EXPECT_DOUBLE_EQ(tree.FindTube(1)->points[0].radiusInMm, 2.0);
+  }
+}
+
+// The project reads PolyData with its own parsers: every way VTK 9.1 writes a file must read back
+// as the same tree.
+TEST(CenterlineIO, EveryWayVtkWritesPolyDataReadsTheSame)
+{
+  const std::string dir = test::ScratchDir("centerlines-modes");
+  std::vector<std::pair<std::string, WriterMode>> modes;
+  for (const int data : { 0, 1, 2 })
+    for (const bool compressed : { false, true })
+      for (const bool encode : { false, true })
+        for (const bool header64 : { false, true })
+          for (const bool big : { false, true })
+          {
+            if (data != 2 && encode)
+              continue;
+            WriterMode m;
+            m.xmlDataMode = data;
+            m.compressed = compressed;
+            m.encodeAppended = encode;
+            m.header64 = header64;
+            m.bigEndian = big;
+            modes.emplace_back(".vtp", m);
+          }
+  for (const bool binary : { false, true })
+    for (const int version : { 42, 51 })
+    {
+      WriterMode m;
+      m.legacyBinary = binary;
+      m.legacyVersion = version;
+      modes.emplace_back(".vtk", m);
+    }
+  int n = 0;
+  for (const auto& [extension, mode] : modes)
+  {
+    const std::string path = dir + "/m" + std::to_string(n++) + extension;
+    SCOPED_TRACE(path);
+    WriteCenterlines(path, "Radius", extension == ".vtp", mode);
+    const VesselTree tree = ReadTubeTree(path);
+    ASSERT_EQ(tree.Tubes().size(), 4u);
+    EXPECT_EQ(tree.PointCount(), 17u);
+    EXPECT_EQ(tree.FindTube(2)->parentPoint, 5);
+    EXPECT_DOUBLE_EQ(tree.FindTube(3)->points[1].radiusInMm, 0.8);
+    EXPECT_DOUBLE_EQ(tree.FindTube(3)->points[1].positionInWorld.y, 4.0);
+    EXPECT_DOUBLE_EQ(tree.FindTube(4)->points[1].positionInWorld.y, 55.0);
   }
 }
 

@@ -1,0 +1,13 @@
+# segrc_soak: thousands of random frames through the logic and through the mapper in a window;
+# it fails on memory growth or a slowdown. CTest runs a 1,000-frame version under Xvfb; the
+# README gives the 10,000-frame command and figures.
+add_executable(segrc_soak SoakRender.cxx)
+target_link_libraries(segrc_soak PRIVATE segrc_logic segrc_rendering VTK::RenderingCore
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 segrc_vtk_warnings segrc_sanitizers)
+vtk_module_autoinit(TARGETS segrc_soak MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME soak COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:segrc_soak>
+    --frames 1000 --size 192x192 --phantom 128x128x50)
+  set_tests_properties(soak PROPERTIES RESOURCE_LOCK xvfb LABELS "OpenGL;Soak" TIMEOUT 600)
+endif()
