@@ -76,3 +76,20 @@ TEST(Host, ViewerSelfTestsAndErrors)
     << out;
   EXPECT_NE(out.find("SegmentedRayCast 0.1.0"), std::string::npos) << out;
 }
+
+// What the viewer cannot do it refuses with a message: a window too large to allocate, a
+// screenshot into a folder that does not exist, a window with no display to open it on.
+TEST(Host, ViewerRefusesWhatItCannotDo)
+{
+  const std::string viewer =
+    std::string(SEGRC_VIEWER_PROGRAM) + " --module-path " + SEGRC_MODULE_DIR;
+  std::string out;
+  EXPECT_EQ(RunCommand(viewer + " --size 100000x100000", out), 2) << out;
+  EXPECT_NE(out.find("--size"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(viewer + " --size 8193x100", out), 2) << out;
+  EXPECT_EQ(RunCommand(viewer + " --screenshot /nowhere/shot.png", out), 1) << out;
+  EXPECT_NE(out.find("/nowhere"), std::string::npos) << out;
+  EXPECT_EQ(out.find("wrote"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand("env -u DISPLAY " + viewer, out), 1) << out;
+  EXPECT_NE(out.find("no display"), std::string::npos) << out;
+}
