@@ -829,12 +829,6 @@ void CheckNifti(const std::string& path)
   // pixdim[1..ndim], vox_offset, scl_slope/inter, the quaternion and the sform rows.
   auto real = [&](std::size_t n1, std::size_t n2)
   { return nifti2 ? h.Double(n2) : static_cast<double>(h.Float(n1)); };
-  for (std::int64_t d = 1; d <= std::min<std::int64_t>(ndim, 3); ++d)
-  {
-    const double p =
-      real(76 + 4 * static_cast<std::size_t>(d), 104 + 8 * static_cast<std::size_t>(d));
-    CheckFinite(path, "pixdim[" + std::to_string(d) + "]", p);
-  }
   const double voxOffset = nifti2
                              ? static_cast<double>(static_cast<std::int64_t>(h.Unsigned(168, 8)))
                              : static_cast<double>(h.Float(108));
@@ -849,24 +843,50 @@ void CheckNifti(const std::string& path)
     throw Error(path + ": scl_slope " + std::to_string(slope) + " and scl_inter " +
                 std::to_string(inter) + " scale this data type beyond the float range");
   }
-  const std::size_t quaternAt1 = 256;
-  const std::size_t quaternAt2 = 352;
-  for (int q = 0; q < 6; ++q)
+  // The orientation: ITK takes an SVD of the sform or the qform matrix in float, which never
+  // ends for entries whose squares overflow. Real transforms are rotations (|b|, |c|, |d| <= 1)
+  // times spacings and offsets within the bounds every grid has (1e6 mm, 1e8 mm).
+  auto bounded = [&](const std::string& field, double value, double bound)
   {
-    CheckFinite(path,
-                "the qform (quatern_b..qoffset_z)",
-                real(quaternAt1 + 4 * static_cast<std::size_t>(q),
-                     quaternAt2 + 8 * static_cast<std::size_t>(q)));
+    CheckFinite(path, field, value);
+    if (!(std::abs(value) <= bound))
+    {
+      throw Error(path + ": " + field + " holds " + FormatNumber(value) + "; at most " +
+                  FormatNumber(bound) + " in magnitude is meaningful");
+    }
+    return value;
+  };
+  for (std::size_t q = 0; q < 6; ++q)
+  {
+    bounded(
+      q < 3 ? "quatern_b/c/d" : "qoffset_x/y/z", real(256 + 4 * q, 352 + 8 * q), q < 3 ? 2.0 : 1e8);
   }
-  const std::int64_t sformCode =
-    static_cast<std::int64_t>(h.Unsigned(nifti2 ? 348 : 254, nifti2 ? 4 : 2));
+  for (std::int64_t d = 1; d <= std::min<std::int64_t>(ndim, 3); ++d)
+  {
+    bounded("pixdim[" + std::to_string(d) + "]",
+            real(76 + 4 * static_cast<std::size_t>(d), 104 + 8 * static_cast<std::size_t>(d)),
+            1e6);
+  }
+  const auto code = [&](std::size_t at1, std::size_t at2, const char* field)
+  {
+    const auto v = nifti2 ? static_cast<std::int64_t>(static_cast<std::int32_t>(h.Unsigned(at2, 4)))
+                          : h.Signed16(at1);
+    if (v < 0 || v > 5)
+    {
+      throw Error(path + ": " + field + " is " + std::to_string(v) + "; NIfTI defines 0 to 5");
+    }
+    return v;
+  };
+  code(252, 344, "qform_code");
+  const std::int64_t sformCode = code(254, 348, "sform_code");
   std::array<std::array<double, 4>, 3> srow{};
   for (std::size_t r = 0; r < 3; ++r)
   {
     for (std::size_t c = 0; c < 4; ++c)
     {
-      srow[r][c] = real(280 + 16 * r + 4 * c, 400 + 32 * r + 8 * c);
-      CheckFinite(path, "the sform (srow_x..srow_z)", srow[r][c]);
+      srow[r][c] = bounded("the sform (srow_x..srow_z)",
+                           real(280 + 16 * r + 4 * c, 400 + 32 * r + 8 * c),
+                           c < 3 ? 1e6 : 1e8);
     }
   }
   if (sformCode > 0)
@@ -874,10 +894,10 @@ void CheckNifti(const std::string& path)
     for (std::size_t c = 0; c < 3; ++c)
     {
       const double norm = std::hypot(srow[0][c], srow[1][c], srow[2][c]);
-      if (!(norm > 1e-12))
+      if (!(norm > 1e-6))
       {
         throw Error(path + ": the sform's column " + std::to_string(c + 1) +
-                    " is zero, so the voxel axes are undefined");
+                    " is (nearly) zero, so the voxel axes are undefined");
       }
     }
   }

@@ -478,3 +478,36 @@ TEST(Renderer, TransferFunctionPresets)
   EXPECT_FLOAT_EQ(tf.Evaluate(-5.0f).a, 0.0f);
   EXPECT_FLOAT_EQ(tf.Evaluate(50.0f).a, 1.0f);
 }
+
+// The footprint of a sphere far from the view axis, seen through the narrowest view angle and
+// at the largest coordinates allowed, lies far outside int range in pixels: it must be clamped
+// to the viewport, not overflow (the sanitizer pass runs this), and draw nothing wrong.
+TEST(Renderer, ExtremeButAllowedGeometryStaysInRange)
+{
+  Grid g;
+  g.dims = { 9, 9, 9 };
+  g.origin = { -4, -4, -4 };
+  auto values = std::make_shared<std::vector<std::uint8_t>>(g.VoxelCount(), 10);
+  Scene scene(Volume::FromVector(g, values));
+  Tube t;
+  t.id = 1;
+  t.points = { { { 9e5, -9e5, 1.0 }, 2.0 }, { { 0.0, 0.0, 0.0 }, 1e5 }, { { 0.0, 0.0, 1.0 }, 1.0 } };
+  scene.SetTubes(VesselTree::Build({ t }, "far"));
+  for (const bool parallel : { false, true })
+  {
+    RenderSettings s;
+    s.camera.parallel = parallel;
+    s.camera.viewAngle = CameraLimits::kMinViewAngle;
+    s.camera.parallelScale = CameraLimits::kMinParallelScale;
+    s.camera.position = { 0, 0, 50 };
+    s.camera.focalPoint = { 0, 0, 0 };
+    s.camera.clipNear = 1e-3;
+    s.camera.clipFar = 1e7;
+    s.camera.width = s.camera.height = 16;
+    const Frame f = Render(scene, s);
+    for (std::size_t p = 0; p < f.object.size(); ++p)
+    {
+      EXPECT_EQ(f.object[p], 0) << p; // inside the huge sphere: every pixel is the tube's
+    }
+  }
+}

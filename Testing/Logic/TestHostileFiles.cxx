@@ -442,6 +442,14 @@ TEST(HostileFiles, NiftiFieldsOutOfRange)
     const std::string path = WriteBytes(dir + "/f.nii", header + Payload());
     EXPECT_HAS(ImageError(path), c.expected);
   }
+  // Found by the fuzzer: ITK's SVD of an orientation never ended for an Analyze header whose
+  // sform_code was 17990 and whose sform held 3e30.
+  std::string code = NiftiHeader();
+  PutAt(code, 254, std::int16_t{ 17990 });
+  EXPECT_HAS(ImageError(WriteBytes(dir + "/code.nii", code + Payload())), "sform_code");
+  std::string huge = NiftiHeader();
+  PutAt(huge, 284, 3e30f);
+  EXPECT_HAS(ImageError(WriteBytes(dir + "/huge.nii", huge + Payload())), "sform");
   EXPECT_EQ(ReadVolume(WriteBytes(dir + "/ok.nii", NiftiHeader() + Payload())).ComputeRange().max,
             700.0f);
 }
