@@ -258,7 +258,14 @@ LabelMap ReadLabelMap(const std::string& path,
       path + ": the label map's grid (" + Describe(labels.GetGrid()) +
       ") differs from the image's (" + Describe(*options.imageGrid) +
       "); it was resampled onto the image grid (nearest neighbour, physical space)");
-    labels = ResampleOnto(labels, *options.imageGrid);
+    try
+    {
+      labels = ResampleOnto(labels, *options.imageGrid);
+    }
+    catch (const itk::ExceptionObject&)
+    {
+      throw Error(path + ": resampling the label map onto the image grid failed");
+    }
   }
   labels.DiscoverObjects(described);
   if (labels.Objects().empty())

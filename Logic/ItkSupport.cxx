@@ -44,6 +44,14 @@ void RegisterImageFormats()
                  });
 }
 
+std::string Refused(const itk::ImageIOBase& io)
+{
+  // ITK's own text names its source files and classes; the user gets the project's words.
+  return std::string("ITK's ") + io.GetNameOfClass() +
+         " reader refused the file, although its header passed the project's checks (a damaged "
+         "file, or a feature of the format that reader lacks)";
+}
+
 std::string ItkMessage(const itk::ExceptionObject& e)
 {
   std::string message = e.GetDescription();
@@ -235,7 +243,7 @@ OpenedImage OpenScalarImage(const std::string& path, const char* role)
     if (message.find("SpacingStatusScalarWithSpace") == std::string::npos ||
         !RepairNrrdSpacingWithSpace(opened))
     {
-      throw Error(path + ": cannot read the image header: " + message);
+      throw Error(path + ": cannot read the image header: " + Refused(*opened.io));
     }
     try
     {
@@ -244,7 +252,7 @@ OpenedImage OpenScalarImage(const std::string& path, const char* role)
     }
     catch (const itk::ExceptionObject& again)
     {
-      throw Error(path + ": cannot read the image header: " + ItkMessage(again));
+      throw Error(path + ": cannot read the image header: " + Refused(*opened.io));
     }
   }
   const itk::ImageIOBase& io = *opened.io;
@@ -381,8 +389,7 @@ Pixels<T> ReadPixels(const OpenedImage& opened)
   }
   catch (const itk::ExceptionObject& e)
   {
-    throw Error(opened.path +
-                ": reading the pixels failed (truncated or corrupt file?): " + ItkMessage(e));
+    throw Error(opened.path + ": reading the pixels failed: " + Refused(*opened.io));
   }
 }
 

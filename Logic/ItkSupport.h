@@ -138,8 +138,12 @@ typename itk::Image<T, 3>::Pointer Wrap(const Grid& grid, const T* data)
   return image;
 }
 
-/// ITK's exception text without its trailing line breaks.
+/// ITK's exception text without its trailing line breaks (for the one case that needs it: the
+/// NRRD header repair). Users see Refused(io) instead.
 std::string ItkMessage(const itk::ExceptionObject& e);
+
+/// What the user is told when an ITK reader fails on a file that passed the project's checks.
+std::string Refused(const itk::ImageIOBase& io);
 
 /// Writes an ITK image of any pixel type and dimension in the format the extension names,
 /// compressed where the format can be, turning ITK's exceptions into segrc::Error naming the file.
@@ -157,7 +161,8 @@ void Write(const ImageType* image, const std::string& path)
   }
   catch (const itk::ExceptionObject& e)
   {
-    throw Error(path + ": writing failed: " + ItkMessage(e));
+    throw Error(path + ": writing failed (no permission, a full disk, or an extension ITK "
+                       "cannot write?)");
   }
 }
 

@@ -197,6 +197,16 @@ Camera CameraFromOptions(const cli::CommandLine& args, const Grid& grid)
   return camera;
 }
 
+std::string LowerExtension(const std::string& path)
+{
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext)
+  {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return ext;
+}
+
 std::string NumberedPath(const std::string& path, int frame)
 {
   const std::filesystem::path p(path);
@@ -233,12 +243,22 @@ int main(int argc, char** argv)
                   << kUsage << cli::kStudyUsage;
         return 2;
       }
-      // Outputs go into folders that exist: said before the study is read and rendered.
+      // Outputs go into folders that exist, in formats that can be written: said before the
+      // study is read and rendered.
       for (const char* output : { "output", "values", "depth", "ids" })
       {
         if (!args.Has(output))
         {
           continue;
+        }
+        const std::string ext = LowerExtension(args.Get(output));
+        const bool picture = std::string(output) == "output";
+        if (picture ? ext != ".png"
+                    : (ext != ".nrrd" && ext != ".nhdr" && ext != ".mha" && ext != ".mhd"))
+        {
+          throw cli::UsageError("--" + std::string(output) + " " + args.Get(output) +
+                                ": the file must end in " +
+                                (picture ? ".png" : ".nrrd, .nhdr, .mha or .mhd"));
         }
         const std::filesystem::path folder =
           std::filesystem::absolute(args.Get(output)).parent_path();

@@ -35,7 +35,9 @@ struct WriterMode
   int legacyVersion = 51;
 };
 
-void WriteCenterlines(const std::string& path, const char* radiusName, bool xml,
+void WriteCenterlines(const std::string& path,
+                      const char* radiusName,
+                      bool xml,
                       const WriterMode& mode = {})
 {
   vtkNew<vtkPoints> points;

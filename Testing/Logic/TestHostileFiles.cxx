@@ -573,6 +573,10 @@ TEST(HostileFiles, MessagesAreTheProjectsOwn)
             2);
   EXPECT_HAS(out, "option --margin needs a value");
   EXPECT_EQ(test::Run(kRender + " --phantom " + dir + " --no-such-option", out), 2);
+  // A picture in a format the renderer does not write: said before rendering, in its words.
+  EXPECT_EQ(test::Run(kRender + " --phantom " + dir + " --output " + dir + "/x.jpg", out), 2);
+  EXPECT_HAS(out, "must end in .png");
+  EXPECT_EQ(out.find("wrote"), std::string::npos) << out;
   EXPECT_EQ(
     test::Run(kRender + " --phantom " + dir + " --output " + dir + "/x.png --window 0", out), 2);
 }
