@@ -2,10 +2,11 @@
 # header includes it, so consumers need neither it nor VTK (centrelines are read by the
 # project's own PolyData parsers).
 segrc_add_library(segrc_logic NAME Logic INSTALL
-  SOURCES CenterlineIO.cxx FileChecks.cxx FileChecks.h FrameIO.cxx ImageFileChecks.cxx
-    ImageFileChecks.h ImageIO.cxx InfoReport.cxx ItkSupport.cxx ItkSupport.h LabelDescriptionIO.cxx
-    LegacyPolyDataReader.cxx PolyLines.h SegmentedRayCastLogic.cxx Study.cxx TreFileIO.cxx
-    TubeTreeIO.cxx TubeTreeIOPrivate.h VtpReader.cxx
+  SOURCES BinaryImageHeaders.cxx CenterlineIO.cxx FileChecks.cxx FileChecks.h FrameIO.cxx
+    ImageFileChecks.cxx ImageFileChecks.h ImageHeaderSupport.cxx ImageHeaderSupport.h ImageIO.cxx
+    InfoReport.cxx ItkSupport.cxx ItkSupport.h LabelDescriptionIO.cxx LegacyPolyDataReader.cxx
+    PolyLines.h SegmentedRayCastLogic.cxx Study.cxx TextImageHeaders.cxx TreFileIO.cxx
+    TubeTreeIO.cxx TubeTreeIOPrivate.h VtpReader.cxx XmlElements.cxx XmlElements.h
   HEADERS FrameIO.h ImageIO.h InfoReport.h LabelDescriptionIO.h SegmentedRayCastLogic.h Study.h TubeTreeIO.h)
 # ITK's include directories come through its targets; UseITK.cmake's directory-wide factory
 # registration is not used (ItkSupport.cxx registers the formats it needs explicitly).
