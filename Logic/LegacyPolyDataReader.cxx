@@ -14,15 +14,10 @@ namespace segrc
 
 namespace
 {
-struct LegacyType
-{
-  std::size_t size;
-  char kind; // 'i', 'u', 'f'
-};
 
-bool Lookup(const std::string& name, LegacyType& t)
+bool Lookup(const std::string& name, NumberType& t)
 {
-  static const std::map<std::string, LegacyType> types = {
+  static const std::map<std::string, NumberType> types = {
     { "unsigned_char", { 1, 'u' } }, { "char", { 1, 'i' } },
     { "signed_char", { 1, 'i' } },   { "unsigned_short", { 2, 'u' } },
     { "short", { 2, 'i' } },         { "unsigned_int", { 4, 'u' } },
@@ -210,7 +205,7 @@ private:
                              const std::string& typeName,
                              const std::string& what)
   {
-    LegacyType type{};
+    NumberType type{};
     if (!Lookup(typeName, type))
     {
       throw Error(path_ + ": " + what + " has type \"" + typeName.substr(0, 40) +
@@ -247,38 +242,12 @@ private:
     values.reserve(count);
     for (std::size_t v = 0; v < count; ++v)
     {
-      std::uint64_t u = 0;
-      for (std::size_t k = 0; k < type.size; ++k)
+      const double value =
+        DecodeNumber(reinterpret_cast<const unsigned char*>(text_.data() + at_), type, true);
+      at_ += type.size;
+      if (type.kind == 'f' && !std::isfinite(value))
       {
-        u = (u << 8) | static_cast<unsigned char>(text_[at_++]);
-      }
-      double value = 0;
-      if (type.kind == 'f')
-      {
-        if (type.size == 4)
-        {
-          const auto bits = static_cast<std::uint32_t>(u);
-          float f = 0;
-          std::memcpy(&f, &bits, 4);
-          value = f;
-        }
-        else
-        {
-          std::memcpy(&value, &u, 8);
-        }
-        if (!std::isfinite(value))
-        {
-          throw Error(path_ + ": " + what + " hold a value that is not a finite number");
-        }
-      }
-      else if (type.kind == 'u')
-      {
-        value = static_cast<double>(u);
-      }
-      else
-      {
-        const unsigned shift = static_cast<unsigned>(64 - 8 * type.size);
-        value = static_cast<double>(static_cast<std::int64_t>(u << shift) >> shift);
+        throw Error(path_ + ": " + what + " hold a value that is not a finite number");
       }
       values.push_back(value);
     }

@@ -32,6 +32,18 @@ PolyLines ReadVtpPolyLines(const std::string& path);
 /// CONNECTIVITY) cell layout; point arrays from SCALARS and FIELD sections.
 PolyLines ReadLegacyPolyLines(const std::string& path);
 
+/// The number type of an array: its size in bytes and kind ('i' signed integer, 'u' unsigned,
+/// 'f' floating point).
+struct NumberType
+{
+  std::size_t size;
+  char kind;
+};
+
+/// One value of `type` stored at `p`, big-endian when `bigEndian` (this machine is
+/// little-endian), as a double.
+double DecodeNumber(const unsigned char* p, const NumberType& type, bool bigEndian);
+
 /// Checks that every line's point ids lie inside the point array (both readers call it).
 void CheckLineIds(const PolyLines& poly, const std::string& path);
 

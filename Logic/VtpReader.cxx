@@ -19,15 +19,10 @@ namespace segrc
 
 namespace
 {
-struct TypeInfo
-{
-  std::size_t size;
-  char kind; // 'i' signed, 'u' unsigned, 'f' floating point
-};
 
-bool LookupType(const std::string& name, TypeInfo& info)
+bool LookupType(const std::string& name, NumberType& info)
 {
-  static const std::map<std::string, TypeInfo> types = {
+  static const std::map<std::string, NumberType> types = {
     { "Int8", { 1, 'i' } },    { "UInt8", { 1, 'u' } },  { "Int16", { 2, 'i' } },
     { "UInt16", { 2, 'u' } },  { "Int32", { 4, 'i' } },  { "UInt32", { 4, 'u' } },
     { "Int64", { 8, 'i' } },   { "UInt64", { 8, 'u' } }, { "Float32", { 4, 'f' } },
@@ -41,49 +36,6 @@ bool LookupType(const std::string& name, TypeInfo& info)
   }
   info = it->second;
   return true;
-}
-
-double Value(const unsigned char* p, const TypeInfo& t, bool swap)
-{
-  unsigned char b[8];
-  for (std::size_t k = 0; k < t.size; ++k)
-  {
-    b[k] = swap ? p[t.size - 1 - k] : p[k];
-  }
-  switch (t.kind)
-  {
-    case 'f':
-    {
-      if (t.size == 4)
-      {
-        float f = 0;
-        std::memcpy(&f, b, 4);
-        return f;
-      }
-      double d = 0;
-      std::memcpy(&d, b, 8);
-      return d;
-    }
-    case 'u':
-    {
-      std::uint64_t u = 0;
-      for (std::size_t k = 0; k < t.size; ++k)
-      {
-        u |= static_cast<std::uint64_t>(b[k]) << (8 * k);
-      }
-      return static_cast<double>(u);
-    }
-    default:
-    {
-      std::uint64_t u = 0;
-      for (std::size_t k = 0; k < t.size; ++k)
-      {
-        u |= static_cast<std::uint64_t>(b[k]) << (8 * k);
-      }
-      const unsigned shift = static_cast<unsigned>(64 - 8 * t.size);
-      return static_cast<double>(static_cast<std::int64_t>(u << shift) >> shift);
-    }
-  }
 }
 
 int Base64Digit(char c)
@@ -312,7 +264,7 @@ private:
       }
       const std::string name = Attribute(array, "Name");
       const std::string components = Attribute(array, "NumberOfComponents");
-      TypeInfo type{};
+      NumberType type{};
       if (!LookupType(Attribute(array, "type"), type))
       {
         poly.otherArrays.push_back(name + " (" + Attribute(array, "type").substr(0, 20) + ")");
@@ -347,7 +299,7 @@ private:
   // The array's `count` values as doubles, whatever its format.
   std::vector<double> Decode(const Element& array, const std::string& what, std::size_t count)
   {
-    TypeInfo type{};
+    NumberType type{};
     if (!LookupType(Attribute(array, "type"), type))
     {
       throw Error(path_ + ": " + what + " are of type \"" + Attribute(array, "type").substr(0, 20) +
@@ -416,8 +368,8 @@ private:
     }
     for (std::size_t v = 0; v < count; ++v)
     {
-      values.push_back(
-        Value(reinterpret_cast<const unsigned char*>(bytes.data()) + v * type.size, type, swap_));
+      values.push_back(DecodeNumber(
+        reinterpret_cast<const unsigned char*>(bytes.data()) + v * type.size, type, swap_));
       if (type.kind == 'f' && !std::isfinite(values.back()))
       {
         throw Error(path_ + ": " + what + " hold a value that is not a finite number");
@@ -438,9 +390,9 @@ private:
 
   std::uint64_t Word(const std::string& bytes, std::size_t index) const
   {
-    const TypeInfo t{ word_, 'u' };
+    const NumberType t{ word_, 'u' };
     return static_cast<std::uint64_t>(
-      Value(reinterpret_cast<const unsigned char*>(bytes.data()) + index * word_, t, swap_));
+      DecodeNumber(reinterpret_cast<const unsigned char*>(bytes.data()) + index * word_, t, swap_));
   }
 
   // The number of header words: one (the byte count), or 3 + the block count when compressed.
@@ -600,6 +552,35 @@ private:
   int root_ = -1;
 };
 } // namespace
+
+double DecodeNumber(const unsigned char* p, const NumberType& type, bool bigEndian)
+{
+  std::uint64_t u = 0;
+  for (std::size_t k = 0; k < type.size; ++k)
+  {
+    const std::size_t at = bigEndian ? k : type.size - 1 - k; // most significant byte first
+    u = (u << 8) | p[at];
+  }
+  if (type.kind == 'f')
+  {
+    if (type.size == 4)
+    {
+      const auto bits = static_cast<std::uint32_t>(u);
+      float f = 0;
+      std::memcpy(&f, &bits, 4);
+      return f;
+    }
+    double d = 0;
+    std::memcpy(&d, &u, 8);
+    return d;
+  }
+  if (type.kind == 'u')
+  {
+    return static_cast<double>(u);
+  }
+  const auto shift = static_cast<unsigned>(64 - 8 * type.size);
+  return static_cast<double>(static_cast<std::int64_t>(u << shift) >> shift);
+}
 
 PolyLines ReadVtpPolyLines(const std::string& path)
 {

@@ -91,15 +91,7 @@ int main(int argc, char** argv)
         return failures ? 1 : 0;
       }
 
-      const std::vector<int> size = cli::ParseSize(args.Get("size", "900x700"), "size");
-      using L = CameraLimits;
-      if (size.size() != 2 || size[0] > L::kMaxSide || size[1] > L::kMaxSide ||
-          static_cast<long>(size[0]) * size[1] > L::kMaxPixels)
-      {
-        throw cli::UsageError("--size needs a width and a height, like 900x700, each at most " +
-                              std::to_string(L::kMaxSide) + " and together at most " +
-                              std::to_string(L::kMaxPixels) + " pixels");
-      }
+      const auto [width, height] = cli::ParseViewportSize(args.Get("size", "900x700"), "size");
       const bool screenshot = args.Has("screenshot");
       if (screenshot)
       {
@@ -121,7 +113,7 @@ int main(int argc, char** argv)
       vtkNew<vtkRenderer> renderer;
       renderer->SetBackground(0.05, 0.05, 0.08);
       vtkNew<vtkRenderWindow> window;
-      window->SetSize(size[0], size[1]);
+      window->SetSize(width, height);
       window->SetWindowName("SegmentedRayCast viewer");
       window->AddRenderer(renderer);
       window->SetMultiSamples(0);

@@ -6,6 +6,7 @@
 #include <new>
 #include <sstream>
 
+#include "Camera.h"
 #include "Error.h"
 
 namespace segrc::cli
@@ -97,6 +98,20 @@ std::vector<int> ParseSize(const std::string& text, const std::string& option)
     size.push_back(static_cast<int>(value));
   }
   return size;
+}
+
+std::pair<int, int> ParseViewportSize(const std::string& text, const std::string& option)
+{
+  const std::vector<int> size = ParseSize(text, option);
+  using L = CameraLimits;
+  if (size.size() != 2 || size[0] > L::kMaxSide || size[1] > L::kMaxSide ||
+      static_cast<long>(size[0]) * size[1] > L::kMaxPixels)
+  {
+    throw UsageError("--" + option + " needs a width and a height, like 512x512, each at most " +
+                     std::to_string(L::kMaxSide) + " and together at most " +
+                     std::to_string(L::kMaxPixels) + " pixels (4096x4096: about 740 MB)");
+  }
+  return { size[0], size[1] };
 }
 
 int RunProgram(const char* name, const std::function<int()>& body)

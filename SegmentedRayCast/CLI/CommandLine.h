@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "Error.h"
@@ -47,5 +48,9 @@ private:
 
 /// Parses "256x256x100" (or "256,256,100") into three positive sizes.
 std::vector<int> ParseSize(const std::string& text, const std::string& option);
+
+/// Parses a viewport or window size "WxH" within the limits every camera has (CameraLimits);
+/// throws a UsageError naming the option and the limits otherwise.
+std::pair<int, int> ParseViewportSize(const std::string& text, const std::string& option);
 
 } // namespace segrc::cli

@@ -141,15 +141,7 @@ void Hide(Scene& scene, const cli::CommandLine& args)
 
 Camera CameraFromOptions(const cli::CommandLine& args, const Grid& grid)
 {
-  const std::vector<int> size = cli::ParseSize(args.Get("size", "512x512"), "size");
-  using L = CameraLimits;
-  if (size.size() != 2 || size[0] > L::kMaxSide || size[1] > L::kMaxSide ||
-      static_cast<long>(size[0]) * size[1] > L::kMaxPixels)
-  {
-    throw cli::UsageError("--size needs a width and a height, like 512x512, each at most " +
-                          std::to_string(L::kMaxSide) + " and together at most " +
-                          std::to_string(L::kMaxPixels) + " pixels (4096x4096: about 740 MB)");
-  }
+  const auto [width, height] = cli::ParseViewportSize(args.Get("size", "512x512"), "size");
   const std::string viewName = args.Get("view", "anterior");
   const std::optional<StandardView> view = ParseStandardView(viewName);
   if (!view)
@@ -157,7 +149,7 @@ Camera CameraFromOptions(const cli::CommandLine& args, const Grid& grid)
     throw cli::UsageError("--view: unknown view \"" + viewName +
                           "\" (anterior, posterior, left, right, superior, inferior)");
   }
-  Camera camera = MakeStandardView(grid, *view, size[0], size[1]);
+  Camera camera = MakeStandardView(grid, *view, width, height);
   if (args.Has("position") || args.Has("focal"))
   {
     if (!args.Has("position") || !args.Has("focal"))
