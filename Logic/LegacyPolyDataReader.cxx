@@ -219,7 +219,7 @@ private:
         throw Error(path_ + ": " + what + " should hold " + std::to_string(count) +
                     " values, more than the rest of the file can");
       }
-      values.reserve(count);
+      values.reserve(std::min(count, (text_.size() - at_) / 2 + 1)); // 2 bytes a value at least
       for (std::size_t v = 0; v < count; ++v)
       {
         const std::string w = Word();

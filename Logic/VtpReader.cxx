@@ -107,7 +107,7 @@ public:
       appendedBase64_ = tag.find("base64") != std::string::npos;
       appendedStart_ = underscore + 1;
     }
-    const Element* root = Child(-1, "VTKFile");
+    const XmlElement* root = Child(-1, "VTKFile");
     if (!root || Attribute(*root, "type") != "PolyData")
     {
       throw Error(path_ + ": not a VTK XML PolyData file (<VTKFile type=\"PolyData\">)");
@@ -132,7 +132,7 @@ public:
   PolyLines Read()
   {
     PolyLines poly;
-    const Element* data = Child(root_, "PolyData");
+    const XmlElement* data = Child(root_, "PolyData");
     if (!data)
     {
       throw Error(path_ + ": the file has no <PolyData> element");
@@ -151,14 +151,14 @@ public:
   }
 
 private:
-  int Index(const Element* e) const { return static_cast<int>(e - elements_.data()); }
+  int Index(const XmlElement* e) const { return static_cast<int>(e - elements_.data()); }
 
-  const Element* Child(int parent,
-                       const std::string& name,
-                       const std::string& attributeName = "",
-                       const std::string& attributeValue = "") const
+  const XmlElement* Child(int parent,
+                          const std::string& name,
+                          const std::string& attributeName = "",
+                          const std::string& attributeValue = "") const
   {
-    for (const Element& e : elements_)
+    for (const XmlElement& e : elements_)
     {
       if (e.parent == parent && e.name == name &&
           (attributeName.empty() || Attribute(e, attributeName) == attributeValue))
@@ -169,13 +169,13 @@ private:
     return nullptr;
   }
 
-  static std::string Attribute(const Element& e, const std::string& key)
+  static std::string Attribute(const XmlElement& e, const std::string& key)
   {
     const auto it = e.attributes.find(key);
     return it == e.attributes.end() ? "" : it->second;
   }
 
-  std::int64_t Count(const Element& e, const std::string& key) const
+  std::int64_t Count(const XmlElement& e, const std::string& key) const
   {
     const std::string value = Attribute(e, key);
     return value.empty()
@@ -186,14 +186,14 @@ private:
 
   void ReadPiece(int piece, PolyLines& poly, bool first)
   {
-    const Element& e = elements_[static_cast<std::size_t>(piece)];
+    const XmlElement& e = elements_[static_cast<std::size_t>(piece)];
     const auto points = static_cast<std::size_t>(Count(e, "NumberOfPoints"));
     const auto lines = static_cast<std::size_t>(Count(e, "NumberOfLines"));
     const auto base = static_cast<std::int64_t>(poly.points.size());
     if (points > 0)
     {
-      const Element* holder = Child(piece, "Points");
-      const Element* array = holder ? Child(Index(holder), "DataArray") : nullptr;
+      const XmlElement* holder = Child(piece, "Points");
+      const XmlElement* array = holder ? Child(Index(holder), "DataArray") : nullptr;
       if (!array)
       {
         throw Error(path_ + ": a piece with " + std::to_string(points) + " points has no <Points>");
@@ -206,10 +206,10 @@ private:
     }
     if (lines > 0)
     {
-      const Element* holder = Child(piece, "Lines");
-      const Element* offsets =
+      const XmlElement* holder = Child(piece, "Lines");
+      const XmlElement* offsets =
         holder ? Child(Index(holder), "DataArray", "Name", "offsets") : nullptr;
-      const Element* connectivity =
+      const XmlElement* connectivity =
         holder ? Child(Index(holder), "DataArray", "Name", "connectivity") : nullptr;
       if (!offsets || !connectivity)
       {
@@ -253,11 +253,11 @@ private:
 
   void ReadPointData(int piece, std::size_t points, PolyLines& poly, bool first)
   {
-    const Element* holder = Child(piece, "PointData");
+    const XmlElement* holder = Child(piece, "PointData");
     std::map<std::string, std::vector<double>> found;
     for (std::size_t a = 0; holder && a < elements_.size(); ++a)
     {
-      const Element& array = elements_[a];
+      const XmlElement& array = elements_[a];
       if (array.parent != Index(holder) || array.name != "DataArray")
       {
         continue;
@@ -297,7 +297,7 @@ private:
   }
 
   // The array's `count` values as doubles, whatever its format.
-  std::vector<double> Decode(const Element& array, const std::string& what, std::size_t count)
+  std::vector<double> Decode(const XmlElement& array, const std::string& what, std::size_t count)
   {
     NumberType type{};
     if (!LookupType(Attribute(array, "type"), type))
@@ -307,8 +307,7 @@ private:
     }
     files::CheckPayloadSize(path_, what, files::Multiply(path_, what, count, type.size));
     const std::string format = Attribute(array, "format");
-    std::vector<double> values;
-    values.reserve(count);
+    std::vector<double> values; // reserved once the file is known to hold the values
     if (format == "ascii" || format.empty())
     {
       const std::vector<std::string> words = files::Words(
@@ -318,6 +317,7 @@ private:
         throw Error(path_ + ": " + what + " hold " + std::to_string(words.size()) + " values; " +
                     std::to_string(count) + " are needed");
       }
+      values.reserve(count);
       for (const std::string& w : words)
       {
         values.push_back(files::Number(path_, what, w));
@@ -359,13 +359,14 @@ private:
       throw Error(path_ + ": " + what + " have format \"" + format.substr(0, 20) +
                   "\" (ascii, binary or appended expected)");
     }
-    const std::string bytes = compressed_ ? Inflate(block, what) : block.data;
     const std::uint64_t needed = static_cast<std::uint64_t>(count) * type.size;
+    const std::string bytes = compressed_ ? Inflate(block, what, needed) : block.data;
     if (bytes.size() != needed)
     {
       throw Error(path_ + ": " + what + " hold " + std::to_string(bytes.size()) + " bytes; " +
                   std::to_string(needed) + " are needed (" + std::to_string(count) + " values)");
     }
+    values.reserve(count);
     for (std::size_t v = 0; v < count; ++v)
     {
       values.push_back(DecodeNumber(
@@ -502,21 +503,27 @@ private:
     return sum;
   }
 
-  std::string Inflate(const Block& block, const std::string& what) const
+  // Decompresses the block table's blocks; the sizes it claims must add up to `needed` (what
+  // the array's declared count takes) before anything is allocated.
+  std::string Inflate(const Block& block, const std::string& what, std::uint64_t needed) const
   {
     const std::uint64_t blocks = block.header[0];
     const std::uint64_t blockSize = block.header[1];
     const std::uint64_t lastSize = block.header[2] == 0 ? blockSize : block.header[2];
     if (blocks == 0)
     {
-      return "";
+      return ""; // an empty array: the size check after this says whether that is right
     }
     if (blockSize == 0 || lastSize > blockSize)
     {
       throw Error(path_ + ": " + what + " have a damaged compression header");
     }
     const std::uint64_t total = files::Multiply(path_, what, blocks - 1, blockSize) + lastSize;
-    files::CheckPayloadSize(path_, what, total);
+    if (total != needed)
+    {
+      throw Error(path_ + ": " + what + " decompress to " + std::to_string(total) + " bytes; " +
+                  std::to_string(needed) + " are needed");
+    }
     std::string out(static_cast<std::size_t>(total), '\0');
     std::size_t in = 0;
     std::size_t at = 0;
@@ -543,7 +550,7 @@ private:
   std::string path_;
   std::string text_;
   std::size_t xmlEnd_ = 0;
-  std::vector<Element> elements_;
+  std::vector<XmlElement> elements_;
   std::size_t appendedStart_ = 0;
   bool appendedBase64_ = false;
   bool swap_ = false;

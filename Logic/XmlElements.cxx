@@ -13,9 +13,9 @@ constexpr std::size_t kMaxElements = 100000;
 
 } // namespace
 
-std::vector<Element> ScanXml(const std::string& path, const std::string& text, std::size_t end)
+std::vector<XmlElement> ScanXml(const std::string& path, const std::string& text, std::size_t end)
 {
-  std::vector<Element> elements;
+  std::vector<XmlElement> elements;
   std::vector<int> open;
   std::size_t at = 0;
   auto fail = [&](const std::string& what)
@@ -46,7 +46,7 @@ std::vector<Element> ScanXml(const std::string& path, const std::string& text, s
         fail("</" + name.substr(0, 40) + "> closes <" +
              elements[static_cast<std::size_t>(open.back())].name + ">");
       }
-      Element& closed = elements[static_cast<std::size_t>(open.back())];
+      XmlElement& closed = elements[static_cast<std::size_t>(open.back())];
       closed.contentEnd = closed.contentEnd == std::string::npos ? at : closed.contentEnd;
       open.pop_back();
       at = close + 1;
@@ -56,12 +56,12 @@ std::vector<Element> ScanXml(const std::string& path, const std::string& text, s
     {
       fail("more than " + std::to_string(kMaxElements) + " elements");
     }
-    Element e;
+    XmlElement e;
     e.parent = open.empty() ? -1 : open.back();
     if (e.parent >= 0)
     {
       // Text after a child (VTK's <InformationKey> inside a DataArray) is not the array's.
-      Element& parent = elements[static_cast<std::size_t>(e.parent)];
+      XmlElement& parent = elements[static_cast<std::size_t>(e.parent)];
       parent.contentEnd = parent.contentEnd == std::string::npos ? at : parent.contentEnd;
     }
     std::size_t i = at + 1;

@@ -10,7 +10,7 @@
 namespace segrc
 {
 
-struct Element
+struct XmlElement
 {
   std::string name;
   std::map<std::string, std::string> attributes;
@@ -21,6 +21,6 @@ struct Element
 
 /// The elements of text[0, end). With `end` before the end of the text (where VTK's appended
 /// data starts), the outermost element may stay open. Throws segrc::Error naming `path`.
-std::vector<Element> ScanXml(const std::string& path, const std::string& text, std::size_t end);
+std::vector<XmlElement> ScanXml(const std::string& path, const std::string& text, std::size_t end);
 
 } // namespace segrc

@@ -595,3 +595,54 @@ TEST(HostileFiles, WritingManyPicturesRegistersNoFactoriesEachTime)
   }
   EXPECT_EQ(itk::ObjectFactoryBase::GetRegisteredFactories().size(), factories);
 }
+
+namespace
+{
+std::string Base64Of(const std::string& bytes)
+{
+  static const char* const digits =
+    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3)
+  {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t group = 0;
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      group = (group << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+    }
+    for (std::size_t k = 0; k < 4; ++k)
+    {
+      out += k <= n ? digits[(group >> (18 - 6 * k)) & 63] : '=';
+    }
+  }
+  return out;
+}
+} // namespace
+
+// PolyData whose counts claim more than the file holds: an error before anything that size is
+// allocated (the fuzz build's malloc limit would catch a large reservation).
+TEST(HostileFiles, PolyDataCountsThatLie)
+{
+  const std::string dir = test::ScratchDir("hostile-polydata-counts");
+  std::string many = Vtp("Float32", "0 1 2 3");
+  many.replace(many.find("NumberOfPoints=\"4\""), 18, "NumberOfPoints=\"200000000\"");
+  const std::string message = TubeError(WriteBytes(dir + "/many.vtp", many));
+  EXPECT_HAS(message, "600000000 are needed");
+  // A zlib block table that claims 2 GiB for four points.
+  std::string table;
+  for (const std::uint32_t word : { 1u, 0x7fffffffu, 0x7fffffffu, 8u })
+  {
+    table.append(reinterpret_cast<const char*>(&word), 4);
+  }
+  std::string compressed = Vtp("Float32", "0 1 2 3");
+  compressed.replace(compressed.find("byte_order=\"LittleEndian\""),
+                     25,
+                     "byte_order=\"LittleEndian\" compressor=\"vtkZLibDataCompressor\"");
+  const std::string points = "format=\"ascii\">0 0 0 0 0 5 0 0 10 0 0 15<";
+  compressed.replace(compressed.find(points),
+                     points.size(),
+                     "format=\"binary\">" + Base64Of(table) + Base64Of(std::string(8, 'x')) + "<");
+  EXPECT_HAS(TubeError(WriteBytes(dir + "/table.vtp", compressed)),
+             "decompress to 2147483647 bytes");
+}
