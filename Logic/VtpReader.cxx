@@ -389,12 +389,18 @@ private:
     return n;
   }
 
+  // A header word, decoded as an integer (all 64 bits of a UInt64 header can be set).
   std::uint64_t Word(const std::string& bytes, std::size_t index) const
   {
-    const NumberType t{ word_, 'u' };
-    return static_cast<std::uint64_t>(
-      DecodeNumber(reinterpret_cast<const unsigned char*>(bytes.data()) + index * word_, t, swap_));
+    const auto* p = reinterpret_cast<const unsigned char*>(bytes.data()) + index * word_;
+    std::uint64_t u = 0;
+    for (std::size_t k = 0; k < word_; ++k)
+    {
+      u = (u << 8) | p[swap_ ? k : word_ - 1 - k];
+    }
+    return u;
   }
+
 
   // The number of header words: one (the byte count), or 3 + the block count when compressed.
   std::size_t HeaderWords(const std::string& firstWord, const std::string& what) const
