@@ -401,7 +401,6 @@ private:
     return u;
   }
 
-
   // The number of header words: one (the byte count), or 3 + the block count when compressed.
   std::size_t HeaderWords(const std::string& firstWord, const std::string& what) const
   {

@@ -491,7 +491,9 @@ TEST(Renderer, ExtremeButAllowedGeometryStaysInRange)
   Scene scene(Volume::FromVector(g, values));
   Tube t;
   t.id = 1;
-  t.points = { { { 9e5, -9e5, 1.0 }, 2.0 }, { { 0.0, 0.0, 0.0 }, 1e5 }, { { 0.0, 0.0, 1.0 }, 1.0 } };
+  t.points = { { { 9e5, -9e5, 1.0 }, 2.0 },
+               { { 0.0, 0.0, 0.0 }, 1e5 },
+               { { 0.0, 0.0, 1.0 }, 1.0 } };
   scene.SetTubes(VesselTree::Build({ t }, "far"));
   for (const bool parallel : { false, true })
   {

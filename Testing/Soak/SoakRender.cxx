@@ -63,13 +63,15 @@ void ChangeState(SegmentedRayCastLogic& logic, std::mt19937& rng)
   const double action = unit(rng);
   if (action < 0.3 && !scene.Objects().empty())
   {
-    const auto o = static_cast<std::size_t>(unit(rng) * static_cast<double>(scene.Objects().size()));
+    const auto o =
+      static_cast<std::size_t>(unit(rng) * static_cast<double>(scene.Objects().size()));
     logic.SetObjectVisible(std::min(o, scene.Objects().size() - 1), unit(rng) < 0.5);
   }
   else if (action < 0.5 && !scene.Tubes().Tubes().empty())
   {
     const auto& tubes = scene.Tubes().Tubes();
-    const auto t = std::min(tubes.size() - 1, static_cast<std::size_t>(unit(rng) * static_cast<double>(tubes.size())));
+    const auto t = std::min(
+      tubes.size() - 1, static_cast<std::size_t>(unit(rng) * static_cast<double>(tubes.size())));
     logic.SetSubtreeVisible(tubes[t].id, unit(rng) < 0.5);
   }
   else if (action < 0.55)
@@ -90,7 +92,8 @@ Camera RandomCamera(const Grid& grid, int width, int height, std::mt19937& rng)
   const double size = glm::length(glm::dvec3(grid.dims) * grid.spacing);
   const double z = 2.0 * unit(rng) - 1.0;
   const double phi = 6.283185307179586 * unit(rng);
-  const glm::dvec3 direction(std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z);
+  const glm::dvec3 direction(
+    std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z);
   Camera camera;
   camera.width = width;
   camera.height = height;
@@ -121,8 +124,15 @@ bool Report(const char* name, const Result& r, int frames)
   const bool ok = growthMiB < 2.0 && ratio <= 1.2;
   std::printf("soak %s: %d frames, resident %.1f MiB after warm-up, %.1f MiB at the end (growth "
               "%.2f MiB), median frame %.2f ms first tenth, %.2f ms last tenth (ratio %.2f): %s\n",
-              name, frames, r.residentAfterWarmUp / 1048576.0, r.residentAtEnd / 1048576.0,
-              growthMiB, r.firstTenthMs, r.lastTenthMs, ratio, ok ? "ok" : "FAILED");
+              name,
+              frames,
+              r.residentAfterWarmUp / 1048576.0,
+              r.residentAtEnd / 1048576.0,
+              growthMiB,
+              r.firstTenthMs,
+              r.lastTenthMs,
+              ratio,
+              ok ? "ok" : "FAILED");
   return ok;
 }
 
@@ -187,14 +197,15 @@ int Main(int argc, char** argv)
     std::mt19937 rng(seed);
     FrameRenderer renderer;
     std::size_t marked = 0;
-    const Result r = Run(frames,
-                         [&]
-                         {
-                           ChangeState(logic, rng);
-                           const Frame& frame = renderer.Render(
-                             logic.GetScene(), logic.Settings(RandomCamera(grid, width, height, rng)));
-                           marked += frame.stats.markedPixels;
-                         });
+    const Result r =
+      Run(frames,
+          [&]
+          {
+            ChangeState(logic, rng);
+            const Frame& frame = renderer.Render(
+              logic.GetScene(), logic.Settings(RandomCamera(grid, width, height, rng)));
+            marked += frame.stats.markedPixels;
+          });
     ok = Report("core", r, frames) && ok;
     std::printf("soak core: %zu pixels cast in all\n", marked);
   }
