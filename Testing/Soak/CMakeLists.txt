@@ -9,5 +9,6 @@ find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)
   add_test(NAME soak COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:segrc_soak>
     --frames 1000 --size 192x192 --phantom 128x128x50)
-  set_tests_properties(soak PROPERTIES RESOURCE_LOCK xvfb LABELS "OpenGL;Soak" TIMEOUT 600)
+  # Alone: its frame times are compared, so no other test may load the machine meanwhile.
+  set_tests_properties(soak PROPERTIES RESOURCE_LOCK xvfb LABELS "OpenGL;Soak" TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
