@@ -161,37 +161,6 @@ std::uint64_t InflatedSize(const std::string& path,
   return total;
 }
 
-std::string GunzipSmall(const std::string& path, std::uint64_t limit)
-{
-  gzFile in = gzopen(path.c_str(), "rb");
-  if (!in)
-  {
-    throw Error(path + ": the file cannot be opened for reading");
-  }
-  std::string out;
-  char buffer[1 << 16];
-  int got = 0;
-  while ((got = gzread(in, buffer, sizeof(buffer))) > 0)
-  {
-    out.append(buffer, static_cast<std::size_t>(got));
-    if (out.size() > limit)
-    {
-      gzclose(in);
-      throw Error(path + ": the file decompresses to more than " + std::to_string(limit) +
-                  " bytes, more than expected of this kind of file");
-    }
-  }
-  int code = Z_OK;
-  const char* message = got < 0 ? gzerror(in, &code) : nullptr;
-  gzclose(in);
-  if (got < 0)
-  {
-    throw Error(path + ": the compressed file is corrupt (zlib: " +
-                std::string(message ? message : "error") + ")");
-  }
-  return out;
-}
-
 void CheckComplete(const std::string& path,
                    const std::string& what,
                    std::uint64_t needed,
@@ -215,6 +184,12 @@ std::uint64_t Multiply(const std::string& path,
     throw Error(path + ": " + what + " is too large (it overflows 64 bits)");
   }
   return a * b;
+}
+
+std::string Trim(const std::string& s)
+{
+  const auto a = s.find_first_not_of(" \t\r");
+  return a == std::string::npos ? "" : s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
 }
 
 std::vector<std::string> Words(std::string_view text)

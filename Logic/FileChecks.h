@@ -41,9 +41,6 @@ std::uint64_t InflatedSize(const std::string& path,
                            Wrapper wrapper,
                            std::uint64_t enough);
 
-/// Decompresses a whole gzip file into memory, up to `limit` bytes (an error beyond).
-std::string GunzipSmall(const std::string& path, std::uint64_t limit);
-
 /// Throws "the file ends before its pixel data does" unless `available` >= `needed`.
 void CheckComplete(const std::string& path,
                    const std::string& what,
@@ -55,6 +52,9 @@ std::uint64_t Multiply(const std::string& path,
                        const std::string& what,
                        std::uint64_t a,
                        std::uint64_t b);
+
+/// `s` without leading and trailing blanks, tabs and carriage returns.
+std::string Trim(const std::string& s);
 
 /// A header's text field split into words.
 std::vector<std::string> Words(std::string_view text);

@@ -111,17 +111,6 @@ TextHeader ReadTextHeader(const std::string& path,
   return header;
 }
 
-std::string Trim(const std::string& s)
-{
-  const auto a = s.find_first_not_of(" \t");
-  if (a == std::string::npos)
-  {
-    return "";
-  }
-  const auto b = s.find_last_not_of(" \t");
-  return s.substr(a, b - a + 1);
-}
-
 // Counts whitespace-separated numbers in a text payload (encoding ascii/text).
 std::uint64_t CountTextValues(const std::string& path, std::uint64_t offset, std::uint64_t enough)
 {

@@ -46,8 +46,6 @@ TextHeader ReadTextHeader(const std::string& path,
 /// Throws when the header ran into binary bytes.
 void CheckNoBinary(const std::string& path, const TextHeader& header);
 
-std::string Trim(const std::string& s);
-
 /// Counts whitespace- or comma-separated values from `offset`, stopping at `enough`.
 std::uint64_t CountTextValues(const std::string& path, std::uint64_t offset, std::uint64_t enough);
 

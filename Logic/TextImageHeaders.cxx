@@ -16,6 +16,7 @@ namespace
 {
 using files::Integer;
 using files::Number;
+using files::Trim;
 using files::Words;
 // MetaImage (.mha/.mhd): "Key = Value" lines ending with ElementDataFile.
 std::uint64_t MetaTypeSize(const std::string& path, const std::string& type)

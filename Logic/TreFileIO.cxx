@@ -30,6 +30,7 @@ namespace
 {
 using files::Integer;
 using files::Number;
+using files::Trim;
 using files::Words;
 
 constexpr std::int64_t kMaxId = std::numeric_limits<std::int32_t>::max() - 1;
@@ -111,11 +112,6 @@ private:
   static bool Blank(const std::string& s)
   {
     return s.find_first_not_of(" \t\r") == std::string::npos;
-  }
-  static std::string Trim(const std::string& s)
-  {
-    const auto a = s.find_first_not_of(" \t\r");
-    return a == std::string::npos ? "" : s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
   }
 
   bool NextLine(std::string& line)

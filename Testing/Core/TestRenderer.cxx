@@ -169,7 +169,8 @@ TEST(Renderer, HiddenObjectsAndSubtreesCastNoRay)
             again.object.end());
 }
 
-TEST(Renderer, OneSphereHasTheKnownDiscAndDepth)
+// A 9x9x9 volume of the constant 10 around the origin, with one tube (id 1) of `points`.
+static Scene ConstantSceneWithTube(std::vector<TubePoint> points)
 {
   Grid g;
   g.dims = { 9, 9, 9 };
@@ -178,8 +179,14 @@ TEST(Renderer, OneSphereHasTheKnownDiscAndDepth)
   Scene scene(Volume::FromVector(g, values));
   Tube t;
   t.id = 1;
-  t.points = { { { 0.5, -0.25, 1.0 }, 3.0 } };
-  scene.SetTubes(VesselTree::Build({ t }, "one"));
+  t.points = std::move(points);
+  scene.SetTubes(VesselTree::Build({ t }, "tube"));
+  return scene;
+}
+
+TEST(Renderer, OneSphereHasTheKnownDiscAndDepth)
+{
+  const Scene scene = ConstantSceneWithTube({ { { 0.5, -0.25, 1.0 }, 3.0 } });
   RenderSettings s;
   s.camera.parallel = true;
   s.camera.parallelScale = 8.0;
@@ -484,17 +491,8 @@ TEST(Renderer, TransferFunctionPresets)
 // to the viewport, not overflow (the sanitizer pass runs this), and draw nothing wrong.
 TEST(Renderer, ExtremeButAllowedGeometryStaysInRange)
 {
-  Grid g;
-  g.dims = { 9, 9, 9 };
-  g.origin = { -4, -4, -4 };
-  auto values = std::make_shared<std::vector<std::uint8_t>>(g.VoxelCount(), 10);
-  Scene scene(Volume::FromVector(g, values));
-  Tube t;
-  t.id = 1;
-  t.points = { { { 9e5, -9e5, 1.0 }, 2.0 },
-               { { 0.0, 0.0, 0.0 }, 1e5 },
-               { { 0.0, 0.0, 1.0 }, 1.0 } };
-  scene.SetTubes(VesselTree::Build({ t }, "far"));
+  const Scene scene = ConstantSceneWithTube(
+    { { { 9e5, -9e5, 1.0 }, 2.0 }, { { 0.0, 0.0, 0.0 }, 1e5 }, { { 0.0, 0.0, 1.0 }, 1.0 } });
   for (const bool parallel : { false, true })
   {
     RenderSettings s;
