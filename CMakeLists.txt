@@ -14,6 +14,7 @@ endif()
 
 option(SEGRC_WITH_ITK "Build the ITK file I/O (Logic) and the programs that use it" ON)
 option(SEGRC_WITH_VTK "Read VTK PolyData centrelines (and, later, render through VTK)" ON)
+option(SEGRC_WITH_PYTHON "Wrap the VTK classes for Python (VTK's vtkWrapPython; needs python3-vtk9)" ON)
 option(SEGRC_BUILD_TESTING "Build the GoogleTest suite" ON)
 option(SEGRC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # OFF; ON (AddressSanitizer + UndefinedBehaviorSanitizer); thread (ThreadSanitizer); fuzzer
@@ -62,7 +63,12 @@ if(SEGRC_WITH_VTK)
   # need must live in the same directory scope.
   find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonSystem IOXML IOLegacy IOImage
     FiltersSources FiltersCore ImagingCore RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
-    RenderingImage RenderingAnnotation RenderingFreeType InteractionStyle InteractionWidgets)
+    RenderingImage RenderingAnnotation RenderingFreeType InteractionStyle InteractionWidgets
+    OPTIONAL_COMPONENTS WrappingPythonCore)
+  if(SEGRC_WITH_PYTHON AND NOT TARGET VTK::WrappingPythonCore)
+    message(FATAL_ERROR "SEGRC_WITH_PYTHON needs VTK's Python wrapping (Debian: python3-vtk9 "
+      "and python3-dev); or configure with -DSEGRC_WITH_PYTHON=OFF")
+  endif()
 endif()
 if(SEGRC_WITH_ITK)
   find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIOMeta ITKIONRRD ITKIONIFTI
@@ -82,6 +88,7 @@ if(SEGRC_WITH_VTK)
   add_subdirectory(Widgets)
 endif()
 if(SEGRC_WITH_VTK AND SEGRC_WITH_ITK)
+  add_subdirectory(SegmentedRayCast/VTK)
   add_subdirectory(SegmentedRayCast/Module)
   add_subdirectory(SegmentedRayCast/App)
 endif()
@@ -105,3 +112,9 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/SegmentedRayCastConfigVer
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/SegmentedRayCastConfig.cmake
   ${PROJECT_BINARY_DIR}/SegmentedRayCastConfigVersion.cmake DESTINATION ${SEGRC_CMAKE_DIR})
+
+# The README's dependency graph is the build's (see cmake/CheckDependencyGraph.cmake).
+include(cmake/CheckDependencyGraph.cmake)
+segrc_check_dependency_graph(${PROJECT_SOURCE_DIR}/README.md segrc_core segrc_logic segrc_rendering
+  segrc_widgets SegmentedRayCast::VTK SegmentedRayCastVTKPython segrc_cli_support segrc_module
+  segrc_plugin_api segrc_host segrc_viewer segrc_render segrc_info segrc_phantom)

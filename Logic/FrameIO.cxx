@@ -1,5 +1,7 @@
 #include "FrameIO.h"
 
+#include <algorithm>
+
 #include <functional>
 #include <mutex>
 
@@ -90,7 +92,8 @@ void WriteFrameBuffer(const Frame& frame, const std::string& buffer, const std::
   }
   else if (buffer == "depth")
   {
-    Write2D<float>(path, frame.width, frame.height, [&](std::size_t p) { return frame.depth[p]; });
+    Write2D<float>(
+      path, frame.width, frame.height, [&](std::size_t p) { return frame.viewDepth[p]; });
   }
   else if (buffer == "id")
   {
@@ -100,6 +103,22 @@ void WriteFrameBuffer(const Frame& frame, const std::string& buffer, const std::
   else
   {
     throw Error("unknown frame buffer \"" + buffer + "\" (value, depth or id)");
+  }
+}
+
+void StraightenAlpha(std::vector<std::uint8_t>& rgba)
+{
+  for (std::size_t a = 3; a < rgba.size(); a += 4)
+  {
+    const unsigned alpha = rgba[a];
+    if (alpha == 0)
+    {
+      continue;
+    }
+    for (std::size_t k = a - 3; k < a; ++k)
+    {
+      rgba[k] = static_cast<std::uint8_t>(std::min(255u, (rgba[k] * 255u + alpha / 2) / alpha));
+    }
   }
 }
 

@@ -16,6 +16,9 @@ namespace segrc
 {
 
 /// Writes 8-bit grey (1 channel) or RGBA (4 channels) pixels, bottom row first, as a PNG.
+/// Turns premultiplied RGBA (what the renderer makes and the mapper lays over a window) into
+/// the straight alpha PNG files hold, in place: the one conversion, at the file boundary.
+SEGRC_LOGIC_EXPORT void StraightenAlpha(std::vector<std::uint8_t>& rgba);
 SEGRC_LOGIC_EXPORT void WritePng(const std::vector<std::uint8_t>& pixels,
                                  int width,
                                  int height,

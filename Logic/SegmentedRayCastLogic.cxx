@@ -1,5 +1,8 @@
 #include "SegmentedRayCastLogic.h"
 
+#include <climits>
+#include <cstdint>
+#include <cstdlib>
 #include <iomanip>
 #include <sstream>
 
@@ -15,13 +18,27 @@ SegmentedRayCastLogic::~SegmentedRayCastLogic() = default;
 void SegmentedRayCastLogic::AdoptStudy(std::unique_ptr<Study> study)
 {
   auto scene = std::make_unique<Scene>(MakeScene(*study));
+  DisplayState display = display_;
+  const Volume::Range range = scene->ImageRange();
+  display.window = std::max(DisplayLimits::kMinWindow, static_cast<double>(range.max - range.min));
+  display.level = 0.5 * (range.min + range.max);
+  display.objects.clear();
+  if (display.sampleStepMm > 0.0)
+  {
+    try
+    {
+      display.Validate(&study->image.GetGrid());
+    }
+    catch (const Error&)
+    {
+      display.sampleStepMm = 0.0; // too fine for the new image: back to automatic
+    }
+  }
   study_ = std::move(study);
   scene_ = std::move(scene);
-  const Volume::Range range = scene_->ImageRange();
-  window_ = std::max(1e-6, static_cast<double>(range.max - range.min));
-  level_ = 0.5 * (range.min + range.max);
+  display_ = display;
   undo_.clear();
-  Notify(Change::Study);
+  Notify(kStudyChanged | 0xffffu);
 }
 
 void SegmentedRayCastLogic::LoadStudy(const StudyFiles& files)
@@ -80,82 +97,82 @@ const std::vector<std::string>& SegmentedRayCastLogic::Warnings() const
   return GetStudy().warnings;
 }
 
+void SegmentedRayCastLogic::SetDisplay(const DisplayState& display)
+{
+  display.Validate(scene_ ? &scene_->Image().GetGrid() : nullptr);
+  for (const auto& [object, own] : display.objects)
+  {
+    if (!scene_ || object >= scene_->Objects().size())
+    {
+      throw Error("display state: there is no object " + std::to_string(object));
+    }
+  }
+  const unsigned changed = display_.Changes(display);
+  if (changed != 0)
+  {
+    display_ = display;
+    Notify(changed);
+  }
+}
+
 void SegmentedRayCastLogic::SetMode(RenderMode mode)
 {
-  if (mode != mode_)
-  {
-    mode_ = mode;
-    Notify(Change::Display);
-  }
+  DisplayState d = display_;
+  d.mode = mode;
+  SetDisplay(d);
 }
 
 void SegmentedRayCastLogic::ToggleMode()
 {
-  SetMode(mode_ == RenderMode::Deep ? RenderMode::Superficial : RenderMode::Deep);
+  SetMode(display_.mode == RenderMode::Deep ? RenderMode::Superficial : RenderMode::Deep);
 }
 
 void SegmentedRayCastLogic::SetCompositing(Compositing compositing)
 {
-  if (compositing != compositing_)
-  {
-    compositing_ = compositing;
-    Notify(Change::Display);
-  }
+  DisplayState d = display_;
+  d.compositing = compositing;
+  SetDisplay(d);
 }
 
 void SegmentedRayCastLogic::CycleCompositing()
 {
-  switch (compositing_)
-  {
-    case Compositing::MaximumIntensity:
-      SetCompositing(Compositing::MinimumIntensity);
-      break;
-    case Compositing::MinimumIntensity:
-      SetCompositing(Compositing::Alpha);
-      break;
-    case Compositing::Alpha:
-      SetCompositing(Compositing::MaximumIntensity);
-      break;
-  }
+  SetCompositing(NextCompositing(display_.compositing));
 }
 
 void SegmentedRayCastLogic::SetLabelMargin(double mm)
 {
-  if (!(mm >= 0.0) || mm > 1000.0)
-  {
-    throw Error("the label margin must be 0 to 1000 mm");
-  }
-  if (mm != labelMargin_)
-  {
-    labelMargin_ = mm;
-    Notify(Change::Display);
-  }
+  DisplayState d = display_;
+  d.labelMarginMm = mm;
+  SetDisplay(d);
 }
 
 void SegmentedRayCastLogic::SetTubeFactor(double factor)
 {
-  if (!(factor > 0.0) || factor > 100.0)
-  {
-    throw Error("the tube factor must be above 0 and at most 100");
-  }
-  if (factor != tubeFactor_)
-  {
-    tubeFactor_ = factor;
-    Notify(Change::Display);
-  }
+  DisplayState d = display_;
+  d.tubeFactor = factor;
+  SetDisplay(d);
 }
 
 void SegmentedRayCastLogic::SetWindowLevel(double window, double level)
 {
-  window_ = std::max(1e-6, window);
-  level_ = level;
-  Notify(Change::Display);
+  DisplayState d = display_;
+  d.window = window;
+  d.level = level;
+  SetDisplay(d);
+}
+
+void SegmentedRayCastLogic::SetTransferPreset(const std::string& name)
+{
+  DisplayState d = display_;
+  d.transferPreset = name;
+  SetDisplay(d);
 }
 
 void SegmentedRayCastLogic::SetTransferFunction(std::size_t object, TransferFunction transfer)
 {
-  MutableScene().Object(object).transfer = std::move(transfer);
-  Notify(Change::Display);
+  DisplayState d = display_;
+  d.objects[object].transfer = std::move(transfer);
+  SetDisplay(d);
 }
 
 SegmentedRayCastLogic::VisibilityState SegmentedRayCastLogic::Snapshot() const
@@ -202,7 +219,7 @@ void SegmentedRayCastLogic::SetObjectVisible(std::size_t object, bool visible)
   }
   Remember();
   scene_->Object(object).visible = visible;
-  Notify(Change::Visibility);
+  Notify(kVisibilityChanged);
 }
 
 bool SegmentedRayCastLogic::IsObjectVisible(std::size_t object) const
@@ -215,7 +232,7 @@ void SegmentedRayCastLogic::SetSubtreeVisible(int tubeId, bool visible)
   MutableScene().Tubes().Subtree(tubeId); // throws for an unknown tube before anything changes
   Remember();
   scene_->Tubes().SetSubtreeVisible(tubeId, visible);
-  Notify(Change::Visibility);
+  Notify(kVisibilityChanged);
 }
 
 bool SegmentedRayCastLogic::HidePicked(const PickResult& pick)
@@ -245,7 +262,7 @@ void SegmentedRayCastLogic::ShowAll()
     scene_->Object(o).visible = true;
   }
   scene_->Tubes().ShowAll();
-  Notify(Change::Visibility);
+  Notify(kVisibilityChanged);
 }
 
 bool SegmentedRayCastLogic::UndoVisibility()
@@ -256,19 +273,54 @@ bool SegmentedRayCastLogic::UndoVisibility()
   }
   Restore(undo_.back());
   undo_.pop_back();
-  Notify(Change::Visibility);
+  Notify(kVisibilityChanged);
   return true;
 }
 
-RenderSettings SegmentedRayCastLogic::Settings(const Camera& camera) const
+std::size_t SegmentedRayCastLogic::FindObject(const std::string& name) const
 {
-  RenderSettings s;
-  s.camera = camera;
-  s.mode = mode_;
-  s.compositing = compositing_;
-  s.labelMarginMm = labelMargin_;
-  s.tubeFactor = tubeFactor_;
-  return s;
+  const Scene& scene = GetScene();
+  int object = -1;
+  if (name.rfind("tube:", 0) == 0)
+  {
+    char* end = nullptr;
+    const std::string id = name.substr(5);
+    const long value = std::strtol(id.c_str(), &end, 10);
+    if (!id.empty() && *end == '\0' && value >= INT32_MIN && value <= INT32_MAX)
+    {
+      object = scene.FindTubeObject(static_cast<int>(value));
+    }
+  }
+  else
+  {
+    for (std::size_t o = 0; o < scene.Objects().size() && object < 0; ++o)
+    {
+      const SceneObject& so = scene.Objects()[o];
+      if (so.kind == ObjectKind::Label && (so.name == name || std::to_string(so.label) == name))
+      {
+        object = static_cast<int>(o);
+      }
+    }
+  }
+  if (object < 0)
+  {
+    std::string known;
+    for (const SceneObject& so : scene.Objects())
+    {
+      if (so.kind == ObjectKind::Label)
+      {
+        known += (known.empty() ? "" : ", ") + std::to_string(so.label) + " \"" + so.name + "\"";
+      }
+    }
+    throw Error("no object \"" + name + "\" (labels: " + (known.empty() ? "none" : known) +
+                "; tubes as tube:ID)");
+  }
+  return static_cast<std::size_t>(object);
+}
+
+const Frame& SegmentedRayCastLogic::Render(const Camera& camera)
+{
+  return renderer_.Render(GetScene(), camera, display_);
 }
 
 std::string SegmentedRayCastLogic::Describe(const PickResult& pick) const
@@ -305,10 +357,11 @@ void SegmentedRayCastLogic::RemoveObserver(int id)
   observers_.erase(id);
 }
 
-void SegmentedRayCastLogic::Notify(Change change)
+void SegmentedRayCastLogic::Notify(unsigned bits)
 {
   // Copy first: an observer may add or remove observers.
   const auto observers = observers_;
+  const Change change{ bits };
   for (const auto& [id, observer] : observers)
   {
     observer(change);

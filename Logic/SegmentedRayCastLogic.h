@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "DisplayState.h"
 #include "Renderer.h"
 #include "Scene.h"
 #include "Study.h"
@@ -17,21 +18,28 @@ namespace segrc
 {
 
 /// @brief Scene state, headless (no VTK, no window), as Slicer keeps a module's logic: the study,
-/// its objects' and tubes' visibility, dilation, render mode, compositing and transfer functions.
-/// Views and widgets read it and change it through these calls; every change is announced to the
-/// observers, which is how a view knows to render again.
-///
-/// Visibility changes (hiding an object or a subtree, showing all) can be undone one at a time.
+/// its objects' and tubes' visibility (with undo), and the one DisplayState that says how it is
+/// drawn. The batch renderer, the module, its widgets and the mapper all read and change the
+/// study through these calls; every change is announced once to the observers, with what
+/// changed, which is how a view knows to render again and a panel what to update.
 class SEGRC_LOGIC_EXPORT SegmentedRayCastLogic
 {
 public:
-  enum class Change
+  /// What a change changed: DisplayField bits for the display state, and these two.
+  enum ChangeBits : unsigned
   {
-    Study,      ///< a new study was loaded
-    Visibility, ///< objects or tubes shown or hidden
-    Display     ///< mode, compositing, dilation, window/level or a transfer function
+    kStudyChanged = 1u << 16,      ///< a new study was loaded (everything else may differ too)
+    kVisibilityChanged = 1u << 17, ///< objects or tubes shown or hidden
   };
-  using Observer = std::function<void(Change)>;
+  struct Change
+  {
+    unsigned bits = 0;
+    bool Study() const { return (bits & kStudyChanged) != 0; }
+    bool Visibility() const { return (bits & kVisibilityChanged) != 0; }
+    /// The DisplayField bits of the display state that changed.
+    unsigned Display() const { return bits & 0xffffu; }
+  };
+  using Observer = std::function<void(const Change&)>;
 
   SegmentedRayCastLogic();
   ~SegmentedRayCastLogic();
@@ -39,6 +47,8 @@ public:
   SegmentedRayCastLogic& operator=(const SegmentedRayCastLogic&) = delete;
 
   /// Loads a study (throws segrc::Error naming the bad file; the current study is kept then).
+  /// The display state is kept too, except that the window/level becomes the new image's range
+  /// and per-object overrides (which name objects of the old study) are dropped.
   void LoadStudy(const StudyFiles& files);
   /// Makes the built-in phantom (in memory) the study.
   void LoadPhantom(const glm::ivec3& dims = { 256, 256, 100 });
@@ -48,20 +58,19 @@ public:
   /// Warnings of the last load.
   const std::vector<std::string>& Warnings() const;
 
-  // Display
+  // Display: one state, set whole or by the shortcuts below (all of which go through
+  // SetDisplay). SetDisplay validates first (DisplayState::Validate, with the image's grid) and
+  // throws segrc::Error without changing anything when the state is out of its limits.
+  const DisplayState& Display() const { return display_; }
+  void SetDisplay(const DisplayState& display);
   void SetMode(RenderMode mode);
-  RenderMode GetMode() const { return mode_; }
   void ToggleMode();
   void SetCompositing(Compositing compositing);
-  Compositing GetCompositing() const { return compositing_; }
   void CycleCompositing();
   void SetLabelMargin(double mm);
-  double GetLabelMargin() const { return labelMargin_; }
   void SetTubeFactor(double factor);
-  double GetTubeFactor() const { return tubeFactor_; }
   void SetWindowLevel(double window, double level);
-  double GetWindow() const { return window_; }
-  double GetLevel() const { return level_; }
+  void SetTransferPreset(const std::string& name);
   void SetTransferFunction(std::size_t object, TransferFunction transfer);
 
   // Visibility
@@ -74,9 +83,13 @@ public:
   void ShowAll();
   /// Undoes the last visibility change; false when there is none.
   bool UndoVisibility();
+  /// The object a user names: a label value ("2"), a label name ("kidney") or a tube as
+  /// "tube:ID". Throws segrc::Error listing the names there are.
+  std::size_t FindObject(const std::string& name) const;
 
-  /// Render settings for a camera from the current display state.
-  RenderSettings Settings(const Camera& camera) const;
+  /// Renders the study through `camera` with the display state; the frame stays valid until the
+  /// next call. The renderer's buffers are kept from call to call.
+  const Frame& Render(const Camera& camera);
   /// A one-line description of what a pick found: object name, tube and point, intensity, and
   /// the world position in LPS and RAS.
   std::string Describe(const PickResult& pick) const;
@@ -94,17 +107,13 @@ private:
   VisibilityState Snapshot() const;
   void Restore(const VisibilityState& state);
   void Remember();
-  void Notify(Change change);
+  void Notify(unsigned bits);
   void AdoptStudy(std::unique_ptr<Study> study);
 
   std::unique_ptr<Study> study_;
   std::unique_ptr<Scene> scene_;
-  RenderMode mode_ = RenderMode::Deep;
-  Compositing compositing_ = Compositing::MaximumIntensity;
-  double labelMargin_ = 0.0;
-  double tubeFactor_ = 1.0;
-  double window_ = 1.0;
-  double level_ = 0.5;
+  DisplayState display_;
+  FrameRenderer renderer_;
   std::vector<VisibilityState> undo_;
   std::map<int, Observer> observers_;
   int nextObserver_ = 1;

@@ -9,6 +9,8 @@
 #include <vtkSliderRepresentation2D.h>
 #include <vtkTextProperty.h>
 
+#include "DisplayState.h"
+
 vtkStandardNewMacro(vtkSegmentedRayCastDilationWidget);
 
 //----------------------------------------------------------------------------
@@ -44,15 +46,17 @@ void vtkSegmentedRayCastDilationWidget::SetQuantity(Quantity quantity)
   if (quantity == LabelMargin)
   {
     rep->SetTitleText("label margin (mm)");
+    // The track spans the useful part of the allowed range (segrc::DisplayLimits); the keys and
+    // scripts reach the rest.
     rep->SetMinimumValue(0.0);
-    rep->SetMaximumValue(10.0);
+    rep->SetMaximumValue(segrc::DisplayLimits::kSliderMarginMm);
     rep->SetValue(0.0);
   }
   else
   {
     rep->SetTitleText("tube radius factor");
-    rep->SetMinimumValue(0.5);
-    rep->SetMaximumValue(4.0);
+    rep->SetMinimumValue(segrc::DisplayLimits::kSliderFactorLow);
+    rep->SetMaximumValue(segrc::DisplayLimits::kSliderFactorHigh);
     rep->SetValue(1.0);
   }
   this->Modified();

@@ -25,8 +25,8 @@ public:
 
   enum Quantity
   {
-    LabelMargin, ///< 0 .. 10 mm
-    TubeFactor   ///< 0.5 .. 4
+    LabelMargin, ///< 0 .. DisplayLimits::kSliderMarginMm
+    TubeFactor   ///< DisplayLimits::kSliderFactorLow .. kSliderFactorHigh
   };
   /// Sets the title, range and place of the slider for the quantity.
   void SetQuantity(Quantity quantity);

@@ -23,6 +23,19 @@ void Style(vtkTextActor* actor, int size)
   p->ShadowOff();
   actor->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
 }
+
+// An entry's text: its name in its colour, dimmed when hidden.
+void ShowEntry(vtkTextActor* actor, const vtkSegmentedRayCastPanelWidget::Entry& e)
+{
+  const std::string text = (e.visible ? "[x] " : "[ ] ") + e.name;
+  const char* now = actor->GetInput();
+  if (!now || text != now)
+  {
+    actor->SetInput(text.c_str());
+  }
+  const double dim = e.visible ? 1.0 : 0.45;
+  actor->GetTextProperty()->SetColor(e.color[0] * dim, e.color[1] * dim, e.color[2] * dim);
+}
 } // namespace
 
 //----------------------------------------------------------------------------
@@ -49,15 +62,23 @@ vtkSegmentedRayCastPanelWidget::~vtkSegmentedRayCastPanelWidget() = default;
 //----------------------------------------------------------------------------
 void vtkSegmentedRayCastPanelWidget::SetEntries(const std::vector<Entry>& entries)
 {
+  if (entries.size() == this->EntryActors.size())
+  {
+    // The same list with other states (a hide, a show): update the texts in place.
+    for (std::size_t i = 0; i < entries.size(); ++i)
+    {
+      ShowEntry(this->EntryActors[i], entries[i]);
+    }
+    this->Modified();
+    return;
+  }
   this->RemoveActors();
   this->EntryActors.clear();
   for (const Entry& e : entries)
   {
     auto actor = vtkSmartPointer<vtkTextActor>::New();
     Style(actor, 13);
-    actor->SetInput(((e.visible ? "[x] " : "[ ] ") + e.name).c_str());
-    const double dim = e.visible ? 1.0 : 0.45;
-    actor->GetTextProperty()->SetColor(e.color[0] * dim, e.color[1] * dim, e.color[2] * dim);
+    ShowEntry(actor, e);
     this->EntryActors.push_back(actor);
   }
   this->Layout();
@@ -80,7 +101,11 @@ void vtkSegmentedRayCastPanelWidget::Layout()
 //----------------------------------------------------------------------------
 void vtkSegmentedRayCastPanelWidget::SetModeText(const std::string& text)
 {
-  this->Mode->SetInput(text.c_str());
+  const char* now = this->Mode->GetInput();
+  if (!now || text != now)
+  {
+    this->Mode->SetInput(text.c_str());
+  }
 }
 
 //----------------------------------------------------------------------------

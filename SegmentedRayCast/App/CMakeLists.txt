@@ -3,8 +3,9 @@ add_library(segrc_host STATIC ModuleLoader.cxx ModuleLoader.h)
 target_include_directories(segrc_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(segrc_host PUBLIC segrc_plugin_api ${CMAKE_DL_LIBS} PRIVATE segrc_warnings segrc_sanitizers)
 
-add_executable(segrc_viewer SegmentedRayCastViewer.cxx)
-target_link_libraries(segrc_viewer PRIVATE segrc_host segrc_logic segrc_cli_support VTK::RenderingCore
+# The viewer knows the modules' interface only: VTK and the loader, never the logic or the CLI.
+add_executable(segrc_viewer SegmentedRayCastViewer.cxx HostCommandLine.cxx HostCommandLine.h)
+target_link_libraries(segrc_viewer PRIVATE segrc_host VTK::RenderingCore
   VTK::InteractionStyle VTK::IOImage VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingFreeType
   segrc_vtk_warnings segrc_sanitizers)
 vtk_module_autoinit(TARGETS segrc_viewer MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2

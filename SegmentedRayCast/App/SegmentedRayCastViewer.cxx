@@ -1,9 +1,14 @@
 // segrc_viewer: a host viewer. It loads modules from the module path, opens a window, gives each
-// module the renderer and interactor, and loads the study named on the command line (or the
-// built-in phantom); or runs the modules' self-tests (exit code = the result).
+// module the renderer and interactor, and hands each the command-line options it says are its
+// own (a study, or nothing for its example data); or runs the modules' self-tests (exit code =
+// the result). It knows the modules' interface only: it links VTK and the module loader, not
+// the logic or the programs' option parser.
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <vtkCamera.h>
 #include <vtkInteractorStyleTrackballCamera.h>
@@ -14,12 +19,8 @@
 #include <vtkRenderer.h>
 #include <vtkWindowToImageFilter.h>
 
-#include "Camera.h"
-#include "CommandLine.h"
-#include "Error.h"
+#include "HostCommandLine.h"
 #include "ModuleLoader.h"
-#include "SegmentedRayCastLogic.h"
-#include "StudyOptions.h"
 
 namespace
 {
@@ -33,41 +34,46 @@ const char* const kUsage =
   --screenshot    render once offscreen, write the picture and exit
   With no study options the built-in phantom (256x256x100) is shown.
 
-Study options:
+Options of the modules:
 )";
 }
 
 int main(int argc, char** argv)
 {
   using namespace segrc;
-  return cli::RunProgram(
+  return host::RunHost(
     "segrc_viewer",
     [&]
     {
-      std::set<std::string> valued = cli::StudyOptionNames();
-      valued.insert({ "module-path", "size", "screenshot" });
-      const cli::CommandLine args(argc, argv, valued, { "help", "self-test", "list-modules" });
-      if (args.Has("help"))
-      {
-        std::cout << kUsage << cli::kStudyUsage;
-        return 0;
-      }
       ModuleLoader loader;
       std::vector<std::string> messages;
-      const std::vector<std::string> path =
-        ModuleLoader::SearchPath(args.Get("module-path"), argv[0]);
+      const std::string modulePath = host::FindOption(argc, argv, "module-path");
+      const std::vector<std::string> path = ModuleLoader::SearchPath(modulePath, argv[0]);
       loader.LoadFrom(path, messages);
       for (const std::string& m : messages)
       {
         std::cerr << "segrc_viewer: " << m << "\n";
+      }
+      // The host's own options, then whatever each module says is its own.
+      const host::CommandLine args(argc,
+                                   argv,
+                                   { "module-path", "size", "screenshot" },
+                                   { "help", "self-test", "list-modules" },
+                                   loader.Modules());
+      if (args.Has("help"))
+      {
+        std::cout << kUsage;
+        for (plugin::Module* m : loader.Modules())
+          std::cout << m->OptionsHelp();
+        return 0;
       }
       if (loader.Modules().empty())
       {
         std::string where;
         for (const std::string& f : path)
           where += (where.empty() ? "" : ":") + f;
-        throw Error("no module could be loaded from " +
-                    (where.empty() ? std::string("(empty module path)") : where));
+        throw std::runtime_error("no module could be loaded from " +
+                                 (where.empty() ? std::string("(empty module path)") : where));
       }
       if (args.Has("list-modules"))
       {
@@ -91,7 +97,13 @@ int main(int argc, char** argv)
         return failures ? 1 : 0;
       }
 
-      const auto [width, height] = cli::ParseViewportSize(args.Get("size", "900x700"), "size");
+      const auto [width, height] = host::ParseSize(args.Get("size", "900x700"), "size");
+      for (plugin::Module* m : loader.Modules())
+      {
+        const std::string refusal = m->CheckViewportSize(width, height);
+        if (!refusal.empty())
+          throw host::UsageError("--size " + args.Get("size") + ": " + refusal);
+      }
       const bool screenshot = args.Has("screenshot");
       if (screenshot)
       {
@@ -99,16 +111,18 @@ int main(int argc, char** argv)
           std::filesystem::absolute(args.Get("screenshot")).parent_path();
         if (!std::filesystem::is_directory(folder))
         {
-          throw Error(args.Get("screenshot") + ": cannot write the screenshot: the folder " +
-                      folder.string() + " does not exist");
+          throw std::runtime_error(args.Get("screenshot") +
+                                   ": cannot write the screenshot: the folder " + folder.string() +
+                                   " does not exist");
         }
       }
       // VTK's X window crashes without a display; say so instead (xvfb-run gives one).
       const char* display = std::getenv("DISPLAY");
       if (!display || !*display)
       {
-        throw Error("no display: DISPLAY is not set. Run the viewer in a desktop session, or "
-                    "without one under xvfb-run -a (which --screenshot and --self-test also need)");
+        throw std::runtime_error(
+          "no display: DISPLAY is not set. Run the viewer in a desktop session, or "
+          "without one under xvfb-run -a (which --screenshot and --self-test also need)");
       }
       vtkNew<vtkRenderer> renderer;
       renderer->SetBackground(0.05, 0.05, 0.08);
@@ -127,12 +141,13 @@ int main(int argc, char** argv)
       for (plugin::Module* m : loader.Modules())
       {
         m->AddToViewer(renderer, interactor);
-        const StudyFiles files = cli::StudyFromOptions(args);
-        if (files.image.empty())
-          m->Logic().LoadPhantom();
-        else
-          m->Logic().LoadStudy(files);
-        for (const std::string& w : m->Logic().Warnings())
+        std::string message;
+        const int status = m->Load(args.ModuleOptions(m), message);
+        if (status == 2)
+          throw host::UsageError(message);
+        if (status != 0)
+          throw std::runtime_error(message);
+        for (const std::string& w : m->Warnings())
           std::cerr << "segrc_viewer: warning: " << w << "\n";
       }
       // An anterior view: patient's right on the left, superior up.
@@ -154,8 +169,9 @@ int main(int argc, char** argv)
         if (writer->GetErrorCode() != 0 ||
             !std::filesystem::is_regular_file(args.Get("screenshot")))
         {
-          throw Error(args.Get("screenshot") + ": writing the screenshot failed (disk full, or no "
-                                               "permission?)");
+          throw std::runtime_error(args.Get("screenshot") +
+                                   ": writing the screenshot failed (disk full, or no "
+                                   "permission?)");
         }
         std::cout << "wrote " << args.Get("screenshot") << "\n";
       }

@@ -1,5 +1,5 @@
 # Command-line programs. They see Core and Logic only (no VTK rendering, no GL).
-add_library(segrc_cli_support STATIC CommandLine.cxx CommandLine.h StudyOptions.cxx StudyOptions.h)
+add_library(segrc_cli_support STATIC CommandLine.cxx CommandLine.h)
 target_include_directories(segrc_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(segrc_cli_support PUBLIC segrc_core segrc_logic PRIVATE segrc_warnings segrc_sanitizers)
 

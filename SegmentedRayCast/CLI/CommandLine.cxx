@@ -147,4 +147,20 @@ int RunProgram(const char* name, const std::function<int()>& body)
   }
 }
 
+StudyFiles StudyFromOptions(const CommandLine& args)
+{
+  try
+  {
+    return segrc::StudyFromOptions(args.Values());
+  }
+  catch (const UsageError&)
+  {
+    throw;
+  }
+  catch (const Error& e)
+  {
+    throw UsageError(e.what()); // only the options' values are read here, no file
+  }
+}
+
 } // namespace segrc::cli

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "Error.h"
+#include "Study.h"
+#include "StudyOptions.h"
 
 namespace segrc::cli
 {
@@ -40,6 +42,8 @@ public:
   std::string Get(const std::string& name, const std::string& fallback = "") const;
   double GetNumber(const std::string& name, double fallback) const;
   int GetInt(const std::string& name, int fallback) const;
+  /// Every option that took a value, by name.
+  const std::map<std::string, std::string>& Values() const { return values_; }
 
 private:
   std::map<std::string, std::string> values_;
@@ -52,5 +56,12 @@ std::vector<int> ParseSize(const std::string& text, const std::string& option);
 /// Parses a viewport or window size "WxH" within the limits every camera has (CameraLimits);
 /// throws a UsageError naming the option and the limits otherwise.
 std::pair<int, int> ParseViewportSize(const std::string& text, const std::string& option);
+
+using segrc::kStudyUsage;
+using segrc::StudyOptionNames;
+
+/// The logic's segrc::StudyFromOptions on the command line's values; a bad value is a
+/// UsageError.
+StudyFiles StudyFromOptions(const CommandLine& args);
 
 } // namespace segrc::cli

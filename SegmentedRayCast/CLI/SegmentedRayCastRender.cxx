@@ -12,10 +12,9 @@
 #include "FrameIO.h"
 #include "Parallel.h"
 #include "Renderer.h"
+#include "SegmentedRayCastLogic.h"
 #include "StandardViews.h"
 #include "Study.h"
-#include "StudyOptions.h"
-#include "TransferFunctionPresets.h"
 
 namespace
 {
@@ -82,60 +81,60 @@ std::vector<std::string> SplitList(const std::string& text)
   return items;
 }
 
-int ParseId(const std::string& text, const std::string& option)
-{
-  char* end = nullptr;
-  const long value = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0')
-  {
-    throw cli::UsageError("--" + option + ": \"" + text + "\" is not a tube id");
-  }
-  return static_cast<int>(value);
-}
-
-void Hide(Scene& scene, const cli::CommandLine& args)
+// Hides what --hide and --hide-subtree name, through the logic (as a click in the viewer would).
+void Hide(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
 {
   for (const std::string& name : SplitList(args.Get("hide")))
   {
-    int object = -1;
-    if (name.rfind("tube:", 0) == 0)
+    try
     {
-      object = scene.FindTubeObject(ParseId(name.substr(5), "hide"));
+      logic.SetObjectVisible(logic.FindObject(name), false);
     }
-    else
+    catch (const Error& e)
     {
-      for (std::size_t o = 0; o < scene.Objects().size() && object < 0; ++o)
-      {
-        const SceneObject& so = scene.Objects()[o];
-        if (so.kind == ObjectKind::Label && (so.name == name || std::to_string(so.label) == name))
-        {
-          object = static_cast<int>(o);
-        }
-      }
+      throw cli::UsageError(std::string("--hide: ") + e.what());
     }
-    if (object < 0)
-    {
-      std::string known;
-      for (const SceneObject& so : scene.Objects())
-      {
-        if (so.kind == ObjectKind::Label)
-        {
-          known += (known.empty() ? "" : ", ") + std::to_string(so.label) + " \"" + so.name + "\"";
-        }
-      }
-      throw cli::UsageError("--hide: no object \"" + name + "\" (labels: " +
-                            (known.empty() ? "none" : known) + "; tubes as tube:ID)");
-    }
-    scene.Object(static_cast<std::size_t>(object)).visible = false;
   }
   for (const std::string& id : SplitList(args.Get("hide-subtree")))
   {
-    const int tube = ParseId(id, "hide-subtree");
-    if (!scene.Tubes().FindTube(tube))
+    char* end = nullptr;
+    const long tube = std::strtol(id.c_str(), &end, 10);
+    if (*end != '\0' || !logic.GetScene().Tubes().FindTube(static_cast<int>(tube)) ||
+        tube != static_cast<int>(tube))
     {
       throw cli::UsageError("--hide-subtree: no tube has the id " + id);
     }
-    scene.Tubes().SetSubtreeVisible(tube, false);
+    logic.SetSubtreeVisible(static_cast<int>(tube), false);
+  }
+}
+
+// The display state the options ask for, over the logic's (which holds the image's window/level);
+// checked by the logic's one validation, a refusal being a usage error.
+void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
+{
+  DisplayState d = logic.Display();
+  try
+  {
+    d.mode = ParseMode(args.Get("mode", ModeName(d.mode)), "--mode");
+    d.compositing =
+      ParseCompositing(args.Get("compositing", CompositingName(d.compositing)), "--compositing");
+    d.labelMarginMm = args.GetNumber("margin", d.labelMarginMm);
+    d.tubeFactor = args.GetNumber("tube-factor", d.tubeFactor);
+    d.sampleStepMm = args.GetNumber("step", d.sampleStepMm);
+    d.window = args.GetNumber("window", d.window);
+    d.level = args.GetNumber("level", d.level);
+    d.transferPreset = args.Get("preset", d.transferPreset);
+    logic.SetDisplay(d);
+  }
+  catch (const cli::UsageError&)
+  {
+    throw;
+  }
+  catch (const Error& e)
+  {
+    throw cli::UsageError(std::string(e.what()) +
+                          " (from --mode, --compositing, --margin, --tube-factor, --step, "
+                          "--window, --level or --preset)");
   }
 }
 
@@ -206,6 +205,57 @@ std::string NumberedPath(const std::string& path, int frame)
   std::snprintf(number, sizeof(number), "-%03d", frame);
   return (p.parent_path() / (p.stem().string() + number + p.extension().string())).string();
 }
+// What one frame writes: the picture (grey, or tinted RGBA over black or transparent) and the
+// raw buffers; `frame` is the turntable's frame number, or -1 for a single picture.
+void WriteOutputs(const cli::CommandLine& args,
+                  const SegmentedRayCastLogic& logic,
+                  const Frame& frame,
+                  int number,
+                  int frames)
+{
+  auto name = [&](const std::string& path)
+  { return number >= 0 ? NumberedPath(path, number) : path; };
+  const DisplayState& d = logic.Display();
+  if (args.Has("output"))
+  {
+    const std::string out = name(args.Get("output"));
+    if (args.Has("grey"))
+    {
+      WritePng(ToGrey8(frame, d.window, d.level), frame.width, frame.height, 1, out);
+    }
+    else
+    {
+      std::vector<std::uint8_t> rgba = ToRgba8(frame, logic.GetScene(), d.window, d.level);
+      if (args.Has("transparent"))
+      {
+        StraightenAlpha(rgba); // PNG's alpha is straight
+      }
+      else
+      {
+        for (std::size_t a = 3; a < rgba.size(); a += 4)
+        {
+          rgba[a] = 255; // the premultiplied colour is the picture over black
+        }
+      }
+      WritePng(rgba, frame.width, frame.height, 4, out);
+    }
+    std::cout << (number >= 0
+                    ? "frame " + std::to_string(number + 1) + "/" + std::to_string(frames) + ": "
+                    : "")
+              << "wrote " << out << " (" << frame.width << "x" << frame.height << ", "
+              << frame.stats.markedPixels << " pixels cast, "
+              << frame.stats.gatherMs + frame.stats.rasterMs + frame.stats.castMs << " ms)\n";
+  }
+  if (args.Has("values"))
+    WriteFrameBuffer(frame, "value", name(args.Get("values")));
+  if (args.Has("depth"))
+    WriteFrameBuffer(frame, "depth", name(args.Get("depth")));
+  if (args.Has("ids"))
+    WriteFrameBuffer(frame, "id", name(args.Get("ids")));
+  if (number >= 0)
+    std::cerr << "\rsegrc_render: " << number + 1 << "/" << frames << " frames"
+              << (number + 1 == frames ? "\n" : "") << std::flush;
+}
 } // namespace
 
 int main(int argc, char** argv)
@@ -267,131 +317,37 @@ int main(int argc, char** argv)
         throw cli::UsageError("give --image FILE or --phantom DIR");
       }
 
-      RenderSettings settings;
-      const std::string mode = args.Get("mode", "deep");
-      if (mode != "deep" && mode != "superficial")
-      {
-        throw cli::UsageError("--mode must be superficial or deep, not \"" + mode + "\"");
-      }
-      settings.mode = mode == "deep" ? RenderMode::Deep : RenderMode::Superficial;
-      const std::string compositing = args.Get("compositing", "mip");
-      if (compositing == "mip")
-        settings.compositing = Compositing::MaximumIntensity;
-      else if (compositing == "minip")
-        settings.compositing = Compositing::MinimumIntensity;
-      else if (compositing == "alpha")
-        settings.compositing = Compositing::Alpha;
-      else
-        throw cli::UsageError("--compositing must be mip, minip or alpha, not \"" + compositing +
-                              "\"");
-      settings.labelMarginMm = args.GetNumber("margin", 0.0);
-      settings.tubeFactor = args.GetNumber("tube-factor", 1.0);
-      settings.sampleStepMm = args.GetNumber("step", 0.0);
-      if (!(settings.labelMarginMm >= 0.0 && settings.labelMarginMm <= 1000.0) ||
-          !(settings.tubeFactor > 0.0 && settings.tubeFactor <= 100.0) ||
-          !(settings.sampleStepMm >= 0.0 && settings.sampleStepMm <= 1000.0))
-      {
-        throw cli::UsageError("--margin must be 0 to 1000 mm, --tube-factor above 0 and at most "
-                              "100, and --step 0 to 1000 mm");
-      }
       const int turntable = args.GetInt("turntable", 0);
       if (turntable < 0 || turntable > 3600)
       {
         throw cli::UsageError("--turntable needs 0 to 3600 frames");
       }
+      // Mode and compositing names are checked before the study is read.
+      try
+      {
+        ParseMode(args.Get("mode", "deep"), "--mode");
+        ParseCompositing(args.Get("compositing", "mip"), "--compositing");
+      }
+      catch (const Error& e)
+      {
+        throw cli::UsageError(e.what());
+      }
 
-      const Study study = LoadStudy(files);
-      for (const std::string& w : study.warnings)
+      // The same logic the viewer's module drives: load, hide, display state, render.
+      SegmentedRayCastLogic logic;
+      logic.LoadStudy(files);
+      for (const std::string& w : logic.Warnings())
       {
         std::cerr << "segrc_render: warning: " << w << "\n";
       }
-      Scene scene = MakeScene(study);
-      Hide(scene, args);
-      if (args.Has("preset"))
-      {
-        const std::string preset = args.Get("preset");
-        const Volume::Range r = scene.ImageRange();
-        for (std::size_t o = 0; o < scene.Objects().size(); ++o)
-        {
-          const std::optional<TransferFunction> tf =
-            MakeTransferFunctionPreset(preset, r.min, r.max, glm::vec3(scene.Object(o).color));
-          if (!tf)
-          {
-            throw cli::UsageError("--preset: unknown transfer function \"" + preset +
-                                  "\" (ramp, bright, dark, xray)");
-          }
-          scene.Object(o).transfer = *tf;
-        }
-      }
-      settings.camera = CameraFromOptions(args, study.image.GetGrid());
-      const Volume::Range range = scene.ImageRange();
-      const double window =
-        args.GetNumber("window", std::max(1e-6, static_cast<double>(range.max - range.min)));
-      const double level = args.GetNumber("level", 0.5 * (range.min + range.max));
-      if (!(window > 0.0))
-      {
-        throw cli::UsageError("--window must be positive (the width of the grey range shown)");
-      }
-      const double spacing = study.image.GetGrid().SmallestSpacing();
-      if (settings.sampleStepMm > 0.0 && settings.sampleStepMm < spacing / 100.0)
-      {
-        throw cli::UsageError("--step " + FormatNumber(settings.sampleStepMm) +
-                              " mm is below a hundredth of the smallest voxel spacing (" +
-                              FormatNumber(spacing) + " mm); such frames would take hours");
-      }
-
-      FrameRenderer renderer;
+      Hide(logic, args);
+      SetDisplay(logic, args);
+      const Camera camera = CameraFromOptions(args, logic.GetScene().Image().GetGrid());
       const int frames = std::max(1, turntable);
       for (int f = 0; f < frames; ++f)
       {
-        RenderSettings s = settings;
-        s.camera = turntable ? Azimuth(settings.camera, 360.0 * f / frames) : settings.camera;
-        const Frame& frame = renderer.Render(scene, s);
-        auto name = [&](const std::string& path)
-        { return turntable ? NumberedPath(path, f) : path; };
-        if (args.Has("output"))
-        {
-          const std::string out = name(args.Get("output"));
-          if (args.Has("grey"))
-            WritePng(ToGrey8(frame, window, level), frame.width, frame.height, 1, out);
-          else
-          {
-            std::vector<std::uint8_t> rgba = ToRgba8(frame, scene, window, level);
-            // Premultiplied colour is the picture over black; PNG's own alpha is straight.
-            for (std::size_t a = 3; a < rgba.size(); a += 4)
-            {
-              const unsigned alpha = rgba[a];
-              if (!args.Has("transparent"))
-              {
-                rgba[a] = 255;
-              }
-              else if (alpha > 0)
-              {
-                for (std::size_t k = a - 3; k < a; ++k)
-                {
-                  rgba[k] =
-                    static_cast<std::uint8_t>(std::min(255u, (rgba[k] * 255u + alpha / 2) / alpha));
-                }
-              }
-            }
-            WritePng(rgba, frame.width, frame.height, 4, out);
-          }
-          std::cout << (turntable
-                          ? "frame " + std::to_string(f + 1) + "/" + std::to_string(frames) + ": "
-                          : "")
-                    << "wrote " << out << " (" << frame.width << "x" << frame.height << ", "
-                    << frame.stats.markedPixels << " pixels cast, "
-                    << frame.stats.gatherMs + frame.stats.rasterMs + frame.stats.castMs << " ms)\n";
-        }
-        if (args.Has("values"))
-          WriteFrameBuffer(frame, "value", name(args.Get("values")));
-        if (args.Has("depth"))
-          WriteFrameBuffer(frame, "depth", name(args.Get("depth")));
-        if (args.Has("ids"))
-          WriteFrameBuffer(frame, "id", name(args.Get("ids")));
-        if (turntable)
-          std::cerr << "\rsegrc_render: " << f + 1 << "/" << frames << " frames"
-                    << (f + 1 == frames ? "\n" : "") << std::flush;
+        const Frame& frame = logic.Render(turntable ? Azimuth(camera, 360.0 * f / frames) : camera);
+        WriteOutputs(args, logic, frame, turntable ? f : -1, frames);
       }
       return 0;
     });

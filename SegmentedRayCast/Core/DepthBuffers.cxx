@@ -15,18 +15,13 @@ std::optional<Interval> SphereInterval(const Ray& ray, const Sphere& sphere, boo
 {
   const glm::dvec3 w = sphere.center - ray.origin;
   const double tc = glm::dot(w, ray.direction);
-  const double d2 = glm::dot(w, w) - tc * tc;
-  const double r2 = sphere.radius * sphere.radius;
-  if (d2 > r2)
+  const double miss2 = glm::dot(w, w) - tc * tc;
+  if (miss2 > sphere.radius * sphere.radius)
   {
     return std::nullopt;
   }
-  if (tube)
-  {
-    return Interval{ tc - sphere.radius, tc + sphere.radius };
-  }
-  const double h = std::sqrt(r2 - d2);
-  return Interval{ tc - h, tc + h };
+  const double half = ChordHalfLength(miss2, sphere.radius, tube);
+  return Interval{ tc - half, tc + half };
 }
 
 void DepthBuffers::Reset(int w, int h)
@@ -34,8 +29,8 @@ void DepthBuffers::Reset(int w, int h)
   width = w;
   height = h;
   const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  front.assign(n, std::numeric_limits<double>::infinity());
-  back.assign(n, -std::numeric_limits<double>::infinity());
+  frontT.assign(n, std::numeric_limits<double>::infinity());
+  backT.assign(n, -std::numeric_limits<double>::infinity());
   object.assign(n, -1);
   point.assign(n, 0);
   radius.assign(n, 0.0f);
@@ -43,7 +38,7 @@ void DepthBuffers::Reset(int w, int h)
 
 std::size_t DepthBuffers::MemoryBytes() const
 {
-  return front.capacity() * sizeof(double) + back.capacity() * sizeof(double) +
+  return frontT.capacity() * sizeof(double) + backT.capacity() * sizeof(double) +
          object.capacity() * sizeof(std::int32_t) + point.capacity() * sizeof(std::uint32_t) +
          radius.capacity() * sizeof(float);
 }
@@ -125,6 +120,32 @@ bool Precedes(double t,
 
 namespace
 {
+// What every band of a frame reads: the view, the spheres with their footprints and kinds, the
+// screen offsets of each column and row (at unit depth in perspective, in mm in parallel), the
+// opaque depth (or nullptr), and, when culling, each sphere's nearest and farthest view depth.
+struct RasterInputs
+{
+  RasterInputs(const Camera& c, const std::vector<Sphere>& s, const float* opaqueDepth)
+    : view(c)
+    , camera(c)
+    , spheres(s)
+    , opaque(opaqueDepth)
+  {
+  }
+  ViewFrame view;
+  const Camera& camera;
+  const std::vector<Sphere>& spheres;
+  const float* opaque;
+  std::vector<PixelRect> rects;
+  std::vector<double> centreDepth;
+  std::vector<char> isTube;
+  std::vector<double> ax;
+  std::vector<double> by;
+  bool cull = false;
+  std::vector<double> nearest;
+  std::vector<double> farthest;
+};
+
 // One band of rows. Pixel (x, y)'s ray is never built: perspective rays leave the eye along
 // D = forward + ax[x] right + by[y] up (|D|^2 = 1 + ax^2 + by^2, the axes being orthonormal);
 // parallel rays leave the point ax[x] right + by[y] up of the camera plane along forward. Per
@@ -140,35 +161,25 @@ class BandRasterizer
 public:
   static constexpr int kTile = 8;
 
-  BandRasterizer(const ViewFrame& view,
-                 const Camera& camera,
-                 const std::vector<Sphere>& spheres,
-                 const std::vector<PixelRect>& rects,
-                 const std::vector<char>& isTube,
-                 const std::vector<double>& ax,
-                 const std::vector<double>& by,
-                 int y0,
-                 int y1,
-                 const float* opaque,
-                 DepthBuffers& buffers)
-    : view_(view)
-    , camera_(camera)
-    , spheres_(spheres)
-    , rects_(rects)
-    , isTube_(isTube)
-    , ax_(ax)
-    , by_(by)
+  BandRasterizer(const RasterInputs& in, int y0, int y1, DepthBuffers& buffers)
+    : view_(in.view)
+    , camera_(in.camera)
+    , spheres_(in.spheres)
+    , rects_(in.rects)
+    , isTube_(in.isTube)
+    , ax_(in.ax)
+    , by_(in.by)
     , y0_(y0)
     , y1_(y1)
-    , opaque_(opaque)
+    , opaque_(in.opaque)
     , buffers_(buffers)
   {
-    const auto tiles = static_cast<std::size_t>((view.width + kTile - 1) / kTile);
+    const auto tiles = static_cast<std::size_t>((view_.width + kTile - 1) / kTile);
     frontMax_.assign(tiles, -std::numeric_limits<double>::infinity());
     uncovered_.assign(tiles, 0);
     for (std::size_t t = 0; t < tiles; ++t)
     {
-      const int columns = std::min(kTile, view.width - static_cast<int>(t) * kTile);
+      const int columns = std::min(kTile, view_.width - static_cast<int>(t) * kTile);
       uncovered_[t] = columns * (y1 - y0 + 1);
     }
     backMin_.assign(tiles, std::numeric_limits<double>::infinity());
@@ -207,7 +218,7 @@ public:
             if (Precedes(lo,
                          sphere.object,
                          sphere.point,
-                         buffers_.front[p],
+                         buffers_.frontT[p],
                          buffers_.object[p],
                          buffers_.point[p]))
             {
@@ -217,8 +228,8 @@ public:
                 --uncovered_[t];
                 frontMax_[t] = std::max(frontMax_[t], lo / scale);
               }
-              buffers_.front[p] = lo;
-              buffers_.back[p] = hi;
+              buffers_.frontT[p] = lo;
+              buffers_.backT[p] = hi;
               buffers_.object[p] = static_cast<std::int32_t>(sphere.object);
               buffers_.point[p] = sphere.point;
               buffers_.radius[p] = static_cast<float>(sphere.radius);
@@ -233,7 +244,7 @@ public:
           {
             if (buffers_.object[p] == static_cast<std::int32_t>(sphere.object))
             {
-              buffers_.back[p] = std::max(buffers_.back[p], hi);
+              buffers_.backT[p] = std::max(buffers_.backT[p], hi);
             }
           });
   }
@@ -249,7 +260,7 @@ public:
         if (buffers_.object[p] >= 0)
         {
           double& m = backMin_[static_cast<std::size_t>(x / kTile)];
-          m = std::min(m, buffers_.back[p] / Scale(x, y));
+          m = std::min(m, buffers_.backT[p] / Scale(x, y));
         }
       }
     }
@@ -327,7 +338,7 @@ private:
           scale = std::sqrt(dd);
           tc = wd / scale;
         }
-        const double half = tube ? radius : std::sqrt(r2 - miss2);
+        const double half = ChordHalfLength(miss2, radius, tube);
         const std::size_t pixel = row + static_cast<std::size_t>(x);
         const double farDepth =
           opaque ? std::min(clipFar, static_cast<double>(opaque[pixel])) : clipFar;
@@ -359,46 +370,51 @@ private:
 };
 } // namespace
 
-void RasterizeSpheres(const Camera& camera,
-                      const Scene& scene,
-                      const std::vector<Sphere>& spheres,
-                      bool deep,
-                      const float* opaqueDepth,
-                      DepthBuffers& buffers)
+namespace
 {
-  const ViewFrame view(camera);
-  const int width = camera.width;
-  const int height = camera.height;
-  buffers.Reset(width, height);
-
-  std::vector<char> isTube(scene.Objects().size());
-  for (std::size_t o = 0; o < isTube.size(); ++o)
+// Phase 1: each object's kind, so the inner loop reads one byte per sphere.
+void FindTubeObjects(const Scene& scene, RasterInputs& in)
+{
+  in.isTube.resize(scene.Objects().size());
+  for (std::size_t o = 0; o < in.isTube.size(); ++o)
   {
-    isTube[o] = scene.Objects()[o].kind == ObjectKind::Tube ? 1 : 0;
+    in.isTube[o] = scene.Objects()[o].kind == ObjectKind::Tube ? 1 : 0;
   }
+}
 
-  // Footprints, then sphere lists per band of rows (fixed bands: the split never depends on
-  // the thread count, and the per-pixel rule makes the result independent of order anyway).
-  std::vector<PixelRect> rects(spheres.size());
-  std::vector<double> centreDepth(spheres.size());
+// Phase 2: every sphere's pixel rectangle and centre depth.
+void FindFootprints(RasterInputs& in)
+{
+  const std::vector<Sphere>& spheres = in.spheres;
+  in.rects.resize(spheres.size());
+  in.centreDepth.resize(spheres.size());
   ParallelFor((spheres.size() + 4095) / 4096,
               [&](std::size_t chunk)
               {
                 const std::size_t end = std::min(spheres.size(), (chunk + 1) * 4096);
                 for (std::size_t s = chunk * 4096; s < end; ++s)
                 {
-                  rects[s] = Footprint(view, camera, spheres[s]);
-                  centreDepth[s] = glm::dot(spheres[s].center - view.position, view.forward);
+                  in.rects[s] = Footprint(in.view, in.camera, spheres[s]);
+                  in.centreDepth[s] =
+                    glm::dot(spheres[s].center - in.view.position, in.view.forward);
                 }
               });
-  const int bandCount = std::min(height, 64);
+}
+
+// Phase 3: the spheres of each band of rows (fixed bands: the split never depends on the thread
+// count, and the per-pixel rule makes the result independent of order anyway). Also decides
+// whether to sort and cull: that pays only when spheres are large on screen (a margin, a close
+// view); small ones are cheaper to draw than to sort. The buffers are the same either way.
+std::vector<std::vector<std::uint32_t>> ListBands(RasterInputs& in, int bandCount)
+{
+  const int height = in.view.height;
   auto bandOf = [&](int y) { return static_cast<int>(static_cast<long>(y) * bandCount / height); };
   std::vector<std::vector<std::uint32_t>> bands(static_cast<std::size_t>(bandCount));
   double footprintArea = 0.0;
   std::size_t footprints = 0;
-  for (std::size_t s = 0; s < spheres.size(); ++s)
+  for (std::size_t s = 0; s < in.spheres.size(); ++s)
   {
-    const PixelRect& r = rects[s];
+    const PixelRect& r = in.rects[s];
     if (r.x1 < r.x0 || r.y1 < r.y0)
     {
       continue;
@@ -410,95 +426,124 @@ void RasterizeSpheres(const Camera& camera,
       bands[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(s));
     }
   }
-
-  // Sorting and tile culling pay only when spheres are large on screen (a margin, a close view);
-  // small ones are cheaper to draw than to sort. The buffers are the same either way.
-  const bool cull = footprints > 0 && footprintArea / static_cast<double>(footprints) > 64.0;
-  std::vector<double> nearest;
-  std::vector<double> farthest;
-  if (cull)
+  in.cull = footprints > 0 && footprintArea / static_cast<double>(footprints) > 64.0;
+  if (in.cull)
   {
-    nearest.resize(spheres.size());
-    farthest.resize(spheres.size());
-    for (std::size_t s = 0; s < spheres.size(); ++s)
+    in.nearest.resize(in.spheres.size());
+    in.farthest.resize(in.spheres.size());
+    for (std::size_t s = 0; s < in.spheres.size(); ++s)
     {
-      nearest[s] = centreDepth[s] - spheres[s].radius;
-      farthest[s] = centreDepth[s] + spheres[s].radius;
+      in.nearest[s] = in.centreDepth[s] - in.spheres[s].radius;
+      in.farthest[s] = in.centreDepth[s] + in.spheres[s].radius;
     }
   }
+  return bands;
+}
 
-  // Screen offsets of each column and row at unit depth (perspective) or in mm (parallel).
-  std::vector<double> ax(static_cast<std::size_t>(width));
-  std::vector<double> by(static_cast<std::size_t>(height));
+// Phase 4: screen offsets of each column and row.
+void FindScreenOffsets(RasterInputs& in)
+{
+  const int width = in.view.width;
+  const int height = in.view.height;
+  in.ax.resize(static_cast<std::size_t>(width));
+  in.by.resize(static_cast<std::size_t>(height));
   for (int x = 0; x < width; ++x)
   {
-    ax[static_cast<std::size_t>(x)] = (2.0 * (x + 0.5) / width - 1.0) * view.halfWidth;
+    in.ax[static_cast<std::size_t>(x)] = (2.0 * (x + 0.5) / width - 1.0) * in.view.halfWidth;
   }
   for (int y = 0; y < height; ++y)
   {
-    by[static_cast<std::size_t>(y)] = (2.0 * (y + 0.5) / height - 1.0) * view.halfHeight;
+    in.by[static_cast<std::size_t>(y)] = (2.0 * (y + 0.5) / height - 1.0) * in.view.halfHeight;
   }
+}
 
-  ParallelFor(
-    bands.size(),
-    [&](std::size_t b)
+// Phase 5, per band: the fronts, then (deep) the owners' backs. With culling, fronts go front
+// to back so the first spheres hide the rest, and backs back to front with the tiles' minima
+// refreshed now and then.
+void DrawBand(const RasterInputs& in,
+              std::vector<std::uint32_t>& list,
+              bool deep,
+              int y0,
+              int y1,
+              DepthBuffers& buffers)
+{
+  BandRasterizer band(in, y0, y1, buffers);
+  if (!in.cull)
+  {
+    for (const std::uint32_t s : list)
     {
-      // Rows of this band: all y with bandOf(y) == b.
-      const auto bi = static_cast<long>(b);
-      const int y0 = static_cast<int>((bi * height + bandCount - 1) / bandCount);
-      const int y1 = static_cast<int>(((bi + 1) * height + bandCount - 1) / bandCount) - 1;
-      BandRasterizer band(
-        view, camera, spheres, rects, isTube, ax, by, y0, y1, opaqueDepth, buffers);
-      std::vector<std::uint32_t>& list = bands[b];
-      if (!cull)
-      {
-        for (const std::uint32_t s : list)
-        {
-          band.Front(s);
-        }
-        if (deep)
-        {
-          for (const std::uint32_t s : list)
-          {
-            band.Back(s);
-          }
-        }
-        return;
-      }
-      // Front to back, so that the first spheres hide the rest and the tiles can cull them.
-      std::sort(list.begin(),
-                list.end(),
-                [&](std::uint32_t i, std::uint32_t j)
-                { return nearest[i] < nearest[j] || (nearest[i] == nearest[j] && i < j); });
+      band.Front(s);
+    }
+    if (deep)
+    {
       for (const std::uint32_t s : list)
       {
-        if (!band.FrontCulled(rects[s], nearest[s]))
-        {
-          band.Front(s);
-        }
+        band.Back(s);
       }
-      if (!deep)
-      {
-        return;
-      }
-      // Back to front for the owner's far side; tile minima are refreshed now and then.
-      std::sort(list.begin(),
-                list.end(),
-                [&](std::uint32_t i, std::uint32_t j)
-                { return farthest[i] > farthest[j] || (farthest[i] == farthest[j] && i < j); });
-      for (std::size_t k = 0; k < list.size(); ++k)
-      {
-        if (k % 1024 == 0)
-        {
-          band.RefreshBackTiles();
-        }
-        const std::uint32_t s = list[k];
-        if (!band.BackCulled(rects[s], farthest[s]))
-        {
-          band.Back(s);
-        }
-      }
-    });
+    }
+    return;
+  }
+  const std::vector<double>& nearest = in.nearest;
+  const std::vector<double>& farthest = in.farthest;
+  std::sort(list.begin(),
+            list.end(),
+            [&](std::uint32_t i, std::uint32_t j)
+            { return nearest[i] < nearest[j] || (nearest[i] == nearest[j] && i < j); });
+  for (const std::uint32_t s : list)
+  {
+    if (!band.FrontCulled(in.rects[s], nearest[s]))
+    {
+      band.Front(s);
+    }
+  }
+  if (!deep)
+  {
+    return;
+  }
+  std::sort(list.begin(),
+            list.end(),
+            [&](std::uint32_t i, std::uint32_t j)
+            { return farthest[i] > farthest[j] || (farthest[i] == farthest[j] && i < j); });
+  for (std::size_t k = 0; k < list.size(); ++k)
+  {
+    if (k % 1024 == 0)
+    {
+      band.RefreshBackTiles();
+    }
+    const std::uint32_t s = list[k];
+    if (!band.BackCulled(in.rects[s], farthest[s]))
+    {
+      band.Back(s);
+    }
+  }
+}
+} // namespace
+
+void RasterizeSpheres(const Camera& camera,
+                      const Scene& scene,
+                      const std::vector<Sphere>& spheres,
+                      bool deep,
+                      const float* opaqueDepth,
+                      DepthBuffers& buffers)
+{
+  buffers.Reset(camera.width, camera.height);
+  RasterInputs in(camera, spheres, opaqueDepth);
+  FindTubeObjects(scene, in);
+  FindFootprints(in);
+  const int height = camera.height;
+  const int bandCount = std::min(height, 64);
+  std::vector<std::vector<std::uint32_t>> bands = ListBands(in, bandCount);
+  FindScreenOffsets(in);
+  ParallelFor(bands.size(),
+              [&](std::size_t b)
+              {
+                // Rows of this band: all y with y * bandCount / height == b.
+                const auto bi = static_cast<long>(b);
+                const int y0 = static_cast<int>((bi * height + bandCount - 1) / bandCount);
+                const int y1 =
+                  static_cast<int>(((bi + 1) * height + bandCount - 1) / bandCount) - 1;
+                DrawBand(in, bands[b], deep, y0, y1, buffers);
+              });
 }
 
 } // namespace segrc

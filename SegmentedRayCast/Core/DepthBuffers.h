@@ -3,6 +3,8 @@
 /// @brief The modified z-buffer: which sphere each pixel's ray meets first, and where the owning
 /// object ends along the ray.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -21,9 +23,18 @@ struct Interval
   double hi = 0.0;
 };
 
-/// Where a ray crosses a point's sphere. Label spheres give the exact chord; tube spheres give the
-/// segment of length 2r centred on the skeleton point's depth along the ray (the paper's
-/// superficial sampling for tubes). Empty when the ray passes farther than r from the centre.
+/// Half the span a ray spends in a point's sphere of radius r, given the squared distance
+/// `miss2` by which the ray misses its centre (miss2 <= r^2). Label spheres give the exact chord,
+/// sqrt(r^2 - miss2); tube spheres give r, the segment of length 2r centred on the skeleton
+/// point's depth along the ray (the paper's superficial sampling for tubes). The one place the
+/// chord is written: the rasterizer's inner loop and SphereInterval both call it.
+inline double ChordHalfLength(double miss2, double radius, bool tube)
+{
+  return tube ? radius : std::sqrt(std::max(0.0, radius * radius - miss2));
+}
+
+/// Where a ray (unit direction) crosses a point's sphere, in ray t: the centre's t plus and minus
+/// ChordHalfLength. Empty when the ray passes farther than r from the centre.
 SEGRC_CORE_EXPORT std::optional<Interval> SphereInterval(const Ray& ray,
                                                          const Sphere& sphere,
                                                          bool tube);
@@ -31,15 +42,16 @@ SEGRC_CORE_EXPORT std::optional<Interval> SphereInterval(const Ray& ray,
 /// @brief Per-pixel buffers, one array each (structure of arrays), row-major with row 0 at the
 /// bottom. `object` is -1 where no sphere covers the pixel.
 ///
-/// front: entry t of the nearest sphere (clipped to the clipping range); back: exit t of that
-/// sphere (superficial) or the farthest exit among the owning object's spheres (deep); point and
-/// radius: the nearest sphere's point id and dilated radius. Memory: 28 bytes per pixel.
+/// frontT: the ray parameter t (mm along the pixel's unit ray, not view depth) where the nearest
+/// sphere begins, clipped to the clipping range; backT: the t where that sphere ends
+/// (superficial) or the farthest end among the owning object's spheres (deep); point and radius:
+/// the nearest sphere's point id and dilated radius. Memory: 28 bytes per pixel.
 struct SEGRC_CORE_EXPORT DepthBuffers
 {
   int width = 0;
   int height = 0;
-  std::vector<double> front;
-  std::vector<double> back;
+  std::vector<double> frontT;
+  std::vector<double> backT;
   std::vector<std::int32_t> object;
   std::vector<std::uint32_t> point;
   std::vector<float> radius;

@@ -30,16 +30,19 @@ double MsSince(Clock::time_point start)
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// The transfer function an object composites with: its own, or the "ramp" preset in its colour.
-std::vector<TransferFunction> TransferFunctions(const Scene& scene)
+// The transfer function each object composites with: its own, or the state's preset in its
+// colour over the image's range.
+std::vector<TransferFunction> TransferFunctions(const Scene& scene, const DisplayState& display)
 {
   std::vector<TransferFunction> result;
   const Volume::Range range = scene.ImageRange();
-  for (const SceneObject& o : scene.Objects())
+  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
   {
-    result.push_back(o.transfer.Empty() ? *MakeTransferFunctionPreset(
-                                            "ramp", range.min, range.max, glm::vec3(o.color))
-                                        : o.transfer);
+    const TransferFunction* own = display.TransferOf(o);
+    result.push_back(
+      own ? *own
+          : *MakeTransferFunctionPreset(
+              display.transferPreset, range.min, range.max, glm::vec3(scene.Objects()[o].color)));
   }
   return result;
 }
@@ -50,7 +53,7 @@ std::size_t CastBand(const T* data,
                      const raycast::Block& block,
                      const ViewFrame& view,
                      const DepthBuffers& buffers,
-                     const RenderSettings& settings,
+                     Compositing compositing,
                      const std::vector<TransferFunction>& transfer,
                      double step,
                      int y0,
@@ -68,10 +71,12 @@ std::size_t CastBand(const T* data,
         continue;
       }
       const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
-      frame.depth[p] = static_cast<float>(buffers.front[p] * glm::dot(ray.direction, view.forward));
+      frame.viewDepth[p] =
+        static_cast<float>(buffers.frontT[p] * glm::dot(ray.direction, view.forward));
       const glm::dvec3 o = block.IndexOrigin(ray);
       const glm::dvec3 d = block.IndexDirection(ray);
-      const std::optional<Interval> span = block.Clip(o, d, { buffers.front[p], buffers.back[p] });
+      const std::optional<Interval> span =
+        block.Clip(o, d, { buffers.frontT[p], buffers.backT[p] });
       if (!span)
       {
         continue;
@@ -83,7 +88,7 @@ std::size_t CastBand(const T* data,
         frame.value[p] = n ? policy.value : 0.0f;
         samples += n;
       };
-      switch (settings.compositing)
+      switch (compositing)
       {
         case Compositing::MaximumIntensity:
           extreme(raycast::MaximumPolicy{});
@@ -95,8 +100,7 @@ std::size_t CastBand(const T* data,
         {
           raycast::AlphaPolicy alpha(transfer[static_cast<std::size_t>(buffers.object[p])], step);
           samples += raycast::March(data, block.dims, o, d, *span, step, alpha);
-          const glm::vec4 c = alpha.color;
-          frame.rgba[p] = c.a > 0.0f ? glm::vec4(glm::vec3(c) / c.a, c.a) : glm::vec4(0.0f);
+          frame.rgba[p] = alpha.color; // premultiplied, as accumulated
           break;
         }
       }
@@ -109,33 +113,22 @@ std::size_t CastBand(const T* data,
 Frame Render(const Scene& scene, const RenderSettings& settings)
 {
   FrameRenderer renderer;
-  return renderer.Render(scene, settings);
+  return renderer.Render(scene, settings.camera, settings.display, settings.opaqueDepth);
 }
 
-const Frame& FrameRenderer::Render(const Scene& scene, const RenderSettings& settings)
+namespace
 {
-  const Camera& camera = settings.camera;
-  camera.Validate();
-  if (scene.Image().Empty())
-  {
-    throw Error("render: the scene has no image");
-  }
-  const double step =
-    settings.sampleStepMm > 0.0 ? settings.sampleStepMm : DefaultSampleStep(scene.Image());
-  if (!std::isfinite(step) || step < 1e-3 * DefaultSampleStep(scene.Image()))
-  {
-    throw Error("render: the sample step must be a positive number of mm, not absurdly small");
-  }
-
-  Frame& frame = frame_;
+// The frame's outputs, sized for the camera and cleared.
+void ResetFrame(const Camera& camera, Compositing compositing, Frame& frame)
+{
   frame.stats = FrameStats();
   frame.width = camera.width;
   frame.height = camera.height;
   const std::size_t pixels =
     static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
   frame.value.assign(pixels, 0.0f);
-  frame.depth.assign(pixels, std::numeric_limits<float>::infinity());
-  if (settings.compositing == Compositing::Alpha)
+  frame.viewDepth.assign(pixels, std::numeric_limits<float>::infinity());
+  if (compositing == Compositing::Alpha)
   {
     frame.rgba.assign(pixels, glm::vec4(0.0f));
   }
@@ -143,32 +136,56 @@ const Frame& FrameRenderer::Render(const Scene& scene, const RenderSettings& set
   {
     frame.rgba.clear();
   }
+}
+} // namespace
 
-  auto start = Clock::now();
-  std::vector<Sphere>& spheres = spheres_;
-  scene.GatherSpheres(settings.labelMarginMm, settings.tubeFactor, spheres);
-  frame.stats.spheres = spheres.size();
-  frame.stats.gatherMs = MsSince(start);
-
-  start = Clock::now();
-  DepthBuffers& buffers = buffers_;
-  if (settings.opaqueDepth && settings.opaqueDepth->size() != pixels)
+const Frame& FrameRenderer::Render(const Scene& scene,
+                                   const Camera& camera,
+                                   const DisplayState& display,
+                                   const std::vector<float>* opaqueDepth)
+{
+  camera.Validate();
+  if (scene.Image().Empty())
+  {
+    throw Error("render: the scene has no image");
+  }
+  display.Validate();
+  const double step =
+    display.sampleStepMm > 0.0 ? display.sampleStepMm : DefaultSampleStep(scene.Image());
+  if (!std::isfinite(step) || step < 1e-3 * DefaultSampleStep(scene.Image()))
+  {
+    throw Error("render: the sample step must be a positive number of mm, not absurdly small");
+  }
+  Frame& frame = frame_;
+  ResetFrame(camera, display.compositing, frame);
+  const std::size_t pixels = frame.value.size();
+  if (opaqueDepth && opaqueDepth->size() != pixels)
   {
     throw Error("render: the opaque depth image does not match the viewport");
   }
+
+  // Phase 1: the spheres of the drawn objects, dilated.
+  auto start = Clock::now();
+  scene.GatherSpheres(display, spheres_);
+  frame.stats.spheres = spheres_.size();
+  frame.stats.gatherMs = MsSince(start);
+
+  // Phase 2: the modified z-buffer.
+  start = Clock::now();
   RasterizeSpheres(camera,
                    scene,
-                   spheres,
-                   settings.mode == RenderMode::Deep,
-                   settings.opaqueDepth ? settings.opaqueDepth->data() : nullptr,
-                   buffers);
+                   spheres_,
+                   display.mode == RenderMode::Deep,
+                   opaqueDepth ? opaqueDepth->data() : nullptr,
+                   buffers_);
   frame.stats.rasterMs = MsSince(start);
 
+  // Phase 3: rays through the marked pixels, in fixed bands of rows.
   start = Clock::now();
   const ViewFrame view(camera);
   const raycast::Block block(scene.Image().GetGrid());
-  const std::vector<TransferFunction> transfer = settings.compositing == Compositing::Alpha
-                                                   ? TransferFunctions(scene)
+  const std::vector<TransferFunction> transfer = display.compositing == Compositing::Alpha
+                                                   ? TransferFunctions(scene, display)
                                                    : std::vector<TransferFunction>{};
   const int bandCount = std::min(frame.height, 64);
   std::vector<std::size_t> samples(static_cast<std::size_t>(bandCount), 0);
@@ -180,20 +197,26 @@ const Frame& FrameRenderer::Render(const Scene& scene, const RenderSettings& set
       const int y1 = static_cast<int>(static_cast<long>(b + 1) * frame.height / bandCount) - 1;
       samples[b] = scene.Image().Visit(
         [&](const auto* data)
-        { return CastBand(data, block, view, buffers, settings, transfer, step, y0, y1, frame); });
+        {
+          return CastBand(
+            data, block, view, buffers_, display.compositing, transfer, step, y0, y1, frame);
+        });
     });
   frame.stats.castMs = MsSince(start);
   for (const std::size_t s : samples)
   {
     frame.stats.samples += s;
   }
-  frame.object.assign(buffers.object.begin(), buffers.object.end());
-  frame.point.assign(buffers.point.begin(), buffers.point.end());
+
+  // Phase 4: the id buffers become the frame's by swapping, not copying; the next frame's
+  // rasterization resets what the buffers get back.
+  frame.object.swap(buffers_.object);
+  frame.point.swap(buffers_.point);
   frame.stats.markedPixels = static_cast<std::size_t>(
     std::count_if(frame.object.begin(), frame.object.end(), [](std::int32_t o) { return o >= 0; }));
   frame.stats.bufferBytes =
-    buffers.MemoryBytes() + frame.value.capacity() * sizeof(float) +
-    frame.depth.capacity() * sizeof(float) + frame.rgba.capacity() * sizeof(glm::vec4) +
+    buffers_.MemoryBytes() + frame.value.capacity() * sizeof(float) +
+    frame.viewDepth.capacity() * sizeof(float) + frame.rgba.capacity() * sizeof(glm::vec4) +
     frame.object.capacity() * sizeof(std::int32_t) + frame.point.capacity() * sizeof(std::uint32_t);
   return frame;
 }
@@ -215,8 +238,8 @@ PickResult Pick(const Frame& frame, const Camera& camera, int x, int y)
   result.hit = true;
   result.object = frame.object[p];
   result.point = frame.point[p];
-  result.depth = frame.depth[p];
-  result.world = ray.At(view.TAtDepth(ray, result.depth));
+  result.viewDepth = frame.viewDepth[p];
+  result.world = ray.At(view.TAtDepth(ray, result.viewDepth));
   return result;
 }
 
@@ -244,8 +267,8 @@ std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double leve
     }
     if (!frame.rgba.empty())
     {
-      const glm::vec4& c = frame.rgba[p];
-      grey[p] = Byte(c.a * (0.299 * c.r + 0.587 * c.g + 0.114 * c.b));
+      const glm::vec4& c = frame.rgba[p]; // premultiplied: the colour over black
+      grey[p] = Byte(0.299 * c.r + 0.587 * c.g + 0.114 * c.b);
     }
     else
     {
@@ -270,8 +293,7 @@ std::vector<std::uint8_t> ToRgba8(const Frame& frame,
     glm::dvec4 c;
     if (!frame.rgba.empty())
     {
-      const glm::vec4& f = frame.rgba[p];
-      c = glm::dvec4(glm::dvec3(f) * static_cast<double>(f.a), f.a);
+      c = glm::dvec4(frame.rgba[p]); // already premultiplied
     }
     else
     {

@@ -11,40 +11,19 @@
 
 #include "Camera.h"
 #include "DepthBuffers.h"
+#include "DisplayState.h"
 #include "Scene.h"
 #include "segrc_core_export.h"
 
 namespace segrc
 {
 
-/// Superficial: each ray samples only the span of its nearest sphere (a shell of image data at
-/// the object's surface). Deep: from the owning object's front to its back, through the object.
-enum class RenderMode
-{
-  Superficial,
-  Deep
-};
-
-/// How samples along a ray combine: maximum or minimum intensity, or front-to-back alpha
-/// compositing through each object's transfer function.
-enum class Compositing
-{
-  MaximumIntensity,
-  MinimumIntensity,
-  Alpha
-};
-
+/// A camera and a display state together, for a single frame (segrc::Render). Interactive views
+/// keep the two apart and call FrameRenderer::Render, which copies neither.
 struct RenderSettings
 {
   Camera camera;
-  RenderMode mode = RenderMode::Deep;
-  Compositing compositing = Compositing::MaximumIntensity;
-  /// Distance between samples along a ray (mm); 0 means half the image's smallest spacing.
-  double sampleStepMm = 0.0;
-  /// Dilation: added to every label sphere's radius (mm) ...
-  double labelMarginMm = 0.0;
-  /// ... and multiplying every tube radius. Objects may override both (SceneObject::dilation).
-  double tubeFactor = 1.0;
+  DisplayState display;
   /// Optional, for composing with opaque geometry drawn first (surfaces, slices): per pixel
   /// (row 0 at the bottom), the view depth in mm of what is already there. Spheres and samples
   /// behind it are left out, as if the far clipping plane bent around the geometry. Not owned.
@@ -67,16 +46,17 @@ struct FrameStats
 ///
 /// value: the MIP/MinIP value (0 where nothing is drawn, or where the owner's span holds no
 /// sample inside the image block: samples lie at multiples of the step along each ray); rgba: alpha
-/// compositing's colour (straight alpha), empty for MIP/MinIP; depth: view depth (mm along the
-/// direction of projection) of the owning object's front, +infinity where nothing is drawn; object:
-/// scene object index or -1; point: its point id.
+/// compositing's colour with premultiplied alpha (as it was accumulated), empty for MIP/MinIP;
+/// viewDepth: view depth (mm along the direction of projection, not ray t) of the owning object's
+/// front, +infinity where nothing is drawn; object: scene object index or -1; point: its point
+/// id.
 struct Frame
 {
   int width = 0;
   int height = 0;
   std::vector<float> value;
   std::vector<glm::vec4> rgba;
-  std::vector<float> depth;
+  std::vector<float> viewDepth;
   std::vector<std::int32_t> object;
   std::vector<std::uint32_t> point;
   FrameStats stats;
@@ -98,8 +78,11 @@ class SEGRC_CORE_EXPORT FrameRenderer
 public:
   /// Renders one frame, in parallel over fixed bands of rows; the frame is bit-identical on any
   /// thread count. The reference stays valid until the next call. Throws segrc::Error for a bad
-  /// camera or sample step.
-  const Frame& Render(const Scene& scene, const RenderSettings& settings);
+  /// camera or display state. `opaqueDepth` as RenderSettings::opaqueDepth.
+  const Frame& Render(const Scene& scene,
+                      const Camera& camera,
+                      const DisplayState& display,
+                      const std::vector<float>* opaqueDepth = nullptr);
   /// The last frame rendered (empty before the first).
   const Frame& LastFrame() const { return frame_; }
 
@@ -119,7 +102,7 @@ struct PickResult
   std::int32_t object = -1;
   std::uint32_t point = 0; ///< voxel linear index (labels) or point index in the tube
   glm::dvec3 world{ 0.0 }; ///< where the pixel's ray enters the owning object (LPS mm)
-  double depth = 0.0;      ///< view depth of that point (mm)
+  double viewDepth = 0.0;  ///< view depth of that point (mm)
 };
 SEGRC_CORE_EXPORT PickResult Pick(const Frame& frame, const Camera& camera, int x, int y);
 

@@ -100,9 +100,7 @@ bool Scene::IsDrawn(std::size_t object) const
   return o.visible && (o.kind == ObjectKind::Label || tree_.IsTubeVisible(o.tubeId));
 }
 
-void Scene::GatherSpheres(double labelMarginMm,
-                          double tubeFactor,
-                          std::vector<Sphere>& spheres) const
+void Scene::GatherSpheres(const DisplayState& display, std::vector<Sphere>& spheres) const
 {
   spheres.clear();
   const double voxelRadius = VoxelSphereRadius();
@@ -118,7 +116,7 @@ void Scene::GatherSpheres(double labelMarginMm,
     {
       // Label objects come first, in the boundary voxels' own order.
       const BoundaryObject& b = boundary_.objects[i];
-      const double r = voxelRadius + (o.dilation >= 0.0 ? o.dilation : labelMarginMm);
+      const double r = voxelRadius + display.LabelMarginOf(i);
       if (!(r > 0.0))
       {
         continue;
@@ -133,7 +131,7 @@ void Scene::GatherSpheres(double labelMarginMm,
     else
     {
       const Tube& t = *tree_.FindTube(o.tubeId);
-      const double factor = o.dilation >= 0.0 ? o.dilation : tubeFactor;
+      const double factor = display.TubeFactorOf(i);
       for (std::size_t p = 0; p < t.points.size(); ++p)
       {
         const double r = t.points[p].radiusInMm * factor;

@@ -10,8 +10,8 @@
 #include <glm/vec4.hpp>
 
 #include "BoundaryVoxels.h"
+#include "DisplayState.h"
 #include "LabelMap.h"
-#include "TransferFunction.h"
 #include "VesselTree.h"
 #include "Volume.h"
 #include "segrc_core_export.h"
@@ -34,11 +34,8 @@ struct SceneObject
   std::string name;
   glm::vec4 color{ 1.0f };
   bool visible = true;
-  /// Per-object dilation overriding the frame's: a margin in mm for labels, a radius factor for
-  /// tubes. Negative means "use the frame's value".
-  double dilation = -1.0;
-  /// For alpha compositing; empty means the scene's default ramp in the object's colour.
-  TransferFunction transfer;
+  // How the object is drawn (its own margin, factor, transfer function) is display state, not
+  // scene: see DisplayState::objects.
 };
 
 /// A point seen as a sphere: world centre, radius (mm), owning object and the point's id there
@@ -90,10 +87,10 @@ public:
   bool IsDrawn(std::size_t object) const;
 
   /// The spheres of every drawn object with radii dilated: a label's radius grows by its margin
-  /// (mm, the object's own or `labelMarginMm`), a tube's is multiplied by its factor (the object's
-  /// own or `tubeFactor`). Spheres of radius <= 0 are left out. `spheres` is cleared first and
-  /// keeps its capacity, so a renderer can reuse it from frame to frame.
-  void GatherSpheres(double labelMarginMm, double tubeFactor, std::vector<Sphere>& spheres) const;
+  /// in mm, a tube's is multiplied by its factor (each the object's own or the frame's, from
+  /// `display`). Spheres of radius <= 0 are left out. `spheres` is cleared first and keeps its
+  /// capacity, so a renderer can reuse it from frame to frame.
+  void GatherSpheres(const DisplayState& display, std::vector<Sphere>& spheres) const;
 
   /// The world centre and undilated radius of an object's point (as Sphere::point names it).
   Sphere PointSphere(std::uint32_t object, std::uint32_t point) const;

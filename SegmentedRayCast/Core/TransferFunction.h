@@ -22,6 +22,7 @@ public:
   {
     float intensity = 0.0f;
     glm::vec4 rgba{ 0.0f };
+    bool operator==(const Node& o) const { return intensity == o.intensity && rgba == o.rgba; }
   };
 
   TransferFunction() = default;
@@ -32,6 +33,8 @@ public:
 
   bool Empty() const { return nodes_.empty(); }
   const std::vector<Node>& Nodes() const { return nodes_; }
+  bool operator==(const TransferFunction& o) const { return nodes_ == o.nodes_; }
+  bool operator!=(const TransferFunction& o) const { return !(*this == o); }
   /// RGBA at an intensity; constant beyond the first and last nodes.
   glm::vec4 Evaluate(float intensity) const;
 

@@ -1,11 +1,11 @@
 # The loadable module: a MODULE library that hosts open with dlopen from a module search path.
-# It is the one target that links the logic, the render delegate and the widgets together.
+# It is the one target that links the study (logic and mapper) and the widgets together.
 set(SEGRC_MODULE_DIR ${PROJECT_BINARY_DIR}/lib/segrc-modules CACHE INTERNAL "where the module is built")
 add_library(segrc_module MODULE SegmentedRayCastModule.cxx SegmentedRayCastModule.h SegmentedRayCastPluginAPI.h)
 set_target_properties(segrc_module PROPERTIES OUTPUT_NAME SegmentedRayCastModule
   LIBRARY_OUTPUT_DIRECTORY ${SEGRC_MODULE_DIR} INSTALL_RPATH "$ORIGIN/..")
 target_include_directories(segrc_module PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(segrc_module PRIVATE segrc_logic segrc_widgets segrc_rendering segrc_core
+target_link_libraries(segrc_module PRIVATE SegmentedRayCast::VTK segrc_logic segrc_widgets segrc_rendering segrc_core
   VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingFreeType
   VTK::InteractionStyle segrc_vtk_warnings segrc_sanitizers)
 vtk_module_autoinit(TARGETS segrc_module MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2

@@ -1,6 +1,8 @@
 #include "SegmentedRayCastModule.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -12,7 +14,10 @@
 #include <vtkRenderer.h>
 #include <vtkVolume.h>
 
+#include "Camera.h"
+#include "Parallel.h"
 #include "StandardViews.h"
+#include "StudyOptions.h"
 #include "vtkSegmentedRayCastDilationWidget.h"
 #include "vtkSegmentedRayCastMapper.h"
 #include "vtkSegmentedRayCastPanelWidget.h"
@@ -21,7 +26,9 @@ namespace segrc
 {
 
 SegmentedRayCastModule::SegmentedRayCastModule()
-  : mapper_(vtkSmartPointer<vtkSegmentedRayCastMapper>::New())
+  : study_(vtkSmartPointer<vtkSegmentedRayCastStudy>::New())
+  , logic_(study_->GetLogic())
+  , mapper_(study_->GetMapper())
   , volume_(vtkSmartPointer<vtkVolume>::New())
   , margin_(vtkSmartPointer<vtkSegmentedRayCastDilationWidget>::New())
   , factor_(vtkSmartPointer<vtkSegmentedRayCastDilationWidget>::New())
@@ -46,8 +53,9 @@ SegmentedRayCastModule::SegmentedRayCastModule()
   margin_->AddObserver(vtkCommand::InteractionEvent, callback_);
   factor_->AddObserver(vtkCommand::InteractionEvent, callback_);
   panel_->SetShortcuts(Shortcuts());
+  // After the study's own observer (which updates the mapper), so a render sees the new state.
   logicObserver_ =
-    logic_.AddObserver([this](SegmentedRayCastLogic::Change c) { OnLogicChange(c); });
+    logic_.AddObserver([this](const SegmentedRayCastLogic::Change& c) { OnLogicChange(c); });
 }
 
 SegmentedRayCastModule::~SegmentedRayCastModule()
@@ -94,9 +102,106 @@ const char* SegmentedRayCastModule::Shortcuts() const
          "  drag              rotate (r resets the camera)\n";
 }
 
+const char* SegmentedRayCastModule::OptionsHelp() const
+{
+  return kStudyUsage;
+}
+
+int SegmentedRayCastModule::OptionKind(const char* name) const
+{
+  return name && StudyOptionNames().count(name) ? 1 : -1;
+}
+
+int SegmentedRayCastModule::Load(const plugin::Options& options, std::string& message)
+{
+  std::map<std::string, std::string> values;
+  for (const auto& [name, value] : options)
+  {
+    if (OptionKind(name.c_str()) < 0)
+    {
+      message = "--" + name + " is not an option of " + std::string(Name());
+      return 2;
+    }
+    values[name] = value;
+  }
+  StudyFiles files;
+  try
+  {
+    files = StudyFromOptions(values);
+    if (values.count("threads"))
+    {
+      const int threads = std::stoi(values["threads"]);
+      SetThreadCount(static_cast<unsigned>(std::max(0, threads)));
+    }
+  }
+  catch (const std::exception& e)
+  {
+    message = e.what();
+    return 2;
+  }
+  if (files.image.empty())
+  {
+    if (!files.labels.empty() || !files.tubes.empty())
+    {
+      message = "labels and tubes need an image: give --image FILE or --phantom DIR";
+      return 2;
+    }
+    return LoadExample(0, 0, 0, message);
+  }
+  try
+  {
+    logic_.LoadStudy(files);
+  }
+  catch (const std::exception& e)
+  {
+    message = e.what();
+    return 1;
+  }
+  return 0;
+}
+
+int SegmentedRayCastModule::LoadExample(int nx, int ny, int nz, std::string& message)
+{
+  if (nx == 0 && ny == 0 && nz == 0)
+  {
+    nx = 256;
+    ny = 256;
+    nz = 100;
+  }
+  if (!study_->LoadPhantom(nx, ny, nz))
+  {
+    message = study_->GetErrorMessage();
+    return 2;
+  }
+  return 0;
+}
+
+std::vector<std::string> SegmentedRayCastModule::Warnings() const
+{
+  return logic_.HasStudy() ? logic_.Warnings() : std::vector<std::string>{};
+}
+
+std::string SegmentedRayCastModule::CheckViewportSize(int width, int height) const
+{
+  Camera camera;
+  camera.width = width;
+  camera.height = height;
+  try
+  {
+    camera.Validate();
+  }
+  catch (const std::exception& e)
+  {
+    return e.what();
+  }
+  return "";
+}
+
 vtkObject* SegmentedRayCastModule::ViewerObject(const char* role)
 {
   const std::string r = role ? role : "";
+  if (r == "study")
+    return study_;
   if (r == "mapper")
     return mapper_;
   if (r == "panel")
@@ -128,7 +233,7 @@ void SegmentedRayCastModule::AddToViewer(vtkRenderer* renderer,
   panel_->SetEnabled(1);
   if (logic_.HasStudy())
   {
-    OnLogicChange(SegmentedRayCastLogic::Change::Study);
+    OnLogicChange({ SegmentedRayCastLogic::kStudyChanged | 0xffffu });
   }
 }
 
@@ -158,17 +263,21 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
                                                unsigned long event,
                                                void* callData)
 {
-  if (!logic_.HasStudy() || syncing_)
+  if (!logic_.HasStudy())
   {
     return;
   }
   using Panel = vtkSegmentedRayCastPanelWidget;
+  using Limits = DisplayLimits;
   if (event == vtkCommand::InteractionEvent)
   {
+    sender_ = caller;
     if (caller == margin_.GetPointer())
-      logic_.SetLabelMargin(std::max(0.0, margin_->GetValue()));
+      logic_.SetLabelMargin(std::clamp(margin_->GetValue(), 0.0, Limits::kSliderMarginMm));
     else
-      logic_.SetTubeFactor(std::max(0.05, factor_->GetValue()));
+      logic_.SetTubeFactor(
+        std::clamp(factor_->GetValue(), Limits::kSliderFactorLow, Limits::kSliderFactorHigh));
+    sender_ = nullptr;
     return;
   }
   switch (event)
@@ -198,7 +307,9 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
       break;
     case Panel::MarginStepEvent:
       logic_.SetLabelMargin(
-        std::clamp(logic_.GetLabelMargin() + *static_cast<double*>(callData), 0.0, 10.0));
+        std::clamp(logic_.Display().labelMarginMm + *static_cast<double*>(callData),
+                   0.0,
+                   Limits::kMaxLabelMarginMm));
       break;
     case Panel::PickEvent:
     {
@@ -222,28 +333,22 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
   }
 }
 
-void SegmentedRayCastModule::OnLogicChange(SegmentedRayCastLogic::Change change)
+void SegmentedRayCastModule::OnLogicChange(const SegmentedRayCastLogic::Change& change)
 {
-  if (change == SegmentedRayCastLogic::Change::Study)
+  if (change.Study() && renderer_)
   {
-    mapper_->SetScene(&logic_.GetScene());
-    if (renderer_)
-    {
-      renderer_->ResetCamera();
-    }
+    renderer_->ResetCamera();
   }
-  Sync();
+  if (change.Study() || change.Visibility())
+  {
+    ShowEntries();
+  }
+  ShowDisplay(change.Display());
   Render();
 }
 
-void SegmentedRayCastModule::Sync()
+void SegmentedRayCastModule::ShowEntries()
 {
-  syncing_ = true;
-  mapper_->SetRenderSettings(logic_.Settings(Camera()));
-  mapper_->SetWindow(logic_.GetWindow());
-  mapper_->SetLevel(logic_.GetLevel());
-  margin_->SetValue(logic_.GetLabelMargin());
-  factor_->SetValue(logic_.GetTubeFactor());
   // The list: label objects, then one entry per vessel tree (its root's subtree).
   const Scene& scene = logic_.GetScene();
   std::vector<vtkSegmentedRayCastPanelWidget::Entry> entries;
@@ -266,17 +371,18 @@ void SegmentedRayCastModule::Sync()
     entries_.push_back({ -1, root });
   }
   panel_->SetEntries(entries);
-  std::ostringstream mode;
-  mode.setf(std::ios::fixed);
-  mode.precision(1);
-  mode << (logic_.GetMode() == RenderMode::Deep ? "deep" : "superficial") << " | "
-       << (logic_.GetCompositing() == Compositing::MaximumIntensity   ? "MIP"
-           : logic_.GetCompositing() == Compositing::MinimumIntensity ? "MinIP"
-                                                                      : "alpha")
-       << " | margin " << logic_.GetLabelMargin() << " mm | tubes x" << logic_.GetTubeFactor()
-       << "   (h: help)";
-  panel_->SetModeText(mode.str());
-  syncing_ = false;
+}
+
+void SegmentedRayCastModule::ShowDisplay(unsigned changed)
+{
+  const DisplayState& d = logic_.Display();
+  // A slider shows the value it did not send itself.
+  if ((changed & kMarginField) && sender_ != margin_.GetPointer())
+    margin_->SetValue(d.labelMarginMm);
+  if ((changed & kTubeFactorField) && sender_ != factor_.GetPointer())
+    factor_->SetValue(d.tubeFactor);
+  if (changed & (kModeField | kCompositingField | kMarginField | kTubeFactorField))
+    panel_->SetModeText(FormatPanelLine(d) + "   (h: help)");
 }
 
 void SegmentedRayCastModule::Render()
@@ -297,11 +403,12 @@ int SegmentedRayCastModule::RunSelfTests(std::ostream& log)
   };
   // Headless: a logic of its own, so the user's state is untouched.
   SegmentedRayCastLogic logic;
+  auto render = [&](const Camera& camera) { return Frame(logic.Render(camera)); };
   logic.LoadPhantom({ 96, 96, 48 });
   const Scene& scene = logic.GetScene();
   check(scene.Objects().size() == 10, "the phantom has 3 label objects and 7 tubes");
   const Camera camera = MakeStandardView(scene.Image().GetGrid(), StandardView::Anterior, 160, 160);
-  const Frame first = segrc::Render(scene, logic.Settings(camera));
+  const Frame first = render(camera);
   const int trunk = scene.FindTubeObject(PhantomTube::Trunk);
   int x = -1;
   int y = -1;
@@ -314,14 +421,14 @@ int SegmentedRayCastModule::RunSelfTests(std::ostream& log)
       }
   check(x >= 0, "the trunk is drawn in the anterior view");
   check(logic.HidePicked(Pick(first, camera, x, y)), "picking the trunk");
-  const Frame hidden = segrc::Render(scene, logic.Settings(camera));
+  const Frame hidden = render(camera);
   bool anyTube = false;
   for (const std::int32_t o : hidden.object)
     anyTube =
       anyTube || (o >= 0 && scene.Object(static_cast<std::size_t>(o)).kind == ObjectKind::Tube);
   check(!anyTube, "clicking the trunk hides the whole vessel tree");
   logic.SetLabelMargin(3.0);
-  const Frame dilated = segrc::Render(scene, logic.Settings(camera));
+  const Frame dilated = render(camera);
   check(dilated.stats.markedPixels > hidden.stats.markedPixels, "a 3 mm margin covers more pixels");
   check(logic.UndoVisibility() && logic.IsObjectVisible(static_cast<std::size_t>(trunk)),
         "undo brings the tree back");

@@ -10,6 +10,7 @@
 
 #include "SegmentedRayCastLogic.h"
 #include "SegmentedRayCastPluginAPI.h"
+#include "vtkSegmentedRayCastStudy.h"
 
 class vtkCallbackCommand;
 class vtkObject;
@@ -23,9 +24,9 @@ class vtkVolume;
 namespace segrc
 {
 
-/// @brief The SegmentedRayCast module. The only place where logic, render delegate and widgets
-/// meet: widget events become logic calls, and logic changes become mapper settings, panel texts
-/// and a new render.
+/// @brief The SegmentedRayCast module. The only place where the study (logic and mapper) and the
+/// widgets meet: widget events become logic calls, and each logic change updates what it changed
+/// (the panel's list, its mode line, a slider) and renders once.
 class SegmentedRayCastModule : public plugin::Module
 {
 public:
@@ -38,7 +39,12 @@ public:
   const char* Help() const override;
   const char* Acknowledgement() const override;
   const char* Shortcuts() const override;
-  SegmentedRayCastLogic& Logic() override { return logic_; }
+  const char* OptionsHelp() const override;
+  int OptionKind(const char* name) const override;
+  int Load(const plugin::Options& options, std::string& message) override;
+  int LoadExample(int nx, int ny, int nz, std::string& message) override;
+  std::vector<std::string> Warnings() const override;
+  std::string CheckViewportSize(int width, int height) const override;
   void AddToViewer(vtkRenderer* renderer, vtkRenderWindowInteractor* interactor) override;
   void RemoveFromViewer() override;
   int RunSelfTests(std::ostream& log) override;
@@ -58,12 +64,14 @@ private:
                             void* clientData,
                             void* callData);
   void HandleWidgetEvent(vtkObject* caller, unsigned long event, void* callData);
-  void OnLogicChange(SegmentedRayCastLogic::Change change);
-  void Sync();
+  void OnLogicChange(const SegmentedRayCastLogic::Change& change);
+  void ShowEntries();
+  void ShowDisplay(unsigned changed);
   void Render();
 
-  SegmentedRayCastLogic logic_;
-  vtkSmartPointer<vtkSegmentedRayCastMapper> mapper_;
+  vtkSmartPointer<vtkSegmentedRayCastStudy> study_;
+  SegmentedRayCastLogic& logic_;      // the study's
+  vtkSegmentedRayCastMapper* mapper_; // the study's
   vtkSmartPointer<vtkVolume> volume_;
   vtkSmartPointer<vtkSegmentedRayCastDilationWidget> margin_;
   vtkSmartPointer<vtkSegmentedRayCastDilationWidget> factor_;
@@ -73,7 +81,8 @@ private:
   vtkRenderWindowInteractor* interactor_ = nullptr;
   std::vector<EntryTarget> entries_;
   int logicObserver_ = 0;
-  bool syncing_ = false;
+  // The slider being dragged: its own value is not echoed back to it.
+  vtkObject* sender_ = nullptr;
 };
 
 } // namespace segrc

@@ -9,6 +9,9 @@
 /// must use the same VTK and the same C++ standard library, as Slicer's loadable modules do).
 
 #include <iosfwd>
+#include <string>
+#include <utility>
+#include <vector>
 
 class vtkObject;
 class vtkRenderer;
@@ -16,16 +19,18 @@ class vtkRenderWindowInteractor;
 
 namespace segrc
 {
-class SegmentedRayCastLogic;
-
 namespace plugin
 {
 
 /// Bump on any change to Module or to the C entry points.
-constexpr int kInterfaceVersion = 1;
+constexpr int kInterfaceVersion = 2;
+
+/// Options from the host's command line, in order: name without "--", and value ("" for a flag).
+using Options = std::vector<std::pair<std::string, std::string>>;
 
 /// @brief What a module offers a host, in the spirit of a Slicer loadable module: metadata, its
-/// headless logic, what it adds to a viewer, and its self-tests.
+/// options and data loading, what it adds to a viewer, and its self-tests. The host sees only
+/// this interface and VTK's classes, never the module's own (its logic stays inside).
 class Module
 {
 public:
@@ -36,8 +41,26 @@ public:
   virtual const char* Help() const = 0;
   virtual const char* Acknowledgement() const = 0;
 
-  /// The module's logic (owned by the module).
-  virtual SegmentedRayCastLogic& Logic() = 0;
+  // Data. The host knows nothing of what a study is: it passes on the options the module says
+  // are its own and shows what the module answers.
+
+  /// The module's command-line options and what each does, for the host's --help.
+  virtual const char* OptionsHelp() const = 0;
+  /// 1 when `name` (without "--") is an option of the module that takes a value, 0 for a flag,
+  /// -1 when it is not the module's.
+  virtual int OptionKind(const char* name) const = 0;
+  /// Loads the data the options name (the module's own options only). Returns 0 when loaded, 1
+  /// when a file is bad (nothing the user had is lost) and 2 when an option's value is; `message`
+  /// says what, naming the file or the option. With no data options the module loads its
+  /// built-in example, as LoadExample() does.
+  virtual int Load(const Options& options, std::string& message) = 0;
+  /// Loads the module's built-in example data (a phantom), with sizes 0 for its default.
+  virtual int LoadExample(int nx, int ny, int nz, std::string& message) = 0;
+  /// Warnings of the last load, for the host to show.
+  virtual std::vector<std::string> Warnings() const = 0;
+  /// Empty when the module can draw into a viewport of this size, else why not (the host
+  /// refuses the size with this message).
+  virtual std::string CheckViewportSize(int width, int height) const = 0;
 
   /// Adds the module's props and widgets to a viewer's renderer and interactor; the host keeps
   /// both alive until RemoveFromViewer() or destruction.
@@ -45,8 +68,9 @@ public:
   virtual void RemoveFromViewer() = 0;
   /// The shortcuts and what they do, one per line (shown by the help overlay).
   virtual const char* Shortcuts() const = 0;
-  /// The VTK objects the module put in the viewer, by role ("mapper", "panel", "margin-slider",
-  /// "factor-slider"), for hosts that script them and for tests; nullptr for an unknown role.
+  /// The VTK objects the module put in the viewer, by role ("study", "mapper", "panel",
+  /// "margin-slider", "factor-slider"), for hosts that script them and for tests; nullptr for an
+  /// unknown role.
   virtual vtkObject* ViewerObject(const char* role) = 0;
 
   /// Runs the module's self-tests, writing what each checks to `log`; returns the number that

@@ -33,7 +33,8 @@ void vtkSegmentedRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Scene: " << this->Scene << "\n"
-     << indent << "Window/Level: " << this->Window << " / " << this->Level << "\n"
+     << indent << "Display: " << segrc::FormatPanelLine(this->Display) << ", window/level "
+     << this->Display.window << " / " << this->Display.level << "\n"
      << indent << "ComposeWithGeometry: " << this->ComposeWithGeometry << "\n";
 }
 
@@ -98,11 +99,14 @@ void vtkSegmentedRayCastMapper::SetScene(const segrc::Scene* scene)
 }
 
 //----------------------------------------------------------------------------
-void vtkSegmentedRayCastMapper::SetRenderSettings(const segrc::RenderSettings& settings)
+void vtkSegmentedRayCastMapper::SetDisplayState(const segrc::DisplayState& display)
 {
-  this->Settings = settings;
-  this->Settings.opaqueDepth = nullptr;
-  this->Modified();
+  display.Validate();
+  if (display != this->Display)
+  {
+    this->Display = display;
+    this->Modified();
+  }
 }
 
 //----------------------------------------------------------------------------
@@ -187,17 +191,16 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   {
     return;
   }
-  segrc::RenderSettings settings = this->Settings;
-  settings.camera = segrc::CameraFromVtk(renderer->GetActiveCamera(), width, height);
-  this->LastCamera = settings.camera;
+  const segrc::Camera camera = segrc::CameraFromVtk(renderer->GetActiveCamera(), width, height);
+  this->LastCamera = camera;
   if (window && window->CheckAbortStatus())
   {
     return;
   }
 
   // Phase 2: the depth of the opaque geometry drawn so far.
-  settings.opaqueDepth =
-    this->CaptureDepth(renderer, settings.camera) ? &this->OpaqueDepth : nullptr;
+  const std::vector<float>* opaque =
+    this->CaptureDepth(renderer, camera) ? &this->OpaqueDepth : nullptr;
   if (window && window->CheckAbortStatus())
   {
     return;
@@ -206,8 +209,10 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   // Phase 3: the core renders.
   try
   {
-    this->Rgba = segrc::ToRgba8(
-      this->Renderer.Render(*this->Scene, settings), *this->Scene, this->Window, this->Level);
+    this->Rgba = segrc::ToRgba8(this->Renderer.Render(*this->Scene, camera, this->Display, opaque),
+                                *this->Scene,
+                                this->Display.window,
+                                this->Display.level);
   }
   catch (const std::exception& e)
   {
@@ -219,11 +224,18 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     return;
   }
 
-  // Phase 4: over the frame (occlusion was resolved per pixel above). The blend is done here,
-  // pixel for pixel: vtkRayCastImageDisplayHelper draws through a linearly filtered texture whose
-  // texel centres drift by up to half a pixel across the viewport, which would smear object
-  // edges; reading and writing the pixels keeps each pixel exactly its own ray.
+  // Phase 4: over the frame (occlusion was resolved per pixel above).
   (void)volume;
+  this->BlendOver(window, width, height);
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::BlendOver(vtkRenderWindow* window, int width, int height)
+{
+  // The blend is done here, pixel for pixel: vtkRayCastImageDisplayHelper draws through a
+  // linearly filtered texture whose texel centres drift by up to half a pixel across the
+  // viewport, which would smear object edges; reading and writing the pixels keeps each pixel
+  // exactly its own ray.
   const int x0 = this->LastOrigin[0];
   const int y0 = this->LastOrigin[1];
   this->Under->SetNumberOfComponents(4);

@@ -11,6 +11,8 @@
 #include "Renderer.h"
 #include "segrc_rendering_export.h"
 
+class vtkRenderWindow;
+
 /**
  * @class vtkSegmentedRayCastMapper
  * @brief Renders a segrc::Scene (ray casting only through segmented objects) into any VTK
@@ -41,17 +43,12 @@ public:
   void SetScene(const segrc::Scene* scene);
   const segrc::Scene* GetScene() const { return this->Scene; }
 
-  /// Mode, compositing, dilation and sample step; the camera is taken from the renderer.
-  void SetRenderSettings(const segrc::RenderSettings& settings);
-  const segrc::RenderSettings& GetRenderSettings() const { return this->Settings; }
-
-  ///@{
-  /// Grey mapping of MIP/MinIP values.
-  vtkSetMacro(Window, double);
-  vtkGetMacro(Window, double);
-  vtkSetMacro(Level, double);
-  vtkGetMacro(Level, double);
-  ///@}
+  /// How to draw (mode, compositing, dilation, sampling, window/level, transfer functions); the
+  /// camera is taken from the renderer. Whoever owns the state (the module's logic) sets it when
+  /// it changes; the mapper reads it at each render and copies nothing per frame. Throws
+  /// segrc::Error, changing nothing, for a state out of its limits.
+  void SetDisplayState(const segrc::DisplayState& display);
+  const segrc::DisplayState& GetDisplayState() const { return this->Display; }
 
   ///@{
   /// Compose with the opaque geometry of the renderer (on by default).
@@ -82,11 +79,10 @@ private:
   void operator=(const vtkSegmentedRayCastMapper&) = delete;
 
   bool CaptureDepth(vtkRenderer* renderer, const segrc::Camera& camera);
+  void BlendOver(vtkRenderWindow* window, int width, int height);
 
   const segrc::Scene* Scene = nullptr;
-  segrc::RenderSettings Settings;
-  double Window = 1.0;
-  double Level = 0.5;
+  segrc::DisplayState Display;
   bool ComposeWithGeometry = true;
   segrc::FrameRenderer Renderer;
   segrc::Camera LastCamera;

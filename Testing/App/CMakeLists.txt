@@ -8,7 +8,7 @@ set_target_properties(segrc_test_bad_module segrc_test_not_a_module PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${SEGRC_BAD_MODULE_DIR} PREFIX "lib")
 
 add_executable(segrc_host_tests TestHost.cxx)
-target_link_libraries(segrc_host_tests PRIVATE segrc_host segrc_logic GTest::gtest_main segrc_sanitizers)
+target_link_libraries(segrc_host_tests PRIVATE segrc_host GTest::gtest_main segrc_sanitizers)
 target_compile_definitions(segrc_host_tests PRIVATE SEGRC_MODULE_DIR="${SEGRC_MODULE_DIR}"
   SEGRC_BAD_MODULE_DIR="${SEGRC_BAD_MODULE_DIR}" SEGRC_VIEWER_PROGRAM="$<TARGET_FILE:segrc_viewer>")
 add_dependencies(segrc_host_tests segrc_module segrc_viewer segrc_test_bad_module segrc_test_not_a_module)
@@ -17,7 +17,7 @@ gtest_discover_tests(segrc_host_tests DISCOVERY_TIMEOUT 60)
 # The interaction test opens the module with dlopen like any host and reaches its widgets
 # through Module::ViewerObject.
 add_executable(segrc_interaction_tests TestInteraction.cxx)
-target_link_libraries(segrc_interaction_tests PRIVATE segrc_host segrc_logic segrc_widgets segrc_rendering
+target_link_libraries(segrc_interaction_tests PRIVATE segrc_host SegmentedRayCast::VTK segrc_logic segrc_widgets segrc_rendering
   GTest::gtest_main VTK::RenderingCore VTK::InteractionStyle VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
   VTK::RenderingFreeType segrc_sanitizers)
 vtk_module_autoinit(TARGETS segrc_interaction_tests MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2

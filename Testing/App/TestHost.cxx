@@ -8,7 +8,6 @@
 #include <sys/wait.h>
 
 #include "ModuleLoader.h"
-#include "SegmentedRayCastLogic.h"
 
 namespace
 {
@@ -37,9 +36,24 @@ TEST(Host, LoadsTheModuleFromItsPathAndRunsItsSelfTests)
   std::ostringstream log;
   EXPECT_EQ(m.RunSelfTests(log), 0) << log.str();
   EXPECT_NE(log.str().find("PASS"), std::string::npos);
-  // The logic the module provides works headless.
-  m.Logic().LoadPhantom({ 32, 32, 16 });
-  EXPECT_EQ(m.Logic().GetScene().Objects().size(), 10u);
+  // The host loads data through the interface alone: the example, a study by its options, and
+  // refusals that name the option or the file.
+  std::string message;
+  EXPECT_EQ(m.LoadExample(32, 32, 16, message), 0) << message;
+  EXPECT_EQ(m.OptionKind("image"), 1);
+  EXPECT_EQ(m.OptionKind("size"), -1); // the host's, not the module's
+  EXPECT_NE(std::string(m.OptionsHelp()).find("--labels"), std::string::npos);
+  EXPECT_EQ(m.Load({ { "image", "/nowhere/mra.nrrd" } }, message), 1);
+  EXPECT_NE(message.find("/nowhere/mra.nrrd"), std::string::npos) << message;
+  EXPECT_EQ(m.Load({ { "image", "x.nrrd" }, { "tube-frame", "XYZ" } }, message), 2);
+  EXPECT_NE(message.find("--tube-frame"), std::string::npos) << message;
+  EXPECT_EQ(m.Load({ { "colour", "red" } }, message), 2);
+  EXPECT_EQ(m.Load({}, message), 0) << message; // no data options: the example
+  EXPECT_TRUE(m.Warnings().empty());
+  EXPECT_EQ(m.CheckViewportSize(900, 700), "");
+  EXPECT_NE(m.CheckViewportSize(9000, 100), "");
+  EXPECT_NE(m.ViewerObject("study"), nullptr);
+  EXPECT_EQ(m.ViewerObject("logic"), nullptr);
 }
 
 TEST(Host, RefusesAModuleBuiltForAnotherInterfaceVersion)
@@ -52,7 +66,7 @@ TEST(Host, RefusesAModuleBuiltForAnotherInterfaceVersion)
   const std::string all = messages[0] + "\n" + messages[1];
   EXPECT_NE(all.find("libsegrc_test_bad_module.so: refused: the module was built for module "
                      "interface version 999, and "
-                     "this host speaks version 1"),
+                     "this host speaks version 2"),
             std::string::npos)
     << all;
   EXPECT_NE(all.find("libsegrc_test_not_a_module.so: not a SegmentedRayCast module"),

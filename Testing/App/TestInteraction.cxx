@@ -18,6 +18,7 @@
 #include "vtkSegmentedRayCastDilationWidget.h"
 #include "vtkSegmentedRayCastMapper.h"
 #include "vtkSegmentedRayCastPanelWidget.h"
+#include "vtkSegmentedRayCastStudy.h"
 
 using namespace segrc;
 
@@ -34,6 +35,8 @@ struct Viewer
   vtkSegmentedRayCastMapper* mapper = nullptr;
   vtkSegmentedRayCastPanelWidget* panel = nullptr;
   vtkSegmentedRayCastDilationWidget* margin = nullptr;
+  vtkSegmentedRayCastStudy* study = nullptr;
+  SegmentedRayCastLogic& Logic() { return study->GetLogic(); }
 
   Viewer()
   {
@@ -51,7 +54,9 @@ struct Viewer
     interactor->SetInteractorStyle(style);
     interactor->Initialize();
     module->AddToViewer(renderer, interactor);
-    module->Logic().LoadPhantom({ 128, 128, 50 });
+    study = vtkSegmentedRayCastStudy::SafeDownCast(module->ViewerObject("study"));
+    std::string message;
+    EXPECT_EQ(module->LoadExample(128, 128, 50, message), 0) << message;
     vtkCamera* c = renderer->GetActiveCamera();
     c->SetFocalPoint(0, 0, 0);
     c->SetPosition(0, -1, 0);
@@ -105,7 +110,7 @@ struct Viewer
 TEST(Interaction, ClickingAVesselHidesItsSubtree)
 {
   Viewer v;
-  const Scene& scene = v.module->Logic().GetScene();
+  const Scene& scene = v.Logic().GetScene();
   const int right = scene.FindTubeObject(PhantomTube::RightBranch);
   int x = 0, y = 0;
   ASSERT_TRUE(v.Find(right, x, y));
@@ -124,7 +129,7 @@ TEST(Interaction, ClickingAVesselHidesItsSubtree)
 TEST(Interaction, ClickingAnObjectOrItsNameHidesIt)
 {
   Viewer v;
-  const Scene& scene = v.module->Logic().GetScene();
+  const Scene& scene = v.Logic().GetScene();
   const int organ = scene.FindLabelObject(1);
   int x = 0, y = 0;
   ASSERT_TRUE(v.Find(organ, x, y));
@@ -156,9 +161,9 @@ TEST(Interaction, DraggingTheSliderDilatesLive)
   v.Send(vtkCommand::MouseMoveEvent, knob[0], knob[1]);
   v.Send(vtkCommand::LeftButtonPressEvent, knob[0], knob[1]);
   v.Send(vtkCommand::MouseMoveEvent, at6[0], at6[1]);
-  const double pressed = v.module->Logic().GetLabelMargin();
+  const double pressed = v.Logic().Display().labelMarginMm;
   v.Send(vtkCommand::MouseMoveEvent, (at6[0] + at3[0]) / 2, at3[1]);
-  const double dragging = v.module->Logic().GetLabelMargin(); // live, before the release
+  const double dragging = v.Logic().Display().labelMarginMm; // live, before the release
   const std::size_t whileDragging = v.LastFrame().stats.markedPixels;
   v.Send(vtkCommand::MouseMoveEvent, at3[0], at3[1]);
   v.Send(vtkCommand::LeftButtonReleaseEvent, at3[0], at3[1]);
@@ -166,29 +171,29 @@ TEST(Interaction, DraggingTheSliderDilatesLive)
   EXPECT_GT(dragging, 3.2);
   EXPECT_LT(dragging, 5.8);
   EXPECT_GT(whileDragging, before); // the frame followed the drag
-  EXPECT_NEAR(v.module->Logic().GetLabelMargin(), 3.0, 0.4);
+  EXPECT_NEAR(v.Logic().Display().labelMarginMm, 3.0, 0.4);
   EXPECT_GT(v.LastFrame().stats.markedPixels, before);
   v.Key('-');
-  EXPECT_NEAR(v.module->Logic().GetLabelMargin(), slider->GetValue(), 1e-9);
+  EXPECT_NEAR(v.Logic().Display().labelMarginMm, slider->GetValue(), 1e-9);
 }
 
 TEST(Interaction, KeysSwitchModesAndShowHelp)
 {
   Viewer v;
-  SegmentedRayCastLogic& logic = v.module->Logic();
-  EXPECT_EQ(logic.GetMode(), RenderMode::Deep);
+  SegmentedRayCastLogic& logic = v.Logic();
+  EXPECT_EQ(logic.Display().mode, RenderMode::Deep);
   v.Key('d');
-  EXPECT_EQ(logic.GetMode(), RenderMode::Superficial);
-  EXPECT_EQ(v.mapper->GetRenderSettings().mode, RenderMode::Superficial);
+  EXPECT_EQ(logic.Display().mode, RenderMode::Superficial);
+  EXPECT_EQ(v.mapper->GetDisplayState(), logic.Display()); // the mapper reads the same state
   v.Key('c');
-  EXPECT_EQ(logic.GetCompositing(), Compositing::MinimumIntensity);
+  EXPECT_EQ(logic.Display().compositing, Compositing::MinimumIntensity);
   v.Key('c');
-  EXPECT_EQ(logic.GetCompositing(), Compositing::Alpha);
+  EXPECT_EQ(logic.Display().compositing, Compositing::Alpha);
   EXPECT_FALSE(v.LastFrame().rgba.empty()); // the next frame composites
   int mode[2];
   ASSERT_TRUE(v.panel->GetModeDisplayPosition(mode));
   v.Click(mode[0], mode[1]);
-  EXPECT_EQ(logic.GetMode(), RenderMode::Deep);
+  EXPECT_EQ(logic.Display().mode, RenderMode::Deep);
   EXPECT_FALSE(v.panel->GetHelpVisible());
   v.Key('h');
   EXPECT_TRUE(v.panel->GetHelpVisible());
@@ -197,7 +202,7 @@ TEST(Interaction, KeysSwitchModesAndShowHelp)
 TEST(Interaction, TheReadoutFollowsTheMouse)
 {
   Viewer v;
-  const Scene& scene = v.module->Logic().GetScene();
+  const Scene& scene = v.Logic().GetScene();
   int x = 0, y = 0;
   ASSERT_TRUE(v.Find(scene.FindLabelObject(2), x, y));
   v.Send(vtkCommand::MouseMoveEvent, x, y);

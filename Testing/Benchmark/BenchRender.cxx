@@ -151,12 +151,12 @@ Result Time(const Scene& scene, const RenderSettings& s, int frames)
 {
   Result r;
   FrameRenderer renderer;
-  renderer.Render(scene, s); // warm-up
+  renderer.Render(scene, s.camera, s.display); // warm-up
   std::vector<double> times;
   for (int f = 0; f < frames; ++f)
   {
     const auto start = Clock::now();
-    const Frame& frame = renderer.Render(scene, s);
+    const Frame& frame = renderer.Render(scene, s.camera, s.display);
     times.push_back(Ms(start, Clock::now()));
     r.frame.stats = frame.stats;
   }
@@ -241,10 +241,10 @@ int main(int argc, char** argv)
         {
           RenderSettings s;
           s.camera = camera;
-          s.mode = mode;
-          s.sampleStepMm = step;
-          s.labelMarginMm = dilated ? 3.0 : 0.0;
-          s.tubeFactor = dilated ? 2.0 : 1.0;
+          s.display.mode = mode;
+          s.display.sampleStepMm = step;
+          s.display.labelMarginMm = dilated ? 3.0 : 0.0;
+          s.display.tubeFactor = dilated ? 2.0 : 1.0;
           SetKinds(scene, kind == 0, kind == 1);
           const Result r = Time(scene, s, options.frames);
           const std::string name = std::string(mode == RenderMode::Deep ? "deep" : "superficial") +
@@ -284,8 +284,8 @@ int main(int argc, char** argv)
   {
     RenderSettings s;
     s.camera = StandardView(phantom.image.GetGrid(), 512, { 0.15, -1.0, 0.25 });
-    s.mode = RenderMode::Superficial;
-    s.labelMarginMm = dilation;
+    s.display.mode = RenderMode::Superficial;
+    s.display.labelMarginMm = dilation;
     const Result r = Time(scene, s, options.frames);
     std::printf("  superficial, margin %.1f mm: %8.2f ms, %zu spheres, %zu marked pixels\n",
                 dilation,
@@ -324,7 +324,7 @@ int main(int argc, char** argv)
       {
         RenderSettings s;
         s.camera = camera;
-        s.mode = mode;
+        s.display.mode = mode;
         const Result r = Time(uncScene, s, options.frames);
         std::printf("  %s %-12s %8.2f ms, %zu spheres, vtk %.1f ms, ratio %.1f\n",
                     id,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
@@ -53,9 +54,15 @@ std::vector<RefSphere> Spheres(const Scene& scene, const LabelMap& labels, const
     const SceneObject& obj = scene.Objects()[o];
     if (!obj.visible)
       continue;
-    const double dilation = obj.dilation >= 0.0
-                              ? obj.dilation
-                              : (obj.kind == ObjectKind::Label ? s.labelMarginMm : s.tubeFactor);
+    // Overrides read straight from the map, not through DisplayState's own lookups.
+    const auto own = s.display.objects.find(o);
+    const std::optional<double> ownValue =
+      own == s.display.objects.end()
+        ? std::nullopt
+        : (obj.kind == ObjectKind::Label ? own->second.labelMarginMm : own->second.tubeFactor);
+    const double dilation =
+      ownValue ? *ownValue
+               : (obj.kind == ObjectKind::Label ? s.display.labelMarginMm : s.display.tubeFactor);
     if (obj.kind == ObjectKind::Label)
     {
       for (int k = 0; k < g.dims.z; ++k)
@@ -143,8 +150,8 @@ std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
 {
   const Camera& c = s.camera;
   const std::vector<RefSphere> spheres = Spheres(scene, labels, s);
-  const double step =
-    s.sampleStepMm > 0 ? s.sampleStepMm : 0.5 * scene.Image().GetGrid().SmallestSpacing();
+  const double step = s.display.sampleStepMm > 0 ? s.display.sampleStepMm
+                                                 : 0.5 * scene.Image().GetGrid().SmallestSpacing();
   const glm::dvec3 f = glm::normalize(c.focalPoint - c.position);
   std::vector<ReferencePixel> out(static_cast<std::size_t>(c.width * c.height));
   for (int y = 0; y < c.height; ++y)
@@ -187,7 +194,7 @@ std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
       }
       if (px.object < 0)
         continue;
-      if (s.mode == RenderMode::Deep)
+      if (s.display.mode == RenderMode::Deep)
         for (const RefSphere& sp : spheres)
         {
           double lo, hi;
@@ -197,8 +204,13 @@ std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
       px.depth = front * cosine;
       double lo = front, hi = back;
       if (BlockSpan(scene.Image().GetGrid(), ray, lo, hi))
-        Sample(
-          scene.Image(), ray, lo, hi, step, s.compositing != Compositing::MinimumIntensity, px);
+        Sample(scene.Image(),
+               ray,
+               lo,
+               hi,
+               step,
+               s.display.compositing != Compositing::MinimumIntensity,
+               px);
     }
   return out;
 }
@@ -206,7 +218,8 @@ std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
 std::vector<double> ReferenceBlockMip(const Volume& image, const RenderSettings& s)
 {
   const Camera& c = s.camera;
-  const double step = s.sampleStepMm > 0 ? s.sampleStepMm : 0.5 * image.GetGrid().SmallestSpacing();
+  const double step =
+    s.display.sampleStepMm > 0 ? s.display.sampleStepMm : 0.5 * image.GetGrid().SmallestSpacing();
   std::vector<double> out(static_cast<std::size_t>(c.width * c.height), 0.0);
   for (int y = 0; y < c.height; ++y)
     for (int x = 0; x < c.width; ++x)

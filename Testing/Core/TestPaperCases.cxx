@@ -79,10 +79,10 @@ TEST(PaperCases, TortuousVesselIsContinuousInDeepModeUnderDilation)
   const glm::dvec3 mid = tube.points[tube.points.size() / 2].positionInWorld;
   RenderSettings settings;
   settings.camera = View(mid, glm::normalize(glm::dvec3(1, 0.2, 0.1)), { 0, 0, 1 });
-  settings.tubeFactor = 2.5;
+  settings.display.tubeFactor = 2.5;
   auto brightFraction = [&](RenderMode mode)
   {
-    settings.mode = mode;
+    settings.display.mode = mode;
     const Frame f = Render(s.scene, settings);
     std::size_t bright = 0;
     for (const TubePoint& p : tube.points)
@@ -103,12 +103,12 @@ TEST(PaperCases, DilatingTheOrganRevealsTheMissedVessel)
   const glm::dvec3 vessel =
     l.organCentre - glm::dvec3(l.organSemiAxes.x + l.missedVesselGap + l.missedVesselRadius, 0, 0);
   RenderSettings settings;
-  settings.mode = RenderMode::Deep;
+  settings.display.mode = RenderMode::Deep;
   settings.camera = View(l.organCentre, { 0, -1, 0 }, { 0, 0, 1 }, 50.0); // look along +y
-  settings.labelMarginMm = 0.0;
+  settings.display.labelMarginMm = 0.0;
   const Frame plain = Render(s.scene, settings);
   EXPECT_EQ(ObjectAt(plain, settings.camera, vessel), -1); // outside the segmentation
-  settings.labelMarginMm = 4.0;
+  settings.display.labelMarginMm = 4.0;
   const Frame dilated = Render(s.scene, settings);
   EXPECT_EQ(ObjectAt(dilated, settings.camera, vessel), s.scene.FindLabelObject(1));
   EXPECT_GT(ValueAt(dilated, settings.camera, vessel), 550.0f);
@@ -121,11 +121,11 @@ TEST(PaperCases, DilatingTheKidneyRevealsTheHilum)
   ShowOnly(s.scene, { s.scene.FindLabelObject(2) });
   const glm::dvec3 hilum = l.hilumCentre;
   RenderSettings settings;
-  settings.mode = RenderMode::Deep;
+  settings.display.mode = RenderMode::Deep;
   settings.camera = View(l.kidneyCentre, { 1, 0, 0 }, { 0, 0, 1 }); // from the lateral side
   const Frame plain = Render(s.scene, settings);
   EXPECT_LT(ValueAt(plain, settings.camera, hilum), 450.0f); // cortex and noise only
-  settings.labelMarginMm = 6.0;
+  settings.display.labelMarginMm = 6.0;
   const Frame dilated = Render(s.scene, settings);
   EXPECT_GT(ValueAt(dilated, settings.camera, hilum), 550.0f); // the renal vessel in the hilum
 }
@@ -140,7 +140,7 @@ TEST(PaperCases, TheOneVoxelTailIsThere)
   settings.camera = View(l.tumourCentre + glm::dvec3(15, 0, 0), { 0, 0, 1 }, { 0, 1, 0 });
   for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
   {
-    settings.mode = mode;
+    settings.display.mode = mode;
     const Frame f = Render(s.scene, settings);
     for (double along = 2.0; along < l.tailLength - 1.0; along += 2.0)
     {
@@ -163,8 +163,8 @@ TEST(PaperCases, OrganVesselsShowInDeepModeNotInTheShell)
   settings.camera = View(l.organCentre, { 0, 0, 1 }, { 0, 1, 0 });
   // The first inner vessel crosses the organ's centre region at (0, 2.5, 0) from the centre.
   const glm::dvec3 inner = l.organCentre + glm::dvec3(0, 2.5, 0);
-  settings.mode = RenderMode::Deep;
+  settings.display.mode = RenderMode::Deep;
   EXPECT_GT(ValueAt(Render(s.scene, settings), settings.camera, inner), 450.0f);
-  settings.mode = RenderMode::Superficial;
+  settings.display.mode = RenderMode::Superficial;
   EXPECT_LT(ValueAt(Render(s.scene, settings), settings.camera, inner), 350.0f);
 }

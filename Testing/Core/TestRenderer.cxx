@@ -108,7 +108,7 @@ void ExpectMatchesReference(const RandomScene& s, const RenderSettings& settings
         continue;
       ++covered;
       EXPECT_EQ(frame.point[p], r.point) << "pixel " << x << "," << y;
-      EXPECT_NEAR(frame.depth[p], r.depth, 1e-4 * std::max(1.0, r.depth))
+      EXPECT_NEAR(frame.viewDepth[p], r.depth, 1e-4 * std::max(1.0, r.depth))
         << "pixel " << x << "," << y;
       // The renderer interpolates in float from index-space steps, the reference in double from
       // world positions: 1e-3 relative covers float rounding of 0..1000 data.
@@ -133,10 +133,10 @@ TEST(Renderer, MatchesBruteForceReference)
                      << (mode == RenderMode::Deep ? " deep" : " superficial"));
         RenderSettings settings;
         settings.camera = RandomCamera(rng, parallel);
-        settings.mode = mode;
-        settings.labelMarginMm = seed % 2 ? 0.0 : 1.5;
-        settings.tubeFactor = seed % 3 ? 1.0 : 1.6;
-        settings.compositing =
+        settings.display.mode = mode;
+        settings.display.labelMarginMm = seed % 2 ? 0.0 : 1.5;
+        settings.display.tubeFactor = seed % 3 ? 1.0 : 1.6;
+        settings.display.compositing =
           seed == 4 ? Compositing::MinimumIntensity : Compositing::MaximumIntensity;
         ExpectMatchesReference(s, settings);
       }
@@ -197,7 +197,7 @@ TEST(Renderer, OneSphereHasTheKnownDiscAndDepth)
   s.camera.width = s.camera.height = 64; // 0.25 mm pixels
   for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
   {
-    s.mode = mode;
+    s.display.mode = mode;
     const Frame f = Render(scene, s);
     for (int y = 0; y < 64; ++y)
       for (int x = 0; x < 64; ++x)
@@ -210,7 +210,7 @@ TEST(Renderer, OneSphereHasTheKnownDiscAndDepth)
         if (f.object[p] == 0)
         {
           // Tube sphere: front at the centre's depth minus r (49 - 3), wherever the disc is hit.
-          EXPECT_NEAR(f.depth[p], 46.0, 1e-5);
+          EXPECT_NEAR(f.viewDepth[p], 46.0, 1e-5);
           EXPECT_FLOAT_EQ(f.value[p], 10.0f); // constant volume: MIP is the constant
         }
       }
@@ -239,7 +239,7 @@ TEST(Renderer, LabelCoveringTheVolumeIsAPlainBlockMip)
     RenderSettings s;
     s.camera = RandomCamera(cameraRng, parallel);
     s.camera.clipNear = 1.0;
-    s.mode = RenderMode::Deep;
+    s.display.mode = RenderMode::Deep;
     const Frame f = Render(scene, s);
     const std::vector<double> block = test::ReferenceBlockMip(scene.Image(), s);
     std::size_t compared = 0;
@@ -267,7 +267,7 @@ TEST(Renderer, LargerDilationNeverLowersDeepMip)
   Frame previous = Render(s.scene, settings);
   for (const double margin : { 0.5, 1.0, 2.0, 3.0 })
   {
-    settings.labelMarginMm = margin;
+    settings.display.labelMarginMm = margin;
     const Frame f = Render(s.scene, settings);
     for (std::size_t p = 0; p < f.value.size(); ++p)
       ASSERT_GE(f.value[p], previous.value[p]) << "margin " << margin << " pixel " << p;
@@ -315,7 +315,7 @@ TEST(Renderer, BitIdenticalOnAnyThreadCount)
   settings.camera = RandomCamera(rng, false);
   settings.camera.width = 97;
   settings.camera.height = 70;
-  settings.compositing = Compositing::Alpha;
+  settings.display.compositing = Compositing::Alpha;
   const unsigned saved = GetThreadCount();
   SetThreadCount(1);
   const Frame one = Render(s.scene, settings);
@@ -326,7 +326,8 @@ TEST(Renderer, BitIdenticalOnAnyThreadCount)
     EXPECT_EQ(0,
               std::memcmp(one.rgba.data(), many.rgba.data(), one.rgba.size() * sizeof(glm::vec4)));
     EXPECT_EQ(0,
-              std::memcmp(one.depth.data(), many.depth.data(), one.depth.size() * sizeof(float)));
+              std::memcmp(
+                one.viewDepth.data(), many.viewDepth.data(), one.viewDepth.size() * sizeof(float)));
     EXPECT_EQ(one.object, many.object);
   }
   SetThreadCount(saved);
@@ -348,26 +349,30 @@ TEST(Renderer, AlphaCompositingSeesInsideBrightParenchyma)
   labels.DiscoverObjects();
   Scene scene(Volume::FromVector(g, values));
   scene.SetLabels(labels, ExtractBoundaryVoxels(labels));
-  scene.Object(0).transfer =
-    TransferFunction({ { 100, { 1, 0, 0, 0.8f } }, { 500, { 1, 1, 1, 0.01f } } });
   RenderSettings s;
+  s.display.objects[0].transfer =
+    TransferFunction({ { 100, { 1, 0, 0, 0.8f } }, { 500, { 1, 1, 1, 0.01f } } });
   s.camera.parallel = true;
   s.camera.parallelScale = 10;
   s.camera.position = { 7.5, 7.5, 60 };
   s.camera.focalPoint = { 7.5, 7.5, 7.5 };
   s.camera.clipFar = 200;
   s.camera.width = s.camera.height = 40;
-  s.compositing = Compositing::MaximumIntensity;
+  s.display.compositing = Compositing::MaximumIntensity;
   const Frame mip = Render(scene, s);
-  s.compositing = Compositing::Alpha;
+  s.display.compositing = Compositing::Alpha;
   const Frame alpha = Render(scene, s);
   const std::size_t centre = mip.Index(20, 20);
   const std::size_t edge = mip.Index(20, 12); // over the slab, away from the core
   EXPECT_FLOAT_EQ(mip.value[centre], 500.0f); // MIP cannot see the core
-  EXPECT_GT(alpha.rgba[centre].a, 0.5f);
-  EXPECT_LT(alpha.rgba[centre].b, 0.5f); // red core shows through
-  EXPECT_GT(alpha.rgba[edge].b, 0.9f);   // white slab elsewhere
-  EXPECT_LT(alpha.rgba[edge].a, alpha.rgba[centre].a);
+  // The colour is premultiplied: divided by alpha it is the composited colour itself.
+  const glm::vec4 core = alpha.rgba[centre];
+  const glm::vec4 slab = alpha.rgba[edge];
+  EXPECT_GT(core.a, 0.5f);
+  EXPECT_LE(core.r, core.a);        // premultiplied: no channel above alpha
+  EXPECT_LT(core.b / core.a, 0.5f); // red core shows through
+  EXPECT_GT(slab.b / slab.a, 0.9f); // white slab elsewhere
+  EXPECT_LT(slab.a, core.a);
 }
 
 TEST(Renderer, RejectsBadCameraAndStep)
@@ -380,7 +385,7 @@ TEST(Renderer, RejectsBadCameraAndStep)
   settings.camera.width = 0;
   EXPECT_THROW(Render(s.scene, settings), Error);
   settings.camera = Camera();
-  settings.sampleStepMm = 1e-9;
+  settings.display.sampleStepMm = 1e-9;
   EXPECT_THROW(Render(s.scene, settings), Error);
 }
 
@@ -390,14 +395,19 @@ TEST(Renderer, PerObjectDilationOverridesTheFramesValue)
   std::mt19937 rng(19);
   RenderSettings global;
   global.camera = RandomCamera(rng, true);
-  global.labelMarginMm = 2.0;
-  global.tubeFactor = 1.5;
+  global.display.labelMarginMm = 2.0;
+  global.display.tubeFactor = 1.5;
   const Frame all = Render(s.scene, global);
   RenderSettings plain = global;
-  plain.labelMarginMm = 0.0;
-  plain.tubeFactor = 1.0;
+  plain.display.labelMarginMm = 0.0;
+  plain.display.tubeFactor = 1.0;
   for (std::size_t o = 0; o < s.scene.Objects().size(); ++o)
-    s.scene.Object(o).dilation = s.scene.Object(o).kind == ObjectKind::Label ? 2.0 : 1.5;
+  {
+    if (s.scene.Object(o).kind == ObjectKind::Label)
+      plain.display.objects[o].labelMarginMm = 2.0;
+    else
+      plain.display.objects[o].tubeFactor = 1.5;
+  }
   const Frame each = Render(s.scene, plain);
   EXPECT_EQ(all.object, each.object);
   EXPECT_EQ(0, std::memcmp(all.value.data(), each.value.data(), all.value.size() * sizeof(float)));
@@ -411,7 +421,7 @@ TEST(Renderer, WindowLevelMapsToEightBits)
   f.height = 1;
   f.value = { 0.0f, 100.0f, 150.0f, 300.0f };
   f.object = { -1, 0, 0, 0 };
-  f.depth.assign(4, 1.0f);
+  f.viewDepth.assign(4, 1.0f);
   f.point.assign(4, 0);
   const std::vector<std::uint8_t> grey = ToGrey8(f, 100.0, 150.0); // 100 -> 0, 200 -> 255
   EXPECT_EQ(grey, (std::vector<std::uint8_t>{ 0, 0, 128, 255 }));
@@ -445,7 +455,7 @@ TEST(Renderer, OpaqueDepthActsAsAFarClipPerPixel)
   withDepth.opaqueDepth = &wall;
   for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
   {
-    clipped.mode = withDepth.mode = mode;
+    clipped.display.mode = withDepth.display.mode = mode;
     const Frame a = Render(s.scene, clipped);
     const Frame b = Render(s.scene, withDepth);
     EXPECT_EQ(a.object, b.object);

@@ -484,14 +484,14 @@ TEST(HostileFiles, NonFiniteVoxelsHaveAPolicy)
        { Compositing::MaximumIntensity, Compositing::MinimumIntensity, Compositing::Alpha })
   {
     RenderSettings settings;
-    settings.mode = RenderMode::Deep;
-    settings.compositing = c;
+    settings.display.mode = RenderMode::Deep;
+    settings.display.compositing = c;
     settings.camera.position = { 3.5, 3.5, 60 };
     settings.camera.focalPoint = { 3.5, 3.5, 3.5 };
     settings.camera.width = settings.camera.height = 32;
     settings.camera.clipFar = 200;
     FrameRenderer renderer;
-    const Frame& frame = renderer.Render(scene, settings);
+    const Frame& frame = renderer.Render(scene, settings.camera, settings.display);
     for (std::size_t p = 0; p < frame.value.size(); ++p)
     {
       if (frame.object[p] >= 0)

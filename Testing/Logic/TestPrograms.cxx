@@ -118,8 +118,8 @@ TEST(Programs, RenderRawBuffersMatchTheCoreRenderer)
   s.camera.clipNear = 1e-3 * distance;
   s.camera.clipFar = distance + 4.0 * glm::length(glm::dvec3(study.image.GetGrid().dims) *
                                                   study.image.GetGrid().spacing);
-  s.mode = segrc::RenderMode::Superficial;
-  s.labelMarginMm = 1.0;
+  s.display.mode = segrc::RenderMode::Superficial;
+  s.display.labelMarginMm = 1.0;
   const segrc::Frame frame = segrc::Render(scene, s);
 
   int w = 0, h = 0;
@@ -137,7 +137,7 @@ TEST(Programs, RenderRawBuffersMatchTheCoreRenderer)
       const std::size_t p = frame.Index(x, y);
       ASSERT_EQ(ids[file], frame.object[p]) << x << "," << y;
       EXPECT_EQ(values[file], frame.value[p]);
-      EXPECT_EQ(depth[file], frame.depth[p]);
+      EXPECT_EQ(depth[file], frame.viewDepth[p]);
       drawn += frame.object[p] >= 0 ? 1 : 0;
     }
   EXPECT_GT(drawn, 100u);

@@ -12,27 +12,70 @@ using namespace segrc;
 TEST(SegmentedRayCastLogic, AnnouncesEveryChange)
 {
   SegmentedRayCastLogic logic;
-  std::vector<SegmentedRayCastLogic::Change> seen;
-  const int id = logic.AddObserver([&](SegmentedRayCastLogic::Change c) { seen.push_back(c); });
+  std::vector<unsigned> seen;
+  const int id =
+    logic.AddObserver([&](const SegmentedRayCastLogic::Change& c) { seen.push_back(c.bits); });
   logic.LoadPhantom({ 48, 48, 24 });
   logic.SetLabelMargin(2.5);
   logic.SetLabelMargin(2.5); // no change, no event
   logic.ToggleMode();
   logic.CycleCompositing();
   logic.SetObjectVisible(0, false);
-  using C = SegmentedRayCastLogic::Change;
-  EXPECT_EQ(seen, (std::vector<C>{ C::Study, C::Display, C::Display, C::Display, C::Visibility }));
-  EXPECT_EQ(logic.GetMode(), RenderMode::Superficial);
-  EXPECT_EQ(logic.GetCompositing(), Compositing::MinimumIntensity);
+  DisplayState both = logic.Display(); // two fields at once: one notice naming both
+  both.window = 10.0;
+  both.tubeFactor = 3.0;
+  logic.SetDisplay(both);
+  using L = SegmentedRayCastLogic;
+  EXPECT_EQ(seen,
+            (std::vector<unsigned>{ L::kStudyChanged | 0xffffu,
+                                    kMarginField,
+                                    kModeField,
+                                    kCompositingField,
+                                    L::kVisibilityChanged,
+                                    kWindowLevelField | kTubeFactorField }));
+  EXPECT_EQ(logic.Display().mode, RenderMode::Superficial);
+  EXPECT_EQ(logic.Display().compositing, Compositing::MinimumIntensity);
   logic.RemoveObserver(id);
   logic.SetTubeFactor(2.0);
-  EXPECT_EQ(seen.size(), 5u);
-  const RenderSettings s = logic.Settings(Camera());
-  EXPECT_DOUBLE_EQ(s.labelMarginMm, 2.5);
-  EXPECT_DOUBLE_EQ(s.tubeFactor, 2.0);
-  EXPECT_EQ(s.mode, RenderMode::Superficial);
+  EXPECT_EQ(seen.size(), 6u);
+  EXPECT_DOUBLE_EQ(logic.Display().labelMarginMm, 2.5);
+  EXPECT_DOUBLE_EQ(logic.Display().tubeFactor, 2.0);
+  // Out of its limits, a state is refused whole and nothing changes.
+  const DisplayState before = logic.Display();
   EXPECT_THROW(logic.SetLabelMargin(-1.0), Error);
   EXPECT_THROW(logic.SetTubeFactor(0.0), Error);
+  EXPECT_THROW(logic.SetWindowLevel(0.0, 1.0), Error);
+  DisplayState tooFine = before;
+  tooFine.mode = RenderMode::Deep;
+  tooFine.sampleStepMm = 1e-4; // below a hundredth of the phantom's spacing
+  EXPECT_THROW(logic.SetDisplay(tooFine), Error);
+  DisplayState noSuchObject = before;
+  noSuchObject.objects[99].labelMarginMm = 1.0;
+  EXPECT_THROW(logic.SetDisplay(noSuchObject), Error);
+  EXPECT_EQ(logic.Display(), before);
+}
+
+TEST(SegmentedRayCastLogic, FindsObjectsByTheNamesUsersGive)
+{
+  SegmentedRayCastLogic logic;
+  logic.LoadPhantom({ 48, 48, 24 });
+  const Scene& scene = logic.GetScene();
+  EXPECT_EQ(logic.FindObject("2"), static_cast<std::size_t>(scene.FindLabelObject(2)));
+  EXPECT_EQ(logic.FindObject("kidney"), static_cast<std::size_t>(scene.FindLabelObject(2)));
+  EXPECT_EQ(logic.FindObject("tube:3"), static_cast<std::size_t>(scene.FindTubeObject(3)));
+  try
+  {
+    logic.FindObject("liver");
+    ADD_FAILURE();
+  }
+  catch (const Error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("no object \"liver\" (labels: 1 \"organ\""),
+              std::string::npos)
+      << e.what();
+  }
+  EXPECT_THROW(logic.FindObject("tube:x"), Error);
+  EXPECT_THROW(logic.FindObject("tube:99"), Error);
 }
 
 TEST(SegmentedRayCastLogic, ClickingAVesselHidesItsSubtreeAndUndoBringsItBack)
@@ -72,11 +115,11 @@ TEST(SegmentedRayCastLogic, TheNextFrameShowsTheChange)
   logic.LoadPhantom({ 64, 64, 32 });
   const Camera camera =
     MakeStandardView(logic.GetScene().Image().GetGrid(), StandardView::Anterior, 96, 96);
-  const Frame before = Render(logic.GetScene(), logic.Settings(camera));
+  const Frame before = Frame(logic.Render(camera));
   const int trunk = logic.GetScene().FindTubeObject(PhantomTube::Trunk);
   ASSERT_NE(std::count(before.object.begin(), before.object.end(), trunk), 0);
   logic.SetSubtreeVisible(PhantomTube::Trunk, false);
-  const Frame after = Render(logic.GetScene(), logic.Settings(camera));
+  const Frame after = Frame(logic.Render(camera));
   for (const SceneObject& o : logic.GetScene().Objects())
     if (o.kind == ObjectKind::Tube)
     {
@@ -86,7 +129,7 @@ TEST(SegmentedRayCastLogic, TheNextFrameShowsTheChange)
                 0);
     }
   logic.SetLabelMargin(3.0);
-  const Frame dilated = Render(logic.GetScene(), logic.Settings(camera));
+  const Frame dilated = Frame(logic.Render(camera));
   EXPECT_GT(dilated.stats.markedPixels, after.stats.markedPixels);
 }
 

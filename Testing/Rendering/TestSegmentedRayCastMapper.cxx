@@ -86,11 +86,11 @@ struct View
     window->AddRenderer(renderer);
     renderer->SetBackground(0, 0, 0);
     mapper->SetScene(&scene);
-    mapper->SetWindow(300);
-    mapper->SetLevel(100);
-    RenderSettings s;
-    s.mode = RenderMode::Deep;
-    mapper->SetRenderSettings(s);
+    DisplayState d;
+    d.window = 300;
+    d.level = 100;
+    d.mode = RenderMode::Deep;
+    mapper->SetDisplayState(d);
     volume->SetMapper(mapper);
     renderer->AddVolume(volume);
     vtkCamera* c = renderer->GetActiveCamera();
@@ -178,7 +178,8 @@ TEST(SegmentedRayCastMapper, DrawsTheCoreFrameInAVtkWindow)
   const Frame f = Render(t->scene,
                          [&]
                          {
-                           RenderSettings s = view.mapper->GetRenderSettings();
+                           RenderSettings s;
+                           s.display = view.mapper->GetDisplayState();
                            s.camera = CameraFromRenderer(view.renderer);
                            return s;
                          }());
@@ -205,7 +206,8 @@ TEST(SegmentedRayCastMapper, ComposesByDepthWithSurfaces)
     view.renderer->AddActor(Quad(-30, 0, 20, green)); // in front of the ball, on the left
     view.renderer->AddActor(Quad(0, 30, -20, blue));  // behind it, on the right
     const std::vector<unsigned char> rgb = view.Pixels();
-    RenderSettings s = view.mapper->GetRenderSettings();
+    RenderSettings s;
+    s.display = view.mapper->GetDisplayState();
     s.camera = CameraFromRenderer(view.renderer);
     const Frame f = Render(t->scene, s); // nothing of the ball is behind the blue quad
     const int mid = kSize / 2;
@@ -233,7 +235,8 @@ TEST(SegmentedRayCastMapper, ComposesWithAnImageSliceAtFullOpacity)
   view.renderer->AddActor(Slice(t->image));
   const std::vector<unsigned char> rgb = view.Pixels();
   // Expected: the ball only in front of z = 0 (view depth 100), over the slice.
-  RenderSettings s = view.mapper->GetRenderSettings();
+  RenderSettings s;
+  s.display = view.mapper->GetDisplayState();
   s.camera = CameraFromRenderer(view.renderer);
   const std::vector<float> sliceDepth(static_cast<std::size_t>(kSize * kSize), 100.0f);
   s.opaqueDepth = &sliceDepth;

@@ -203,7 +203,7 @@ int Main(int argc, char** argv)
           {
             ChangeState(logic, rng);
             const Frame& frame = renderer.Render(
-              logic.GetScene(), logic.Settings(RandomCamera(grid, width, height, rng)));
+              logic.GetScene(), RandomCamera(grid, width, height, rng), logic.Display());
             marked += frame.stats.markedPixels;
           });
     ok = Report("core", r, frames) && ok;
@@ -236,9 +236,7 @@ int Main(int argc, char** argv)
                            camera->SetParallelScale(c.parallelScale);
                            camera->SetViewAngle(c.viewAngle);
                            renderer->ResetCameraClippingRange();
-                           mapper->SetRenderSettings(logic.Settings(Camera()));
-                           mapper->SetWindow(logic.GetWindow());
-                           mapper->SetLevel(logic.GetLevel());
+                           mapper->SetDisplayState(logic.Display());
                            window->Render();
                          });
     ok = Report("window", r, frames) && ok;

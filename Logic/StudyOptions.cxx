@@ -1,8 +1,10 @@
 #include "StudyOptions.h"
 
+#include <cstdlib>
+
 #include "Error.h"
 
-namespace segrc::cli
+namespace segrc
 {
 
 const char* const kStudyUsage =
@@ -26,37 +28,53 @@ std::set<std::string> StudyOptionNames()
            "tube-radius", "voxel-size", "radius-array", "threads", "phantom" };
 }
 
-StudyFiles StudyFromOptions(const CommandLine& args)
+StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
 {
-  StudyFiles files;
-  if (args.Has("phantom"))
+  auto get = [&](const std::string& name, const std::string& fallback = "")
   {
-    files = PhantomFiles(args.Get("phantom"));
+    const auto it = options.find(name);
+    return it == options.end() ? fallback : it->second;
+  };
+  auto has = [&](const std::string& name) { return options.count(name) != 0; };
+  StudyFiles files;
+  if (has("phantom"))
+  {
+    files = PhantomFiles(get("phantom"));
   }
-  files.image = args.Get("image", files.image);
-  files.labels = args.Get("labels", files.labels);
-  files.labelDescriptions = args.Get("label-names", files.labelDescriptions);
-  files.tubes = args.Get("tubes", files.tubes);
-  const std::string frame = args.Get("tube-frame", "LPS");
+  files.image = get("image", files.image);
+  files.labels = get("labels", files.labels);
+  files.labelDescriptions = get("label-names", files.labelDescriptions);
+  files.tubes = get("tubes", files.tubes);
+  const std::string frame = get("tube-frame", "LPS");
   if (frame != "LPS" && frame != "RAS")
   {
-    throw UsageError("--tube-frame must be LPS or RAS, not \"" + frame + "\"");
+    throw Error("--tube-frame must be LPS or RAS, not \"" + frame + "\"");
   }
   files.tubeOptions.frame = frame == "RAS" ? CoordinateFrame::RAS : CoordinateFrame::LPS;
-  const std::string unit = args.Get("tube-radius", "mm");
+  const std::string unit = get("tube-radius", "mm");
   if (unit != "mm" && unit != "voxel")
   {
-    throw UsageError("--tube-radius must be mm or voxel, not \"" + unit + "\"");
+    throw Error("--tube-radius must be mm or voxel, not \"" + unit + "\"");
   }
   files.tubeOptions.radiusUnit = unit == "voxel" ? RadiusUnit::Voxel : RadiusUnit::Millimetre;
-  files.tubeOptions.voxelSizeInMm = args.GetNumber("voxel-size", 0.0);
-  if (args.Has("voxel-size") &&
+  files.tubeOptions.voxelSizeInMm = 0.0;
+  if (has("voxel-size"))
+  {
+    char* end = nullptr;
+    const std::string text = get("voxel-size");
+    files.tubeOptions.voxelSizeInMm = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0')
+    {
+      files.tubeOptions.voxelSizeInMm = -1.0; // refused below
+    }
+  }
+  if (has("voxel-size") &&
       !(files.tubeOptions.voxelSizeInMm > 0.0 && files.tubeOptions.voxelSizeInMm <= 1e6))
   {
-    throw UsageError("--voxel-size must be a positive size in mm, not " + args.Get("voxel-size"));
+    throw Error("--voxel-size must be a positive size in mm, not " + get("voxel-size"));
   }
-  files.tubeOptions.radiusArray = args.Get("radius-array");
+  files.tubeOptions.radiusArray = get("radius-array");
   return files;
 }
 
-} // namespace segrc::cli
+} // namespace segrc

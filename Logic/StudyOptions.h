@@ -1,0 +1,27 @@
+#pragma once
+/// @file StudyOptions.h
+/// @brief The study options every program and host takes (--image, --labels, --tubes, ...),
+/// parsed one way from name/value pairs, so the batch programs and the module agree.
+
+#include <map>
+#include <set>
+#include <string>
+
+#include "Study.h"
+#include "segrc_logic_export.h"
+
+namespace segrc
+{
+
+/// The option names (without "--"), all of which take a value.
+SEGRC_LOGIC_EXPORT std::set<std::string> StudyOptionNames();
+
+/// The usage text of those options.
+SEGRC_LOGIC_EXPORT extern const char* const kStudyUsage;
+
+/// Study files from the options given (name -> value; --phantom DIR names the phantom's files,
+/// explicit options override them). Names that are not study options are ignored. Throws
+/// segrc::Error naming the option for a bad value.
+SEGRC_LOGIC_EXPORT StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options);
+
+} // namespace segrc

@@ -1,0 +1,125 @@
+#pragma once
+/// @file DisplayState.h
+/// @brief Everything the user sets about how a study is drawn, as one value: what the logic
+/// owns, what the programs, the panel and the mapper read, checked in one place.
+
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "TransferFunction.h"
+#include "segrc_core_export.h"
+
+namespace segrc
+{
+
+struct Grid;
+
+/// Superficial: each ray samples only the span of its nearest sphere (a shell of image data at
+/// the object's surface). Deep: from the owning object's front to its back, through the object.
+enum class RenderMode
+{
+  Superficial,
+  Deep
+};
+
+/// How samples along a ray combine: maximum or minimum intensity, or front-to-back alpha
+/// compositing through each object's transfer function.
+enum class Compositing
+{
+  MaximumIntensity,
+  MinimumIntensity,
+  Alpha
+};
+
+/// The limits every way in (options, sliders, keys, scripts) is held to. The README states them.
+struct DisplayLimits
+{
+  static constexpr double kMaxLabelMarginMm = 1000.0; ///< margins are 0 ..this
+  static constexpr double kMaxTubeFactor = 100.0;     ///< factors are above 0 and at most this
+  static constexpr double kMaxSampleStepMm = 1000.0;  ///< 0 (automatic) or up to this
+  /// A step below this fraction of the smallest voxel spacing would take hours a frame.
+  static constexpr double kMinStepPerSpacing = 0.01;
+  static constexpr double kMinWindow = 1e-6;
+  /// What the window's sliders span: the useful part of the allowed ranges.
+  static constexpr double kSliderMarginMm = 10.0;
+  static constexpr double kSliderFactorLow = 0.5;
+  static constexpr double kSliderFactorHigh = 4.0;
+};
+
+/// What one object draws with instead of the frame's values; an empty optional means "the
+/// frame's". The margin applies to label objects, the factor to tubes.
+struct ObjectDisplay
+{
+  std::optional<double> labelMarginMm;
+  std::optional<double> tubeFactor;
+  std::optional<TransferFunction> transfer;
+  bool operator==(const ObjectDisplay& o) const;
+  bool operator!=(const ObjectDisplay& o) const { return !(*this == o); }
+};
+
+/// The parts of a DisplayState, as bits: what a change changed.
+enum DisplayField : unsigned
+{
+  kModeField = 1u << 0,
+  kCompositingField = 1u << 1,
+  kSamplingField = 1u << 2,
+  kMarginField = 1u << 3,
+  kTubeFactorField = 1u << 4,
+  kWindowLevelField = 1u << 5,
+  kTransferField = 1u << 6,  ///< the preset
+  kOverridesField = 1u << 7, ///< any object's own values
+};
+
+/// @brief How a study is drawn: mode, compositing, sampling, dilation, grey mapping and transfer
+/// functions, with per-object overrides. A plain value: compare it, copy it, diff it.
+struct SEGRC_CORE_EXPORT DisplayState
+{
+  RenderMode mode = RenderMode::Deep;
+  Compositing compositing = Compositing::MaximumIntensity;
+  /// Distance between samples along a ray (mm); 0 means half the image's smallest spacing.
+  double sampleStepMm = 0.0;
+  /// Dilation: added to every label sphere's radius (mm) ...
+  double labelMarginMm = 0.0;
+  /// ... and multiplying every tube radius.
+  double tubeFactor = 1.0;
+  /// Grey mapping of MIP/MinIP values: level - window/2 is black, level + window/2 white.
+  double window = 1.0;
+  double level = 0.5;
+  /// The transfer function preset (TransferFunctionPresetNames) of objects without their own.
+  std::string transferPreset = "ramp";
+  /// Per scene object index.
+  std::map<std::size_t, ObjectDisplay> objects;
+
+  /// Throws segrc::Error naming the field, its value and the allowed range when anything is out
+  /// of the limits. With a grid, the sample step is also held to a hundredth of its spacing.
+  void Validate(const Grid* grid = nullptr) const;
+
+  /// The margin (mm) or factor an object draws with: its own, else the frame's.
+  double LabelMarginOf(std::size_t object) const;
+  double TubeFactorOf(std::size_t object) const;
+  /// The object's own transfer function, or nullptr (then the preset in its colour).
+  const TransferFunction* TransferOf(std::size_t object) const;
+
+  bool operator==(const DisplayState& o) const { return Changes(o) == 0; }
+  bool operator!=(const DisplayState& o) const { return Changes(o) != 0; }
+  /// The fields (DisplayField bits) in which `other` differs from this.
+  unsigned Changes(const DisplayState& other) const;
+};
+
+/// The names programs and scripts use ("superficial", "deep"; "mip", "minip", "alpha"), and the
+/// short ones the panel shows ("MIP", "MinIP", "alpha").
+SEGRC_CORE_EXPORT const char* ModeName(RenderMode mode);
+SEGRC_CORE_EXPORT const char* CompositingName(Compositing compositing);
+SEGRC_CORE_EXPORT const char* CompositingLabel(Compositing compositing);
+/// Parses a name as above; throws segrc::Error listing the names otherwise. `what` names the
+/// option or field in the message ("--mode").
+SEGRC_CORE_EXPORT RenderMode ParseMode(const std::string& name, const std::string& what);
+SEGRC_CORE_EXPORT Compositing ParseCompositing(const std::string& name, const std::string& what);
+/// The next compositing in the panel's cycle: MIP -> MinIP -> alpha -> MIP.
+SEGRC_CORE_EXPORT Compositing NextCompositing(Compositing compositing);
+/// The panel's mode line: "deep | MIP | margin 0.0 mm | tubes x1.0".
+SEGRC_CORE_EXPORT std::string FormatPanelLine(const DisplayState& state);
+
+} // namespace segrc

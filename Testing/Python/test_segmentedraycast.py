@@ -1,0 +1,104 @@
+"""The Python module as a user scripts it: the phantom through a vtkRenderWindow with a vtkVolume
+using the mapper; hide a subtree, change the margin, pick a pixel; the window's pixels must be
+the C++ frame's (vtkSegmentedRayCastStudy.RenderImage renders it headless through the logic).
+
+Run with Debian's /usr/bin/python3 (python3-vtk9), PYTHONPATH naming the package's folder, under
+xvfb-run. Exits non-zero on the first failure."""
+import sys
+
+import vtk
+import segmentedraycast
+
+SIZE = 160
+
+
+def check(ok, what):
+    print(("PASS " if ok else "FAIL ") + what)
+    if not ok:
+        sys.exit(1)
+
+
+def window_pixels(window):
+    grab = vtk.vtkWindowToImageFilter()
+    grab.SetInput(window)
+    grab.ReadFrontBufferOff()
+    grab.SetInputBufferTypeToRGB()
+    grab.Update()
+    image = grab.GetOutput()
+    scalars = image.GetPointData().GetScalars()
+    return [scalars.GetValue(i) for i in range(scalars.GetNumberOfValues())]
+
+
+def frame_pixels(study, camera):
+    image = vtk.vtkImageData()
+    check(study.RenderImage(camera, SIZE, SIZE, image), "RenderImage: " + study.GetErrorMessage())
+    scalars = image.GetPointData().GetScalars()
+    rgba = [scalars.GetValue(i) for i in range(scalars.GetNumberOfValues())]
+    # Premultiplied over the black background: the colour channels are the picture.
+    return [rgba[4 * p + k] for p in range(SIZE * SIZE) for k in range(3)]
+
+
+def same_picture(window, study, camera, what):
+    window.Render()
+    seen = window_pixels(window)
+    expected = frame_pixels(study, camera)
+    worst = max(abs(a - b) for a, b in zip(seen, expected))
+    check(len(seen) == len(expected) and worst <= 1,
+          what + ": the window shows the C++ frame (largest difference %d)" % worst)
+    return seen
+
+
+def lit(pixels):
+    return sum(1 for p in range(SIZE * SIZE) if any(pixels[3 * p:3 * p + 3]))
+
+
+study = segmentedraycast.vtkSegmentedRayCastStudy()
+check(not study.Load("/nowhere/mra.nrrd", "", ""), "a missing file is refused")
+check("/nowhere/mra.nrrd" in study.GetErrorMessage(), "the error names the file")
+check(study.LoadPhantom(96, 96, 48), "the phantom loads")
+check(study.GetNumberOfObjects() == 10, "3 label objects and 7 tubes")
+check(study.GetObjectName(study.FindObject("2")) == "kidney", "objects are found by label")
+
+renderer = vtk.vtkRenderer()
+renderer.SetBackground(0, 0, 0)
+window = vtk.vtkRenderWindow()
+window.SetOffScreenRendering(1)
+window.SetMultiSamples(0)
+window.SetSize(SIZE, SIZE)
+window.AddRenderer(renderer)
+volume = vtk.vtkVolume()
+volume.SetMapper(study.GetMapper())
+renderer.AddVolume(volume)
+camera = renderer.GetActiveCamera()
+camera.SetFocalPoint(0, 0, 0)
+camera.SetPosition(0, -1, 0)
+camera.SetViewUp(0, 0, 1)
+renderer.ResetCamera()
+camera.Zoom(1.5)
+renderer.ResetCameraClippingRange()
+
+everything = same_picture(window, study, camera, "deep MIP")
+
+# Pick: find a pixel of the vessel trunk, by what the mapper's last frame holds there.
+trunk = study.FindObject("tube:1")
+hit = next(((x, y) for y in range(SIZE) for x in range(SIZE) if study.PickObject(x, y) == trunk),
+           None)
+check(hit is not None, "the trunk is drawn and picked")
+check("tube 1" in study.DescribePick(*hit), "the pick describes the trunk")
+
+check(study.SetSubtreeVisible(1, False), "hiding the trunk's subtree")
+hidden = same_picture(window, study, camera, "subtree hidden")
+tubes = range(3, 10)
+check(all(study.PickObject(x, y) not in tubes for y in range(0, SIZE, 2) for x in range(0, SIZE, 2)),
+      "no tube is drawn once the tree is hidden")
+check(lit(hidden) < lit(everything), "fewer pixels are lit")
+
+check(not study.SetLabelMargin(-1.0), "a negative margin is refused")
+check(study.SetLabelMargin(3.0), "a 3 mm margin")
+dilated = same_picture(window, study, camera, "margin 3 mm")
+check(lit(dilated) > lit(hidden), "the margin covers more pixels")
+
+check(study.SetCompositing("alpha") and study.SetTransferPreset("bright"), "alpha, bright preset")
+same_picture(window, study, camera, "alpha compositing")
+check(study.UndoVisibility() and study.GetObjectVisible(trunk), "undo brings the tree back")
+print("all Python checks passed")
