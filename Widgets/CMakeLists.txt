@@ -6,3 +6,5 @@ segrc_add_library(segrc_widgets NAME Widgets
 # The core only for DisplayLimits (the sliders' ranges); nothing of the mapper.
 target_link_libraries(segrc_widgets PUBLIC VTK::InteractionWidgets VTK::RenderingCore
   PRIVATE segrc_core VTK::RenderingAnnotation VTK::RenderingFreeType segrc_vtk_warnings)
+# Installed for the module (not exported, like segrc_rendering).
+install(TARGETS segrc_widgets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -115,6 +115,13 @@ void vtkSegmentedRayCastPanelWidget::SetReadout(const std::string& text)
 }
 
 //----------------------------------------------------------------------------
+std::string vtkSegmentedRayCastPanelWidget::GetModeText() const
+{
+  const char* text = const_cast<vtkTextActor*>(this->Mode.GetPointer())->GetInput();
+  return text ? text : "";
+}
+
+//----------------------------------------------------------------------------
 std::string vtkSegmentedRayCastPanelWidget::GetReadout() const
 {
   const char* text = const_cast<vtkTextActor*>(this->Readout.GetPointer())->GetInput();

@@ -64,6 +64,7 @@ public:
   bool GetEntryDisplayPosition(int entry, int position[2]);
   bool GetModeDisplayPosition(int position[2]);
   std::string GetReadout() const;
+  std::string GetModeText() const;
 
   void SetEnabled(int enabling) override;
 

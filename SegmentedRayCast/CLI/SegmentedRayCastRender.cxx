@@ -205,8 +205,36 @@ std::string NumberedPath(const std::string& path, int frame)
   std::snprintf(number, sizeof(number), "-%03d", frame);
   return (p.parent_path() / (p.stem().string() + number + p.extension().string())).string();
 }
+// Outputs go into folders that exist, in formats that can be written: said before the study is
+// read and rendered.
+void CheckOutputs(const cli::CommandLine& args)
+{
+  for (const char* output : { "output", "values", "depth", "ids" })
+  {
+    if (!args.Has(output))
+    {
+      continue;
+    }
+    const std::string ext = LowerExtension(args.Get(output));
+    const bool picture = std::string(output) == "output";
+    if (picture ? ext != ".png"
+                : (ext != ".nrrd" && ext != ".nhdr" && ext != ".mha" && ext != ".mhd"))
+    {
+      throw cli::UsageError("--" + std::string(output) + " " + args.Get(output) +
+                            ": the file must end in " +
+                            (picture ? ".png" : ".nrrd, .nhdr, .mha or .mhd"));
+    }
+    const std::filesystem::path folder = std::filesystem::absolute(args.Get(output)).parent_path();
+    if (!std::filesystem::is_directory(folder))
+    {
+      throw Error(args.Get(output) + ": cannot write there: the folder " + folder.string() +
+                  " does not exist");
+    }
+  }
+}
+
 // What one frame writes: the picture (grey, or tinted RGBA over black or transparent) and the
-// raw buffers; `frame` is the turntable's frame number, or -1 for a single picture.
+// raw buffers; `number` is the turntable's frame number, or -1 for a single picture.
 void WriteOutputs(const cli::CommandLine& args,
                   const SegmentedRayCastLogic& logic,
                   const Frame& frame,
@@ -285,31 +313,7 @@ int main(int argc, char** argv)
                   << kUsage << cli::kStudyUsage;
         return 2;
       }
-      // Outputs go into folders that exist, in formats that can be written: said before the
-      // study is read and rendered.
-      for (const char* output : { "output", "values", "depth", "ids" })
-      {
-        if (!args.Has(output))
-        {
-          continue;
-        }
-        const std::string ext = LowerExtension(args.Get(output));
-        const bool picture = std::string(output) == "output";
-        if (picture ? ext != ".png"
-                    : (ext != ".nrrd" && ext != ".nhdr" && ext != ".mha" && ext != ".mhd"))
-        {
-          throw cli::UsageError("--" + std::string(output) + " " + args.Get(output) +
-                                ": the file must end in " +
-                                (picture ? ".png" : ".nrrd, .nhdr, .mha or .mhd"));
-        }
-        const std::filesystem::path folder =
-          std::filesystem::absolute(args.Get(output)).parent_path();
-        if (!std::filesystem::is_directory(folder))
-        {
-          throw Error(args.Get(output) + ": cannot write there: the folder " + folder.string() +
-                      " does not exist");
-        }
-      }
+      CheckOutputs(args);
       SetThreadCount(static_cast<unsigned>(std::max(0, args.GetInt("threads", 0))));
       const StudyFiles files = cli::StudyFromOptions(args);
       if (files.image.empty())

@@ -283,7 +283,18 @@ std::vector<std::uint8_t> ToRgba8(const Frame& frame,
                                   double window,
                                   double level)
 {
-  std::vector<std::uint8_t> rgba(frame.value.size() * 4, 0);
+  std::vector<std::uint8_t> rgba;
+  ToRgba8(frame, scene, window, level, rgba);
+  return rgba;
+}
+
+void ToRgba8(const Frame& frame,
+             const Scene& scene,
+             double window,
+             double level,
+             std::vector<std::uint8_t>& rgba)
+{
+  rgba.assign(frame.value.size() * 4, 0);
   for (std::size_t p = 0; p < frame.value.size(); ++p)
   {
     if (frame.object[p] < 0)
@@ -306,7 +317,6 @@ std::vector<std::uint8_t> ToRgba8(const Frame& frame,
       rgba[4 * p + static_cast<std::size_t>(k)] = Byte(c[k]);
     }
   }
-  return rgba;
 }
 
 } // namespace segrc

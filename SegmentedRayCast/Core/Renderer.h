@@ -118,5 +118,11 @@ SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToRgba8(const Frame& frame,
                                                     const Scene& scene,
                                                     double window,
                                                     double level);
+/// The same into `rgba`, which keeps its capacity: an interactive view allocates nothing per frame.
+SEGRC_CORE_EXPORT void ToRgba8(const Frame& frame,
+                               const Scene& scene,
+                               double window,
+                               double level,
+                               std::vector<std::uint8_t>& rgba);
 
 } // namespace segrc

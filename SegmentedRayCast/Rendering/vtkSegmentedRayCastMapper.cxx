@@ -209,10 +209,11 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   // Phase 3: the core renders.
   try
   {
-    this->Rgba = segrc::ToRgba8(this->Renderer.Render(*this->Scene, camera, this->Display, opaque),
-                                *this->Scene,
-                                this->Display.window,
-                                this->Display.level);
+    segrc::ToRgba8(this->Renderer.Render(*this->Scene, camera, this->Display, opaque),
+                   *this->Scene,
+                   this->Display.window,
+                   this->Display.level,
+                   this->Rgba);
   }
   catch (const std::exception& e)
   {

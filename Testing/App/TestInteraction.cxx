@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <memory>
 
+#include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCommand.h>
 #include <vtkInteractorStyleTrackballCamera.h>
@@ -212,4 +213,40 @@ TEST(Interaction, TheReadoutFollowsTheMouse)
   EXPECT_NE(text.find("RAS ("), std::string::npos) << text;
   v.Send(vtkCommand::MouseMoveEvent, 2, 398);
   EXPECT_EQ(v.panel->GetReadout(), "");
+}
+
+// One change, one notice, and the panel updates only what changed: a margin step leaves the
+// object list alone and sets the slider it did not come from; a hide updates the list in place.
+TEST(Interaction, EachChangeUpdatesOnlyWhatItChanged)
+{
+  Viewer v;
+  int panelChanges = 0;
+  vtkNew<vtkCallbackCommand> counter;
+  counter->SetClientData(&panelChanges);
+  counter->SetCallback([](vtkObject*, unsigned long, void* count, void*)
+                       { ++*static_cast<int*>(count); });
+  v.panel->AddObserver(vtkCommand::ModifiedEvent, counter);
+  std::vector<unsigned> notices;
+  v.Logic().AddObserver([&](const SegmentedRayCastLogic::Change& c) { notices.push_back(c.bits); });
+  int entry[2];
+  ASSERT_TRUE(v.panel->GetEntryDisplayPosition(0, entry));
+
+  v.Key('+'); // margin 0 -> 0.5 mm
+  EXPECT_EQ(notices, std::vector<unsigned>{ kMarginField });
+  EXPECT_EQ(panelChanges, 0);                  // the list was not rebuilt
+  EXPECT_DOUBLE_EQ(v.margin->GetValue(), 0.5); // the slider follows a key
+  EXPECT_NE(v.panel->GetModeText().find("margin 0.5 mm"), std::string::npos);
+
+  v.Key('+');
+  v.Key('-');
+  EXPECT_EQ(notices.size(), 3u);
+  EXPECT_EQ(panelChanges, 0);
+
+  v.Click(entry[0], entry[1]); // hide the organ by its name
+  EXPECT_EQ(notices.back(), unsigned(SegmentedRayCastLogic::kVisibilityChanged));
+  EXPECT_EQ(panelChanges, 1); // updated once, in place
+  int again[2];
+  ASSERT_TRUE(v.panel->GetEntryDisplayPosition(0, again));
+  EXPECT_EQ(again[0], entry[0]); // the same entries, where they were
+  EXPECT_EQ(again[1], entry[1]);
 }

@@ -184,9 +184,11 @@ double GeometricMean(const std::vector<double>& v)
 }
 } // namespace
 
-int main(int argc, char** argv)
+namespace
 {
-  Options options;
+// The command line: --quick (a smaller phantom, one size), --frames N, --shared DIR.
+bool ParseOptions(int argc, char** argv, Options& options)
+{
   for (int a = 1; a < argc; ++a)
   {
     const std::string arg = argv[a];
@@ -199,28 +201,21 @@ int main(int argc, char** argv)
     else
     {
       std::fprintf(stderr, "usage: segrc_bench_render [--quick] [--frames N] [--shared DIR]\n");
-      return 2;
+      return false;
     }
   }
-  std::printf("threads %u\n", GetThreadCount());
-  const glm::ivec3 dims = options.quick ? glm::ivec3(256, 256, 100) : glm::ivec3(512, 512, 108);
-  const Phantom phantom = MakePhantom(dims);
-  Scene scene(phantom.image);
-  scene.SetLabels(phantom.labels, ExtractBoundaryVoxels(phantom.labels));
-  scene.SetTubes(phantom.tubes);
-  const double step = DefaultSampleStep(phantom.image);
-  std::printf("phantom %dx%dx%d, int16, %.1f MiB; %zu boundary voxels, %zu tube points; sample "
-              "step %.3f mm\n",
-              dims.x,
-              dims.y,
-              dims.z,
-              static_cast<double>(phantom.image.MemoryBytes()) / 1048576.0,
-              scene.Boundary().indices.size(),
-              phantom.tubes.PointCount(),
-              step);
+  return true;
+}
 
+// Every mode, object kind and dilation at each size, against VTK's block MIP of the same view;
+// the ratios go into `ratios` by mode.
+void TimeAgainstVtk(const Phantom& phantom,
+                    Scene& scene,
+                    double step,
+                    const Options& options,
+                    std::map<std::string, std::vector<double>>& ratios)
+{
   VtkBlockMip vtk(phantom.image, step);
-  std::map<std::string, std::vector<double>> ratios;
   std::printf("\n%-44s %9s %9s %12s %9s %8s %9s\n",
               "case",
               "ms/frame",
@@ -263,7 +258,11 @@ int main(int argc, char** argv)
                       static_cast<double>(r.frame.stats.bufferBytes) / 1048576.0);
         }
   }
+}
 
+// Frame time against viewport size and point count, and against the margin.
+void TimeGrowth(const Phantom& phantom, Scene& scene, const Options& options)
+{
   // Growth with the number of points: the same view with 1/4, 1/2 and all of the label objects.
   std::printf("\nframe time against viewport size and point count (deep MIP, labels and tubes):\n");
   SetKinds(scene, true, true);
@@ -293,8 +292,11 @@ int main(int argc, char** argv)
                 r.frame.stats.spheres,
                 r.frame.stats.markedPixels);
   }
+}
 
-  // The real UNC vessel networks over a grey volume made from their own vessel masks.
+// The real UNC vessel networks over a grey volume made from their own vessel masks.
+void TimeUncNetworks(const Options& options)
+{
   const std::string unc = options.shared + "/tubetk_unc_mra";
   if (!options.quick && std::filesystem::exists(unc + "/labels-002.nii.gz"))
   {
@@ -336,6 +338,37 @@ int main(int argc, char** argv)
       }
     }
   }
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  Options options;
+  if (!ParseOptions(argc, argv, options))
+  {
+    return 2;
+  }
+  std::printf("threads %u\n", GetThreadCount());
+  const glm::ivec3 dims = options.quick ? glm::ivec3(256, 256, 100) : glm::ivec3(512, 512, 108);
+  const Phantom phantom = MakePhantom(dims);
+  Scene scene(phantom.image);
+  scene.SetLabels(phantom.labels, ExtractBoundaryVoxels(phantom.labels));
+  scene.SetTubes(phantom.tubes);
+  const double step = DefaultSampleStep(phantom.image);
+  std::printf("phantom %dx%dx%d, int16, %.1f MiB; %zu boundary voxels, %zu tube points; sample "
+              "step %.3f mm\n",
+              dims.x,
+              dims.y,
+              dims.z,
+              static_cast<double>(phantom.image.MemoryBytes()) / 1048576.0,
+              scene.Boundary().indices.size(),
+              phantom.tubes.PointCount(),
+              step);
+
+  std::map<std::string, std::vector<double>> ratios;
+  TimeAgainstVtk(phantom, scene, step, options, ratios);
+  TimeGrowth(phantom, scene, options);
+  TimeUncNetworks(options);
   std::printf("\nratio_vs_vtk superficial=%.1f deep=%.1f\n",
               GeometricMean(ratios["superficial"]),
               GeometricMean(ratios["deep"]));
