@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <ostream>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include <vtkVolume.h>
 
 #include "Camera.h"
+#include "Error.h"
 #include "Parallel.h"
 #include "StandardViews.h"
 #include "StudyOptions.h"
@@ -130,8 +132,14 @@ int SegmentedRayCastModule::Load(const plugin::Options& options, std::string& me
     files = StudyFromOptions(values);
     if (values.count("threads"))
     {
-      const int threads = std::stoi(values["threads"]);
-      SetThreadCount(static_cast<unsigned>(std::max(0, threads)));
+      char* end = nullptr;
+      const long threads = std::strtol(values["threads"].c_str(), &end, 10);
+      if (values["threads"].empty() || *end != '\0' || threads < 0 || threads > 1024)
+      {
+        throw Error("--threads needs a whole number from 0 (all cores) to 1024, not \"" +
+                    values["threads"] + "\"");
+      }
+      SetThreadCount(static_cast<unsigned>(threads));
     }
   }
   catch (const std::exception& e)

@@ -48,6 +48,8 @@ TEST(Host, LoadsTheModuleFromItsPathAndRunsItsSelfTests)
   EXPECT_EQ(m.Load({ { "image", "x.nrrd" }, { "tube-frame", "XYZ" } }, message), 2);
   EXPECT_NE(message.find("--tube-frame"), std::string::npos) << message;
   EXPECT_EQ(m.Load({ { "colour", "red" } }, message), 2);
+  EXPECT_EQ(m.Load({ { "threads", "many" } }, message), 2);
+  EXPECT_NE(message.find("--threads needs a whole number"), std::string::npos) << message;
   EXPECT_EQ(m.Load({}, message), 0) << message; // no data options: the example
   EXPECT_TRUE(m.Warnings().empty());
   EXPECT_EQ(m.CheckViewportSize(900, 700), "");
