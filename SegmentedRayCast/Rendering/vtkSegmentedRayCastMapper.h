@@ -8,7 +8,11 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkVolumeMapper.h>
 
+// VTK's Python wrapper sees only the VTK-facing part: parsing the core's headers (GLM's above
+// all) would take it minutes, and it cannot wrap their types anyway.
+#ifndef __VTK_WRAP__
 #include "Renderer.h"
+#endif
 #include "segrc_rendering_export.h"
 
 class vtkRenderWindow;
@@ -40,15 +44,24 @@ public:
 
   /// The scene to draw (not owned; nullptr draws nothing). Its grey image also becomes the
   /// mapper's input, as a vtkImageData over the same buffer (no copy).
+#ifndef __VTK_WRAP__
   void SetScene(const segrc::Scene* scene);
-  const segrc::Scene* GetScene() const { return this->Scene; }
+  const segrc::Scene* GetScene() const
+  {
+    return this->Scene;
+  }
 
   /// How to draw (mode, compositing, dilation, sampling, window/level, transfer functions); the
   /// camera is taken from the renderer. Whoever owns the state (the module's logic) sets it when
   /// it changes; the mapper reads it at each render and copies nothing per frame. Throws
   /// segrc::Error, changing nothing, for a state out of its limits.
   void SetDisplayState(const segrc::DisplayState& display);
-  const segrc::DisplayState& GetDisplayState() const { return this->Display; }
+  const segrc::DisplayState& GetDisplayState() const
+  {
+    return this->Display;
+  }
+
+#endif
 
   ///@{
   /// Compose with the opaque geometry of the renderer (on by default).
@@ -58,10 +71,15 @@ public:
   ///@}
 
   /// What the last frame shows at a display position (window pixels, origin bottom-left).
+#ifndef __VTK_WRAP__
   segrc::PickResult PickDisplay(int x, int y) const;
   /// The last frame and its camera (valid after a render).
   const segrc::Frame& GetLastFrame() const;
-  const segrc::Camera& GetLastCamera() const { return this->LastCamera; }
+  const segrc::Camera& GetLastCamera() const
+  {
+    return this->LastCamera;
+  }
+#endif
 
   void Render(vtkRenderer* renderer, vtkVolume* volume) override;
   double* GetBounds() override;
@@ -78,12 +96,13 @@ private:
   vtkSegmentedRayCastMapper(const vtkSegmentedRayCastMapper&) = delete;
   void operator=(const vtkSegmentedRayCastMapper&) = delete;
 
+  bool ComposeWithGeometry = true;
+#ifndef __VTK_WRAP__
   bool CaptureDepth(vtkRenderer* renderer, const segrc::Camera& camera);
   void BlendOver(vtkRenderWindow* window, int width, int height);
 
   const segrc::Scene* Scene = nullptr;
   segrc::DisplayState Display;
-  bool ComposeWithGeometry = true;
   segrc::FrameRenderer Renderer;
   segrc::Camera LastCamera;
   int LastOrigin[2] = { 0, 0 };
@@ -91,4 +110,5 @@ private:
   std::vector<float> OpaqueDepth;
   std::vector<std::uint8_t> Rgba;
   vtkNew<vtkUnsignedCharArray> Under;
+#endif
 };
