@@ -132,32 +132,41 @@ const char* ModeName(RenderMode mode)
   return mode == RenderMode::Deep ? "deep" : "superficial";
 }
 
+namespace
+{
+// Each compositing's option name and panel label, in the panel's cycle order.
+struct CompositingNames
+{
+  Compositing value;
+  const char* name;
+  const char* label;
+};
+constexpr CompositingNames kCompositings[] = {
+  { Compositing::MaximumIntensity, "mip", "MIP" },
+  { Compositing::MinimumIntensity, "minip", "MinIP" },
+  { Compositing::Alpha, "alpha", "alpha" },
+};
+constexpr std::size_t kCompositingCount = sizeof(kCompositings) / sizeof(kCompositings[0]);
+
+std::size_t IndexOf(Compositing compositing)
+{
+  std::size_t i = 0;
+  while (i + 1 < kCompositingCount && kCompositings[i].value != compositing)
+  {
+    ++i;
+  }
+  return i;
+}
+} // namespace
+
 const char* CompositingName(Compositing compositing)
 {
-  switch (compositing)
-  {
-    case Compositing::MaximumIntensity:
-      return "mip";
-    case Compositing::MinimumIntensity:
-      return "minip";
-    case Compositing::Alpha:
-      break;
-  }
-  return "alpha";
+  return kCompositings[IndexOf(compositing)].name;
 }
 
 const char* CompositingLabel(Compositing compositing)
 {
-  switch (compositing)
-  {
-    case Compositing::MaximumIntensity:
-      return "MIP";
-    case Compositing::MinimumIntensity:
-      return "MinIP";
-    case Compositing::Alpha:
-      break;
-  }
-  return "alpha";
+  return kCompositings[IndexOf(compositing)].label;
 }
 
 RenderMode ParseMode(const std::string& name, const std::string& what)
@@ -172,27 +181,17 @@ RenderMode ParseMode(const std::string& name, const std::string& what)
 
 Compositing ParseCompositing(const std::string& name, const std::string& what)
 {
-  for (const Compositing c :
-       { Compositing::MaximumIntensity, Compositing::MinimumIntensity, Compositing::Alpha })
+  for (const CompositingNames& c : kCompositings)
   {
-    if (name == CompositingName(c))
-      return c;
+    if (name == c.name)
+      return c.value;
   }
   throw Error(what + " must be mip, minip or alpha, not \"" + name + "\"");
 }
 
 Compositing NextCompositing(Compositing compositing)
 {
-  switch (compositing)
-  {
-    case Compositing::MaximumIntensity:
-      return Compositing::MinimumIntensity;
-    case Compositing::MinimumIntensity:
-      return Compositing::Alpha;
-    case Compositing::Alpha:
-      break;
-  }
-  return Compositing::MaximumIntensity;
+  return kCompositings[(IndexOf(compositing) + 1) % kCompositingCount].value;
 }
 
 std::string FormatPanelLine(const DisplayState& state)

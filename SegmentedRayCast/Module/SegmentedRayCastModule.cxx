@@ -172,9 +172,8 @@ int SegmentedRayCastModule::LoadExample(int nx, int ny, int nz, std::string& mes
 {
   if (nx == 0 && ny == 0 && nz == 0)
   {
-    nx = 256;
-    ny = 256;
-    nz = 100;
+    logic_.LoadPhantom(); // the logic's default size
+    return 0;
   }
   if (!study_->LoadPhantom(nx, ny, nz))
   {
