@@ -129,7 +129,30 @@ unsigned DisplayState::Changes(const DisplayState& o) const
 
 const char* ModeName(RenderMode mode)
 {
-  return mode == RenderMode::Deep ? "deep" : "superficial";
+  switch (mode)
+  {
+    case RenderMode::Superficial:
+      return "superficial";
+    case RenderMode::Deep:
+      return "deep";
+    case RenderMode::Block:
+      return "block";
+  }
+  return "deep";
+}
+
+RenderMode NextMode(RenderMode mode)
+{
+  switch (mode)
+  {
+    case RenderMode::Deep:
+      return RenderMode::Superficial;
+    case RenderMode::Superficial:
+      return RenderMode::Block;
+    case RenderMode::Block:
+      return RenderMode::Deep;
+  }
+  return RenderMode::Deep;
 }
 
 namespace
@@ -171,12 +194,12 @@ const char* CompositingLabel(Compositing compositing)
 
 RenderMode ParseMode(const std::string& name, const std::string& what)
 {
-  for (const RenderMode m : { RenderMode::Superficial, RenderMode::Deep })
+  for (const RenderMode m : { RenderMode::Superficial, RenderMode::Deep, RenderMode::Block })
   {
     if (name == ModeName(m))
       return m;
   }
-  throw Error(what + " must be superficial or deep, not \"" + name + "\"");
+  throw Error(what + " must be superficial, deep or block, not \"" + name + "\"");
 }
 
 Compositing ParseCompositing(const std::string& name, const std::string& what)

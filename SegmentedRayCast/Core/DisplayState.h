@@ -18,10 +18,13 @@ struct Grid;
 
 /// Superficial: each ray samples only the span of its nearest sphere (a shell of image data at
 /// the object's surface). Deep: from the owning object's front to its back, through the object.
+/// Block: through the whole image block, objects or not (the paper's comparison: what a plain
+/// volume renderer shows, with the same camera, step and compositing).
 enum class RenderMode
 {
   Superficial,
-  Deep
+  Deep,
+  Block
 };
 
 /// How samples along a ray combine: maximum or minimum intensity, or front-to-back alpha
@@ -87,7 +90,8 @@ struct SEGRC_CORE_EXPORT DisplayState
   /// Grey mapping of MIP/MinIP values: level - window/2 is black, level + window/2 white.
   double window = 1.0;
   double level = 0.5;
-  /// The transfer function preset (TransferFunctionPresetNames) of objects without their own.
+  /// The transfer function preset (TransferFunctionPresetNames) of objects without their own,
+  /// spread over the window (level - window/2 .. level + window/2).
   std::string transferPreset = "ramp";
   /// Per scene object index.
   std::map<std::size_t, ObjectDisplay> objects;
@@ -108,8 +112,8 @@ struct SEGRC_CORE_EXPORT DisplayState
   unsigned Changes(const DisplayState& other) const;
 };
 
-/// The names programs and scripts use ("superficial", "deep"; "mip", "minip", "alpha"), and the
-/// short ones the panel shows ("MIP", "MinIP", "alpha").
+/// The names programs and scripts use ("superficial", "deep", "block"; "mip", "minip", "alpha"),
+/// and the short ones the panel shows ("MIP", "MinIP", "alpha").
 SEGRC_CORE_EXPORT const char* ModeName(RenderMode mode);
 SEGRC_CORE_EXPORT const char* CompositingName(Compositing compositing);
 SEGRC_CORE_EXPORT const char* CompositingLabel(Compositing compositing);
@@ -117,6 +121,8 @@ SEGRC_CORE_EXPORT const char* CompositingLabel(Compositing compositing);
 /// option or field in the message ("--mode").
 SEGRC_CORE_EXPORT RenderMode ParseMode(const std::string& name, const std::string& what);
 SEGRC_CORE_EXPORT Compositing ParseCompositing(const std::string& name, const std::string& what);
+/// The next mode in the panel's cycle: deep -> superficial -> block -> deep.
+SEGRC_CORE_EXPORT RenderMode NextMode(RenderMode mode);
 /// The next compositing in the panel's cycle: MIP -> MinIP -> alpha -> MIP.
 SEGRC_CORE_EXPORT Compositing NextCompositing(Compositing compositing);
 /// The panel's mode line: "deep | MIP | margin 0.0 mm | tubes x1.0".

@@ -31,11 +31,13 @@ double MsSince(Clock::time_point start)
 }
 
 // The transfer function each object composites with: its own, or the state's preset in its
-// colour over the image's range.
+// colour over the window (so a preset follows the grey mapping the data suggested or the user
+// set); one more at the end, the preset in white, for the block.
 std::vector<TransferFunction> TransferFunctions(const Scene& scene, const DisplayState& display)
 {
   std::vector<TransferFunction> result;
-  const Volume::Range range = scene.ImageRange();
+  const Volume::Range range{ static_cast<float>(display.level - 0.5 * display.window),
+                             static_cast<float>(display.level + 0.5 * display.window) };
   for (std::size_t o = 0; o < scene.Objects().size(); ++o)
   {
     const TransferFunction* own = display.TransferOf(o);
@@ -44,7 +46,46 @@ std::vector<TransferFunction> TransferFunctions(const Scene& scene, const Displa
           : *MakeTransferFunctionPreset(
               display.transferPreset, range.min, range.max, glm::vec3(scene.Objects()[o].color)));
   }
+  result.push_back(
+    *MakeTransferFunctionPreset(display.transferPreset, range.min, range.max, glm::vec3(1.0f)));
   return result;
+}
+
+// Block mode's buffers: every pixel whose ray (within the clipping range, and in front of any
+// opaque geometry) crosses the image block is the block's, from where the ray enters to where it
+// leaves. No spheres, so nothing here depends on the objects.
+void FillBlockBuffers(const Camera& camera,
+                      const raycast::Block& block,
+                      const float* opaqueDepth,
+                      DepthBuffers& buffers)
+{
+  buffers.Reset(camera.width, camera.height);
+  const ViewFrame view(camera);
+  ParallelFor(static_cast<std::size_t>(camera.height),
+              [&](std::size_t row)
+              {
+                const int y = static_cast<int>(row);
+                for (int x = 0; x < camera.width; ++x)
+                {
+                  const std::size_t p = static_cast<std::size_t>(y) * camera.width + x;
+                  const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
+                  const double scale = 1.0 / glm::dot(ray.direction, view.forward);
+                  const double farDepth =
+                    opaqueDepth ? std::min(camera.clipFar, static_cast<double>(opaqueDepth[p]))
+                                : camera.clipFar;
+                  const std::optional<Interval> span =
+                    block.Clip(block.IndexOrigin(ray),
+                               block.IndexDirection(ray),
+                               { camera.clipNear * scale, farDepth * scale });
+                  if (span)
+                  {
+                    buffers.frontT[p] = span->lo;
+                    buffers.backT[p] = span->hi;
+                    buffers.object[p] = kBlockObject;
+                    buffers.point[p] = 0;
+                  }
+                }
+              });
 }
 
 // Casts the rays of one band of rows through the marked pixels.
@@ -66,7 +107,7 @@ std::size_t CastBand(const T* data,
     for (int x = 0; x < frame.width; ++x)
     {
       const std::size_t p = frame.Index(x, y);
-      if (buffers.object[p] < 0)
+      if (buffers.object[p] == kNoObject)
       {
         continue;
       }
@@ -98,7 +139,10 @@ std::size_t CastBand(const T* data,
           break;
         case Compositing::Alpha:
         {
-          raycast::AlphaPolicy alpha(transfer[static_cast<std::size_t>(buffers.object[p])], step);
+          const std::size_t owner = buffers.object[p] == kBlockObject
+                                      ? transfer.size() - 1
+                                      : static_cast<std::size_t>(buffers.object[p]);
+          raycast::AlphaPolicy alpha(transfer[owner], step);
           samples += raycast::March(data, block.dims, o, d, *span, step, alpha);
           frame.rgba[p] = alpha.color; // premultiplied, as accumulated
           break;
@@ -164,26 +208,35 @@ const Frame& FrameRenderer::Render(const Scene& scene,
     throw Error("render: the opaque depth image does not match the viewport");
   }
 
-  // Phase 1: the spheres of the drawn objects, dilated.
+  const raycast::Block block(scene.Image().GetGrid());
   auto start = Clock::now();
-  scene.GatherSpheres(display, spheres_);
-  frame.stats.spheres = spheres_.size();
-  frame.stats.gatherMs = MsSince(start);
+  if (display.mode == RenderMode::Block)
+  {
+    spheres_.clear();
+    FillBlockBuffers(camera, block, opaqueDepth ? opaqueDepth->data() : nullptr, buffers_);
+    frame.stats.rasterMs = MsSince(start);
+  }
+  else
+  {
+    // Phase 1: the spheres of the drawn objects, dilated.
+    scene.GatherSpheres(display, spheres_);
+    frame.stats.spheres = spheres_.size();
+    frame.stats.gatherMs = MsSince(start);
 
-  // Phase 2: the modified z-buffer.
-  start = Clock::now();
-  RasterizeSpheres(camera,
-                   scene,
-                   spheres_,
-                   display.mode == RenderMode::Deep,
-                   opaqueDepth ? opaqueDepth->data() : nullptr,
-                   buffers_);
-  frame.stats.rasterMs = MsSince(start);
+    // Phase 2: the modified z-buffer.
+    start = Clock::now();
+    RasterizeSpheres(camera,
+                     scene,
+                     spheres_,
+                     display.mode == RenderMode::Deep,
+                     opaqueDepth ? opaqueDepth->data() : nullptr,
+                     buffers_);
+    frame.stats.rasterMs = MsSince(start);
+  }
 
   // Phase 3: rays through the marked pixels, in fixed bands of rows.
   start = Clock::now();
   const ViewFrame view(camera);
-  const raycast::Block block(scene.Image().GetGrid());
   const std::vector<TransferFunction> transfer = display.compositing == Compositing::Alpha
                                                    ? TransferFunctions(scene, display)
                                                    : std::vector<TransferFunction>{};
@@ -212,8 +265,8 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   // rasterization resets what the buffers get back.
   frame.object.swap(buffers_.object);
   frame.point.swap(buffers_.point);
-  frame.stats.markedPixels = static_cast<std::size_t>(
-    std::count_if(frame.object.begin(), frame.object.end(), [](std::int32_t o) { return o >= 0; }));
+  frame.stats.markedPixels = static_cast<std::size_t>(std::count_if(
+    frame.object.begin(), frame.object.end(), [](std::int32_t o) { return o != kNoObject; }));
   frame.stats.bufferBytes =
     buffers_.MemoryBytes() + frame.value.capacity() * sizeof(float) +
     frame.viewDepth.capacity() * sizeof(float) + frame.rgba.capacity() * sizeof(glm::vec4) +
@@ -261,7 +314,7 @@ std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double leve
   std::vector<std::uint8_t> grey(frame.value.size(), 0);
   for (std::size_t p = 0; p < grey.size(); ++p)
   {
-    if (frame.object[p] < 0)
+    if (frame.object[p] == kNoObject)
     {
       continue;
     }
@@ -297,7 +350,7 @@ void ToRgba8(const Frame& frame,
   rgba.assign(frame.value.size() * 4, 0);
   for (std::size_t p = 0; p < frame.value.size(); ++p)
   {
-    if (frame.object[p] < 0)
+    if (frame.object[p] == kNoObject)
     {
       continue;
     }
@@ -308,7 +361,9 @@ void ToRgba8(const Frame& frame,
     }
     else
     {
-      const glm::vec4 tint = scene.Object(static_cast<std::size_t>(frame.object[p])).color;
+      const glm::vec4 tint = frame.object[p] == kBlockObject
+                               ? glm::vec4(1.0f)
+                               : scene.Object(static_cast<std::size_t>(frame.object[p])).color;
       const double grey = std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0);
       c = glm::dvec4(glm::dvec3(tint) * grey * static_cast<double>(tint.a), tint.a);
     }

@@ -18,6 +18,11 @@
 namespace segrc
 {
 
+/// Frame::object's values for pixels no object owns: nothing drawn there, or (block mode) the
+/// image block drawn there.
+constexpr std::int32_t kNoObject = -1;
+constexpr std::int32_t kBlockObject = -2;
+
 /// A camera and a display state together, for a single frame (segrc::Render). Interactive views
 /// keep the two apart and call FrameRenderer::Render, which copies neither.
 struct RenderSettings
@@ -48,8 +53,8 @@ struct FrameStats
 /// sample inside the image block: samples lie at multiples of the step along each ray); rgba: alpha
 /// compositing's colour with premultiplied alpha (as it was accumulated), empty for MIP/MinIP;
 /// viewDepth: view depth (mm along the direction of projection, not ray t) of the owning object's
-/// front, +infinity where nothing is drawn; object: scene object index or -1; point: its point
-/// id.
+/// front (in block mode, of the block), +infinity where nothing is drawn; object: scene object
+/// index, kNoObject, or kBlockObject where block mode drew the image block; point: its point id.
 struct Frame
 {
   int width = 0;
@@ -113,7 +118,8 @@ SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToGrey8(const Frame& frame,
                                                     double level);
 /// Window/level to 8-bit RGBA with premultiplied alpha, ready to lay over anything with
 /// "src + (1 - src.a) dst": MIP/MinIP grey tinted with the owning object's colour at that
-/// colour's alpha; alpha compositing's colour and opacity. Undrawn pixels are (0, 0, 0, 0).
+/// colour's alpha (white for the block); alpha compositing's colour and opacity. Undrawn pixels
+/// are (0, 0, 0, 0).
 SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToRgba8(const Frame& frame,
                                                     const Scene& scene,
                                                     double window,

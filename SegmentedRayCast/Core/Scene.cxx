@@ -14,15 +14,22 @@ Scene::Scene(Volume image)
 
 void Scene::SetLabels(const LabelMap& labels, BoundaryVoxels boundary)
 {
-  if (!labels.GetGrid().SameGeometry(image_.GetGrid()))
+  SetLabels(labels.GetGrid(), labels.Objects(), std::move(boundary));
+}
+
+void Scene::SetLabels(const Grid& grid,
+                      const std::vector<LabelObject>& labelObjects,
+                      BoundaryVoxels boundary)
+{
+  if (!grid.SameGeometry(image_.GetGrid()))
   {
     throw Error("scene: the label map must lie on the image grid (resample it first)");
   }
-  if (boundary.objects.size() != labels.Objects().size())
+  if (boundary.objects.size() != labelObjects.size())
   {
     throw Error("scene: the boundary voxels do not belong to this label map");
   }
-  labelGrid_ = labels.GetGrid();
+  labelGrid_ = grid;
   boundary_ = std::move(boundary);
   // Label objects go first; keep any tube objects after them.
   std::vector<SceneObject> tubes;
@@ -34,9 +41,9 @@ void Scene::SetLabels(const LabelMap& labels, BoundaryVoxels boundary)
     }
   }
   objects_.clear();
-  for (std::size_t i = 0; i < labels.Objects().size(); ++i)
+  for (std::size_t i = 0; i < labelObjects.size(); ++i)
   {
-    const LabelObject& l = labels.Objects()[i];
+    const LabelObject& l = labelObjects[i];
     SceneObject o;
     o.kind = ObjectKind::Label;
     o.label = l.label;
@@ -143,6 +150,49 @@ void Scene::GatherSpheres(const DisplayState& display, std::vector<Sphere>& sphe
       }
     }
   }
+}
+
+Bounds Scene::DrawnBounds(const DisplayState& display, int object) const
+{
+  Bounds bounds;
+  const double voxelRadius = VoxelSphereRadius();
+  for (std::size_t i = 0; i < objects_.size(); ++i)
+  {
+    if (object >= 0 ? i != static_cast<std::size_t>(object) : !IsDrawn(i))
+    {
+      continue;
+    }
+    const SceneObject& o = objects_[i];
+    if (o.kind == ObjectKind::Label)
+    {
+      // The index box of the object's voxels holds all its boundary spheres' centres.
+      const BoundaryObject& b = boundary_.objects[i];
+      const double r = voxelRadius + display.LabelMarginOf(i);
+      if (b.count == 0 || !(r > 0.0))
+      {
+        continue;
+      }
+      for (int c = 0; c < 8; ++c)
+      {
+        const glm::dvec3 corner((c & 1) ? b.boundsMax.x : b.boundsMin.x,
+                                (c & 2) ? b.boundsMax.y : b.boundsMin.y,
+                                (c & 4) ? b.boundsMax.z : b.boundsMin.z);
+        bounds.Add(labelGrid_.WorldFromIndex(corner), r);
+      }
+    }
+    else
+    {
+      const double factor = display.TubeFactorOf(i);
+      for (const TubePoint& p : tree_.FindTube(o.tubeId)->points)
+      {
+        if (p.radiusInMm * factor > 0.0)
+        {
+          bounds.Add(p.positionInWorld, p.radiusInMm * factor);
+        }
+      }
+    }
+  }
+  return bounds;
 }
 
 Sphere Scene::PointSphere(std::uint32_t object, std::uint32_t point) const

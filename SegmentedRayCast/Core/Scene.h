@@ -10,6 +10,7 @@
 #include <glm/vec4.hpp>
 
 #include "BoundaryVoxels.h"
+#include "Bounds.h"
 #include "DisplayState.h"
 #include "LabelMap.h"
 #include "VesselTree.h"
@@ -63,6 +64,11 @@ public:
 
   /// Adds the objects of a label map, with the boundary voxels extracted from it.
   void SetLabels(const LabelMap& labels, BoundaryVoxels boundary);
+  /// The same for objects from several label layers on one grid (a layered segmentation):
+  /// `objects` and `boundary.objects` in the same order.
+  void SetLabels(const Grid& grid,
+                 const std::vector<LabelObject>& objects,
+                 BoundaryVoxels boundary);
   /// Adds one object per tube of `tree`.
   void SetTubes(VesselTree tree);
 
@@ -91,6 +97,11 @@ public:
   /// `display`). Spheres of radius <= 0 are left out. `spheres` is cleared first and keeps its
   /// capacity, so a renderer can reuse it from frame to frame.
   void GatherSpheres(const DisplayState& display, std::vector<Sphere>& spheres) const;
+
+  /// The box of what would be drawn: the spheres of the drawn objects as GatherSpheres makes
+  /// them (dilation included), or of one object only (`object` >= 0, drawn or not). Empty when
+  /// there are none.
+  Bounds DrawnBounds(const DisplayState& display, int object = -1) const;
 
   /// The world centre and undilated radius of an object's point (as Sphere::point names it).
   Sphere PointSphere(std::uint32_t object, std::uint32_t point) const;

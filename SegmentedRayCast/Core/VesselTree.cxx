@@ -97,6 +97,67 @@ VesselTree VesselTree::Build(std::vector<Tube> tubes,
   return tree;
 }
 
+void VesselTree::SetTubeColor(int id, const glm::vec4& color)
+{
+  tubes_[IndexOf(id)].color = color;
+}
+
+glm::vec4 DistinctColor(std::size_t i)
+{
+  // HSV with the hue stepping by the golden ratio of a turn; full value, moderate saturation.
+  const double hue = std::fmod(0.02 + 0.6180339887498949 * static_cast<double>(i), 1.0) * 6.0;
+  const double s = 0.5; // light enough to read on a dark panel, blues included
+  const int sector = static_cast<int>(hue) % 6;
+  const double f = hue - std::floor(hue);
+  const float p = static_cast<float>(1.0 - s);
+  const float q = static_cast<float>(1.0 - s * f);
+  const float t = static_cast<float>(1.0 - s * (1.0 - f));
+  switch (sector)
+  {
+    case 0:
+      return { 1.0f, t, p, 1.0f };
+    case 1:
+      return { q, 1.0f, p, 1.0f };
+    case 2:
+      return { p, 1.0f, t, 1.0f };
+    case 3:
+      return { p, q, 1.0f, 1.0f };
+    case 4:
+      return { t, p, 1.0f, 1.0f };
+    default:
+      return { 1.0f, p, q, 1.0f };
+  }
+}
+
+bool ColorTreesDistinctly(VesselTree& tree)
+{
+  const std::vector<Tube>& tubes = tree.Tubes();
+  if (tubes.size() < 2)
+  {
+    return false;
+  }
+  for (const Tube& t : tubes)
+  {
+    if (t.color != tubes.front().color)
+    {
+      return false;
+    }
+  }
+  const std::vector<int> roots = tree.Roots();
+  if (roots.size() < 2)
+  {
+    return false;
+  }
+  for (std::size_t r = 0; r < roots.size(); ++r)
+  {
+    for (const int id : tree.Subtree(roots[r]))
+    {
+      tree.SetTubeColor(id, DistinctColor(r));
+    }
+  }
+  return true;
+}
+
 std::size_t VesselTree::IndexOf(int id) const
 {
   const auto it = indexOfId_.find(id);

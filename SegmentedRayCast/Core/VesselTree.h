@@ -73,6 +73,8 @@ public:
   /// The root above `id` (itself when it is a root).
   int RootOf(int id) const;
 
+  void SetTubeColor(int id, const glm::vec4& color);
+
   void SetTubeVisible(int id, bool visible);
   bool IsTubeVisible(int id) const;
   void SetSubtreeVisible(int id, bool visible);
@@ -88,5 +90,14 @@ private:
   std::vector<char> visible_;              // by tube index
   std::unordered_map<int, std::size_t> indexOfId_;
 };
+
+/// The i-th colour of a palette of distinct, light colours (hues a golden angle apart, so any
+/// run of neighbours differs), for telling trees apart on a dark background.
+SEGRC_CORE_EXPORT glm::vec4 DistinctColor(std::size_t i);
+
+/// When every tube has the same colour (the file gave none, or one for all), gives each tree
+/// (a root and its subtree) its own DistinctColor, in the order of the roots; returns whether it
+/// did. Trees the file coloured differently keep their colours.
+SEGRC_CORE_EXPORT bool ColorTreesDistinctly(VesselTree& tree);
 
 } // namespace segrc

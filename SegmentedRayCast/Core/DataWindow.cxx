@@ -1,0 +1,136 @@
+#include "DataWindow.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace segrc
+{
+
+namespace
+{
+constexpr std::size_t kBins = 4096;
+
+class Histogram
+{
+public:
+  Histogram(double lo, double hi)
+    : lo_(lo)
+    , scale_(hi > lo ? kBins / (hi - lo) : 0.0)
+  {
+    counts_.fill(0);
+  }
+  void Add(double v)
+  {
+    if (!std::isfinite(v))
+    {
+      return;
+    }
+    const double b = std::floor((v - lo_) * scale_);
+    counts_[static_cast<std::size_t>(std::clamp(b, 0.0, static_cast<double>(kBins - 1)))] += 1;
+    ++total_;
+  }
+  std::size_t Total() const { return total_; }
+  // The lower edge of the bin where the cumulative count passes `percent` (the first bin's lower
+  // edge for 0, the last bin's upper edge for 100).
+  double Percentile(double percent) const
+  {
+    const double want = percent / 100.0 * static_cast<double>(total_);
+    std::size_t seen = 0;
+    for (std::size_t b = 0; b < kBins; ++b)
+    {
+      seen += counts_[b];
+      if (static_cast<double>(seen) >= want && seen > 0)
+      {
+        const double edge = static_cast<double>(b) + (percent >= 50.0 ? 1.0 : 0.0);
+        return scale_ > 0.0 ? lo_ + edge / scale_ : lo_;
+      }
+    }
+    return scale_ > 0.0 ? lo_ + kBins / scale_ : lo_;
+  }
+
+private:
+  double lo_;
+  double scale_;
+  std::array<std::size_t, kBins> counts_;
+  std::size_t total_ = 0;
+};
+} // namespace
+
+DataWindow ComputeDataWindow(const Scene& scene,
+                             const std::vector<const LabelMap*>& labels,
+                             double lowPercent,
+                             double highPercent)
+{
+  const Volume& image = scene.Image();
+  const Volume::Range range = scene.ImageRange();
+  Histogram histogram(range.min, range.max);
+  // Which label values are drawn, and which tubes.
+  std::vector<char> drawnLabel(65536, 0);
+  bool anyLabel = false;
+  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+  {
+    const SceneObject& object = scene.Objects()[o];
+    if (!scene.IsDrawn(o))
+    {
+      continue;
+    }
+    if (object.kind == ObjectKind::Label)
+    {
+      drawnLabel[object.label] = 1;
+      anyLabel = true;
+    }
+    else
+    {
+      for (const TubePoint& p : scene.Tubes().FindTube(object.tubeId)->points)
+      {
+        if (image.GetGrid().ContainsWorld(p.positionInWorld))
+        {
+          histogram.Add(image.SampleAtWorld(p.positionInWorld));
+        }
+      }
+    }
+  }
+  const std::size_t count = image.GetGrid().VoxelCount();
+  for (const LabelMap* layer : labels)
+  {
+    if (!anyLabel || !layer || layer->Empty() || !layer->GetGrid().SameGeometry(image.GetGrid()))
+    {
+      continue;
+    }
+    const std::uint16_t* l = layer->Voxels();
+    image.Visit(
+      [&](const auto* data)
+      {
+        for (std::size_t v = 0; v < count; ++v)
+        {
+          if (drawnLabel[l[v]])
+          {
+            histogram.Add(static_cast<double>(data[v]));
+          }
+        }
+      });
+  }
+  DataWindow result;
+  result.fromObjects = histogram.Total() > 0;
+  if (!result.fromObjects)
+  {
+    image.Visit(
+      [&](const auto* data)
+      {
+        for (std::size_t v = 0; v < count; ++v)
+        {
+          histogram.Add(static_cast<double>(data[v]));
+        }
+      });
+  }
+  result.samples = histogram.Total();
+  result.low = histogram.Percentile(lowPercent);
+  result.high = std::max(result.low, histogram.Percentile(highPercent));
+  result.window = std::max(DisplayLimits::kMinWindow, result.high - result.low);
+  result.level = 0.5 * (result.low + result.high);
+  return result;
+}
+
+} // namespace segrc

@@ -1,0 +1,40 @@
+#pragma once
+/// @file DataWindow.h
+/// @brief Window/level from the data: robust percentiles of the intensities inside the drawn
+/// objects, so that a first picture of a new scan is neither dim nor washed out.
+
+#include <cstddef>
+#include <vector>
+
+#include "LabelMap.h"
+#include "Scene.h"
+#include "segrc_core_export.h"
+
+namespace segrc
+{
+
+/// The grey mapping the data suggests and where it came from.
+struct DataWindow
+{
+  double window = 1.0;
+  double level = 0.5;
+  double low = 0.0;  ///< the low percentile's intensity (black)
+  double high = 1.0; ///< the high percentile's intensity (white)
+  std::size_t samples = 0;
+  /// True when the samples were the drawn objects' (label voxels and tube points); false when
+  /// there were none and the whole image was used.
+  bool fromObjects = false;
+};
+
+/// The lowPercent..highPercent span of the intensities of the drawn label objects' voxels (all
+/// of them, interior too) and the drawn tubes' centreline points (interpolated), or of the whole
+/// image when nothing is drawn. One pass over the label map (or the image) and a 4096-bin
+/// histogram over the image's range: the percentiles are exact to 1/4096 of that range.
+/// `labels` holds the label map's layers (none, one, or a layered segmentation's several). The
+/// window is at least DisplayLimits::kMinWindow.
+SEGRC_CORE_EXPORT DataWindow ComputeDataWindow(const Scene& scene,
+                                               const std::vector<const LabelMap*>& labels,
+                                               double lowPercent = 1.0,
+                                               double highPercent = 99.0);
+
+} // namespace segrc
