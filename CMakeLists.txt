@@ -74,6 +74,7 @@ if(SEGRC_WITH_ITK)
   find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIOMeta ITKIONRRD ITKIONIFTI
     ITKIOGIPL ITKIOVTK ITKIOGDCM ITKIOPNG ITKImageGrid ITKMetaIO)
   find_package(ZLIB REQUIRED) # to check that a .nii.gz is complete (see Logic/ItkSupport.cxx)
+  find_package(nlohmann_json 3 REQUIRED) # Slicer Markups (.mrk.json)
 endif()
 
 add_subdirectory(SegmentedRayCast/Core)
@@ -102,10 +103,14 @@ if(SEGRC_SANITIZE STREQUAL "fuzzer" AND SEGRC_WITH_ITK)
   add_subdirectory(Testing/Fuzz)
 endif()
 
-# Install/export so that another project can find_package(SegmentedRayCast) and link Core and Logic.
+# Install/export so that another project can find_package(SegmentedRayCast) and link Core and
+# Logic, and with COMPONENTS Rendering the mapper (SegmentedRayCast::Rendering) and ::Widgets.
 include(CMakePackageConfigHelpers)
 set(SEGRC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/SegmentedRayCast)
 install(EXPORT SegmentedRayCastTargets NAMESPACE SegmentedRayCast:: DESTINATION ${SEGRC_CMAKE_DIR})
+if(SEGRC_WITH_VTK)
+  install(EXPORT SegmentedRayCastVTKTargets NAMESPACE SegmentedRayCast:: DESTINATION ${SEGRC_CMAKE_DIR})
+endif()
 configure_package_config_file(cmake/SegmentedRayCastConfig.cmake.in
   ${PROJECT_BINARY_DIR}/SegmentedRayCastConfig.cmake INSTALL_DESTINATION ${SEGRC_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/SegmentedRayCastConfigVersion.cmake

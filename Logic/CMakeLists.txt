@@ -4,14 +4,15 @@
 segrc_add_library(segrc_logic NAME Logic INSTALL
   SOURCES BinaryImageHeaders.cxx CenterlineIO.cxx FileChecks.cxx FileChecks.h FrameIO.cxx
     ImageFileChecks.cxx ImageFileChecks.h ImageHeaderSupport.cxx ImageHeaderSupport.h ImageIO.cxx
-    InfoReport.cxx ItkSupport.cxx ItkSupport.h LabelDescriptionIO.cxx LegacyPolyDataReader.cxx
-    PolyLines.h SegmentedRayCastLogic.cxx Study.cxx StudyOptions.cxx TextImageHeaders.cxx TreFileIO.cxx
+    InfoReport.cxx ItkSupport.cxx ItkSupport.h LabelDescriptionIO.cxx LegacyPolyDataReader.cxx MarkupsCurveIO.cxx
+    PolyLines.h SegmentedRayCastLogic.cxx SlicerSegmentation.cxx SlicerSegmentation.h Study.cxx StudyOptions.cxx TextImageHeaders.cxx TreFileIO.cxx
     TubeTreeIO.cxx TubeTreeIOPrivate.h VtpReader.cxx XmlElements.cxx XmlElements.h
   HEADERS FrameIO.h ImageIO.h InfoReport.h LabelDescriptionIO.h SegmentedRayCastLogic.h Study.h StudyOptions.h TubeTreeIO.h)
 # ITK's include directories come through its targets; UseITK.cmake's directory-wide factory
 # registration is not used (ItkSupport.cxx registers the formats it needs explicitly).
 target_link_libraries(segrc_logic PUBLIC segrc_core
-  PRIVATE ${ITK_LIBRARIES} ZLIB::ZLIB $<BUILD_INTERFACE:segrc_warnings>)
+  PRIVATE ${ITK_LIBRARIES} ZLIB::ZLIB $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+    $<BUILD_INTERFACE:segrc_warnings>)
 target_include_directories(segrc_logic SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   # Debian's ITK headers accept only GCC; see the shim for why clang is safe (fuzzer build).

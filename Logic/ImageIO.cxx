@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <type_traits>
@@ -15,6 +16,7 @@
 #include "ItkSupport.h"
 #include "LabelDescriptionIO.h"
 #include "Parallel.h"
+#include "SlicerSegmentation.h"
 
 namespace segrc
 {
@@ -233,22 +235,30 @@ Volume ReadVolume(const std::string& path, std::vector<std::string>* warnings)
     });
 }
 
-LabelMap ReadLabelMap(const std::string& path,
-                      const LabelMapReadOptions& options,
-                      std::vector<std::string>& warnings)
+namespace
 {
-  // Read the descriptions first: a bad description file should fail before the big read.
-  std::vector<LabelObject> described;
-  if (!options.descriptionPath.empty())
-  {
-    described = ReadLabelDescriptions(options.descriptionPath);
-  }
-  const OpenedImage opened = itkbridge::OpenScalarImage(path, "label map");
-  warnings.insert(warnings.end(), opened.warnings.begin(), opened.warnings.end());
-  LabelMap labels = ReadLabelVoxels(opened);
+// More distinct labels than any segmentation tool's colour table holds by default.
+constexpr std::size_t kManyLabels = 255;
+
+// Puts one layer on the image grid (resampled, with a warning, when it lies on another) and
+// names its objects; warns about what would otherwise surprise: no labels left, or so many that
+// the file is likely a grey image.
+void PlaceLayer(LabelMap& labels,
+                const std::string& path,
+                const LabelMapReadOptions& options,
+                const std::vector<LabelObject>& described,
+                std::vector<std::string>& warnings)
+{
   labels.GetGrid().Validate(path.c_str());
+  std::size_t labelledBefore = 0;
+  bool resampled = false;
   if (options.imageGrid && !labels.GetGrid().SameGeometry(*options.imageGrid))
   {
+    resampled = true;
+    labelledBefore =
+      static_cast<std::size_t>(std::count_if(labels.Voxels(),
+                                             labels.Voxels() + labels.GetGrid().VoxelCount(),
+                                             [](std::uint16_t l) { return l != 0; }));
     if (!Overlaps(labels.GetGrid(), *options.imageGrid))
     {
       throw Error(path + ": the label map does not overlap the image at all (label map: " +
@@ -268,11 +278,147 @@ LabelMap ReadLabelMap(const std::string& path,
     }
   }
   labels.DiscoverObjects(described);
-  if (labels.Objects().empty())
+  if (labels.Objects().empty() && resampled && labelledBefore > 0)
   {
-    warnings.push_back(path + ": the label map is empty (every voxel is 0 on the image grid)");
+    warnings.push_back(path + ": none of the label map's " + std::to_string(labelledBefore) +
+                       " labelled voxels lies on the image after resampling (image: " +
+                       Describe(*options.imageGrid) +
+                       "): the two files place the scan differently in space (origin or "
+                       "direction); check that they belong together");
   }
-  return labels;
+  else if (labels.Objects().empty())
+  {
+    warnings.push_back(path + ": the label map is empty (every voxel is 0)");
+  }
+  // A grey image given as the label map makes one "object" per intensity.
+  if (labels.Objects().size() > kManyLabels)
+  {
+    warnings.push_back(path + ": " + std::to_string(labels.Objects().size()) +
+                       " distinct label values: is this a grey image rather than a label map? "
+                       "(each value is drawn as its own object)");
+  }
+}
+
+// A layered Slicer segmentation: one uint16 map per layer that holds segments, each segment's
+// voxels carrying its number in the table plus one, so that labels are unique across layers
+// and overlapping segments stay whole. Values no segment names are dropped, with a warning.
+template<typename T>
+std::vector<LabelMap> SplitLayers(const OpenedImage& opened,
+                                  const std::vector<SlicerSegment>& segments,
+                                  std::vector<std::string>& warnings)
+{
+  const itkbridge::Pixels<T> pixels = itkbridge::ReadPixels<T>(opened);
+  const std::size_t n = pixels.grid.VoxelCount();
+  const unsigned components = pixels.components;
+  std::vector<LabelMap> layers;
+  std::size_t unnamed = 0;
+  for (unsigned layer = 0; layer < components; ++layer)
+  {
+    std::map<long, std::uint16_t> scene; // the layer's value -> the segment's number + 1
+    for (std::size_t i = 0; i < segments.size(); ++i)
+    {
+      if (static_cast<unsigned>(segments[i].layer) == layer)
+      {
+        scene[segments[i].labelValue] = static_cast<std::uint16_t>(i + 1);
+      }
+    }
+    if (scene.empty())
+    {
+      continue;
+    }
+    auto voxels = std::make_shared<std::vector<std::uint16_t>>(n, 0);
+    for (std::size_t v = 0; v < n; ++v)
+    {
+      const auto value = static_cast<double>(pixels.data[v * components + layer]);
+      if (value == 0.0)
+      {
+        continue;
+      }
+      const auto it = scene.find(static_cast<long>(value));
+      if (it != scene.end() && static_cast<double>(it->first) == value)
+      {
+        (*voxels)[v] = it->second;
+      }
+      else
+      {
+        ++unnamed;
+      }
+    }
+    layers.push_back(LabelMap::FromVector(pixels.grid, std::move(voxels)));
+  }
+  if (unnamed > 0)
+  {
+    warnings.push_back(opened.path + ": " + std::to_string(unnamed) +
+                       " voxels hold values that no segment of the file names; they were left "
+                       "out");
+  }
+  return layers;
+}
+} // namespace
+
+std::vector<LabelMap> ReadLabelLayers(const std::string& path,
+                                      const LabelMapReadOptions& options,
+                                      std::vector<std::string>& warnings)
+{
+  // Read the descriptions first: a bad description file should fail before the big read.
+  std::vector<LabelObject> described;
+  if (!options.descriptionPath.empty())
+  {
+    described = ReadLabelDescriptions(options.descriptionPath);
+  }
+  const OpenedImage opened = itkbridge::OpenScalarImage(path, "label map", true);
+  warnings.insert(warnings.end(), opened.warnings.begin(), opened.warnings.end());
+  const unsigned components = std::max(1u, opened.io->GetNumberOfComponents());
+  const std::vector<SlicerSegment> segments =
+    ParseSlicerSegments(itkbridge::HeaderKeyValues(opened), components, path);
+  if (components > 1 && segments.empty())
+  {
+    throw Error(path + ": the label map has " + std::to_string(components) +
+                " components per voxel (" +
+                itk::ImageIOBase::GetPixelTypeAsString(opened.io->GetPixelType()) +
+                "); a scalar label map is needed, or a layered 3D Slicer segmentation (.seg.nrrd "
+                "with its Segment0_... fields)");
+  }
+  std::vector<LabelMap> layers;
+  if (components == 1)
+  {
+    layers.push_back(ReadLabelVoxels(opened));
+  }
+  else
+  {
+    layers = itkbridge::DispatchComponent(
+      opened.io->GetComponentType(),
+      [&](auto tag) { return SplitLayers<decltype(tag)>(opened, segments, warnings); });
+  }
+  // The segment table names and colours the objects, unless a description file was given.
+  if (described.empty())
+  {
+    for (std::size_t i = 0; i < segments.size(); ++i)
+    {
+      const std::uint16_t label = components == 1
+                                    ? static_cast<std::uint16_t>(segments[i].labelValue)
+                                    : static_cast<std::uint16_t>(i + 1);
+      described.push_back({ label, segments[i].name, segments[i].color });
+    }
+  }
+  for (LabelMap& layer : layers)
+  {
+    PlaceLayer(layer, path, options, described, warnings);
+  }
+  return layers;
+}
+
+LabelMap ReadLabelMap(const std::string& path,
+                      const LabelMapReadOptions& options,
+                      std::vector<std::string>& warnings)
+{
+  std::vector<LabelMap> layers = ReadLabelLayers(path, options, warnings);
+  if (layers.size() != 1)
+  {
+    throw Error(path + ": a layered segmentation (" + std::to_string(layers.size()) +
+                " layers of overlapping segments) where one label map was expected");
+  }
+  return std::move(layers.front());
 }
 
 void WriteVolume(const Volume& volume, const std::string& path)

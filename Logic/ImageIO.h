@@ -40,6 +40,15 @@ SEGRC_LOGIC_EXPORT LabelMap ReadLabelMap(const std::string& path,
                                          const LabelMapReadOptions& options,
                                          std::vector<std::string>& warnings);
 
+/// Reads a label map as ReadLabelMap does, or a 3D Slicer segmentation (.seg.nrrd): its segment
+/// table (Segment<N>_Name, _Color, _LabelValue, _Layer) names and colours the objects. A
+/// single-layer file keeps its label values; a layered one (several components, segments that
+/// may overlap) gives one map per layer, with each segment's label its position in the table
+/// plus one, unique across layers. Memory: 2 bytes a voxel per layer.
+SEGRC_LOGIC_EXPORT std::vector<LabelMap> ReadLabelLayers(const std::string& path,
+                                                         const LabelMapReadOptions& options,
+                                                         std::vector<std::string>& warnings);
+
 /// Registers ITK's image formats with ITK's global factory list. Every reader and writer here
 /// does it first; a host that also calls ITK's own readers or writers may call it up front.
 SEGRC_LOGIC_EXPORT void RegisterImageFormats();

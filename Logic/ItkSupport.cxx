@@ -14,6 +14,7 @@
 #include <itkGiplImageIOFactory.h>
 #include <itkImageIOFactory.h>
 #include <itkImageSeriesReader.h>
+#include <itkMetaDataObject.h>
 #include <itkMetaImageIO.h>
 #include <itkMetaImageIOFactory.h>
 #include <itkNiftiImageIO.h>
@@ -197,7 +198,7 @@ ImageIOPointer ReaderFor(ImageFormat format, const std::string& path)
 }
 } // namespace
 
-OpenedImage OpenScalarImage(const std::string& path, const char* role)
+OpenedImage OpenScalarImage(const std::string& path, const char* role, bool allowComponents)
 {
   RegisterImageFormats();
   namespace fs = std::filesystem;
@@ -256,7 +257,7 @@ OpenedImage OpenScalarImage(const std::string& path, const char* role)
     }
   }
   const itk::ImageIOBase& io = *opened.io;
-  if (io.GetNumberOfComponents() != 1)
+  if (io.GetNumberOfComponents() != 1 && !allowComponents)
   {
     std::ostringstream message;
     message << path << ": the " << role << " has " << io.GetNumberOfComponents()
@@ -357,7 +358,8 @@ Pixels<T> ReadPixels(const OpenedImage& opened)
     Pixels<T> pixels;
     pixels.grid = GridOfHeader(io);
     pixels.grid.Validate(opened.path.c_str());
-    const std::size_t count = pixels.grid.VoxelCount();
+    pixels.components = std::max(1u, io.GetNumberOfComponents());
+    const std::size_t count = pixels.grid.VoxelCount() * pixels.components;
     if (static_cast<std::size_t>(io.GetImageSizeInBytes()) != count * sizeof(T))
     {
       throw Error(opened.path + ": the header's pixel size does not match its pixel type");
@@ -391,6 +393,21 @@ Pixels<T> ReadPixels(const OpenedImage& opened)
   {
     throw Error(opened.path + ": reading the pixels failed: " + Refused(*opened.io));
   }
+}
+
+std::map<std::string, std::string> HeaderKeyValues(const OpenedImage& opened)
+{
+  std::map<std::string, std::string> values;
+  const itk::MetaDataDictionary& dictionary = opened.io->GetMetaDataDictionary();
+  for (const std::string& key : dictionary.GetKeys())
+  {
+    std::string value;
+    if (itk::ExposeMetaData<std::string>(dictionary, key, value))
+    {
+      values[key] = value;
+    }
+  }
+  return values;
 }
 
 template Pixels<std::uint8_t> ReadPixels(const OpenedImage&);

@@ -3,6 +3,7 @@
 // reader makes before it trusts a file. Only Logic's .cxx files include this.
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,7 +34,14 @@ struct OpenedImage
   std::shared_ptr<const void> scratch; // removes the repaired copy when the last user is done
   std::vector<std::string> warnings;
 };
-OpenedImage OpenScalarImage(const std::string& path, const char* role);
+/// With `allowComponents` a file of several components per voxel is taken too (a layered Slicer
+/// segmentation: one label layer per component); the caller reads them.
+OpenedImage OpenScalarImage(const std::string& path,
+                            const char* role,
+                            bool allowComponents = false);
+
+/// The header's free-text key/value pairs (NRRD "key:=value"), as ITK's reader kept them.
+std::map<std::string, std::string> HeaderKeyValues(const OpenedImage& opened);
 
 /// Pixels read from a file, kept alive by `owner`.
 template<typename T>
@@ -42,6 +50,7 @@ struct Pixels
   Grid grid;
   std::shared_ptr<const void> owner;
   const T* data = nullptr;
+  unsigned components = 1; ///< values per voxel, interleaved (voxel-major)
 };
 
 /// Reads the pixels in the file's own component type T (the caller dispatches on it), straight

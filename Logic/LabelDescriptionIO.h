@@ -1,6 +1,6 @@
 #pragma once
 /// @file LabelDescriptionIO.h
-/// @brief ITK-SNAP label description files (IDX R G B A VIS MSH "LABEL").
+/// @brief Label names and colours: ITK-SNAP label descriptions and 3D Slicer colour tables.
 
 #include <string>
 #include <vector>
@@ -11,8 +11,11 @@
 namespace segrc
 {
 
-/// Reads the labels an ITK-SNAP description file names (label 0, "Clear Label", is skipped).
-/// Throws segrc::Error naming the file and line for a line that does not parse.
+/// Reads the labels a description file names: an ITK-SNAP label description file
+/// (IDX R G B A VIS MSH "LABEL"), or a 3D Slicer colour table (.ctbl or colour .txt:
+/// IDX NAME R G B A with colours 0..255), told apart line by line by the quoted name. Label 0
+/// (the background) is skipped. Throws segrc::Error naming the file and line for a line that
+/// does not parse.
 SEGRC_LOGIC_EXPORT std::vector<LabelObject> ReadLabelDescriptions(const std::string& path);
 
 /// Writes objects as an ITK-SNAP description file that ITK-SNAP and this reader both accept.

@@ -165,8 +165,12 @@ VesselTree ReadTubeTree(const std::string& path, const TubeReadOptions& options)
   {
     return ReadCenterlineFile(path, options);
   }
+  if (ext == ".json")
+  {
+    return ReadMarkupsCurves(path, options);
+  }
   throw Error(path + ": unknown vessel tree format \"" + ext +
-              "\" (expected .tre, or .vtp/.vtk centrelines)");
+              "\" (expected .tre, .vtp/.vtk centrelines or .mrk.json Slicer curves)");
 }
 
 std::vector<std::string> CheckTubesAgainstImage(const VesselTree& tree,

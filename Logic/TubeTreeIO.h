@@ -39,11 +39,16 @@ struct TubeReadOptions
   /// A centreline whose first point lies within this distance (mm) of another line, or within
   /// that line's radius there, becomes that line's child.
   double linkToleranceInMm = 1.0;
+  /// The radius (mm) of Markups curves that carry no Radius measurement.
+  double curveRadiusMm = 1.0;
   TreeValidation validation;
+  /// Where a reader notes what the user should know (a default radius used); may be null.
+  std::vector<std::string>* warnings = nullptr;
 };
 
 /// Reads a vessel tree, choosing the reader by extension: .tre (MetaIO scene of Group and Tube
-/// objects) or .vtp/.vtk (PolyData, one tube per polyline). Points end up in world mm (LPS).
+/// objects), .vtp/.vtk (PolyData, one tube per polyline) or .mrk.json (3D Slicer Markups, one
+/// tube per curve). Points end up in world mm (LPS).
 /// Throws segrc::Error naming the file for unreadable files, bad radii, a ParentID that names no
 /// object, parent cycles and truncated point lists.
 SEGRC_LOGIC_EXPORT VesselTree ReadTubeTree(const std::string& path,

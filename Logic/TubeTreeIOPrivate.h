@@ -20,6 +20,11 @@ VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options);
 /// .vtp (XML) or .vtk (legacy) PolyData, one tube per polyline.
 VesselTree ReadCenterlineFile(const std::string& path, const TubeReadOptions& options);
 
+/// 3D Slicer Markups (.mrk.json): one tube per Curve or ClosedCurve, positions in the file's
+/// coordinateSystem, radius from a "Radius" measurement's per-point values or else
+/// options.curveRadiusMm (with a warning).
+VesselTree ReadMarkupsCurves(const std::string& path, const TubeReadOptions& options);
+
 /// Parent links for lines that lost them: a line whose first point lies on or next to another
 /// line (within max(tolerance, that line's radius there)) becomes its child at the nearest point.
 /// Ties between two lines that start at the same place go to the earlier one as the parent.

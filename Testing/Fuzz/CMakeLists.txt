@@ -4,7 +4,8 @@
 set(segrc_fuzz_targets
   "image_mha:.mha:IMAGE" "image_nrrd:.nrrd:IMAGE" "image_nifti:.nii:IMAGE" "image_gipl:.gipl:IMAGE"
   "image_vtk:.vtk:IMAGE" "labels_nrrd:.nrrd:LABELS" "descriptions:.txt:DESCRIPTIONS"
-  "tubes_tre:.tre:TUBES" "tubes_vtp:.vtp:TUBES" "tubes_vtk:.vtk:TUBES")
+  "tubes_tre:.tre:TUBES" "tubes_vtp:.vtp:TUBES" "tubes_vtk:.vtk:TUBES" "labels_seg:.seg.nrrd:LABELS"
+  "tubes_markups:.mrk.json:TUBES")
 foreach(entry ${segrc_fuzz_targets})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)

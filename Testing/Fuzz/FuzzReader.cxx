@@ -44,7 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     segrc::ReadVolume(InputPath(), &warnings);
 #elif defined(SEGRC_FUZZ_LABELS)
     std::vector<std::string> warnings;
-    segrc::ReadLabelMap(InputPath(), {}, warnings);
+    segrc::ReadLabelLayers(InputPath(), {}, warnings); // single or layered (.seg.nrrd)
 #elif defined(SEGRC_FUZZ_DESCRIPTIONS)
     segrc::ReadLabelDescriptions(InputPath());
 #elif defined(SEGRC_FUZZ_TUBES)

@@ -1,0 +1,214 @@
+// 3D Slicer Markups files (.mrk.json): each curve becomes a vessel tube. The JSON is parsed by
+// nlohmann::json (which throws on malformed input, never crashes); the file is size-checked
+// before it is read and every value is type-checked before it is used.
+#include <cmath>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "Error.h"
+#include "FileChecks.h"
+#include "TubeTreeIOPrivate.h"
+
+namespace segrc
+{
+
+namespace
+{
+using nlohmann::json;
+
+std::string Lower(std::string s)
+{
+  for (char& c : s)
+  {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return s;
+}
+
+// The per-point values of a measurement named like "Radius" (Slicer's markups schema keeps them
+// in "controlPointValues"); null when there is none.
+const json* PointRadii(const json& markup)
+{
+  const auto measurements = markup.find("measurements");
+  if (measurements == markup.end() || !measurements->is_array())
+  {
+    return nullptr;
+  }
+  for (const json& m : *measurements)
+  {
+    if (!m.is_object() || !m.contains("name") || !m["name"].is_string())
+    {
+      continue;
+    }
+    const std::string name = Lower(m["name"].get<std::string>());
+    if ((name == "radius" || name == "maximuminscribedsphereradius") &&
+        m.contains("controlPointValues") && m["controlPointValues"].is_array())
+    {
+      return &m["controlPointValues"];
+    }
+  }
+  return nullptr;
+}
+
+bool Finite3(const json& v)
+{
+  if (!v.is_array() || v.size() != 3)
+  {
+    return false;
+  }
+  for (const json& c : v)
+  {
+    if (!c.is_number() || !std::isfinite(c.get<double>()))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+VesselTree ReadMarkupsCurves(const std::string& path, const TubeReadOptions& options)
+{
+  json document;
+  try
+  {
+    document = json::parse(files::ReadSmallFile(path, 256u << 20));
+  }
+  catch (const json::exception& e)
+  {
+    throw Error(path + ": not a readable Markups JSON file: " + e.what());
+  }
+  if (!document.is_object() || !document.contains("markups") || !document["markups"].is_array())
+  {
+    throw Error(path + ": not a 3D Slicer Markups file (no \"markups\" list)");
+  }
+  std::vector<Tube> tubes;
+  std::vector<std::string> skipped;
+  bool defaultRadiusUsed = false;
+  int index = 0;
+  for (const json& markup : document["markups"])
+  {
+    ++index;
+    const std::string what = "markup " + std::to_string(index);
+    if (!markup.is_object())
+    {
+      throw Error(path + ": " + what + " is not a JSON object");
+    }
+    const std::string type = markup.contains("type") && markup["type"].is_string()
+                               ? markup["type"].get<std::string>()
+                               : "";
+    if (type != "Curve" && type != "ClosedCurve")
+    {
+      skipped.push_back(type.empty() ? "(untyped)" : type);
+      continue;
+    }
+    std::string frame = "LPS";
+    if (markup.contains("coordinateSystem"))
+    {
+      frame =
+        markup["coordinateSystem"].is_string() ? markup["coordinateSystem"].get<std::string>() : "";
+      if (frame != "LPS" && frame != "RAS")
+      {
+        throw Error(path + ": " + what + "'s coordinateSystem must be \"LPS\" or \"RAS\"");
+      }
+    }
+    if (markup.contains("coordinateUnits") &&
+        !(markup["coordinateUnits"].is_string() && markup["coordinateUnits"] == "mm"))
+    {
+      throw Error(path + ": " + what + "'s coordinateUnits must be \"mm\"");
+    }
+    if (!markup.contains("controlPoints") || !markup["controlPoints"].is_array())
+    {
+      throw Error(path + ": " + what + " (a " + type + ") has no controlPoints list");
+    }
+    const json& points = markup["controlPoints"];
+    const json* radii = PointRadii(markup);
+    if (radii && radii->size() != points.size())
+    {
+      throw Error(path + ": " + what + "'s Radius measurement has " +
+                  std::to_string(radii->size()) + " values for " + std::to_string(points.size()) +
+                  " control points");
+    }
+    Tube tube;
+    tube.id = index;
+    tube.name = markup.contains("name") && markup["name"].is_string()
+                  ? markup["name"].get<std::string>()
+                  : "curve " + std::to_string(index);
+    for (std::size_t p = 0; p < points.size(); ++p)
+    {
+      const json& point = points[p];
+      if (!point.is_object() || !point.contains("position") || !Finite3(point["position"]))
+      {
+        throw Error(path + ": " + what + ", control point " + std::to_string(p + 1) +
+                    " has no position of three numbers");
+      }
+      // Points Slicer marks as not placed yet carry no position worth drawing.
+      if (point.contains("positionStatus") && point["positionStatus"].is_string() &&
+          point["positionStatus"] != "defined")
+      {
+        continue;
+      }
+      glm::dvec3 position(point["position"][0].get<double>(),
+                          point["position"][1].get<double>(),
+                          point["position"][2].get<double>());
+      if (frame == "RAS")
+      {
+        position.x = -position.x;
+        position.y = -position.y;
+      }
+      double radius = options.curveRadiusMm;
+      if (radii)
+      {
+        const json& r = (*radii)[p];
+        if (!r.is_number() || !std::isfinite(r.get<double>()))
+        {
+          throw Error(path + ": " + what + "'s Radius of control point " + std::to_string(p + 1) +
+                      " is not a number");
+        }
+        radius = r.get<double>();
+      }
+      else
+      {
+        defaultRadiusUsed = true;
+      }
+      tube.points.push_back({ position, radius });
+    }
+    if (type == "ClosedCurve" && tube.points.size() > 1)
+    {
+      tube.points.push_back(tube.points.front());
+    }
+    if (!tube.points.empty())
+    {
+      tubes.push_back(std::move(tube));
+    }
+  }
+  if (tubes.empty())
+  {
+    throw Error(path + ": the Markups file holds no curve with placed points" +
+                (skipped.empty() ? std::string() : " (it holds " + skipped.front() + " markups)"));
+  }
+  if (options.warnings)
+  {
+    if (defaultRadiusUsed)
+    {
+      std::ostringstream w;
+      w << path << ": curves without a Radius measurement are drawn with a radius of "
+        << options.curveRadiusMm << " mm (set it with --curve-radius)";
+      options.warnings->push_back(w.str());
+    }
+    if (!skipped.empty())
+    {
+      options.warnings->push_back(path + ": " + std::to_string(skipped.size()) +
+                                  " markups that are not curves (" + skipped.front() +
+                                  (skipped.size() > 1 ? ", ..." : "") + ") were left out");
+    }
+  }
+  // Positions are LPS now; radii are in mm as Slicer measures them.
+  TubeReadOptions lps = options;
+  lps.frame = CoordinateFrame::LPS;
+  lps.radiusUnit = RadiusUnit::Millimetre;
+  return FinishTree(std::move(tubes), path, lps, /*linkCenterlines=*/true);
+}
+
+} // namespace segrc
