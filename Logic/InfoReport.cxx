@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "BoundaryVoxels.h"
+#include "DataWindow.h"
 
 namespace segrc
 {
@@ -18,6 +19,12 @@ double MiB(std::size_t bytes)
   return static_cast<double>(bytes) / (1024.0 * 1024.0);
 }
 
+// -0 prints as "-0"; a direction matrix's zeros are plain zeros to a reader.
+double NoNegativeZero(double v)
+{
+  return v == 0.0 ? 0.0 : v;
+}
+
 void WriteGeometry(const Grid& g, std::ostream& out)
 {
   out << "  dimensions   " << g.dims.x << " x " << g.dims.y << " x " << g.dims.z << " ("
@@ -27,8 +34,8 @@ void WriteGeometry(const Grid& g, std::ostream& out)
       << "  direction    ";
   for (int r = 0; r < 3; ++r)
   {
-    out << (r ? " | " : "") << g.direction[0][r] << " " << g.direction[1][r] << " "
-        << g.direction[2][r];
+    out << (r ? " | " : "") << NoNegativeZero(g.direction[0][r]) << " "
+        << NoNegativeZero(g.direction[1][r]) << " " << NoNegativeZero(g.direction[2][r]);
   }
   glm::dvec3 lo(std::numeric_limits<double>::infinity());
   glm::dvec3 hi(-std::numeric_limits<double>::infinity());
@@ -43,10 +50,15 @@ void WriteGeometry(const Grid& g, std::ostream& out)
       << hi.y << "] z [" << lo.z << ", " << hi.z << "]\n";
 }
 
-void WriteLabels(const Study& study, std::ostream& out)
+void WriteLabels(const Study& study, const LabelMap& labels, std::size_t layer, std::ostream& out)
 {
-  const LabelMap& labels = study.labels;
-  out << "\nLabel map: " << study.files.labels << "\n";
+  out << "\nLabel map: " << study.files.labels;
+  if (!study.moreLayers.empty())
+  {
+    out << ", layer " << layer + 1 << " of " << study.moreLayers.size() + 1
+        << " (segments of different layers may overlap)";
+  }
+  out << "\n";
   const auto start = std::chrono::steady_clock::now();
   const BoundaryVoxels boundary = ExtractBoundaryVoxels(labels);
   const double ms =
@@ -143,14 +155,22 @@ void WriteInfoReport(const Study& study, std::ostream& out)
       << BytesPerVoxel(image.GetScalarType()) << " bytes/voxel, " << MiB(image.MemoryBytes())
       << " MiB)\n"
       << "  intensities  " << range.min << " .. " << range.max << "\n";
-  if (!study.labels.Empty())
+  const std::vector<const LabelMap*> layers = LabelLayers(study);
+  for (std::size_t l = 0; l < layers.size(); ++l)
   {
-    WriteLabels(study, out);
+    WriteLabels(study, *layers[l], l, out);
   }
   if (!study.tubes.Empty())
   {
     WriteTubes(study, out);
   }
+  // What a first picture will use: the grey mapping from the objects' intensities.
+  const Scene scene = MakeScene(study);
+  const DataWindow data = ComputeDataWindow(scene, LabelLayers(study));
+  out << "\nDefault grey mapping: window " << data.window << " level " << data.level << " ("
+      << data.low << ".." << data.high << ", the 1st..99th percentile of " << data.samples
+      << (data.fromObjects ? " intensities inside the objects)\n"
+                           : " image voxels: there are no objects; block mode)\n");
   if (!study.warnings.empty())
   {
     out << "\nWarnings:\n";

@@ -19,10 +19,19 @@ void SegmentedRayCastLogic::AdoptStudy(std::unique_ptr<Study> study)
 {
   auto scene = std::make_unique<Scene>(MakeScene(*study));
   DisplayState display = display_;
-  const Volume::Range range = scene->ImageRange();
-  display.window = std::max(DisplayLimits::kMinWindow, static_cast<double>(range.max - range.min));
-  display.level = 0.5 * (range.min + range.max);
+  const DataWindow data = ComputeDataWindow(*scene, LabelLayers(*study));
+  display.window = data.window;
+  display.level = data.level;
   display.objects.clear();
+  if (scene->Objects().empty())
+  {
+    // An image alone would draw nothing at all; the whole block is what the user can see.
+    display.mode = RenderMode::Block;
+    study->warnings.push_back(study->files.image +
+                              ": no label map, threshold or tubes given: drawing the whole image "
+                              "block (block mode); give --labels, --tubes or --threshold LO[:HI] "
+                              "to render through objects");
+  }
   if (display.sampleStepMm > 0.0)
   {
     try
@@ -37,6 +46,8 @@ void SegmentedRayCastLogic::AdoptStudy(std::unique_ptr<Study> study)
   study_ = std::move(study);
   scene_ = std::move(scene);
   display_ = display;
+  dataWindow_ = data;
+  userWindowLevel_ = false;
   undo_.clear();
   Notify(kStudyChanged | 0xffffu);
 }
@@ -111,8 +122,61 @@ void SegmentedRayCastLogic::SetDisplay(const DisplayState& display)
   if (changed != 0)
   {
     display_ = display;
+    userWindowLevel_ = userWindowLevel_ || (changed & kWindowLevelField) != 0;
     Notify(changed);
   }
+}
+
+unsigned SegmentedRayCastLogic::FollowDataWindow()
+{
+  if (!scene_)
+  {
+    return 0;
+  }
+  dataWindow_ = ComputeDataWindow(*scene_, LabelLayers(*study_));
+  if (userWindowLevel_ ||
+      (display_.window == dataWindow_.window && display_.level == dataWindow_.level))
+  {
+    return 0;
+  }
+  display_.window = dataWindow_.window;
+  display_.level = dataWindow_.level;
+  return kWindowLevelField;
+}
+
+void SegmentedRayCastLogic::ResetWindowLevel()
+{
+  userWindowLevel_ = false;
+  const unsigned changed = FollowDataWindow();
+  if (changed)
+  {
+    Notify(changed);
+  }
+}
+
+Bounds SegmentedRayCastLogic::FramingBounds(int object) const
+{
+  const Scene& scene = GetScene();
+  if (object >= static_cast<int>(scene.Objects().size()))
+  {
+    throw Error("framing: there is no object " + std::to_string(object));
+  }
+  // Block mode frames the objects too, so that a block view and a segmented view of the same
+  // options are taken by the same camera (the paper's side-by-side comparison).
+  const Bounds bounds = scene.DrawnBounds(display_, object);
+  return bounds.Empty() ? GridBounds(scene.Image().GetGrid()) : bounds;
+}
+
+Camera SegmentedRayCastLogic::FramedView(StandardView view,
+                                         int width,
+                                         int height,
+                                         bool parallel,
+                                         int object,
+                                         int turntableFrames) const
+{
+  const Bounds bounds = FramingBounds(object);
+  const Camera camera = MakeStandardView(bounds, view, width, height, parallel);
+  return turntableFrames > 0 ? FrameTurntable(camera, bounds, turntableFrames) : camera;
 }
 
 void SegmentedRayCastLogic::SetMode(RenderMode mode)
@@ -122,9 +186,9 @@ void SegmentedRayCastLogic::SetMode(RenderMode mode)
   SetDisplay(d);
 }
 
-void SegmentedRayCastLogic::ToggleMode()
+void SegmentedRayCastLogic::CycleMode()
 {
-  SetMode(display_.mode == RenderMode::Deep ? RenderMode::Superficial : RenderMode::Deep);
+  SetMode(NextMode(display_.mode));
 }
 
 void SegmentedRayCastLogic::SetCompositing(Compositing compositing)
@@ -359,6 +423,10 @@ void SegmentedRayCastLogic::RemoveObserver(int id)
 
 void SegmentedRayCastLogic::Notify(unsigned bits)
 {
+  if (bits & kVisibilityChanged)
+  {
+    bits |= FollowDataWindow(); // the data's window follows what is drawn
+  }
   // Copy first: an observer may add or remove observers.
   const auto observers = observers_;
   const Change change{ bits };

@@ -8,9 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "DataWindow.h"
 #include "DisplayState.h"
 #include "Renderer.h"
 #include "Scene.h"
+#include "StandardViews.h"
 #include "Study.h"
 #include "segrc_logic_export.h"
 
@@ -47,8 +49,9 @@ public:
   SegmentedRayCastLogic& operator=(const SegmentedRayCastLogic&) = delete;
 
   /// Loads a study (throws segrc::Error naming the bad file; the current study is kept then).
-  /// The display state is kept too, except that the window/level becomes the new image's range
-  /// and per-object overrides (which name objects of the old study) are dropped.
+  /// The display state is kept too, except that the window/level comes from the new data (see
+  /// DataWindow()), per-object overrides (which name objects of the old study) are dropped, and a
+  /// study with no objects at all (an image alone) is drawn in block mode, with a warning.
   void LoadStudy(const StudyFiles& files);
   /// Makes the built-in phantom (in memory) the study.
   void LoadPhantom(const glm::ivec3& dims = { 256, 256, 100 });
@@ -58,13 +61,33 @@ public:
   /// Warnings of the last load.
   const std::vector<std::string>& Warnings() const;
 
+  /// The window/level the data suggests: percentiles of the drawn objects' intensities
+  /// (ComputeDataWindow). It is the display's window/level until the user sets one (through
+  /// SetWindowLevel or a SetDisplay that changes it), and follows objects being shown or hidden
+  /// until then. ResetWindowLevel goes back to following it.
+  const DataWindow& GetDataWindow() const { return dataWindow_; }
+  bool WindowLevelIsUsers() const { return userWindowLevel_; }
+  void ResetWindowLevel();
+
+  /// What a camera should frame: the drawn objects as they are drawn now (dilation included),
+  /// or one object (`object` >= 0), in every mode; the whole image block when nothing is drawn.
+  Bounds FramingBounds(int object = -1) const;
+  /// A named view framing FramingBounds(object); with `turntableFrames` > 0, framed so that a
+  /// turntable of that many frames about the view-up keeps it all in view.
+  Camera FramedView(StandardView view,
+                    int width,
+                    int height,
+                    bool parallel,
+                    int object = -1,
+                    int turntableFrames = 0) const;
+
   // Display: one state, set whole or by the shortcuts below (all of which go through
   // SetDisplay). SetDisplay validates first (DisplayState::Validate, with the image's grid) and
   // throws segrc::Error without changing anything when the state is out of its limits.
   const DisplayState& Display() const { return display_; }
   void SetDisplay(const DisplayState& display);
   void SetMode(RenderMode mode);
-  void ToggleMode();
+  void CycleMode();
   void SetCompositing(Compositing compositing);
   void CycleCompositing();
   void SetLabelMargin(double mm);
@@ -109,10 +132,14 @@ private:
   void Remember();
   void Notify(unsigned bits);
   void AdoptStudy(std::unique_ptr<Study> study);
+  // Recomputes the data's window; returns the display fields that changed with it.
+  unsigned FollowDataWindow();
 
   std::unique_ptr<Study> study_;
   std::unique_ptr<Scene> scene_;
   DisplayState display_;
+  DataWindow dataWindow_;
+  bool userWindowLevel_ = false;
   FrameRenderer renderer_;
   std::vector<VisibilityState> undo_;
   std::map<int, Observer> observers_;

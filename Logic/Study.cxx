@@ -28,12 +28,33 @@ Study LoadStudy(const StudyFiles& files)
                 " voxels; ray casting needs at least 2 voxels along each axis (a volume, not a "
                 "slice or a single voxel)");
   }
-  if (!files.labels.empty())
+  if (files.threshold && !files.labels.empty())
+  {
+    throw Error("give a label map (" + files.labels + ") or --threshold, not both");
+  }
+  if (files.threshold)
+  {
+    study.labels = ThresholdImage(study.image, *files.threshold);
+  }
+  else if (!files.labels.empty())
   {
     LabelMapReadOptions options;
     options.imageGrid = &study.image.GetGrid();
     options.descriptionPath = files.labelDescriptions;
-    study.labels = ReadLabelMap(files.labels, options, study.warnings);
+    std::vector<LabelMap> layers = ReadLabelLayers(files.labels, options, study.warnings);
+    if (!layers.empty())
+    {
+      study.labels = std::move(layers.front());
+      study.moreLayers.assign(std::make_move_iterator(layers.begin() + 1),
+                              std::make_move_iterator(layers.end()));
+    }
+    std::error_code same;
+    if (std::filesystem::equivalent(files.labels, files.image, same))
+    {
+      study.warnings.push_back(files.labels +
+                               ": the label map is the image itself; every intensity becomes an "
+                               "object (give a label map, or --threshold LO[:HI])");
+    }
   }
   else if (!files.labelDescriptions.empty())
   {
@@ -43,11 +64,13 @@ Study LoadStudy(const StudyFiles& files)
   if (!files.tubes.empty())
   {
     TubeReadOptions options = files.tubeOptions;
+    options.warnings = &study.warnings;
     if (options.radiusUnit == RadiusUnit::Voxel && options.voxelSizeInMm <= 0.0)
     {
       options.voxelSizeInMm = study.image.GetGrid().SmallestSpacing();
     }
     study.tubes = ReadTubeTree(files.tubes, options);
+    ColorTreesDistinctly(study.tubes); // one colour for all says nothing; a colour per tree does
     for (std::string& w : CheckTubesAgainstImage(study.tubes, study.image.GetGrid(), files.tubes))
     {
       study.warnings.push_back(std::move(w));
@@ -56,12 +79,46 @@ Study LoadStudy(const StudyFiles& files)
   return study;
 }
 
+std::vector<const LabelMap*> LabelLayers(const Study& study)
+{
+  std::vector<const LabelMap*> layers;
+  if (!study.labels.Empty())
+  {
+    layers.push_back(&study.labels);
+  }
+  for (const LabelMap& layer : study.moreLayers)
+  {
+    layers.push_back(&layer);
+  }
+  return layers;
+}
+
 Scene MakeScene(const Study& study)
 {
   Scene scene(study.image);
-  if (!study.labels.Empty())
+  if (!study.labels.Empty() && study.moreLayers.empty())
   {
     scene.SetLabels(study.labels, ExtractBoundaryVoxels(study.labels));
+  }
+  else if (!study.labels.Empty())
+  {
+    // Layers one after the other: each segment's boundary is found in its own layer, so
+    // overlapping segments keep their whole surfaces.
+    std::vector<LabelObject> objects;
+    BoundaryVoxels merged;
+    for (const LabelMap* layer : LabelLayers(study))
+    {
+      BoundaryVoxels b = ExtractBoundaryVoxels(*layer);
+      const auto offset = static_cast<std::uint32_t>(merged.indices.size());
+      merged.indices.insert(merged.indices.end(), b.indices.begin(), b.indices.end());
+      for (BoundaryObject o : b.objects)
+      {
+        o.first += offset;
+        merged.objects.push_back(o);
+      }
+      objects.insert(objects.end(), layer->Objects().begin(), layer->Objects().end());
+    }
+    scene.SetLabels(study.labels.GetGrid(), objects, std::move(merged));
   }
   if (!study.tubes.Empty())
   {

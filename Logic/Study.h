@@ -2,12 +2,14 @@
 /// @file Study.h
 /// @brief A study as the user names it: image, optional label map and vessel tree, loaded together.
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "LabelMap.h"
 #include "Phantom.h"
 #include "Scene.h"
+#include "Threshold.h"
 #include "TubeTreeIO.h"
 #include "VesselTree.h"
 #include "Volume.h"
@@ -23,19 +25,26 @@ struct StudyFiles
   std::string labelDescriptions; ///< optional ITK-SNAP label description file
   std::string tubes;             ///< optional .tre / .vtp / .vtk
   TubeReadOptions tubeOptions;   ///< voxelSizeInMm 0 means the image's smallest spacing
+  /// Instead of a label map: one label object made from the image's intensities.
+  std::optional<ThresholdSpec> threshold;
 };
 
 struct Study
 {
   StudyFiles files;
   Volume image;
-  LabelMap labels; ///< on the image grid (resampled if it was not)
+  LabelMap labels; ///< on the image grid (resampled if it was not); a layered file's first layer
+  /// A layered segmentation's other layers (its segments may overlap those of `labels`).
+  std::vector<LabelMap> moreLayers;
   VesselTree tubes;
   std::vector<std::string> warnings;
 };
 
 /// Loads every file named in `files`; throws segrc::Error naming the first bad file.
 SEGRC_LOGIC_EXPORT Study LoadStudy(const StudyFiles& files);
+
+/// Every label layer of a study: none, `labels`, or `labels` and `moreLayers`.
+SEGRC_LOGIC_EXPORT std::vector<const LabelMap*> LabelLayers(const Study& study);
 
 /// The renderer's scene for a study: the image, the label map's objects with their boundary
 /// voxels (extracted here), and one object per tube.

@@ -10,22 +10,29 @@ namespace segrc
 const char* const kStudyUsage =
   R"(  --image        grey volume: .mha/.mhd, .nrrd/.nhdr, .nii/.nii.gz, .gipl, .vtk, or a DICOM folder
   --phantom DIR  the files segrc_phantom wrote into DIR (other options override them)
-  --labels       label map (0 = background, 1..65535 = objects); resampled onto the image grid
-                 if it lies on another grid
-  --label-names  ITK-SNAP label description file (names, colours)
-  --tubes        vessel tree: .tre (TubeTK/ITK), or .vtp/.vtk centrelines with a radius array
+  --labels       label map (0 = background, 1..65535 = objects), or a 3D Slicer segmentation
+                 (.seg.nrrd, layered or not); resampled onto the image grid if it lies on another
+  --label-names  names and colours of the labels: an ITK-SNAP label description file, or a
+                 3D Slicer colour table (.ctbl, colour .txt); a .seg.nrrd names its own
+  --tubes        vessel tree: .tre (TubeTK/ITK), .vtp/.vtk centrelines with a radius array, or
+                 3D Slicer Markups curves (.mrk.json; LPS or RAS as the file says)
+  --curve-radius radius (mm) of Markups curves without a Radius measurement (default 1)
   --tube-frame   coordinates of the tube file: LPS (ITK, TubeTK; default) or RAS (Slicer, VMTK)
   --tube-radius  unit of the tube radii: mm (default) or voxel
   --voxel-size   mm per voxel for --tube-radius voxel (default: the image's smallest spacing)
   --radius-array point array with the radius in a .vtp/.vtk file (default: Radius, then
                  MaximumInscribedSphereRadius)
+  --threshold LO[:HI]  instead of a label map: one object of the voxels from LO (to HI)
+  --threshold-keep all | largest   keep every voxel in range (default) or only the largest
+                 6-connected component
   --threads      worker threads (default: all cores)
 )";
 
 std::set<std::string> StudyOptionNames()
 {
-  return { "image",       "labels",     "label-names",  "tubes",   "tube-frame",
-           "tube-radius", "voxel-size", "radius-array", "threads", "phantom" };
+  return { "image",       "labels",         "label-names",  "tubes",   "tube-frame",
+           "tube-radius", "voxel-size",     "radius-array", "threads", "phantom",
+           "threshold",   "threshold-keep", "curve-radius" };
 }
 
 StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
@@ -74,6 +81,40 @@ StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
     throw Error("--voxel-size must be a positive size in mm, not " + get("voxel-size"));
   }
   files.tubeOptions.radiusArray = get("radius-array");
+  if (has("curve-radius"))
+  {
+    char* end = nullptr;
+    const std::string text = get("curve-radius");
+    const double r = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(r > 0.0 && r <= 1000.0))
+    {
+      throw Error("--curve-radius must be a radius in mm above 0 and at most 1000, not \"" + text +
+                  "\"");
+    }
+    files.tubeOptions.curveRadiusMm = r;
+  }
+  if (has("threshold"))
+  {
+    files.threshold = ParseThreshold(get("threshold"), "--threshold");
+    if (has("phantom") && !has("labels"))
+    {
+      files.labels.clear(); // the threshold stands in for the phantom's label map
+      files.labelDescriptions.clear();
+    }
+  }
+  const std::string keep = get("threshold-keep", "all");
+  if (keep != "all" && keep != "largest")
+  {
+    throw Error("--threshold-keep must be all or largest, not \"" + keep + "\"");
+  }
+  if (has("threshold-keep") && !files.threshold)
+  {
+    throw Error("--threshold-keep needs --threshold");
+  }
+  if (files.threshold)
+  {
+    files.threshold->largestComponent = keep == "largest";
+  }
   return files;
 }
 

@@ -2,6 +2,7 @@
 add_library(segrc_cli_support STATIC CommandLine.cxx CommandLine.h)
 target_include_directories(segrc_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(segrc_cli_support PUBLIC segrc_core segrc_logic PRIVATE segrc_warnings segrc_sanitizers)
+target_compile_definitions(segrc_cli_support PRIVATE SEGRC_VERSION="${PROJECT_VERSION}")
 
 foreach(program Info Phantom Render)
   string(TOLOWER ${program} lower)

@@ -25,7 +25,7 @@ CommandLine::CommandLine(int argc,
       throw UsageError("unexpected argument \"" + arg + "\" (options start with --; see --help)");
     }
     const std::string name = arg.substr(2);
-    if (flags.count(name))
+    if (flags.count(name) || name == "version" || name == "quiet" || name == "verbose")
     {
       flags_.insert(name);
     }
@@ -46,6 +46,31 @@ CommandLine::CommandLine(int argc,
     {
       throw UsageError("unknown option --" + name + " (see --help)");
     }
+  }
+  if (Quiet() && Verbose())
+  {
+    throw UsageError("give --quiet or --verbose, not both");
+  }
+}
+
+std::string VersionLine(const char* program)
+{
+  return std::string(program) + " " + SEGRC_VERSION;
+}
+
+void CommandLine::Note(const char* program, const std::string& text) const
+{
+  if (!Quiet())
+  {
+    std::cerr << program << ": " << text << "\n";
+  }
+}
+
+void CommandLine::Detail(const char* program, const std::string& text) const
+{
+  if (Verbose())
+  {
+    std::cerr << program << ": " << text << "\n";
   }
 }
 

@@ -28,11 +28,15 @@ public:
 /// (bad input, a failed write, memory exhausted).
 int RunProgram(const char* name, const std::function<int()>& body);
 
+/// "segrc_render 0.1.0": what --version prints.
+std::string VersionLine(const char* program);
+
 class CommandLine
 {
 public:
-  /// `valued` options take a value, `flags` do not. Throws segrc::Error for an unknown option
-  /// or a missing value.
+  /// `valued` options take a value, `flags` do not; every program also takes --version, --quiet
+  /// (errors only) and --verbose (what was chosen and what it cost). Throws segrc::Error for an
+  /// unknown option or a missing value, and for --quiet with --verbose.
   CommandLine(int argc,
               char** argv,
               const std::set<std::string>& valued,
@@ -44,6 +48,15 @@ public:
   int GetInt(const std::string& name, int fallback) const;
   /// Every option that took a value, by name.
   const std::map<std::string, std::string>& Values() const { return values_; }
+
+  /// Notes (warnings, the chosen window and framing) go to stderr unless --quiet; details
+  /// (timings, buffer sizes) only with --verbose. Results go to stdout either way.
+  bool Quiet() const { return flags_.count("quiet") != 0; }
+  bool Verbose() const { return flags_.count("verbose") != 0; }
+  /// Prints "PROGRAM: TEXT" on stderr unless --quiet.
+  void Note(const char* program, const std::string& text) const;
+  /// Prints "PROGRAM: TEXT" on stderr with --verbose only.
+  void Detail(const char* program, const std::string& text) const;
 
 private:
   std::map<std::string, std::string> values_;

@@ -26,6 +26,11 @@ int main(int argc, char** argv)
     [&]
     {
       const cli::CommandLine args(argc, argv, cli::StudyOptionNames(), { "help" });
+      if (args.Has("version"))
+      {
+        std::cout << cli::VersionLine("segrc_info") << "\n";
+        return 0;
+      }
       if (args.Has("help"))
       {
         std::cout << kUsage << cli::kStudyUsage;

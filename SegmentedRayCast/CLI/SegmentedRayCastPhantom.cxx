@@ -27,6 +27,11 @@ int main(int argc, char** argv)
     [&]
     {
       const cli::CommandLine args(argc, argv, { "output", "size", "seed" }, { "large", "help" });
+      if (args.Has("version"))
+      {
+        std::cout << cli::VersionLine("segrc_phantom") << "\n";
+        return 0;
+      }
       if (args.Has("help"))
       {
         std::cout << kUsage;

@@ -25,7 +25,8 @@ const char* const kUsage =
                     --output FILE.png [options]
 
 Scene:
-  --mode          superficial | deep (default deep)
+  --mode          superficial | deep | block (default deep; block: the whole image block, as a
+                  plain volume renderer shows it, for side-by-side comparison)
   --compositing   mip | minip | alpha (default mip)
   --margin MM     label dilation in mm (default 0)
   --tube-factor F tube radius factor (default 1)
@@ -33,11 +34,14 @@ Scene:
   --hide-subtree LIST  tube ids whose whole subtree is hidden
   --preset NAME   transfer function for alpha compositing: ramp (default), bright, dark, xray
   --step MM       sample step along rays (default half the smallest spacing)
-  --window W --level L   grey mapping (default: the image's range)
+  --window W --level L   grey mapping (default: the 1st..99th percentile of the intensities
+                  inside the drawn objects; printed)
   --grey          grey PNG instead of grey tinted by each object's colour
   --transparent   leave the background transparent (default: opaque black)
-Camera (a named view, or an explicit camera):
+Camera (a named view framing the drawn objects, or an explicit camera):
   --view NAME     anterior | posterior | left | right | superior | inferior (default anterior)
+  --focus NAME    frame one object: a label value, a label name or tube:ID
+  --parallel      parallel projection, framed as the named view
   --position X,Y,Z --focal X,Y,Z [--up X,Y,Z]   world mm (LPS)
   --view-angle DEG      perspective view angle (default 30)
   --parallel-scale MM   parallel projection with this half-height
@@ -45,9 +49,14 @@ Camera (a named view, or an explicit camera):
   --size WxH      image size in pixels (default 512x512)
 Outputs:
   --output FILE.png     the picture
-  --turntable N         N pictures around the view-up axis, FILE-000.png ... (progress on stderr)
+  --turntable N         N pictures around the view-up axis through the framed centre,
+                        FILE-000.png ... (progress on stderr)
   --values FILE --depth FILE --ids FILE   raw float value, depth (mm) and int32 id buffers as
                         NRRD (.nrrd) or MetaImage (.mha), top row first like the PNG
+
+Messages:
+  --quiet         errors only      --verbose   also timings and buffer sizes
+  --version       the version
 
 Study options:
 )";
@@ -138,8 +147,9 @@ void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
   }
 }
 
-Camera CameraFromOptions(const cli::CommandLine& args, const Grid& grid)
+Camera CameraFromOptions(const cli::CommandLine& args, const SegmentedRayCastLogic& logic)
 {
+  const Grid& grid = logic.GetScene().Image().GetGrid();
   const auto [width, height] = cli::ParseViewportSize(args.Get("size", "512x512"), "size");
   const std::string viewName = args.Get("view", "anterior");
   const std::optional<StandardView> view = ParseStandardView(viewName);
@@ -148,7 +158,20 @@ Camera CameraFromOptions(const cli::CommandLine& args, const Grid& grid)
     throw cli::UsageError("--view: unknown view \"" + viewName +
                           "\" (anterior, posterior, left, right, superior, inferior)");
   }
-  Camera camera = MakeStandardView(grid, *view, width, height);
+  int focus = -1;
+  if (args.Has("focus"))
+  {
+    try
+    {
+      focus = static_cast<int>(logic.FindObject(args.Get("focus")));
+    }
+    catch (const Error& e)
+    {
+      throw cli::UsageError(std::string("--focus: ") + e.what());
+    }
+  }
+  const int turntable = std::max(0, args.GetInt("turntable", 0));
+  Camera camera = logic.FramedView(*view, width, height, args.Has("parallel"), focus, turntable);
   if (args.Has("position") || args.Has("focal"))
   {
     if (!args.Has("position") || !args.Has("focal"))
@@ -233,6 +256,32 @@ void CheckOutputs(const cli::CommandLine& args)
   }
 }
 
+// What the program chose for the user, said once on stderr (not with --quiet): the grey
+// mapping, and with --verbose the framing.
+void ReportChoices(const cli::CommandLine& args,
+                   const SegmentedRayCastLogic& logic,
+                   const Camera& camera)
+{
+  const DisplayState& d = logic.Display();
+  const DataWindow& data = logic.GetDataWindow();
+  std::ostringstream line;
+  line << "window " << d.window << " level " << d.level;
+  if (!logic.WindowLevelIsUsers())
+  {
+    line << " (" << data.low << ".." << data.high << ", the 1st..99th percentile of "
+         << data.samples
+         << (data.fromObjects ? " intensities inside the drawn objects)"
+                              : " image voxels: no object is drawn)");
+  }
+  args.Note("segrc_render", line.str());
+  std::ostringstream frame;
+  frame << ModeName(d.mode) << " " << CompositingName(d.compositing) << ", camera at "
+        << camera.position.x << "," << camera.position.y << "," << camera.position.z
+        << " looking at " << camera.focalPoint.x << "," << camera.focalPoint.y << ","
+        << camera.focalPoint.z;
+  args.Detail("segrc_render", frame.str());
+}
+
 // What one frame writes: the picture (grey, or tinted RGBA over black or transparent) and the
 // raw buffers; `number` is the turntable's frame number, or -1 for a single picture.
 void WriteOutputs(const cli::CommandLine& args,
@@ -280,7 +329,7 @@ void WriteOutputs(const cli::CommandLine& args,
     WriteFrameBuffer(frame, "depth", name(args.Get("depth")));
   if (args.Has("ids"))
     WriteFrameBuffer(frame, "id", name(args.Get("ids")));
-  if (number >= 0)
+  if (number >= 0 && !args.Quiet())
     std::cerr << "\rsegrc_render: " << number + 1 << "/" << frames << " frames"
               << (number + 1 == frames ? "\n" : "") << std::flush;
 }
@@ -297,11 +346,17 @@ int main(int argc, char** argv)
            { "output",       "mode",  "compositing", "margin",         "tube-factor", "hide",
              "hide-subtree", "step",  "window",      "level",          "view",        "position",
              "focal",        "up",    "view-angle",  "parallel-scale", "size",        "turntable",
-             "values",       "depth", "ids",         "zoom",           "preset" })
+             "values",       "depth", "ids",         "zoom",           "preset",      "focus" })
       {
         valued.insert(o);
       }
-      const cli::CommandLine args(argc, argv, valued, { "help", "grey", "transparent" });
+      const cli::CommandLine args(
+        argc, argv, valued, { "help", "grey", "transparent", "parallel" });
+      if (args.Has("version"))
+      {
+        std::cout << cli::VersionLine("segrc_render") << "\n";
+        return 0;
+      }
       if (args.Has("help"))
       {
         std::cout << kUsage << cli::kStudyUsage;
@@ -342,11 +397,12 @@ int main(int argc, char** argv)
       logic.LoadStudy(files);
       for (const std::string& w : logic.Warnings())
       {
-        std::cerr << "segrc_render: warning: " << w << "\n";
+        args.Note("segrc_render", "warning: " + w);
       }
       Hide(logic, args);
       SetDisplay(logic, args);
-      const Camera camera = CameraFromOptions(args, logic.GetScene().Image().GetGrid());
+      const Camera camera = CameraFromOptions(args, logic);
+      ReportChoices(args, logic, camera);
       const int frames = std::max(1, turntable);
       for (int f = 0; f < frames; ++f)
       {

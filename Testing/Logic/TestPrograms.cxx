@@ -197,3 +197,99 @@ TEST(Programs, RenderErrorsAreClear)
   EXPECT_NE(out.find("three numbers"), std::string::npos) << out;
   EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir, out), 2);
 }
+
+// A new user's first five minutes: the version, quiet and verbose runs, a scan with no
+// segmentation (block mode with a note, never an empty picture), a threshold object, framing
+// one object, and results on stdout with notes on stderr.
+TEST(Programs, FirstFiveMinutesWithANewScan)
+{
+  const std::string dir = segrc::test::ScratchDir("programs-first");
+  std::string out;
+  ASSERT_EQ(segrc::test::Run(kPhantom + " --size 48x48x24 --output " + dir, out), 0) << out;
+  for (const std::string& program : { kRender, kInfo, kPhantom })
+  {
+    ASSERT_EQ(segrc::test::Run(program + " --version", out), 0) << out;
+    EXPECT_NE(out.find(" 0.1.0"), std::string::npos) << out;
+  }
+  const std::string image = dir + "/phantom-image.mha";
+  // The image alone: block mode, a note that says so, and a picture with pixels in it.
+  ASSERT_EQ(segrc::test::Run(kRender + " --image " + image + " --size 40x40 --output " + dir +
+                               "/alone.png --values " + dir + "/alone.nrrd",
+                             out),
+            0)
+    << out;
+  EXPECT_NE(out.find("block mode"), std::string::npos) << out;
+  EXPECT_NE(out.find("percentile of"), std::string::npos) << out; // the chosen grey mapping
+  int w = 0, h = 0;
+  const auto values = ReadBuffer<float>(dir + "/alone.nrrd", w, h);
+  EXPECT_GT(std::count_if(values.begin(), values.end(), [](float v) { return v > 0.0f; }), 300);
+  // --quiet: nothing on stderr; the result line stays on stdout.
+  const std::string quiet =
+    kRender + " --image " + image + " --quiet --size 40x40 --output " + dir + "/q.png";
+  ASSERT_EQ(segrc::test::Run("(" + quiet + " 2>&1 >/dev/null)", out), 0); // stderr only
+  EXPECT_EQ(out, "");
+  ASSERT_EQ(segrc::test::Run("(" + quiet + " 2>/dev/null)", out), 0); // stdout only
+  EXPECT_NE(out.find("wrote "), std::string::npos) << out;
+  EXPECT_EQ(
+    segrc::test::Run(kRender + " --phantom " + dir + " --quiet --verbose --output x.png", out), 2);
+  EXPECT_NE(out.find("--quiet or --verbose"), std::string::npos) << out;
+  ASSERT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --verbose --size 40x40 --output " +
+                               dir + "/v.png",
+                             out),
+            0);
+  EXPECT_NE(out.find("camera at"), std::string::npos) << out;
+  // A threshold makes an object of the bright voxels; the largest component is kept on request.
+  ASSERT_EQ(segrc::test::Run(kRender + " --image " + image +
+                               " --threshold 400 --threshold-keep largest --size 40x40 --output " +
+                               dir + "/t.png --ids " + dir + "/t.nrrd",
+                             out),
+            0)
+    << out;
+  EXPECT_EQ(out.find("block mode"), std::string::npos) << out;
+  const auto ids = ReadBuffer<std::int32_t>(dir + "/t.nrrd", w, h);
+  EXPECT_GT(std::count(ids.begin(), ids.end(), 0), 50);
+  EXPECT_EQ(
+    segrc::test::Run(kRender + " --image " + image + " --threshold 9:1 --output x.png", out), 2);
+  EXPECT_NE(out.find("--threshold needs LO or LO:HI"), std::string::npos) << out;
+  EXPECT_EQ(segrc::test::Run(
+              kRender + " --phantom " + dir + " --threshold-keep largest --output x.png", out),
+            2);
+  // --focus frames one object: the kidney fills more of the picture than in the full view.
+  auto kidneyPixels = [&](const std::string& extra)
+  {
+    EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --size 60x60 " + extra +
+                                 " --ids " + dir + "/k.nrrd",
+                               out),
+              0)
+      << out;
+    const auto k = ReadBuffer<std::int32_t>(dir + "/k.nrrd", w, h);
+    return std::count(k.begin(), k.end(), 1); // the kidney is object 1
+  };
+  EXPECT_GT(kidneyPixels("--focus kidney"), 2 * kidneyPixels(""));
+  EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --focus spleen --output x.png", out),
+            2);
+  EXPECT_NE(out.find("--focus: no object \"spleen\""), std::string::npos) << out;
+  // The turntable's progress goes to stderr, not into the results on stdout.
+  ASSERT_EQ(segrc::test::Run("(" + kRender + " --phantom " + dir +
+                               " --size 20x20 --turntable 2 --output " + dir +
+                               "/tt.png 2>/dev/null)",
+                             out),
+            0);
+  EXPECT_NE(out.find("frame 2/2: wrote"), std::string::npos) << out;
+  EXPECT_EQ(out.find("frames"), std::string::npos) << out;
+}
+
+// What the info report says about files a user might mix up.
+TEST(Programs, InfoSaysWhatAUserMightHaveMixedUp)
+{
+  const std::string dir = segrc::test::ScratchDir("programs-mixup");
+  std::string out;
+  ASSERT_EQ(segrc::test::Run(kPhantom + " --size 32x32x16 --output " + dir, out), 0) << out;
+  const std::string image = dir + "/phantom-image.mha";
+  ASSERT_EQ(segrc::test::Run(kInfo + " --image " + image + " --labels " + image, out), 0) << out;
+  EXPECT_NE(out.find("the label map is the image itself"), std::string::npos) << out;
+  EXPECT_NE(out.find("is this a grey image rather than a label map?"), std::string::npos) << out;
+  EXPECT_EQ(out.find("-0"), std::string::npos) << out; // no negative zeros in the direction
+  ASSERT_EQ(segrc::test::Run(kInfo + " --phantom " + dir, out), 0) << out;
+  EXPECT_NE(out.find("Default grey mapping: window"), std::string::npos) << out;
+}

@@ -18,7 +18,7 @@ TEST(SegmentedRayCastLogic, AnnouncesEveryChange)
   logic.LoadPhantom({ 48, 48, 24 });
   logic.SetLabelMargin(2.5);
   logic.SetLabelMargin(2.5); // no change, no event
-  logic.ToggleMode();
+  logic.CycleMode();
   logic.CycleCompositing();
   logic.SetObjectVisible(0, false);
   DisplayState both = logic.Display(); // two fields at once: one notice naming both
@@ -31,7 +31,7 @@ TEST(SegmentedRayCastLogic, AnnouncesEveryChange)
                                     kMarginField,
                                     kModeField,
                                     kCompositingField,
-                                    L::kVisibilityChanged,
+                                    L::kVisibilityChanged | kWindowLevelField,
                                     kWindowLevelField | kTubeFactorField }));
   EXPECT_EQ(logic.Display().mode, RenderMode::Superficial);
   EXPECT_EQ(logic.Display().compositing, Compositing::MinimumIntensity);
@@ -171,4 +171,27 @@ TEST(SegmentedRayCastLogic, DescribesAPick)
   EXPECT_NE(text.find("LPS (1.0, -2.0, 3.0)"), std::string::npos) << text;
   EXPECT_NE(text.find("RAS (-1.0, 2.0, 3.0)"), std::string::npos) << text;
   EXPECT_NE(text.find("intensity"), std::string::npos) << text;
+}
+
+// The grey mapping follows what is drawn until the user sets one; then it stays the user's.
+TEST(SegmentedRayCastLogic, TheDataWindowFollowsVisibilityUntilTheUserSetsOne)
+{
+  SegmentedRayCastLogic logic;
+  logic.LoadPhantom({ 48, 48, 24 });
+  EXPECT_FALSE(logic.WindowLevelIsUsers());
+  EXPECT_TRUE(logic.GetDataWindow().fromObjects);
+  EXPECT_EQ(logic.Display().window, logic.GetDataWindow().window);
+  const double all = logic.Display().level;
+  for (std::size_t o = 1; o < logic.GetScene().Objects().size(); ++o)
+    logic.SetObjectVisible(o, false); // only the organ is left
+  EXPECT_NE(logic.Display().level, all);
+  EXPECT_EQ(logic.Display().level, logic.GetDataWindow().level);
+  logic.SetWindowLevel(100.0, 50.0);
+  EXPECT_TRUE(logic.WindowLevelIsUsers());
+  logic.ShowAll();
+  EXPECT_EQ(logic.Display().window, 100.0); // kept
+  EXPECT_EQ(logic.Display().level, 50.0);
+  logic.ResetWindowLevel();
+  EXPECT_FALSE(logic.WindowLevelIsUsers());
+  EXPECT_EQ(logic.Display().level, all);
 }

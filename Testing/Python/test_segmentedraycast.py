@@ -52,6 +52,12 @@ def lit(pixels):
     return sum(1 for p in range(SIZE * SIZE) if any(pixels[3 * p:3 * p + 3]))
 
 
+def drawn(study):
+    # Pixels some object owns in the last frame (a dilated shell over dark background owns
+    # pixels that the data's window maps to black).
+    return sum(1 for y in range(0, SIZE, 2) for x in range(0, SIZE, 2) if study.PickObject(x, y) >= 0)
+
+
 study = segmentedraycast.vtkSegmentedRayCastStudy()
 check(not study.Load("/nowhere/mra.nrrd", "", ""), "a missing file is refused")
 check("/nowhere/mra.nrrd" in study.GetErrorMessage(), "the error names the file")
@@ -88,6 +94,7 @@ check("tube 1" in study.DescribePick(*hit), "the pick describes the trunk")
 
 check(study.SetSubtreeVisible(1, False), "hiding the trunk's subtree")
 hidden = same_picture(window, study, camera, "subtree hidden")
+hidden_drawn = drawn(study)
 tubes = range(3, 10)
 check(all(study.PickObject(x, y) not in tubes for y in range(0, SIZE, 2) for x in range(0, SIZE, 2)),
       "no tube is drawn once the tree is hidden")
@@ -96,7 +103,7 @@ check(lit(hidden) < lit(everything), "fewer pixels are lit")
 check(not study.SetLabelMargin(-1.0), "a negative margin is refused")
 check(study.SetLabelMargin(3.0), "a 3 mm margin")
 dilated = same_picture(window, study, camera, "margin 3 mm")
-check(lit(dilated) > lit(hidden), "the margin covers more pixels")
+check(drawn(study) > hidden_drawn, "the margin covers more pixels")
 
 check(study.SetCompositing("alpha") and study.SetTransferPreset("bright"), "alpha, bright preset")
 same_picture(window, study, camera, "alpha compositing")
