@@ -1,5 +1,6 @@
 #include "vtkSegmentedRayCastPanelWidget.h"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include <vtkCallbackCommand.h>
@@ -24,7 +25,24 @@ void Style(vtkTextActor* actor, int size)
   actor->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
 }
 
-// An entry's text: its name in its colour, dimmed when hidden.
+} // namespace
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::LegibleColor(const double in[3], double out[3])
+{
+  const double luminance = 0.299 * in[0] + 0.587 * in[1] + 0.114 * in[2];
+  const double target = 0.55;
+  const double t = luminance < target ? (target - luminance) / (1.0 - luminance) : 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    out[k] = in[k] + (1.0 - in[k]) * t;
+  }
+}
+
+namespace
+{
+
+// An entry's text: its name in its (legible) colour on a dark backdrop, faded when hidden.
 void ShowEntry(vtkTextActor* actor, const vtkSegmentedRayCastPanelWidget::Entry& e)
 {
   const std::string text = (e.visible ? "[x] " : "[ ] ") + e.name;
@@ -33,8 +51,13 @@ void ShowEntry(vtkTextActor* actor, const vtkSegmentedRayCastPanelWidget::Entry&
   {
     actor->SetInput(text.c_str());
   }
-  const double dim = e.visible ? 1.0 : 0.45;
-  actor->GetTextProperty()->SetColor(e.color[0] * dim, e.color[1] * dim, e.color[2] * dim);
+  double color[3];
+  vtkSegmentedRayCastPanelWidget::LegibleColor(e.color, color);
+  vtkTextProperty* p = actor->GetTextProperty();
+  p->SetColor(color);
+  p->SetOpacity(e.visible ? 1.0 : 0.5);
+  p->SetBackgroundColor(0.0, 0.0, 0.0);
+  p->SetBackgroundOpacity(0.6);
 }
 } // namespace
 
@@ -54,6 +77,10 @@ vtkSegmentedRayCastPanelWidget::vtkSegmentedRayCastPanelWidget()
   this->Help->GetTextProperty()->SetBackgroundColor(0.1, 0.1, 0.1);
   this->Help->GetTextProperty()->SetBackgroundOpacity(0.85);
   this->Help->SetVisibility(0);
+  Style(this->Pager, 13);
+  this->Pager->GetTextProperty()->SetColor(0.8, 0.8, 0.8);
+  this->Pager->GetTextProperty()->SetBackgroundColor(0.0, 0.0, 0.0);
+  this->Pager->GetTextProperty()->SetBackgroundOpacity(0.6);
 }
 
 //----------------------------------------------------------------------------
@@ -87,14 +114,61 @@ void vtkSegmentedRayCastPanelWidget::SetEntries(const std::vector<Entry>& entrie
 }
 
 //----------------------------------------------------------------------------
+int vtkSegmentedRayCastPanelWidget::GetNumberOfPages() const
+{
+  const int n = static_cast<int>(this->EntryActors.size());
+  return std::max(1, (n + kEntriesPerPage - 1) / kEntriesPerPage);
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastPanelWidget::SetPage(int page)
+{
+  const int clamped = std::clamp(page, 0, this->GetNumberOfPages() - 1);
+  if (clamped != this->Page)
+  {
+    this->Page = clamped;
+    this->Layout();
+    this->Modified();
+  }
+}
+
+//----------------------------------------------------------------------------
+int vtkSegmentedRayCastPanelWidget::GetPageOfEntry(int entry) const
+{
+  return entry / kEntriesPerPage;
+}
+
+//----------------------------------------------------------------------------
 void vtkSegmentedRayCastPanelWidget::Layout()
 {
-  // Top-left column under the mode line; long lists shrink their spacing to fit.
-  const double step =
-    this->EntryActors.size() > 20 ? 0.85 / static_cast<double>(this->EntryActors.size()) : 0.04;
+  // Top-left column under the mode line, one page of entries at a fixed spacing (a list of
+  // hundreds stays readable); a pager line under it when there is more than one page.
+  const int pages = this->GetNumberOfPages();
+  this->Page = std::clamp(this->Page, 0, pages - 1);
+  const std::size_t first = static_cast<std::size_t>(this->Page * kEntriesPerPage);
+  int row = 0;
   for (std::size_t i = 0; i < this->EntryActors.size(); ++i)
   {
-    this->EntryActors[i]->SetPosition(0.02, 0.90 - step * static_cast<double>(i));
+    const bool shown = i >= first && i < first + kEntriesPerPage;
+    this->EntryActors[i]->SetVisibility(shown ? 1 : 0);
+    if (shown)
+    {
+      this->EntryActors[i]->SetPosition(0.02, 0.90 - 0.035 * row++);
+    }
+  }
+  if (pages > 1)
+  {
+    const std::string text =
+      "page " + std::to_string(this->Page + 1) + "/" + std::to_string(pages) + " of " +
+      std::to_string(this->EntryActors.size()) + " entries: click or [ ] to turn";
+    this->Pager->SetInput(text.c_str());
+    this->Pager->SetPosition(0.02, 0.90 - 0.035 * row);
+    this->Pager->SetVisibility(1);
+  }
+  else
+  {
+    this->Pager->SetInput("");
+    this->Pager->SetVisibility(0);
   }
 }
 
@@ -159,6 +233,7 @@ void vtkSegmentedRayCastPanelWidget::AddActors()
   }
   this->CurrentRenderer->AddActor2D(this->Mode);
   this->CurrentRenderer->AddActor2D(this->Readout);
+  this->CurrentRenderer->AddActor2D(this->Pager);
   this->CurrentRenderer->AddActor2D(this->Help);
 }
 
@@ -175,6 +250,7 @@ void vtkSegmentedRayCastPanelWidget::RemoveActors()
   }
   this->CurrentRenderer->RemoveActor2D(this->Mode);
   this->CurrentRenderer->RemoveActor2D(this->Readout);
+  this->CurrentRenderer->RemoveActor2D(this->Pager);
   this->CurrentRenderer->RemoveActor2D(this->Help);
 }
 
@@ -295,7 +371,7 @@ int vtkSegmentedRayCastPanelWidget::EntryAt(int x, int y)
 {
   for (std::size_t i = 0; i < this->EntryActors.size(); ++i)
   {
-    if (this->Hits(this->EntryActors[i], x, y))
+    if (this->EntryActors[i]->GetVisibility() && this->Hits(this->EntryActors[i], x, y))
     {
       return static_cast<int>(i);
     }
@@ -307,7 +383,14 @@ int vtkSegmentedRayCastPanelWidget::EntryAt(int x, int y)
 bool vtkSegmentedRayCastPanelWidget::GetEntryDisplayPosition(int entry, int position[2])
 {
   return entry >= 0 && entry < static_cast<int>(this->EntryActors.size()) &&
+         this->EntryActors[static_cast<std::size_t>(entry)]->GetVisibility() &&
          this->Centre(this->EntryActors[static_cast<std::size_t>(entry)], position);
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastPanelWidget::GetPagerDisplayPosition(int position[2])
+{
+  return this->Pager->GetVisibility() && this->Centre(this->Pager, position);
 }
 
 //----------------------------------------------------------------------------
@@ -334,6 +417,11 @@ void vtkSegmentedRayCastPanelWidget::OnLeftPress()
   {
     this->PressConsumed = true;
     this->InvokeEvent(ToggleModeEvent, nullptr);
+  }
+  else if (this->Pager->GetVisibility() && this->Hits(this->Pager, p[0], p[1]))
+  {
+    this->PressConsumed = true;
+    this->SetPage((this->Page + 1) % this->GetNumberOfPages());
   }
   if (this->PressConsumed)
   {
@@ -404,8 +492,24 @@ void vtkSegmentedRayCastPanelWidget::OnKey()
     case 'h':
       this->SetHelpVisible(!this->GetHelpVisible());
       break;
+    case '[':
+      this->SetPage(this->Page - 1);
+      break;
+    case ']':
+      this->SetPage(this->Page + 1);
+      break;
+    case 'f':
+    {
+      int* p = this->Interactor->GetEventPosition();
+      int position[2] = { p[0], p[1] };
+      this->InvokeEvent(FrameEvent, position);
+      break;
+    }
+    case 'r':
+      this->InvokeEvent(ResetViewEvent, nullptr);
+      break;
     default:
-      return; // not ours: let the style have it (r resets the camera, and so on)
+      return; // not ours: let the style have it
   }
   this->EventCallbackCommand->SetAbortFlag(1);
   this->Interactor->Render();

@@ -26,8 +26,13 @@ class vtkTextActor;
  * - PickEvent (int* display position [2]): a click (press and release without moving) on the
  *   picture, which the module turns into "hide that vessel's subtree / that object";
  * - HoverEvent (int* display position [2]) on every mouse move, for the readout.
- * Key h shows and hides the help overlay. Clicks on the panel's own texts are consumed; other
- * events go on to the interactor style, so dragging still rotates the camera.
+ * - FrameEvent (int* display position [2], key f): frame the object under the mouse;
+ * - ResetViewEvent (key r): frame everything drawn (the style's own reset is not used).
+ * Key h shows and hides the help overlay. A list longer than a page (kEntriesPerPage) is shown a
+ * page at a time, with a pager line under it (a click on it, or the keys [ and ], turn pages).
+ * Names are drawn on a dark backdrop in their colour, lightened where it is too dark to read.
+ * Clicks on the panel's own texts are consumed; other events go on to the interactor style, so
+ * dragging still rotates the camera.
  * @sa vtkSegmentedRayCastDilationWidget
  */
 class SEGRC_WIDGETS_EXPORT vtkSegmentedRayCastPanelWidget : public vtkInteractorObserver
@@ -45,8 +50,11 @@ public:
     UndoEvent,
     MarginStepEvent,
     PickEvent,
-    HoverEvent
+    HoverEvent,
+    FrameEvent,
+    ResetViewEvent
   };
+  static constexpr int kEntriesPerPage = 20;
 
   struct Entry
   {
@@ -63,10 +71,21 @@ public:
   /// Display position (pixels) of the centre of an entry's text, for scripted interaction.
   bool GetEntryDisplayPosition(int entry, int position[2]);
   bool GetModeDisplayPosition(int position[2]);
+  bool GetPagerDisplayPosition(int position[2]);
+  /// The page of the list shown (0-based), and how many there are.
+  void SetPage(int page);
+  int GetPage() const { return this->Page; }
+  int GetNumberOfPages() const;
+  int GetPageOfEntry(int entry) const;
   std::string GetReadout() const;
   std::string GetModeText() const;
 
   void SetEnabled(int enabling) override;
+
+  /// The colour an entry's name is drawn in: the object's colour, mixed with white where it is
+  /// darker than a middle grey (luminance 0.55), so that navy or black labels stay readable on
+  /// the panel's dark backdrop; lighter colours are kept.
+  static void LegibleColor(const double in[3], double out[3]);
 
 protected:
   vtkSegmentedRayCastPanelWidget();
@@ -96,6 +115,8 @@ private:
   vtkNew<vtkTextActor> Mode;
   vtkNew<vtkTextActor> Readout;
   vtkNew<vtkTextActor> Help;
+  vtkNew<vtkTextActor> Pager;
+  int Page = 0;
   vtkSmartPointer<vtkInteractorObserver> InteractorStyle;
   int PressPosition[2] = { 0, 0 };
   bool Pressed = false;

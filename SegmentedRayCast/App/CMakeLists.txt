@@ -10,5 +10,6 @@ target_link_libraries(segrc_viewer PRIVATE segrc_host VTK::RenderingCore
   segrc_vtk_warnings segrc_sanitizers)
 vtk_module_autoinit(TARGETS segrc_viewer MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
   VTK::RenderingFreeType VTK::InteractionStyle)
+target_compile_definitions(segrc_viewer PRIVATE SEGRC_VERSION="${PROJECT_VERSION}")
 add_dependencies(segrc_viewer segrc_module)
 install(TARGETS segrc_viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -26,12 +26,15 @@ namespace
 {
 const char* const kUsage =
   R"(usage: segrc_viewer [--module-path DIR[:DIR...]] [study options] [--size WxH]
-                    [--self-test] [--list-modules] [--screenshot FILE.png]
+                    [--self-test] [--list-modules] [--screenshot FILE.png] [--version]
 
   --module-path   where to look for modules (default: $SEGRC_MODULE_PATH, then ../lib/segrc-modules)
   --self-test     run every module's self-tests and exit (0: all passed, 1: a test failed)
   --list-modules  print each module's name, version, help and acknowledgement, and exit
-  --screenshot    render once offscreen, write the picture and exit
+  --screenshot    render once offscreen, write the picture and exit (Debian's VTK renders
+                  through X only: without a desktop, run it under xvfb-run -a)
+  --version       the viewer's and the modules' versions
+  Keys in the window: h shows them all (f frames the object under the mouse, r frames all).
   With no study options the built-in phantom (256x256x100) is shown.
 
 Options of the modules:
@@ -58,8 +61,15 @@ int main(int argc, char** argv)
       const host::CommandLine args(argc,
                                    argv,
                                    { "module-path", "size", "screenshot" },
-                                   { "help", "self-test", "list-modules" },
+                                   { "help", "version", "self-test", "list-modules" },
                                    loader.Modules());
+      if (args.Has("version"))
+      {
+        std::cout << "segrc_viewer " << SEGRC_VERSION << "\n";
+        for (plugin::Module* m : loader.Modules())
+          std::cout << "  module " << m->Name() << " " << m->Version() << "\n";
+        return 0;
+      }
       if (args.Has("help"))
       {
         std::cout << kUsage;

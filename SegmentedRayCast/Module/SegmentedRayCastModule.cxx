@@ -9,6 +9,7 @@
 #include <string>
 
 #include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
 #include <vtkCommand.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderWindowInteractor.h>
@@ -20,6 +21,7 @@
 #include "Parallel.h"
 #include "StandardViews.h"
 #include "StudyOptions.h"
+#include "vtkSegmentedRayCastConversions.h"
 #include "vtkSegmentedRayCastDilationWidget.h"
 #include "vtkSegmentedRayCastMapper.h"
 #include "vtkSegmentedRayCastPanelWidget.h"
@@ -36,7 +38,10 @@ SegmentedRayCastModule::SegmentedRayCastModule()
   , factor_(vtkSmartPointer<vtkSegmentedRayCastDilationWidget>::New())
   , panel_(vtkSmartPointer<vtkSegmentedRayCastPanelWidget>::New())
   , callback_(vtkSmartPointer<vtkCallbackCommand>::New())
+  , resetCallback_(vtkSmartPointer<vtkCallbackCommand>::New())
 {
+  resetCallback_->SetCallback(&SegmentedRayCastModule::OnResetCamera);
+  resetCallback_->SetClientData(this);
   volume_->SetMapper(mapper_);
   factor_->SetQuantity(vtkSegmentedRayCastDilationWidget::TubeFactor);
   callback_->SetCallback(&SegmentedRayCastModule::OnWidgetEvent);
@@ -48,7 +53,9 @@ SegmentedRayCastModule::SegmentedRayCastModule()
                                  vtkSegmentedRayCastPanelWidget::UndoEvent,
                                  vtkSegmentedRayCastPanelWidget::MarginStepEvent,
                                  vtkSegmentedRayCastPanelWidget::PickEvent,
-                                 vtkSegmentedRayCastPanelWidget::HoverEvent })
+                                 vtkSegmentedRayCastPanelWidget::HoverEvent,
+                                 vtkSegmentedRayCastPanelWidget::FrameEvent,
+                                 vtkSegmentedRayCastPanelWidget::ResetViewEvent })
   {
     panel_->AddObserver(e, callback_);
   }
@@ -95,13 +102,16 @@ const char* SegmentedRayCastModule::Shortcuts() const
   return "  click a vessel    hide its subtree\n"
          "  click an object   hide it\n"
          "  click a name      show / hide that object or tree\n"
-         "  d                 superficial / deep\n"
+         "  d                 deep -> superficial -> block\n"
          "  c                 MIP -> MinIP -> alpha\n"
          "  + / -             label margin +/- 0.5 mm\n"
          "  a                 show all\n"
          "  u                 undo the last hide / show\n"
+         "  f                 frame the object under the mouse\n"
+         "  r                 frame everything drawn\n"
+         "  [ / ]             previous / next page of the list\n"
          "  h                 this help\n"
-         "  drag              rotate (r resets the camera)\n";
+         "  drag              rotate\n";
 }
 
 const char* SegmentedRayCastModule::OptionsHelp() const
@@ -227,6 +237,9 @@ void SegmentedRayCastModule::AddToViewer(vtkRenderer* renderer,
   renderer_ = renderer;
   interactor_ = interactor;
   renderer_->AddVolume(volume_);
+  // Whoever resets the camera (the host, the style's r key) gets the objects framed, not the
+  // image block.
+  resetObserver_ = renderer_->AddObserver(vtkCommand::ResetCameraEvent, resetCallback_);
   for (vtkSegmentedRayCastDilationWidget* slider : { margin_.GetPointer(), factor_.GetPointer() })
   {
     slider->SetInteractor(interactor_);
@@ -253,6 +266,7 @@ void SegmentedRayCastModule::RemoveFromViewer()
   margin_->EnabledOff();
   factor_->EnabledOff();
   panel_->SetEnabled(0);
+  renderer_->RemoveObserver(resetObserver_);
   renderer_->RemoveVolume(volume_);
   renderer_ = nullptr;
   interactor_ = nullptr;
@@ -301,7 +315,7 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
       break;
     }
     case Panel::ToggleModeEvent:
-      logic_.ToggleMode();
+      logic_.CycleMode();
       break;
     case Panel::CycleCompositingEvent:
       logic_.CycleCompositing();
@@ -324,6 +338,18 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
       logic_.HidePicked(mapper_->PickDisplay(p[0], p[1]));
       break;
     }
+    case Panel::FrameEvent:
+    {
+      const int* p = static_cast<int*>(callData);
+      const PickResult pick = mapper_->PickDisplay(p[0], p[1]);
+      FrameObjects(pick.hit ? pick.object : -1);
+      Render();
+      break;
+    }
+    case Panel::ResetViewEvent:
+      FrameObjects(-1);
+      Render();
+      break;
     case Panel::HoverEvent:
     {
       const int* p = static_cast<int*>(callData);
@@ -350,8 +376,73 @@ void SegmentedRayCastModule::OnLogicChange(const SegmentedRayCastLogic::Change& 
   {
     ShowEntries();
   }
+  if (change.Study())
+  {
+    // The load's warnings (block mode for an image alone, a resampled label map) in the panel
+    // too, not only on the host's stderr; the readout shows them until the mouse moves.
+    const std::vector<std::string>& warnings = logic_.Warnings();
+    std::string first = warnings.empty() ? "" : warnings.front();
+    // The panel is narrow: the file is named without its folder (stderr has the whole path).
+    const std::size_t colon = first.find(": ");
+    const std::size_t slash = first.rfind('/', colon);
+    if (colon != std::string::npos && slash != std::string::npos)
+      first = first.substr(slash + 1);
+    std::string text = first.empty() ? "" : "warning: " + first;
+    if (text.size() > 140)
+      text = text.substr(0, 137) + "...";
+    if (warnings.size() > 1)
+      text += " (+" + std::to_string(warnings.size() - 1) + " more on stderr)";
+    panel_->SetReadout(text);
+  }
+  if (change.Study() || (change.Display() & kModeField))
+  {
+    ShowControls();
+  }
   ShowDisplay(change.Display());
   Render();
+}
+
+void SegmentedRayCastModule::ShowControls()
+{
+  if (!renderer_ || !logic_.HasStudy())
+  {
+    return;
+  }
+  bool labels = false;
+  bool tubes = false;
+  for (const SceneObject& o : logic_.GetScene().Objects())
+  {
+    (o.kind == ObjectKind::Label ? labels : tubes) = true;
+  }
+  const bool block = logic_.Display().mode == RenderMode::Block;
+  margin_->SetEnabled(labels && !block ? 1 : 0);
+  factor_->SetEnabled(tubes && !block ? 1 : 0);
+}
+
+void SegmentedRayCastModule::FrameObjects(int object)
+{
+  if (!renderer_ || !logic_.HasStudy() || !renderer_->GetRenderWindow())
+  {
+    return;
+  }
+  const int* size = renderer_->GetSize();
+  if (size[0] <= 0 || size[1] <= 0)
+  {
+    return;
+  }
+  vtkCamera* camera = renderer_->GetActiveCamera();
+  const Camera now = CameraFromVtk(camera, size[0], size[1]);
+  const Camera framed = FrameBounds(now, logic_.FramingBounds(object));
+  camera->SetFocalPoint(framed.focalPoint.x, framed.focalPoint.y, framed.focalPoint.z);
+  camera->SetPosition(framed.position.x, framed.position.y, framed.position.z);
+  camera->SetViewUp(framed.viewUp.x, framed.viewUp.y, framed.viewUp.z);
+  camera->SetParallelScale(framed.parallelScale);
+  renderer_->ResetCameraClippingRange();
+}
+
+void SegmentedRayCastModule::OnResetCamera(vtkObject*, unsigned long, void* clientData, void*)
+{
+  static_cast<SegmentedRayCastModule*>(clientData)->FrameObjects(-1);
 }
 
 void SegmentedRayCastModule::ShowEntries()
@@ -388,8 +479,14 @@ void SegmentedRayCastModule::ShowDisplay(unsigned changed)
     margin_->SetValue(d.labelMarginMm);
   if ((changed & kTubeFactorField) && sender_ != factor_.GetPointer())
     factor_->SetValue(d.tubeFactor);
-  if (changed & (kModeField | kCompositingField | kMarginField | kTubeFactorField))
-    panel_->SetModeText(FormatPanelLine(d) + "   (h: help)");
+  if (changed &
+      (kModeField | kCompositingField | kMarginField | kTubeFactorField | kWindowLevelField))
+  {
+    std::ostringstream wl;
+    wl.precision(4);
+    wl << " | W " << d.window << " L " << d.level << (logic_.WindowLevelIsUsers() ? "" : " (data)");
+    panel_->SetModeText(FormatPanelLine(d) + wl.str() + "   (h: help)");
+  }
 }
 
 void SegmentedRayCastModule::Render()

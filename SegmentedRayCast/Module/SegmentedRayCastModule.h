@@ -67,6 +67,12 @@ private:
   void OnLogicChange(const SegmentedRayCastLogic::Change& change);
   void ShowEntries();
   void ShowDisplay(unsigned changed);
+  // Shows the sliders that apply: the margin when there are label objects, the factor when
+  // there are tubes, neither in block mode.
+  void ShowControls();
+  // Moves the active camera (keeping its direction) to frame the drawn objects, or one object.
+  void FrameObjects(int object);
+  static void OnResetCamera(vtkObject*, unsigned long, void* clientData, void*);
   void Render();
 
   vtkSmartPointer<vtkSegmentedRayCastStudy> study_;
@@ -77,6 +83,8 @@ private:
   vtkSmartPointer<vtkSegmentedRayCastDilationWidget> factor_;
   vtkSmartPointer<vtkSegmentedRayCastPanelWidget> panel_;
   vtkSmartPointer<vtkCallbackCommand> callback_;
+  vtkSmartPointer<vtkCallbackCommand> resetCallback_;
+  unsigned long resetObserver_ = 0;
   vtkRenderer* renderer_ = nullptr;
   vtkRenderWindowInteractor* interactor_ = nullptr;
   std::vector<EntryTarget> entries_;

@@ -22,7 +22,8 @@ target_link_libraries(segrc_interaction_tests PRIVATE segrc_host SegmentedRayCas
   VTK::RenderingFreeType segrc_sanitizers)
 vtk_module_autoinit(TARGETS segrc_interaction_tests MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
   VTK::RenderingFreeType VTK::InteractionStyle)
-target_compile_definitions(segrc_interaction_tests PRIVATE SEGRC_MODULE_DIR="${SEGRC_MODULE_DIR}")
+target_compile_definitions(segrc_interaction_tests PRIVATE SEGRC_MODULE_DIR="${SEGRC_MODULE_DIR}"
+  SEGRC_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(segrc_interaction_tests segrc_module)
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)

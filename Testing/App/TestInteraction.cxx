@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <memory>
 
 #include <vtkCallbackCommand.h>
@@ -16,6 +17,8 @@
 
 #include "ModuleLoader.h"
 #include "SegmentedRayCastLogic.h"
+#include "Study.h"
+#include "TubeTreeIO.h"
 #include "vtkSegmentedRayCastDilationWidget.h"
 #include "vtkSegmentedRayCastMapper.h"
 #include "vtkSegmentedRayCastPanelWidget.h"
@@ -193,8 +196,12 @@ TEST(Interaction, KeysSwitchModesAndShowHelp)
   EXPECT_FALSE(v.LastFrame().rgba.empty()); // the next frame composites
   int mode[2];
   ASSERT_TRUE(v.panel->GetModeDisplayPosition(mode));
+  v.Click(mode[0], mode[1]); // superficial -> block: the whole image block
+  EXPECT_EQ(logic.Display().mode, RenderMode::Block);
+  EXPECT_EQ(v.margin->GetEnabled(), 0); // no margin applies to the block
   v.Click(mode[0], mode[1]);
   EXPECT_EQ(logic.Display().mode, RenderMode::Deep);
+  EXPECT_EQ(v.margin->GetEnabled(), 1);
   EXPECT_FALSE(v.panel->GetHelpVisible());
   v.Key('h');
   EXPECT_TRUE(v.panel->GetHelpVisible());
@@ -243,10 +250,148 @@ TEST(Interaction, EachChangeUpdatesOnlyWhatItChanged)
   EXPECT_EQ(panelChanges, 0);
 
   v.Click(entry[0], entry[1]); // hide the organ by its name
-  EXPECT_EQ(notices.back(), unsigned(SegmentedRayCastLogic::kVisibilityChanged));
+  // One notice: the visibility, and the grey mapping that follows what is drawn.
+  EXPECT_EQ(notices.back(),
+            unsigned(SegmentedRayCastLogic::kVisibilityChanged) | kWindowLevelField);
+  EXPECT_EQ(notices.size(), 4u);
   EXPECT_EQ(panelChanges, 1); // updated once, in place
   int again[2];
   ASSERT_TRUE(v.panel->GetEntryDisplayPosition(0, again));
   EXPECT_EQ(again[0], entry[0]); // the same entries, where they were
   EXPECT_EQ(again[1], entry[1]);
+}
+
+namespace
+{
+// The box of the pixels drawn in the last frame (any object), and whether one touches the edge.
+struct Drawn
+{
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+  bool Touches(int w, int h) const { return x0 <= 0 || y0 <= 0 || x1 >= w - 1 || y1 >= h - 1; }
+};
+Drawn DrawnBox(const Frame& f, int object = -3)
+{
+  Drawn d;
+  for (int y = 0; y < f.height; ++y)
+    for (int x = 0; x < f.width; ++x)
+    {
+      const std::int32_t o = f.object[f.Index(x, y)];
+      if (object == -3 ? o >= 0 : o == object)
+      {
+        d.x0 = std::min(d.x0, x);
+        d.y0 = std::min(d.y0, y);
+        d.x1 = std::max(d.x1, x);
+        d.y1 = std::max(d.y1, y);
+      }
+    }
+  return d;
+}
+} // namespace
+
+// f frames the object under the mouse; r frames everything drawn again (not the image block).
+TEST(Interaction, KeysFrameTheObjectUnderTheMouseAndEverything)
+{
+  Viewer v;
+  const Scene& scene = v.Logic().GetScene();
+  const int kidney = scene.FindLabelObject(2);
+  v.Key('r');
+  const Drawn all = DrawnBox(v.LastFrame());
+  EXPECT_FALSE(all.Touches(400, 400));                        // everything in view ...
+  EXPECT_GT(std::max(all.x1 - all.x0, all.y1 - all.y0), 300); // ... and filling it
+  const std::size_t before = v.Count(kidney);
+  int x = 0, y = 0;
+  ASSERT_TRUE(v.Find(kidney, x, y));
+  v.interactor->SetEventInformation(x, y);
+  v.Key('f');
+  const Drawn k = DrawnBox(v.LastFrame(), kidney);
+  EXPECT_GT(v.Count(kidney), 3 * before);
+  EXPECT_NEAR(0.5 * (k.x0 + k.x1), 200.0, 40.0); // centred
+  EXPECT_NEAR(0.5 * (k.y0 + k.y1), 200.0, 40.0);
+  // The host's own reset (vtkRenderer::ResetCamera) frames the objects too.
+  v.renderer->ResetCamera();
+  v.window->Render();
+  EXPECT_FALSE(DrawnBox(v.LastFrame()).Touches(400, 400));
+  EXPECT_GT(DrawnBox(v.LastFrame()).x1 - DrawnBox(v.LastFrame()).x0, 200);
+}
+
+// A network of many trees: the list pages (20 a page) and stays readable, each tree has its own
+// colour, a name on a later page still toggles its tree, and a study without label objects shows
+// no margin slider (one without tubes no factor slider).
+TEST(Interaction, AHundredTreesPageAndOnlyControlsThatApplyShow)
+{
+  Viewer v;
+  const std::string dir = std::string(SEGRC_TEST_TMP_DIR) + "/many-trees";
+  const StudyFiles phantom = WritePhantom(MakePhantom({ 48, 48, 24 }), dir);
+  std::vector<Tube> tubes;
+  for (int t = 0; t < 110; ++t)
+  {
+    Tube tube;
+    tube.id = t + 1;
+    const double x = -20.0 + 40.0 * (t % 11) / 10.0;
+    const double z = -8.0 + 16.0 * (t / 11) / 9.0;
+    tube.points = { { { x, -5.0, z }, 0.6 }, { { x, 5.0, z }, 0.6 } };
+    tubes.push_back(tube);
+  }
+  const std::string tre = dir + "/many.tre";
+  WriteTubeTree(VesselTree::Build(tubes, "test"), tre);
+  std::string message;
+  ASSERT_EQ(v.module->Load({ { "image", phantom.image }, { "tubes", tre } }, message), 0)
+    << message;
+  v.window->Render();
+  EXPECT_EQ(v.panel->GetNumberOfPages(), 6); // 110 trees, 20 a page
+  int position[2];
+  EXPECT_TRUE(v.panel->GetEntryDisplayPosition(3, position));
+  EXPECT_FALSE(v.panel->GetEntryDisplayPosition(45, position)); // on page 3, not shown
+  ASSERT_TRUE(v.panel->GetPagerDisplayPosition(position));
+  v.Key(']');
+  v.Key(']');
+  EXPECT_EQ(v.panel->GetPage(), 2);
+  ASSERT_TRUE(v.panel->GetEntryDisplayPosition(45, position));
+  v.Click(position[0], position[1]);
+  EXPECT_FALSE(v.Logic().GetScene().Tubes().IsTubeVisible(46)); // entry 45 is tube 46's tree
+  EXPECT_EQ(v.panel->GetPage(), 2);                             // the page stays
+  // Distinct colours, tree by tree.
+  const Scene& scene = v.Logic().GetScene();
+  EXPECT_NE(scene.Object(0).color, scene.Object(1).color);
+  EXPECT_NE(scene.Object(1).color, scene.Object(2).color);
+  // No label objects: no margin slider; tubes: the factor slider.
+  auto* factor =
+    vtkSegmentedRayCastDilationWidget::SafeDownCast(v.module->ViewerObject("factor-slider"));
+  EXPECT_EQ(v.margin->GetEnabled(), 0);
+  EXPECT_EQ(factor->GetEnabled(), 1);
+  ASSERT_EQ(v.module->Load({ { "image", phantom.image }, { "labels", phantom.labels } }, message),
+            0)
+    << message;
+  EXPECT_EQ(v.margin->GetEnabled(), 1);
+  EXPECT_EQ(factor->GetEnabled(), 0);
+  EXPECT_EQ(v.panel->GetNumberOfPages(), 1);
+  EXPECT_FALSE(v.panel->GetPagerDisplayPosition(position));
+  // The image alone: block mode, and the panel says why (as stderr does).
+  ASSERT_EQ(v.module->Load({ { "image", phantom.image } }, message), 0) << message;
+  EXPECT_EQ(v.Logic().Display().mode, RenderMode::Block);
+  EXPECT_NE(v.panel->GetReadout().find("warning: "), std::string::npos) << v.panel->GetReadout();
+  EXPECT_NE(v.panel->GetReadout().find("block mode"), std::string::npos) << v.panel->GetReadout();
+  EXPECT_EQ(factor->GetEnabled(), 0);
+  EXPECT_GT(v.Count(kBlockObject), 1000u); // never an empty picture
+}
+
+TEST(Interaction, NamesStayReadableWhateverTheirColour)
+{
+  for (const auto& c : { std::array<double, 3>{ 0.0, 0.0, 0.3 },
+                         std::array<double, 3>{ 0.0, 0.0, 0.0 },
+                         std::array<double, 3>{ 0.4, 0.1, 0.1 } })
+  {
+    double out[3];
+    vtkSegmentedRayCastPanelWidget::LegibleColor(c.data(), out);
+    EXPECT_NEAR(0.299 * out[0] + 0.587 * out[1] + 0.114 * out[2], 0.55, 1e-9);
+    for (int i = 0; i < 3; ++i) // the hue is kept: navy stays bluish, maroon reddish
+      for (int j = 0; j < 3; ++j)
+        if (c[i] >= c[j])
+          EXPECT_GE(out[i], out[j]);
+  }
+  const double yellow[3] = { 1.0, 1.0, 0.0 };
+  double same[3];
+  vtkSegmentedRayCastPanelWidget::LegibleColor(yellow, same);
+  EXPECT_EQ(same[0], 1.0);
+  EXPECT_EQ(same[2], 0.0); // light colours are kept
 }
