@@ -1,9 +1,13 @@
-# segrc_add_library(<target> NAME <Name> [INSTALL] SOURCES ... HEADERS ...)
+# segrc_add_library(<target> NAME <Name> [INSTALL] [EXPORT <set>] SOURCES ... HEADERS ...)
 # One shared library of the project: the alias SegmentedRayCast::<Name>, the file name
 # libSegmentedRayCast<Name>.so, a generated <target>_export.h, and its folder on the include
-# path. INSTALL also installs it with its headers into the exported package.
+# path. INSTALL also installs it with its headers into the exported package, in the export set
+# SegmentedRayCastTargets (no VTK needed) or the one EXPORT names.
 function(segrc_add_library target)
-  cmake_parse_arguments(ARG "INSTALL" "NAME" "SOURCES;HEADERS" ${ARGN})
+  cmake_parse_arguments(ARG "INSTALL" "NAME;EXPORT" "SOURCES;HEADERS" ${ARGN})
+  if(NOT ARG_EXPORT)
+    set(ARG_EXPORT SegmentedRayCastTargets)
+  endif()
   add_library(${target} SHARED ${ARG_SOURCES} ${ARG_HEADERS})
   add_library(SegmentedRayCast::${ARG_NAME} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_NAME} OUTPUT_NAME SegmentedRayCast${ARG_NAME}
@@ -16,7 +20,7 @@ function(segrc_add_library target)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:segrc_sanitizers>)
   if(ARG_INSTALL)
-    install(TARGETS ${target} EXPORT SegmentedRayCastTargets
+    install(TARGETS ${target} EXPORT ${ARG_EXPORT}
       LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
       RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
     install(FILES ${ARG_HEADERS} ${CMAKE_CURRENT_BINARY_DIR}/${target}_export.h
