@@ -73,6 +73,26 @@ void ViewAxes(StandardView view, glm::dvec3& from, glm::dvec3& up)
       break;
   }
 }
+// A named view's camera before framing: its axes, a 30 degree view angle, the viewport.
+Camera NamedViewCamera(StandardView view, int width, int height, glm::dvec3& from)
+{
+  glm::dvec3 up;
+  ViewAxes(view, from, up);
+  Camera camera;
+  camera.viewAngle = 30.0;
+  camera.width = width;
+  camera.height = height;
+  camera.viewUp = up;
+  return camera;
+}
+
+// The clipping range around a box's bounding sphere (radius) seen from `distance`, so that a
+// turntable about the focal point never clips it.
+void ClipAroundSphere(Camera& camera, double distance, double radius)
+{
+  camera.clipNear = std::max(1e-3 * distance, distance - 1.01 * radius - 1e-3);
+  camera.clipFar = distance + 1.01 * radius + 1e-3;
+}
 } // namespace
 
 Camera MakeStandardView(const Grid& grid, StandardView view, int width, int height)
@@ -83,12 +103,7 @@ Camera MakeStandardView(const Grid& grid, StandardView view, int width, int heig
   const glm::dvec3 centre = 0.5 * (lo + hi);
   const double radius = 0.5 * glm::length(hi - lo);
   glm::dvec3 from;
-  glm::dvec3 up;
-  ViewAxes(view, from, up);
-  Camera camera;
-  camera.viewAngle = 30.0;
-  camera.width = width;
-  camera.height = height;
+  Camera camera = NamedViewCamera(view, width, height, from);
   // The bounding sphere fits the smaller of the two fields of view.
   const double aspect = static_cast<double>(width) / height;
   const double halfAngle =
@@ -96,7 +111,6 @@ Camera MakeStandardView(const Grid& grid, StandardView view, int width, int heig
   const double distance = radius / std::sin(halfAngle);
   camera.focalPoint = centre;
   camera.position = centre + distance * from;
-  camera.viewUp = up;
   camera.clipNear = std::max(1e-3, distance - 1.01 * radius);
   camera.clipFar = distance + 1.01 * radius;
   camera.parallelScale = radius;
@@ -148,11 +162,7 @@ Camera FrameBounds(const Camera& camera, const Bounds& bounds, double border)
   framed.focalPoint = centre;
   framed.position = centre - distance * forward;
   framed.viewUp = up;
-  // The clipping range holds the box's bounding sphere, so a turntable about the focal point
-  // never clips it.
-  const double radius = 0.5 * glm::length(bounds.hi - bounds.lo);
-  framed.clipNear = std::max(1e-3 * distance, distance - 1.01 * radius - 1e-3);
-  framed.clipFar = distance + 1.01 * radius + 1e-3;
+  ClipAroundSphere(framed, distance, 0.5 * glm::length(bounds.hi - bounds.lo));
   return framed;
 }
 
@@ -171,10 +181,8 @@ Camera FrameTurntable(const Camera& camera, const Bounds& bounds, int frames)
     distance = std::max(distance, glm::length(turned.position - turned.focalPoint));
     widest.parallelScale = std::max(widest.parallelScale, turned.parallelScale);
   }
-  const double radius = 0.5 * glm::length(bounds.hi - bounds.lo);
   widest.position = widest.focalPoint - distance * widest.Forward();
-  widest.clipNear = std::max(1e-3 * distance, distance - 1.01 * radius - 1e-3);
-  widest.clipFar = distance + 1.01 * radius + 1e-3;
+  ClipAroundSphere(widest, distance, 0.5 * glm::length(bounds.hi - bounds.lo));
   return widest;
 }
 
@@ -185,16 +193,10 @@ Camera MakeStandardView(const Bounds& bounds,
                         bool parallel)
 {
   glm::dvec3 from;
-  glm::dvec3 up;
-  ViewAxes(view, from, up);
-  Camera camera;
-  camera.viewAngle = 30.0;
-  camera.width = width;
-  camera.height = height;
+  Camera camera = NamedViewCamera(view, width, height, from);
   camera.parallel = parallel;
   camera.focalPoint = bounds.Empty() ? glm::dvec3(0.0) : bounds.Centre();
   camera.position = camera.focalPoint + from;
-  camera.viewUp = up;
   return FrameBounds(camera, bounds);
 }
 
