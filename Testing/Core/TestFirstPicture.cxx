@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <random>
 
 #include <glm/geometric.hpp>
@@ -107,7 +106,7 @@ TEST(BlockMode, MatchesTheBruteForceBlockMip)
     // Objects do not matter to the block: hiding the only one changes nothing.
     s.scene.Object(0).visible = false;
     const Frame hidden = Render(s.scene, settings);
-    EXPECT_EQ(0, std::memcmp(hidden.value.data(), f.value.data(), f.value.size() * sizeof(float)));
+    EXPECT_TRUE(hidden.value == f.value);
     s.scene.Object(0).visible = true;
     // The picture tints the block white, and picking finds no object there.
     const std::vector<std::uint8_t> rgba = ToRgba8(f, s.scene, 1000.0, 500.0);
@@ -135,11 +134,11 @@ TEST(BlockMode, AlphaAndMinIpCompositeTheBlockTheSameOnAnyThreadCount)
     SetThreadCount(3);
     const Frame three = Render(s.scene, settings);
     SetThreadCount(saved);
+    // Exact equality (no NaN here); MinIP frames have no colours, so rgba is empty then.
     EXPECT_EQ(one.object, three.object);
-    EXPECT_EQ(0,
-              std::memcmp(one.value.data(), three.value.data(), one.value.size() * sizeof(float)));
-    EXPECT_EQ(0,
-              std::memcmp(one.rgba.data(), three.rgba.data(), one.rgba.size() * sizeof(glm::vec4)));
+    EXPECT_TRUE(one.value == three.value);
+    EXPECT_TRUE(one.rgba == three.rgba);
+    EXPECT_EQ(one.rgba.empty(), c != Compositing::Alpha);
     if (c == Compositing::Alpha)
     {
       const glm::vec4 densest =
