@@ -120,7 +120,10 @@ struct AlphaPolicy
 /// Samples at the multiples of `step` along the ray (t = k * step) that fall inside the span,
 /// feeding the policy; returns the number of samples taken. Anchoring the samples to the ray,
 /// not to the span's start, means a larger span samples a superset of the same points: dilation
-/// never lowers a MIP, and nothing flickers while a margin changes.
+/// never lowers a MIP, and nothing flickers while a margin changes. A span too short to hold a
+/// multiple of the step (a chord shorter than the step) is sampled once, at its middle, so that
+/// every drawn pixel has a value it was given; only such pixels can lose that sample to a longer
+/// span.
 template<typename T, typename Policy>
 std::size_t March(const T* data,
                   const glm::ivec3& dims,
@@ -132,6 +135,11 @@ std::size_t March(const T* data,
 {
   const double first = std::ceil(span.lo / step);
   const double last = std::floor(span.hi / step);
+  if (first > last)
+  {
+    policy.Add(SampleInside(data, dims, indexOrigin + 0.5 * (span.lo + span.hi) * indexDirection));
+    return 1;
+  }
   std::size_t taken = 0;
   for (double k = first; k <= last; k += 1.0)
   {

@@ -93,7 +93,7 @@ template<typename T>
 std::size_t CastBand(const T* data,
                      const raycast::Block& block,
                      const ViewFrame& view,
-                     const DepthBuffers& buffers,
+                     DepthBuffers& buffers,
                      Compositing compositing,
                      const std::vector<TransferFunction>& transfer,
                      double step,
@@ -112,22 +112,26 @@ std::size_t CastBand(const T* data,
         continue;
       }
       const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
-      frame.viewDepth[p] =
-        static_cast<float>(buffers.frontT[p] * glm::dot(ray.direction, view.forward));
       const glm::dvec3 o = block.IndexOrigin(ray);
       const glm::dvec3 d = block.IndexDirection(ray);
       const std::optional<Interval> span =
         block.Clip(o, d, { buffers.frontT[p], buffers.backT[p] });
       if (!span)
       {
+        // The owner's span lies wholly outside the block of voxel centres (a sphere reaching
+        // past the volume's face): there is no image data to show, so the pixel is not drawn.
+        // Each band writes only its own rows of the buffers.
+        buffers.object[p] = kNoObject;
+        buffers.point[p] = 0;
         continue;
       }
-      // MIP and MinIP keep one value; no sample at all leaves the pixel at 0.
+      frame.viewDepth[p] =
+        static_cast<float>(buffers.frontT[p] * glm::dot(ray.direction, view.forward));
+      // MIP and MinIP keep one value (March takes at least one sample of a span).
       auto extreme = [&](auto policy)
       {
-        const std::size_t n = raycast::March(data, block.dims, o, d, *span, step, policy);
-        frame.value[p] = n ? policy.value : 0.0f;
-        samples += n;
+        samples += raycast::March(data, block.dims, o, d, *span, step, policy);
+        frame.value[p] = policy.value;
       };
       switch (compositing)
       {

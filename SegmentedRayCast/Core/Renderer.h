@@ -49,8 +49,10 @@ struct FrameStats
 
 /// @brief A rendered frame, row-major with row 0 at the bottom (VTK display order).
 ///
-/// value: the MIP/MinIP value (0 where nothing is drawn, or where the owner's span holds no
-/// sample inside the image block: samples lie at multiples of the step along each ray); rgba: alpha
+/// value: the MIP/MinIP value (0 where nothing is drawn). A pixel is drawn only where its owner's
+/// span meets the block of voxel centres, and its value comes from that part of the span: samples
+/// lie at the multiples of the step along each ray, or at the span's middle when it holds none.
+/// rgba: alpha
 /// compositing's colour with premultiplied alpha (as it was accumulated), empty for MIP/MinIP;
 /// viewDepth: view depth (mm along the direction of projection, not ray t) of the owning object's
 /// front (in block mode, of the block), +infinity where nothing is drawn; object: scene object

@@ -140,7 +140,12 @@ void Sample(const Volume& image,
     best = maximum ? std::max(best, v) : std::min(best, v);
     ++px.samples;
   }
-  px.value = px.samples ? best : 0.0;
+  if (px.samples == 0) // a span shorter than the step: one sample at its middle
+  {
+    best = image.SampleAtWorld(ray.o + 0.5 * (lo + hi) * ray.d);
+    px.samples = 1;
+  }
+  px.value = best;
 }
 } // namespace
 
@@ -203,14 +208,20 @@ std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
         }
       px.depth = front * cosine;
       double lo = front, hi = back;
-      if (BlockSpan(scene.Image().GetGrid(), ray, lo, hi))
-        Sample(scene.Image(),
-               ray,
-               lo,
-               hi,
-               step,
-               s.display.compositing != Compositing::MinimumIntensity,
-               px);
+      // Drawn only where the owner's span meets the block of voxel centres: nothing to show
+      // outside it.
+      if (!BlockSpan(scene.Image().GetGrid(), ray, lo, hi))
+      {
+        px = ReferencePixel();
+        continue;
+      }
+      Sample(scene.Image(),
+             ray,
+             lo,
+             hi,
+             step,
+             s.display.compositing != Compositing::MinimumIntensity,
+             px);
     }
   return out;
 }

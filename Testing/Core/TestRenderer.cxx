@@ -521,3 +521,57 @@ TEST(Renderer, ExtremeButAllowedGeometryStaysInRange)
     }
   }
 }
+
+// Every drawn pixel has a value it was given: a label that fills the volume (its spheres reach
+// past the block of voxel centres on every face) and superficial voxel chords shorter than the
+// step. Intensities are 1..1000, so a pixel drawn without a sample would show as 0.
+TEST(Renderer, NoDrawnPixelWithoutASample)
+{
+  Grid g;
+  g.dims = { 40, 40, 40 };
+  g.spacing = { 1.0, 1.0, 1.0 };
+  g.origin = { -20, -20, -20 };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto values = std::make_shared<std::vector<float>>(g.VoxelCount());
+  for (auto& v : *values)
+    v = static_cast<float>(1.0 + unit(rng) * 999.0);
+  auto voxels = std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 1);
+  LabelMap labels = LabelMap::FromVector(g, voxels);
+  labels.DiscoverObjects();
+  Scene scene(Volume::FromVector(g, values));
+  scene.SetLabels(labels, ExtractBoundaryVoxels(labels));
+  std::mt19937 cameraRng(5);
+  for (const RenderMode mode : { RenderMode::Deep, RenderMode::Superficial })
+    for (const bool parallel : { false, true })
+    {
+      SCOPED_TRACE(testing::Message() << (mode == RenderMode::Deep ? "deep" : "superficial")
+                                      << (parallel ? " parallel" : " perspective"));
+      RenderSettings s;
+      s.camera = RandomCamera(cameraRng, parallel);
+      s.camera.position =
+        s.camera.focalPoint + 110.0 * glm::normalize(s.camera.position - s.camera.focalPoint);
+      s.camera.clipNear = 40.0;
+      s.camera.clipFar = 180.0;
+      s.camera.parallelScale = 30.0;
+      s.display.mode = mode;
+      s.display.sampleStepMm = 0.9; // longer than many superficial chords
+      const Frame f = Render(scene, s);
+      const auto reference = test::ReferenceRender(scene, labels, s);
+      std::size_t drawn = 0;
+      for (std::size_t p = 0; p < reference.size(); ++p)
+      {
+        ASSERT_EQ(f.object[p], reference[p].object) << p; // the same coverage, exactly
+        if (f.object[p] < 0)
+        {
+          EXPECT_TRUE(std::isinf(f.viewDepth[p])) << p;
+          continue;
+        }
+        ++drawn;
+        EXPECT_GE(reference[p].samples, 1u) << p;
+        EXPECT_GE(f.value[p], 1.0f) << p; // sampled, never the 0 of "no sample"
+        EXPECT_NEAR(f.value[p], reference[p].value, 1e-3 * reference[p].value) << p;
+      }
+      EXPECT_GT(drawn, 150u);
+    }
+}
