@@ -203,6 +203,18 @@ void SegmentedRayCastLogic::CycleCompositing()
   SetCompositing(NextCompositing(display_.compositing));
 }
 
+void SegmentedRayCastLogic::SetSampling(Sampling sampling)
+{
+  DisplayState d = display_;
+  d.sampling = sampling;
+  SetDisplay(d);
+}
+
+void SegmentedRayCastLogic::ToggleSampling()
+{
+  SetSampling(display_.sampling == Sampling::Exact ? Sampling::Step : Sampling::Exact);
+}
+
 void SegmentedRayCastLogic::SetLabelMargin(double mm)
 {
   DisplayState d = display_;

@@ -90,6 +90,8 @@ public:
   void CycleMode();
   void SetCompositing(Compositing compositing);
   void CycleCompositing();
+  void SetSampling(Sampling sampling);
+  void ToggleSampling(); ///< exact <-> step
   void SetLabelMargin(double mm);
   void SetTubeFactor(double factor);
   void SetWindowLevel(double window, double level);

@@ -474,6 +474,9 @@ void vtkSegmentedRayCastPanelWidget::OnKey()
     case 'c':
       this->InvokeEvent(CycleCompositingEvent, nullptr);
       break;
+    case 'x':
+      this->InvokeEvent(ToggleSamplingEvent, nullptr);
+      break;
     case 'a':
       this->InvokeEvent(ShowAllEvent, nullptr);
       break;

@@ -22,6 +22,7 @@ class vtkTextActor;
  * (the module's logic) acts on them and gives the panel its new entries and texts:
  * - ToggleObjectEvent (int* entry): a click on an object's name;
  * - ToggleModeEvent, CycleCompositingEvent: a click on the mode line, or the keys d and c;
+ * - ToggleSamplingEvent (key x): exact or stepped MIP/MinIP;
  * - ShowAllEvent (key a), UndoEvent (key u), MarginStepEvent (double* step, keys + and -);
  * - PickEvent (int* display position [2]): a click (press and release without moving) on the
  *   picture, which the module turns into "hide that vessel's subtree / that object";
@@ -52,7 +53,8 @@ public:
     PickEvent,
     HoverEvent,
     FrameEvent,
-    ResetViewEvent
+    ResetViewEvent,
+    ToggleSamplingEvent
   };
   static constexpr int kEntriesPerPage = 20;
 

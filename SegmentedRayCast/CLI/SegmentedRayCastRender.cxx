@@ -33,6 +33,8 @@ Scene:
   --hide LIST     objects to hide: label values, label names or tube ids as tube:ID, comma-separated
   --hide-subtree LIST  tube ids whose whole subtree is hidden
   --preset NAME   transfer function for alpha compositing: ramp (default), bright, dark, xray
+  --sampling      MIP/MinIP: exact (the true extreme along each ray, cell by cell; default) or
+                  step (samples every --step mm); alpha compositing always steps
   --step MM       sample step along rays (default half the smallest spacing)
   --window W --level L   grey mapping (default: the 1st..99th percentile of the intensities
                   inside the drawn objects; printed)
@@ -130,6 +132,7 @@ void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
     d.labelMarginMm = args.GetNumber("margin", d.labelMarginMm);
     d.tubeFactor = args.GetNumber("tube-factor", d.tubeFactor);
     d.sampleStepMm = args.GetNumber("step", d.sampleStepMm);
+    d.sampling = ParseSampling(args.Get("sampling", SamplingName(d.sampling)), "--sampling");
     d.window = args.GetNumber("window", d.window);
     d.level = args.GetNumber("level", d.level);
     d.transferPreset = args.Get("preset", d.transferPreset);
@@ -142,8 +145,8 @@ void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
   catch (const Error& e)
   {
     throw cli::UsageError(std::string(e.what()) +
-                          " (from --mode, --compositing, --margin, --tube-factor, --step, "
-                          "--window, --level or --preset)");
+                          " (from --mode, --compositing, --sampling, --margin, --tube-factor, "
+                          "--step, --window, --level or --preset)");
   }
 }
 
@@ -346,7 +349,8 @@ int main(int argc, char** argv)
            { "output",       "mode",  "compositing", "margin",         "tube-factor", "hide",
              "hide-subtree", "step",  "window",      "level",          "view",        "position",
              "focal",        "up",    "view-angle",  "parallel-scale", "size",        "turntable",
-             "values",       "depth", "ids",         "zoom",           "preset",      "focus" })
+             "values",       "depth", "ids",         "zoom",           "preset",      "focus",
+             "sampling" })
       {
         valued.insert(o);
       }
@@ -386,6 +390,7 @@ int main(int argc, char** argv)
       {
         ParseMode(args.Get("mode", "deep"), "--mode");
         ParseCompositing(args.Get("compositing", "mip"), "--compositing");
+        ParseSampling(args.Get("sampling", "exact"), "--sampling");
       }
       catch (const Error& e)
       {

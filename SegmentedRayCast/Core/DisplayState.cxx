@@ -118,7 +118,7 @@ unsigned DisplayState::Changes(const DisplayState& o) const
   unsigned changed = 0;
   changed |= mode != o.mode ? kModeField : 0u;
   changed |= compositing != o.compositing ? kCompositingField : 0u;
-  changed |= sampleStepMm != o.sampleStepMm ? kSamplingField : 0u;
+  changed |= sampleStepMm != o.sampleStepMm || sampling != o.sampling ? kSamplingField : 0u;
   changed |= labelMarginMm != o.labelMarginMm ? kMarginField : 0u;
   changed |= tubeFactor != o.tubeFactor ? kTubeFactorField : 0u;
   changed |= window != o.window || level != o.level ? kWindowLevelField : 0u;
@@ -202,6 +202,20 @@ RenderMode ParseMode(const std::string& name, const std::string& what)
   throw Error(what + " must be superficial, deep or block, not \"" + name + "\"");
 }
 
+const char* SamplingName(Sampling sampling)
+{
+  return sampling == Sampling::Exact ? "exact" : "step";
+}
+
+Sampling ParseSampling(const std::string& name, const std::string& what)
+{
+  if (name == "step")
+    return Sampling::Step;
+  if (name == "exact")
+    return Sampling::Exact;
+  throw Error(what + " must be exact or step, not \"" + name + "\"");
+}
+
 Compositing ParseCompositing(const std::string& name, const std::string& what)
 {
   for (const CompositingNames& c : kCompositings)
@@ -222,8 +236,12 @@ std::string FormatPanelLine(const DisplayState& state)
   std::ostringstream line;
   line.setf(std::ios::fixed);
   line.precision(1);
-  line << ModeName(state.mode) << " | " << CompositingLabel(state.compositing) << " | margin "
-       << state.labelMarginMm << " mm | tubes x" << state.tubeFactor;
+  line << ModeName(state.mode) << " | " << CompositingLabel(state.compositing);
+  if (state.compositing != Compositing::Alpha)
+  {
+    line << " " << SamplingName(state.sampling); // alpha always steps
+  }
+  line << " | margin " << state.labelMarginMm << " mm | tubes x" << state.tubeFactor;
   return line.str();
 }
 

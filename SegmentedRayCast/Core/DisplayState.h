@@ -36,6 +36,15 @@ enum class Compositing
   Alpha
 };
 
+/// How MIP and MinIP look along a ray. Step: samples at the multiples of the sample step.
+/// Exact: the true maximum (minimum) of the trilinear interpolant over the span, found cell by
+/// cell (no step, no sample phase, no moire). Alpha compositing always steps.
+enum class Sampling
+{
+  Step,
+  Exact
+};
+
 /// The limits every way in (options, sliders, keys, scripts) is held to. The README states them.
 struct DisplayLimits
 {
@@ -83,6 +92,8 @@ struct SEGRC_CORE_EXPORT DisplayState
   Compositing compositing = Compositing::MaximumIntensity;
   /// Distance between samples along a ray (mm); 0 means half the image's smallest spacing.
   double sampleStepMm = 0.0;
+  /// MIP and MinIP: stepped or exact (kSamplingField, with the step).
+  Sampling sampling = Sampling::Exact;
   /// Dilation: added to every label sphere's radius (mm) ...
   double labelMarginMm = 0.0;
   /// ... and multiplying every tube radius.
@@ -116,6 +127,9 @@ struct SEGRC_CORE_EXPORT DisplayState
 /// and the short ones the panel shows ("MIP", "MinIP", "alpha").
 SEGRC_CORE_EXPORT const char* ModeName(RenderMode mode);
 SEGRC_CORE_EXPORT const char* CompositingName(Compositing compositing);
+/// "step", "exact".
+SEGRC_CORE_EXPORT const char* SamplingName(Sampling sampling);
+SEGRC_CORE_EXPORT Sampling ParseSampling(const std::string& name, const std::string& what);
 SEGRC_CORE_EXPORT const char* CompositingLabel(Compositing compositing);
 /// Parses a name as above; throws segrc::Error listing the names otherwise. `what` names the
 /// option or field in the message ("--mode").
@@ -125,7 +139,8 @@ SEGRC_CORE_EXPORT Compositing ParseCompositing(const std::string& name, const st
 SEGRC_CORE_EXPORT RenderMode NextMode(RenderMode mode);
 /// The next compositing in the panel's cycle: MIP -> MinIP -> alpha -> MIP.
 SEGRC_CORE_EXPORT Compositing NextCompositing(Compositing compositing);
-/// The panel's mode line: "deep | MIP | margin 0.0 mm | tubes x1.0".
+/// The panel's mode line: "deep | MIP exact | margin 0.0 mm | tubes x1.0" (the sampling is
+/// named for MIP and MinIP only).
 SEGRC_CORE_EXPORT std::string FormatPanelLine(const DisplayState& state);
 
 } // namespace segrc

@@ -154,4 +154,172 @@ std::size_t March(const T* data,
   return taken;
 }
 
+/// The exact maximum (Maximum = true) or minimum of the trilinear interpolant over the span, with
+/// no step: the span is walked cell by cell (a 3-D DDA over the cells between voxel centres), and
+/// inside one cell the interpolant along the ray is a cubic in t, whose extreme over the piece of
+/// the span in that cell lies at an end or where its derivative (a quadratic) vanishes. Each cell
+/// reads its 8 corners once. Cells touching a non-finite (NaN-marked) voxel are skipped, as the
+/// step sampler skips samples that touch one. A larger span visits a superset of the same
+/// pieces, so dilation never lowers an exact MIP. `value` is left as it is when every cell was
+/// skipped; returns the number of cells visited.
+template<bool Maximum, typename T>
+std::size_t MarchExact(const T* data,
+                       const glm::ivec3& dims,
+                       const glm::dvec3& o,
+                       const glm::dvec3& d,
+                       const Interval& span,
+                       float& value)
+{
+  const std::size_t stride[3] = {
+    dims.x > 1 ? 1u : 0u,
+    dims.y > 1 ? static_cast<std::size_t>(dims.x) : 0u,
+    dims.z > 1 ? static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y) : 0u
+  };
+  int cell[3];
+  int last[3];
+  int step[3];
+  double next[3];
+  double delta[3];
+  const glm::dvec3 start = o + span.lo * d;
+  for (int a = 0; a < 3; ++a)
+  {
+    last[a] = std::max(dims[a] - 2, 0);
+    const double p = std::min(std::max(start[a], 0.0), static_cast<double>(dims[a] - 1));
+    int c = static_cast<int>(std::floor(p));
+    if (d[a] < 0.0 && p == std::floor(p))
+    {
+      --c; // on a boundary, heading down: the cell below
+    }
+    cell[a] = std::min(std::max(c, 0), last[a]);
+    if (dims[a] < 2 || std::abs(d[a]) < 1e-300)
+    {
+      step[a] = 0;
+      next[a] = std::numeric_limits<double>::infinity();
+      delta[a] = std::numeric_limits<double>::infinity();
+    }
+    else
+    {
+      step[a] = d[a] > 0.0 ? 1 : -1;
+      next[a] = ((d[a] > 0.0 ? cell[a] + 1 : cell[a]) - o[a]) / d[a];
+      delta[a] = 1.0 / std::abs(d[a]);
+    }
+  }
+  // The offsets of a cell's 8 corners from its first, in the order c000, c100, c010, c110,
+  // c001, c101, c011, c111.
+  std::size_t corner[8];
+  for (int k = 0; k < 8; ++k)
+  {
+    corner[k] = ((k & 1) ? stride[0] : 0) + ((k & 2) ? stride[1] : 0) + ((k & 4) ? stride[2] : 0);
+  }
+  double best =
+    Maximum ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+  bool any = false;
+  std::size_t visited = 0;
+  double ta = span.lo;
+  const std::size_t limit = static_cast<std::size_t>(dims.x) + static_cast<std::size_t>(dims.y) +
+                            static_cast<std::size_t>(dims.z) + 3;
+  while (visited < limit)
+  {
+    const double tb = std::min({ span.hi, next[0], next[1], next[2] });
+    ++visited;
+    // The cell's corners, and the trilinear interpolant as a + b u + c v + e w + g uv + h uw
+    // + k vw + m uvw in the cell's local coordinates.
+    const T* q = data + static_cast<std::size_t>(cell[0]) * (stride[0] ? 1 : 0) +
+                 static_cast<std::size_t>(cell[1]) * stride[1] +
+                 static_cast<std::size_t>(cell[2]) * stride[2];
+    double c[8];
+    bool finite = true;
+    double cornerMax = -std::numeric_limits<double>::infinity();
+    double cornerMin = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 8; ++k)
+    {
+      c[k] = static_cast<double>(q[corner[k]]);
+      finite = finite && std::isfinite(c[k]);
+      cornerMax = std::max(cornerMax, c[k]);
+      cornerMin = std::min(cornerMin, c[k]);
+    }
+    // The interpolant inside a cell lies between its corners' extremes: a cell that cannot beat
+    // the best so far needs no polynomial.
+    const bool hopeless = any && (Maximum ? cornerMax <= best : cornerMin >= best);
+    if (finite && !hopeless)
+    {
+      const double a0 = c[0];
+      const double b = c[1] - c[0];
+      const double cv = c[2] - c[0];
+      const double e = c[4] - c[0];
+      const double g = c[3] - c[1] - c[2] + c[0];
+      const double h = c[5] - c[1] - c[4] + c[0];
+      const double k = c[6] - c[2] - c[4] + c[0];
+      const double m = c[7] - c[3] - c[5] - c[6] + c[1] + c[2] + c[4] - c[0];
+      const glm::dvec3 pa = o + ta * d;
+      double u[3];
+      double du[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        const bool flat = dims[a] < 2;
+        u[a] = flat ? 0.0 : std::min(std::max(pa[a] - cell[a], 0.0), 1.0);
+        du[a] = flat ? 0.0 : d[a];
+      }
+      // f(s) = A0 + A1 s + A2 s^2 + A3 s^3 for s = t - ta in [0, tb - ta].
+      const double A0 = a0 + b * u[0] + cv * u[1] + e * u[2] + g * u[0] * u[1] + h * u[0] * u[2] +
+                        k * u[1] * u[2] + m * u[0] * u[1] * u[2];
+      const double A1 = b * du[0] + cv * du[1] + e * du[2] + g * (u[0] * du[1] + u[1] * du[0]) +
+                        h * (u[0] * du[2] + u[2] * du[0]) + k * (u[1] * du[2] + u[2] * du[1]) +
+                        m * (u[0] * u[1] * du[2] + u[0] * u[2] * du[1] + u[1] * u[2] * du[0]);
+      const double A2 = g * du[0] * du[1] + h * du[0] * du[2] + k * du[1] * du[2] +
+                        m * (u[0] * du[1] * du[2] + u[1] * du[0] * du[2] + u[2] * du[0] * du[1]);
+      const double A3 = m * du[0] * du[1] * du[2];
+      const double length = std::max(tb - ta, 0.0);
+      auto at = [&](double sv) { return A0 + sv * (A1 + sv * (A2 + sv * A3)); };
+      auto keep = [&](double v)
+      {
+        best = Maximum ? std::max(best, v) : std::min(best, v);
+        any = true;
+      };
+      keep(at(0.0));
+      keep(at(length));
+      // Where f'(s) = 3 A3 s^2 + 2 A2 s + A1 vanishes inside the piece.
+      const double qa = 3.0 * A3;
+      const double qb = 2.0 * A2;
+      if (std::abs(qa) > 1e-300)
+      {
+        const double disc = qb * qb - 4.0 * qa * A1;
+        if (disc >= 0.0)
+        {
+          const double root = std::sqrt(disc);
+          for (const double sv : { (-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa) })
+          {
+            if (sv > 0.0 && sv < length)
+              keep(at(sv));
+          }
+        }
+      }
+      else if (std::abs(qb) > 1e-300)
+      {
+        const double sv = -A1 / qb;
+        if (sv > 0.0 && sv < length)
+          keep(at(sv));
+      }
+    }
+    if (tb >= span.hi)
+    {
+      break;
+    }
+    // Into the next cell along the axis whose boundary comes first.
+    const int axis = next[0] <= next[1] && next[0] <= next[2] ? 0 : (next[1] <= next[2] ? 1 : 2);
+    cell[axis] += step[axis];
+    if (cell[axis] < 0 || cell[axis] > last[axis])
+    {
+      break;
+    }
+    next[axis] += delta[axis];
+    ta = tb;
+  }
+  if (any)
+  {
+    value = static_cast<float>(best);
+  }
+  return visited;
+}
+
 } // namespace segrc::raycast

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include <glm/geometric.hpp>
 
@@ -95,6 +96,7 @@ std::size_t CastBand(const T* data,
                      const ViewFrame& view,
                      DepthBuffers& buffers,
                      Compositing compositing,
+                     Sampling sampling,
                      const std::vector<TransferFunction>& transfer,
                      double step,
                      int y0,
@@ -127,10 +129,19 @@ std::size_t CastBand(const T* data,
       }
       frame.viewDepth[p] =
         static_cast<float>(buffers.frontT[p] * glm::dot(ray.direction, view.forward));
-      // MIP and MinIP keep one value (March takes at least one sample of a span).
+      // MIP and MinIP keep one value (March takes at least one sample of a span; MarchExact
+      // visits at least one cell), stepped or exact.
       auto extreme = [&](auto policy)
       {
-        samples += raycast::March(data, block.dims, o, d, *span, step, policy);
+        if (sampling == Sampling::Exact)
+        {
+          constexpr bool maximum = std::is_same_v<decltype(policy), raycast::MaximumPolicy>;
+          samples += raycast::MarchExact<maximum>(data, block.dims, o, d, *span, policy.value);
+        }
+        else
+        {
+          samples += raycast::March(data, block.dims, o, d, *span, step, policy);
+        }
         frame.value[p] = policy.value;
       };
       switch (compositing)
@@ -255,8 +266,17 @@ const Frame& FrameRenderer::Render(const Scene& scene,
       samples[b] = scene.Image().Visit(
         [&](const auto* data)
         {
-          return CastBand(
-            data, block, view, buffers_, display.compositing, transfer, step, y0, y1, frame);
+          return CastBand(data,
+                          block,
+                          view,
+                          buffers_,
+                          display.compositing,
+                          display.sampling,
+                          transfer,
+                          step,
+                          y0,
+                          y1,
+                          frame);
         });
     });
   frame.stats.castMs = MsSince(start);

@@ -55,7 +55,8 @@ SegmentedRayCastModule::SegmentedRayCastModule()
                                  vtkSegmentedRayCastPanelWidget::PickEvent,
                                  vtkSegmentedRayCastPanelWidget::HoverEvent,
                                  vtkSegmentedRayCastPanelWidget::FrameEvent,
-                                 vtkSegmentedRayCastPanelWidget::ResetViewEvent })
+                                 vtkSegmentedRayCastPanelWidget::ResetViewEvent,
+                                 vtkSegmentedRayCastPanelWidget::ToggleSamplingEvent })
   {
     panel_->AddObserver(e, callback_);
   }
@@ -104,6 +105,7 @@ const char* SegmentedRayCastModule::Shortcuts() const
          "  click a name      show / hide that object or tree\n"
          "  d                 deep -> superficial -> block\n"
          "  c                 MIP -> MinIP -> alpha\n"
+         "  x                 exact / stepped MIP and MinIP\n"
          "  + / -             label margin +/- 0.5 mm\n"
          "  a                 show all\n"
          "  u                 undo the last hide / show\n"
@@ -320,6 +322,9 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
     case Panel::CycleCompositingEvent:
       logic_.CycleCompositing();
       break;
+    case Panel::ToggleSamplingEvent:
+      logic_.ToggleSampling();
+      break;
     case Panel::ShowAllEvent:
       logic_.ShowAll();
       break;
@@ -479,8 +484,8 @@ void SegmentedRayCastModule::ShowDisplay(unsigned changed)
     margin_->SetValue(d.labelMarginMm);
   if ((changed & kTubeFactorField) && sender_ != factor_.GetPointer())
     factor_->SetValue(d.tubeFactor);
-  if (changed &
-      (kModeField | kCompositingField | kMarginField | kTubeFactorField | kWindowLevelField))
+  if (changed & (kModeField | kCompositingField | kSamplingField | kMarginField | kTubeFactorField |
+                 kWindowLevelField))
   {
     std::ostringstream wl;
     wl.precision(4);

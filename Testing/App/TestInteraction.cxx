@@ -189,6 +189,13 @@ TEST(Interaction, KeysSwitchModesAndShowHelp)
   v.Key('d');
   EXPECT_EQ(logic.Display().mode, RenderMode::Superficial);
   EXPECT_EQ(v.mapper->GetDisplayState(), logic.Display()); // the mapper reads the same state
+  EXPECT_EQ(logic.Display().sampling, Sampling::Exact);    // the default for MIP
+  EXPECT_NE(v.panel->GetModeText().find("MIP exact"), std::string::npos) << v.panel->GetModeText();
+  v.Key('x');
+  EXPECT_EQ(logic.Display().sampling, Sampling::Step);
+  EXPECT_EQ(v.mapper->GetDisplayState().sampling, Sampling::Step);
+  EXPECT_NE(v.panel->GetModeText().find("MIP step"), std::string::npos) << v.panel->GetModeText();
+  v.Key('x');
   v.Key('c');
   EXPECT_EQ(logic.Display().compositing, Compositing::MinimumIntensity);
   v.Key('c');

@@ -237,6 +237,7 @@ void TimeAgainstVtk(const Phantom& phantom,
           RenderSettings s;
           s.camera = camera;
           s.display.mode = mode;
+          s.display.sampling = Sampling::Step; // as VTK samples
           s.display.sampleStepMm = step;
           s.display.labelMarginMm = dilated ? 3.0 : 0.0;
           s.display.tubeFactor = dilated ? 2.0 : 1.0;
@@ -292,6 +293,47 @@ void TimeGrowth(const Phantom& phantom, Scene& scene, const Options& options)
                 r.frame.stats.spheres,
                 r.frame.stats.markedPixels);
   }
+}
+
+// Exact against stepped MIP (half the smallest spacing), the same cases side by side; the
+// exact/step ratios go into `ratios` by mode.
+void TimeSampling(const Phantom& phantom,
+                  Scene& scene,
+                  double step,
+                  const Options& options,
+                  std::map<std::string, std::vector<double>>& ratios)
+{
+  std::printf("\n%-44s %10s %10s %12s\n", "MIP sampling", "step ms", "exact ms", "exact/step");
+  const std::vector<int> sizes =
+    options.quick ? std::vector<int>{ 512 } : std::vector<int>{ 512, 1024 };
+  for (const int size : sizes)
+  {
+    const Camera camera = StandardView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 });
+    for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
+      for (const int kind : { 0, 1 })
+        for (const int dilated : { 0, 1 })
+        {
+          RenderSettings s;
+          s.camera = camera;
+          s.display.mode = mode;
+          s.display.sampleStepMm = step;
+          s.display.labelMarginMm = dilated ? 3.0 : 0.0;
+          s.display.tubeFactor = dilated ? 2.0 : 1.0;
+          SetKinds(scene, kind == 0, kind == 1);
+          s.display.sampling = Sampling::Step;
+          const double stepped = Time(scene, s, options.frames).ms;
+          s.display.sampling = Sampling::Exact;
+          const double exact = Time(scene, s, options.frames).ms;
+          const std::string name = std::string(mode == RenderMode::Deep ? "deep" : "superficial") +
+                                   " " + (kind == 0 ? "labels" : "tubes") +
+                                   (dilated ? (kind == 0 ? " +3mm" : " x2") : "") + " " +
+                                   std::to_string(size) + "^2";
+          ratios[mode == RenderMode::Deep ? "deep" : "superficial"].push_back(exact / stepped);
+          std::printf(
+            "%-44s %10.2f %10.2f %12.2f\n", name.c_str(), stepped, exact, exact / stepped);
+        }
+  }
+  SetKinds(scene, true, true);
 }
 
 // The real UNC vessel networks over a grey volume made from their own vessel masks.
@@ -367,10 +409,15 @@ int main(int argc, char** argv)
 
   std::map<std::string, std::vector<double>> ratios;
   TimeAgainstVtk(phantom, scene, step, options, ratios);
+  std::map<std::string, std::vector<double>> sampling;
+  TimeSampling(phantom, scene, step, options, sampling);
   TimeGrowth(phantom, scene, options);
   TimeUncNetworks(options);
   std::printf("\nratio_vs_vtk superficial=%.1f deep=%.1f\n",
               GeometricMean(ratios["superficial"]),
               GeometricMean(ratios["deep"]));
+  std::printf("exact_vs_step superficial=%.2f deep=%.2f\n",
+              GeometricMean(sampling["superficial"]),
+              GeometricMean(sampling["deep"]));
   return 0;
 }

@@ -124,6 +124,53 @@ bool BlockSpan(const Grid& g, const RefRay& ray, double& lo, double& hi)
   return lo <= hi;
 }
 
+// The exact extreme, found without cells or polynomials: samples 1/256 of a voxel apart over
+// the span, then twice more around the best of them, each time 64 samples over the two
+// intervals next to it. Independent of the renderer's cell walk; converges to the true extreme
+// of the trilinear interpolant as the spacing shrinks.
+void SampleExact(const Volume& image,
+                 const RefRay& ray,
+                 double lo,
+                 double hi,
+                 bool maximum,
+                 ReferencePixel& px)
+{
+  const double fine = image.GetGrid().SmallestSpacing() / 256.0;
+  const auto n = static_cast<std::size_t>(std::ceil((hi - lo) / fine)) + 1;
+  auto better = [&](double a, double b) { return maximum ? a > b : a < b; };
+  double bestT = lo;
+  double best = image.SampleAtWorld(ray.o + lo * ray.d);
+  double spacing = n > 1 ? (hi - lo) / static_cast<double>(n - 1) : 0.0;
+  for (std::size_t i = 1; i < n; ++i)
+  {
+    const double t = lo + spacing * static_cast<double>(i);
+    const double v = image.SampleAtWorld(ray.o + t * ray.d);
+    if (better(v, best))
+    {
+      best = v;
+      bestT = t;
+    }
+  }
+  for (int round = 0; round < 2; ++round)
+  {
+    const double a = std::max(lo, bestT - spacing);
+    const double b = std::min(hi, bestT + spacing);
+    spacing = (b - a) / 64.0;
+    for (int i = 0; i <= 64; ++i)
+    {
+      const double t = a + spacing * i;
+      const double v = image.SampleAtWorld(ray.o + t * ray.d);
+      if (better(v, best))
+      {
+        best = v;
+        bestT = t;
+      }
+    }
+  }
+  px.value = best;
+  px.samples = n;
+}
+
 // Samples at t = k * step inside [lo, hi].
 void Sample(const Volume& image,
             const RefRay& ray,
@@ -215,13 +262,11 @@ std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
         px = ReferencePixel();
         continue;
       }
-      Sample(scene.Image(),
-             ray,
-             lo,
-             hi,
-             step,
-             s.display.compositing != Compositing::MinimumIntensity,
-             px);
+      const bool maximum = s.display.compositing != Compositing::MinimumIntensity;
+      if (s.display.sampling == Sampling::Exact)
+        SampleExact(scene.Image(), ray, lo, hi, maximum, px);
+      else
+        Sample(scene.Image(), ray, lo, hi, step, maximum, px);
     }
   return out;
 }
@@ -239,7 +284,12 @@ std::vector<double> ReferenceBlockMip(const Volume& image, const RenderSettings&
       double lo = 0, hi = 1e300;
       ReferencePixel px;
       if (BlockSpan(image.GetGrid(), ray, lo, hi))
-        Sample(image, ray, lo, hi, step, true, px);
+      {
+        if (s.display.sampling == Sampling::Exact)
+          SampleExact(image, ray, lo, hi, true, px);
+        else
+          Sample(image, ray, lo, hi, step, true, px);
+      }
       out[static_cast<std::size_t>(y * c.width + x)] = px.value;
     }
   return out;

@@ -22,7 +22,8 @@ struct ReferencePixel
   std::size_t samples = 0;
 };
 
-/// MIP/MinIP only. The reference finds each object's spheres itself: boundary voxels straight
+/// MIP/MinIP only, stepped or (display.sampling Exact) exact by dense, refined sampling. The
+/// reference finds each object's spheres itself: boundary voxels straight
 /// from the label map by the paper's definition, tube points from the tree.
 std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
                                             const LabelMap& labels,

@@ -149,7 +149,17 @@ TEST(DisplayState, NamesParseAndFormatBothWays)
   s.compositing = Compositing::MinimumIntensity;
   s.labelMarginMm = 2.5;
   s.tubeFactor = 1.25;
-  EXPECT_EQ(FormatPanelLine(s), "superficial | MinIP | margin 2.5 mm | tubes x1.2");
+  s.sampling = Sampling::Step;
+  EXPECT_EQ(FormatPanelLine(s), "superficial | MinIP step | margin 2.5 mm | tubes x1.2");
+  s.sampling = Sampling::Exact;
+  s.compositing = Compositing::Alpha;
+  EXPECT_EQ(FormatPanelLine(s), "superficial | alpha | margin 2.5 mm | tubes x1.2");
+  EXPECT_EQ(ParseSampling("exact", "--sampling"), Sampling::Exact);
+  EXPECT_EQ(std::string(SamplingName(Sampling::Step)), "step");
+  EXPECT_THROW(ParseSampling("fast", "--sampling"), Error);
+  DisplayState other = s;
+  other.sampling = Sampling::Step;
+  EXPECT_EQ(s.Changes(other), unsigned(kSamplingField));
 }
 
 TEST(Chord, LabelSpheresGiveTheExactChordAndTubesTheirDiameter)

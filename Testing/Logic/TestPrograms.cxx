@@ -293,3 +293,36 @@ TEST(Programs, InfoSaysWhatAUserMightHaveMixedUp)
   ASSERT_EQ(segrc::test::Run(kInfo + " --phantom " + dir, out), 0) << out;
   EXPECT_NE(out.find("Default grey mapping: window"), std::string::npos) << out;
 }
+
+// --sampling: exact (the default for MIP and MinIP) or step; the two differ, exact is never
+// below a stepped sample, and a bad name is a usage error.
+TEST(Programs, RenderSamplesExactlyOrByStep)
+{
+  const std::string dir = segrc::test::ScratchDir("programs-sampling");
+  std::string out;
+  ASSERT_EQ(segrc::test::Run(kPhantom + " --size 48x48x24 --output " + dir, out), 0) << out;
+  int w = 0, h = 0;
+  auto values = [&](const std::string& sampling)
+  {
+    EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --mode superficial --size 50x50" +
+                                 sampling + " --values " + dir + "/v.nrrd",
+                               out),
+              0)
+      << out;
+    return ReadBuffer<float>(dir + "/v.nrrd", w, h);
+  };
+  const auto byDefault = values("");
+  const auto exact = values(" --sampling exact");
+  const auto stepped = values(" --sampling step");
+  EXPECT_EQ(byDefault, exact);
+  std::size_t higher = 0;
+  for (std::size_t p = 0; p < exact.size(); ++p)
+  {
+    EXPECT_GE(exact[p], stepped[p] - 1e-3f) << p;
+    higher += exact[p] > stepped[p] + 1e-3f ? 1 : 0;
+  }
+  EXPECT_GT(higher, 20u); // the step missed the shell's brightest points there
+  EXPECT_EQ(
+    segrc::test::Run(kRender + " --phantom " + dir + " --sampling fast --output x.png", out), 2);
+  EXPECT_NE(out.find("--sampling must be exact or step"), std::string::npos) << out;
+}

@@ -231,6 +231,22 @@ std::string vtkSegmentedRayCastStudy::GetCompositing()
 }
 
 //----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::SetSampling(const char* sampling)
+{
+  return Try(this->ErrorMessage,
+             [&] {
+               this->Internal->Logic.SetSampling(
+                 segrc::ParseSampling(sampling ? sampling : "", "sampling"));
+             });
+}
+
+//----------------------------------------------------------------------------
+std::string vtkSegmentedRayCastStudy::GetSampling()
+{
+  return segrc::SamplingName(this->Internal->Logic.Display().sampling);
+}
+
+//----------------------------------------------------------------------------
 bool vtkSegmentedRayCastStudy::SetLabelMargin(double mm)
 {
   return Try(this->ErrorMessage, [&] { this->Internal->Logic.SetLabelMargin(mm); });

@@ -70,12 +70,14 @@ public:
   ///@}
 
   ///@{
-  /// The display state, by the names the programs use ("deep", "superficial"; "mip", "minip",
-  /// "alpha"; presets "ramp", "bright", "dark", "xray").
+  /// The display state, by the names the programs use ("deep", "superficial", "block"; "mip",
+  /// "minip", "alpha"; sampling "exact", "step"; presets "ramp", "bright", "dark", "xray").
   bool SetMode(const char* mode);
   std::string GetMode();
   bool SetCompositing(const char* compositing);
   std::string GetCompositing();
+  bool SetSampling(const char* sampling);
+  std::string GetSampling();
   bool SetLabelMargin(double mm);
   double GetLabelMargin();
   bool SetTubeFactor(double factor);
