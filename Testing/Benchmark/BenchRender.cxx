@@ -207,6 +207,31 @@ bool ParseOptions(int argc, char** argv, Options& options)
   return true;
 }
 
+// The main cases at one camera: each mode, label objects or tubes, without and with dilation
+// (labels +3 mm, tubes x2), stepped; `run(settings, name, mode)` times one.
+template<typename Run>
+void ForEachMainCase(Scene& scene, const Camera& camera, double step, int size, Run&& run)
+{
+  for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
+    for (const int kind : { 0, 1 })
+      for (const int dilated : { 0, 1 })
+      {
+        RenderSettings s;
+        s.camera = camera;
+        s.display.mode = mode;
+        s.display.sampling = Sampling::Step;
+        s.display.sampleStepMm = step;
+        s.display.labelMarginMm = dilated ? 3.0 : 0.0;
+        s.display.tubeFactor = dilated ? 2.0 : 1.0;
+        SetKinds(scene, kind == 0, kind == 1);
+        const std::string modeName = mode == RenderMode::Deep ? "deep" : "superficial";
+        const std::string name = modeName + " " + (kind == 0 ? "labels" : "tubes") +
+                                 (dilated ? (kind == 0 ? " +3mm" : " x2") : "") + " " +
+                                 std::to_string(size) + "^2";
+        run(s, name, modeName);
+      }
+}
+
 // Every mode, object kind and dilation at each size, against VTK's block MIP of the same view;
 // the ratios go into `ratios` by mode.
 void TimeAgainstVtk(const Phantom& phantom,
@@ -230,34 +255,24 @@ void TimeAgainstVtk(const Phantom& phantom,
   {
     const Camera camera = StandardView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 });
     const double vtkMs = vtk.Render(camera, options.frames);
-    for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
-      for (const int kind : { 0, 1 })
-        for (const int dilated : { 0, 1 })
-        {
-          RenderSettings s;
-          s.camera = camera;
-          s.display.mode = mode;
-          s.display.sampling = Sampling::Step; // as VTK samples
-          s.display.sampleStepMm = step;
-          s.display.labelMarginMm = dilated ? 3.0 : 0.0;
-          s.display.tubeFactor = dilated ? 2.0 : 1.0;
-          SetKinds(scene, kind == 0, kind == 1);
-          const Result r = Time(scene, s, options.frames);
-          const std::string name = std::string(mode == RenderMode::Deep ? "deep" : "superficial") +
-                                   " " + (kind == 0 ? "labels" : "tubes") +
-                                   (dilated ? (kind == 0 ? " +3mm" : " x2") : "") + " " +
-                                   std::to_string(size) + "^2";
-          const double ratio = vtkMs / r.ms;
-          ratios[mode == RenderMode::Deep ? "deep" : "superficial"].push_back(ratio);
-          std::printf("%-44s %9.2f %9zu %12.1f %9.1f %8.1f %9.1f\n",
-                      name.c_str(),
-                      r.ms,
-                      r.frame.stats.spheres,
-                      static_cast<double>(r.frame.stats.samples) / (r.ms * 1000.0),
-                      vtkMs,
-                      ratio,
-                      static_cast<double>(r.frame.stats.bufferBytes) / 1048576.0);
-        }
+    ForEachMainCase(scene,
+                    camera,
+                    step,
+                    size,
+                    [&](const RenderSettings& s, const std::string& name, const std::string& mode)
+                    {
+                      const Result r = Time(scene, s, options.frames); // stepped, as VTK samples
+                      const double ratio = vtkMs / r.ms;
+                      ratios[mode].push_back(ratio);
+                      std::printf("%-44s %9.2f %9zu %12.1f %9.1f %8.1f %9.1f\n",
+                                  name.c_str(),
+                                  r.ms,
+                                  r.frame.stats.spheres,
+                                  static_cast<double>(r.frame.stats.samples) / (r.ms * 1000.0),
+                                  vtkMs,
+                                  ratio,
+                                  static_cast<double>(r.frame.stats.bufferBytes) / 1048576.0);
+                    });
   }
 }
 
@@ -309,29 +324,19 @@ void TimeSampling(const Phantom& phantom,
   for (const int size : sizes)
   {
     const Camera camera = StandardView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 });
-    for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
-      for (const int kind : { 0, 1 })
-        for (const int dilated : { 0, 1 })
-        {
-          RenderSettings s;
-          s.camera = camera;
-          s.display.mode = mode;
-          s.display.sampleStepMm = step;
-          s.display.labelMarginMm = dilated ? 3.0 : 0.0;
-          s.display.tubeFactor = dilated ? 2.0 : 1.0;
-          SetKinds(scene, kind == 0, kind == 1);
-          s.display.sampling = Sampling::Step;
-          const double stepped = Time(scene, s, options.frames).ms;
-          s.display.sampling = Sampling::Exact;
-          const double exact = Time(scene, s, options.frames).ms;
-          const std::string name = std::string(mode == RenderMode::Deep ? "deep" : "superficial") +
-                                   " " + (kind == 0 ? "labels" : "tubes") +
-                                   (dilated ? (kind == 0 ? " +3mm" : " x2") : "") + " " +
-                                   std::to_string(size) + "^2";
-          ratios[mode == RenderMode::Deep ? "deep" : "superficial"].push_back(exact / stepped);
-          std::printf(
-            "%-44s %10.2f %10.2f %12.2f\n", name.c_str(), stepped, exact, exact / stepped);
-        }
+    ForEachMainCase(
+      scene,
+      camera,
+      step,
+      size,
+      [&](RenderSettings s, const std::string& name, const std::string& mode)
+      {
+        const double stepped = Time(scene, s, options.frames).ms;
+        s.display.sampling = Sampling::Exact;
+        const double exact = Time(scene, s, options.frames).ms;
+        ratios[mode].push_back(exact / stepped);
+        std::printf("%-44s %10.2f %10.2f %12.2f\n", name.c_str(), stepped, exact, exact / stepped);
+      });
   }
   SetKinds(scene, true, true);
 }
