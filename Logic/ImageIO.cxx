@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <memory>
 #include <sstream>
 #include <type_traits>
@@ -314,15 +313,18 @@ std::vector<LabelMap> SplitLayers(const OpenedImage& opened,
   std::size_t unnamed = 0;
   for (unsigned layer = 0; layer < components; ++layer)
   {
-    std::map<long, std::uint16_t> scene; // the layer's value -> the segment's number + 1
+    // The layer's value -> the segment's number + 1 (0: no segment), one table lookup a voxel.
+    std::vector<std::uint16_t> scene(65536, 0);
+    bool any = false;
     for (std::size_t i = 0; i < segments.size(); ++i)
     {
       if (static_cast<unsigned>(segments[i].layer) == layer)
       {
-        scene[segments[i].labelValue] = static_cast<std::uint16_t>(i + 1);
+        scene[static_cast<std::size_t>(segments[i].labelValue)] = static_cast<std::uint16_t>(i + 1);
+        any = true;
       }
     }
-    if (scene.empty())
+    if (!any)
     {
       continue;
     }
@@ -334,10 +336,12 @@ std::vector<LabelMap> SplitLayers(const OpenedImage& opened,
       {
         continue;
       }
-      const auto it = scene.find(static_cast<long>(value));
-      if (it != scene.end() && static_cast<double>(it->first) == value)
+      // Range-checked before the cast: a float layer may hold anything, NaN included.
+      const bool whole = value >= 1.0 && value <= 65535.0 && std::floor(value) == value;
+      const std::uint16_t object = whole ? scene[static_cast<std::size_t>(value)] : 0;
+      if (object != 0)
       {
-        (*voxels)[v] = it->second;
+        (*voxels)[v] = object;
       }
       else
       {

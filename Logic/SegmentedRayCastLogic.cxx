@@ -129,13 +129,14 @@ void SegmentedRayCastLogic::SetDisplay(const DisplayState& display)
 
 unsigned SegmentedRayCastLogic::FollowDataWindow()
 {
-  if (!scene_)
+  // Once the user has set a window nothing follows the data, so the pass over the label map
+  // (tens of ms on a large study) is not paid on every show or hide; ResetWindowLevel pays it.
+  if (!scene_ || userWindowLevel_)
   {
     return 0;
   }
   dataWindow_ = ComputeDataWindow(*scene_, LabelLayers(*study_));
-  if (userWindowLevel_ ||
-      (display_.window == dataWindow_.window && display_.level == dataWindow_.level))
+  if (display_.window == dataWindow_.window && display_.level == dataWindow_.level)
   {
     return 0;
   }

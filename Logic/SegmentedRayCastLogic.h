@@ -64,7 +64,8 @@ public:
   /// The window/level the data suggests: percentiles of the drawn objects' intensities
   /// (ComputeDataWindow). It is the display's window/level until the user sets one (through
   /// SetWindowLevel or a SetDisplay that changes it), and follows objects being shown or hidden
-  /// until then. ResetWindowLevel goes back to following it.
+  /// until then (while the user's window holds, it is not recomputed: it is the data's window as
+  /// last followed). ResetWindowLevel recomputes it and goes back to following it.
   const DataWindow& GetDataWindow() const { return dataWindow_; }
   bool WindowLevelIsUsers() const { return userWindowLevel_; }
   void ResetWindowLevel();

@@ -257,28 +257,28 @@ const Frame& FrameRenderer::Render(const Scene& scene,
                                                    : std::vector<TransferFunction>{};
   const int bandCount = std::min(frame.height, 64);
   std::vector<std::size_t> samples(static_cast<std::size_t>(bandCount), 0);
-  ParallelFor(
-    samples.size(),
-    [&](std::size_t b)
-    {
-      const int y0 = static_cast<int>(static_cast<long>(b) * frame.height / bandCount);
-      const int y1 = static_cast<int>(static_cast<long>(b + 1) * frame.height / bandCount) - 1;
-      samples[b] = scene.Image().Visit(
-        [&](const auto* data)
-        {
-          return CastBand(data,
-                          block,
-                          view,
-                          buffers_,
-                          display.compositing,
-                          display.sampling,
-                          transfer,
-                          step,
-                          y0,
-                          y1,
-                          frame);
-        });
-    });
+  ParallelFor(samples.size(),
+              [&](std::size_t b)
+              {
+                const int y0 = static_cast<int>(static_cast<long>(b) * frame.height / bandCount);
+                const int y1 =
+                  static_cast<int>(static_cast<long>(b + 1) * frame.height / bandCount) - 1;
+                samples[b] = scene.Image().Visit(
+                  [&](const auto* data)
+                  {
+                    return CastBand(data,
+                                    block,
+                                    view,
+                                    buffers_,
+                                    display.compositing,
+                                    display.sampling,
+                                    transfer,
+                                    step,
+                                    y0,
+                                    y1,
+                                    frame);
+                  });
+              });
   frame.stats.castMs = MsSince(start);
   for (const std::size_t s : samples)
   {

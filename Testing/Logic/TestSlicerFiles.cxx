@@ -403,3 +403,48 @@ TEST(SlicerFiles, ALabelMapPlacedElsewhereSaysWhyNothingIsLeft)
     << all;
   EXPECT_NE(all.find("origin or direction"), std::string::npos) << all;
 }
+
+// A layered segmentation stored as floats may hold anything: huge values, fractions and NaN are
+// voxels no segment names (a warning), never a wrong label or undefined behaviour.
+TEST(SlicerFiles, AFloatLayerWithValuesNoSegmentNames)
+{
+  const std::string dir = test::ScratchDir("slicer-float-layers");
+  StudyFiles files;
+  files.image = WriteGrey(dir);
+  std::ostringstream h;
+  h << "NRRD0004\ntype: float\ndimension: 4\nspace: left-posterior-superior\nsizes: 2 " << kN << " "
+    << kN << " " << kN
+    << "\nspace directions: none (1,0,0) (0,1,0) (0,0,1)\nkinds: list domain domain domain\n"
+       "endian: little\nencoding: raw\nspace origin: (0,0,0)\n"
+       "Segment0_Name:=a\nSegment0_LabelValue:=1\nSegment0_Layer:=0\n"
+       "Segment1_Name:=b\nSegment1_LabelValue:=2\nSegment1_Layer:=1\n\n";
+  std::string bytes = h.str();
+  const float odd[] = { 1e30f, -3.0f, 2.5f, std::nanf(""), 70000.0f };
+  std::size_t oddCount = 0;
+  for (int k = 0; k < kN; ++k)
+    for (int j = 0; j < kN; ++j)
+      for (int i = 0; i < kN; ++i)
+      {
+        float v[2] = { InBall(i, j, k, 9) ? 1.0f : 0.0f, InBall(i, j, k, 15) ? 2.0f : 0.0f };
+        if (i == 0 && j < 5 && k == 0)
+        {
+          v[1] = odd[j]; // five voxels of layer 2 hold values no segment names
+          ++oddCount;
+        }
+        bytes.append(reinterpret_cast<const char*>(v), sizeof(v)); // little-endian here
+      }
+  files.labels = dir + "/float.seg.nrrd";
+  std::ofstream(files.labels, std::ios::binary) << bytes;
+  const Study study = LoadStudy(files);
+  const Scene scene = MakeScene(study);
+  ASSERT_EQ(scene.Objects().size(), 2u);
+  EXPECT_EQ(scene.Objects()[1].name, "b");
+  std::string all;
+  for (const std::string& w : study.warnings)
+    all += w + "\n";
+  EXPECT_NE(all.find(std::to_string(oddCount) + " voxels hold values that no segment"),
+            std::string::npos)
+    << all;
+  for (int j = 0; j < 5; ++j)
+    EXPECT_EQ(study.moreLayers.at(0).At(0, j, 0), 0) << j; // left out, not a label
+}
