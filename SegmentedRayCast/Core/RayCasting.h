@@ -2,15 +2,19 @@
 // Private to the core: sampling a volume along a ray and combining the samples. The compositing
 // rules are small policies of one templated ray loop, so the loop is written once.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <type_traits>
+#include <vector>
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "BrickExtremes.h"
 #include "Camera.h"
 #include "DepthBuffers.h"
 #include "TransferFunction.h"
@@ -71,19 +75,25 @@ inline float SampleInside(const T* data, const glm::ivec3& n, const glm::dvec3& 
 
 /// Maximum intensity: keeps the largest sample. std::max(value, NaN) keeps value, so a sample
 /// that touches a non-finite (NaN-marked) voxel never wins; the same holds for the minimum.
+/// Adding +0 turns a -0 sample into +0, so that the result never depends on the order of the
+/// samples (std::max keeps whichever of +0 and -0 came first): MarchBricks takes them out of
+/// order.
 struct MaximumPolicy
 {
   float value = -std::numeric_limits<float>::infinity();
-  void Add(float sample) { value = std::max(value, sample); }
+  void Add(float sample) { value = std::max(value, sample + 0.0f); }
   bool Done() const { return false; }
+  /// No sample between lo and hi can raise the maximum (an equal one leaves it as it is).
+  bool Unchanged(float, float hi) const { return hi <= value; }
 };
 
 /// Minimum intensity: keeps the smallest sample.
 struct MinimumPolicy
 {
   float value = std::numeric_limits<float>::infinity();
-  void Add(float sample) { value = std::min(value, sample); }
+  void Add(float sample) { value = std::min(value, sample + 0.0f); }
   bool Done() const { return false; }
+  bool Unchanged(float lo, float) const { return lo >= value; }
 };
 
 /// Front-to-back alpha compositing through a transfer function whose opacity is per mm.
@@ -111,6 +121,8 @@ struct AlphaPolicy
   }
   // Past 99.6% opacity nothing behind changes an 8-bit pixel.
   bool Done() const { return color.a >= 0.996f; }
+  // Every sample adds colour unless the transfer function is clear there: never skipped.
+  bool Unchanged(float, float) const { return false; }
 
   const TransferFunction* transfer;
   float step;
@@ -149,6 +161,96 @@ std::size_t March(const T* data,
     if (policy.Done())
     {
       break;
+    }
+  }
+  return taken;
+}
+
+/// A run of a ray's samples, k in [first, last], that lie in one brick, and that brick's bounds.
+struct BrickRun
+{
+  double first = 0.0;
+  double last = 0.0;
+  float min = 0.0f;
+  float max = 0.0f;
+};
+
+/// March's samples for MIP or MinIP (a policy whose result does not depend on the order of its
+/// samples: std::max and std::min are exact), taken brick by brick: first the run in the most
+/// promising brick (for MIP: the largest bound), which brings the running value near its end
+/// at once, then the others in order, leaving out each whose bounds cannot change the result
+/// (for MIP: its largest value does not exceed the running maximum). The value is bit-identical
+/// to March's; only the number of samples taken (returned) drops. `runs` is scratch space, kept
+/// by the caller from ray to ray.
+template<typename T, typename Policy>
+std::size_t MarchBricks(const T* data,
+                        const glm::ivec3& dims,
+                        const BrickExtremes& bricks,
+                        const glm::dvec3& o,
+                        const glm::dvec3& d,
+                        const Interval& span,
+                        double step,
+                        Policy& policy,
+                        std::vector<BrickRun>& runs)
+{
+  const double first = std::ceil(span.lo / step);
+  const double last = std::floor(span.hi / step);
+  if (first > last)
+  {
+    return March(data, dims, o, d, span, step, policy);
+  }
+  constexpr bool maximum = std::is_same_v<Policy, MaximumPolicy>;
+  // The ray's runs, in order: from a run's first sample, the brick it falls in (as SampleInside
+  // finds its cell) and the ray t at which the ray leaves that brick. Every sample before the
+  // exit lies in the brick or, by a rounding error, in its one-voxel apron.
+  runs.clear();
+  std::size_t best = 0;
+  for (double k = first; k <= last;)
+  {
+    const glm::dvec3 p = o + (k * step) * d;
+    glm::ivec3 brick;
+    double exit = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a)
+    {
+      const double c = std::min(std::max(p[a], 0.0), static_cast<double>(dims[a] - 1));
+      const int cell = std::min(static_cast<int>(c), std::max(dims[a] - 2, 0));
+      const int b = cell / BrickExtremes::kCells;
+      brick[a] = b;
+      // Past the block's last face samples clamp to the edge cells: such a brick never ends.
+      if (d[a] > 0.0 && b + 1 < bricks.bricks[a])
+      {
+        exit = std::min(exit, ((b + 1) * BrickExtremes::kCells - o[a]) / d[a]);
+      }
+      else if (d[a] < 0.0 && b > 0)
+      {
+        exit = std::min(exit, (b * BrickExtremes::kCells - o[a]) / d[a]);
+      }
+    }
+    const std::size_t index = bricks.Index(brick);
+    const double end = std::min(last, std::max(k, std::floor(exit / step)));
+    runs.push_back({ k, end, bricks.min[index], bricks.max[index] });
+    const BrickRun& top = runs[best];
+    if (maximum ? runs.back().max > top.max : runs.back().min < top.min)
+    {
+      best = runs.size() - 1;
+    }
+    k = end + 1.0;
+  }
+  std::size_t taken = 0;
+  auto take = [&](const BrickRun& run)
+  {
+    for (double k = run.first; k <= run.last; k += 1.0)
+    {
+      policy.Add(SampleInside(data, dims, o + (k * step) * d));
+      ++taken;
+    }
+  };
+  take(runs[best]);
+  for (std::size_t r = 0; r < runs.size(); ++r)
+  {
+    if (r != best && !policy.Unchanged(runs[r].min, runs[r].max))
+    {
+      take(runs[r]);
     }
   }
   return taken;

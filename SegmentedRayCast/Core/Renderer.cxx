@@ -99,11 +99,13 @@ std::size_t CastBand(const T* data,
                      Sampling sampling,
                      const std::vector<TransferFunction>& transfer,
                      double step,
+                     const BrickExtremes* bricks,
                      int y0,
                      int y1,
                      Frame& frame)
 {
   std::size_t samples = 0;
+  std::vector<raycast::BrickRun> runs;
   for (int y = y0; y <= y1; ++y)
   {
     for (int x = 0; x < frame.width; ++x)
@@ -140,7 +142,10 @@ std::size_t CastBand(const T* data,
         }
         else
         {
-          samples += raycast::March(data, block.dims, o, d, *span, step, policy);
+          samples +=
+            bricks
+              ? raycast::MarchBricks(data, block.dims, *bricks, o, d, *span, step, policy, runs)
+              : raycast::March(data, block.dims, o, d, *span, step, policy);
         }
         frame.value[p] = policy.value;
       };
@@ -255,6 +260,8 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   const std::vector<TransferFunction> transfer = display.compositing == Compositing::Alpha
                                                    ? TransferFunctions(scene, display)
                                                    : std::vector<TransferFunction>{};
+  const BrickExtremes* bricks =
+    brickSkipping_ && !scene.Bricks().Empty() ? &scene.Bricks() : nullptr;
   const int bandCount = std::min(frame.height, 64);
   std::vector<std::size_t> samples(static_cast<std::size_t>(bandCount), 0);
   ParallelFor(samples.size(),
@@ -274,6 +281,7 @@ const Frame& FrameRenderer::Render(const Scene& scene,
                                     display.sampling,
                                     transfer,
                                     step,
+                                    bricks,
                                     y0,
                                     y1,
                                     frame);

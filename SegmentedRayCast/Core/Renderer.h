@@ -92,8 +92,13 @@ public:
                       const std::vector<float>* opaqueDepth = nullptr);
   /// The last frame rendered (empty before the first).
   const Frame& LastFrame() const { return frame_; }
+  /// Whether stepped MIP and MinIP rays step over bricks that cannot change them (on by
+  /// default). The frame is bit-identical either way; only its sample count and time differ.
+  /// Off is for the tests and the benchmark that show this.
+  void SetBrickSkipping(bool on) { brickSkipping_ = on; }
 
 private:
+  bool brickSkipping_ = true;
   std::vector<Sphere> spheres_;
   DepthBuffers buffers_;
   Frame frame_;

@@ -8,6 +8,7 @@ namespace segrc
 Scene::Scene(Volume image)
   : image_(std::move(image))
   , imageRange_(image_.Empty() ? Volume::Range{} : image_.ComputeRange())
+  , bricks_(BrickExtremes::Compute(image_))
 {
   labelGrid_ = image_.GetGrid();
 }

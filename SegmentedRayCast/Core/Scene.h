@@ -11,6 +11,7 @@
 
 #include "BoundaryVoxels.h"
 #include "Bounds.h"
+#include "BrickExtremes.h"
 #include "DisplayState.h"
 #include "LabelMap.h"
 #include "VesselTree.h"
@@ -75,6 +76,9 @@ public:
   const Volume& Image() const { return image_; }
   /// The image's intensity range, found once when the scene is made.
   Volume::Range ImageRange() const { return imageRange_; }
+  /// Bounds on the image's samples per brick, found once when the scene is made (1/64 byte per
+  /// voxel): what lets MIP and MinIP rays step over what cannot change them.
+  const BrickExtremes& Bricks() const { return bricks_; }
   const std::vector<SceneObject>& Objects() const { return objects_; }
   SceneObject& Object(std::size_t index) { return objects_.at(index); }
   const SceneObject& Object(std::size_t index) const { return objects_.at(index); }
@@ -109,6 +113,7 @@ public:
 private:
   Volume image_;
   Volume::Range imageRange_;
+  BrickExtremes bricks_;
   Grid labelGrid_;
   BoundaryVoxels boundary_;
   VesselTree tree_;

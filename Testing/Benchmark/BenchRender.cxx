@@ -41,8 +41,12 @@ struct Options
 {
   int frames = 5;
   bool quick = false;
+  bool brickSkipping = true;
   std::string shared = SEGRC_SHARED_DATA_DIR;
 };
+
+// --no-brick-skipping, for the whole run.
+bool gBrickSkipping = true;
 
 double Ms(Clock::time_point a, Clock::time_point b)
 {
@@ -151,6 +155,7 @@ Result Time(const Scene& scene, const RenderSettings& s, int frames)
 {
   Result r;
   FrameRenderer renderer;
+  renderer.SetBrickSkipping(gBrickSkipping);
   renderer.Render(scene, s.camera, s.display); // warm-up
   std::vector<double> times;
   for (int f = 0; f < frames; ++f)
@@ -196,6 +201,8 @@ bool ParseOptions(int argc, char** argv, Options& options)
       options.quick = true;
     else if (arg == "--frames" && a + 1 < argc)
       options.frames = std::max(1, std::atoi(argv[++a]));
+    else if (arg == "--no-brick-skipping")
+      options.brickSkipping = false;
     else if (arg == "--shared" && a + 1 < argc)
       options.shared = argv[++a];
     else
@@ -395,6 +402,7 @@ int main(int argc, char** argv)
   {
     return 2;
   }
+  gBrickSkipping = options.brickSkipping;
   std::printf("threads %u\n", GetThreadCount());
   const glm::ivec3 dims = options.quick ? glm::ivec3(256, 256, 100) : glm::ivec3(512, 512, 108);
   const Phantom phantom = MakePhantom(dims);

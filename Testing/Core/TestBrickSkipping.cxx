@@ -1,0 +1,192 @@
+// Stepped MIP and MinIP step over bricks that cannot change them: the bricks' bounds hold every
+// sample taken in them, and frames are bit-identical with and without skipping, in every mode,
+// on integer and float images (negative values and NaN voxels included), on any thread count.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include <glm/geometric.hpp>
+
+#include "BoundaryVoxels.h"
+#include "BrickExtremes.h"
+#include "Parallel.h"
+#include "Phantom.h"
+#include "Renderer.h"
+#include "StandardViews.h"
+
+using namespace segrc;
+
+namespace
+{
+// A float image of noise around a few bright blobs, with negative values and NaN voxels.
+Volume NoisyFloatImage(const glm::ivec3& dims, unsigned seed)
+{
+  Grid g;
+  g.dims = dims;
+  g.spacing = { 0.8, 0.8, 1.3 };
+  auto values = std::make_shared<std::vector<float>>(g.VoxelCount());
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> noise(-20.0f, 15.0f);
+  for (int k = 0; k < dims.z; ++k)
+    for (int j = 0; j < dims.y; ++j)
+      for (int i = 0; i < dims.x; ++i)
+      {
+        const double r2 = (i - 20.0) * (i - 20.0) + (j - 30.0) * (j - 30.0) + (k - 9.0) * (k - 9.0);
+        float v = noise(rng) + static_cast<float>(900.0 * std::exp(-r2 / 40.0));
+        if (rng() % 997 == 0)
+          v = std::nanf("");
+        (*values)[g.LinearIndex(i, j, k)] = v;
+      }
+  return Volume::FromVector(g, values);
+}
+
+bool SameFrame(const Frame& a, const Frame& b)
+{
+  auto same = [](const auto& x, const auto& y)
+  {
+    return x.size() == y.size() &&
+           (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+  };
+  return same(a.value, b.value) && same(a.object, b.object) && same(a.point, b.point) &&
+         same(a.viewDepth, b.viewDepth);
+}
+
+struct Pair
+{
+  Frame skipped;
+  Frame every;
+};
+
+Pair RenderBoth(const Scene& scene, const Camera& camera, const DisplayState& display)
+{
+  FrameRenderer renderer;
+  Pair p;
+  p.skipped = renderer.Render(scene, camera, display);
+  renderer.SetBrickSkipping(false);
+  p.every = renderer.Render(scene, camera, display);
+  return p;
+}
+} // namespace
+
+TEST(BrickSkipping, BoundsHoldEverySampleOfTheirBricks)
+{
+  const Volume image = NoisyFloatImage({ 43, 37, 19 }, 7);
+  const BrickExtremes bricks = BrickExtremes::Compute(image);
+  EXPECT_EQ(bricks.bricks, glm::ivec3(6, 5, 3));
+  EXPECT_EQ(bricks.MemoryBytes(), 6u * 5u * 3u * 8u);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const glm::ivec3 n = image.GetGrid().dims;
+  for (int s = 0; s < 20000; ++s)
+  {
+    const glm::dvec3 p(unit(rng) * (n.x - 1), unit(rng) * (n.y - 1), unit(rng) * (n.z - 1));
+    const float v = image.SampleAtIndex(p);
+    if (std::isnan(v))
+      continue;
+    glm::ivec3 b;
+    for (int a = 0; a < 3; ++a)
+      b[a] = std::min(static_cast<int>(p[a]), n[a] - 2) / BrickExtremes::kCells;
+    const std::size_t i = bricks.Index(b);
+    ASSERT_LE(v, bricks.max[i]) << "sample at " << p.x << " " << p.y << " " << p.z;
+    ASSERT_GE(v, bricks.min[i]);
+  }
+}
+
+TEST(BrickSkipping, PhantomFramesAreBitIdenticalAndTakeFewerSamples)
+{
+  const Phantom phantom = MakePhantom({ 128, 128, 50 });
+  Scene scene(phantom.image);
+  scene.SetLabels(phantom.labels, ExtractBoundaryVoxels(phantom.labels));
+  scene.SetTubes(phantom.tubes);
+  const Camera camera = MakeStandardView(phantom.image.GetGrid(), StandardView::Anterior, 160, 120);
+  for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep, RenderMode::Block })
+    for (const Compositing c : { Compositing::MaximumIntensity, Compositing::MinimumIntensity })
+      for (const double margin : { 0.0, 3.0 })
+      {
+        DisplayState display;
+        display.mode = mode;
+        display.compositing = c;
+        display.sampling = Sampling::Step;
+        display.labelMarginMm = margin;
+        display.tubeFactor = margin > 0.0 ? 2.0 : 1.0;
+        const Pair p = RenderBoth(scene, camera, display);
+        SCOPED_TRACE(std::string(ModeName(mode)) + " " + CompositingName(c) + " margin " +
+                     std::to_string(margin));
+        EXPECT_TRUE(SameFrame(p.skipped, p.every));
+        EXPECT_GT(p.skipped.stats.markedPixels, 100u);
+        // A deep or block ray crosses bricks that cannot beat its brightest (the phantom's
+        // noise, sigma 15, keeps most bricks in play: the share is small here).
+        if (mode != RenderMode::Superficial)
+        {
+          EXPECT_LT(p.skipped.stats.samples, p.every.stats.samples);
+        }
+      }
+}
+
+TEST(BrickSkipping, FloatImagesWithNanAndNegativeValuesAreBitIdentical)
+{
+  const Volume image = NoisyFloatImage({ 43, 37, 19 }, 11);
+  Scene scene(image);
+  for (const StandardView view :
+       { StandardView::Anterior, StandardView::Left, StandardView::Superior })
+    for (const Compositing c : { Compositing::MaximumIntensity, Compositing::MinimumIntensity })
+    {
+      // Oblique rays, so that they cross bricks through their edges and corners.
+      Camera camera = Azimuth(MakeStandardView(image.GetGrid(), view, 97, 83), 17.0);
+      camera.position += 0.2 * glm::length(camera.position - camera.focalPoint) * camera.viewUp;
+      DisplayState display;
+      display.mode = RenderMode::Block;
+      display.compositing = c;
+      display.sampling = Sampling::Step;
+      display.sampleStepMm = 0.37;
+      const Pair p = RenderBoth(scene, camera, display);
+      EXPECT_TRUE(SameFrame(p.skipped, p.every));
+      EXPECT_LT(p.skipped.stats.samples, p.every.stats.samples);
+    }
+}
+
+TEST(BrickSkipping, ABrightBallOnACleanBackgroundSkipsMostSamples)
+{
+  Grid g;
+  g.dims = { 64, 64, 64 };
+  auto values = std::make_shared<std::vector<std::uint8_t>>(g.VoxelCount(), 10);
+  for (int k = 0; k < 64; ++k)
+    for (int j = 0; j < 64; ++j)
+      for (int i = 0; i < 64; ++i)
+        if ((i - 32) * (i - 32) + (j - 32) * (j - 32) + (k - 32) * (k - 32) < 100)
+          (*values)[g.LinearIndex(i, j, k)] = static_cast<std::uint8_t>(200 + (i + j + k) % 50);
+  Scene scene(Volume::FromVector(g, values));
+  DisplayState display;
+  display.mode = RenderMode::Block;
+  display.sampling = Sampling::Step;
+  for (const Compositing c : { Compositing::MaximumIntensity, Compositing::MinimumIntensity })
+  {
+    display.compositing = c;
+    const Pair p = RenderBoth(scene, MakeStandardView(g, StandardView::Anterior, 64, 64), display);
+    EXPECT_TRUE(SameFrame(p.skipped, p.every));
+    EXPECT_LT(p.skipped.stats.samples, p.every.stats.samples / 3) << CompositingName(c);
+  }
+}
+
+TEST(BrickSkipping, SameFrameOnAnyThreadCount)
+{
+  const Phantom phantom = MakePhantom({ 96, 96, 40 });
+  Scene scene(phantom.image);
+  scene.SetLabels(phantom.labels, ExtractBoundaryVoxels(phantom.labels));
+  const Camera camera = MakeStandardView(phantom.image.GetGrid(), StandardView::Left, 128, 96);
+  DisplayState display;
+  display.mode = RenderMode::Deep;
+  display.sampling = Sampling::Step;
+  display.labelMarginMm = 2.0;
+  const unsigned before = GetThreadCount();
+  SetThreadCount(1);
+  const Frame one = Render(scene, { camera, display });
+  for (const unsigned threads : { 2u, 5u })
+  {
+    SetThreadCount(threads);
+    EXPECT_TRUE(SameFrame(one, Render(scene, { camera, display }))) << threads << " threads";
+  }
+  SetThreadCount(before);
+}
