@@ -1,199 +1,37 @@
-// segrc_bench_render: frame times of segmented ray casting on the 512x512x108 phantom (and the
-// UNC vessel networks of ../shared/data when present), against VTK's block ray caster
-// (vtkFixedPointVolumeRayCastMapper, MIP) on the same view, volume and sample step, in the
-// same run. Needs a display: run it under xvfb-run -a.
+// segrc_bench_render: frame times of segmented ray casting against VTK's block ray casters on
+// the same view, volume and sample step, in the same run. Sections: the 512x512x108 phantom
+// from far away (main), zoomed until one object fills about 60% of the viewport at each margin
+// (zoomed), real data from ../shared/data (real), exact against stepped MIP (sampling), growth
+// with viewport and margin (growth), the VTK mapper in a window (window), and a 1024^3 study
+// (scale, only on request). Needs a display: run it under xvfb-run -a.
 //
 //   xvfb-run -a build/bin/segrc_bench_render [--quick] [--frames N] [--shared DIR]
-#include <algorithm>
-#include <chrono>
+//                                            [--only SECTION]... [--scale] [--no-brick-skipping]
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <map>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
-#include <vtkCamera.h>
-#include <vtkFixedPointVolumeRayCastMapper.h>
-#include <vtkImageData.h>
-#include <vtkNew.h>
-#include <vtkPiecewiseFunction.h>
-#include <vtkPointData.h>
-#include <vtkRenderWindow.h>
-#include <vtkRenderer.h>
-#include <vtkShortArray.h>
-#include <vtkVolume.h>
-#include <vtkVolumeProperty.h>
-
+#include "BenchSections.h"
 #include "BoundaryVoxels.h"
 #include "Parallel.h"
 #include "Phantom.h"
-#include "Renderer.h"
-#include "Study.h"
+#include "StandardViews.h"
 
 using namespace segrc;
-using Clock = std::chrono::steady_clock;
+using namespace bench;
 
 namespace
 {
-struct Options
-{
-  int frames = 5;
-  bool quick = false;
-  bool brickSkipping = true;
-  std::string shared = SEGRC_SHARED_DATA_DIR;
-};
+const char* kUsage =
+  "usage: segrc_bench_render [--quick] [--frames N] [--shared DIR] [--only SECTION]...\n"
+  "                          [--scale] [--no-brick-skipping]\n"
+  "sections: main zoomed real sampling growth window scale\n";
 
-// --no-brick-skipping, for the whole run.
-bool gBrickSkipping = true;
-
-double Ms(Clock::time_point a, Clock::time_point b)
-{
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
-// The anterior view of the phantom (from -y, LPS), perspective, framing the whole block.
-Camera StandardView(const Grid& g, int size, const glm::dvec3& from)
-{
-  const glm::dvec3 centre = g.WorldFromIndex(0.5 * (glm::dvec3(g.dims) - 1.0));
-  const double extent = glm::length(glm::dvec3(g.dims) * g.spacing);
-  Camera c;
-  c.focalPoint = centre;
-  c.position = centre + 1.6 * extent * glm::normalize(from);
-  c.viewUp = std::abs(glm::normalize(from).z) > 0.9 ? glm::dvec3(0, -1, 0) : glm::dvec3(0, 0, 1);
-  c.viewAngle = 30.0;
-  c.clipNear = 1.6 * extent - extent;
-  c.clipFar = 1.6 * extent + extent;
-  c.width = c.height = size;
-  return c;
-}
-
-// VTK's block MIP of the same int16 volume (shared, not copied) on the same camera.
-class VtkBlockMip
-{
-public:
-  VtkBlockMip(const Volume& image, double step)
-  {
-    const Grid& g = image.GetGrid();
-    data_->SetDimensions(g.dims.x, g.dims.y, g.dims.z);
-    data_->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
-    data_->SetOrigin(g.origin.x, g.origin.y, g.origin.z);
-    vtkNew<vtkShortArray> scalars;
-    scalars->SetArray(const_cast<std::int16_t*>(image.Data<std::int16_t>()),
-                      static_cast<vtkIdType>(g.VoxelCount()),
-                      1);
-    data_->GetPointData()->SetScalars(scalars);
-    mapper_->SetInputData(data_);
-    mapper_->SetBlendModeToMaximumIntensity();
-    mapper_->AutoAdjustSampleDistancesOff();
-    mapper_->LockSampleDistanceToInputSpacingOff();
-    mapper_->SetSampleDistance(static_cast<float>(step));
-    mapper_->SetInteractiveSampleDistance(static_cast<float>(step));
-    mapper_->SetImageSampleDistance(1.0f);
-    mapper_->SetNumberOfThreads(static_cast<int>(GetThreadCount()));
-    vtkNew<vtkPiecewiseFunction> opacity;
-    opacity->AddPoint(0, 0.0);
-    opacity->AddPoint(800, 1.0);
-    property_->SetScalarOpacity(opacity);
-    property_->SetInterpolationTypeToLinear();
-    volume_->SetMapper(mapper_);
-    volume_->SetProperty(property_);
-    renderer_->AddVolume(volume_);
-    window_->AddRenderer(renderer_);
-    window_->SetOffScreenRendering(1);
-    window_->SetMultiSamples(0);
-  }
-
-  double Render(const Camera& c, int frames)
-  {
-    window_->SetSize(c.width, c.height);
-    vtkCamera* cam = renderer_->GetActiveCamera();
-    cam->SetPosition(c.position.x, c.position.y, c.position.z);
-    cam->SetFocalPoint(c.focalPoint.x, c.focalPoint.y, c.focalPoint.z);
-    cam->SetViewUp(c.viewUp.x, c.viewUp.y, c.viewUp.z);
-    cam->SetViewAngle(c.viewAngle);
-    cam->SetClippingRange(c.clipNear, c.clipFar);
-    window_->Render(); // first frame builds VTK's min-max structures
-    std::vector<double> times;
-    for (int f = 0; f < frames; ++f)
-    {
-      cam->Azimuth(0.0); // a new frame, same view
-      renderer_->Modified();
-      const auto start = Clock::now();
-      window_->Render();
-      times.push_back(Ms(start, Clock::now()));
-    }
-    std::sort(times.begin(), times.end());
-    return times[times.size() / 2];
-  }
-
-private:
-  vtkNew<vtkImageData> data_;
-  vtkNew<vtkFixedPointVolumeRayCastMapper> mapper_;
-  vtkNew<vtkVolumeProperty> property_;
-  vtkNew<vtkVolume> volume_;
-  vtkNew<vtkRenderer> renderer_;
-  vtkNew<vtkRenderWindow> window_;
-};
-
-struct Case
-{
-  std::string name;
-  RenderSettings settings;
-  std::vector<int> visibleKinds; // 0 labels, 1 tubes
-};
-
-struct Result
-{
-  double ms = 0;
-  Frame frame;
-};
-
-// Frame times as an interactive view sees them: one FrameRenderer, buffers reused.
-Result Time(const Scene& scene, const RenderSettings& s, int frames)
-{
-  Result r;
-  FrameRenderer renderer;
-  renderer.SetBrickSkipping(gBrickSkipping);
-  renderer.Render(scene, s.camera, s.display); // warm-up
-  std::vector<double> times;
-  for (int f = 0; f < frames; ++f)
-  {
-    const auto start = Clock::now();
-    const Frame& frame = renderer.Render(scene, s.camera, s.display);
-    times.push_back(Ms(start, Clock::now()));
-    r.frame.stats = frame.stats;
-  }
-  std::sort(times.begin(), times.end());
-  r.ms = times[times.size() / 2];
-  return r;
-}
-
-void SetKinds(Scene& scene, bool labels, bool tubes)
-{
-  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
-  {
-    scene.Object(o).visible = scene.Object(o).kind == ObjectKind::Label ? labels : tubes;
-  }
-}
-
-double GeometricMean(const std::vector<double>& v)
-{
-  double log = 0;
-  for (double x : v)
-  {
-    log += std::log(x);
-  }
-  return v.empty() ? 0.0 : std::exp(log / static_cast<double>(v.size()));
-}
-} // namespace
-
-namespace
-{
-// The command line: --quick (a smaller phantom, one size), --frames N, --shared DIR.
 bool ParseOptions(int argc, char** argv, Options& options)
 {
+  options.shared = SEGRC_SHARED_DATA_DIR;
   for (int a = 1; a < argc; ++a)
   {
     const std::string arg = argv[a];
@@ -201,196 +39,234 @@ bool ParseOptions(int argc, char** argv, Options& options)
       options.quick = true;
     else if (arg == "--frames" && a + 1 < argc)
       options.frames = std::max(1, std::atoi(argv[++a]));
-    else if (arg == "--no-brick-skipping")
-      options.brickSkipping = false;
     else if (arg == "--shared" && a + 1 < argc)
       options.shared = argv[++a];
+    else if (arg == "--only" && a + 1 < argc)
+      options.only.push_back(argv[++a]);
+    else if (arg == "--scale")
+      options.scale = true;
+    else if (arg == "--no-brick-skipping")
+      options.brickSkipping = false;
     else
     {
-      std::fprintf(stderr, "usage: segrc_bench_render [--quick] [--frames N] [--shared DIR]\n");
+      std::fputs(kUsage, stderr);
       return false;
     }
   }
   return true;
 }
 
+void SetKinds(Scene& scene, bool labels, bool tubes)
+{
+  ShowOnly(scene,
+           [&](std::size_t o)
+           { return scene.Object(o).kind == ObjectKind::Label ? labels : tubes; });
+}
+
+DisplayState Stepped(RenderMode mode, double step)
+{
+  DisplayState d;
+  d.mode = mode;
+  d.sampling = Sampling::Step; // as VTK samples
+  d.sampleStepMm = step;
+  return d;
+}
+
+const char* Name(RenderMode mode)
+{
+  return mode == RenderMode::Deep ? "deep" : "superficial";
+}
+
 // The main cases at one camera: each mode, label objects or tubes, without and with dilation
-// (labels +3 mm, tubes x2), stepped; `run(settings, name, mode)` times one.
+// (labels +3 mm, tubes x2), stepped; `run(display, name, mode)` times one.
 template<typename Run>
-void ForEachMainCase(Scene& scene, const Camera& camera, double step, int size, Run&& run)
+void ForEachMainCase(Scene& scene, double step, int size, Run&& run)
 {
   for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
     for (const int kind : { 0, 1 })
       for (const int dilated : { 0, 1 })
       {
-        RenderSettings s;
-        s.camera = camera;
-        s.display.mode = mode;
-        s.display.sampling = Sampling::Step;
-        s.display.sampleStepMm = step;
-        s.display.labelMarginMm = dilated ? 3.0 : 0.0;
-        s.display.tubeFactor = dilated ? 2.0 : 1.0;
+        DisplayState d = Stepped(mode, step);
+        d.labelMarginMm = dilated ? 3.0 : 0.0;
+        d.tubeFactor = dilated ? 2.0 : 1.0;
         SetKinds(scene, kind == 0, kind == 1);
-        const std::string modeName = mode == RenderMode::Deep ? "deep" : "superficial";
-        const std::string name = modeName + " " + (kind == 0 ? "labels" : "tubes") +
+        const std::string name = std::string(Name(mode)) + " " + (kind == 0 ? "labels" : "tubes") +
                                  (dilated ? (kind == 0 ? " +3mm" : " x2") : "") + " " +
                                  std::to_string(size) + "^2";
-        run(s, name, modeName);
+        run(d, name, Name(mode));
       }
+  SetKinds(scene, true, true);
 }
 
-// Every mode, object kind and dilation at each size, against VTK's block MIP of the same view;
-// the ratios go into `ratios` by mode.
-void TimeAgainstVtk(const Phantom& phantom,
-                    Scene& scene,
-                    double step,
-                    const Options& options,
-                    std::map<std::string, std::vector<double>>& ratios)
+std::vector<int> Sizes(const Options& options)
+{
+  return options.quick ? std::vector<int>{ 512 } : std::vector<int>{ 512, 1024 };
+}
+
+// Today's cases: the whole block from far away.
+void TimeMain(const Phantom& phantom,
+              Scene& scene,
+              double step,
+              const Options& options,
+              Ratios& ratios)
 {
   VtkBlockMip vtk(phantom.image, step);
-  std::printf("\n%-44s %9s %9s %12s %9s %8s %9s\n",
-              "case",
-              "ms/frame",
-              "spheres",
-              "Msamples/s",
-              "vtk ms",
-              "ratio",
-              "buf MiB");
-  const std::vector<int> sizes =
-    options.quick ? std::vector<int>{ 512 } : std::vector<int>{ 512, 1024 };
-  for (const int size : sizes)
+  PrintHeader("phantom, whole block from far away");
+  for (const int size : Sizes(options))
   {
-    const Camera camera = StandardView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 });
+    const Camera camera = FarView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 });
     const double vtkMs = vtk.Render(camera, options.frames);
     ForEachMainCase(scene,
-                    camera,
                     step,
                     size,
-                    [&](const RenderSettings& s, const std::string& name, const std::string& mode)
-                    {
-                      const Result r = Time(scene, s, options.frames); // stepped, as VTK samples
-                      const double ratio = vtkMs / r.ms;
-                      ratios[mode].push_back(ratio);
-                      std::printf("%-44s %9.2f %9zu %12.1f %9.1f %8.1f %9.1f\n",
-                                  name.c_str(),
-                                  r.ms,
-                                  r.frame.stats.spheres,
-                                  static_cast<double>(r.frame.stats.samples) / (r.ms * 1000.0),
-                                  vtkMs,
-                                  ratio,
-                                  static_cast<double>(r.frame.stats.bufferBytes) / 1048576.0);
+                    [&](const DisplayState& d, const std::string& name, const std::string& mode) {
+                      PrintRow(name, mode, TimeFrames(scene, camera, d, options), vtkMs, ratios);
                     });
   }
 }
 
-// Frame time against viewport size and point count, and against the margin.
-void TimeGrowth(const Phantom& phantom, Scene& scene, const Options& options)
+// One object (or the tree) filling about 60% of the viewport, as a user zooms in to check it,
+// at each margin (labels, mm) or factor (tubes); the others hidden. Returns the organ's frame
+// times at 512^2 by mode and margin, for the dilation cost.
+std::map<std::string, std::map<double, double>> TimeZoomed(const Phantom& phantom,
+                                                           Scene& scene,
+                                                           double step,
+                                                           const Options& options,
+                                                           Ratios& ratios)
 {
-  // Growth with the number of points: the same view with 1/4, 1/2 and all of the label objects.
-  std::printf("\nframe time against viewport size and point count (deep MIP, labels and tubes):\n");
+  std::map<std::string, std::map<double, double>> organ;
+  VtkBlockMip vtk(phantom.image, step);
+  PrintHeader("phantom, zoomed: one object fills ~60%");
+  struct Target
+  {
+    std::string name;
+    int object; // -1: the tree
+  };
+  std::vector<Target> targets;
+  for (const char* name : { "organ", "kidney", "tumour" })
+  {
+    for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+      if (scene.Object(o).name == name)
+        targets.push_back({ name, static_cast<int>(o) });
+  }
+  targets.push_back({ "tree", -1 });
+  for (const Target& target : targets)
+  {
+    ShowOnly(scene,
+             [&](std::size_t o)
+             {
+               return target.object < 0 ? scene.Object(o).kind == ObjectKind::Tube
+                                        : static_cast<int>(o) == target.object;
+             });
+    for (const int size : Sizes(options))
+    {
+      Camera start = MakeStandardView(phantom.image.GetGrid(), StandardView::Anterior, size, size);
+      start = Azimuth(start, 20.0);
+      double filled = 0.0;
+      const Camera camera = FilledView(scene, start, 0.6, &filled);
+      const double vtkMs = vtk.Render(camera, options.frames);
+      const std::vector<double> dilations = target.object < 0
+                                              ? std::vector<double>{ 1.0, 2.0, 4.0 }
+                                              : std::vector<double>{ 0.0, 1.5, 3.0, 6.0 };
+      for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
+        for (const double dilation : dilations)
+        {
+          DisplayState d = Stepped(mode, step);
+          char label[96];
+          if (target.object < 0)
+          {
+            d.tubeFactor = dilation;
+            std::snprintf(label,
+                          sizeof label,
+                          "%s %s x%g %d^2 (fill %.0f%%)",
+                          Name(mode),
+                          target.name.c_str(),
+                          dilation,
+                          size,
+                          100.0 * filled);
+          }
+          else
+          {
+            d.labelMarginMm = dilation;
+            std::snprintf(label,
+                          sizeof label,
+                          "%s %s +%gmm %d^2 (fill %.0f%%)",
+                          Name(mode),
+                          target.name.c_str(),
+                          dilation,
+                          size,
+                          100.0 * filled);
+          }
+          const Timed t = TimeFrames(scene, camera, d, options);
+          PrintRow(label, Name(mode), t, vtkMs, ratios);
+          if (target.name == "organ" && size == 512)
+            organ[Name(mode)][dilation] = t.ms;
+        }
+    }
+  }
   SetKinds(scene, true, true);
-  for (const int size : { 256, 512, 1024 })
-  {
-    RenderSettings s;
-    s.camera = StandardView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 });
-    const Result r = Time(scene, s, options.frames);
-    std::printf("  %4d^2: %8.2f ms (gather %.2f, z-buffer %.2f, cast %.2f), %zu marked pixels\n",
-                size,
-                r.ms,
-                r.frame.stats.gatherMs,
-                r.frame.stats.rasterMs,
-                r.frame.stats.castMs,
-                r.frame.stats.markedPixels);
-  }
-  for (const double dilation : { 0.0, 1.5, 3.0, 6.0 })
-  {
-    RenderSettings s;
-    s.camera = StandardView(phantom.image.GetGrid(), 512, { 0.15, -1.0, 0.25 });
-    s.display.mode = RenderMode::Superficial;
-    s.display.labelMarginMm = dilation;
-    const Result r = Time(scene, s, options.frames);
-    std::printf("  superficial, margin %.1f mm: %8.2f ms, %zu spheres, %zu marked pixels\n",
-                dilation,
-                r.ms,
-                r.frame.stats.spheres,
-                r.frame.stats.markedPixels);
-  }
+  return organ;
 }
 
-// Exact against stepped MIP (half the smallest spacing), the same cases side by side; the
+// Exact against stepped MIP (half the smallest spacing), the main cases side by side; the
 // exact/step ratios go into `ratios` by mode.
 void TimeSampling(const Phantom& phantom,
                   Scene& scene,
                   double step,
                   const Options& options,
-                  std::map<std::string, std::vector<double>>& ratios)
+                  Ratios& ratios)
 {
-  std::printf("\n%-44s %10s %10s %12s\n", "MIP sampling", "step ms", "exact ms", "exact/step");
-  const std::vector<int> sizes =
-    options.quick ? std::vector<int>{ 512 } : std::vector<int>{ 512, 1024 };
-  for (const int size : sizes)
+  std::printf("\n%-46s %10s %10s %12s\n", "MIP sampling", "step ms", "exact ms", "exact/step");
+  for (const int size : Sizes(options))
   {
-    const Camera camera = StandardView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 });
+    const Camera camera = FarView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 });
     ForEachMainCase(
       scene,
-      camera,
       step,
       size,
-      [&](RenderSettings s, const std::string& name, const std::string& mode)
+      [&](DisplayState d, const std::string& name, const std::string& mode)
       {
-        const double stepped = Time(scene, s, options.frames).ms;
-        s.display.sampling = Sampling::Exact;
-        const double exact = Time(scene, s, options.frames).ms;
+        const double stepped = TimeFrames(scene, camera, d, options).ms;
+        d.sampling = Sampling::Exact;
+        const double exact = TimeFrames(scene, camera, d, options).ms;
         ratios[mode].push_back(exact / stepped);
-        std::printf("%-44s %10.2f %10.2f %12.2f\n", name.c_str(), stepped, exact, exact / stepped);
+        std::printf("%-46s %10.2f %10.2f %12.2f\n", name.c_str(), stepped, exact, exact / stepped);
       });
   }
-  SetKinds(scene, true, true);
 }
 
-// The real UNC vessel networks over a grey volume made from their own vessel masks.
-void TimeUncNetworks(const Options& options)
+// Frame time against viewport size, and against the margin (far view, default sampling).
+void TimeGrowth(const Phantom& phantom, Scene& scene, const Options& options)
 {
-  const std::string unc = options.shared + "/tubetk_unc_mra";
-  if (!options.quick && std::filesystem::exists(unc + "/labels-002.nii.gz"))
+  std::printf("\nframe time against viewport size (deep MIP, labels and tubes, far view):\n");
+  SetKinds(scene, true, true);
+  for (const int size : { 256, 512, 1024 })
   {
-    std::printf("\nUNC vessel networks (tubes over a grey volume made from the vessel mask):\n");
-    for (const char* id : { "002", "003", "004" })
-    {
-      StudyFiles files;
-      files.image = unc + "/labels-" + id + ".nii.gz";
-      files.tubes = unc + "/VascularNetworkFixed-" + id + ".vtp";
-      files.tubeOptions.radiusUnit = RadiusUnit::Voxel;
-      const Study study = LoadStudy(files);
-      const Grid& g = study.image.GetGrid();
-      auto grey = std::make_shared<std::vector<std::int16_t>>(g.VoxelCount());
-      study.image.Visit(
-        [&](const auto* mask)
-        {
-          for (std::size_t v = 0; v < grey->size(); ++v)
-            (*grey)[v] = static_cast<std::int16_t>(mask[v] > 0 ? 700 : 60);
-        });
-      const Volume image = Volume::FromVector(g, grey);
-      Scene uncScene(image);
-      uncScene.SetTubes(study.tubes);
-      VtkBlockMip uncVtk(image, DefaultSampleStep(image));
-      const Camera camera = StandardView(g, 512, { 0.0, -1.0, 0.2 });
-      const double vtkMs = uncVtk.Render(camera, options.frames);
-      for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
-      {
-        RenderSettings s;
-        s.camera = camera;
-        s.display.mode = mode;
-        const Result r = Time(uncScene, s, options.frames);
-        std::printf("  %s %-12s %8.2f ms, %zu spheres, vtk %.1f ms, ratio %.1f\n",
-                    id,
-                    mode == RenderMode::Deep ? "deep" : "superficial",
-                    r.ms,
-                    r.frame.stats.spheres,
-                    vtkMs,
-                    vtkMs / r.ms);
-      }
-    }
+    DisplayState d;
+    const Timed r =
+      TimeFrames(scene, FarView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 }), d, options);
+    std::printf("  %4d^2: %8.2f ms (gather %.2f, z-buffer %.2f, cast %.2f), %zu marked pixels\n",
+                size,
+                r.ms,
+                r.stats.gatherMs,
+                r.stats.rasterMs,
+                r.stats.castMs,
+                r.stats.markedPixels);
+  }
+  for (const double dilation : { 0.0, 1.5, 3.0, 6.0 })
+  {
+    DisplayState d;
+    d.mode = RenderMode::Superficial;
+    d.labelMarginMm = dilation;
+    const Timed r =
+      TimeFrames(scene, FarView(phantom.image.GetGrid(), 512, { 0.15, -1.0, 0.25 }), d, options);
+    std::printf("  superficial 512^2, margin %.1f mm: %8.2f ms (z-buffer %.2f), %zu spheres, %zu "
+                "marked pixels\n",
+                dilation,
+                r.ms,
+                r.stats.rasterMs,
+                r.stats.spheres,
+                r.stats.markedPixels);
   }
 }
 } // namespace
@@ -402,8 +278,8 @@ int main(int argc, char** argv)
   {
     return 2;
   }
-  gBrickSkipping = options.brickSkipping;
-  std::printf("threads %u\n", GetThreadCount());
+  std::printf(
+    "threads %u%s\n", GetThreadCount(), options.brickSkipping ? "" : ", no brick skipping");
   const glm::ivec3 dims = options.quick ? glm::ivec3(256, 256, 100) : glm::ivec3(512, 512, 108);
   const Phantom phantom = MakePhantom(dims);
   Scene scene(phantom.image);
@@ -411,26 +287,58 @@ int main(int argc, char** argv)
   scene.SetTubes(phantom.tubes);
   const double step = DefaultSampleStep(phantom.image);
   std::printf("phantom %dx%dx%d, int16, %.1f MiB; %zu boundary voxels, %zu tube points; sample "
-              "step %.3f mm\n",
+              "step %.3f mm; median of %d frames\n",
               dims.x,
               dims.y,
               dims.z,
               static_cast<double>(phantom.image.MemoryBytes()) / 1048576.0,
               scene.Boundary().indices.size(),
               phantom.tubes.PointCount(),
-              step);
+              step,
+              options.frames);
 
-  std::map<std::string, std::vector<double>> ratios;
-  TimeAgainstVtk(phantom, scene, step, options, ratios);
-  std::map<std::string, std::vector<double>> sampling;
-  TimeSampling(phantom, scene, step, options, sampling);
-  TimeGrowth(phantom, scene, options);
-  TimeUncNetworks(options);
-  std::printf("\nratio_vs_vtk superficial=%.1f deep=%.1f\n",
-              GeometricMean(ratios["superficial"]),
-              GeometricMean(ratios["deep"]));
-  std::printf("exact_vs_step superficial=%.2f deep=%.2f\n",
-              GeometricMean(sampling["superficial"]),
-              GeometricMean(sampling["deep"]));
+  Ratios ratios;
+  std::map<std::string, std::map<double, double>> organ;
+  Ratios sampling;
+  Ratios window;
+  if (options.Runs("main"))
+    TimeMain(phantom, scene, step, options, ratios);
+  if (options.Runs("zoomed"))
+    organ = TimeZoomed(phantom, scene, step, options, ratios);
+  if (options.Runs("real"))
+    TimeRealData(options, ratios);
+  if (options.Runs("sampling"))
+    TimeSampling(phantom, scene, step, options, sampling);
+  if (options.Runs("growth"))
+    TimeGrowth(phantom, scene, options);
+  if (options.Runs("window"))
+    window = TimeWindow(options);
+  if (options.Runs("scale"))
+    TimeScale(options);
+
+  std::printf("\n");
+  if (!sampling.empty())
+    std::printf("exact_vs_step superficial=%.2f deep=%.2f\n",
+                GeometricMean(sampling["superficial"]),
+                GeometricMean(sampling["deep"]));
+  if (!window.empty())
+    std::printf("window_ratio_vs_vtk superficial=%.1f deep=%.1f\n",
+                Smallest(window["superficial"]),
+                Smallest(window["deep"]));
+  if (!ratios.empty())
+  {
+    std::printf("ratio_vs_vtk superficial=%.1f deep=%.1f\n",
+                GeometricMean(ratios["superficial"]),
+                GeometricMean(ratios["deep"]));
+    std::printf("ratio_vs_vtk_min superficial=%.1f deep=%.1f\n",
+                Smallest(ratios["superficial"]),
+                Smallest(ratios["deep"]));
+  }
+  if (!organ.empty())
+  {
+    auto cost = [&](const char* mode) { return organ[mode][6.0] / organ[mode][0.0]; };
+    std::printf(
+      "dilation_cost +6mm/+0mm superficial=%.2f deep=%.2f\n", cost("superficial"), cost("deep"));
+  }
   return 0;
 }
