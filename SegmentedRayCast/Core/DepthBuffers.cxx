@@ -86,16 +86,25 @@ PixelRect Footprint(const ViewFrame& view, const Camera& camera, const Sphere& s
   {
     return {};
   }
-  // Pixel i's centre is at i + 0.5; one pixel of slack on each side covers rounding. The bounds
+  // Pixel i's centre is at i + 0.5 and may be covered when |i + 0.5 - p.x| <= rx, so the first
+  // column is ceil(p.x - rx - 0.5) and the last floor(p.x + rx - 0.5). rx and ry are already
+  // upper bounds; a slack of 1e-6 pixel (plus a relative 1e-12 for large coordinates) covers
+  // the rounding of the projection, far below a pixel. A tight rectangle matters: a sphere of a
+  // few pixels tested over one more pixel on each side costs three times the tests. The bounds
   // are clamped to the viewport while still doubles: a far-off or tiny-angle projection would
   // overflow an int.
+  auto slack = [](double v) { return 1e-6 + 1e-12 * std::abs(v); };
   auto clamp = [](double v, int hi)
   { return static_cast<int>(std::min(std::max(v, -1.0), hi + 1.0)); };
+  const double left = p.x - rx - 0.5;
+  const double right = p.x + rx - 0.5;
+  const double bottom = p.y - ry - 0.5;
+  const double top = p.y + ry - 0.5;
   PixelRect rect;
-  rect.x0 = std::max(0, clamp(std::floor(p.x - rx - 0.5), view.width) - 1);
-  rect.x1 = std::min(view.width - 1, clamp(std::ceil(p.x + rx - 0.5), view.width) + 1);
-  rect.y0 = std::max(0, clamp(std::floor(p.y - ry - 0.5), view.height) - 1);
-  rect.y1 = std::min(view.height - 1, clamp(std::ceil(p.y + ry - 0.5), view.height) + 1);
+  rect.x0 = std::max(0, clamp(std::ceil(left - slack(left)), view.width));
+  rect.x1 = std::min(view.width - 1, clamp(std::floor(right + slack(right)), view.width));
+  rect.y0 = std::max(0, clamp(std::ceil(bottom - slack(bottom)), view.height));
+  rect.y1 = std::min(view.height - 1, clamp(std::floor(top + slack(top)), view.height));
   return rect;
 }
 
@@ -330,6 +339,13 @@ private:
         {
           const double dd = 1.0 + u * u + v * v;
           const double wd = wf + u * wr + v * wu;
+          // Most pixels of a footprint's rectangle that miss are told apart without a division:
+          // miss2 > r^2 is (ww - r^2) dd > wd^2. The margin, far above the rounding of either
+          // form, leaves every close call to the exact test below, so nothing changes.
+          if ((ww - r2) * dd - wd * wd > 1e-12 * ww * dd)
+          {
+            continue;
+          }
           miss2 = ww - wd * wd / dd;
           if (miss2 > r2)
           {
