@@ -29,11 +29,14 @@ void DepthBuffers::Reset(int w, int h)
   width = w;
   height = h;
   const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  frontT.assign(n, std::numeric_limits<double>::infinity());
-  backT.assign(n, -std::numeric_limits<double>::infinity());
+  // Only the ids are cleared: depths and radii are written with the owner and read only where
+  // there is one, so clearing them would be 20 of the 28 bytes per pixel a frame writes for
+  // nothing.
+  frontT.resize(n);
+  backT.resize(n);
+  radius.resize(n);
   object.assign(n, -1);
   point.assign(n, 0);
-  radius.assign(n, 0.0f);
 }
 
 std::size_t DepthBuffers::MemoryBytes() const
@@ -115,13 +118,17 @@ bool Precedes(double t,
               std::int32_t bestObject,
               std::uint32_t bestPoint)
 {
+  if (bestObject < 0)
+  {
+    return true; // an unowned pixel's depth is not cleared (DepthBuffers::Reset)
+  }
   if (t != bestT)
   {
     return t < bestT;
   }
-  if (bestObject < 0 || object != static_cast<std::uint32_t>(bestObject))
+  if (object != static_cast<std::uint32_t>(bestObject))
   {
-    return bestObject < 0 || object < static_cast<std::uint32_t>(bestObject);
+    return object < static_cast<std::uint32_t>(bestObject);
   }
   return point < bestPoint;
 }

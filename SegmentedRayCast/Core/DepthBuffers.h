@@ -40,7 +40,8 @@ SEGRC_CORE_EXPORT std::optional<Interval> SphereInterval(const Ray& ray,
                                                          bool tube);
 
 /// @brief Per-pixel buffers, one array each (structure of arrays), row-major with row 0 at the
-/// bottom. `object` is -1 where no sphere covers the pixel.
+/// bottom. `object` is -1 where no sphere covers the pixel; there `point` is 0 and the depths and
+/// radius are undefined (Reset clears only the ids).
 ///
 /// frontT: the ray parameter t (mm along the pixel's unit ray, not view depth) where the nearest
 /// sphere begins, clipped to the clipping range; backT: the t where that sphere ends

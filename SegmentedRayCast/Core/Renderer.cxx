@@ -111,8 +111,20 @@ std::size_t CastBand(const T* data,
     for (int x = 0; x < frame.width; ++x)
     {
       const std::size_t p = frame.Index(x, y);
+      // The frame's outputs are cleared here, band by band in parallel, not by a pass of
+      // their own: an undrawn pixel has value 0, infinite depth and no colour.
+      auto undrawn = [&]
+      {
+        frame.value[p] = 0.0f;
+        frame.viewDepth[p] = std::numeric_limits<float>::infinity();
+        if (compositing == Compositing::Alpha)
+        {
+          frame.rgba[p] = glm::vec4(0.0f);
+        }
+      };
       if (buffers.object[p] == kNoObject)
       {
+        undrawn();
         continue;
       }
       const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
@@ -127,6 +139,7 @@ std::size_t CastBand(const T* data,
         // Each band writes only its own rows of the buffers.
         buffers.object[p] = kNoObject;
         buffers.point[p] = 0;
+        undrawn();
         continue;
       }
       frame.viewDepth[p] =
@@ -165,6 +178,7 @@ std::size_t CastBand(const T* data,
           raycast::AlphaPolicy alpha(transfer[owner], step);
           samples += raycast::March(data, block.dims, o, d, *span, step, alpha);
           frame.rgba[p] = alpha.color; // premultiplied, as accumulated
+          frame.value[p] = 0.0f;       // MIP/MinIP only
           break;
         }
       }
@@ -182,7 +196,7 @@ Frame Render(const Scene& scene, const RenderSettings& settings)
 
 namespace
 {
-// The frame's outputs, sized for the camera and cleared.
+// The frame's outputs, sized for the camera.
 void ResetFrame(const Camera& camera, Compositing compositing, Frame& frame)
 {
   frame.stats = FrameStats();
@@ -190,11 +204,12 @@ void ResetFrame(const Camera& camera, Compositing compositing, Frame& frame)
   frame.height = camera.height;
   const std::size_t pixels =
     static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
-  frame.value.assign(pixels, 0.0f);
-  frame.viewDepth.assign(pixels, std::numeric_limits<float>::infinity());
+  // Sized only: CastBand writes every pixel of them.
+  frame.value.resize(pixels);
+  frame.viewDepth.resize(pixels);
   if (compositing == Compositing::Alpha)
   {
-    frame.rgba.assign(pixels, glm::vec4(0.0f));
+    frame.rgba.resize(pixels);
   }
   else
   {
@@ -379,31 +394,46 @@ void ToRgba8(const Frame& frame,
              double level,
              std::vector<std::uint8_t>& rgba)
 {
-  rgba.assign(frame.value.size() * 4, 0);
-  for (std::size_t p = 0; p < frame.value.size(); ++p)
-  {
-    if (frame.object[p] == kNoObject)
-    {
-      continue;
-    }
-    glm::dvec4 c;
-    if (!frame.rgba.empty())
-    {
-      c = glm::dvec4(frame.rgba[p]); // already premultiplied
-    }
-    else
-    {
-      const glm::vec4 tint = frame.object[p] == kBlockObject
-                               ? glm::vec4(1.0f)
-                               : scene.Object(static_cast<std::size_t>(frame.object[p])).color;
-      const double grey = std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0);
-      c = glm::dvec4(glm::dvec3(tint) * grey * static_cast<double>(tint.a), tint.a);
-    }
-    for (int k = 0; k < 4; ++k)
-    {
-      rgba[4 * p + static_cast<std::size_t>(k)] = Byte(c[k]);
-    }
-  }
+  rgba.resize(frame.value.size() * 4);
+  // In parallel over fixed bands of rows, each writing only its own pixels: a window's frame
+  // is converted at every render, and one thread would take longer than blending it.
+  const std::size_t pixels = frame.value.size();
+  const std::size_t bands = std::min<std::size_t>(64, std::max<std::size_t>(1, pixels / 4096));
+  ParallelFor(bands,
+              [&](std::size_t b)
+              {
+                const std::size_t begin = b * pixels / bands;
+                const std::size_t end = (b + 1) * pixels / bands;
+                std::fill(rgba.begin() + static_cast<std::ptrdiff_t>(4 * begin),
+                          rgba.begin() + static_cast<std::ptrdiff_t>(4 * end),
+                          std::uint8_t{ 0 });
+                for (std::size_t p = begin; p < end; ++p)
+                {
+                  if (frame.object[p] == kNoObject)
+                  {
+                    continue;
+                  }
+                  glm::dvec4 c;
+                  if (!frame.rgba.empty())
+                  {
+                    c = glm::dvec4(frame.rgba[p]); // already premultiplied
+                  }
+                  else
+                  {
+                    const glm::vec4 tint =
+                      frame.object[p] == kBlockObject
+                        ? glm::vec4(1.0f)
+                        : scene.Object(static_cast<std::size_t>(frame.object[p])).color;
+                    const double grey =
+                      std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0);
+                    c = glm::dvec4(glm::dvec3(tint) * grey * static_cast<double>(tint.a), tint.a);
+                  }
+                  for (int k = 0; k < 4; ++k)
+                  {
+                    rgba[4 * p + static_cast<std::size_t>(k)] = Byte(c[k]);
+                  }
+                }
+              });
 }
 
 } // namespace segrc

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
@@ -9,6 +10,8 @@
 #include <vtkMath.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
+#include <vtkOpenGLRenderWindow.h>
+#include <vtkOpenGLState.h>
 #include <vtkPointData.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
@@ -17,10 +20,62 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnsignedShortArray.h>
 #include <vtkVolume.h>
+#include <vtk_glew.h>
 
+#include "StandardViews.h"
 #include "vtkSegmentedRayCastConversions.h"
 
 vtkStandardNewMacro(vtkSegmentedRayCastMapper);
+
+namespace
+{
+// A rectangle of viewport pixels, inclusive; empty when x1 < x0.
+struct Rect
+{
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+  bool Empty() const { return x1 < x0 || y1 < y0; }
+};
+
+// The pixels a box can cover: its 8 corners projected, one pixel to spare; the whole viewport
+// when a corner is not in front of the eye (its projection would not bound the box's).
+Rect ScreenRect(const segrc::Camera& camera, const segrc::Bounds& box)
+{
+  Rect whole{ 0, 0, camera.width - 1, camera.height - 1 };
+  if (box.Empty())
+  {
+    return {};
+  }
+  const segrc::ViewFrame view(camera);
+  double lo[2] = { 1e300, 1e300 };
+  double hi[2] = { -1e300, -1e300 };
+  for (int c = 0; c < 8; ++c)
+  {
+    const glm::dvec3 corner(
+      (c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y, (c & 4) ? box.hi.z : box.lo.z);
+    const glm::dvec3 p = view.Project(corner);
+    if (!view.parallel && !(p.z > 1e-9))
+    {
+      return whole;
+    }
+    for (int a = 0; a < 2; ++a)
+    {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  }
+  if (!std::isfinite(lo[0] + lo[1] + hi[0] + hi[1]))
+  {
+    return whole;
+  }
+  auto clamp = [](double v, int n) { return static_cast<int>(std::clamp(v, -1.0, n + 1.0)); };
+  Rect r;
+  r.x0 = std::max(0, clamp(std::floor(lo[0]) - 1, camera.width));
+  r.x1 = std::min(camera.width - 1, clamp(std::ceil(hi[0]) + 1, camera.width));
+  r.y0 = std::max(0, clamp(std::floor(lo[1]) - 1, camera.height));
+  r.y1 = std::min(camera.height - 1, clamp(std::ceil(hi[1]) + 1, camera.height));
+  return r;
+}
+} // namespace
 
 //----------------------------------------------------------------------------
 vtkSegmentedRayCastMapper::vtkSegmentedRayCastMapper() = default;
@@ -160,17 +215,39 @@ bool vtkSegmentedRayCastMapper::CaptureDepth(vtkRenderer* renderer, const segrc:
   {
     return false;
   }
+  // Only where something can be drawn: the viewport rectangle of the drawn objects' box (in
+  // block mode, the image block's). Elsewhere no sphere and no ray exists, so the depth there is
+  // never read and is left at +infinity; reading it back from the window would cost as much as
+  // the frame's own rays at a small margin.
+  const segrc::Bounds box = this->Display.mode == segrc::RenderMode::Block
+                              ? segrc::GridBounds(this->Scene->Image().GetGrid())
+                              : this->Scene->DrawnBounds(this->Display);
+  const Rect rect = ScreenRect(camera, box);
   const std::size_t count =
     static_cast<std::size_t>(camera.width) * static_cast<std::size_t>(camera.height);
-  this->ZBuffer.resize(count);
-  const int x0 = this->LastOrigin[0];
-  const int y0 = this->LastOrigin[1];
+  this->OpaqueDepth.assign(count, std::numeric_limits<float>::infinity());
+  if (rect.Empty())
+  {
+    return true;
+  }
+  const int w = rect.x1 - rect.x0 + 1;
+  const int h = rect.y1 - rect.y0 + 1;
+  this->ZBuffer.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  const int x0 = this->LastOrigin[0] + rect.x0;
+  const int y0 = this->LastOrigin[1] + rect.y0;
   if (!renderer->GetRenderWindow()->GetZbufferData(
-        x0, y0, x0 + camera.width - 1, y0 + camera.height - 1, this->ZBuffer.data()))
+        x0, y0, x0 + w - 1, y0 + h - 1, this->ZBuffer.data()))
   {
     return false;
   }
-  segrc::ViewDepthFromZBuffer(camera, this->ZBuffer.data(), count, this->OpaqueDepth);
+  segrc::ViewDepthFromZBuffer(camera, this->ZBuffer.data(), this->ZBuffer.size(), this->RectDepth);
+  for (int y = 0; y < h; ++y)
+  {
+    std::copy_n(this->RectDepth.data() + static_cast<std::size_t>(y) * w,
+                w,
+                this->OpaqueDepth.data() + static_cast<std::size_t>(rect.y0 + y) * camera.width +
+                  rect.x0);
+  }
   return true;
 }
 
@@ -233,12 +310,31 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 //----------------------------------------------------------------------------
 void vtkSegmentedRayCastMapper::BlendOver(vtkRenderWindow* window, int width, int height)
 {
-  // The blend is done here, pixel for pixel: vtkRayCastImageDisplayHelper draws through a
-  // linearly filtered texture whose texel centres drift by up to half a pixel across the
-  // viewport, which would smear object edges; reading and writing the pixels keeps each pixel
-  // exactly its own ray.
+  if (this->Renderer.LastFrame().stats.markedPixels == 0)
+  {
+    return;
+  }
   const int x0 = this->LastOrigin[0];
   const int y0 = this->LastOrigin[1];
+  // With OpenGL the frame goes to the window as a texture drawn 1:1 at pixel centres (so each
+  // pixel is exactly its own ray: no filtering can smear an edge) and is blended there with
+  // premultiplied "over", out = src + (1 - src.a) dst: no read-back of the window's pixels,
+  // which cost more than the blend. The whole viewport goes, so the texture keeps its size from
+  // frame to frame (a rectangle that changed size each frame made the driver reallocate, and
+  // memory crept up). vtkRayCastImageDisplayHelper is not used: its texture's texel centres
+  // drift by up to half a pixel across the viewport.
+  if (auto* gl = vtkOpenGLRenderWindow::SafeDownCast(window))
+  {
+    vtkOpenGLState* state = gl->GetState();
+    vtkOpenGLState::ScopedglBlendFuncSeparate savedBlend(state);
+    vtkOpenGLState::ScopedglEnableDisable savedEnable(state, GL_BLEND);
+    state->vtkglEnable(GL_BLEND);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl->SetRGBACharPixelData(
+      x0, y0, x0 + width - 1, y0 + height - 1, this->Rgba.data(), 0, /*blend=*/1);
+    return;
+  }
+  // Any other window: read its pixels, blend here, write them back.
   this->Under->SetNumberOfComponents(4);
   window->GetRGBACharPixelData(x0, y0, x0 + width - 1, y0 + height - 1, 0, this->Under);
   unsigned char* under = this->Under->GetPointer(0);
@@ -252,7 +348,6 @@ void vtkSegmentedRayCastMapper::BlendOver(vtkRenderWindow* window, int width, in
     }
     for (std::size_t k = 0; k < 4; ++k)
     {
-      // Premultiplied "over": out = src + (1 - src.a) * dst.
       const unsigned src = this->Rgba[4 * p + k];
       const unsigned dst = under[4 * p + k];
       under[4 * p + k] =

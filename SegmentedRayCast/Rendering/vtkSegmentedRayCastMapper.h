@@ -107,6 +107,7 @@ private:
   segrc::Camera LastCamera;
   int LastOrigin[2] = { 0, 0 };
   std::vector<float> ZBuffer;
+  std::vector<float> RectDepth;
   std::vector<float> OpaqueDepth;
   std::vector<std::uint8_t> Rgba;
   vtkNew<vtkUnsignedCharArray> Under;

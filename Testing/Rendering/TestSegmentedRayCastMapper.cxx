@@ -195,6 +195,30 @@ TEST(SegmentedRayCastMapper, DrawsTheCoreFrameInAVtkWindow)
   EXPECT_EQ(view.mapper->GetLastFrame().object, f.object);
 }
 
+// Every pixel, drawn or not, is the core's frame put over what the window held: a coloured
+// background behind a half-transparent object shows any error in the "over" (premultiplied, in
+// the window's own blending) or in which rectangle of pixels is blended.
+TEST(SegmentedRayCastMapper, BlendsTheFrameOverTheWindowPixelForPixel)
+{
+  auto t = MakeScene(0.5f);
+  View view(t->scene);
+  const glm::dvec3 background(0.6, 0.3, 0.15);
+  view.renderer->SetBackground(background.r, background.g, background.b);
+  const std::vector<unsigned char> rgb = view.Pixels();
+  RenderSettings s;
+  s.display = view.mapper->GetDisplayState();
+  s.camera = CameraFromRenderer(view.renderer);
+  const Frame f = Render(t->scene, s);
+  std::size_t drawn = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x)
+    {
+      ExpectColor(At(rgb, x, y), Expected(f, t->scene, x, y, background), 1.5 / 255.0, x, y);
+      drawn += f.object[f.Index(x, y)] >= 0 ? 1 : 0;
+    }
+  EXPECT_GT(drawn, 100u);
+}
+
 TEST(SegmentedRayCastMapper, ComposesByDepthWithSurfaces)
 {
   for (const float alpha : { 1.0f, 0.5f })
