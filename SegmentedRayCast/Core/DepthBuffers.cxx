@@ -132,6 +132,316 @@ bool Precedes(double t,
   }
   return point < bestPoint;
 }
+
+// Where a dilated label sphere can be the nearest. Its entry point q = c + R u (u the unit normal
+// there) wins a pixel only if q lies in no other sphere: were q strictly inside sphere c', the ray
+// would have entered c' first. For a neighbour c' = c + d of the same object (the same radius R)
+// that is |R u - d| >= R, i.e. u . d/|d| <= |d| / (2R). So the sphere wins only on its "cap",
+// the normals that satisfy every such constraint: near the surface's own normal, a patch whose
+// size is about a voxel whatever the margin. The same holds for the exit point that sets a deep
+// back (a point strictly inside a sphere of the owner is left later through that sphere), so
+// both passes may skip the rest of the footprint.
+//
+// The cap is bounded in the camera's right and up directions, each by the largest w . u over the
+// unit ball and two of the constraints (a relaxation of the cap: the bound is never too small),
+// found in closed form; the cap lies in the box c + R [lo_r, hi_r] right + R [lo_u, hi_u] up +
+// R [-1, 1] forward, whose projection bounds the pixels to visit.
+struct Neighbourhood
+{
+  glm::dvec3 unit[26];    // world direction of each neighbour
+  double length[26] = {}; // its distance (mm)
+};
+
+// The largest w . u over |u| <= 1 with u . a <= ga (and u . b <= gb when b is given), a, b
+// unit, ga, gb >= 0 (u = 0 is feasible). The maximum lies where some constraints are active: at
+// w itself, on the circle where one plane meets the sphere, or where both planes and the sphere
+// meet; the maximum is the largest of these candidates that satisfies every constraint.
+// Feasibility is checked with a slack, and a slack is added, which can only enlarge the bound.
+double MaxOverCap(const glm::dvec3& w,
+                  const glm::dvec3& a,
+                  double ga,
+                  const glm::dvec3* b,
+                  double gb)
+{
+  constexpr double kSlack = 1e-9;
+  auto feasible = [&](const glm::dvec3& u)
+  { return glm::dot(u, a) <= ga + kSlack && (!b || glm::dot(u, *b) <= gb + kSlack); };
+  double best = -1.0;
+  if (feasible(w))
+  {
+    return 1.0;
+  }
+  // One plane active: u = g p + sqrt(1 - g^2) t, t the unit part of w across p.
+  auto onCircle = [&](const glm::dvec3& p, double g)
+  {
+    const glm::dvec3 across = w - glm::dot(w, p) * p;
+    const double len = glm::length(across);
+    const glm::dvec3 t = len > 1e-12 ? across / len : glm::dvec3(0.0);
+    const glm::dvec3 u = g * p + std::sqrt(std::max(0.0, 1.0 - g * g)) * t;
+    if (feasible(u))
+    {
+      best = std::max(best, glm::dot(w, u));
+    }
+  };
+  onCircle(a, ga);
+  if (b)
+  {
+    onCircle(*b, gb);
+    // Both planes active: u = alpha a + beta b + gamma m on the sphere.
+    const double ab = glm::dot(a, *b);
+    const double det = 1.0 - ab * ab;
+    if (det > 1e-12)
+    {
+      const double alpha = (ga - ab * gb) / det;
+      const double beta = (gb - ab * ga) / det;
+      const glm::dvec3 base = alpha * a + beta * (*b);
+      const double rest = 1.0 - glm::dot(base, base);
+      if (rest >= 0.0)
+      {
+        const glm::dvec3 m = glm::normalize(glm::cross(a, *b));
+        best = std::max(best, glm::dot(w, base) + std::abs(glm::dot(w, m)) * std::sqrt(rest));
+      }
+    }
+  }
+  // Nothing feasible on the boundary cannot happen (the set holds 0 and is closed); should
+  // rounding say so, fall back to no bound at all.
+  return best < -0.5 ? 1.0 : std::min(1.0, best + kSlack);
+}
+
+// The bound on w . u over the cap: the tightest of a single constraint and pairs among the three
+// neighbours that point most along w.
+double CapBound(const glm::dvec3& w, std::uint32_t mask, double radius, const Neighbourhood& n)
+{
+  int top[3] = { -1, -1, -1 };
+  double along[3] = { 0.0, 0.0, 0.0 };
+  for (int k = 0; k < 26; ++k)
+  {
+    if (!(mask & (1u << k)))
+    {
+      continue;
+    }
+    const double s = glm::dot(w, n.unit[k]);
+    for (int slot = 0; slot < 3; ++slot)
+    {
+      if (top[slot] < 0 || s > along[slot])
+      {
+        for (int m = 2; m > slot; --m)
+        {
+          top[m] = top[m - 1];
+          along[m] = along[m - 1];
+        }
+        top[slot] = k;
+        along[slot] = s;
+        break;
+      }
+    }
+  }
+  if (top[0] < 0 || along[0] <= 0.0)
+  {
+    return 1.0; // nothing limits the cap along w
+  }
+  auto g = [&](int k) { return n.length[k] / (2.0 * radius); };
+  double bound = MaxOverCap(w, n.unit[top[0]], g(top[0]), nullptr, 0.0);
+  for (const auto& [i, j] : { std::pair{ 0, 1 }, std::pair{ 0, 2 }, std::pair{ 1, 2 } })
+  {
+    if (top[j] >= 0)
+    {
+      bound = std::min(bound, MaxOverCap(w, n.unit[top[i]], g(top[i]), &n.unit[top[j]], g(top[j])));
+    }
+  }
+  return bound;
+}
+
+// A sphere's pixels to visit in one pass: up to two rectangles (the second often empty).
+struct SphereRects
+{
+  PixelRect part[2];
+  // The rectangle that holds both.
+  PixelRect Bounding() const
+  {
+    const PixelRect& a = part[0];
+    const PixelRect& b = part[1];
+    if (b.x1 < b.x0 || b.y1 < b.y0)
+    {
+      return a;
+    }
+    if (a.x1 < a.x0 || a.y1 < a.y0)
+    {
+      return b;
+    }
+    return {
+      std::min(a.x0, b.x0), std::max(a.x1, b.x1), std::min(a.y0, b.y0), std::max(a.y1, b.y1)
+    };
+  }
+  double Area() const
+  {
+    double area = 0.0;
+    for (const PixelRect& r : part)
+    {
+      if (r.x0 <= r.x1 && r.y0 <= r.y1)
+      {
+        area += static_cast<double>(r.x1 - r.x0 + 1) * static_cast<double>(r.y1 - r.y0 + 1);
+      }
+    }
+    return area;
+  }
+};
+
+// The pixels of `full` (the sphere's footprint) where the sphere can own a pixel's front, and
+// where it can set a pixel's deep back; each `full` when the cap cannot be bounded (a sphere that
+// reaches the near plane, where entries are clipped and tie, or one nothing constrains).
+//
+// The bounds are taken in a frame of two directions across e and e itself, e the direction from
+// the eye to the centre: a point c + t e projects onto c's own pixel, so the cap's extent along e
+// costs few pixels. A ray that meets the sphere leaves the eye within asin(R / |c - eye|) of e, so
+// an entry point's normal has u . e <= sigma = R / |c - eye| and an exit point's u . e >= -sigma
+// (0 in parallel projection): the front cap and the back cap are told apart. On the unit sphere,
+// once two components are bounded by M_b and M_c, the third has |u_a| >= sqrt(1 - M_b^2 - M_c^2):
+// a cap seen edge-on (two small patches at opposite ends of the footprint) becomes two boxes, not
+// one that spans the footprint between them.
+void CapRects(const ViewFrame& view,
+              const Camera& camera,
+              const Sphere& s,
+              double centreDepth,
+              const Neighbourhood& n,
+              const PixelRect& full,
+              SphereRects& front,
+              SphereRects& back)
+{
+  front = { { full, PixelRect{} } };
+  back = front;
+  if (s.neighbours == 0 || !(centreDepth - s.radius > camera.clipNear) ||
+      !(centreDepth - s.radius > 1e-9 * std::max(1.0, centreDepth)))
+  {
+    return;
+  }
+  const glm::dvec3 toCentre = s.center - view.position;
+  const double distance = glm::length(toCentre);
+  const glm::dvec3 e = view.parallel ? view.forward : toCentre / distance;
+  const double sigma = view.parallel ? 1e-9 : s.radius / distance + 1e-9;
+  glm::dvec3 axis[3];
+  axis[0] = glm::normalize(view.right - glm::dot(view.right, e) * e);
+  axis[1] = glm::cross(e, axis[0]);
+  axis[2] = e;
+  double lo[3];
+  double hi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    hi[a] = CapBound(axis[a], s.neighbours, s.radius, n);
+    lo[a] = -CapBound(-axis[a], s.neighbours, s.radius, n);
+  }
+  if (hi[0] >= 1.0 && lo[0] <= -1.0 && hi[1] >= 1.0 && lo[1] <= -1.0)
+  {
+    return;
+  }
+  // The pixels of one box c + R [b0] axis0 + R [b1] axis1 + R [b2] e.
+  auto boxRect = [&](const double(&bl)[3], const double(&bh)[3])
+  {
+    double plo[2] = { 1e300, 1e300 };
+    double phi[2] = { -1e300, -1e300 };
+    for (int c = 0; c < 8; ++c)
+    {
+      const glm::dvec3 corner = s.center + s.radius * ((c & 1 ? bh[0] : bl[0]) * axis[0] +
+                                                       (c & 2 ? bh[1] : bl[1]) * axis[1] +
+                                                       (c & 4 ? bh[2] : bl[2]) * axis[2]);
+      const glm::dvec3 p = view.Project(corner);
+      plo[0] = std::min(plo[0], p.x);
+      plo[1] = std::min(plo[1], p.y);
+      phi[0] = std::max(phi[0], p.x);
+      phi[1] = std::max(phi[1], p.y);
+    }
+    if (!std::isfinite(plo[0] + plo[1] + phi[0] + phi[1]))
+    {
+      return full;
+    }
+    // A pixel's centre is the projection of its entry (exit) point, so pixel i is in range when
+    // lo <= i + 0.5 <= hi; the slack covers the projection's rounding, as Footprint's does.
+    auto slack = [](double v) { return 1e-6 + 1e-12 * std::abs(v); };
+    auto clamp = [](double v, int hiPixel)
+    { return static_cast<int>(std::min(std::max(v, -1.0), hiPixel + 1.0)); };
+    const double left = plo[0] - 0.5;
+    const double right = phi[0] - 0.5;
+    const double bottom = plo[1] - 0.5;
+    const double top = phi[1] - 0.5;
+    PixelRect r;
+    r.x0 = std::max(full.x0, clamp(std::ceil(left - slack(left)), view.width));
+    r.x1 = std::min(full.x1, clamp(std::floor(right + slack(right)), view.width));
+    r.y0 = std::max(full.y0, clamp(std::ceil(bottom - slack(bottom)), view.height));
+    r.y1 = std::min(full.y1, clamp(std::floor(top + slack(top)), view.height));
+    return r.x0 > r.x1 || r.y0 > r.y1 ? PixelRect{} : r;
+  };
+  // One pass (front: u . e <= sigma; back: u . e >= -sigma): its boxes, at most two rectangles.
+  auto pass = [&](double eLo, double eHi)
+  {
+    double l[3] = { lo[0], lo[1], std::max(lo[2], eLo) };
+    double h[3] = { hi[0], hi[1], std::min(hi[2], eHi) };
+    SphereRects result;
+    if (l[2] > h[2])
+    {
+      return result; // no normal of the cap faces this way
+    }
+    double m[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      m[a] = std::max(std::abs(l[a]), std::abs(h[a]));
+    }
+    // Per axis, one interval or the two ends of it beyond +-t.
+    double from[3][2];
+    double to[3][2];
+    int pieces[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const double mb = m[(a + 1) % 3];
+      const double mc = m[(a + 2) % 3];
+      const double t = std::sqrt(std::max(0.0, 1.0 - mb * mb - mc * mc)) - 1e-9;
+      pieces[a] = 0;
+      if (t > 0.0)
+      {
+        for (const auto& [f, g] :
+             { std::pair{ l[a], std::min(h[a], -t) }, std::pair{ std::max(l[a], t), h[a] } })
+        {
+          if (f <= g)
+          {
+            from[a][pieces[a]] = f;
+            to[a][pieces[a]] = g;
+            ++pieces[a];
+          }
+        }
+      }
+      else
+      {
+        from[a][0] = l[a];
+        to[a][0] = h[a];
+        pieces[a] = 1;
+      }
+      if (pieces[a] == 0)
+      {
+        return result; // the bounds leave no point of the sphere
+      }
+    }
+    int count = 0;
+    for (int i = 0; i < pieces[0]; ++i)
+      for (int j = 0; j < pieces[1]; ++j)
+        for (int k = 0; k < pieces[2]; ++k)
+        {
+          const double bl[3] = { from[0][i], from[1][j], from[2][k] };
+          const double bh[3] = { to[0][i], to[1][j], to[2][k] };
+          const PixelRect r = boxRect(bl, bh);
+          if (count < 2)
+          {
+            result.part[count++] = r;
+          }
+          else
+          {
+            // More than two boxes: the second rectangle grows to hold the rest.
+            result.part[1] = SphereRects{ { result.part[1], r } }.Bounding();
+          }
+        }
+    return result;
+  };
+  front = pass(-1.0, sigma);
+  back = pass(-sigma, 1.0);
+}
 } // namespace
 
 namespace
@@ -152,12 +462,17 @@ struct RasterInputs
   const Camera& camera;
   const std::vector<Sphere>& spheres;
   const float* opaque;
-  std::vector<PixelRect> rects;
+  std::vector<SphereRects> fronts; // where a sphere may own a front
+  std::vector<SphereRects> backs;  // where it may set a deep back (deep mode only)
+  bool deep = false;
   std::vector<double> centreDepth;
   std::vector<char> isTube;
+  bool capCulling = false;
+  Neighbourhood neighbourhood;
   std::vector<double> ax;
   std::vector<double> by;
   bool cull = false;
+  double footprintArea = 0.0;
   std::vector<double> nearest;
   std::vector<double> farthest;
 };
@@ -181,7 +496,8 @@ public:
     : view_(in.view)
     , camera_(in.camera)
     , spheres_(in.spheres)
-    , rects_(in.rects)
+    , fronts_(in.fronts)
+    , backs_(in.deep ? in.backs : in.fronts)
     , isTube_(in.isTube)
     , ax_(in.ax)
     , by_(in.by)
@@ -228,41 +544,45 @@ public:
 
   void Front(std::uint32_t s)
   {
-    Visit(s,
-          [&](std::size_t p, int x, const Sphere& sphere, double lo, double hi, double scale)
-          {
-            if (Precedes(lo,
-                         sphere.object,
-                         sphere.point,
-                         buffers_.frontT[p],
-                         buffers_.object[p],
-                         buffers_.point[p]))
+    for (const PixelRect& rect : fronts_[s].part)
+      Visit(s,
+            rect,
+            [&](std::size_t p, int x, const Sphere& sphere, double lo, double hi, double scale)
             {
-              const auto t = static_cast<std::size_t>(x / kTile);
-              if (buffers_.object[p] < 0)
+              if (Precedes(lo,
+                           sphere.object,
+                           sphere.point,
+                           buffers_.frontT[p],
+                           buffers_.object[p],
+                           buffers_.point[p]))
               {
-                --uncovered_[t];
-                frontMax_[t] = std::max(frontMax_[t], lo / scale);
+                const auto t = static_cast<std::size_t>(x / kTile);
+                if (buffers_.object[p] < 0)
+                {
+                  --uncovered_[t];
+                  frontMax_[t] = std::max(frontMax_[t], lo / scale);
+                }
+                buffers_.frontT[p] = lo;
+                buffers_.backT[p] = hi;
+                buffers_.object[p] = static_cast<std::int32_t>(sphere.object);
+                buffers_.point[p] = sphere.point;
+                buffers_.radius[p] = static_cast<float>(sphere.radius);
               }
-              buffers_.frontT[p] = lo;
-              buffers_.backT[p] = hi;
-              buffers_.object[p] = static_cast<std::int32_t>(sphere.object);
-              buffers_.point[p] = sphere.point;
-              buffers_.radius[p] = static_cast<float>(sphere.radius);
-            }
-          });
+            });
   }
 
   void Back(std::uint32_t s)
   {
-    Visit(s,
-          [&](std::size_t p, int, const Sphere& sphere, double, double hi, double)
-          {
-            if (buffers_.object[p] == static_cast<std::int32_t>(sphere.object))
+    for (const PixelRect& rect : backs_[s].part)
+      Visit(s,
+            rect,
+            [&](std::size_t p, int, const Sphere& sphere, double, double hi, double)
             {
-              buffers_.backT[p] = std::max(buffers_.backT[p], hi);
-            }
-          });
+              if (buffers_.object[p] == static_cast<std::int32_t>(sphere.object))
+              {
+                buffers_.backT[p] = std::max(buffers_.backT[p], hi);
+              }
+            });
   }
 
   void RefreshBackTiles()
@@ -302,10 +622,9 @@ private:
   }
 
   template<typename OnHit>
-  void Visit(std::uint32_t s, OnHit&& onHit)
+  void Visit(std::uint32_t s, const PixelRect& rect, OnHit&& onHit)
   {
     const Sphere& sphere = spheres_[s];
-    const PixelRect& rect = rects_[s];
     const bool tube = isTube_[sphere.object] != 0;
     const glm::dvec3 w = sphere.center - view_.position;
     const double wf = glm::dot(w, view_.forward);
@@ -379,7 +698,8 @@ private:
   const ViewFrame& view_;
   const Camera& camera_;
   const std::vector<Sphere>& spheres_;
-  const std::vector<PixelRect>& rects_;
+  const std::vector<SphereRects>& fronts_;
+  const std::vector<SphereRects>& backs_;
   const std::vector<char>& isTube_;
   const std::vector<double>& ax_;
   const std::vector<double>& by_;
@@ -405,23 +725,46 @@ void FindTubeObjects(const Scene& scene, RasterInputs& in)
   }
 }
 
-// Phase 2: every sphere's pixel rectangle and centre depth.
+// Phase 2: every sphere's pixel rectangle and centre depth; a large label sphere's rectangle
+// shrinks to its caps' (CapRects), which leaves the buffers as they are.
 void FindFootprints(RasterInputs& in)
 {
+  // Below this many pixels a footprint costs less to scan than its cap costs to bound.
+  constexpr double kCapArea = 100.0;
   const std::vector<Sphere>& spheres = in.spheres;
-  in.rects.resize(spheres.size());
+  in.fronts.resize(spheres.size());
+  in.backs.resize(in.deep ? spheres.size() : 0);
   in.centreDepth.resize(spheres.size());
-  ParallelFor((spheres.size() + 4095) / 4096,
-              [&](std::size_t chunk)
-              {
-                const std::size_t end = std::min(spheres.size(), (chunk + 1) * 4096);
-                for (std::size_t s = chunk * 4096; s < end; ++s)
-                {
-                  in.rects[s] = Footprint(in.view, in.camera, spheres[s]);
-                  in.centreDepth[s] =
-                    glm::dot(spheres[s].center - in.view.position, in.view.forward);
-                }
-              });
+  ParallelFor(
+    (spheres.size() + 4095) / 4096,
+    [&](std::size_t chunk)
+    {
+      const std::size_t end = std::min(spheres.size(), (chunk + 1) * 4096);
+      SphereRects back;
+      for (std::size_t s = chunk * 4096; s < end; ++s)
+      {
+        const PixelRect full = Footprint(in.view, in.camera, spheres[s]);
+        in.fronts[s] = { { full, PixelRect{} } };
+        back = in.fronts[s];
+        in.centreDepth[s] = glm::dot(spheres[s].center - in.view.position, in.view.forward);
+        if (in.capCulling && !in.isTube[spheres[s].object] &&
+            static_cast<double>(full.x1 - full.x0 + 1) * (full.y1 - full.y0 + 1) > kCapArea)
+        {
+          CapRects(in.view,
+                   in.camera,
+                   spheres[s],
+                   in.centreDepth[s],
+                   in.neighbourhood,
+                   full,
+                   in.fronts[s],
+                   back);
+        }
+        if (in.deep)
+        {
+          in.backs[s] = back;
+        }
+      }
+    });
 }
 
 // Phase 3: the spheres of each band of rows (fixed bands: the split never depends on the thread
@@ -437,19 +780,24 @@ std::vector<std::vector<std::uint32_t>> ListBands(RasterInputs& in, int bandCoun
   std::size_t footprints = 0;
   for (std::size_t s = 0; s < in.spheres.size(); ++s)
   {
-    const PixelRect& r = in.rects[s];
-    if (r.x1 < r.x0 || r.y1 < r.y0)
+    // A sphere goes into every band its front rectangles or (deep) its back ones reach.
+    const PixelRect front = in.fronts[s].Bounding();
+    const PixelRect back = in.deep ? in.backs[s].Bounding() : PixelRect{};
+    const double a = in.fronts[s].Area() + (in.deep ? in.backs[s].Area() : 0.0);
+    if (a == 0.0)
     {
       continue;
     }
-    footprintArea += static_cast<double>(r.x1 - r.x0 + 1) * static_cast<double>(r.y1 - r.y0 + 1);
+    footprintArea += a;
     ++footprints;
-    for (int b = bandOf(r.y0); b <= bandOf(r.y1); ++b)
+    const PixelRect rows = SphereRects{ { front, back } }.Bounding();
+    for (int b = bandOf(rows.y0); b <= bandOf(rows.y1); ++b)
     {
       bands[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(s));
     }
   }
   in.cull = footprints > 0 && footprintArea / static_cast<double>(footprints) > 64.0;
+  in.footprintArea = footprintArea;
   if (in.cull)
   {
     in.nearest.resize(in.spheres.size());
@@ -514,7 +862,7 @@ void DrawBand(const RasterInputs& in,
             { return nearest[i] < nearest[j] || (nearest[i] == nearest[j] && i < j); });
   for (const std::uint32_t s : list)
   {
-    if (!band.FrontCulled(in.rects[s], nearest[s]))
+    if (!band.FrontCulled(in.fronts[s].Bounding(), nearest[s]))
     {
       band.Front(s);
     }
@@ -534,7 +882,7 @@ void DrawBand(const RasterInputs& in,
       band.RefreshBackTiles();
     }
     const std::uint32_t s = list[k];
-    if (!band.BackCulled(in.rects[s], farthest[s]))
+    if (!band.BackCulled(in.backs[s].Bounding(), farthest[s]))
     {
       band.Back(s);
     }
@@ -547,15 +895,26 @@ void RasterizeSpheres(const Camera& camera,
                       const std::vector<Sphere>& spheres,
                       bool deep,
                       const float* opaqueDepth,
-                      DepthBuffers& buffers)
+                      DepthBuffers& buffers,
+                      bool capCulling)
 {
   buffers.Reset(camera.width, camera.height);
   RasterInputs in(camera, spheres, opaqueDepth);
   FindTubeObjects(scene, in);
+  in.capCulling = capCulling;
+  in.deep = deep;
+  const Grid& grid = scene.LabelGrid();
+  for (int k = 0; k < 26; ++k)
+  {
+    const glm::dvec3 d = grid.direction * (grid.spacing * glm::dvec3(NeighbourOffset(k)));
+    in.neighbourhood.length[k] = glm::length(d);
+    in.neighbourhood.unit[k] = d / in.neighbourhood.length[k];
+  }
   FindFootprints(in);
   const int height = camera.height;
   const int bandCount = std::min(height, 64);
   std::vector<std::vector<std::uint32_t>> bands = ListBands(in, bandCount);
+  buffers.footprintPixels = static_cast<std::size_t>(in.footprintArea);
   FindScreenOffsets(in);
   ParallelFor(bands.size(),
               [&](std::size_t b)

@@ -56,6 +56,9 @@ struct SEGRC_CORE_EXPORT DepthBuffers
   std::vector<std::int32_t> object;
   std::vector<std::uint32_t> point;
   std::vector<float> radius;
+  /// The pixels of every sphere's rectangle in the last RasterizeSpheres (a cap's, where it was
+  /// bounded): the tests it could make, a measure of its work.
+  std::size_t footprintPixels = 0;
 
   void Reset(int w, int h);
   std::size_t MemoryBytes() const;
@@ -66,11 +69,17 @@ struct SEGRC_CORE_EXPORT DepthBuffers
 /// the result does not depend on sphere order or thread count. In deep mode a second pass
 /// extends `back` over all spheres of the owning object. `opaqueDepth`, when given, holds per
 /// pixel the view depth of opaque geometry: nothing behind it is drawn or sampled.
+///
+/// With `capCulling` (the default) a large label sphere is scanned only over the pixels where it
+/// can be the nearest, given its same-object neighbours (Sphere::neighbours): about a voxel's
+/// worth of pixels whatever the margin, where its footprint grows with the margin squared. The
+/// buffers are the same either way; off is for the tests and the benchmark that show it.
 SEGRC_CORE_EXPORT void RasterizeSpheres(const Camera& camera,
                                         const Scene& scene,
                                         const std::vector<Sphere>& spheres,
                                         bool deep,
                                         const float* opaqueDepth,
-                                        DepthBuffers& buffers);
+                                        DepthBuffers& buffers,
+                                        bool capCulling = true);
 
 } // namespace segrc

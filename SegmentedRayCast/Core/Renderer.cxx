@@ -265,8 +265,10 @@ const Frame& FrameRenderer::Render(const Scene& scene,
                      spheres_,
                      display.mode == RenderMode::Deep,
                      opaqueDepth ? opaqueDepth->data() : nullptr,
-                     buffers_);
+                     buffers_,
+                     capCulling_);
     frame.stats.rasterMs = MsSince(start);
+    frame.stats.footprintPixels = buffers_.footprintPixels;
   }
 
   // Phase 3: rays through the marked pixels, in fixed bands of rows.

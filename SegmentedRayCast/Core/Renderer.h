@@ -41,6 +41,7 @@ struct FrameStats
   std::size_t spheres = 0;
   std::size_t markedPixels = 0;
   std::size_t samples = 0;
+  std::size_t footprintPixels = 0; ///< the z-buffer's work (DepthBuffers::footprintPixels)
   double gatherMs = 0.0;
   double rasterMs = 0.0;
   double castMs = 0.0;
@@ -96,9 +97,13 @@ public:
   /// default). The frame is bit-identical either way; only its sample count and time differ.
   /// Off is for the tests and the benchmark that show this.
   void SetBrickSkipping(bool on) { brickSkipping_ = on; }
+  /// Whether large label spheres are scanned only where they can be nearest (RasterizeSpheres'
+  /// capCulling; on by default). The frame is bit-identical either way.
+  void SetCapCulling(bool on) { capCulling_ = on; }
 
 private:
   bool brickSkipping_ = true;
+  bool capCulling_ = true;
   std::vector<Sphere> spheres_;
   DepthBuffers buffers_;
   Frame frame_;

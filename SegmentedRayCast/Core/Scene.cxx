@@ -1,6 +1,9 @@
 #include "Scene.h"
 
+#include <algorithm>
+
 #include "Error.h"
+#include "Parallel.h"
 
 namespace segrc
 {
@@ -32,6 +35,7 @@ void Scene::SetLabels(const Grid& grid,
   }
   labelGrid_ = grid;
   boundary_ = std::move(boundary);
+  neighbours_ = BoundaryNeighbours(labelGrid_, boundary_);
   // Label objects go first; keep any tube objects after them.
   std::vector<SceneObject> tubes;
   for (const SceneObject& o : objects_)
@@ -76,6 +80,50 @@ void Scene::SetTubes(VesselTree tree)
     o.color = t.color;
     objects_.push_back(o);
   }
+}
+
+glm::ivec3 NeighbourOffset(int k)
+{
+  // The 27 offsets of a 3x3x3 block in x-fastest order, the centre (13) left out.
+  const int n = k < 13 ? k : k + 1;
+  return { n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1 };
+}
+
+std::vector<std::uint32_t> BoundaryNeighbours(const Grid& grid, const BoundaryVoxels& boundary)
+{
+  std::vector<std::uint32_t> masks(boundary.indices.size(), 0);
+  for (const BoundaryObject& object : boundary.objects)
+  {
+    const auto begin = boundary.indices.begin() + object.first;
+    const auto end = begin + object.count;
+    ParallelFor((object.count + 4095) / 4096,
+                [&](std::size_t chunk)
+                {
+                  const std::uint32_t k0 = object.first + static_cast<std::uint32_t>(chunk * 4096);
+                  const std::uint32_t k1 = std::min(object.first + object.count, k0 + 4096u);
+                  for (std::uint32_t k = k0; k < k1; ++k)
+                  {
+                    const glm::ivec3 v = grid.IndexFromLinear(boundary.indices[k]);
+                    std::uint32_t mask = 0;
+                    for (int n = 0; n < 26; ++n)
+                    {
+                      const glm::ivec3 w = v + NeighbourOffset(n);
+                      if (w.x < 0 || w.y < 0 || w.z < 0 || w.x >= grid.dims.x ||
+                          w.y >= grid.dims.y || w.z >= grid.dims.z)
+                      {
+                        continue;
+                      }
+                      const auto linear = static_cast<std::uint32_t>(grid.LinearIndex(w.x, w.y, w.z));
+                      if (std::binary_search(begin, end, linear))
+                      {
+                        mask |= 1u << n;
+                      }
+                    }
+                    masks[k] = mask;
+                  }
+                });
+  }
+  return masks;
 }
 
 int Scene::FindLabelObject(std::uint16_t label) const
@@ -132,8 +180,11 @@ void Scene::GatherSpheres(const DisplayState& display, std::vector<Sphere>& sphe
       for (std::uint32_t k = b.first; k < b.first + b.count; ++k)
       {
         const std::uint32_t v = boundary_.indices[k];
-        spheres.push_back(
-          { labelGrid_.WorldFromIndex(glm::dvec3(labelGrid_.IndexFromLinear(v))), r, object, v });
+        spheres.push_back({ labelGrid_.WorldFromIndex(glm::dvec3(labelGrid_.IndexFromLinear(v))),
+                            r,
+                            object,
+                            v,
+                            neighbours_[k] });
       }
     }
     else

@@ -48,7 +48,22 @@ struct Sphere
   double radius = 0.0;
   std::uint32_t object = 0;
   std::uint32_t point = 0;
+  /// For a label sphere: which of the 26 neighbouring voxels (bit k for NeighbourOffset(k)) are
+  /// boundary voxels of the same object, whose spheres have the same radius. The rasterizer uses
+  /// it to bound where this sphere can be the nearest (BoundaryNeighbours). 0 for tubes.
+  std::uint32_t neighbours = 0;
 };
+
+/// The k-th of the 26 voxel offsets of a neighbourhood (k in 0..25), as BoundaryNeighbours numbers
+/// them.
+SEGRC_CORE_EXPORT glm::ivec3 NeighbourOffset(int k);
+
+/// Per boundary voxel (in `boundary.indices` order), a 26-bit mask of its neighbours that are
+/// boundary voxels of the same object (bit k: the voxel at NeighbourOffset(k)). Found once per
+/// label map by binary search in each object's ascending indices; margin-independent. 4 bytes per
+/// boundary voxel.
+SEGRC_CORE_EXPORT std::vector<std::uint32_t> BoundaryNeighbours(const Grid& grid,
+                                                                const BoundaryVoxels& boundary);
 
 /// @brief The image plus its objects: label objects first (in label order), then one object per
 /// tube (in the tree's order). Object indices are stable for the life of the scene; they are
@@ -92,6 +107,8 @@ public:
 
   /// Radius of a boundary voxel's sphere before dilation: half the voxel's diagonal.
   double VoxelSphereRadius() const { return labelGrid_.HalfVoxelDiagonal(); }
+  /// The grid of the label objects' boundary voxels (the image's).
+  const Grid& LabelGrid() const { return labelGrid_; }
 
   /// True when the object would draw: visible, and for a tube also visible in the tree.
   bool IsDrawn(std::size_t object) const;
@@ -116,6 +133,7 @@ private:
   BrickExtremes bricks_;
   Grid labelGrid_;
   BoundaryVoxels boundary_;
+  std::vector<std::uint32_t> neighbours_; // BoundaryNeighbours(labelGrid_, boundary_)
   VesselTree tree_;
   std::vector<SceneObject> objects_;
 };

@@ -62,15 +62,18 @@ Timed TimeFrames(const Scene& scene,
   FrameRenderer renderer;
   renderer.SetBrickSkipping(options.brickSkipping);
   renderer.Render(scene, camera, display); // warm-up
-  std::vector<double> times;
+  // The median frame, and its own stats (so that its phases add up to no more than its time).
+  std::vector<std::pair<double, FrameStats>> frames;
   for (int f = 0; f < options.frames; ++f)
   {
     const auto start = Clock::now();
     const Frame& frame = renderer.Render(scene, camera, display);
-    times.push_back(Ms(start, Clock::now()));
-    r.stats = frame.stats;
+    frames.emplace_back(Ms(start, Clock::now()), frame.stats);
   }
-  r.ms = Median(times);
+  std::sort(
+    frames.begin(), frames.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  r.ms = frames[frames.size() / 2].first;
+  r.stats = frames[frames.size() / 2].second;
   return r;
 }
 
@@ -230,10 +233,11 @@ double VtkBlockMip::Render(const Camera& c, int frames)
 
 void PrintHeader(const char* title)
 {
-  std::printf("\n%-46s %9s %8s %9s %8s %10s %10s %8s\n",
+  std::printf("\n%-46s %9s %8s %8s %9s %8s %10s %10s %8s\n",
               title,
               "ms/frame",
               "zbuf ms",
+              "zbuf Mpx",
               "vtk ms",
               "ratio",
               "marked px",
@@ -249,10 +253,11 @@ void PrintRow(const std::string& name,
 {
   const double ratio = vtkMs / t.ms;
   ratios[mode].push_back(ratio);
-  std::printf("%-46s %9.2f %8.2f %9.1f %8.1f %10zu %10.2f %8.1f\n",
+  std::printf("%-46s %9.2f %8.2f %8.2f %9.1f %8.1f %10zu %10.2f %8.1f\n",
               name.c_str(),
               t.ms,
               t.stats.gatherMs + t.stats.rasterMs,
+              static_cast<double>(t.stats.footprintPixels) / 1e6,
               vtkMs,
               ratio,
               t.stats.markedPixels,

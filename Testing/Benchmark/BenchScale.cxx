@@ -1,13 +1,19 @@
 // The scale section of segrc_bench_render (--scale or --only scale): a 1024^3 int16 phantom
-// (2 GiB) with its label map (2 GiB) and the phantom's tree resampled to over a million tube
-// points, made in memory: set-up time, memory beyond the volume and labels, frame times at 1024^2.
+// (2 GiB) with its label map (2 GiB) and a random vessel tree of over a million tube points,
+// made in memory: set-up time, memory beyond the volume and labels, frame times at 1024^2.
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <random>
+
+#include <unistd.h>
 
 #include "BenchSections.h"
 #include "BoundaryVoxels.h"
 #include "Phantom.h"
 #include "StandardViews.h"
+
+#include <glm/geometric.hpp>
 
 using namespace segrc;
 using Clock = std::chrono::steady_clock;
@@ -27,32 +33,60 @@ double MiB(std::size_t bytes)
   return static_cast<double>(bytes) / 1048576.0;
 }
 
-// The tree with every tube resampled `times` times as densely (points linearly interpolated
-// between neighbours, radii too): the same vessels with more centreline points.
-VesselTree Densify(const VesselTree& tree, int times)
+// The process's resident memory, from /proc/self/statm (0 where there is none).
+std::size_t ResidentBytes()
 {
-  std::vector<Tube> dense;
-  for (const Tube& tube : tree.Tubes())
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages = 0;
+  std::size_t resident = 0;
+  statm >> pages >> resident;
+  return resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+}
+
+// A vessel tree of at least `points` centreline points inside the grid's block: tubes of 500
+// points, 0.1 mm apart (half the 1024^3 phantom's voxel), each a smooth random walk that
+// starts from a point of an earlier tube (its parent), radii tapering from 1.5 to 0.3 mm.
+// Deterministic (fixed seed).
+VesselTree RandomTree(const Grid& grid, std::size_t points)
+{
+  std::mt19937 rng(1024);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Bounds box = GridBounds(grid);
+  const glm::dvec3 centre = box.Centre();
+  const glm::dvec3 half = 0.45 * (box.hi - box.lo);
+  std::vector<Tube> tubes;
+  std::size_t made = 0;
+  constexpr int kPoints = 500;
+  while (made < points)
   {
-    Tube t = tube;
-    t.points.clear();
-    if (t.parentPoint >= 0)
-      t.parentPoint *= times; // the parent's point i is now its point i * times
-    for (std::size_t i = 0; i + 1 < tube.points.size(); ++i)
-      for (int k = 0; k < times; ++k)
-      {
-        const double f = static_cast<double>(k) / times;
-        TubePoint p;
-        p.positionInWorld =
-          (1.0 - f) * tube.points[i].positionInWorld + f * tube.points[i + 1].positionInWorld;
-        p.radiusInMm = (1.0 - f) * tube.points[i].radiusInMm + f * tube.points[i + 1].radiusInMm;
-        t.points.push_back(p);
-      }
-    if (!tube.points.empty())
-      t.points.push_back(tube.points.back());
-    dense.push_back(std::move(t));
+    Tube t;
+    t.id = static_cast<int>(tubes.size()) + 1;
+    glm::dvec3 p = centre;
+    double radius = 1.5;
+    if (!tubes.empty())
+    {
+      const Tube& parent = tubes[rng() % tubes.size()];
+      t.parentId = parent.id;
+      t.parentPoint = static_cast<int>(rng() % parent.points.size());
+      p = parent.points[static_cast<std::size_t>(t.parentPoint)].positionInWorld;
+      radius = 0.8 * parent.points[static_cast<std::size_t>(t.parentPoint)].radiusInMm;
+    }
+    glm::dvec3 heading = glm::normalize(glm::dvec3(unit(rng), unit(rng), unit(rng)) + 1e-9);
+    for (int k = 0; k < kPoints; ++k)
+    {
+      t.points.push_back({ p, std::max(radius, 0.3) });
+      heading = glm::normalize(heading + 0.05 * glm::dvec3(unit(rng), unit(rng), unit(rng)));
+      // Turn back towards the centre near the block's faces.
+      const glm::dvec3 off = (p - centre) / half;
+      if (glm::length(off) > 0.9)
+        heading = glm::normalize(heading - 0.2 * off);
+      p += 0.1 * heading;
+      radius *= 0.999;
+    }
+    made += t.points.size();
+    tubes.push_back(std::move(t));
   }
-  return VesselTree::Build(std::move(dense), "densified phantom tree");
+  return VesselTree::Build(std::move(tubes), "random vessel tree");
 }
 } // namespace
 
@@ -78,21 +112,25 @@ void TimeScale(const Options& options)
   Scene scene(phantom.image); // the image's range and brick bounds
   const double sceneSeconds = Seconds(start);
   scene.SetLabels(phantom.labels, std::move(boundary));
-  int times = 1;
-  while (phantom.tubes.PointCount() * static_cast<std::size_t>(times) < 1000000)
-    ++times;
-  scene.SetTubes(Densify(phantom.tubes, times));
+  start = Clock::now();
+  scene.SetTubes(RandomTree(phantom.image.GetGrid(), 1000000));
+  const double treeSeconds = Seconds(start);
   std::printf("  set-up: boundary voxels %.2f s (%zu, %.1f MiB), scene (range, brick bounds) "
-              "%.2f s (%.1f MiB); tree %zu points (%.1f MiB)\n",
+              "%.2f s (%.1f MiB); a random vessel tree of %zu points in %zu tubes (%.1f MiB), "
+              "made and checked in %.2f s\n",
               boundarySeconds,
               boundaryCount,
               MiB(boundaryBytes),
               sceneSeconds,
               MiB(scene.Bricks().MemoryBytes()),
               scene.Tubes().PointCount(),
-              MiB(scene.Tubes().PointCount() * sizeof(TubePoint)));
+              scene.Tubes().Tubes().size(),
+              MiB(scene.Tubes().PointCount() * sizeof(TubePoint)),
+              treeSeconds);
 
   const double step = DefaultSampleStep(phantom.image);
+  const double volumeAndLabels =
+    MiB(phantom.image.MemoryBytes() + phantom.labels.GetGrid().VoxelCount() * 2);
   const Camera camera =
     Azimuth(MakeStandardView(phantom.image.GetGrid(), StandardView::Anterior, 1024, 1024), 20.0);
   std::printf("  %-40s %9s %9s %9s %10s %8s\n",
@@ -133,6 +171,11 @@ void TimeScale(const Options& options)
                     t.stats.markedPixels,
                     MiB(t.stats.bufferBytes));
       }
+  std::printf("  resident %.0f MiB, of which %.0f MiB beyond the volume and the label map "
+              "(boundary voxels, brick bounds, tree, the frame's spheres and footprints, buffers, "
+              "the program and its libraries)\n",
+              MiB(ResidentBytes()),
+              MiB(ResidentBytes()) - volumeAndLabels);
 }
 
 } // namespace bench

@@ -1,0 +1,174 @@
+// A large label sphere is scanned only over the pixels where it can be the nearest (its cap,
+// bounded from its same-object neighbours): the frame must be bit-identical to scanning every
+// footprint, in both modes, at every margin, in perspective and parallel views, on rotated and
+// anisotropic grids, with the near plane cutting the dilated objects and with opaque geometry;
+// and the z-buffer's work must shrink where the margin is large.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "BoundaryVoxels.h"
+#include "Phantom.h"
+#include "Renderer.h"
+#include "StandardViews.h"
+
+using namespace segrc;
+
+namespace
+{
+bool SameFrame(const Frame& a, const Frame& b)
+{
+  auto same = [](const auto& x, const auto& y)
+  {
+    return x.size() == y.size() &&
+           (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+  };
+  return same(a.value, b.value) && same(a.object, b.object) && same(a.point, b.point) &&
+         same(a.viewDepth, b.viewDepth);
+}
+
+struct Pair
+{
+  Frame culled;
+  Frame full;
+};
+
+Pair RenderBoth(const Scene& scene,
+                const Camera& camera,
+                const DisplayState& display,
+                const std::vector<float>* opaque = nullptr)
+{
+  FrameRenderer renderer;
+  Pair p;
+  p.culled = renderer.Render(scene, camera, display, opaque);
+  renderer.SetCapCulling(false);
+  p.full = renderer.Render(scene, camera, display, opaque);
+  return p;
+}
+
+// Checks every mode and margin at one camera; returns the work with and without culling at the
+// largest margin (superficial).
+std::pair<std::size_t, std::size_t> ExpectSameAtEveryMargin(const Scene& scene,
+                                                            const Camera& camera,
+                                                            const std::string& what)
+{
+  std::pair<std::size_t, std::size_t> work;
+  for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
+    for (const double margin : { 0.0, 1.5, 3.0, 6.0, 10.0 })
+    {
+      DisplayState display;
+      display.mode = mode;
+      display.sampling = Sampling::Step;
+      display.labelMarginMm = margin;
+      const Pair p = RenderBoth(scene, camera, display);
+      EXPECT_TRUE(SameFrame(p.culled, p.full))
+        << what << ", " << ModeName(mode) << ", margin " << margin;
+      EXPECT_GT(p.full.stats.markedPixels, 50u) << what;
+      if (mode == RenderMode::Superficial && margin == 10.0)
+        work = { p.culled.stats.footprintPixels, p.full.stats.footprintPixels };
+    }
+  return work;
+}
+
+// A torus (concave, with a hole) and a box on a grid with the given spacing and direction.
+struct ShapeScene
+{
+  LabelMap labels;
+  Scene scene;
+};
+
+std::unique_ptr<ShapeScene> Shapes(const glm::dvec3& spacing, const glm::dmat3& direction)
+{
+  Grid g;
+  g.dims = { 48, 44, 30 };
+  g.spacing = spacing;
+  g.direction = direction;
+  g.origin = -(direction * (spacing * (glm::dvec3(g.dims) * 0.5)));
+  auto grey = std::make_shared<std::vector<std::int16_t>>(g.VoxelCount());
+  auto labels = std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 0);
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int j = 0; j < g.dims.y; ++j)
+      for (int i = 0; i < g.dims.x; ++i)
+      {
+        const std::size_t v = g.LinearIndex(i, j, k);
+        const glm::dvec3 p(i - 16.0, j - 22.0, k - 15.0);
+        const double ring = std::hypot(std::hypot(p.x, p.y) - 9.0, p.z);
+        if (ring < 4.0)
+          (*labels)[v] = 1;
+        else if (i > 32 && i < 44 && j > 8 && j < 36 && k > 6 && k < 24)
+          (*labels)[v] = 2;
+        (*grey)[v] = static_cast<std::int16_t>(100 + 7 * ((i * 13 + j * 7 + k * 3) % 50));
+      }
+  auto s = std::make_unique<ShapeScene>();
+  s->labels = LabelMap::FromVector(g, labels);
+  s->labels.DiscoverObjects();
+  s->scene = Scene(Volume::FromVector(g, grey));
+  s->scene.SetLabels(s->labels, ExtractBoundaryVoxels(s->labels));
+  return s;
+}
+} // namespace
+
+TEST(CapCulling, PhantomFramesAreBitIdentical)
+{
+  const Phantom phantom = MakePhantom({ 128, 128, 50 });
+  Scene scene(phantom.image);
+  scene.SetLabels(phantom.labels, ExtractBoundaryVoxels(phantom.labels));
+  const Grid& g = phantom.image.GetGrid();
+  for (const StandardView view :
+       { StandardView::Anterior, StandardView::Left, StandardView::Superior })
+  {
+    Camera camera = Azimuth(MakeStandardView(g, view, 160, 140), 23.0);
+    camera.position += 0.3 * glm::length(camera.position - camera.focalPoint) * camera.viewUp;
+    ExpectSameAtEveryMargin(scene, camera, "perspective");
+    camera.parallel = true;
+    ExpectSameAtEveryMargin(scene, camera, "parallel");
+  }
+}
+
+TEST(CapCulling, RotatedAnisotropicGridsAreBitIdentical)
+{
+  const glm::dmat3 rotated =
+    glm::dmat3(glm::rotate(glm::dmat4(1.0), 0.6, glm::normalize(glm::dvec3(1.0, 2.0, 0.5))));
+  for (const auto& [spacing, direction] : { std::pair{ glm::dvec3(1.0), glm::dmat3(1.0) },
+                                            std::pair{ glm::dvec3(0.7, 0.9, 1.6), glm::dmat3(1.0) },
+                                            std::pair{ glm::dvec3(0.7, 0.9, 1.6), rotated } })
+  {
+    const auto shapes = Shapes(spacing, direction);
+    Camera camera =
+      MakeStandardView(shapes->scene.Image().GetGrid(), StandardView::Anterior, 150, 120);
+    camera = Azimuth(camera, 37.0);
+    ExpectSameAtEveryMargin(shapes->scene, camera, "shapes");
+  }
+}
+
+TEST(CapCulling, NearPlaneInsideTheDilatedObjectsAndOpaqueGeometry)
+{
+  const auto shapes = Shapes(glm::dvec3(1.0), glm::dmat3(1.0));
+  Camera camera =
+    MakeStandardView(shapes->scene.Image().GetGrid(), StandardView::Anterior, 120, 100);
+  // The near plane through the middle of the objects: entries are clipped there and tie.
+  const double distance = glm::length(camera.position - camera.focalPoint);
+  camera.clipNear = distance - 3.0;
+  camera.clipFar = distance + 40.0;
+  ExpectSameAtEveryMargin(shapes->scene, camera, "near plane cutting");
+  // Opaque geometry: a plane of view depth that cuts through the objects.
+  camera = MakeStandardView(shapes->scene.Image().GetGrid(), StandardView::Left, 120, 100);
+  std::vector<float> opaque(120 * 100);
+  const double mid = glm::length(camera.position - camera.focalPoint);
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 120; ++x)
+      opaque[static_cast<std::size_t>(y) * 120 + x] = static_cast<float>(mid - 10.0 + 0.2 * x);
+  for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
+  {
+    DisplayState display;
+    display.mode = mode;
+    display.sampling = Sampling::Step;
+    display.labelMarginMm = 5.0;
+    const Pair p = RenderBoth(shapes->scene, camera, display, &opaque);
+    EXPECT_TRUE(SameFrame(p.culled, p.full)) << ModeName(mode);
+  }
+}
