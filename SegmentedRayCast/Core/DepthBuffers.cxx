@@ -208,12 +208,15 @@ double MaxOverCap(const glm::dvec3& w,
   return best < -0.5 ? 1.0 : std::min(1.0, best + kSlack);
 }
 
-// The bound on w . u over the cap: the tightest of a single constraint and pairs among the three
-// neighbours that point most along w.
+// The bound on w . u over the cap: the tightest of a single constraint and every pair among the
+// few neighbours that point most along w (any pair gives a bound; these give the tight ones).
 double CapBound(const glm::dvec3& w, std::uint32_t mask, double radius, const Neighbourhood& n)
 {
-  int top[3] = { -1, -1, -1 };
-  double along[3] = { 0.0, 0.0, 0.0 };
+  // The neighbours that point most along w (at most kTop of them, by w . d, largest first).
+  constexpr int kTop = 5;
+  int top[kTop];
+  double along[kTop];
+  int count = 0;
   for (int k = 0; k < 26; ++k)
   {
     if (!(mask & (1u << k)))
@@ -221,30 +224,34 @@ double CapBound(const glm::dvec3& w, std::uint32_t mask, double radius, const Ne
       continue;
     }
     const double s = glm::dot(w, n.unit[k]);
-    for (int slot = 0; slot < 3; ++slot)
+    if (!(s > 0.0))
     {
-      if (top[slot] < 0 || s > along[slot])
-      {
-        for (int m = 2; m > slot; --m)
-        {
-          top[m] = top[m - 1];
-          along[m] = along[m - 1];
-        }
-        top[slot] = k;
-        along[slot] = s;
-        break;
-      }
+      continue; // a neighbour behind w never limits the cap along w
     }
+    int slot = std::min(count, kTop - 1);
+    if (count == kTop && s <= along[slot])
+    {
+      continue;
+    }
+    while (slot > 0 && along[slot - 1] < s)
+    {
+      top[slot] = top[slot - 1];
+      along[slot] = along[slot - 1];
+      --slot;
+    }
+    top[slot] = k;
+    along[slot] = s;
+    count = std::min(count + 1, kTop);
   }
-  if (top[0] < 0 || along[0] <= 0.0)
+  if (count == 0)
   {
     return 1.0; // nothing limits the cap along w
   }
   auto g = [&](int k) { return n.length[k] / (2.0 * radius); };
   double bound = MaxOverCap(w, n.unit[top[0]], g(top[0]), nullptr, 0.0);
-  for (const auto& [i, j] : { std::pair{ 0, 1 }, std::pair{ 0, 2 }, std::pair{ 1, 2 } })
+  for (int i = 0; i < count; ++i)
   {
-    if (top[j] >= 0)
+    for (int j = i + 1; j < count; ++j)
     {
       bound = std::min(bound, MaxOverCap(w, n.unit[top[i]], g(top[i]), &n.unit[top[j]], g(top[j])));
     }
@@ -345,6 +352,12 @@ void CapRects(const ViewFrame& view,
                                                        (c & 2 ? bh[1] : bl[1]) * axis[1] +
                                                        (c & 4 ? bh[2] : bl[2]) * axis[2]);
       const glm::dvec3 p = view.Project(corner);
+      // A box reaches R sqrt(3) from the centre: in perspective it may cross the eye's plane,
+      // where projected corners no longer bound it.
+      if (!view.parallel && !(p.z > 1e-9 * std::max(1.0, centreDepth)))
+      {
+        return full;
+      }
       plo[0] = std::min(plo[0], p.x);
       plo[1] = std::min(plo[1], p.y);
       phi[0] = std::max(phi[0], p.x);

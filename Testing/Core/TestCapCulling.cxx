@@ -155,6 +155,12 @@ TEST(CapCulling, NearPlaneInsideTheDilatedObjectsAndOpaqueGeometry)
   camera.clipNear = distance - 3.0;
   camera.clipFar = distance + 40.0;
   ExpectSameAtEveryMargin(shapes->scene, camera, "near plane cutting");
+  // The eye close to the dilated spheres (their caps' boxes reach behind the eye's plane) with a
+  // near plane just in front of it.
+  camera.position = camera.focalPoint + 0.35 * (camera.position - camera.focalPoint);
+  camera.clipNear = 0.1;
+  camera.viewAngle = 60.0;
+  ExpectSameAtEveryMargin(shapes->scene, camera, "eye close to the objects");
   // Opaque geometry: a plane of view depth that cuts through the objects.
   camera = MakeStandardView(shapes->scene.Image().GetGrid(), StandardView::Left, 120, 100);
   std::vector<float> opaque(120 * 100);
