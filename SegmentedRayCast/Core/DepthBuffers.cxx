@@ -213,7 +213,7 @@ double MaxOverCap(const glm::dvec3& w,
 double CapBound(const glm::dvec3& w, std::uint32_t mask, double radius, const Neighbourhood& n)
 {
   // The neighbours that point most along w (at most kTop of them, by w . d, largest first).
-  constexpr int kTop = 5;
+  constexpr int kTop = 4;
   int top[kTop];
   double along[kTop];
   int count = 0;
@@ -742,8 +742,9 @@ void FindTubeObjects(const Scene& scene, RasterInputs& in)
 // shrinks to its caps' (CapRects), which leaves the buffers as they are.
 void FindFootprints(RasterInputs& in)
 {
-  // Below this many pixels a footprint costs less to scan than its cap costs to bound.
-  constexpr double kCapArea = 100.0;
+  // Below this many pixels a footprint costs less to scan than its cap costs to bound (about
+  // 1.5 us a sphere, some 400 pixel tests, measured on the phantom).
+  constexpr double kCapArea = 500.0;
   const std::vector<Sphere>& spheres = in.spheres;
   in.fronts.resize(spheres.size());
   in.backs.resize(in.deep ? spheres.size() : 0);

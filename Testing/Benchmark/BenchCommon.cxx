@@ -61,6 +61,7 @@ Timed TimeFrames(const Scene& scene,
   Timed r;
   FrameRenderer renderer;
   renderer.SetBrickSkipping(options.brickSkipping);
+  renderer.SetCapCulling(options.capCulling);
   renderer.Render(scene, camera, display); // warm-up
   // The median frame, and its own stats (so that its phases add up to no more than its time).
   std::vector<std::pair<double, FrameStats>> frames;

@@ -26,6 +26,7 @@ struct Options
   int frames = 5;
   bool quick = false;
   bool brickSkipping = true;
+  bool capCulling = true;
   bool scale = false;
   std::vector<std::string> only; ///< sections to run; empty: all but the scale case
   std::string shared;

@@ -7,6 +7,7 @@
 //
 //   xvfb-run -a build/bin/segrc_bench_render [--quick] [--frames N] [--shared DIR]
 //                                            [--only SECTION]... [--scale] [--no-brick-skipping]
+//                                            [--no-cap-culling]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,7 +27,7 @@ namespace
 {
 const char* kUsage =
   "usage: segrc_bench_render [--quick] [--frames N] [--shared DIR] [--only SECTION]...\n"
-  "                          [--scale] [--no-brick-skipping]\n"
+  "                          [--scale] [--no-brick-skipping] [--no-cap-culling]\n"
   "sections: main zoomed real sampling growth window scale\n";
 
 bool ParseOptions(int argc, char** argv, Options& options)
@@ -47,6 +48,8 @@ bool ParseOptions(int argc, char** argv, Options& options)
       options.scale = true;
     else if (arg == "--no-brick-skipping")
       options.brickSkipping = false;
+    else if (arg == "--no-cap-culling")
+      options.capCulling = false;
     else
     {
       std::fputs(kUsage, stderr);
@@ -278,8 +281,10 @@ int main(int argc, char** argv)
   {
     return 2;
   }
-  std::printf(
-    "threads %u%s\n", GetThreadCount(), options.brickSkipping ? "" : ", no brick skipping");
+  std::printf("threads %u%s%s\n",
+              GetThreadCount(),
+              options.brickSkipping ? "" : ", no brick skipping",
+              options.capCulling ? "" : ", no cap culling");
   const glm::ivec3 dims = options.quick ? glm::ivec3(256, 256, 100) : glm::ivec3(512, 512, 108);
   const Phantom phantom = MakePhantom(dims);
   Scene scene(phantom.image);
