@@ -111,18 +111,23 @@ void TimeScale(const Options& options)
   start = Clock::now();
   Scene scene(phantom.image); // the image's range and brick bounds
   const double sceneSeconds = Seconds(start);
-  scene.SetLabels(phantom.labels, std::move(boundary));
+  start = Clock::now();
+  scene.SetLabels(phantom.labels, std::move(boundary)); // the boundary voxels' neighbour masks
+  const double masksSeconds = Seconds(start);
   start = Clock::now();
   scene.SetTubes(RandomTree(phantom.image.GetGrid(), 1000000));
   const double treeSeconds = Seconds(start);
   std::printf("  set-up: boundary voxels %.2f s (%zu, %.1f MiB), scene (range, brick bounds) "
-              "%.2f s (%.1f MiB); a random vessel tree of %zu points in %zu tubes (%.1f MiB), "
+              "%.2f s (%.1f MiB), neighbour masks %.2f s (%.1f MiB); a random vessel tree of %zu "
+              "points in %zu tubes (%.1f MiB), "
               "made and checked in %.2f s\n",
               boundarySeconds,
               boundaryCount,
               MiB(boundaryBytes),
               sceneSeconds,
               MiB(scene.Bricks().MemoryBytes()),
+              masksSeconds,
+              MiB(boundaryCount * sizeof(std::uint32_t)),
               scene.Tubes().PointCount(),
               scene.Tubes().Tubes().size(),
               MiB(scene.Tubes().PointCount() * sizeof(TubePoint)),

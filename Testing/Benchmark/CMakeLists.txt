@@ -11,3 +11,14 @@ if(SEGRC_WITH_VTK AND SEGRC_WITH_ITK)
   # The fixed-point mapper crashes unless the OpenGL2 volume module's factories are initialised.
   vtk_module_autoinit(TARGETS segrc_bench_render MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
 endif()
+
+# The benchmark runs in the tests as a short smoke run (a small phantom, one frame, the main and
+# window sections): it must print its summary lines. Its figures come from a full run alone on
+# the machine (README, Benchmarks), never from a test.
+find_program(XVFB_RUN xvfb-run)
+if(SEGRC_WITH_VTK AND SEGRC_WITH_ITK AND XVFB_RUN)
+  add_test(NAME bench_render_smoke COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+    $<TARGET_FILE:segrc_bench_render> --quick --frames 1 --only main --only window)
+  set_tests_properties(bench_render_smoke PROPERTIES RESOURCE_LOCK xvfb LABELS "OpenGL;Benchmark"
+    PASS_REGULAR_EXPRESSION "window_ratio_vs_vtk superficial=[0-9.]+ deep=[0-9.]+.*ratio_vs_vtk_min superficial=[0-9.]+ deep=[0-9.]+")
+endif()
