@@ -113,7 +113,8 @@ std::vector<std::uint32_t> BoundaryNeighbours(const Grid& grid, const BoundaryVo
                       {
                         continue;
                       }
-                      const auto linear = static_cast<std::uint32_t>(grid.LinearIndex(w.x, w.y, w.z));
+                      const auto linear =
+                        static_cast<std::uint32_t>(grid.LinearIndex(w.x, w.y, w.z));
                       if (std::binary_search(begin, end, linear))
                       {
                         mask |= 1u << n;

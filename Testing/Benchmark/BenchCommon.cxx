@@ -159,6 +159,17 @@ vtkSmartPointer<vtkDataArray> WrapVoxels(const Volume& image)
   return result;
 }
 
+void SetUpBlockMip(vtkFixedPointVolumeRayCastMapper* mapper, double step)
+{
+  mapper->SetBlendModeToMaximumIntensity();
+  mapper->AutoAdjustSampleDistancesOff();
+  mapper->LockSampleDistanceToInputSpacingOff();
+  mapper->SetSampleDistance(static_cast<float>(step));
+  mapper->SetInteractiveSampleDistance(static_cast<float>(step));
+  mapper->SetImageSampleDistance(1.0f);
+  mapper->SetNumberOfThreads(static_cast<int>(GetThreadCount()));
+}
+
 VtkBlockMip::VtkBlockMip(const Volume& image, double step)
   : data_(vtkSmartPointer<vtkImageData>::New())
   , mapper_(vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New())
@@ -187,13 +198,7 @@ VtkBlockMip::VtkBlockMip(const Volume& image, double step)
   }
   volume_->SetUserMatrix(matrix);
   mapper_->SetInputData(data_);
-  mapper_->SetBlendModeToMaximumIntensity();
-  mapper_->AutoAdjustSampleDistancesOff();
-  mapper_->LockSampleDistanceToInputSpacingOff();
-  mapper_->SetSampleDistance(static_cast<float>(step));
-  mapper_->SetInteractiveSampleDistance(static_cast<float>(step));
-  mapper_->SetImageSampleDistance(1.0f);
-  mapper_->SetNumberOfThreads(static_cast<int>(GetThreadCount()));
+  SetUpBlockMip(mapper_, step);
   const Volume::Range range = image.ComputeRange();
   vtkNew<vtkPiecewiseFunction> opacity;
   opacity->AddPoint(range.min, 0.0);

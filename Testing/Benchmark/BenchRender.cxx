@@ -175,31 +175,18 @@ std::map<std::string, std::map<double, double>> TimeZoomed(const Phantom& phanto
         for (const double dilation : dilations)
         {
           DisplayState d = Stepped(mode, step);
+          // Tubes grow by a factor, labels by a margin in mm.
+          const bool tree = target.object < 0;
+          (tree ? d.tubeFactor : d.labelMarginMm) = dilation;
           char label[96];
-          if (target.object < 0)
-          {
-            d.tubeFactor = dilation;
-            std::snprintf(label,
-                          sizeof label,
-                          "%s %s x%g %d^2 (fill %.0f%%)",
-                          Name(mode),
-                          target.name.c_str(),
-                          dilation,
-                          size,
-                          100.0 * filled);
-          }
-          else
-          {
-            d.labelMarginMm = dilation;
-            std::snprintf(label,
-                          sizeof label,
-                          "%s %s +%gmm %d^2 (fill %.0f%%)",
-                          Name(mode),
-                          target.name.c_str(),
-                          dilation,
-                          size,
-                          100.0 * filled);
-          }
+          std::snprintf(label,
+                        sizeof label,
+                        tree ? "%s %s x%g %d^2 (fill %.0f%%)" : "%s %s +%gmm %d^2 (fill %.0f%%)",
+                        Name(mode),
+                        target.name.c_str(),
+                        dilation,
+                        size,
+                        100.0 * filled);
           const Timed t = TimeFrames(scene, camera, d, options);
           PrintRow(label, Name(mode), t, vtkMs, ratios);
           if (target.name == "organ" && size == 512)

@@ -223,13 +223,7 @@ Ratios TimeWindow(const Options& options)
   data->GetPointData()->SetScalars(WrapVoxels(phantom.image));
   vtkNew<vtkFixedPointVolumeRayCastMapper> fixed;
   fixed->SetInputData(data);
-  fixed->SetBlendModeToMaximumIntensity();
-  fixed->AutoAdjustSampleDistancesOff();
-  fixed->LockSampleDistanceToInputSpacingOff();
-  fixed->SetSampleDistance(static_cast<float>(step));
-  fixed->SetInteractiveSampleDistance(static_cast<float>(step));
-  fixed->SetImageSampleDistance(1.0f);
-  fixed->SetNumberOfThreads(static_cast<int>(GetThreadCount()));
+  SetUpBlockMip(fixed, step);
   volume->SetMapper(fixed);
   const double fixedMs = TimeWindowFrames(window, renderer, options.frames).ms;
   vtkNew<vtkGPUVolumeRayCastMapper> gpu;

@@ -11,6 +11,7 @@
 
 #include "BoundaryVoxels.h"
 #include "BrickExtremes.h"
+#include "FrameCompare.h"
 #include "Parallel.h"
 #include "Phantom.h"
 #include "Renderer.h"
@@ -42,32 +43,12 @@ Volume NoisyFloatImage(const glm::ivec3& dims, unsigned seed)
   return Volume::FromVector(g, values);
 }
 
-bool SameFrame(const Frame& a, const Frame& b)
-{
-  auto same = [](const auto& x, const auto& y)
-  {
-    return x.size() == y.size() &&
-           (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
-  };
-  return same(a.value, b.value) && same(a.object, b.object) && same(a.point, b.point) &&
-         same(a.viewDepth, b.viewDepth);
-}
+using test::SameFrame;
 
-struct Pair
-{
-  Frame skipped;
-  Frame every;
-};
+using test::FramePair;
 
-Pair RenderBoth(const Scene& scene, const Camera& camera, const DisplayState& display)
-{
-  FrameRenderer renderer;
-  Pair p;
-  p.skipped = renderer.Render(scene, camera, display);
-  renderer.SetBrickSkipping(false);
-  p.every = renderer.Render(scene, camera, display);
-  return p;
-}
+// Renders with the shortcut under test on, then off.
+constexpr auto kShortcut = &FrameRenderer::SetBrickSkipping;
 } // namespace
 
 TEST(BrickSkipping, BoundsHoldEverySampleOfTheirBricks)
@@ -111,16 +92,16 @@ TEST(BrickSkipping, PhantomFramesAreBitIdenticalAndTakeFewerSamples)
         display.sampling = Sampling::Step;
         display.labelMarginMm = margin;
         display.tubeFactor = margin > 0.0 ? 2.0 : 1.0;
-        const Pair p = RenderBoth(scene, camera, display);
+        const FramePair p = test::RenderOnAndOff(kShortcut, scene, camera, display);
         SCOPED_TRACE(std::string(ModeName(mode)) + " " + CompositingName(c) + " margin " +
                      std::to_string(margin));
-        EXPECT_TRUE(SameFrame(p.skipped, p.every));
-        EXPECT_GT(p.skipped.stats.markedPixels, 100u);
+        EXPECT_TRUE(SameFrame(p.on, p.off));
+        EXPECT_GT(p.on.stats.markedPixels, 100u);
         // A deep or block ray crosses bricks that cannot beat its brightest (the phantom's
         // noise, sigma 15, keeps most bricks in play: the share is small here).
         if (mode != RenderMode::Superficial)
         {
-          EXPECT_LT(p.skipped.stats.samples, p.every.stats.samples);
+          EXPECT_LT(p.on.stats.samples, p.off.stats.samples);
         }
       }
 }
@@ -141,9 +122,9 @@ TEST(BrickSkipping, FloatImagesWithNanAndNegativeValuesAreBitIdentical)
       display.compositing = c;
       display.sampling = Sampling::Step;
       display.sampleStepMm = 0.37;
-      const Pair p = RenderBoth(scene, camera, display);
-      EXPECT_TRUE(SameFrame(p.skipped, p.every));
-      EXPECT_LT(p.skipped.stats.samples, p.every.stats.samples);
+      const FramePair p = test::RenderOnAndOff(kShortcut, scene, camera, display);
+      EXPECT_TRUE(SameFrame(p.on, p.off));
+      EXPECT_LT(p.on.stats.samples, p.off.stats.samples);
     }
 }
 
@@ -164,9 +145,10 @@ TEST(BrickSkipping, ABrightBallOnACleanBackgroundSkipsMostSamples)
   for (const Compositing c : { Compositing::MaximumIntensity, Compositing::MinimumIntensity })
   {
     display.compositing = c;
-    const Pair p = RenderBoth(scene, MakeStandardView(g, StandardView::Anterior, 64, 64), display);
-    EXPECT_TRUE(SameFrame(p.skipped, p.every));
-    EXPECT_LT(p.skipped.stats.samples, p.every.stats.samples / 3) << CompositingName(c);
+    const FramePair p = test::RenderOnAndOff(
+      kShortcut, scene, MakeStandardView(g, StandardView::Anterior, 64, 64), display);
+    EXPECT_TRUE(SameFrame(p.on, p.off));
+    EXPECT_LT(p.on.stats.samples, p.off.stats.samples / 3) << CompositingName(c);
   }
 }
 

@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "BoundaryVoxels.h"
+#include "FrameCompare.h"
 #include "Phantom.h"
 #include "Renderer.h"
 #include "StandardViews.h"
@@ -20,35 +21,12 @@ using namespace segrc;
 
 namespace
 {
-bool SameFrame(const Frame& a, const Frame& b)
-{
-  auto same = [](const auto& x, const auto& y)
-  {
-    return x.size() == y.size() &&
-           (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
-  };
-  return same(a.value, b.value) && same(a.object, b.object) && same(a.point, b.point) &&
-         same(a.viewDepth, b.viewDepth);
-}
+using test::SameFrame;
 
-struct Pair
-{
-  Frame culled;
-  Frame full;
-};
+using test::FramePair;
 
-Pair RenderBoth(const Scene& scene,
-                const Camera& camera,
-                const DisplayState& display,
-                const std::vector<float>* opaque = nullptr)
-{
-  FrameRenderer renderer;
-  Pair p;
-  p.culled = renderer.Render(scene, camera, display, opaque);
-  renderer.SetCapCulling(false);
-  p.full = renderer.Render(scene, camera, display, opaque);
-  return p;
-}
+// Renders with the shortcut under test on, then off.
+constexpr auto kShortcut = &FrameRenderer::SetCapCulling;
 
 // Checks every mode and margin at one camera; returns the work with and without culling at the
 // largest margin (superficial).
@@ -64,12 +42,12 @@ std::pair<std::size_t, std::size_t> ExpectSameAtEveryMargin(const Scene& scene,
       display.mode = mode;
       display.sampling = Sampling::Step;
       display.labelMarginMm = margin;
-      const Pair p = RenderBoth(scene, camera, display);
-      EXPECT_TRUE(SameFrame(p.culled, p.full))
+      const FramePair p = test::RenderOnAndOff(kShortcut, scene, camera, display);
+      EXPECT_TRUE(SameFrame(p.on, p.off))
         << what << ", " << ModeName(mode) << ", margin " << margin;
-      EXPECT_GT(p.full.stats.markedPixels, 50u) << what;
+      EXPECT_GT(p.off.stats.markedPixels, 50u) << what;
       if (mode == RenderMode::Superficial && margin == 10.0)
-        work = { p.culled.stats.footprintPixels, p.full.stats.footprintPixels };
+        work = { p.on.stats.footprintPixels, p.off.stats.footprintPixels };
     }
   return work;
 }
@@ -174,7 +152,7 @@ TEST(CapCulling, NearPlaneInsideTheDilatedObjectsAndOpaqueGeometry)
     display.mode = mode;
     display.sampling = Sampling::Step;
     display.labelMarginMm = 5.0;
-    const Pair p = RenderBoth(shapes->scene, camera, display, &opaque);
-    EXPECT_TRUE(SameFrame(p.culled, p.full)) << ModeName(mode);
+    const FramePair p = test::RenderOnAndOff(kShortcut, shapes->scene, camera, display, &opaque);
+    EXPECT_TRUE(SameFrame(p.on, p.off)) << ModeName(mode);
   }
 }
