@@ -203,9 +203,9 @@ double MaxOverCap(const glm::dvec3& w,
       }
     }
   }
-  // Nothing feasible on the boundary cannot happen (the set holds 0 and is closed); should
-  // rounding say so, fall back to no bound at all.
-  return best < -0.5 ? 1.0 : std::min(1.0, best + kSlack);
+  // The set holds u = 0, so its maximum is at least 0: a smaller value can only come from
+  // rounding, and nothing feasible found at all means no bound.
+  return best < -0.5 ? 1.0 : std::min(1.0, std::max(best, 0.0) + kSlack);
 }
 
 // The bound on w . u over the cap: the tightest of a single constraint and every pair among the
