@@ -62,6 +62,12 @@ bool IsTrue(const std::string& value)
 
 } // namespace
 
+namespace
+{
+constexpr std::size_t kMaxMetaKey = 64;
+constexpr std::size_t kMaxMetaValue = 1024;
+} // namespace
+
 void CheckMetaImage(const std::string& path)
 {
   const TextHeader header = ReadTextHeader(
@@ -88,6 +94,17 @@ void CheckMetaImage(const std::string& path)
                   ", is not \"Key = Value\"; damaged header?)");
     }
     const std::string key = Trim(line.substr(0, eq));
+    // MetaIO copies every key, known or not, into a fixed 255-byte name field and each value
+    // into a fixed array of 255 doubles, unchecked: a longer one overruns them (a fuzzer-found
+    // crash). Real keys are under 30 characters and values a few hundred.
+    if (key.size() > kMaxMetaKey || line.size() - eq - 1 > kMaxMetaValue)
+    {
+      throw Error(path + ": the MetaImage header's line " + std::to_string(n + 1) + " has a " +
+                  (key.size() > kMaxMetaKey
+                     ? "key longer than " + std::to_string(kMaxMetaKey)
+                     : "value longer than " + std::to_string(kMaxMetaValue)) +
+                  " characters (damaged header?)");
+    }
     if (!fields.emplace(key, Trim(line.substr(eq + 1))).second)
     {
       throw Error(path + ": the header gives " + key + " twice");

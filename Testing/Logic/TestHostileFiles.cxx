@@ -234,6 +234,20 @@ TEST(HostileFiles, MetaImageWithoutElementDataFile)
   EXPECT_HAS(ImageError(path), "no ElementDataFile");
 }
 
+TEST(HostileFiles, MetaImageKeysAndValuesTooLongForMetaIO)
+{
+  // MetaIO copies a key into a 255-byte field unchecked: the project refuses it first.
+  const std::string dir = test::ScratchDir("hostile-mha-long");
+  const std::string tail = "ElementDataFile = LOCAL\n" + Payload();
+  const std::string longKey =
+    WriteBytes(dir + "/key.mha", std::string(kMhaHeader) + std::string(300, 'm') + " = 1\n" + tail);
+  EXPECT_HAS(ImageError(longKey), "key longer than 64 characters");
+  const std::string longValue =
+    WriteBytes(dir + "/value.mha",
+               std::string(kMhaHeader) + "Comment = " + std::string(3000, 'v') + "\n" + tail);
+  EXPECT_HAS(ImageError(longValue), "value longer than 1024 characters");
+}
+
 TEST(HostileFiles, TreLinesOutOfOrderInAGroup)
 {
   const std::string dir = test::ScratchDir("hostile-tre-swapped");
