@@ -1,7 +1,13 @@
 #include "vtkSegmentedRayCastConversions.h"
 
 #include <vtkCamera.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkPointData.h>
 #include <vtkRenderer.h>
+#include <vtkShortArray.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnsignedShortArray.h>
 
 namespace segrc
 {
@@ -59,6 +65,53 @@ void ViewDepthFromZBuffer(const Camera& camera,
       depth[p] = static_cast<float>(2.0 * f * n / ((f + n) - ndc * (f - n)));
     }
   }
+}
+
+vtkSmartPointer<vtkImageData> ImageDataOverVolume(const Volume& image)
+{
+  if (image.Empty())
+  {
+    return nullptr;
+  }
+  const Grid& g = image.GetGrid();
+  auto data = vtkSmartPointer<vtkImageData>::New();
+  data->SetDimensions(g.dims.x, g.dims.y, g.dims.z);
+  data->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
+  data->SetOrigin(g.origin.x, g.origin.y, g.origin.z);
+  double direction[9];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      direction[3 * r + c] = g.direction[c][r]; // glm is column-major
+    }
+  }
+  data->SetDirectionMatrix(direction);
+  vtkSmartPointer<vtkDataArray> scalars;
+  switch (image.GetScalarType())
+  {
+    case ScalarType::UInt8:
+      scalars = vtkSmartPointer<vtkUnsignedCharArray>::New();
+      break;
+    case ScalarType::Int16:
+      scalars = vtkSmartPointer<vtkShortArray>::New();
+      break;
+    case ScalarType::UInt16:
+      scalars = vtkSmartPointer<vtkUnsignedShortArray>::New();
+      break;
+    case ScalarType::Float32:
+      scalars = vtkSmartPointer<vtkFloatArray>::New();
+      break;
+  }
+  image.Visit(
+    [&](const auto* pixels)
+    {
+      scalars->SetVoidArray(const_cast<void*>(static_cast<const void*>(pixels)),
+                            static_cast<vtkIdType>(g.VoxelCount()),
+                            1);
+    });
+  data->GetPointData()->SetScalars(scalars);
+  return data;
 }
 
 } // namespace segrc

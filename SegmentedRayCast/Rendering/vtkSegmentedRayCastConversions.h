@@ -4,10 +4,14 @@
 
 #include <vector>
 
+#include <vtkSmartPointer.h>
+
 #include "Camera.h"
+#include "Volume.h"
 #include "segrc_rendering_export.h"
 
 class vtkCamera;
+class vtkImageData;
 class vtkRenderer;
 
 namespace segrc
@@ -27,5 +31,9 @@ SEGRC_RENDERING_EXPORT void ViewDepthFromZBuffer(const Camera& camera,
                                                  const float* zbuffer,
                                                  std::size_t count,
                                                  std::vector<float>& depth);
+
+/// A vtkImageData over the volume's own pixels (not copied, not freed by VTK), in their own type,
+/// with the grid's dimensions, spacing, origin and direction; empty volume, nullptr.
+SEGRC_RENDERING_EXPORT vtkSmartPointer<vtkImageData> ImageDataOverVolume(const Volume& image);
 
 } // namespace segrc

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
 #include <vtkMath.h>
@@ -12,13 +11,10 @@
 #include <vtkObjectFactory.h>
 #include <vtkOpenGLRenderWindow.h>
 #include <vtkOpenGLState.h>
-#include <vtkPointData.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
-#include <vtkShortArray.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkUnsignedShortArray.h>
 #include <vtkVolume.h>
 #include <vtk_glew.h>
 
@@ -105,46 +101,7 @@ void vtkSegmentedRayCastMapper::SetScene(const segrc::Scene* scene)
   // vtkImageData over the volume's own buffer (not copied, not freed by VTK).
   if (scene && !scene->Image().Empty())
   {
-    const segrc::Volume& image = scene->Image();
-    const segrc::Grid& g = image.GetGrid();
-    vtkNew<vtkImageData> data;
-    data->SetDimensions(g.dims.x, g.dims.y, g.dims.z);
-    data->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
-    data->SetOrigin(g.origin.x, g.origin.y, g.origin.z);
-    double direction[9];
-    for (int r = 0; r < 3; ++r)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        direction[3 * r + c] = g.direction[c][r];
-      }
-    }
-    data->SetDirectionMatrix(direction);
-    vtkSmartPointer<vtkDataArray> scalars;
-    switch (image.GetScalarType())
-    {
-      case segrc::ScalarType::UInt8:
-        scalars = vtkSmartPointer<vtkUnsignedCharArray>::New();
-        break;
-      case segrc::ScalarType::Int16:
-        scalars = vtkSmartPointer<vtkShortArray>::New();
-        break;
-      case segrc::ScalarType::UInt16:
-        scalars = vtkSmartPointer<vtkUnsignedShortArray>::New();
-        break;
-      case segrc::ScalarType::Float32:
-        scalars = vtkSmartPointer<vtkFloatArray>::New();
-        break;
-    }
-    image.Visit(
-      [&](const auto* pixels)
-      {
-        scalars->SetVoidArray(const_cast<void*>(static_cast<const void*>(pixels)),
-                              static_cast<vtkIdType>(g.VoxelCount()),
-                              1);
-      });
-    data->GetPointData()->SetScalars(scalars);
-    this->SetInputData(data);
+    this->SetInputData(segrc::ImageDataOverVolume(scene->Image()));
   }
   else
   {

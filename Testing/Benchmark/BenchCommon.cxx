@@ -23,6 +23,7 @@
 
 #include "Parallel.h"
 #include "StandardViews.h"
+#include "vtkSegmentedRayCastConversions.h"
 
 using namespace segrc;
 using Clock = std::chrono::steady_clock;
@@ -131,34 +132,6 @@ Camera FilledView(const Scene& scene, const Camera& start, double fill, double* 
   return probe;
 }
 
-vtkSmartPointer<vtkDataArray> WrapVoxels(const Volume& image)
-{
-  const auto count = static_cast<vtkIdType>(image.GetGrid().VoxelCount());
-  vtkSmartPointer<vtkDataArray> result;
-  auto wrap = [&](auto array, const auto* data)
-  {
-    array->SetArray(
-      const_cast<std::remove_const_t<std::remove_pointer_t<decltype(data)>>*>(data), count, 1);
-    result = array;
-  };
-  switch (image.GetScalarType())
-  {
-    case ScalarType::UInt8:
-      wrap(vtkSmartPointer<vtkUnsignedCharArray>::New(), image.Data<std::uint8_t>());
-      break;
-    case ScalarType::Int16:
-      wrap(vtkSmartPointer<vtkShortArray>::New(), image.Data<std::int16_t>());
-      break;
-    case ScalarType::UInt16:
-      wrap(vtkSmartPointer<vtkUnsignedShortArray>::New(), image.Data<std::uint16_t>());
-      break;
-    case ScalarType::Float32:
-      wrap(vtkSmartPointer<vtkFloatArray>::New(), image.Data<float>());
-      break;
-  }
-  return result;
-}
-
 void SetUpBlockMip(vtkFixedPointVolumeRayCastMapper* mapper, double step)
 {
   mapper->SetBlendModeToMaximumIntensity();
@@ -171,7 +144,7 @@ void SetUpBlockMip(vtkFixedPointVolumeRayCastMapper* mapper, double step)
 }
 
 VtkBlockMip::VtkBlockMip(const Volume& image, double step)
-  : data_(vtkSmartPointer<vtkImageData>::New())
+  : data_(ImageDataOverVolume(image))
   , mapper_(vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New())
   , property_(vtkSmartPointer<vtkVolumeProperty>::New())
   , volume_(vtkSmartPointer<vtkVolume>::New())
@@ -179,12 +152,11 @@ VtkBlockMip::VtkBlockMip(const Volume& image, double step)
   , window_(vtkSmartPointer<vtkRenderWindow>::New())
 {
   const Grid& g = image.GetGrid();
-  data_->SetDimensions(g.dims.x, g.dims.y, g.dims.z);
-  data_->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
-  data_->SetOrigin(g.origin.x, g.origin.y, g.origin.z);
-  data_->GetPointData()->SetScalars(WrapVoxels(image));
-  // The grid's direction, as the volume's matrix (the fixed-point mapper ignores an image's own
-  // direction): world = origin + direction (p - origin), p being where VTK puts a voxel.
+  // The fixed-point mapper ignores an image's own direction: the image goes in without it and
+  // the volume's matrix carries it, world = origin + direction (p - origin), p being where VTK
+  // puts a voxel.
+  const double identity[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  data_->SetDirectionMatrix(identity);
   vtkNew<vtkMatrix4x4> matrix;
   for (int r = 0; r < 3; ++r)
   {

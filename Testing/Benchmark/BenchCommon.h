@@ -84,9 +84,6 @@ private:
   vtkSmartPointer<vtkRenderWindow> window_;
 };
 
-/// A VTK data array over the image's own buffer, in its own type (no copy).
-vtkSmartPointer<vtkDataArray> WrapVoxels(const segrc::Volume& image);
-
 /// Sets a fixed-point mapper to block MIP at `step` mm, one ray per pixel, every thread: the
 /// VTK side of every comparison.
 void SetUpBlockMip(vtkFixedPointVolumeRayCastMapper* mapper, double step);

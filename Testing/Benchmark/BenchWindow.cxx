@@ -26,6 +26,7 @@
 #include "Parallel.h"
 #include "Phantom.h"
 #include "StandardViews.h"
+#include "vtkSegmentedRayCastConversions.h"
 #include "vtkSegmentedRayCastMapper.h"
 
 using namespace segrc;
@@ -215,12 +216,7 @@ Ratios TimeWindow(const Options& options)
   renderer->RemoveActor(surface);
 
   // VTK's block MIP in the same window and camera.
-  vtkNew<vtkImageData> data;
-  const Grid& g = phantom.image.GetGrid();
-  data->SetDimensions(g.dims.x, g.dims.y, g.dims.z);
-  data->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
-  data->SetOrigin(g.origin.x, g.origin.y, g.origin.z);
-  data->GetPointData()->SetScalars(WrapVoxels(phantom.image));
+  const vtkSmartPointer<vtkImageData> data = ImageDataOverVolume(phantom.image);
   vtkNew<vtkFixedPointVolumeRayCastMapper> fixed;
   fixed->SetInputData(data);
   SetUpBlockMip(fixed, step);
