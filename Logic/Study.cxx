@@ -32,7 +32,24 @@ Study LoadStudy(const StudyFiles& files)
   {
     throw Error("give a label map (" + files.labels + ") or --threshold, not both");
   }
-  if (files.threshold)
+  if (!files.thresholdImage.empty() && !files.threshold)
+  {
+    throw Error(files.thresholdImage + ": an image to threshold needs --threshold LO[:HI]");
+  }
+  if (files.threshold && !files.thresholdImage.empty())
+  {
+    // A level set or probability map: thresholded on its own values, kept on the image's grid.
+    const Volume source = ReadVolume(files.thresholdImage, &study.warnings);
+    if (!source.GetGrid().SameGeometry(study.image.GetGrid()))
+    {
+      throw Error(files.thresholdImage + ": not on the grid of " + files.image +
+                  " (dimensions, spacing, origin and direction must match to threshold it)");
+    }
+    auto thresholded = std::make_shared<LabelMap>(ThresholdImage(source, *files.threshold));
+    study.labels = LabelMap(study.image.GetGrid(), thresholded, thresholded->Voxels());
+    study.labels.DiscoverObjects(thresholded->Objects());
+  }
+  else if (files.threshold)
   {
     study.labels = ThresholdImage(study.image, *files.threshold);
   }

@@ -27,6 +27,9 @@ struct StudyFiles
   TubeReadOptions tubeOptions;   ///< voxelSizeInMm 0 means the image's smallest spacing
   /// Instead of a label map: one label object made from the image's intensities.
   std::optional<ThresholdSpec> threshold;
+  /// Optional: the image the threshold reads (a level set, a probability map) instead of
+  /// `image`; it must lie on the image's grid.
+  std::string thresholdImage;
 };
 
 struct Study

@@ -25,14 +25,16 @@ const char* const kStudyUsage =
   --threshold LO[:HI]  instead of a label map: one object of the voxels from LO (to HI)
   --threshold-keep all | largest   keep every voxel in range (default) or only the largest
                  6-connected component
+  --threshold-of FILE  threshold this image (a level set, a probability map; on the image's
+                 grid) instead of the image: --threshold-of levelset.mha --threshold -1e9:0
   --threads      worker threads (default: all cores)
 )";
 
 std::set<std::string> StudyOptionNames()
 {
-  return { "image",       "labels",         "label-names",  "tubes",   "tube-frame",
-           "tube-radius", "voxel-size",     "radius-array", "threads", "phantom",
-           "threshold",   "threshold-keep", "curve-radius" };
+  return { "image",       "labels",         "label-names",  "tubes",       "tube-frame",
+           "tube-radius", "voxel-size",     "radius-array", "threads",     "phantom",
+           "threshold",   "threshold-keep", "curve-radius", "threshold-of" };
 }
 
 StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
@@ -106,6 +108,11 @@ StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
   if (keep != "all" && keep != "largest")
   {
     throw Error("--threshold-keep must be all or largest, not \"" + keep + "\"");
+  }
+  files.thresholdImage = get("threshold-of");
+  if (has("threshold-of") && !files.threshold)
+  {
+    throw Error("--threshold-of needs --threshold");
   }
   if (has("threshold-keep") && !files.threshold)
   {

@@ -1,0 +1,83 @@
+#pragma once
+/// @file MarginQaReport.h
+/// @brief The margin QA report written out (a table, JSON), its pictures, and what it found
+/// exported back as a segmentation for 3D Slicer or ITK-SNAP.
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "Camera.h"
+#include "MarginQa.h"
+#include "Study.h"
+#include "segrc_logic_export.h"
+
+namespace segrc
+{
+
+class SegmentedRayCastLogic;
+
+/// The report of a study's label objects (MarginQa over the study's label layers).
+SEGRC_LOGIC_EXPORT QaReport MakeQaReport(const Study& study,
+                                         const Scene& scene,
+                                         const QaOptions& options = {});
+
+/// The readable table: per object its own statistics, one row per margin, its structures
+/// (size, centroid in LPS and RAS, first margin, touches, verdict) and its summary.
+SEGRC_LOGIC_EXPORT void WriteQaTable(const QaReport& report, std::ostream& out);
+
+/// A flagged structure's picture: which object and structure, the camera, and the PNG's path
+/// (empty when none was written).
+struct QaPicture
+{
+  std::size_t object = 0;    ///< index in QaReport::objects
+  std::size_t structure = 0; ///< index in ObjectQa::structures
+  double marginMm = 0.0;
+  Camera camera;
+  std::string png;
+};
+
+/// The report as JSON (with each flag's suggested camera and picture). Throws segrc::Error
+/// naming the file when it cannot be written.
+SEGRC_LOGIC_EXPORT void WriteQaJson(const QaReport& report,
+                                    const std::vector<QaPicture>& pictures,
+                                    const std::string& path);
+
+/// Each flagged structure's suggested view: the camera of SuggestedView at the margin that holds
+/// all of it (ShellStructure::wholeMarginMm), one per flag, in report order.
+SEGRC_LOGIC_EXPORT std::vector<QaPicture> QaViews(const QaReport& report,
+                                                  const Scene& scene,
+                                                  int width,
+                                                  int height);
+
+/// Shows a finding in the logic's view: the object alone (every other object and tube hidden),
+/// deep MIP, at the finding's margin, grey from the object's surroundings (black) to the
+/// structure's peak (white). Returns the camera to look through.
+SEGRC_LOGIC_EXPORT Camera ShowQaFinding(SegmentedRayCastLogic& logic,
+                                        const QaReport& report,
+                                        const QaPicture& finding);
+
+/// Renders each picture (ShowQaFinding, then the frame with the data's window) to
+/// `folder`/qa-<label>-<n>.png and fills in QaPicture::png. The logic's visibility is restored
+/// afterwards; its display state is left at the last finding's.
+SEGRC_LOGIC_EXPORT void RenderQaPictures(SegmentedRayCastLogic& logic,
+                                         const QaReport& report,
+                                         std::vector<QaPicture>& pictures,
+                                         const std::string& folder);
+
+/// Writes a label map on the study's grid that holds one object dilated by a margin (the
+/// renderer's semantics: DilatedObjectVoxels) with the object's label, name and colour, and,
+/// when `report` is given, that object's flagged structures as new labels after the largest
+/// label of the study, named "<object> miss <n>". A path ending in .seg.nrrd gets 3D Slicer's
+/// segment fields (ID, name, colour, label value, layer, extent); any other image path (.nrrd,
+/// .nii.gz, .mha) the plain label map, with an ITK-SNAP label description file beside it
+/// (path + ".txt"). Returns the voxel count of each label written, in label order.
+SEGRC_LOGIC_EXPORT std::vector<std::pair<std::uint16_t, std::uint64_t>> ExportDilatedObject(
+  const Study& study,
+  const Scene& scene,
+  std::size_t object,
+  double marginMm,
+  const ObjectQa* report,
+  const std::string& path);
+
+} // namespace segrc

@@ -1,0 +1,151 @@
+// segrc_qa: the margin QA report of a study (or of the built-in phantom): what lies just outside
+// each label object at the margins a user would dilate it by, the bright structures there that
+// no object holds, and, for each, a suggested view and picture; optionally an object dilated by
+// a margin, with what was found, written back as a segmentation.
+#include <chrono>
+#include <iostream>
+#include <sstream>
+
+#include "CommandLine.h"
+#include "Error.h"
+#include "MarginQaReport.h"
+#include "Parallel.h"
+#include "SegmentedRayCastLogic.h"
+#include "StudyOptions.h"
+
+namespace
+{
+const char* const kUsage =
+  "usage: segrc_qa --image FILE --labels FILE [study options] [--margins 1,2,3,5]\n"
+  "                [--min-volume MM3] [--json FILE] [--pictures DIR] [--size WxH]\n"
+  "                [--export FILE --object NAME [--margin MM] [--no-structures]] [--threads N]\n"
+  "       segrc_qa --phantom DIR ...\n\n"
+  "  --margins      the margins (mm) to report, ascending (default 1,2,3,5)\n"
+  "  --min-volume   bright structures smaller than this (mm3) are noise (default 5)\n"
+  "  --json FILE    the report as JSON, with each flag's suggested camera\n"
+  "  --pictures DIR a PNG per flag: the object alone, deep MIP, at the flag's margin, seen\n"
+  "                 from its suggested camera (--size, default 512x512)\n"
+  "  --export FILE  the object (--object: label value, name) dilated by --margin (default the\n"
+  "                 largest of --margins) and its flagged structures as new labels: .seg.nrrd\n"
+  "                 for 3D Slicer, or .nrrd/.nii.gz/.mha with an ITK-SNAP label file beside it\n\n";
+
+std::vector<double> ParseMargins(const std::string& text)
+{
+  std::vector<double> margins;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ','))
+  {
+    char* end = nullptr;
+    const double m = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0')
+    {
+      throw segrc::cli::UsageError("--margins: '" + item + "' is not a number (give e.g. 1,2,3,5)");
+    }
+    margins.push_back(m);
+  }
+  return margins;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  using namespace segrc;
+  return cli::RunProgram(
+    "segrc_qa",
+    [&]
+    {
+      std::set<std::string> valued = cli::StudyOptionNames();
+      valued.insert(
+        { "margins", "min-volume", "json", "pictures", "size", "export", "object", "margin" });
+      const cli::CommandLine args(argc, argv, valued, { "help", "no-structures" });
+      if (args.Has("version"))
+      {
+        std::cout << cli::VersionLine("segrc_qa") << "\n";
+        return 0;
+      }
+      if (args.Has("help"))
+      {
+        std::cout << kUsage << cli::kStudyUsage;
+        return 0;
+      }
+      SetThreadCount(static_cast<unsigned>(std::max(0, args.GetInt("threads", 0))));
+      QaOptions options;
+      if (args.Has("margins"))
+      {
+        options.marginsMm = ParseMargins(args.Get("margins"));
+      }
+      options.minStructureMm3 = args.GetNumber("min-volume", options.minStructureMm3);
+      if (!(options.minStructureMm3 >= 0.0) || options.minStructureMm3 > 1e9)
+      {
+        throw cli::UsageError("--min-volume needs 0 to 1e9 mm3");
+      }
+      const auto [width, height] = cli::ParseViewportSize(args.Get("size", "512x512"), "--size");
+      if (args.Has("export") && !args.Has("object"))
+      {
+        throw cli::UsageError("--export needs --object NAME (a label value or name)");
+      }
+      const StudyFiles files = cli::StudyFromOptions(args);
+      if (files.image.empty())
+      {
+        throw cli::UsageError("give --image FILE and --labels FILE (or --phantom DIR)");
+      }
+      SegmentedRayCastLogic logic;
+      logic.LoadStudy(files);
+      for (const std::string& w : logic.Warnings())
+      {
+        args.Note("segrc_qa", "warning: " + w);
+      }
+      const auto start = std::chrono::steady_clock::now();
+      const QaReport report = MakeQaReport(logic.GetStudy(), logic.GetScene(), options);
+      const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      if (report.objects.empty())
+      {
+        args.Note("segrc_qa", "warning: the study has no label objects: nothing to report");
+      }
+      WriteQaTable(report, std::cout);
+      args.Detail("segrc_qa", "report took " + std::to_string(static_cast<int>(ms)) + " ms");
+      std::vector<QaPicture> views = QaViews(report, logic.GetScene(), width, height);
+      if (args.Has("pictures"))
+      {
+        RenderQaPictures(logic, report, views, args.Get("pictures"));
+        for (const QaPicture& p : views)
+        {
+          std::cout << "picture: " << p.png << "\n";
+        }
+      }
+      if (args.Has("json"))
+      {
+        WriteQaJson(report, views, args.Get("json"));
+      }
+      if (args.Has("export"))
+      {
+        const std::size_t object = logic.FindObject(args.Get("object"));
+        const double margin = args.GetNumber("margin", options.marginsMm.back());
+        const ObjectQa* found = nullptr;
+        for (const ObjectQa& o : report.objects)
+        {
+          found = o.object == object ? &o : found;
+        }
+        if (found == nullptr)
+        {
+          throw cli::UsageError("--object " + args.Get("object") +
+                                " is a tube, not a label object");
+        }
+        const auto counts = ExportDilatedObject(logic.GetStudy(),
+                                                logic.GetScene(),
+                                                object,
+                                                margin,
+                                                args.Has("no-structures") ? nullptr : found,
+                                                args.Get("export"));
+        std::cout << "exported " << args.Get("export") << ":";
+        for (const auto& [label, n] : counts)
+        {
+          std::cout << " label " << label << " " << n << " voxels;";
+        }
+        std::cout << "\n";
+      }
+      return 0;
+    });
+}

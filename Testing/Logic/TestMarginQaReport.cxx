@@ -1,0 +1,226 @@
+// The margin QA report as a user gets it: the exports reload (in this reader, as 3D Slicer's and
+// ITK-SNAP's files) with the voxel counts the report gave, the JSON holds the flags and their
+// views, the pictures are written without changing what the user had shown, and segrc_qa says
+// what it found and what was wrong with its options.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "ImageIO.h"
+#include "MarginQaReport.h"
+#include "SegmentedRayCastLogic.h"
+#include "TestSupport.h"
+
+using namespace segrc;
+
+namespace
+{
+const std::string kQa = SEGRC_QA_PROGRAM;
+const std::string kPhantom = SEGRC_PHANTOM_PROGRAM;
+
+std::map<std::uint16_t, std::uint64_t> Count(const LabelMap& labels)
+{
+  std::map<std::uint16_t, std::uint64_t> counts;
+  for (std::size_t v = 0; v < labels.GetGrid().VoxelCount(); ++v)
+    if (labels.Voxels()[v] != 0)
+      ++counts[labels.Voxels()[v]];
+  return counts;
+}
+
+struct Loaded
+{
+  SegmentedRayCastLogic logic;
+  QaReport report;
+  std::size_t organ = 0; // index in report.objects
+};
+
+std::unique_ptr<Loaded> LoadPhantom()
+{
+  auto l = std::make_unique<Loaded>();
+  l->logic.LoadPhantom();
+  l->report = MakeQaReport(l->logic.GetStudy(), l->logic.GetScene());
+  while (l->report.objects[l->organ].name != "organ")
+    ++l->organ;
+  return l;
+}
+} // namespace
+
+TEST(MarginQaReport, ExportsReloadWithTheReportsVoxelCounts)
+{
+  const auto l = LoadPhantom();
+  const ObjectQa& organ = l->report.objects[l->organ];
+  const std::string dir = test::ScratchDir("qa-export");
+  const Study& study = l->logic.GetStudy();
+  for (const std::string name : { "organ.seg.nrrd", "organ.nrrd", "organ.nii.gz" })
+  {
+    const std::string path = dir + "/" + name;
+    const auto written =
+      ExportDilatedObject(study, l->logic.GetScene(), organ.object, 3.0, &organ, path);
+    ASSERT_EQ(written.size(), 2u) << "the organ and its one flagged structure";
+    // The dilated organ is the report's: the organ's voxels plus its 3 mm shell.
+    EXPECT_EQ(written[0].first, 1);
+    EXPECT_EQ(written[0].second, organ.inside.voxels + organ.shells[2].stats.voxels);
+    EXPECT_GT(written[1].first, 3) << "a new label after the study's";
+    EXPECT_GT(written[1].second, 100u);
+
+    LabelMapReadOptions options;
+    options.imageGrid = &study.image.GetGrid();
+    if (name != "organ.seg.nrrd")
+      options.descriptionPath = path + ".txt";
+    std::vector<std::string> warnings;
+    const std::vector<LabelMap> layers = ReadLabelLayers(path, options, warnings);
+    ASSERT_EQ(layers.size(), 1u) << name;
+    EXPECT_TRUE(warnings.empty()) << name << ": " << warnings.front();
+    const auto counts = Count(layers.front());
+    ASSERT_EQ(counts.size(), 2u) << name;
+    EXPECT_EQ(counts.at(written[0].first), written[0].second) << name;
+    EXPECT_EQ(counts.at(written[1].first), written[1].second) << name;
+    const LabelObject* object = layers.front().FindObject(1);
+    ASSERT_NE(object, nullptr);
+    EXPECT_EQ(object->name, "organ +3.0 mm") << name;
+    const glm::vec4 colour = l->logic.GetScene().Object(organ.object).color;
+    EXPECT_NEAR(object->color.r, colour.r, 1e-2) << name;
+    EXPECT_NEAR(object->color.g, colour.g, 1e-2) << name;
+    EXPECT_EQ(layers.front().FindObject(written[1].first)->name, "organ miss 1") << name;
+  }
+  // Without the report: the dilated object alone.
+  const auto alone =
+    ExportDilatedObject(study, l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/a.nrrd");
+  ASSERT_EQ(alone.size(), 1u);
+  EXPECT_EQ(alone[0].second, organ.inside.voxels + organ.shells[0].stats.voxels);
+  EXPECT_NE(
+    test::ErrorOf(
+      [&]
+      {
+        ExportDilatedObject(
+          study, l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/no-such-folder/a.nrrd");
+      })
+      .find("no-such-folder/a.nrrd"),
+    std::string::npos);
+}
+
+TEST(MarginQaReport, JsonHoldsTheFlagsAndTheirViewsAndPicturesLeaveVisibilityAlone)
+{
+  const auto l = LoadPhantom();
+  const std::string dir = test::ScratchDir("qa-json");
+  std::vector<QaPicture> views = QaViews(l->report, l->logic.GetScene(), 96, 80);
+  ASSERT_EQ(views.size(), 2u) << "the missed vessel and the hilum";
+  l->logic.SetObjectVisible(0, false);
+  RenderQaPictures(l->logic, l->report, views, dir + "/pictures");
+  EXPECT_FALSE(l->logic.IsObjectVisible(0));
+  for (std::size_t k = 1; k < l->logic.GetScene().Objects().size(); ++k)
+    EXPECT_TRUE(l->logic.IsObjectVisible(k));
+  for (const QaPicture& p : views)
+  {
+    ASSERT_TRUE(std::filesystem::exists(p.png)) << p.png;
+    EXPECT_GT(std::filesystem::file_size(p.png), 500u);
+  }
+  WriteQaJson(l->report, views, dir + "/qa.json");
+  std::ifstream in(dir + "/qa.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["objects"].size(), 3u);
+  std::size_t flagged = 0;
+  std::size_t withView = 0;
+  for (const auto& o : j["objects"])
+  {
+    EXPECT_EQ(o["shells"].size(), 4u);
+    for (const auto& s : o["structures"])
+    {
+      flagged += s["flagged"].get<bool>() ? 1 : 0;
+      if (s.contains("view"))
+      {
+        ++withView;
+        EXPECT_TRUE(s["flagged"].get<bool>());
+        EXPECT_EQ(s["view"]["position"].size(), 3u);
+        EXPECT_FALSE(s["view"]["png"].get<std::string>().empty());
+      }
+      // RAS is LPS with x and y negated.
+      EXPECT_DOUBLE_EQ(s["centroidRas"][0].get<double>(), -s["centroidLps"][0].get<double>());
+    }
+  }
+  EXPECT_EQ(flagged, 2u);
+  EXPECT_EQ(withView, 2u);
+  EXPECT_NE(test::ErrorOf([&] { WriteQaJson(l->report, views, dir + "/none/qa.json"); })
+              .find("none/qa.json"),
+            std::string::npos);
+}
+
+TEST(MarginQaReport, ProgramReportsExportsAndRefusesBadOptions)
+{
+  const std::string dir = test::ScratchDir("qa-program");
+  std::string out;
+  ASSERT_EQ(test::Run(kPhantom + " --output " + dir, out), 0) << out;
+  ASSERT_EQ(test::Run(kQa + " --phantom " + dir + " --json " + dir + "/qa.json --pictures " + dir +
+                        "/pictures --size 64x64 --export " + dir +
+                        "/kidney.seg.nrrd --object kidney --margin 2",
+                      out),
+            0)
+    << out;
+  for (const char* expected : { "organ (label 1)",
+                                "kidney (label 2)",
+                                "tumour (label 3)",
+                                "in neither the label map nor the tubes, a likely miss",
+                                "notch of the kidney",
+                                "=> complete",
+                                "picture: ",
+                                "exported " })
+    EXPECT_NE(out.find(expected), std::string::npos) << expected << "\n" << out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/qa.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/kidney.seg.nrrd"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/pictures/qa-2-1.png"));
+
+  EXPECT_EQ(test::Run(kQa + " --phantom " + dir + " --margins 3,1", out), 1) << out;
+  EXPECT_NE(out.find("margins ascend"), std::string::npos) << out;
+  EXPECT_EQ(test::Run(kQa + " --phantom " + dir + " --margins 1,x", out), 2) << out;
+  EXPECT_NE(out.find("'x' is not a number"), std::string::npos) << out;
+  EXPECT_EQ(test::Run(kQa + " --phantom " + dir + " --export a.nrrd", out), 2) << out;
+  EXPECT_NE(out.find("--export needs --object"), std::string::npos) << out;
+  EXPECT_EQ(test::Run(kQa + " --phantom " + dir + " --export a.nrrd --object tube:1", out), 2)
+    << out;
+  EXPECT_NE(out.find("is a tube"), std::string::npos) << out;
+}
+
+TEST(MarginQaReport, ThresholdOfALevelSetAndTheAortasEdge)
+{
+  // VMTK's level set of the aorta as its label (<= 0), and the same drawn 1.5 mm inside the wall.
+  const std::string folder = test::SharedData("vmtk_aorta");
+  SEGRC_REQUIRE_SHARED(folder);
+  for (const double inside : { 0.0, -1.5 })
+  {
+    StudyFiles files;
+    files.image = folder + "/aorta.mha";
+    files.thresholdImage = folder + "/aorta-final-levelset.mha";
+    files.threshold = ThresholdSpec{ -1e9, inside, false };
+    SegmentedRayCastLogic logic;
+    logic.LoadStudy(files);
+    const QaReport report = MakeQaReport(logic.GetStudy(), logic.GetScene());
+    ASSERT_EQ(report.objects.size(), 1u);
+    const ObjectQa& aorta = report.objects.front();
+    EXPECT_GT(aorta.inside.voxels, 4000u);
+    EXPECT_EQ(aorta.edgeOutside, inside < 0.0) << inside << ": " << aorta.reason;
+    EXPECT_EQ(aorta.flagged, inside < 0.0) << inside << ": " << aorta.reason;
+  }
+}
+
+TEST(MarginQaReport, ThresholdOfAnImageOffTheGridIsRefused)
+{
+  const std::string dir = test::ScratchDir("qa-threshold-of");
+  std::string out;
+  ASSERT_EQ(test::Run(kPhantom + " --size 32x32x16 --output " + dir + "/small", out), 0) << out;
+  ASSERT_EQ(test::Run(kPhantom + " --size 40x32x16 --output " + dir + "/other", out), 0) << out;
+  StudyFiles files;
+  files.image = dir + "/small/phantom-image.mha";
+  files.thresholdImage = dir + "/other/phantom-image.mha";
+  files.threshold = ThresholdSpec{ 200.0, 1e9, false };
+  const std::string error = test::ErrorOf([&] { LoadStudy(files); });
+  EXPECT_NE(error.find("other/phantom-image.mha: not on the grid of"), std::string::npos) << error;
+  files.threshold.reset();
+  EXPECT_NE(test::ErrorOf([&] { LoadStudy(files); }).find("needs --threshold"), std::string::npos);
+  EXPECT_EQ(test::Run(kQa + " --image " + files.image + " --threshold-of " + files.image, out), 2)
+    << out;
+  EXPECT_NE(out.find("--threshold-of needs --threshold"), std::string::npos) << out;
+}
