@@ -216,6 +216,18 @@ void SegmentedRayCastLogic::ToggleSampling()
   SetSampling(display_.sampling == Sampling::Exact ? Sampling::Step : Sampling::Exact);
 }
 
+void SegmentedRayCastLogic::SetDeepRays(DeepRays rays)
+{
+  DisplayState d = display_;
+  d.deepRays = rays;
+  SetDisplay(d);
+}
+
+void SegmentedRayCastLogic::ToggleDeepRays()
+{
+  SetDeepRays(display_.deepRays == DeepRays::Gated ? DeepRays::Span : DeepRays::Gated);
+}
+
 void SegmentedRayCastLogic::SetLabelMargin(double mm)
 {
   DisplayState d = display_;

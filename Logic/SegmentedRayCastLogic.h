@@ -93,6 +93,8 @@ public:
   void CycleCompositing();
   void SetSampling(Sampling sampling);
   void ToggleSampling(); ///< exact <-> step
+  void SetDeepRays(DeepRays rays);
+  void ToggleDeepRays(); ///< span <-> gated
   void SetLabelMargin(double mm);
   void SetTubeFactor(double factor);
   void SetWindowLevel(double window, double level);

@@ -136,6 +136,12 @@ Scene MakeScene(const Study& study)
       objects.insert(objects.end(), layer->Objects().begin(), layer->Objects().end());
     }
     scene.SetLabels(study.labels.GetGrid(), objects, std::move(merged));
+    std::vector<LabelMap> layers;
+    for (const LabelMap* layer : LabelLayers(study))
+    {
+      layers.push_back(*layer);
+    }
+    scene.SetLabelLayers(std::move(layers));
   }
   if (!study.tubes.Empty())
   {

@@ -477,6 +477,9 @@ void vtkSegmentedRayCastPanelWidget::OnKey()
     case 'x':
       this->InvokeEvent(ToggleSamplingEvent, nullptr);
       break;
+    case 'g':
+      this->InvokeEvent(ToggleDeepRaysEvent, nullptr);
+      break;
     case 'a':
       this->InvokeEvent(ShowAllEvent, nullptr);
       break;

@@ -23,6 +23,7 @@ class vtkTextActor;
  * - ToggleObjectEvent (int* entry): a click on an object's name;
  * - ToggleModeEvent, CycleCompositingEvent: a click on the mode line, or the keys d and c;
  * - ToggleSamplingEvent (key x): exact or stepped MIP/MinIP;
+ * - ToggleDeepRaysEvent (key g): span or gated deep rays;
  * - ShowAllEvent (key a), UndoEvent (key u), MarginStepEvent (double* step, keys + and -);
  * - PickEvent (int* display position [2]): a click (press and release without moving) on the
  *   picture, which the module turns into "hide that vessel's subtree / that object";
@@ -54,7 +55,8 @@ public:
     HoverEvent,
     FrameEvent,
     ResetViewEvent,
-    ToggleSamplingEvent
+    ToggleSamplingEvent,
+    ToggleDeepRaysEvent
   };
   static constexpr int kEntriesPerPage = 20;
 

@@ -36,6 +36,8 @@ Scene:
   --sampling      MIP/MinIP: exact (the true extreme along each ray, cell by cell; default) or
                   step (samples every --step mm); alpha compositing always steps
   --step MM       sample step along rays (default half the smallest spacing)
+  --deep RAYS     deep mode: span (from the object's front to its back; default) or gated (only
+                  inside the object grown by its margin, not in the gaps of a concave object)
   --window W --level L   grey mapping (default: the 1st..99th percentile of the intensities
                   inside the drawn objects; printed)
   --grey          grey PNG instead of grey tinted by each object's colour
@@ -133,6 +135,7 @@ void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
     d.tubeFactor = args.GetNumber("tube-factor", d.tubeFactor);
     d.sampleStepMm = args.GetNumber("step", d.sampleStepMm);
     d.sampling = ParseSampling(args.Get("sampling", SamplingName(d.sampling)), "--sampling");
+    d.deepRays = ParseDeepRays(args.Get("deep", DeepRaysName(d.deepRays)), "--deep");
     d.window = args.GetNumber("window", d.window);
     d.level = args.GetNumber("level", d.level);
     d.transferPreset = args.Get("preset", d.transferPreset);
@@ -144,9 +147,10 @@ void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
   }
   catch (const Error& e)
   {
-    throw cli::UsageError(std::string(e.what()) +
-                          " (from --mode, --compositing, --sampling, --margin, --tube-factor, "
-                          "--step, --window, --level or --preset)");
+    throw cli::UsageError(
+      std::string(e.what()) +
+      " (from --mode, --compositing, --sampling, --deep, --margin, --tube-factor, "
+      "--step, --window, --level or --preset)");
   }
 }
 
@@ -350,7 +354,7 @@ int main(int argc, char** argv)
              "hide-subtree", "step",  "window",      "level",          "view",        "position",
              "focal",        "up",    "view-angle",  "parallel-scale", "size",        "turntable",
              "values",       "depth", "ids",         "zoom",           "preset",      "focus",
-             "sampling" })
+             "sampling",     "deep" })
       {
         valued.insert(o);
       }
@@ -391,6 +395,7 @@ int main(int argc, char** argv)
         ParseMode(args.Get("mode", "deep"), "--mode");
         ParseCompositing(args.Get("compositing", "mip"), "--compositing");
         ParseSampling(args.Get("sampling", "exact"), "--sampling");
+        ParseDeepRays(args.Get("deep", "span"), "--deep");
       }
       catch (const Error& e)
       {

@@ -124,6 +124,7 @@ unsigned DisplayState::Changes(const DisplayState& o) const
   changed |= window != o.window || level != o.level ? kWindowLevelField : 0u;
   changed |= transferPreset != o.transferPreset ? kTransferField : 0u;
   changed |= objects != o.objects ? kOverridesField : 0u;
+  changed |= deepRays != o.deepRays ? kDeepRaysField : 0u;
   return changed;
 }
 
@@ -216,6 +217,20 @@ Sampling ParseSampling(const std::string& name, const std::string& what)
   throw Error(what + " must be exact or step, not \"" + name + "\"");
 }
 
+const char* DeepRaysName(DeepRays rays)
+{
+  return rays == DeepRays::Gated ? "gated" : "span";
+}
+
+DeepRays ParseDeepRays(const std::string& name, const std::string& what)
+{
+  if (name == "span")
+    return DeepRays::Span;
+  if (name == "gated")
+    return DeepRays::Gated;
+  throw Error(what + " must be span or gated, not \"" + name + "\"");
+}
+
 Compositing ParseCompositing(const std::string& name, const std::string& what)
 {
   for (const CompositingNames& c : kCompositings)
@@ -236,7 +251,12 @@ std::string FormatPanelLine(const DisplayState& state)
   std::ostringstream line;
   line.setf(std::ios::fixed);
   line.precision(1);
-  line << ModeName(state.mode) << " | " << CompositingLabel(state.compositing);
+  line << ModeName(state.mode);
+  if (state.mode == RenderMode::Deep && state.deepRays == DeepRays::Gated)
+  {
+    line << " gated";
+  }
+  line << " | " << CompositingLabel(state.compositing);
   if (state.compositing != Compositing::Alpha)
   {
     line << " " << SamplingName(state.sampling); // alpha always steps

@@ -45,6 +45,18 @@ enum class Sampling
   Exact
 };
 
+/// Which samples of a deep ray count. Span: every sample from the owner's front to its back,
+/// as the paper casts them (a concave or branching object's gaps included). Gated: only samples
+/// inside the owner grown by its margin: samples whose nearest voxel is the object's, or has its
+/// centre inside one of the object's dilated spheres (for a tube, its points' spheres at its
+/// factor). A ray none of whose samples is inside takes one sample at its front, inside the
+/// owner's nearest sphere.
+enum class DeepRays
+{
+  Span,
+  Gated
+};
+
 /// The limits every way in (options, sliders, keys, scripts) is held to. The README states them.
 struct DisplayLimits
 {
@@ -82,6 +94,7 @@ enum DisplayField : unsigned
   kWindowLevelField = 1u << 5,
   kTransferField = 1u << 6,  ///< the preset
   kOverridesField = 1u << 7, ///< any object's own values
+  kDeepRaysField = 1u << 8,
 };
 
 /// @brief How a study is drawn: mode, compositing, sampling, dilation, grey mapping and transfer
@@ -94,6 +107,8 @@ struct SEGRC_CORE_EXPORT DisplayState
   double sampleStepMm = 0.0;
   /// MIP and MinIP: stepped or exact (kSamplingField, with the step).
   Sampling sampling = Sampling::Exact;
+  /// Deep mode: span or gated rays (kDeepRaysField).
+  DeepRays deepRays = DeepRays::Span;
   /// Dilation: added to every label sphere's radius (mm) ...
   double labelMarginMm = 0.0;
   /// ... and multiplying every tube radius.
@@ -129,6 +144,9 @@ SEGRC_CORE_EXPORT const char* ModeName(RenderMode mode);
 SEGRC_CORE_EXPORT const char* CompositingName(Compositing compositing);
 /// "step", "exact".
 SEGRC_CORE_EXPORT const char* SamplingName(Sampling sampling);
+/// "span", "gated".
+SEGRC_CORE_EXPORT const char* DeepRaysName(DeepRays rays);
+SEGRC_CORE_EXPORT DeepRays ParseDeepRays(const std::string& name, const std::string& what);
 SEGRC_CORE_EXPORT Sampling ParseSampling(const std::string& name, const std::string& what);
 SEGRC_CORE_EXPORT const char* CompositingLabel(Compositing compositing);
 /// Parses a name as above; throws segrc::Error listing the names otherwise. `what` names the
@@ -140,7 +158,7 @@ SEGRC_CORE_EXPORT RenderMode NextMode(RenderMode mode);
 /// The next compositing in the panel's cycle: MIP -> MinIP -> alpha -> MIP.
 SEGRC_CORE_EXPORT Compositing NextCompositing(Compositing compositing);
 /// The panel's mode line: "deep | MIP exact | margin 0.0 mm | tubes x1.0" (the sampling is
-/// named for MIP and MinIP only).
+/// named for MIP and MinIP only; gated deep rays show as "deep gated").
 SEGRC_CORE_EXPORT std::string FormatPanelLine(const DisplayState& state);
 
 } // namespace segrc

@@ -166,6 +166,119 @@ std::size_t March(const T* data,
   return taken;
 }
 
+/// The voxel nearest to a continuous index (ties go up), clamped to the grid: the cell a gated
+/// sample is judged by.
+inline glm::ivec3 NearestCell(const glm::ivec3& dims, const glm::dvec3& p)
+{
+  glm::ivec3 c;
+  for (int a = 0; a < 3; ++a)
+  {
+    c[a] = std::min(std::max(static_cast<int>(std::floor(p[a] + 0.5)), 0), dims[a] - 1);
+  }
+  return c;
+}
+
+/// March's samples, less those whose nearest voxel is not inside(cell) (DeepRays::Gated): a
+/// sample is taken only where the ray is inside the owner. When none is, one sample is taken
+/// at the span's start, which lies in the owner's nearest sphere. Returns the samples taken.
+template<typename T, typename Policy, typename Inside>
+std::size_t MarchGated(const T* data,
+                       const glm::ivec3& dims,
+                       const glm::dvec3& o,
+                       const glm::dvec3& d,
+                       const Interval& span,
+                       double step,
+                       Policy& policy,
+                       const Inside& inside)
+{
+  const double first = std::ceil(span.lo / step);
+  const double last = std::floor(span.hi / step);
+  std::size_t taken = 0;
+  for (double k = first; k <= last; k += 1.0)
+  {
+    const glm::dvec3 p = o + (k * step) * d;
+    if (!inside(NearestCell(dims, p)))
+    {
+      continue;
+    }
+    policy.Add(SampleInside(data, dims, p));
+    ++taken;
+    if (policy.Done())
+    {
+      break;
+    }
+  }
+  if (taken == 0)
+  {
+    policy.Add(SampleInside(data, dims, o + span.lo * d));
+    taken = 1;
+  }
+  return taken;
+}
+
+/// The parts of a span where the nearest voxel is inside(cell), in order: a walk over the
+/// voxels' cells (the boxes of half a voxel around each centre) along the ray. `out` is
+/// cleared first.
+template<typename Inside>
+void GateIntervals(const glm::ivec3& dims,
+                   const glm::dvec3& o,
+                   const glm::dvec3& d,
+                   const Interval& span,
+                   const Inside& inside,
+                   std::vector<Interval>& out)
+{
+  out.clear();
+  glm::ivec3 cell = NearestCell(dims, o + span.lo * d);
+  int step[3];
+  double next[3];
+  double delta[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    if (std::abs(d[a]) < 1e-300)
+    {
+      step[a] = 0;
+      next[a] = std::numeric_limits<double>::infinity();
+      delta[a] = std::numeric_limits<double>::infinity();
+    }
+    else
+    {
+      step[a] = d[a] > 0.0 ? 1 : -1;
+      next[a] = (cell[a] + 0.5 * step[a] - o[a]) / d[a];
+      delta[a] = 1.0 / std::abs(d[a]);
+    }
+  }
+  double ta = span.lo;
+  const std::size_t limit = static_cast<std::size_t>(dims.x) + static_cast<std::size_t>(dims.y) +
+                            static_cast<std::size_t>(dims.z) + 3;
+  for (std::size_t visited = 0; visited < limit; ++visited)
+  {
+    const double tb = std::max(ta, std::min({ span.hi, next[0], next[1], next[2] }));
+    if (inside(cell))
+    {
+      if (!out.empty() && out.back().hi >= ta)
+      {
+        out.back().hi = tb;
+      }
+      else
+      {
+        out.push_back({ ta, tb });
+      }
+    }
+    if (tb >= span.hi)
+    {
+      break;
+    }
+    const int axis = next[0] <= next[1] && next[0] <= next[2] ? 0 : (next[1] <= next[2] ? 1 : 2);
+    cell[axis] += step[axis];
+    if (cell[axis] < 0 || cell[axis] >= dims[axis])
+    {
+      break;
+    }
+    next[axis] += delta[axis];
+    ta = tb;
+  }
+}
+
 /// A run of a ray's samples, k in [first, last], that lie in one brick, and that brick's bounds.
 struct BrickRun
 {

@@ -100,12 +100,14 @@ std::size_t CastBand(const T* data,
                      const std::vector<TransferFunction>& transfer,
                      double step,
                      const BrickExtremes* bricks,
+                     const DeepGates* gates,
                      int y0,
                      int y1,
                      Frame& frame)
 {
   std::size_t samples = 0;
   std::vector<raycast::BrickRun> runs;
+  std::vector<Interval> inside;
   for (int y = y0; y <= y1; ++y)
   {
     for (int x = 0; x < frame.width; ++x)
@@ -144,13 +146,41 @@ std::size_t CastBand(const T* data,
       }
       frame.viewDepth[p] =
         static_cast<float>(buffers.frontT[p] * glm::dot(ray.direction, view.forward));
+      // Gated deep rays count only the samples inside the owner (its gate at this frame's
+      // margin or factor); the block has no gate.
+      const GateMap* gate = gates != nullptr && buffers.object[p] >= 0
+                              ? &gates->Gate(static_cast<std::size_t>(buffers.object[p]))
+                              : nullptr;
+      const double threshold =
+        gate != nullptr ? gates->Threshold(static_cast<std::size_t>(buffers.object[p])) : 0.0;
+      auto in = [&](const glm::ivec3& cell) { return gate->Inside(cell, threshold); };
       // MIP and MinIP keep one value (March takes at least one sample of a span; MarchExact
       // visits at least one cell), stepped or exact.
       auto extreme = [&](auto policy)
       {
-        if (sampling == Sampling::Exact)
+        constexpr bool maximum = std::is_same_v<decltype(policy), raycast::MaximumPolicy>;
+        if (gate != nullptr && sampling == Sampling::Exact)
         {
-          constexpr bool maximum = std::is_same_v<decltype(policy), raycast::MaximumPolicy>;
+          // The exact extreme over each part of the span inside the owner.
+          raycast::GateIntervals(block.dims, o, d, *span, in, inside);
+          for (const Interval& part : inside)
+          {
+            float v = policy.value;
+            samples += raycast::MarchExact<maximum>(data, block.dims, o, d, part, v);
+            policy.Add(v);
+          }
+          if (inside.empty())
+          {
+            policy.Add(raycast::SampleInside(data, block.dims, o + span->lo * d));
+            ++samples;
+          }
+        }
+        else if (gate != nullptr)
+        {
+          samples += raycast::MarchGated(data, block.dims, o, d, *span, step, policy, in);
+        }
+        else if (sampling == Sampling::Exact)
+        {
           samples += raycast::MarchExact<maximum>(data, block.dims, o, d, *span, policy.value);
         }
         else
@@ -176,7 +206,9 @@ std::size_t CastBand(const T* data,
                                       ? transfer.size() - 1
                                       : static_cast<std::size_t>(buffers.object[p]);
           raycast::AlphaPolicy alpha(transfer[owner], step);
-          samples += raycast::March(data, block.dims, o, d, *span, step, alpha);
+          samples += gate != nullptr
+                       ? raycast::MarchGated(data, block.dims, o, d, *span, step, alpha, in)
+                       : raycast::March(data, block.dims, o, d, *span, step, alpha);
           frame.rgba[p] = alpha.color; // premultiplied, as accumulated
           frame.value[p] = 0.0f;       // MIP/MinIP only
           break;
@@ -279,6 +311,11 @@ const Frame& FrameRenderer::Render(const Scene& scene,
                                                    : std::vector<TransferFunction>{};
   const BrickExtremes* bricks =
     brickSkipping_ && !scene.Bricks().Empty() ? &scene.Bricks() : nullptr;
+  const bool gated = display.mode == RenderMode::Deep && display.deepRays == DeepRays::Gated;
+  if (gated)
+  {
+    gates_.Prepare(scene, display); // margin-independent maps, built once per object and reach
+  }
   const int bandCount = std::min(frame.height, 64);
   std::vector<std::size_t> samples(static_cast<std::size_t>(bandCount), 0);
   ParallelFor(samples.size(),
@@ -299,6 +336,7 @@ const Frame& FrameRenderer::Render(const Scene& scene,
                                     transfer,
                                     step,
                                     bricks,
+                                    gated ? &gates_ : nullptr,
                                     y0,
                                     y1,
                                     frame);
@@ -320,6 +358,7 @@ const Frame& FrameRenderer::Render(const Scene& scene,
     buffers_.MemoryBytes() + frame.value.capacity() * sizeof(float) +
     frame.viewDepth.capacity() * sizeof(float) + frame.rgba.capacity() * sizeof(glm::vec4) +
     frame.object.capacity() * sizeof(std::int32_t) + frame.point.capacity() * sizeof(std::uint32_t);
+  frame.stats.gateBytes = gated ? gates_.MemoryBytes() : 0;
   return frame;
 }
 

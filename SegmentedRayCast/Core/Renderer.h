@@ -10,6 +10,7 @@
 #include <glm/vec4.hpp>
 
 #include "Camera.h"
+#include "DeepGate.h"
 #include "DepthBuffers.h"
 #include "DisplayState.h"
 #include "Scene.h"
@@ -46,6 +47,7 @@ struct FrameStats
   double rasterMs = 0.0;
   double castMs = 0.0;
   std::size_t bufferBytes = 0; ///< the z-buffers plus this frame's outputs
+  std::size_t gateBytes = 0;   ///< gated deep rays: the objects' gates (DeepGates), kept
 };
 
 /// @brief A rendered frame, row-major with row 0 at the bottom (VTK display order).
@@ -106,6 +108,7 @@ private:
   bool capCulling_ = true;
   std::vector<Sphere> spheres_;
   DepthBuffers buffers_;
+  DeepGates gates_;
   Frame frame_;
 };
 

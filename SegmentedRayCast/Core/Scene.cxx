@@ -1,6 +1,7 @@
 #include "Scene.h"
 
 #include <algorithm>
+#include <atomic>
 
 #include "Error.h"
 #include "Parallel.h"
@@ -8,17 +9,38 @@
 namespace segrc
 {
 
+void Scene::Touch()
+{
+  static std::atomic<std::uint64_t> counter{ 0 };
+  serial_ = ++counter;
+}
+
 Scene::Scene(Volume image)
   : image_(std::move(image))
   , imageRange_(image_.Empty() ? Volume::Range{} : image_.ComputeRange())
   , bricks_(BrickExtremes::Compute(image_))
 {
   labelGrid_ = image_.GetGrid();
+  Touch();
 }
 
 void Scene::SetLabels(const LabelMap& labels, BoundaryVoxels boundary)
 {
   SetLabels(labels.GetGrid(), labels.Objects(), std::move(boundary));
+  layers_ = { labels };
+}
+
+void Scene::SetLabelLayers(std::vector<LabelMap> layers)
+{
+  for (const LabelMap& layer : layers)
+  {
+    if (layer.Empty() || layer.GetGrid().dims != labelGrid_.dims)
+    {
+      throw Error("scene: a label layer must lie on the label objects' grid");
+    }
+  }
+  layers_ = std::move(layers);
+  Touch();
 }
 
 void Scene::SetLabels(const Grid& grid,
@@ -35,6 +57,8 @@ void Scene::SetLabels(const Grid& grid,
   }
   labelGrid_ = grid;
   boundary_ = std::move(boundary);
+  layers_.clear();
+  Touch();
   neighbours_ = BoundaryNeighbours(labelGrid_, boundary_);
   // Label objects go first; keep any tube objects after them.
   std::vector<SceneObject> tubes;
@@ -62,6 +86,7 @@ void Scene::SetLabels(const Grid& grid,
 void Scene::SetTubes(VesselTree tree)
 {
   tree_ = std::move(tree);
+  Touch();
   std::vector<SceneObject> kept;
   for (std::size_t i = 0; i < objects_.size(); ++i)
   {

@@ -87,6 +87,14 @@ public:
                  BoundaryVoxels boundary);
   /// Adds one object per tube of `tree`.
   void SetTubes(VesselTree tree);
+  /// The label maps the label objects came from (shared, not copied): what gated deep rays read
+  /// to tell an object's own voxels. SetLabels(labels, ...) sets it to `labels`; a layered
+  /// segmentation passes its layers here after SetLabels(grid, ...).
+  void SetLabelLayers(std::vector<LabelMap> layers);
+  const std::vector<LabelMap>& LabelLayers() const { return layers_; }
+  /// A number that changes whenever the objects do (a new scene, SetLabels, SetTubes): what
+  /// caches of per-object data (FrameRenderer's gates) check.
+  std::uint64_t Serial() const { return serial_; }
 
   const Volume& Image() const { return image_; }
   /// The image's intensity range, found once when the scene is made.
@@ -136,6 +144,9 @@ private:
   std::vector<std::uint32_t> neighbours_; // BoundaryNeighbours(labelGrid_, boundary_)
   VesselTree tree_;
   std::vector<SceneObject> objects_;
+  std::vector<LabelMap> layers_;
+  std::uint64_t serial_ = 0;
+  void Touch();
 };
 
 } // namespace segrc

@@ -1,7 +1,8 @@
 # The loadable module: a MODULE library that hosts open with dlopen from a module search path.
 # It is the one target that links the study (logic and mapper) and the widgets together.
 set(SEGRC_MODULE_DIR ${PROJECT_BINARY_DIR}/lib/segrc-modules CACHE INTERNAL "where the module is built")
-add_library(segrc_module MODULE SegmentedRayCastModule.cxx SegmentedRayCastModule.h SegmentedRayCastPluginAPI.h)
+add_library(segrc_module MODULE SegmentedRayCastModule.cxx SegmentedRayCastModule.h
+  SegmentedRayCastModuleQa.cxx SegmentedRayCastPluginAPI.h)
 set_target_properties(segrc_module PROPERTIES OUTPUT_NAME SegmentedRayCastModule
   LIBRARY_OUTPUT_DIRECTORY ${SEGRC_MODULE_DIR} INSTALL_RPATH "$ORIGIN/..")
 target_include_directories(segrc_module PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

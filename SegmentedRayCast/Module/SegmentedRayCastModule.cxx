@@ -25,6 +25,7 @@
 #include "vtkSegmentedRayCastDilationWidget.h"
 #include "vtkSegmentedRayCastMapper.h"
 #include "vtkSegmentedRayCastPanelWidget.h"
+#include "vtkSegmentedRayCastQaListWidget.h"
 
 namespace segrc
 {
@@ -37,6 +38,7 @@ SegmentedRayCastModule::SegmentedRayCastModule()
   , margin_(vtkSmartPointer<vtkSegmentedRayCastDilationWidget>::New())
   , factor_(vtkSmartPointer<vtkSegmentedRayCastDilationWidget>::New())
   , panel_(vtkSmartPointer<vtkSegmentedRayCastPanelWidget>::New())
+  , qa_(vtkSmartPointer<vtkSegmentedRayCastQaListWidget>::New())
   , callback_(vtkSmartPointer<vtkCallbackCommand>::New())
   , resetCallback_(vtkSmartPointer<vtkCallbackCommand>::New())
 {
@@ -56,9 +58,16 @@ SegmentedRayCastModule::SegmentedRayCastModule()
                                  vtkSegmentedRayCastPanelWidget::HoverEvent,
                                  vtkSegmentedRayCastPanelWidget::FrameEvent,
                                  vtkSegmentedRayCastPanelWidget::ResetViewEvent,
-                                 vtkSegmentedRayCastPanelWidget::ToggleSamplingEvent })
+                                 vtkSegmentedRayCastPanelWidget::ToggleSamplingEvent,
+                                 vtkSegmentedRayCastPanelWidget::ToggleDeepRaysEvent })
   {
     panel_->AddObserver(e, callback_);
+  }
+  for (const unsigned long e : { vtkSegmentedRayCastQaListWidget::ToggleListEvent,
+                                 vtkSegmentedRayCastQaListWidget::SelectEvent,
+                                 vtkSegmentedRayCastQaListWidget::ExportEvent })
+  {
+    qa_->AddObserver(e, callback_);
   }
   margin_->AddObserver(vtkCommand::InteractionEvent, callback_);
   factor_->AddObserver(vtkCommand::InteractionEvent, callback_);
@@ -106,12 +115,15 @@ const char* SegmentedRayCastModule::Shortcuts() const
          "  d                 deep -> superficial -> block\n"
          "  c                 MIP -> MinIP -> alpha\n"
          "  x                 exact / stepped MIP and MinIP\n"
+         "  g                 deep rays: span / gated (only inside the object)\n"
          "  + / -             label margin +/- 0.5 mm\n"
          "  a                 show all\n"
          "  u                 undo the last hide / show\n"
          "  f                 frame the object under the mouse\n"
          "  r                 frame everything drawn\n"
          "  [ / ]             previous / next page of the list\n"
+         "  v                 margin QA list: likely misses (click one, or n for the next)\n"
+         "  o                 write the finding's object, dilated, as a .seg.nrrd\n"
          "  h                 this help\n"
          "  drag              rotate\n";
 }
@@ -225,6 +237,8 @@ vtkObject* SegmentedRayCastModule::ViewerObject(const char* role)
     return mapper_;
   if (r == "panel")
     return panel_;
+  if (r == "qa-list")
+    return qa_;
   if (r == "margin-slider")
     return margin_;
   if (r == "factor-slider")
@@ -253,6 +267,10 @@ void SegmentedRayCastModule::AddToViewer(vtkRenderer* renderer,
   panel_->SetCurrentRenderer(renderer_);
   panel_->SetDefaultRenderer(renderer_);
   panel_->SetEnabled(1);
+  qa_->SetInteractor(interactor_);
+  qa_->SetCurrentRenderer(renderer_);
+  qa_->SetDefaultRenderer(renderer_);
+  qa_->SetEnabled(1);
   if (logic_.HasStudy())
   {
     OnLogicChange({ SegmentedRayCastLogic::kStudyChanged | 0xffffu });
@@ -268,6 +286,7 @@ void SegmentedRayCastModule::RemoveFromViewer()
   margin_->EnabledOff();
   factor_->EnabledOff();
   panel_->SetEnabled(0);
+  qa_->SetEnabled(0);
   renderer_->RemoveObserver(resetObserver_);
   renderer_->RemoveVolume(volume_);
   renderer_ = nullptr;
@@ -291,7 +310,19 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
     return;
   }
   using Panel = vtkSegmentedRayCastPanelWidget;
+  using QaList = vtkSegmentedRayCastQaListWidget;
   using Limits = DisplayLimits;
+  if (caller == qa_.GetPointer())
+  {
+    if (event == QaList::ToggleListEvent)
+      ToggleQaList();
+    else if (event == QaList::SelectEvent)
+      SelectFinding(*static_cast<int*>(callData));
+    else if (event == QaList::ExportEvent)
+      ExportCurrentObject();
+    Render();
+    return;
+  }
   if (event == vtkCommand::InteractionEvent)
   {
     sender_ = caller;
@@ -324,6 +355,9 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
       break;
     case Panel::ToggleSamplingEvent:
       logic_.ToggleSampling();
+      break;
+    case Panel::ToggleDeepRaysEvent:
+      logic_.ToggleDeepRays();
       break;
     case Panel::ShowAllEvent:
       logic_.ShowAll();
@@ -373,6 +407,15 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
 
 void SegmentedRayCastModule::OnLogicChange(const SegmentedRayCastLogic::Change& change)
 {
+  if (change.Study())
+  {
+    // The report was of the old study.
+    qaReport_.reset();
+    qaViews_.clear();
+    qaLines_.clear();
+    qa_->SetLines({});
+    qa_->SetListVisible(false);
+  }
   if (change.Study() && renderer_)
   {
     renderer_->ResetCamera();
@@ -485,7 +528,7 @@ void SegmentedRayCastModule::ShowDisplay(unsigned changed)
   if ((changed & kTubeFactorField) && sender_ != factor_.GetPointer())
     factor_->SetValue(d.tubeFactor);
   if (changed & (kModeField | kCompositingField | kSamplingField | kMarginField | kTubeFactorField |
-                 kWindowLevelField))
+                 kWindowLevelField | kDeepRaysField))
   {
     std::ostringstream wl;
     wl.precision(4);

@@ -8,6 +8,7 @@
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 
+#include "MarginQaReport.h"
 #include "SegmentedRayCastLogic.h"
 #include "SegmentedRayCastPluginAPI.h"
 #include "vtkSegmentedRayCastStudy.h"
@@ -19,6 +20,7 @@ class vtkRenderWindowInteractor;
 class vtkSegmentedRayCastDilationWidget;
 class vtkSegmentedRayCastMapper;
 class vtkSegmentedRayCastPanelWidget;
+class vtkSegmentedRayCastQaListWidget;
 class vtkVolume;
 
 namespace segrc
@@ -74,6 +76,17 @@ private:
   void FrameObjects(int object);
   static void OnResetCamera(vtkObject*, unsigned long, void* clientData, void*);
   void Render();
+  // The margin QA list (SegmentedRayCastModuleQa.cxx): made when first shown, dropped with the
+  // study; a finding shows its object alone at its margin from its suggested camera.
+  struct QaLine
+  {
+    int view = -1; ///< index in qaViews_, or -1 for an object whose edge lies outside its label
+    std::size_t object = 0; ///< index in qaReport_.objects
+  };
+  void ToggleQaList();
+  void SelectFinding(int line);
+  void ExportCurrentObject();
+  std::string ExportPath(std::size_t object, double marginMm) const;
 
   vtkSmartPointer<vtkSegmentedRayCastStudy> study_;
   SegmentedRayCastLogic& logic_;      // the study's
@@ -82,6 +95,10 @@ private:
   vtkSmartPointer<vtkSegmentedRayCastDilationWidget> margin_;
   vtkSmartPointer<vtkSegmentedRayCastDilationWidget> factor_;
   vtkSmartPointer<vtkSegmentedRayCastPanelWidget> panel_;
+  vtkSmartPointer<vtkSegmentedRayCastQaListWidget> qa_;
+  std::unique_ptr<QaReport> qaReport_;
+  std::vector<QaPicture> qaViews_;
+  std::vector<QaLine> qaLines_;
   vtkSmartPointer<vtkCallbackCommand> callback_;
   vtkSmartPointer<vtkCallbackCommand> resetCallback_;
   unsigned long resetObserver_ = 0;

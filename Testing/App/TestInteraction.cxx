@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 #include <memory>
 
 #include <vtkCallbackCommand.h>
@@ -22,6 +23,7 @@
 #include "vtkSegmentedRayCastDilationWidget.h"
 #include "vtkSegmentedRayCastMapper.h"
 #include "vtkSegmentedRayCastPanelWidget.h"
+#include "vtkSegmentedRayCastQaListWidget.h"
 #include "vtkSegmentedRayCastStudy.h"
 
 using namespace segrc;
@@ -401,4 +403,60 @@ TEST(Interaction, NamesStayReadableWhateverTheirColour)
   vtkSegmentedRayCastPanelWidget::LegibleColor(yellow, same);
   EXPECT_EQ(same[0], 1.0);
   EXPECT_EQ(same[2], 0.0); // light colours are kept
+}
+
+TEST(Interaction, TheQaListLooksAtAFindingAndWritesTheObject)
+{
+  Viewer v;
+  // The phantom from files, so that the export lands beside its label map.
+  const std::string dir = std::string(SEGRC_TEST_TMP_DIR) + "/qa-viewer";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const StudyFiles files = WritePhantom(MakePhantom({ 128, 128, 50 }), dir);
+  v.Logic().LoadStudy(files);
+  auto* qa = vtkSegmentedRayCastQaListWidget::SafeDownCast(v.module->ViewerObject("qa-list"));
+  ASSERT_NE(qa, nullptr);
+  EXPECT_FALSE(qa->GetListVisible());
+  v.Key('v');
+  ASSERT_TRUE(qa->GetListVisible());
+  ASSERT_EQ(qa->GetNumberOfLines(), 2) << "the missed vessel and the hilum";
+  EXPECT_NE(qa->GetLine(0).find("organ"), std::string::npos) << qa->GetLine(0);
+  EXPECT_NE(qa->GetLine(1).find("kidney"), std::string::npos) << qa->GetLine(1);
+
+  // A click on the kidney's line: the kidney alone, at the margin holding the find, seen from
+  // the suggested view, which looks at the hilum from outside (-x, the kidney's medial side).
+  int p[2];
+  ASSERT_TRUE(qa->GetLineDisplayPosition(1, p));
+  v.Click(p[0], p[1]);
+  EXPECT_EQ(qa->GetSelected(), 1);
+  const Scene& scene = v.Logic().GetScene();
+  const int kidney = scene.FindLabelObject(2);
+  for (std::size_t k = 0; k < scene.Objects().size(); ++k)
+    EXPECT_EQ(v.Logic().IsObjectVisible(k), static_cast<int>(k) == kidney) << k;
+  EXPECT_EQ(v.Logic().Display().mode, RenderMode::Deep);
+  EXPECT_GT(v.Logic().Display().labelMarginMm, 1.0);
+  double position[3];
+  v.renderer->GetActiveCamera()->GetPosition(position);
+  EXPECT_LT(position[0], PhantomLayout().hilumCentre.x);
+  EXPECT_GT(v.Count(kidney), 500u);
+  EXPECT_NE(v.panel->GetReadout().find("notch"), std::string::npos) << v.panel->GetReadout();
+
+  // n goes on to the next (wrapping round), o writes the kidney as the user sees it.
+  v.Key('n');
+  EXPECT_EQ(qa->GetSelected(), 0);
+  v.Key('n');
+  EXPECT_EQ(qa->GetSelected(), 1);
+  v.Key('o');
+  EXPECT_NE(v.panel->GetReadout().find("wrote "), std::string::npos) << v.panel->GetReadout();
+  bool written = false;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    written = written || entry.path().filename().string().rfind("kidney-plus-", 0) == 0;
+  EXPECT_TRUE(written);
+
+  // g toggles gated deep rays, and the mode line says so.
+  v.Key('g');
+  EXPECT_EQ(v.Logic().Display().deepRays, DeepRays::Gated);
+  EXPECT_NE(v.panel->GetModeText().find("deep gated"), std::string::npos) << v.panel->GetModeText();
+  v.Key('v');
+  EXPECT_FALSE(qa->GetListVisible());
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 
@@ -128,22 +129,30 @@ bool BlockSpan(const Grid& g, const RefRay& ray, double& lo, double& hi)
 // the span, then twice more around the best of them, each time 64 samples over the two
 // intervals next to it. Independent of the renderer's cell walk; converges to the true extreme
 // of the trilinear interpolant as the spacing shrinks.
+// Gated deep rays: whether a sample at t counts (always, for other rays).
+using Accept = std::function<bool(double)>;
+
 void SampleExact(const Volume& image,
                  const RefRay& ray,
                  double lo,
                  double hi,
                  bool maximum,
-                 ReferencePixel& px)
+                 ReferencePixel& px,
+                 const Accept& accept = nullptr)
 {
   const double fine = image.GetGrid().SmallestSpacing() / 256.0;
   const auto n = static_cast<std::size_t>(std::ceil((hi - lo) / fine)) + 1;
   auto better = [&](double a, double b) { return maximum ? a > b : a < b; };
   double bestT = lo;
-  double best = image.SampleAtWorld(ray.o + lo * ray.d);
+  double best = maximum ? -1e300 : 1e300;
+  bool any = false;
   double spacing = n > 1 ? (hi - lo) / static_cast<double>(n - 1) : 0.0;
-  for (std::size_t i = 1; i < n; ++i)
+  for (std::size_t i = 0; i < n; ++i)
   {
     const double t = lo + spacing * static_cast<double>(i);
+    if (accept && !accept(t))
+      continue;
+    any = true;
     const double v = image.SampleAtWorld(ray.o + t * ray.d);
     if (better(v, best))
     {
@@ -159,6 +168,8 @@ void SampleExact(const Volume& image,
     for (int i = 0; i <= 64; ++i)
     {
       const double t = a + spacing * i;
+      if (accept && !accept(t))
+        continue;
       const double v = image.SampleAtWorld(ray.o + t * ray.d);
       if (better(v, best))
       {
@@ -167,7 +178,7 @@ void SampleExact(const Volume& image,
       }
     }
   }
-  px.value = best;
+  px.value = any ? best : image.SampleAtWorld(ray.o + lo * ray.d); // gated, none inside
   px.samples = n;
 }
 
@@ -178,16 +189,24 @@ void Sample(const Volume& image,
             double hi,
             double step,
             bool maximum,
-            ReferencePixel& px)
+            ReferencePixel& px,
+            const Accept& accept = nullptr)
 {
   double best = maximum ? -1e300 : 1e300;
   for (double k = std::ceil(lo / step); k * step <= hi; k += 1.0)
   {
+    if (accept && !accept(k * step))
+      continue;
     const double v = image.SampleAtWorld(ray.o + k * step * ray.d);
     best = maximum ? std::max(best, v) : std::min(best, v);
     ++px.samples;
   }
-  if (px.samples == 0) // a span shorter than the step: one sample at its middle
+  if (px.samples == 0 && accept) // gated, no sample inside the owner: one at the span's start
+  {
+    best = image.SampleAtWorld(ray.o + lo * ray.d);
+    px.samples = 1;
+  }
+  else if (px.samples == 0) // a span shorter than the step: one sample at its middle
   {
     best = image.SampleAtWorld(ray.o + 0.5 * (lo + hi) * ray.d);
     px.samples = 1;
@@ -263,10 +282,36 @@ std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
         continue;
       }
       const bool maximum = s.display.compositing != Compositing::MinimumIntensity;
+      // Gated: a sample counts when its nearest voxel is the owner's, or has its centre in one
+      // of the owner's dilated spheres.
+      Accept accept;
+      std::vector<RefSphere> owner;
+      if (s.display.mode == RenderMode::Deep && s.display.deepRays == DeepRays::Gated)
+      {
+        for (const RefSphere& sp : spheres)
+          if (sp.object == px.object)
+            owner.push_back(sp);
+        const Grid& g = scene.Image().GetGrid();
+        const SceneObject& obj = scene.Objects()[static_cast<std::size_t>(px.object)];
+        accept = [&](double t)
+        {
+          const glm::dvec3 index = g.IndexFromWorld(ray.o + t * ray.d);
+          glm::ivec3 cell;
+          for (int a = 0; a < 3; ++a)
+            cell[a] = std::clamp(static_cast<int>(std::floor(index[a] + 0.5)), 0, g.dims[a] - 1);
+          if (obj.kind == ObjectKind::Label && labels.At(cell.x, cell.y, cell.z) == obj.label)
+            return true;
+          const glm::dvec3 centre = g.WorldFromIndex(glm::dvec3(cell));
+          for (const RefSphere& sp : owner)
+            if (glm::distance(centre, sp.c) <= sp.r)
+              return true;
+          return false;
+        };
+      }
       if (s.display.sampling == Sampling::Exact)
-        SampleExact(scene.Image(), ray, lo, hi, maximum, px);
+        SampleExact(scene.Image(), ray, lo, hi, maximum, px, accept);
       else
-        Sample(scene.Image(), ray, lo, hi, step, maximum, px);
+        Sample(scene.Image(), ray, lo, hi, step, maximum, px, accept);
     }
   return out;
 }

@@ -143,6 +143,40 @@ TEST(Renderer, MatchesBruteForceReference)
   }
 }
 
+TEST(Renderer, GatedDeepRaysMatchTheBruteForceReference)
+{
+  // Gated deep rays: only samples inside the owner (its voxels, or its dilated spheres) count.
+  std::size_t differ = 0;
+  for (unsigned seed = 1; seed <= 4; ++seed)
+  {
+    RandomScene s = MakeRandomScene(seed);
+    std::mt19937 rng(seed * 104729);
+    for (const bool parallel : { false, true })
+      for (const Sampling sampling : { Sampling::Step, Sampling::Exact })
+      {
+        SCOPED_TRACE(testing::Message() << "seed " << seed << (parallel ? " parallel" : "") << " "
+                                        << SamplingName(sampling));
+        RenderSettings settings;
+        settings.camera = RandomCamera(rng, parallel);
+        settings.display.mode = RenderMode::Deep;
+        settings.display.deepRays = DeepRays::Gated;
+        settings.display.sampling = sampling;
+        settings.display.labelMarginMm = seed % 2 ? 0.0 : 1.5;
+        settings.display.tubeFactor = seed % 3 ? 1.0 : 1.6;
+        settings.display.compositing =
+          seed == 4 ? Compositing::MinimumIntensity : Compositing::MaximumIntensity;
+        ExpectMatchesReference(s, settings);
+        const Frame gated = Render(s.scene, settings);
+        settings.display.deepRays = DeepRays::Span;
+        const Frame span = Render(s.scene, settings);
+        for (std::size_t p = 0; p < gated.value.size(); ++p)
+          differ += gated.value[p] != span.value[p] ? 1 : 0;
+      }
+  }
+  // The random blobs and tubes are concave together: some rays cross gaps the gate leaves out.
+  EXPECT_GT(differ, 50u);
+}
+
 TEST(Renderer, HiddenObjectsAndSubtreesCastNoRay)
 {
   RandomScene s = MakeRandomScene(11);

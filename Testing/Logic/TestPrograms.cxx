@@ -196,6 +196,9 @@ TEST(Programs, RenderErrorsAreClear)
   EXPECT_EQ(segrc::test::Run(base + " --position 1,2 --focal 0,0,0", out), 2);
   EXPECT_NE(out.find("three numbers"), std::string::npos) << out;
   EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir, out), 2);
+  EXPECT_EQ(segrc::test::Run(base + " --deep narrow", out), 2);
+  EXPECT_NE(out.find("--deep must be span or gated"), std::string::npos) << out;
+  EXPECT_EQ(segrc::test::Run(base + " --deep gated --margin 2", out), 0) << out;
 }
 
 // A new user's first five minutes: the version, quiet and verbose runs, a scan with no

@@ -110,6 +110,12 @@ check(study.SetSampling("step") and study.GetSampling() == "step", "stepped MIP"
 same_picture(window, study, camera, "stepped MIP")
 check(not study.SetSampling("fast") and "exact or step" in study.GetErrorMessage(), "a bad sampling is refused")
 check(study.SetSampling("exact"), "exact again")
+check(study.GetDeepRays() == "span", "span deep rays by default")
+check(study.SetDeepRays("gated") and study.GetDeepRays() == "gated", "gated deep rays")
+same_picture(window, study, camera, "gated deep rays")
+check(not study.SetDeepRays("narrow") and "span or gated" in study.GetErrorMessage(),
+      "a bad deep-ray name is refused")
+check(study.SetDeepRays("span"), "span again")
 check(study.SetCompositing("alpha") and study.SetTransferPreset("bright"), "alpha, bright preset")
 same_picture(window, study, camera, "alpha compositing")
 check(study.UndoVisibility() and study.GetObjectVisible(trunk), "undo brings the tree back")

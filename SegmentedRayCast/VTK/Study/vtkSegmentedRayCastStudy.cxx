@@ -247,6 +247,21 @@ std::string vtkSegmentedRayCastStudy::GetSampling()
 }
 
 //----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::SetDeepRays(const char* rays)
+{
+  return Try(
+    this->ErrorMessage,
+    [&]
+    { this->Internal->Logic.SetDeepRays(segrc::ParseDeepRays(rays ? rays : "", "deep rays")); });
+}
+
+//----------------------------------------------------------------------------
+std::string vtkSegmentedRayCastStudy::GetDeepRays()
+{
+  return segrc::DeepRaysName(this->Internal->Logic.Display().deepRays);
+}
+
+//----------------------------------------------------------------------------
 bool vtkSegmentedRayCastStudy::SetLabelMargin(double mm)
 {
   return Try(this->ErrorMessage, [&] { this->Internal->Logic.SetLabelMargin(mm); });

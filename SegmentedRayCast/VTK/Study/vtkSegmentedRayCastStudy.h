@@ -71,13 +71,17 @@ public:
 
   ///@{
   /// The display state, by the names the programs use ("deep", "superficial", "block"; "mip",
-  /// "minip", "alpha"; sampling "exact", "step"; presets "ramp", "bright", "dark", "xray").
+  /// "minip", "alpha"; sampling "exact", "step"; deep rays "span", "gated"; presets "ramp",
+  /// "bright", "dark", "xray").
   bool SetMode(const char* mode);
   std::string GetMode();
   bool SetCompositing(const char* compositing);
   std::string GetCompositing();
   bool SetSampling(const char* sampling);
   std::string GetSampling();
+  /// Deep rays "span" (front to back) or "gated" (only inside the object grown by its margin).
+  bool SetDeepRays(const char* rays);
+  std::string GetDeepRays();
   bool SetLabelMargin(double mm);
   double GetLabelMargin();
   bool SetTubeFactor(double factor);
