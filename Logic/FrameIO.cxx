@@ -95,6 +95,15 @@ void WriteFrameBuffer(const Frame& frame, const std::string& buffer, const std::
     Write2D<float>(
       path, frame.width, frame.height, [&](std::size_t p) { return frame.viewDepth[p]; });
   }
+  else if (buffer == "sample-depth")
+  {
+    if (frame.sampleDepth.empty())
+    {
+      throw Error(path + ": alpha compositing has no sample depth (it is MIP/MinIP's)");
+    }
+    Write2D<float>(
+      path, frame.width, frame.height, [&](std::size_t p) { return frame.sampleDepth[p]; });
+  }
   else if (buffer == "id")
   {
     Write2D<std::int32_t>(
@@ -102,7 +111,7 @@ void WriteFrameBuffer(const Frame& frame, const std::string& buffer, const std::
   }
   else
   {
-    throw Error("unknown frame buffer \"" + buffer + "\" (value, depth or id)");
+    throw Error("unknown frame buffer \"" + buffer + "\" (value, depth, sample-depth or id)");
   }
 }
 

@@ -26,8 +26,10 @@ SEGRC_LOGIC_EXPORT void WritePng(const std::vector<std::uint8_t>& pixels,
                                  const std::string& path);
 
 /// Writes a frame's buffer as a 2-D image (NRRD, MetaImage, or any 2-D format ITK writes, by
-/// extension): "value" (float32 MIP/MinIP value), "depth" (float32 view depth in mm, +inf where
-/// nothing is drawn) or "id" (int32 scene object index, -1 where nothing is drawn).
+/// extension): "value" (float32 MIP/MinIP value), "depth" (float32 view depth in mm of the
+/// owner's front, +inf where nothing is drawn), "sample-depth" (float32 view depth in mm of the
+/// sample that gave the MIP/MinIP value) or "id" (int32 scene object index, -1 where nothing is
+/// drawn).
 SEGRC_LOGIC_EXPORT void WriteFrameBuffer(const Frame& frame,
                                          const std::string& buffer,
                                          const std::string& path);

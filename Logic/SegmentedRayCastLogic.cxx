@@ -223,6 +223,13 @@ void SegmentedRayCastLogic::SetDeepRays(DeepRays rays)
   SetDisplay(d);
 }
 
+void SegmentedRayCastLogic::SetDepthCue(bool on)
+{
+  DisplayState d = display_;
+  d.depthCue = on;
+  SetDisplay(d);
+}
+
 void SegmentedRayCastLogic::ToggleDeepRays()
 {
   SetDeepRays(display_.deepRays == DeepRays::Gated ? DeepRays::Span : DeepRays::Gated);
@@ -432,6 +439,14 @@ std::string SegmentedRayCastLogic::Describe(const PickResult& pick) const
   s << "  intensity " << scene_->Image().SampleAtWorld(pick.world) << "  LPS (" << pick.world.x
     << ", " << pick.world.y << ", " << pick.world.z << ")  RAS (" << -pick.world.x << ", "
     << -pick.world.y << ", " << pick.world.z << ")";
+  if (pick.hasSample)
+  {
+    // Where the MIP/MinIP value lies: how deep inside the object, and where.
+    const char* what = display_.compositing == Compositing::MinimumIntensity ? "MinIP" : "MIP";
+    s << "  " << what << " " << scene_->Image().SampleAtWorld(pick.sampleWorld) << " at "
+      << pick.sampleDepth - pick.viewDepth << " mm deep, LPS (" << pick.sampleWorld.x << ", "
+      << pick.sampleWorld.y << ", " << pick.sampleWorld.z << ")";
+  }
   return s.str();
 }
 

@@ -95,6 +95,7 @@ public:
   void ToggleSampling(); ///< exact <-> step
   void SetDeepRays(DeepRays rays);
   void ToggleDeepRays(); ///< span <-> gated
+  void SetDepthCue(bool on);
   void SetLabelMargin(double mm);
   void SetTubeFactor(double factor);
   void SetWindowLevel(double window, double level);
@@ -119,7 +120,8 @@ public:
   /// next call. The renderer's buffers are kept from call to call.
   const Frame& Render(const Camera& camera);
   /// A one-line description of what a pick found: object name, tube and point, intensity, and
-  /// the world position in LPS and RAS.
+  /// the world position in LPS and RAS; for MIP/MinIP also the value's sample: its intensity,
+  /// how deep behind the object's front it lies (mm) and where.
   std::string Describe(const PickResult& pick) const;
 
   int AddObserver(Observer observer);

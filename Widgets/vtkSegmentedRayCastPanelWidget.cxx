@@ -480,6 +480,9 @@ void vtkSegmentedRayCastPanelWidget::OnKey()
     case 'g':
       this->InvokeEvent(ToggleDeepRaysEvent, nullptr);
       break;
+    case 'z':
+      this->InvokeEvent(ToggleDepthCueEvent, nullptr);
+      break;
     case 'a':
       this->InvokeEvent(ShowAllEvent, nullptr);
       break;

@@ -24,6 +24,7 @@ class vtkTextActor;
  * - ToggleModeEvent, CycleCompositingEvent: a click on the mode line, or the keys d and c;
  * - ToggleSamplingEvent (key x): exact or stepped MIP/MinIP;
  * - ToggleDeepRaysEvent (key g): span or gated deep rays;
+ * - ToggleDepthCueEvent (key z): MIP/MinIP dimmed by the depth of the sample, or not;
  * - ShowAllEvent (key a), UndoEvent (key u), MarginStepEvent (double* step, keys + and -);
  * - PickEvent (int* display position [2]): a click (press and release without moving) on the
  *   picture, which the module turns into "hide that vessel's subtree / that object";
@@ -56,7 +57,8 @@ public:
     FrameEvent,
     ResetViewEvent,
     ToggleSamplingEvent,
-    ToggleDeepRaysEvent
+    ToggleDeepRaysEvent,
+    ToggleDepthCueEvent
   };
   static constexpr int kEntriesPerPage = 20;
 

@@ -36,6 +36,8 @@ Scene:
   --sampling      MIP/MinIP: exact (the true extreme along each ray, cell by cell; default) or
                   step (samples every --step mm); alpha compositing always steps
   --step MM       sample step along rays (default half the smallest spacing)
+  --depth-cue     MIP/MinIP: dim each pixel by the depth of its sample within its object (the far
+                  side reads as farther)
   --deep RAYS     deep mode: span (from the object's front to its back; default) or gated (only
                   inside the object grown by its margin, not in the gaps of a concave object)
   --window W --level L   grey mapping (default: the 1st..99th percentile of the intensities
@@ -57,6 +59,7 @@ Outputs:
                         FILE-000.png ... (progress on stderr)
   --values FILE --depth FILE --ids FILE   raw float value, depth (mm) and int32 id buffers as
                         NRRD (.nrrd) or MetaImage (.mha), top row first like the PNG
+  --sample-depth FILE   MIP/MinIP: the view depth (mm) of each pixel's sample, the same way
 
 Messages:
   --quiet         errors only      --verbose   also timings and buffer sizes
@@ -136,6 +139,7 @@ void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
     d.sampleStepMm = args.GetNumber("step", d.sampleStepMm);
     d.sampling = ParseSampling(args.Get("sampling", SamplingName(d.sampling)), "--sampling");
     d.deepRays = ParseDeepRays(args.Get("deep", DeepRaysName(d.deepRays)), "--deep");
+    d.depthCue = d.depthCue || args.Has("depth-cue");
     d.window = args.GetNumber("window", d.window);
     d.level = args.GetNumber("level", d.level);
     d.transferPreset = args.Get("preset", d.transferPreset);
@@ -239,7 +243,7 @@ std::string NumberedPath(const std::string& path, int frame)
 // read and rendered.
 void CheckOutputs(const cli::CommandLine& args)
 {
-  for (const char* output : { "output", "values", "depth", "ids" })
+  for (const char* output : { "output", "values", "depth", "ids", "sample-depth" })
   {
     if (!args.Has(output))
     {
@@ -336,6 +340,8 @@ void WriteOutputs(const cli::CommandLine& args,
     WriteFrameBuffer(frame, "depth", name(args.Get("depth")));
   if (args.Has("ids"))
     WriteFrameBuffer(frame, "id", name(args.Get("ids")));
+  if (args.Has("sample-depth"))
+    WriteFrameBuffer(frame, "sample-depth", name(args.Get("sample-depth")));
   if (number >= 0 && !args.Quiet())
     std::cerr << "\rsegrc_render: " << number + 1 << "/" << frames << " frames"
               << (number + 1 == frames ? "\n" : "") << std::flush;
@@ -354,12 +360,12 @@ int main(int argc, char** argv)
              "hide-subtree", "step",  "window",      "level",          "view",        "position",
              "focal",        "up",    "view-angle",  "parallel-scale", "size",        "turntable",
              "values",       "depth", "ids",         "zoom",           "preset",      "focus",
-             "sampling",     "deep" })
+             "sampling",     "deep",  "sample-depth" })
       {
         valued.insert(o);
       }
       const cli::CommandLine args(
-        argc, argv, valued, { "help", "grey", "transparent", "parallel" });
+        argc, argv, valued, { "help", "grey", "transparent", "parallel", "depth-cue" });
       if (args.Has("version"))
       {
         std::cout << cli::VersionLine("segrc_render") << "\n";
@@ -370,7 +376,8 @@ int main(int argc, char** argv)
         std::cout << kUsage << cli::kStudyUsage;
         return 0;
       }
-      if (!args.Has("output") && !args.Has("values") && !args.Has("depth") && !args.Has("ids"))
+      if (!args.Has("output") && !args.Has("values") && !args.Has("depth") && !args.Has("ids") &&
+          !args.Has("sample-depth"))
       {
         std::cerr << "segrc_render: give --output FILE.png (or a raw buffer output)\n"
                   << kUsage << cli::kStudyUsage;

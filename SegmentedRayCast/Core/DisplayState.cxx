@@ -125,6 +125,7 @@ unsigned DisplayState::Changes(const DisplayState& o) const
   changed |= transferPreset != o.transferPreset ? kTransferField : 0u;
   changed |= objects != o.objects ? kOverridesField : 0u;
   changed |= deepRays != o.deepRays ? kDeepRaysField : 0u;
+  changed |= depthCue != o.depthCue ? kDepthCueField : 0u;
   return changed;
 }
 
@@ -260,6 +261,10 @@ std::string FormatPanelLine(const DisplayState& state)
   if (state.compositing != Compositing::Alpha)
   {
     line << " " << SamplingName(state.sampling); // alpha always steps
+    if (state.depthCue)
+    {
+      line << " depth-cued";
+    }
   }
   line << " | margin " << state.labelMarginMm << " mm | tubes x" << state.tubeFactor;
   return line.str();

@@ -95,6 +95,7 @@ enum DisplayField : unsigned
   kTransferField = 1u << 6,  ///< the preset
   kOverridesField = 1u << 7, ///< any object's own values
   kDeepRaysField = 1u << 8,
+  kDepthCueField = 1u << 9,
 };
 
 /// @brief How a study is drawn: mode, compositing, sampling, dilation, grey mapping and transfer
@@ -109,6 +110,9 @@ struct SEGRC_CORE_EXPORT DisplayState
   Sampling sampling = Sampling::Exact;
   /// Deep mode: span or gated rays (kDeepRaysField).
   DeepRays deepRays = DeepRays::Span;
+  /// MIP/MinIP: dim each pixel by the depth of its sample within its object (Frame::depthCued),
+  /// so that the far side of an object reads as farther (kDepthCueField).
+  bool depthCue = false;
   /// Dilation: added to every label sphere's radius (mm) ...
   double labelMarginMm = 0.0;
   /// ... and multiplying every tube radius.
@@ -158,7 +162,8 @@ SEGRC_CORE_EXPORT RenderMode NextMode(RenderMode mode);
 /// The next compositing in the panel's cycle: MIP -> MinIP -> alpha -> MIP.
 SEGRC_CORE_EXPORT Compositing NextCompositing(Compositing compositing);
 /// The panel's mode line: "deep | MIP exact | margin 0.0 mm | tubes x1.0" (the sampling is
-/// named for MIP and MinIP only; gated deep rays show as "deep gated").
+/// named for MIP and MinIP only; gated deep rays show as "deep gated", a depth cue as "MIP
+/// exact depth-cued").
 SEGRC_CORE_EXPORT std::string FormatPanelLine(const DisplayState& state);
 
 } // namespace segrc

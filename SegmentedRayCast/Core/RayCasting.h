@@ -73,27 +73,51 @@ inline float SampleInside(const T* data, const glm::ivec3& n, const glm::dvec3& 
   return c0 + w[2] * (c1 - c0);
 }
 
-/// Maximum intensity: keeps the largest sample. std::max(value, NaN) keeps value, so a sample
-/// that touches a non-finite (NaN-marked) voxel never wins; the same holds for the minimum.
-/// Adding +0 turns a -0 sample into +0, so that the result never depends on the order of the
-/// samples (std::max keeps whichever of +0 and -0 came first): MarchBricks takes them out of
-/// order.
+/// Maximum intensity: keeps the largest sample, and the ray t where it lies (the nearest of equal
+/// samples). A NaN sample (one that touches a non-finite, NaN-marked voxel) never wins; the same
+/// holds for the minimum. Adding +0 turns a -0 sample into +0, so that neither the value nor its
+/// t ever depends on the order of the samples: MarchBricks takes them out of order.
 struct MaximumPolicy
 {
   float value = -std::numeric_limits<float>::infinity();
-  void Add(float sample) { value = std::max(value, sample + 0.0f); }
+  double at = std::numeric_limits<double>::infinity();
+  void Add(float sample, double t)
+  {
+    const float v = sample + 0.0f;
+    if (v > value || (v == value && t < at))
+    {
+      value = v;
+      at = t;
+    }
+  }
   bool Done() const { return false; }
-  /// No sample between lo and hi can raise the maximum (an equal one leaves it as it is).
-  bool Unchanged(float, float hi) const { return hi <= value; }
+  /// No sample between lo and hi, from ray t0 on, can change the maximum or where it lies: none
+  /// can exceed it, and an equal one would lie farther than the one kept.
+  bool Unchanged(float, float hi, double t0) const
+  {
+    return hi < value || (hi == value && t0 > at);
+  }
 };
 
 /// Minimum intensity: keeps the smallest sample.
 struct MinimumPolicy
 {
   float value = std::numeric_limits<float>::infinity();
-  void Add(float sample) { value = std::min(value, sample + 0.0f); }
+  double at = std::numeric_limits<double>::infinity();
+  void Add(float sample, double t)
+  {
+    const float v = sample + 0.0f;
+    if (v < value || (v == value && t < at))
+    {
+      value = v;
+      at = t;
+    }
+  }
   bool Done() const { return false; }
-  bool Unchanged(float lo, float) const { return lo >= value; }
+  bool Unchanged(float lo, float, double t0) const
+  {
+    return lo > value || (lo == value && t0 > at);
+  }
 };
 
 /// Front-to-back alpha compositing through a transfer function whose opacity is per mm.
@@ -104,7 +128,7 @@ struct AlphaPolicy
     , step(static_cast<float>(stepMm))
   {
   }
-  void Add(float sample)
+  void Add(float sample, double)
   {
     if (!(sample == sample))
     {
@@ -122,7 +146,7 @@ struct AlphaPolicy
   // Past 99.6% opacity nothing behind changes an 8-bit pixel.
   bool Done() const { return color.a >= 0.996f; }
   // Every sample adds colour unless the transfer function is clear there: never skipped.
-  bool Unchanged(float, float) const { return false; }
+  bool Unchanged(float, float, double) const { return false; }
 
   const TransferFunction* transfer;
   float step;
@@ -149,14 +173,15 @@ std::size_t March(const T* data,
   const double last = std::floor(span.hi / step);
   if (first > last)
   {
-    policy.Add(SampleInside(data, dims, indexOrigin + 0.5 * (span.lo + span.hi) * indexDirection));
+    const double middle = 0.5 * (span.lo + span.hi);
+    policy.Add(SampleInside(data, dims, indexOrigin + middle * indexDirection), middle);
     return 1;
   }
   std::size_t taken = 0;
   for (double k = first; k <= last; k += 1.0)
   {
     const double t = k * step;
-    policy.Add(SampleInside(data, dims, indexOrigin + t * indexDirection));
+    policy.Add(SampleInside(data, dims, indexOrigin + t * indexDirection), t);
     ++taken;
     if (policy.Done())
     {
@@ -201,7 +226,7 @@ std::size_t MarchGated(const T* data,
     {
       continue;
     }
-    policy.Add(SampleInside(data, dims, p));
+    policy.Add(SampleInside(data, dims, p), k * step);
     ++taken;
     if (policy.Done())
     {
@@ -210,7 +235,7 @@ std::size_t MarchGated(const T* data,
   }
   if (taken == 0)
   {
-    policy.Add(SampleInside(data, dims, o + span.lo * d));
+    policy.Add(SampleInside(data, dims, o + span.lo * d), span.lo);
     taken = 1;
   }
   return taken;
@@ -289,11 +314,12 @@ struct BrickRun
 };
 
 /// March's samples for MIP or MinIP (a policy whose result does not depend on the order of its
-/// samples: std::max and std::min are exact), taken brick by brick: first the run in the most
-/// promising brick (for MIP: the largest bound), which brings the running value near its end
-/// at once, then the others in order, leaving out each whose bounds cannot change the result
-/// (for MIP: its largest value does not exceed the running maximum). The value is bit-identical
-/// to March's; only the number of samples taken (returned) drops. `runs` is scratch space, kept
+/// samples: std::max and std::min are exact, and ties keep the nearest), taken brick by brick:
+/// first the run in the most promising brick (for MIP: the largest bound), which brings the
+/// running value near its end at once, then the others in order, leaving out each whose bounds
+/// cannot change the result (for MIP: its largest value is below the running maximum, or equal
+/// to it with the run beyond the sample kept). The value and its t are bit-identical to March's;
+/// only the number of samples taken (returned) drops. `runs` is scratch space, kept
 /// by the caller from ray to ray.
 template<typename T, typename Policy>
 std::size_t MarchBricks(const T* data,
@@ -354,14 +380,14 @@ std::size_t MarchBricks(const T* data,
   {
     for (double k = run.first; k <= run.last; k += 1.0)
     {
-      policy.Add(SampleInside(data, dims, o + (k * step) * d));
+      policy.Add(SampleInside(data, dims, o + (k * step) * d), k * step);
       ++taken;
     }
   };
   take(runs[best]);
   for (std::size_t r = 0; r < runs.size(); ++r)
   {
-    if (r != best && !policy.Unchanged(runs[r].min, runs[r].max))
+    if (r != best && !policy.Unchanged(runs[r].min, runs[r].max, runs[r].first * step))
     {
       take(runs[r]);
     }
@@ -375,15 +401,17 @@ std::size_t MarchBricks(const T* data,
 /// the span in that cell lies at an end or where its derivative (a quadratic) vanishes. Each cell
 /// reads its 8 corners once. Cells touching a non-finite (NaN-marked) voxel are skipped, as the
 /// step sampler skips samples that touch one. A larger span visits a superset of the same
-/// pieces, so dilation never lowers an exact MIP. `value` is left as it is when every cell was
-/// skipped; returns the number of cells visited.
+/// pieces, so dilation never lowers an exact MIP. `bestT` gets the ray t of the extreme (the
+/// nearest where it is reached more than once). `value` and `bestT` are left as they are when
+/// every cell was skipped; returns the number of cells visited.
 template<bool Maximum, typename T>
 std::size_t MarchExact(const T* data,
                        const glm::ivec3& dims,
                        const glm::dvec3& o,
                        const glm::dvec3& d,
                        const Interval& span,
-                       float& value)
+                       float& value,
+                       double& bestT)
 {
   const std::size_t stride[3] = {
     dims.x > 1 ? 1u : 0u,
@@ -428,6 +456,7 @@ std::size_t MarchExact(const T* data,
   }
   double best =
     Maximum ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+  double bestAt = span.lo;
   bool any = false;
   std::size_t visited = 0;
   double ta = span.lo;
@@ -486,13 +515,18 @@ std::size_t MarchExact(const T* data,
       const double A3 = m * du[0] * du[1] * du[2];
       const double length = std::max(tb - ta, 0.0);
       auto at = [&](double sv) { return A0 + sv * (A1 + sv * (A2 + sv * A3)); };
-      auto keep = [&](double v)
+      auto keep = [&](double v, double sv)
       {
-        best = Maximum ? std::max(best, v) : std::min(best, v);
+        const bool better = Maximum ? v > best : v < best;
+        if (!any || better || (v == best && ta + sv < bestAt))
+        {
+          best = v;
+          bestAt = ta + sv;
+        }
         any = true;
       };
-      keep(at(0.0));
-      keep(at(length));
+      keep(at(0.0), 0.0);
+      keep(at(length), length);
       // Where f'(s) = 3 A3 s^2 + 2 A2 s + A1 vanishes inside the piece.
       const double qa = 3.0 * A3;
       const double qb = 2.0 * A2;
@@ -505,7 +539,7 @@ std::size_t MarchExact(const T* data,
           for (const double sv : { (-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa) })
           {
             if (sv > 0.0 && sv < length)
-              keep(at(sv));
+              keep(at(sv), sv);
           }
         }
       }
@@ -513,7 +547,7 @@ std::size_t MarchExact(const T* data,
       {
         const double sv = -A1 / qb;
         if (sv > 0.0 && sv < length)
-          keep(at(sv));
+          keep(at(sv), sv);
       }
     }
     if (tb >= span.hi)
@@ -533,6 +567,7 @@ std::size_t MarchExact(const T* data,
   if (any)
   {
     value = static_cast<float>(best);
+    bestT = bestAt;
   }
   return visited;
 }

@@ -123,6 +123,10 @@ std::size_t CastBand(const T* data,
         {
           frame.rgba[p] = glm::vec4(0.0f);
         }
+        else
+        {
+          frame.sampleDepth[p] = std::numeric_limits<float>::infinity();
+        }
       };
       if (buffers.object[p] == kNoObject)
       {
@@ -166,12 +170,13 @@ std::size_t CastBand(const T* data,
           for (const Interval& part : inside)
           {
             float v = policy.value;
-            samples += raycast::MarchExact<maximum>(data, block.dims, o, d, part, v);
-            policy.Add(v);
+            double t = policy.at;
+            samples += raycast::MarchExact<maximum>(data, block.dims, o, d, part, v, t);
+            policy.Add(v, t);
           }
           if (inside.empty())
           {
-            policy.Add(raycast::SampleInside(data, block.dims, o + span->lo * d));
+            policy.Add(raycast::SampleInside(data, block.dims, o + span->lo * d), span->lo);
             ++samples;
           }
         }
@@ -181,7 +186,8 @@ std::size_t CastBand(const T* data,
         }
         else if (sampling == Sampling::Exact)
         {
-          samples += raycast::MarchExact<maximum>(data, block.dims, o, d, *span, policy.value);
+          samples +=
+            raycast::MarchExact<maximum>(data, block.dims, o, d, *span, policy.value, policy.at);
         }
         else
         {
@@ -191,6 +197,9 @@ std::size_t CastBand(const T* data,
               : raycast::March(data, block.dims, o, d, *span, step, policy);
         }
         frame.value[p] = policy.value;
+        // The view depth of the sample that gave the value (the nearest of equal ones).
+        frame.sampleDepth[p] =
+          static_cast<float>(policy.at * glm::dot(ray.direction, view.forward));
       };
       switch (compositing)
       {
@@ -242,11 +251,15 @@ void ResetFrame(const Camera& camera, Compositing compositing, Frame& frame)
   if (compositing == Compositing::Alpha)
   {
     frame.rgba.resize(pixels);
+    frame.sampleDepth.clear();
   }
   else
   {
     frame.rgba.clear();
+    frame.sampleDepth.resize(pixels);
   }
+  frame.depthCued = false;
+  frame.cueRange.clear();
 }
 } // namespace
 
@@ -357,8 +370,30 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   frame.stats.bufferBytes =
     buffers_.MemoryBytes() + frame.value.capacity() * sizeof(float) +
     frame.viewDepth.capacity() * sizeof(float) + frame.rgba.capacity() * sizeof(glm::vec4) +
-    frame.object.capacity() * sizeof(std::int32_t) + frame.point.capacity() * sizeof(std::uint32_t);
+    frame.sampleDepth.capacity() * sizeof(float) + frame.object.capacity() * sizeof(std::int32_t) +
+    frame.point.capacity() * sizeof(std::uint32_t);
   frame.stats.gateBytes = gated ? gates_.MemoryBytes() : 0;
+  if (display.depthCue && display.compositing != Compositing::Alpha)
+  {
+    // Each object's range of sample depths in this frame: what the cue spreads over.
+    frame.depthCued = true;
+    const std::size_t blockSlot = scene.Objects().size();
+    frame.cueRange.assign(
+      blockSlot + 1,
+      { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() });
+    for (std::size_t p = 0; p < pixels; ++p)
+    {
+      const std::int32_t o = frame.object[p];
+      const float depth = frame.sampleDepth[p];
+      if (o == kNoObject || !std::isfinite(depth))
+      {
+        continue;
+      }
+      Interval& r = frame.cueRange[o == kBlockObject ? blockSlot : static_cast<std::size_t>(o)];
+      r.lo = std::min(r.lo, static_cast<double>(depth));
+      r.hi = std::max(r.hi, static_cast<double>(depth));
+    }
+  }
   return frame;
 }
 
@@ -381,6 +416,12 @@ PickResult Pick(const Frame& frame, const Camera& camera, int x, int y)
   result.point = frame.point[p];
   result.viewDepth = frame.viewDepth[p];
   result.world = ray.At(view.TAtDepth(ray, result.viewDepth));
+  if (!frame.sampleDepth.empty() && std::isfinite(frame.sampleDepth[p]))
+  {
+    result.hasSample = true;
+    result.sampleDepth = frame.sampleDepth[p];
+    result.sampleWorld = ray.At(view.TAtDepth(ray, result.sampleDepth));
+  }
   return result;
 }
 
@@ -396,6 +437,24 @@ double Windowed(float value, double window, double level)
   return (static_cast<double>(value) - (level - 0.5 * window)) / std::max(window, 1e-12);
 }
 } // namespace
+
+double DepthCueFactor(const Frame& frame, std::size_t p)
+{
+  if (!frame.depthCued || frame.object[p] == kNoObject)
+  {
+    return 1.0;
+  }
+  const std::size_t slot = frame.object[p] == kBlockObject
+                             ? frame.cueRange.size() - 1
+                             : static_cast<std::size_t>(frame.object[p]);
+  const Interval& r = frame.cueRange[slot];
+  const double depth = frame.sampleDepth[p];
+  if (!(r.hi > r.lo) || !std::isfinite(depth))
+  {
+    return 1.0;
+  }
+  return 1.0 - kDepthCueStrength * std::clamp((depth - r.lo) / (r.hi - r.lo), 0.0, 1.0);
+}
 
 std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double level)
 {
@@ -413,7 +472,8 @@ std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double leve
     }
     else
     {
-      grey[p] = Byte(Windowed(frame.value[p], window, level));
+      grey[p] = Byte(std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) *
+                     DepthCueFactor(frame, p));
     }
   }
   return grey;
@@ -466,7 +526,8 @@ void ToRgba8(const Frame& frame,
                         ? glm::vec4(1.0f)
                         : scene.Object(static_cast<std::size_t>(frame.object[p])).color;
                     const double grey =
-                      std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0);
+                      std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) *
+                      DepthCueFactor(frame, p);
                     c = glm::dvec4(glm::dvec3(tint) * grey * static_cast<double>(tint.a), tint.a);
                   }
                   for (int k = 0; k < 4; ++k)

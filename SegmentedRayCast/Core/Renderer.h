@@ -67,6 +67,13 @@ struct Frame
   std::vector<float> value;
   std::vector<glm::vec4> rgba;
   std::vector<float> viewDepth;
+  /// MIP/MinIP: the view depth of the sample that gave the value (the nearest of equal ones);
+  /// +infinity where nothing is drawn; empty for alpha compositing.
+  std::vector<float> sampleDepth;
+  /// DisplayState::depthCue: the grey mappings dim each pixel by where its sample lies in its
+  /// object's range of sample depths in this frame (cueRange, per scene object, then the block).
+  bool depthCued = false;
+  std::vector<Interval> cueRange;
   std::vector<std::int32_t> object;
   std::vector<std::uint32_t> point;
   FrameStats stats;
@@ -77,6 +84,13 @@ struct Frame
            static_cast<std::size_t>(x);
   }
 };
+
+/// How much a depth-cued pixel dims at the far end of its object's depth range (0.6: to 40%).
+constexpr double kDepthCueStrength = 0.6;
+
+/// The factor a pixel's grey is multiplied by (1 unless the frame is depth-cued): 1 at its
+/// object's nearest sample depth down to 1 - kDepthCueStrength at its farthest.
+SEGRC_CORE_EXPORT double DepthCueFactor(const Frame& frame, std::size_t pixel);
 
 /// Half the image's smallest spacing: the default sample step.
 SEGRC_CORE_EXPORT double DefaultSampleStep(const Volume& image);
@@ -123,6 +137,11 @@ struct PickResult
   std::uint32_t point = 0; ///< voxel linear index (labels) or point index in the tube
   glm::dvec3 world{ 0.0 }; ///< where the pixel's ray enters the owning object (LPS mm)
   double viewDepth = 0.0;  ///< view depth of that point (mm)
+  /// MIP/MinIP: where the pixel's value was found along its ray (LPS mm) and its view depth;
+  /// hasSample is false for alpha compositing.
+  bool hasSample = false;
+  glm::dvec3 sampleWorld{ 0.0 };
+  double sampleDepth = 0.0;
 };
 SEGRC_CORE_EXPORT PickResult Pick(const Frame& frame, const Camera& camera, int x, int y);
 

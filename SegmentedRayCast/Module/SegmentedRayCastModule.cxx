@@ -59,7 +59,8 @@ SegmentedRayCastModule::SegmentedRayCastModule()
                                  vtkSegmentedRayCastPanelWidget::FrameEvent,
                                  vtkSegmentedRayCastPanelWidget::ResetViewEvent,
                                  vtkSegmentedRayCastPanelWidget::ToggleSamplingEvent,
-                                 vtkSegmentedRayCastPanelWidget::ToggleDeepRaysEvent })
+                                 vtkSegmentedRayCastPanelWidget::ToggleDeepRaysEvent,
+                                 vtkSegmentedRayCastPanelWidget::ToggleDepthCueEvent })
   {
     panel_->AddObserver(e, callback_);
   }
@@ -116,6 +117,7 @@ const char* SegmentedRayCastModule::Shortcuts() const
          "  c                 MIP -> MinIP -> alpha\n"
          "  x                 exact / stepped MIP and MinIP\n"
          "  g                 deep rays: span / gated (only inside the object)\n"
+         "  z                 depth cue: MIP / MinIP dimmed with the depth of its sample\n"
          "  + / -             label margin +/- 0.5 mm\n"
          "  a                 show all\n"
          "  u                 undo the last hide / show\n"
@@ -359,6 +361,9 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
     case Panel::ToggleDeepRaysEvent:
       logic_.ToggleDeepRays();
       break;
+    case Panel::ToggleDepthCueEvent:
+      logic_.SetDepthCue(!logic_.Display().depthCue);
+      break;
     case Panel::ShowAllEvent:
       logic_.ShowAll();
       break;
@@ -528,7 +533,7 @@ void SegmentedRayCastModule::ShowDisplay(unsigned changed)
   if ((changed & kTubeFactorField) && sender_ != factor_.GetPointer())
     factor_->SetValue(d.tubeFactor);
   if (changed & (kModeField | kCompositingField | kSamplingField | kMarginField | kTubeFactorField |
-                 kWindowLevelField | kDeepRaysField))
+                 kWindowLevelField | kDeepRaysField | kDepthCueField))
   {
     std::ostringstream wl;
     wl.precision(4);

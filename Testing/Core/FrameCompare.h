@@ -18,7 +18,7 @@ inline bool SameFrame(const Frame& a, const Frame& b)
            (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
   };
   return same(a.value, b.value) && same(a.object, b.object) && same(a.point, b.point) &&
-         same(a.viewDepth, b.viewDepth);
+         same(a.viewDepth, b.viewDepth) && same(a.sampleDepth, b.sampleDepth);
 }
 
 /// A frame with the renderer as it comes (every shortcut on), then with one shortcut turned off

@@ -179,6 +179,7 @@ void SampleExact(const Volume& image,
     }
   }
   px.value = any ? best : image.SampleAtWorld(ray.o + lo * ray.d); // gated, none inside
+  px.sampleDepth = any ? bestT : lo; // a ray t here; ReferenceRender makes it a view depth
   px.samples = n;
 }
 
@@ -193,25 +194,33 @@ void Sample(const Volume& image,
             const Accept& accept = nullptr)
 {
   double best = maximum ? -1e300 : 1e300;
+  double bestT = lo;
   for (double k = std::ceil(lo / step); k * step <= hi; k += 1.0)
   {
     if (accept && !accept(k * step))
       continue;
     const double v = image.SampleAtWorld(ray.o + k * step * ray.d);
-    best = maximum ? std::max(best, v) : std::min(best, v);
+    if (maximum ? v > best : v < best) // ties keep the nearer sample
+    {
+      best = v;
+      bestT = k * step;
+    }
     ++px.samples;
   }
   if (px.samples == 0 && accept) // gated, no sample inside the owner: one at the span's start
   {
     best = image.SampleAtWorld(ray.o + lo * ray.d);
+    bestT = lo;
     px.samples = 1;
   }
   else if (px.samples == 0) // a span shorter than the step: one sample at its middle
   {
     best = image.SampleAtWorld(ray.o + 0.5 * (lo + hi) * ray.d);
+    bestT = 0.5 * (lo + hi);
     px.samples = 1;
   }
   px.value = best;
+  px.sampleDepth = bestT;
 }
 } // namespace
 
@@ -312,6 +321,7 @@ std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
         SampleExact(scene.Image(), ray, lo, hi, maximum, px, accept);
       else
         Sample(scene.Image(), ray, lo, hi, step, maximum, px, accept);
+      px.sampleDepth *= cosine;
     }
   return out;
 }

@@ -15,8 +15,9 @@ struct ReferencePixel
 {
   int object = -1;
   std::uint32_t point = 0;
-  double depth = 0.0; // view depth of the owner's front
-  double value = 0.0; // MIP / MinIP over the samples
+  double depth = 0.0;       // view depth of the owner's front
+  double value = 0.0;       // MIP / MinIP over the samples
+  double sampleDepth = 0.0; // view depth of the sample that gave the value (the nearest of ties)
   // Not drawn (object -1) where the owner's span misses the block of voxel centres; a span that
   // holds no step multiple is sampled once at its middle.
   std::size_t samples = 0;

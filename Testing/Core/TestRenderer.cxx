@@ -114,6 +114,23 @@ void ExpectMatchesReference(const RandomScene& s, const RenderSettings& settings
       // world positions: 1e-3 relative covers float rounding of 0..1000 data.
       EXPECT_NEAR(frame.value[p], r.value, 1e-3 * std::max(1.0, std::abs(r.value)))
         << "pixel " << x << "," << y;
+      // Where the value was found: stepped, the reference's sample; exact, a point where the
+      // interpolant takes the value (two places can reach it within rounding, so the reference's
+      // point need not be the same one).
+      if (settings.display.sampling == Sampling::Step)
+      {
+        EXPECT_NEAR(frame.sampleDepth[p], r.sampleDepth, 1e-4 * std::max(1.0, r.sampleDepth))
+          << "pixel " << x << "," << y;
+      }
+      else
+      {
+        const Ray ray = settings.camera.PixelRay(x, y);
+        const double t = frame.sampleDepth[p] / glm::dot(ray.direction, settings.camera.Forward());
+        EXPECT_NEAR(s.scene.Image().SampleAtWorld(ray.At(t)),
+                    frame.value[p],
+                    1e-3 * std::max(1.0, std::abs(r.value)))
+          << "pixel " << x << "," << y;
+      }
     }
   EXPECT_GT(covered, 20u);
 }

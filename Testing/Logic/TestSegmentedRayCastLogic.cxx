@@ -171,6 +171,15 @@ TEST(SegmentedRayCastLogic, DescribesAPick)
   EXPECT_NE(text.find("LPS (1.0, -2.0, 3.0)"), std::string::npos) << text;
   EXPECT_NE(text.find("RAS (-1.0, 2.0, 3.0)"), std::string::npos) << text;
   EXPECT_NE(text.find("intensity"), std::string::npos) << text;
+  EXPECT_EQ(text.find("MIP"), std::string::npos) << "no sample given: " << text;
+  // A MIP pick also says where along the ray its value lies.
+  pick.hasSample = true;
+  pick.viewDepth = 100.0;
+  pick.sampleDepth = 104.5;
+  pick.sampleWorld = { 1.0, 2.5, 3.0 };
+  const std::string deep = logic.Describe(pick);
+  EXPECT_NE(deep.find("MIP "), std::string::npos) << deep;
+  EXPECT_NE(deep.find("at 4.5 mm deep, LPS (1.0, 2.5, 3.0)"), std::string::npos) << deep;
 }
 
 // The grey mapping follows what is drawn until the user sets one; then it stays the user's.

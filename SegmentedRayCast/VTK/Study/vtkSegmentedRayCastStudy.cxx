@@ -262,6 +262,18 @@ std::string vtkSegmentedRayCastStudy::GetDeepRays()
 }
 
 //----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::SetDepthCue(bool on)
+{
+  return Try(this->ErrorMessage, [&] { this->Internal->Logic.SetDepthCue(on); });
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::GetDepthCue()
+{
+  return this->Internal->Logic.Display().depthCue;
+}
+
+//----------------------------------------------------------------------------
 bool vtkSegmentedRayCastStudy::SetLabelMargin(double mm)
 {
   return Try(this->ErrorMessage, [&] { this->Internal->Logic.SetLabelMargin(mm); });

@@ -82,6 +82,9 @@ public:
   /// Deep rays "span" (front to back) or "gated" (only inside the object grown by its margin).
   bool SetDeepRays(const char* rays);
   std::string GetDeepRays();
+  /// MIP/MinIP dimmed by the depth of each pixel's sample within its object.
+  bool SetDepthCue(bool on);
+  bool GetDepthCue();
   bool SetLabelMargin(double mm);
   double GetLabelMargin();
   bool SetTubeFactor(double factor);
