@@ -260,6 +260,7 @@ void ResetFrame(const Camera& camera, Compositing compositing, Frame& frame)
   }
   frame.depthCued = false;
   frame.cueRange.clear();
+  frame.cueSlot.clear();
 }
 } // namespace
 
@@ -375,9 +376,30 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   frame.stats.gateBytes = gated ? gates_.MemoryBytes() : 0;
   if (display.depthCue && display.compositing != Compositing::Alpha)
   {
-    // Each object's range of sample depths in this frame: what the cue spreads over.
+    // Each object's range of sample depths in this frame: what the cue spreads over. The tubes
+    // of one vessel tree share their root's range, so that depth reads across the tree, not
+    // across one vessel's width.
     frame.depthCued = true;
     const std::size_t blockSlot = scene.Objects().size();
+    frame.cueSlot.resize(blockSlot + 1);
+    for (std::size_t o = 0; o < blockSlot; ++o)
+    {
+      frame.cueSlot[o] = o;
+      const SceneObject& so = scene.Object(o);
+      if (so.kind == ObjectKind::Tube)
+      {
+        int root = so.tubeId;
+        for (std::size_t up = 0; up < scene.Tubes().Tubes().size(); ++up)
+        {
+          const Tube* t = scene.Tubes().FindTube(root);
+          if (t == nullptr || t->parentId < 0 || !scene.Tubes().FindTube(t->parentId))
+            break;
+          root = t->parentId;
+        }
+        frame.cueSlot[o] = static_cast<std::size_t>(scene.FindTubeObject(root));
+      }
+    }
+    frame.cueSlot[blockSlot] = blockSlot;
     frame.cueRange.assign(
       blockSlot + 1,
       { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() });
@@ -389,7 +411,8 @@ const Frame& FrameRenderer::Render(const Scene& scene,
       {
         continue;
       }
-      Interval& r = frame.cueRange[o == kBlockObject ? blockSlot : static_cast<std::size_t>(o)];
+      Interval& r =
+        frame.cueRange[frame.cueSlot[o == kBlockObject ? blockSlot : static_cast<std::size_t>(o)]];
       r.lo = std::min(r.lo, static_cast<double>(depth));
       r.hi = std::max(r.hi, static_cast<double>(depth));
     }
@@ -444,10 +467,10 @@ double DepthCueFactor(const Frame& frame, std::size_t p)
   {
     return 1.0;
   }
-  const std::size_t slot = frame.object[p] == kBlockObject
-                             ? frame.cueRange.size() - 1
-                             : static_cast<std::size_t>(frame.object[p]);
-  const Interval& r = frame.cueRange[slot];
+  const std::size_t object = frame.object[p] == kBlockObject
+                               ? frame.cueRange.size() - 1
+                               : static_cast<std::size_t>(frame.object[p]);
+  const Interval& r = frame.cueRange[frame.cueSlot[object]];
   const double depth = frame.sampleDepth[p];
   if (!(r.hi > r.lo) || !std::isfinite(depth))
   {

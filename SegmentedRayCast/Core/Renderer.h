@@ -71,9 +71,11 @@ struct Frame
   /// +infinity where nothing is drawn; empty for alpha compositing.
   std::vector<float> sampleDepth;
   /// DisplayState::depthCue: the grey mappings dim each pixel by where its sample lies in its
-  /// object's range of sample depths in this frame (cueRange, per scene object, then the block).
+  /// object's range of sample depths in this frame: cueRange[cueSlot[object]], per scene object
+  /// and then the block; the tubes of one vessel tree share their root's slot.
   bool depthCued = false;
   std::vector<Interval> cueRange;
+  std::vector<std::size_t> cueSlot;
   std::vector<std::int32_t> object;
   std::vector<std::uint32_t> point;
   FrameStats stats;
@@ -89,7 +91,8 @@ struct Frame
 constexpr double kDepthCueStrength = 0.6;
 
 /// The factor a pixel's grey is multiplied by (1 unless the frame is depth-cued): 1 at its
-/// object's nearest sample depth down to 1 - kDepthCueStrength at its farthest.
+/// object's (its vessel tree's) nearest sample depth down to 1 - kDepthCueStrength at its
+/// farthest.
 SEGRC_CORE_EXPORT double DepthCueFactor(const Frame& frame, std::size_t pixel);
 
 /// Half the image's smallest spacing: the default sample step.

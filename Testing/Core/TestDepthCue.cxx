@@ -137,3 +137,31 @@ TEST(DepthCue, AlphaCompositingHasNoSampleDepth)
   EXPECT_FALSE(f.depthCued);
   EXPECT_FALSE(Pick(f, s.camera, 32, 44).hasSample);
 }
+
+TEST(DepthCue, TheTubesOfOneTreeShareTheirDepthRange)
+{
+  // A root tube near the camera (z = +6) and its child far from it (z = -6), in a constant
+  // image: each pixel's sample is its tube's front. Cued per tube, both would stay bright; cued
+  // over the tree, the child reads as farther.
+  Grid g;
+  g.dims = { 32, 32, 32 };
+  g.origin = { -15.5, -15.5, -15.5 };
+  Scene scene(Volume::FromVector(g, std::make_shared<std::vector<float>>(g.VoxelCount(), 100.0f)));
+  std::vector<Tube> tubes(2);
+  for (int t = 0; t < 2; ++t)
+  {
+    tubes[static_cast<std::size_t>(t)].id = t + 1;
+    tubes[static_cast<std::size_t>(t)].parentId = t == 0 ? -1 : 1;
+    for (int k = 0; k < 20; ++k)
+      tubes[static_cast<std::size_t>(t)].points.push_back(
+        { { -10.0 + k, t == 0 ? -5.0 : 5.0, t == 0 ? 6.0 : -6.0 }, 2.0 });
+  }
+  scene.SetTubes(VesselTree::Build(tubes, "two tubes"));
+  const Frame f = Render(scene, FromTheFront(true));
+  const std::size_t near = PixelAt(f, -5.0);
+  const std::size_t far = PixelAt(f, 5.0);
+  ASSERT_EQ(f.object[near], scene.FindTubeObject(1));
+  ASSERT_EQ(f.object[far], scene.FindTubeObject(2));
+  EXPECT_GT(DepthCueFactor(f, near), 0.9);
+  EXPECT_LT(DepthCueFactor(f, far), 0.6);
+}
