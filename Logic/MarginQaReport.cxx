@@ -1,6 +1,7 @@
 #include "MarginQaReport.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -29,7 +30,10 @@ glm::dvec3 Ras(const glm::dvec3& lps)
 std::string Point(const glm::dvec3& p)
 {
   std::ostringstream out;
-  out << std::fixed << std::setprecision(1) << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+  // What rounds to 0 prints as 0: "-0.0" would read as a sign that means something.
+  auto clean = [](double v) { return std::abs(v) < 0.05 ? 0.0 : v; };
+  out << std::fixed << std::setprecision(1) << "(" << clean(p.x) << ", " << clean(p.y) << ", "
+      << clean(p.z) << ")";
   return out.str();
 }
 
@@ -69,6 +73,7 @@ QaReport MakeQaReport(const Study& study, const Scene& scene, const QaOptions& o
 
 void WriteQaTable(const QaReport& report, std::ostream& out)
 {
+  out.precision(4);
   out << "Margin QA: " << report.objects.size() << " label object"
       << (report.objects.size() == 1 ? "" : "s") << "; shells as the renderer dilates (voxels "
       << "in no object), bright = above the object's own 95th percentile; structures under "

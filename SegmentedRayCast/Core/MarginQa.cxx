@@ -133,6 +133,7 @@ ObjectQa InspectObject(const T* image,
   if (qa.shells.back().stats.voxels > 0 && !(qa.inside.median > around))
   {
     std::ostringstream out;
+    out.precision(4);
     out << "not searched: the " << qa.name << " is no brighter than its surroundings (median "
         << qa.inside.median << " inside, " << around << " in its " << Mm(largest)
         << " mm margin), so bright structures there are what surrounds it";
@@ -314,6 +315,7 @@ ObjectQa InspectObject(const T* image,
   for (ShellStructure& st : qa.structures)
   {
     std::ostringstream why;
+    why.precision(4); // intensities to 4 significant digits
     const bool inTube = st.shareInTubes >= 0.5 && !st.touchesTubes.empty();
     const bool notch = st.enclosedSides >= 4;
     if (st.volumeMm3 < options.minStructureMm3)
@@ -374,6 +376,7 @@ ObjectQa InspectObject(const T* image,
   }
   qa.flagged = flagged > 0 || qa.edgeOutside;
   std::ostringstream summary;
+  summary.precision(4);
   if (qa.edgeOutside)
   {
     summary << "likely under-segmented all round: its " << Mm(options.marginsMm.front())

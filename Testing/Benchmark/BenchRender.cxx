@@ -2,12 +2,14 @@
 // the same view, volume and sample step, in the same run. Sections: the 512x512x108 phantom
 // from far away (main), zoomed until one object fills about 60% of the viewport at each margin
 // (zoomed), real data from ../shared/data (real), exact against stepped MIP (sampling), growth
-// with viewport and margin (growth), the VTK mapper in a window (window), and a 1024^3 study
-// (scale, only on request). Needs a display: run it under xvfb-run -a.
+// with viewport and margin (growth), gated deep rays and the depth cue (gated), the VTK mapper in
+// a window (window), and a 1024^3 study (scale, only on request). Needs a display: run it under
+// xvfb-run -a.
 //
 //   xvfb-run -a build/bin/segrc_bench_render [--quick] [--frames N] [--shared DIR]
 //                                            [--only SECTION]... [--scale] [--no-brick-skipping]
 //                                            [--no-cap-culling]
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -225,6 +227,55 @@ void TimeSampling(const Phantom& phantom,
   }
 }
 
+// Gated deep rays and the depth cue against plain deep MIP (exact, far view, labels and tubes):
+// the gates' one-time build (first frame) and memory, then warm frames. Returns gated/span by
+// margin.
+std::vector<double> TimeGated(const Phantom& phantom, Scene& scene, const Options& options)
+{
+  std::printf("\n%-34s %10s %10s %12s %10s %12s %10s\n",
+              "deep MIP (exact), far view",
+              "span ms",
+              "gated ms",
+              "first gated",
+              "gates MiB",
+              "depth-cued",
+              "gated/span");
+  SetKinds(scene, true, true);
+  std::vector<double> ratios;
+  for (const int size : Sizes(options))
+  {
+    const Camera camera = FarView(phantom.image.GetGrid(), size, { 0.15, -1.0, 0.25 });
+    for (const double margin : { 0.0, 3.0 })
+    {
+      DisplayState d;
+      d.labelMarginMm = margin;
+      const double span = TimeFrames(scene, camera, d, options).ms;
+      DisplayState cue = d;
+      cue.depthCue = true;
+      const double cued = TimeFrames(scene, camera, cue, options).ms;
+      d.deepRays = DeepRays::Gated;
+      FrameRenderer first;
+      const auto start = std::chrono::steady_clock::now();
+      const std::size_t gateBytes = first.Render(scene, camera, d).stats.gateBytes;
+      const double firstMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      const double gated = TimeFrames(scene, camera, d, options).ms;
+      ratios.push_back(gated / span);
+      char name[64];
+      std::snprintf(name, sizeof name, "%d^2, margin %.0f mm", size, margin);
+      std::printf("%-34s %10.2f %10.2f %12.2f %10.1f %12.2f %10.2f\n",
+                  name,
+                  span,
+                  gated,
+                  firstMs,
+                  static_cast<double>(gateBytes) / 1048576.0,
+                  cued,
+                  gated / span);
+    }
+  }
+  return ratios;
+}
+
 // Frame time against viewport size, and against the margin (far view, default sampling).
 void TimeGrowth(const Phantom& phantom, Scene& scene, const Options& options)
 {
@@ -303,6 +354,9 @@ int main(int argc, char** argv)
     TimeSampling(phantom, scene, step, options, sampling);
   if (options.Runs("growth"))
     TimeGrowth(phantom, scene, options);
+  std::vector<double> gated;
+  if (options.Runs("gated"))
+    gated = TimeGated(phantom, scene, options);
   if (options.Runs("window"))
     window = TimeWindow(options);
   if (options.Runs("scale"))
@@ -313,6 +367,8 @@ int main(int argc, char** argv)
     std::printf("exact_vs_step superficial=%.2f deep=%.2f\n",
                 GeometricMean(sampling["superficial"]),
                 GeometricMean(sampling["deep"]));
+  if (!gated.empty())
+    std::printf("gated_vs_span deep=%.2f\n", GeometricMean(gated));
   if (!window.empty())
     std::printf("window_ratio_vs_vtk superficial=%.1f deep=%.1f\n",
                 Smallest(window["superficial"]),
