@@ -1,5 +1,7 @@
 #include "vtkSegmentedRayCastPanelWidget.h"
 
+#include "TextBoxes.h"
+
 #include <algorithm>
 #include <cstdlib>
 
@@ -331,19 +333,7 @@ void vtkSegmentedRayCastPanelWidget::ProcessEvents(vtkObject*,
 //----------------------------------------------------------------------------
 bool vtkSegmentedRayCastPanelWidget::DisplayBox(vtkTextActor* actor, double box[4])
 {
-  if (!this->CurrentRenderer || !actor->GetInput() || !*actor->GetInput())
-  {
-    return false;
-  }
-  // The text's box is relative to its position; make it absolute display pixels.
-  actor->GetBoundingBox(this->CurrentRenderer, box);
-  const double* origin =
-    actor->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
-  box[0] += origin[0];
-  box[1] += origin[0];
-  box[2] += origin[1];
-  box[3] += origin[1];
-  return true;
+  return segrc::widgets::TextDisplayBox(this->CurrentRenderer, actor, box);
 }
 
 //----------------------------------------------------------------------------

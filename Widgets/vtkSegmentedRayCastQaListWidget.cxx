@@ -1,5 +1,7 @@
 #include "vtkSegmentedRayCastQaListWidget.h"
 
+#include "TextBoxes.h"
+
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkObjectFactory.h>
@@ -188,19 +190,8 @@ void vtkSegmentedRayCastQaListWidget::ProcessEvents(vtkObject*,
 //----------------------------------------------------------------------------
 bool vtkSegmentedRayCastQaListWidget::DisplayBox(vtkTextActor* actor, double box[4])
 {
-  if (!this->CurrentRenderer || !actor->GetVisibility() || !actor->GetInput() ||
-      !*actor->GetInput())
-  {
-    return false;
-  }
-  actor->GetBoundingBox(this->CurrentRenderer, box);
-  const double* origin =
-    actor->GetPositionCoordinate()->GetComputedDoubleDisplayValue(this->CurrentRenderer);
-  box[0] += origin[0];
-  box[1] += origin[0];
-  box[2] += origin[1];
-  box[3] += origin[1];
-  return true;
+  return actor->GetVisibility() &&
+         segrc::widgets::TextDisplayBox(this->CurrentRenderer, actor, box);
 }
 
 //----------------------------------------------------------------------------
