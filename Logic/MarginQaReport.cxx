@@ -1,6 +1,7 @@
 #include "MarginQaReport.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -279,6 +280,41 @@ void RenderQaPictures(SegmentedRayCastLogic& logic,
   }
 }
 
+namespace
+{
+bool EndsWith(const std::string& text, const std::string& end)
+{
+  return text.size() >= end.size() && text.compare(text.size() - end.size(), end.size(), end) == 0;
+}
+
+// Said before ITK is asked to write: a folder that is not there, or a format that is no label
+// map's, would only reach ITK's error path (which leaks teem's state for NRRD).
+void CheckExportPath(const std::string& path)
+{
+  std::string lower = path;
+  for (char& c : lower)
+  {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  bool known = false;
+  for (const char* ext : { ".nrrd", ".nhdr", ".nii", ".nii.gz", ".mha", ".mhd" })
+  {
+    known = known || EndsWith(lower, ext);
+  }
+  if (!known)
+  {
+    throw Error(path + ": a label map is written as .seg.nrrd (3D Slicer), .nrrd, .nii(.gz) or "
+                       ".mha; this extension is none of them");
+  }
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  std::error_code error;
+  if (!folder.empty() && !std::filesystem::is_directory(folder, error))
+  {
+    throw Error(path + ": the folder " + folder.string() + " does not exist");
+  }
+}
+} // namespace
+
 std::vector<std::pair<std::uint16_t, std::uint64_t>> ExportDilatedObject(const Study& study,
                                                                          const Scene& scene,
                                                                          std::size_t object,
@@ -286,6 +322,7 @@ std::vector<std::pair<std::uint16_t, std::uint64_t>> ExportDilatedObject(const S
                                                                          const ObjectQa* report,
                                                                          const std::string& path)
 {
+  CheckExportPath(path);
   const SceneObject& so = scene.Object(object);
   const Grid& grid = scene.LabelGrid();
   auto voxels = std::make_shared<std::vector<std::uint16_t>>(grid.VoxelCount(), 0);

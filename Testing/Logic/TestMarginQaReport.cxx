@@ -92,15 +92,20 @@ TEST(MarginQaReport, ExportsReloadWithTheReportsVoxelCounts)
     ExportDilatedObject(study, l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/a.nrrd");
   ASSERT_EQ(alone.size(), 1u);
   EXPECT_EQ(alone[0].second, organ.inside.voxels + organ.shells[0].stats.voxels);
-  EXPECT_NE(
-    test::ErrorOf(
-      [&]
-      {
-        ExportDilatedObject(
-          study, l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/no-such-folder/a.nrrd");
-      })
-      .find("no-such-folder/a.nrrd"),
-    std::string::npos);
+  // Refused before anything is written: a missing folder, a format that holds no label map.
+  const std::string noFolder = test::ErrorOf(
+    [&]
+    {
+      ExportDilatedObject(
+        study, l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/no-such-folder/a.nrrd");
+    });
+  EXPECT_NE(noFolder.find("no-such-folder/a.nrrd: the folder"), std::string::npos) << noFolder;
+  const std::string png = test::ErrorOf(
+    [&] {
+      ExportDilatedObject(study, l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/a.png");
+    });
+  EXPECT_NE(png.find("a.png: a label map is written as"), std::string::npos) << png;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/a.png"));
 }
 
 TEST(MarginQaReport, JsonHoldsTheFlagsAndTheirViewsAndPicturesLeaveVisibilityAlone)
