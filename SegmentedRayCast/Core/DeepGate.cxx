@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "Error.h"
 
@@ -31,43 +32,79 @@ GateMap BuildLabelGate(const Scene& scene, std::size_t object, double marginMm)
   return gate;
 }
 
-GateMap BuildTubeGate(const Scene& scene, std::size_t object, double factor)
+namespace
 {
-  const SceneObject& so = scene.Object(object);
-  const Tube* tube = scene.Tubes().FindTube(so.tubeId);
+// A tube point's sphere at a factor, in index space (an axis-aligned ellipsoid there: the
+// direction is orthonormal), clipped to the grid; false when it misses the grid.
+bool PointExtent(const Grid& grid,
+                 const TubePoint& p,
+                 double factor,
+                 glm::ivec3& lo,
+                 glm::ivec3& hi)
+{
+  if (!(p.radiusInMm > 0.0))
+  {
+    return false;
+  }
+  const glm::dvec3 c = grid.IndexFromWorld(p.positionInWorld);
+  const glm::dvec3 r = (factor * p.radiusInMm) / grid.spacing;
+  lo = glm::max(glm::ivec3(glm::ceil(c - r)), glm::ivec3(0));
+  hi = glm::min(glm::ivec3(glm::floor(c + r)), grid.dims - 1);
+  return glm::all(glm::lessThanEqual(lo, hi));
+}
+
+const Tube& FindTube(const Scene& scene, std::size_t object)
+{
+  const Tube* tube = scene.Tubes().FindTube(scene.Object(object).tubeId);
   if (tube == nullptr)
   {
-    throw Error("gate: no tube " + std::to_string(so.tubeId) + " in the scene");
+    throw Error("gate: no tube " + std::to_string(scene.Object(object).tubeId) + " in the scene");
   }
+  return *tube;
+}
+
+// The box of a tube's gate: every point's sphere at the factor.
+BoxIndex TubeGateBox(const Scene& scene, std::size_t object, double factor)
+{
   const Grid& grid = scene.Image().GetGrid();
-  GateMap gate;
-  gate.box.gridDims = grid.dims;
-  gate.box.lo = grid.dims;
-  gate.box.hi = glm::ivec3(-1);
-  // Each point's sphere at the factor, in index space (an axis-aligned ellipsoid there: the
-  // direction is orthonormal), clipped to the grid.
-  auto extent = [&](const TubePoint& p, glm::ivec3& lo, glm::ivec3& hi)
-  {
-    const glm::dvec3 c = grid.IndexFromWorld(p.positionInWorld);
-    const glm::dvec3 r = (factor * p.radiusInMm) / grid.spacing;
-    lo = glm::max(glm::ivec3(glm::ceil(c - r)), glm::ivec3(0));
-    hi = glm::min(glm::ivec3(glm::floor(c + r)), grid.dims - 1);
-    return glm::all(glm::lessThanEqual(lo, hi));
-  };
-  for (const TubePoint& p : tube->points)
+  BoxIndex box;
+  box.gridDims = grid.dims;
+  box.lo = grid.dims;
+  box.hi = glm::ivec3(-1);
+  for (const TubePoint& p : FindTube(scene, object).points)
   {
     glm::ivec3 lo, hi;
-    if (p.radiusInMm > 0.0 && extent(p, lo, hi))
+    if (PointExtent(grid, p, factor, lo, hi))
     {
-      gate.box.lo = glm::min(gate.box.lo, lo);
-      gate.box.hi = glm::max(gate.box.hi, hi);
+      box.lo = glm::min(box.lo, lo);
+      box.hi = glm::max(box.hi, hi);
     }
   }
+  return box;
+}
+
+// The reach a gate is built for: the frame's margin or factor with headroom, so that dragging a
+// slider rebuilds it rarely.
+double LabelReach(double margin)
+{
+  return std::max(margin + 2.0, 1.5 * margin);
+}
+double TubeReach(double factor)
+{
+  return 1.5 * factor;
+}
+} // namespace
+
+GateMap BuildTubeGate(const Scene& scene, std::size_t object, double factor)
+{
+  const Grid& grid = scene.Image().GetGrid();
+  GateMap gate;
+  gate.box = TubeGateBox(scene, object, factor);
   gate.value.assign(gate.box.Count(), std::numeric_limits<float>::infinity());
-  for (const TubePoint& p : tube->points)
+  for (const TubePoint& p : FindTube(scene, object).points)
   {
     glm::ivec3 lo, hi;
-    if (!(p.radiusInMm > 0.0) || !extent(p, lo, hi))
+    if (!PointExtent(grid, p, factor, lo, hi))
     {
       continue;
     }
@@ -94,6 +131,37 @@ void DeepGates::Prepare(const Scene& scene, const DisplayState& display)
     serial_ = scene.Serial();
   }
   thresholds_.assign(n, 0.0);
+  // First what every drawn object's gate will take (kept or rebuilt), against the budget.
+  double need = 0.0;
+  for (std::size_t o = 0; o < n; ++o)
+  {
+    if (!scene.IsDrawn(o))
+    {
+      gates_[o] = GateMap(); // a hidden object's gate is freed; showing it builds it again
+      continue;
+    }
+    const SceneObject& so = scene.Object(o);
+    const bool label = so.kind == ObjectKind::Label;
+    const double wanted = label ? display.LabelMarginOf(o) : display.TubeFactorOf(o);
+    if (gates_[o].reach >= wanted)
+    {
+      need += static_cast<double>(gates_[o].MemoryBytes());
+      continue;
+    }
+    const BoxIndex box = label ? ObjectDistance::GrownBox(scene, so.label, LabelReach(wanted))
+                               : TubeGateBox(scene, o, TubeReach(wanted));
+    need += 4.0 * static_cast<double>(box.Count());
+  }
+  if (need > static_cast<double>(budget_))
+  {
+    gates_.assign(n, GateMap());
+    std::ostringstream out;
+    out.precision(3);
+    out << "gated deep rays: the drawn objects' gates would need " << need / 1073741824.0
+        << " GiB, more than the " << static_cast<double>(budget_) / 1073741824.0
+        << " GiB allowed: lower the margin or the tube factor, or hide objects";
+    throw Error(out.str());
+  }
   for (std::size_t o = 0; o < n; ++o)
   {
     if (!scene.IsDrawn(o))
@@ -107,7 +175,7 @@ void DeepGates::Prepare(const Scene& scene, const DisplayState& display)
       const double margin = display.LabelMarginOf(o);
       if (gate.reach < margin)
       {
-        gate = BuildLabelGate(scene, o, std::max(margin + 2.0, 1.5 * margin));
+        gate = BuildLabelGate(scene, o, LabelReach(margin));
       }
       const double r = scene.VoxelSphereRadius() + margin;
       thresholds_[o] = r * r;
@@ -117,7 +185,7 @@ void DeepGates::Prepare(const Scene& scene, const DisplayState& display)
       const double factor = display.TubeFactorOf(o);
       if (gate.reach < factor)
       {
-        gate = BuildTubeGate(scene, o, 1.5 * factor);
+        gate = BuildTubeGate(scene, o, TubeReach(factor));
       }
       thresholds_[o] = factor * factor;
     }

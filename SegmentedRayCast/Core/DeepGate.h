@@ -46,11 +46,16 @@ SEGRC_CORE_EXPORT GateMap BuildTubeGate(const Scene& scene, std::size_t object, 
 /// @brief The gates of a scene's drawn objects, kept from frame to frame. Prepare builds what a
 /// frame needs; a margin or factor beyond what a gate covers rebuilds it with headroom (2 mm or
 /// half again for labels, half again for tubes), so that dragging a margin slider rebuilds it
-/// rarely, not every frame.
+/// rarely, not every frame. A hidden object's gate is freed.
 class SEGRC_CORE_EXPORT DeepGates
 {
 public:
+  /// Builds what the display needs. Throws segrc::Error, keeping no gate, when the drawn
+  /// objects' gates together would exceed the budget (a margin of hundreds of mm over many
+  /// objects), before allocating them.
   void Prepare(const Scene& scene, const DisplayState& display);
+  /// The most memory the gates may take together (default 4 GiB).
+  void SetBudget(std::size_t bytes) { budget_ = bytes; }
   /// The gate of an object and its threshold for the display Prepare saw.
   const GateMap& Gate(std::size_t object) const { return gates_[object]; }
   double Threshold(std::size_t object) const { return thresholds_[object]; }
@@ -58,6 +63,7 @@ public:
 
 private:
   std::uint64_t serial_ = 0;
+  std::size_t budget_ = std::size_t(4) << 30;
   std::vector<GateMap> gates_;
   std::vector<double> thresholds_;
 };

@@ -66,6 +66,22 @@ ObjectQa InspectObject(const T* image,
   qa.name = so.name;
   const double r0 = scene.VoxelSphereRadius();
   const double largest = options.marginsMm.back();
+  // What the buffers below will need, at most: per box voxel the distance (4), the component (4),
+  // the tube mask (1) and a shell entry (8); per object voxel its value (4).
+  const std::size_t boxVoxels = ObjectDistance::GrownBox(scene, so.label, largest).Count();
+  const BoundaryObject* own = scene.Boundary().FindObject(so.label);
+  const double need = 17.0 * static_cast<double>(boxVoxels) +
+                      4.0 * static_cast<double>(own != nullptr ? own->voxelCount : 0);
+  if (need > static_cast<double>(options.maxWorkingBytes))
+  {
+    std::ostringstream out;
+    out.precision(3);
+    out << "margin QA: the " << so.name << " grown by " << largest << " mm spans " << boxVoxels
+        << " voxels; its report would need " << need / 1073741824.0 << " GiB, more than the "
+        << static_cast<double>(options.maxWorkingBytes) / 1073741824.0
+        << " GiB allowed: give smaller margins";
+    throw Error(out.str());
+  }
   const ObjectDistance distance(scene, so.label, largest);
   const BoxIndex& box = distance.Box();
   const std::size_t count = box.Count();

@@ -25,6 +25,9 @@ struct QaOptions
   std::vector<double> marginsMm{ 1.0, 2.0, 3.0, 5.0 };
   /// A bright structure smaller than this (mm^3) is listed as noise, never flagged.
   double minStructureMm3 = 5.0;
+  /// An object whose working buffers would need more than this is refused with an error that
+  /// says so (a margin of hundreds of mm on a big volume), before anything is allocated.
+  std::size_t maxWorkingBytes = std::size_t(4) << 30;
 };
 
 /// Intensity statistics of a set of voxels (0 voxels: all values 0).
@@ -110,7 +113,8 @@ struct QaReport
 /// Per object it works in the object's box grown by the largest margin: an exact Euclidean
 /// distance map to its boundary voxels' centres (4 bytes a box voxel) and a component map (4 more),
 /// freed before the next object. Throws segrc::Error for margins that are negative, not
-/// ascending, or over DisplayLimits::kMaxLabelMarginMm.
+/// ascending, or over DisplayLimits::kMaxLabelMarginMm, and for an object whose buffers would
+/// exceed QaOptions::maxWorkingBytes.
 SEGRC_CORE_EXPORT QaReport MarginQa(const Scene& scene,
                                     const std::vector<const LabelMap*>& layers,
                                     const QaOptions& options = {});

@@ -114,7 +114,7 @@ Bounds ObjectBounds(const Scene& scene, std::uint16_t label, double marginMm)
   return bounds;
 }
 
-ObjectDistance::ObjectDistance(const Scene& scene, std::uint16_t label, double marginMm)
+BoxIndex ObjectDistance::GrownBox(const Scene& scene, std::uint16_t label, double marginMm)
 {
   const BoundaryObject& object = FindBoundary(scene, label);
   const Grid& grid = scene.LabelGrid();
@@ -125,9 +125,18 @@ ObjectDistance::ObjectDistance(const Scene& scene, std::uint16_t label, double m
     grow[a] = static_cast<int>(
       std::min(std::ceil(reach / grid.spacing[a]) + 1.0, static_cast<double>(grid.dims[a])));
   }
-  box_.gridDims = grid.dims;
-  box_.lo = glm::max(object.boundsMin - grow, glm::ivec3(0));
-  box_.hi = glm::min(object.boundsMax + grow, grid.dims - 1);
+  BoxIndex box;
+  box.gridDims = grid.dims;
+  box.lo = glm::max(object.boundsMin - grow, glm::ivec3(0));
+  box.hi = glm::min(object.boundsMax + grow, grid.dims - 1);
+  return box;
+}
+
+ObjectDistance::ObjectDistance(const Scene& scene, std::uint16_t label, double marginMm)
+{
+  const BoundaryObject& object = FindBoundary(scene, label);
+  const Grid& grid = scene.LabelGrid();
+  box_ = GrownBox(scene, label, marginMm);
   const glm::ivec3 n = box_.Size();
   const std::size_t count = box_.Count();
   if (count == 0)

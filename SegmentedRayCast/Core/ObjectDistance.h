@@ -119,6 +119,8 @@ class SEGRC_CORE_EXPORT ObjectDistance
 {
 public:
   ObjectDistance(const Scene& scene, std::uint16_t label, double marginMm);
+  /// The box the map covers, without computing it: what a caller checks its memory by first.
+  static BoxIndex GrownBox(const Scene& scene, std::uint16_t label, double marginMm);
   const BoxIndex& Box() const { return box_; }
   double Squared(std::size_t b) const { return squared_[b]; }
   std::size_t MemoryBytes() const { return squared_.capacity() * sizeof(float); }

@@ -119,6 +119,8 @@ public:
   /// Whether large label spheres are scanned only where they can be nearest (RasterizeSpheres'
   /// capCulling; on by default). The frame is bit-identical either way.
   void SetCapCulling(bool on) { capCulling_ = on; }
+  /// The most memory gated deep rays' gates may take together (DeepGates::SetBudget).
+  void SetGateBudget(std::size_t bytes) { gates_.SetBudget(bytes); }
 
 private:
   bool brickSkipping_ = true;

@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "BoundaryVoxels.h"
+#include "Error.h"
 #include "Parallel.h"
 #include "Renderer.h"
 #include "StandardViews.h"
@@ -163,4 +164,29 @@ TEST(GatedDeepRays, SuperficialAndBlockModesIgnoreTheGate)
     EXPECT_EQ(span.value, gated.value) << ModeName(mode);
     EXPECT_EQ(gated.stats.gateBytes, 0u);
   }
+}
+
+TEST(GatedDeepRays, GatesBeyondTheirBudgetAreRefusedNotAllocated)
+{
+  const auto c = MakeC();
+  RenderSettings s;
+  s.camera = ThroughTheGap();
+  s.display.mode = RenderMode::Deep;
+  s.display.deepRays = DeepRays::Gated;
+  FrameRenderer renderer;
+  renderer.SetGateBudget(1000); // bytes: far less than the C's box
+  try
+  {
+    renderer.Render(c->scene, s.camera, s.display);
+    ADD_FAILURE() << "no error";
+  }
+  catch (const Error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("gated deep rays: the drawn objects' gates would need"),
+              std::string::npos)
+      << e.what();
+  }
+  // With room for them, the same renderer draws.
+  renderer.SetGateBudget(std::size_t(1) << 30);
+  EXPECT_GT(renderer.Render(c->scene, s.camera, s.display).stats.gateBytes, 0u);
 }

@@ -340,3 +340,22 @@ TEST(MarginQa, BadMarginsAreRefused)
   }
   EXPECT_THROW(DilatedObjectVoxels(ball->scene, { &ball->labels }, 0, -2.0), Error);
 }
+
+TEST(MarginQa, AReportBeyondItsMemoryLimitIsRefusedNotAllocated)
+{
+  const auto ball = MakeBall(6.0, 6.0, false, false);
+  QaOptions options;
+  options.marginsMm = { 1.0, 900.0 }; // the whole volume, for every object
+  options.maxWorkingBytes = 100000;
+  try
+  {
+    MarginQa(ball->scene, { &ball->labels }, options);
+    ADD_FAILURE() << "no error";
+  }
+  catch (const Error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("give smaller margins"), std::string::npos) << e.what();
+  }
+  options.maxWorkingBytes = std::size_t(1) << 30;
+  EXPECT_EQ(MarginQa(ball->scene, { &ball->labels }, options).objects.size(), 1u);
+}
