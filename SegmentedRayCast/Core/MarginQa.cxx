@@ -67,10 +67,11 @@ ObjectQa InspectObject(const T* image,
   const double r0 = scene.VoxelSphereRadius();
   const double largest = options.marginsMm.back();
   // What the buffers below will need, at most: per box voxel the distance (4), the component (4),
-  // the tube mask (1) and a shell entry (8); per object voxel its value (4).
+  // the tube mask (1), a shell entry (8) and its value in one margin's list (4); per object
+  // voxel its value (4).
   const std::size_t boxVoxels = ObjectDistance::GrownBox(scene, so.label, largest).Count();
   const BoundaryObject* own = scene.Boundary().FindObject(so.label);
-  const double need = 17.0 * static_cast<double>(boxVoxels) +
+  const double need = 21.0 * static_cast<double>(boxVoxels) +
                       4.0 * static_cast<double>(own != nullptr ? own->voxelCount : 0);
   if (need > static_cast<double>(options.maxWorkingBytes))
   {
@@ -92,12 +93,16 @@ ObjectQa InspectObject(const T* image,
     reach2.push_back((r0 + m) * (r0 + m));
   }
   // Pass 1: the object's own values, and every left-out shell voxel's value with the first
-  // margin whose shell holds it.
+  // margin whose shell holds it. NaN-marked voxels (float images) have no value to count.
   std::vector<float> inside;
   std::vector<std::pair<std::uint8_t, float>> shell;
   for (std::size_t b = 0; b < count; ++b)
   {
     const std::size_t v = box.Linear(b);
+    if (!(image[v] == image[v]))
+    {
+      continue;
+    }
     if (labels.Has(v, so.label))
     {
       inside.push_back(static_cast<float>(image[v]));

@@ -30,7 +30,7 @@ struct QaOptions
   std::size_t maxWorkingBytes = std::size_t(4) << 30;
 };
 
-/// Intensity statistics of a set of voxels (0 voxels: all values 0).
+/// Intensity statistics of a set of voxels, NaN-marked ones left out (0 voxels: all values 0).
 struct IntensityStats
 {
   std::uint64_t voxels = 0;

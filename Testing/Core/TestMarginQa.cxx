@@ -359,3 +359,22 @@ TEST(MarginQa, AReportBeyondItsMemoryLimitIsRefusedNotAllocated)
   options.maxWorkingBytes = std::size_t(1) << 30;
   EXPECT_EQ(MarginQa(ball->scene, { &ball->labels }, options).objects.size(), 1u);
 }
+
+TEST(MarginQa, NanVoxelsAreLeftOutOfTheStatistics)
+{
+  // A float image with NaN-marked voxels inside the object and in its shell.
+  auto ball = MakeBall(9.0, 9.5, true, false);
+  Grid g = ball->scene.LabelGrid();
+  auto grey = std::make_shared<std::vector<float>>(
+    ball->scene.Image().Data<float>(), ball->scene.Image().Data<float>() + g.VoxelCount());
+  for (std::size_t v = 0; v < g.VoxelCount(); v += 7)
+    (*grey)[v] = std::nanf("");
+  Scene scene(Volume::FromVector(g, grey));
+  scene.SetLabels(ball->labels, ExtractBoundaryVoxels(ball->labels));
+  const QaReport report = MarginQa(scene, { &ball->labels });
+  const ObjectQa& o = Find(report, 1);
+  EXPECT_TRUE(std::isfinite(o.inside.median) && std::isfinite(o.inside.p95));
+  for (const ShellStats& s : o.shells)
+    EXPECT_TRUE(std::isfinite(s.stats.median) && std::isfinite(s.stats.max));
+  EXPECT_EQ(Flagged(o).size(), 1u) << "the rod is still found: " << o.reason;
+}
