@@ -67,11 +67,6 @@ std::string Number(double v, int digits)
 
 } // namespace
 
-QaReport MakeQaReport(const Study& study, const Scene& scene, const QaOptions& options)
-{
-  return MarginQa(scene, LabelLayers(study), options);
-}
-
 void WriteQaTable(const QaReport& report, std::ostream& out)
 {
   out.precision(4);
@@ -315,8 +310,7 @@ void CheckExportPath(const std::string& path)
 }
 } // namespace
 
-std::vector<std::pair<std::uint16_t, std::uint64_t>> ExportDilatedObject(const Study& study,
-                                                                         const Scene& scene,
+std::vector<std::pair<std::uint16_t, std::uint64_t>> ExportDilatedObject(const Scene& scene,
                                                                          std::size_t object,
                                                                          double marginMm,
                                                                          const ObjectQa* report,
@@ -328,8 +322,7 @@ std::vector<std::pair<std::uint16_t, std::uint64_t>> ExportDilatedObject(const S
   auto voxels = std::make_shared<std::vector<std::uint16_t>>(grid.VoxelCount(), 0);
   std::vector<LabelObject> segments;
   std::vector<std::pair<std::uint16_t, std::uint64_t>> counts;
-  const std::vector<std::uint32_t> dilated =
-    DilatedObjectVoxels(scene, LabelLayers(study), object, marginMm);
+  const std::vector<std::uint32_t> dilated = DilatedObjectVoxels(scene, object, marginMm);
   for (std::uint32_t v : dilated)
   {
     (*voxels)[v] = so.label;

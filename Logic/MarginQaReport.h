@@ -17,11 +17,6 @@ namespace segrc
 
 class SegmentedRayCastLogic;
 
-/// The report of a study's label objects (MarginQa over the study's label layers).
-SEGRC_LOGIC_EXPORT QaReport MakeQaReport(const Study& study,
-                                         const Scene& scene,
-                                         const QaOptions& options = {});
-
 /// The readable table: per object its own statistics, one row per margin, its structures
 /// (size, centroid in LPS and RAS, first margin, touches, verdict) and its summary.
 SEGRC_LOGIC_EXPORT void WriteQaTable(const QaReport& report, std::ostream& out);
@@ -65,15 +60,14 @@ SEGRC_LOGIC_EXPORT void RenderQaPictures(SegmentedRayCastLogic& logic,
                                          std::vector<QaPicture>& pictures,
                                          const std::string& folder);
 
-/// Writes a label map on the study's grid that holds one object dilated by a margin (the
-/// renderer's semantics: DilatedObjectVoxels) with the object's label, name and colour, and,
-/// when `report` is given, that object's flagged structures as new labels after the largest
-/// label of the study, named "<object> miss <n>". A path ending in .seg.nrrd gets 3D Slicer's
-/// segment fields (ID, name, colour, label value, layer, extent); any other image path (.nrrd,
-/// .nii.gz, .mha) the plain label map, with an ITK-SNAP label description file beside it
+/// Writes a label map on the scene's label grid (the study's image grid) that holds one object
+/// dilated by a margin (the renderer's semantics: DilatedObjectVoxels) with the object's label,
+/// name and colour, and, when `report` is given, that object's flagged structures as new labels
+/// after the largest label of the scene, named "<object> miss <n>". A path ending in .seg.nrrd gets
+/// 3D Slicer's segment fields (ID, name, colour, label value, layer, extent); any other image path
+/// (.nrrd, .nii.gz, .mha) the plain label map, with an ITK-SNAP label description file beside it
 /// (path + ".txt"). Returns the voxel count of each label written, in label order.
 SEGRC_LOGIC_EXPORT std::vector<std::pair<std::uint16_t, std::uint64_t>> ExportDilatedObject(
-  const Study& study,
   const Scene& scene,
   std::size_t object,
   double marginMm,

@@ -97,7 +97,7 @@ int main(int argc, char** argv)
         args.Note("segrc_qa", "warning: " + w);
       }
       const auto start = std::chrono::steady_clock::now();
-      const QaReport report = MakeQaReport(logic.GetStudy(), logic.GetScene(), options);
+      const QaReport report = MarginQa(logic.GetScene(), options);
       const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
       if (report.objects.empty())
@@ -133,8 +133,7 @@ int main(int argc, char** argv)
           throw cli::UsageError("--object " + args.Get("object") +
                                 " is a tube, not a label object");
         }
-        const auto counts = ExportDilatedObject(logic.GetStudy(),
-                                                logic.GetScene(),
+        const auto counts = ExportDilatedObject(logic.GetScene(),
                                                 object,
                                                 margin,
                                                 args.Has("no-structures") ? nullptr : found,

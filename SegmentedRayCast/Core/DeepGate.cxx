@@ -17,12 +17,7 @@ GateMap BuildLabelGate(const Scene& scene, std::size_t object, double marginMm)
   const ObjectDistance distance(scene, so.label, marginMm);
   gate.box = distance.Box();
   gate.value.resize(gate.box.Count());
-  std::vector<const LabelMap*> layers;
-  for (const LabelMap& layer : scene.LabelLayers())
-  {
-    layers.push_back(&layer);
-  }
-  const LabelVoxels labels(scene.LabelGrid(), layers);
+  const LabelVoxels labels(scene);
   for (std::size_t b = 0; b < gate.value.size(); ++b)
   {
     gate.value[b] =

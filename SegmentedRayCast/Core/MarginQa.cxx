@@ -459,15 +459,13 @@ void CheckMargins(const std::vector<double>& margins)
 
 } // namespace
 
-QaReport MarginQa(const Scene& scene,
-                  const std::vector<const LabelMap*>& layers,
-                  const QaOptions& options)
+QaReport MarginQa(const Scene& scene, const QaOptions& options)
 {
   CheckMargins(options.marginsMm);
   QaReport report;
   report.marginsMm = options.marginsMm;
   report.minStructureMm3 = options.minStructureMm3;
-  const LabelVoxels labels(scene.LabelGrid(), layers);
+  const LabelVoxels labels(scene);
   for (std::size_t o = 0; o < scene.Objects().size(); ++o)
   {
     if (scene.Object(o).kind != ObjectKind::Label)
@@ -509,7 +507,6 @@ Camera SuggestedView(const Scene& scene,
 }
 
 std::vector<std::uint32_t> DilatedObjectVoxels(const Scene& scene,
-                                               const std::vector<const LabelMap*>& layers,
                                                std::size_t object,
                                                double marginMm)
 {
@@ -519,7 +516,7 @@ std::vector<std::uint32_t> DilatedObjectVoxels(const Scene& scene,
   {
     throw Error("export: " + so.name + " is a tube, not a label object");
   }
-  const LabelVoxels labels(scene.LabelGrid(), layers);
+  const LabelVoxels labels(scene);
   const ObjectDistance distance(scene, so.label, marginMm);
   const double r = scene.VoxelSphereRadius() + marginMm;
   const BoxIndex& box = distance.Box();

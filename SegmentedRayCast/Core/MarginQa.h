@@ -108,16 +108,13 @@ struct QaReport
   std::size_t peakWorkingBytes = 0;
 };
 
-/// Builds the report for every label object of `scene`. `layers` are the label maps the scene's
-/// label objects came from (one, or a layered segmentation's layers), on the scene's label grid.
-/// Per object it works in the object's box grown by the largest margin: an exact Euclidean
-/// distance map to its boundary voxels' centres (4 bytes a box voxel) and a component map (4 more),
-/// freed before the next object. Throws segrc::Error for margins that are negative, not
-/// ascending, or over DisplayLimits::kMaxLabelMarginMm, and for an object whose buffers would
-/// exceed QaOptions::maxWorkingBytes.
-SEGRC_CORE_EXPORT QaReport MarginQa(const Scene& scene,
-                                    const std::vector<const LabelMap*>& layers,
-                                    const QaOptions& options = {});
+/// Builds the report for every label object of `scene`, whose voxels it reads from the scene's
+/// label layers (Scene::LabelLayers). Per object it works in the object's box grown by the largest
+/// margin: an exact Euclidean distance map to its boundary voxels' centres (4 bytes a box voxel)
+/// and a component map (4 more), freed before the next object. Throws segrc::Error for margins that
+/// are negative, not ascending, or over DisplayLimits::kMaxLabelMarginMm, and for an object whose
+/// buffers would exceed QaOptions::maxWorkingBytes.
+SEGRC_CORE_EXPORT QaReport MarginQa(const Scene& scene, const QaOptions& options = {});
 
 /// A camera for looking at a structure: from outside, along the line from the object's centre
 /// through the structure (so the structure lies in front of the object), framing the object as
@@ -132,10 +129,8 @@ SEGRC_CORE_EXPORT Camera SuggestedView(const Scene& scene,
 /// The voxels of an object dilated by a margin with the renderer's semantics (its own voxels, and
 /// voxels in no other object whose centres lie in its dilated spheres): ascending linear
 /// indices. Costs the distance map of the object's grown box while it runs.
-SEGRC_CORE_EXPORT std::vector<std::uint32_t> DilatedObjectVoxels(
-  const Scene& scene,
-  const std::vector<const LabelMap*>& layers,
-  std::size_t object,
-  double marginMm);
+SEGRC_CORE_EXPORT std::vector<std::uint32_t> DilatedObjectVoxels(const Scene& scene,
+                                                                 std::size_t object,
+                                                                 double marginMm);
 
 } // namespace segrc

@@ -82,19 +82,12 @@ void Envelope(const double* f,
 
 } // namespace
 
-LabelVoxels::LabelVoxels(const Grid& grid, const std::vector<const LabelMap*>& layers)
+LabelVoxels::LabelVoxels(const Scene& scene)
 {
-  for (const LabelMap* layer : layers)
+  // Scene::SetLabels and SetLabelLayers have put every layer on the label grid.
+  for (const LabelMap& layer : scene.LabelLayers())
   {
-    if (layer == nullptr || layer->Empty())
-    {
-      continue;
-    }
-    if (layer->GetGrid().dims != grid.dims)
-    {
-      throw Error("label layers: a layer is not on the scene's label grid");
-    }
-    layers_.push_back(layer->Voxels());
+    layers_.push_back(layer.Voxels());
   }
 }
 

@@ -64,11 +64,12 @@ struct SEGRC_CORE_EXPORT BoxIndex
   }
 };
 
-/// Which objects own a voxel, over one or several label layers on one grid.
+/// Which objects own a voxel, over the label layers the scene's objects came from
+/// (Scene::LabelLayers: none for a scene of tubes only).
 class SEGRC_CORE_EXPORT LabelVoxels
 {
 public:
-  LabelVoxels(const Grid& grid, const std::vector<const LabelMap*>& layers);
+  explicit LabelVoxels(const Scene& scene);
   /// Some layer gives voxel v the label.
   bool Has(std::size_t v, std::uint16_t label) const
   {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
 
@@ -382,21 +383,20 @@ const Frame& FrameRenderer::Render(const Scene& scene,
     frame.depthCued = true;
     const std::size_t blockSlot = scene.Objects().size();
     frame.cueSlot.resize(blockSlot + 1);
+    std::unordered_map<int, std::size_t> objectOfTube;
     for (std::size_t o = 0; o < blockSlot; ++o)
     {
       frame.cueSlot[o] = o;
-      const SceneObject& so = scene.Object(o);
-      if (so.kind == ObjectKind::Tube)
+      if (scene.Object(o).kind == ObjectKind::Tube)
       {
-        int root = so.tubeId;
-        for (std::size_t up = 0; up < scene.Tubes().Tubes().size(); ++up)
-        {
-          const Tube* t = scene.Tubes().FindTube(root);
-          if (t == nullptr || t->parentId < 0 || !scene.Tubes().FindTube(t->parentId))
-            break;
-          root = t->parentId;
-        }
-        frame.cueSlot[o] = static_cast<std::size_t>(scene.FindTubeObject(root));
+        objectOfTube[scene.Object(o).tubeId] = o;
+      }
+    }
+    for (const int root : scene.Tubes().Roots())
+    {
+      for (const int id : scene.Tubes().Subtree(root))
+      {
+        frame.cueSlot[objectOfTube.at(id)] = objectOfTube.at(root);
       }
     }
     frame.cueSlot[blockSlot] = blockSlot;

@@ -34,7 +34,7 @@ void SegmentedRayCastModule::ToggleQaList()
   }
   if (!qaReport_)
   {
-    qaReport_ = std::make_unique<QaReport>(MakeQaReport(logic_.GetStudy(), logic_.GetScene()));
+    qaReport_ = std::make_unique<QaReport>(MarginQa(logic_.GetScene()));
     const int* size = renderer_ ? renderer_->GetSize() : nullptr;
     const int width = size && size[0] > 0 ? size[0] : 512;
     const int height = size && size[1] > 0 ? size[1] : 512;
@@ -153,8 +153,7 @@ void SegmentedRayCastModule::ExportCurrentObject()
   const std::string path = ExportPath(object, margin);
   try
   {
-    const auto counts =
-      ExportDilatedObject(logic_.GetStudy(), logic_.GetScene(), object, margin, found, path);
+    const auto counts = ExportDilatedObject(logic_.GetScene(), object, margin, found, path);
     std::string text = "wrote " + path + ":";
     for (const auto& [label, n] : counts)
     {

@@ -136,8 +136,7 @@ TEST(MarginQa, DilatedVoxelsAreTheRenderersSpheresAndTheShellsCountThem)
   const Scene& scene = ball->scene;
   const Grid& g = scene.LabelGrid();
   const double margin = 2.5;
-  const std::vector<std::uint32_t> dilated =
-    DilatedObjectVoxels(scene, { &ball->labels }, 0, margin);
+  const std::vector<std::uint32_t> dilated = DilatedObjectVoxels(scene, 0, margin);
   // Brute force: the object's voxels, and voxels in no object within a dilated sphere.
   const BoundaryObject& object = *scene.Boundary().FindObject(1);
   const double r = scene.VoxelSphereRadius() + margin;
@@ -162,7 +161,7 @@ TEST(MarginQa, DilatedVoxelsAreTheRenderersSpheresAndTheShellsCountThem)
   EXPECT_EQ(dilated, expected);
   QaOptions options;
   options.marginsMm = { 1.0, margin };
-  const QaReport report = MarginQa(scene, { &ball->labels }, options);
+  const QaReport report = MarginQa(scene, options);
   const ObjectQa& o = Find(report, 1);
   EXPECT_EQ(o.inside.voxels + o.shells.back().stats.voxels, dilated.size());
   EXPECT_LT(o.shells.front().stats.voxels, o.shells.back().stats.voxels);
@@ -172,7 +171,7 @@ TEST(MarginQa, PhantomFlagsTheMissedVesselAndTheHilumAndNotTheTumour)
 {
   const auto s = MakePhantomScene();
   const PhantomLayout& l = s->phantom.layout;
-  const QaReport report = MarginQa(s->scene, { &s->phantom.labels });
+  const QaReport report = MarginQa(s->scene);
   ASSERT_EQ(report.objects.size(), 3u);
 
   // The organ: one flag, the vessel beside its -x side, first seen at its 2 mm gap.
@@ -227,7 +226,7 @@ TEST(MarginQa, PhantomFlagsTheMissedVesselAndTheHilumAndNotTheTumour)
 TEST(MarginQa, SuggestedViewLooksAtTheStructureFromOutside)
 {
   const auto s = MakePhantomScene();
-  const QaReport report = MarginQa(s->scene, { &s->phantom.labels });
+  const QaReport report = MarginQa(s->scene);
   const ObjectQa& organ = Find(report, 1);
   const ShellStructure& vessel = *Flagged(organ).front();
   const Camera camera = SuggestedView(s->scene, organ, vessel, 5.0, 200, 200);
@@ -250,7 +249,7 @@ TEST(MarginQa, CompleteObjectsAreNotFlagged)
   for (const bool rod : { false, true })
   {
     const auto ball = MakeBall(9.0, 9.5, rod, true);
-    const QaReport report = MarginQa(ball->scene, { &ball->labels });
+    const QaReport report = MarginQa(ball->scene);
     const ObjectQa& o = Find(report, 1);
     EXPECT_FALSE(o.flagged) << "rod " << rod << ": " << o.reason;
     EXPECT_FALSE(o.edgeOutside);
@@ -261,7 +260,7 @@ TEST(MarginQa, CompleteObjectsAreNotFlagged)
 TEST(MarginQa, AnUnlabelledRodIsFlaggedAtItsGap)
 {
   const auto ball = MakeBall(9.0, 9.5, true, false);
-  const QaReport report = MarginQa(ball->scene, { &ball->labels });
+  const QaReport report = MarginQa(ball->scene);
   const ObjectQa& o = Find(report, 1);
   const auto flags = Flagged(o);
   ASSERT_EQ(flags.size(), 1u) << o.reason;
@@ -276,7 +275,7 @@ TEST(MarginQa, AnUnlabelledRodIsFlaggedAtItsGap)
 TEST(MarginQa, ALabelInsideTheEdgeIsFlaggedAllRound)
 {
   const auto ball = MakeBall(10.0, 7.0, false, false);
-  const QaReport report = MarginQa(ball->scene, { &ball->labels });
+  const QaReport report = MarginQa(ball->scene);
   const ObjectQa& o = Find(report, 1);
   EXPECT_TRUE(o.edgeOutside) << o.reason;
   EXPECT_TRUE(o.flagged);
@@ -294,7 +293,7 @@ TEST(MarginQa, DarkObjectsAreNotSearched)
     (*grey)[v] = 500.0f - ball->scene.Image().Data<float>()[v];
   Scene dark(Volume::FromVector(g, grey));
   dark.SetLabels(ball->labels, ExtractBoundaryVoxels(ball->labels));
-  const QaReport report = MarginQa(dark, { &ball->labels });
+  const QaReport report = MarginQa(dark);
   EXPECT_FALSE(report.objects.front().flagged);
   EXPECT_NE(report.objects.front().reason.find("not searched"), std::string::npos);
 }
@@ -303,9 +302,9 @@ TEST(MarginQa, SameReportOnAnyThreadCount)
 {
   const auto s = MakePhantomScene();
   SetThreadCount(1);
-  const QaReport one = MarginQa(s->scene, { &s->phantom.labels });
+  const QaReport one = MarginQa(s->scene);
   SetThreadCount(5);
-  const QaReport five = MarginQa(s->scene, { &s->phantom.labels });
+  const QaReport five = MarginQa(s->scene);
   SetThreadCount(0);
   ASSERT_EQ(one.objects.size(), five.objects.size());
   for (std::size_t o = 0; o < one.objects.size(); ++o)
@@ -336,9 +335,9 @@ TEST(MarginQa, BadMarginsAreRefused)
   {
     QaOptions options;
     options.marginsMm = margins;
-    EXPECT_THROW(MarginQa(ball->scene, { &ball->labels }, options), Error);
+    EXPECT_THROW(MarginQa(ball->scene, options), Error);
   }
-  EXPECT_THROW(DilatedObjectVoxels(ball->scene, { &ball->labels }, 0, -2.0), Error);
+  EXPECT_THROW(DilatedObjectVoxels(ball->scene, 0, -2.0), Error);
 }
 
 TEST(MarginQa, AReportBeyondItsMemoryLimitIsRefusedNotAllocated)
@@ -349,7 +348,7 @@ TEST(MarginQa, AReportBeyondItsMemoryLimitIsRefusedNotAllocated)
   options.maxWorkingBytes = 100000;
   try
   {
-    MarginQa(ball->scene, { &ball->labels }, options);
+    MarginQa(ball->scene, options);
     ADD_FAILURE() << "no error";
   }
   catch (const Error& e)
@@ -357,7 +356,7 @@ TEST(MarginQa, AReportBeyondItsMemoryLimitIsRefusedNotAllocated)
     EXPECT_NE(std::string(e.what()).find("give smaller margins"), std::string::npos) << e.what();
   }
   options.maxWorkingBytes = std::size_t(1) << 30;
-  EXPECT_EQ(MarginQa(ball->scene, { &ball->labels }, options).objects.size(), 1u);
+  EXPECT_EQ(MarginQa(ball->scene, options).objects.size(), 1u);
 }
 
 TEST(MarginQa, NanVoxelsAreLeftOutOfTheStatistics)
@@ -371,7 +370,7 @@ TEST(MarginQa, NanVoxelsAreLeftOutOfTheStatistics)
     (*grey)[v] = std::nanf("");
   Scene scene(Volume::FromVector(g, grey));
   scene.SetLabels(ball->labels, ExtractBoundaryVoxels(ball->labels));
-  const QaReport report = MarginQa(scene, { &ball->labels });
+  const QaReport report = MarginQa(scene);
   const ObjectQa& o = Find(report, 1);
   EXPECT_TRUE(std::isfinite(o.inside.median) && std::isfinite(o.inside.p95));
   for (const ShellStats& s : o.shells)

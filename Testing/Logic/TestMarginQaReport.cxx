@@ -42,7 +42,7 @@ std::unique_ptr<Loaded> LoadPhantom()
 {
   auto l = std::make_unique<Loaded>();
   l->logic.LoadPhantom();
-  l->report = MakeQaReport(l->logic.GetStudy(), l->logic.GetScene());
+  l->report = MarginQa(l->logic.GetScene());
   while (l->report.objects[l->organ].name != "organ")
     ++l->organ;
   return l;
@@ -58,8 +58,7 @@ TEST(MarginQaReport, ExportsReloadWithTheReportsVoxelCounts)
   for (const std::string name : { "organ.seg.nrrd", "organ.nrrd", "organ.nii.gz" })
   {
     const std::string path = dir + "/" + name;
-    const auto written =
-      ExportDilatedObject(study, l->logic.GetScene(), organ.object, 3.0, &organ, path);
+    const auto written = ExportDilatedObject(l->logic.GetScene(), organ.object, 3.0, &organ, path);
     ASSERT_EQ(written.size(), 2u) << "the organ and its one flagged structure";
     // The dilated organ is the report's: the organ's voxels plus its 3 mm shell.
     EXPECT_EQ(written[0].first, 1);
@@ -89,7 +88,7 @@ TEST(MarginQaReport, ExportsReloadWithTheReportsVoxelCounts)
   }
   // Without the report: the dilated object alone.
   const auto alone =
-    ExportDilatedObject(study, l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/a.nrrd");
+    ExportDilatedObject(l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/a.nrrd");
   ASSERT_EQ(alone.size(), 1u);
   EXPECT_EQ(alone[0].second, organ.inside.voxels + organ.shells[0].stats.voxels);
   // Refused before anything is written: a missing folder, a format that holds no label map.
@@ -97,13 +96,11 @@ TEST(MarginQaReport, ExportsReloadWithTheReportsVoxelCounts)
     [&]
     {
       ExportDilatedObject(
-        study, l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/no-such-folder/a.nrrd");
+        l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/no-such-folder/a.nrrd");
     });
   EXPECT_NE(noFolder.find("no-such-folder/a.nrrd: the folder"), std::string::npos) << noFolder;
   const std::string png = test::ErrorOf(
-    [&] {
-      ExportDilatedObject(study, l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/a.png");
-    });
+    [&] { ExportDilatedObject(l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/a.png"); });
   EXPECT_NE(png.find("a.png: a label map is written as"), std::string::npos) << png;
   EXPECT_FALSE(std::filesystem::exists(dir + "/a.png"));
 }
@@ -123,6 +120,18 @@ TEST(MarginQaReport, JsonHoldsTheFlagsAndTheirViewsAndPicturesLeaveVisibilityAlo
   {
     ASSERT_TRUE(std::filesystem::exists(p.png)) << p.png;
     EXPECT_GT(std::filesystem::file_size(p.png), 500u);
+    // What the picture shows: from its camera, the pixel over the structure's centroid is the
+    // object's, and its deep MIP is the find, brighter than anything the object holds.
+    const ObjectQa& o = l->report.objects[p.object];
+    const ShellStructure& st = o.structures[p.structure];
+    const Camera camera = ShowQaFinding(l->logic, l->report, p);
+    const Frame& frame = l->logic.Render(camera);
+    const glm::dvec3 at = camera.Project(st.centroidLps);
+    ASSERT_GT(at.z, 0.0);
+    const std::size_t pixel = frame.Index(static_cast<int>(at.x), static_cast<int>(at.y));
+    EXPECT_EQ(frame.object[pixel], static_cast<std::int32_t>(o.object)) << o.name;
+    EXPECT_GT(frame.value[pixel], o.inside.max) << o.name;
+    EXPECT_DOUBLE_EQ(l->logic.Display().labelMarginMm, p.marginMm);
   }
   WriteQaJson(l->report, views, dir + "/qa.json");
   std::ifstream in(dir + "/qa.json");
@@ -202,7 +211,7 @@ TEST(MarginQaReport, ThresholdOfALevelSetAndTheAortasEdge)
     files.threshold = ThresholdSpec{ -1e9, inside, false };
     SegmentedRayCastLogic logic;
     logic.LoadStudy(files);
-    const QaReport report = MakeQaReport(logic.GetStudy(), logic.GetScene());
+    const QaReport report = MarginQa(logic.GetScene());
     ASSERT_EQ(report.objects.size(), 1u);
     const ObjectQa& aorta = report.objects.front();
     EXPECT_GT(aorta.inside.voxels, 4000u);
