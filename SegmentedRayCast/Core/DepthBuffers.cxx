@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "Error.h"
 #include "Parallel.h"
 
 namespace segrc
@@ -847,6 +848,7 @@ void FindScreenOffsets(RasterInputs& in)
 // refreshed now and then.
 void DrawBand(const RasterInputs& in,
               std::vector<std::uint32_t>& list,
+              bool fronts,
               bool deep,
               int y0,
               int y1,
@@ -857,7 +859,10 @@ void DrawBand(const RasterInputs& in,
   {
     for (const std::uint32_t s : list)
     {
-      band.Front(s);
+      if (fronts)
+      {
+        band.Front(s);
+      }
     }
     if (deep)
     {
@@ -876,7 +881,7 @@ void DrawBand(const RasterInputs& in,
             { return nearest[i] < nearest[j] || (nearest[i] == nearest[j] && i < j); });
   for (const std::uint32_t s : list)
   {
-    if (!band.FrontCulled(in.fronts[s].Bounding(), nearest[s]))
+    if (fronts && !band.FrontCulled(in.fronts[s].Bounding(), nearest[s]))
     {
       band.Front(s);
     }
@@ -904,15 +909,23 @@ void DrawBand(const RasterInputs& in,
 }
 } // namespace
 
-void RasterizeSpheres(const Camera& camera,
-                      const Scene& scene,
-                      const std::vector<Sphere>& spheres,
-                      bool deep,
-                      const float* opaqueDepth,
-                      DepthBuffers& buffers,
-                      bool capCulling)
+namespace
 {
-  buffers.Reset(camera.width, camera.height);
+// Both passes of RasterizeSpheres, or (fronts false) only the deep backs over buffers that
+// already hold the fronts.
+void Rasterize(const Camera& camera,
+               const Scene& scene,
+               const std::vector<Sphere>& spheres,
+               bool fronts,
+               bool deep,
+               const float* opaqueDepth,
+               DepthBuffers& buffers,
+               bool capCulling)
+{
+  if (fronts)
+  {
+    buffers.Reset(camera.width, camera.height);
+  }
   RasterInputs in(camera, spheres, opaqueDepth);
   FindTubeObjects(scene, in);
   in.capCulling = capCulling;
@@ -938,8 +951,34 @@ void RasterizeSpheres(const Camera& camera,
                 const int y0 = static_cast<int>((bi * height + bandCount - 1) / bandCount);
                 const int y1 =
                   static_cast<int>(((bi + 1) * height + bandCount - 1) / bandCount) - 1;
-                DrawBand(in, bands[b], deep, y0, y1, buffers);
+                DrawBand(in, bands[b], fronts, deep, y0, y1, buffers);
               });
+}
+} // namespace
+
+void RasterizeSpheres(const Camera& camera,
+                      const Scene& scene,
+                      const std::vector<Sphere>& spheres,
+                      bool deep,
+                      const float* opaqueDepth,
+                      DepthBuffers& buffers,
+                      bool capCulling)
+{
+  Rasterize(camera, scene, spheres, true, deep, opaqueDepth, buffers, capCulling);
+}
+
+void ExtendDeepBacks(const Camera& camera,
+                     const Scene& scene,
+                     const std::vector<Sphere>& spheres,
+                     const float* opaqueDepth,
+                     DepthBuffers& buffers,
+                     bool capCulling)
+{
+  if (buffers.width != camera.width || buffers.height != camera.height)
+  {
+    throw Error("deep backs: the buffers do not match the viewport");
+  }
+  Rasterize(camera, scene, spheres, false, true, opaqueDepth, buffers, capCulling);
 }
 
 } // namespace segrc

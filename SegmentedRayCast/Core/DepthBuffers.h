@@ -82,4 +82,23 @@ SEGRC_CORE_EXPORT void RasterizeSpheres(const Camera& camera,
                                         DepthBuffers& buffers,
                                         bool capCulling = true);
 
+/// Block mode's buffers: every pixel whose ray (within the clipping range, and in front of any
+/// opaque geometry) crosses the block of the grid's voxel centres is the block's (object
+/// kBlockObject), from where the ray enters to where it leaves.
+SEGRC_CORE_EXPORT void FillBlockBuffers(const Camera& camera,
+                                        const Grid& grid,
+                                        const float* opaqueDepth,
+                                        DepthBuffers& buffers);
+
+/// RasterizeSpheres' second deep pass alone, over buffers that already hold each pixel's owner
+/// (object, front) and a back to start from: extends every owned pixel's back over `spheres` of
+/// its owner. What a rank of a split study runs once the owners of all ranks are known
+/// (PieceRenderer). Throws segrc::Error when the buffers do not match the camera.
+SEGRC_CORE_EXPORT void ExtendDeepBacks(const Camera& camera,
+                                       const Scene& scene,
+                                       const std::vector<Sphere>& spheres,
+                                       const float* opaqueDepth,
+                                       DepthBuffers& buffers,
+                                       bool capCulling = true);
+
 } // namespace segrc

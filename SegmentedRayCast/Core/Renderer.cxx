@@ -53,43 +53,6 @@ std::vector<TransferFunction> TransferFunctions(const Scene& scene, const Displa
   return result;
 }
 
-// Block mode's buffers: every pixel whose ray (within the clipping range, and in front of any
-// opaque geometry) crosses the image block is the block's, from where the ray enters to where it
-// leaves. No spheres, so nothing here depends on the objects.
-void FillBlockBuffers(const Camera& camera,
-                      const raycast::Block& block,
-                      const float* opaqueDepth,
-                      DepthBuffers& buffers)
-{
-  buffers.Reset(camera.width, camera.height);
-  const ViewFrame view(camera);
-  ParallelFor(static_cast<std::size_t>(camera.height),
-              [&](std::size_t row)
-              {
-                const int y = static_cast<int>(row);
-                for (int x = 0; x < camera.width; ++x)
-                {
-                  const std::size_t p = static_cast<std::size_t>(y) * camera.width + x;
-                  const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
-                  const double scale = 1.0 / glm::dot(ray.direction, view.forward);
-                  const double farDepth =
-                    opaqueDepth ? std::min(camera.clipFar, static_cast<double>(opaqueDepth[p]))
-                                : camera.clipFar;
-                  const std::optional<Interval> span =
-                    block.Clip(block.IndexOrigin(ray),
-                               block.IndexDirection(ray),
-                               { camera.clipNear * scale, farDepth * scale });
-                  if (span)
-                  {
-                    buffers.frontT[p] = span->lo;
-                    buffers.backT[p] = span->hi;
-                    buffers.object[p] = kBlockObject;
-                    buffers.point[p] = 0;
-                  }
-                }
-              });
-}
-
 // Casts the rays of one band of rows through the marked pixels.
 template<typename T>
 std::size_t CastBand(const T* data,
@@ -230,6 +193,42 @@ std::size_t CastBand(const T* data,
 }
 } // namespace
 
+// No spheres, so nothing here depends on the objects.
+void FillBlockBuffers(const Camera& camera,
+                      const Grid& grid,
+                      const float* opaqueDepth,
+                      DepthBuffers& buffers)
+{
+  const raycast::Block block(grid);
+  buffers.Reset(camera.width, camera.height);
+  const ViewFrame view(camera);
+  ParallelFor(static_cast<std::size_t>(camera.height),
+              [&](std::size_t row)
+              {
+                const int y = static_cast<int>(row);
+                for (int x = 0; x < camera.width; ++x)
+                {
+                  const std::size_t p = static_cast<std::size_t>(y) * camera.width + x;
+                  const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
+                  const double scale = 1.0 / glm::dot(ray.direction, view.forward);
+                  const double farDepth =
+                    opaqueDepth ? std::min(camera.clipFar, static_cast<double>(opaqueDepth[p]))
+                                : camera.clipFar;
+                  const std::optional<Interval> span =
+                    block.Clip(block.IndexOrigin(ray),
+                               block.IndexDirection(ray),
+                               { camera.clipNear * scale, farDepth * scale });
+                  if (span)
+                  {
+                    buffers.frontT[p] = span->lo;
+                    buffers.backT[p] = span->hi;
+                    buffers.object[p] = kBlockObject;
+                    buffers.point[p] = 0;
+                  }
+                }
+              });
+}
+
 Frame Render(const Scene& scene, const RenderSettings& settings)
 {
   FrameRenderer renderer;
@@ -295,7 +294,8 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   if (display.mode == RenderMode::Block)
   {
     spheres_.clear();
-    FillBlockBuffers(camera, block, opaqueDepth ? opaqueDepth->data() : nullptr, buffers_);
+    FillBlockBuffers(
+      camera, scene.Image().GetGrid(), opaqueDepth ? opaqueDepth->data() : nullptr, buffers_);
     frame.stats.rasterMs = MsSince(start);
   }
   else
@@ -377,47 +377,53 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   frame.stats.gateBytes = gated ? gates_.MemoryBytes() : 0;
   if (display.depthCue && display.compositing != Compositing::Alpha)
   {
-    // Each object's range of sample depths in this frame: what the cue spreads over. The tubes
-    // of one vessel tree share their root's range, so that depth reads across the tree, not
-    // across one vessel's width.
-    frame.depthCued = true;
-    const std::size_t blockSlot = scene.Objects().size();
-    frame.cueSlot.resize(blockSlot + 1);
-    std::unordered_map<int, std::size_t> objectOfTube;
-    for (std::size_t o = 0; o < blockSlot; ++o)
-    {
-      frame.cueSlot[o] = o;
-      if (scene.Object(o).kind == ObjectKind::Tube)
-      {
-        objectOfTube[scene.Object(o).tubeId] = o;
-      }
-    }
-    for (const int root : scene.Tubes().Roots())
-    {
-      for (const int id : scene.Tubes().Subtree(root))
-      {
-        frame.cueSlot[objectOfTube.at(id)] = objectOfTube.at(root);
-      }
-    }
-    frame.cueSlot[blockSlot] = blockSlot;
-    frame.cueRange.assign(
-      blockSlot + 1,
-      { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() });
-    for (std::size_t p = 0; p < pixels; ++p)
-    {
-      const std::int32_t o = frame.object[p];
-      const float depth = frame.sampleDepth[p];
-      if (o == kNoObject || !std::isfinite(depth))
-      {
-        continue;
-      }
-      Interval& r =
-        frame.cueRange[frame.cueSlot[o == kBlockObject ? blockSlot : static_cast<std::size_t>(o)]];
-      r.lo = std::min(r.lo, static_cast<double>(depth));
-      r.hi = std::max(r.hi, static_cast<double>(depth));
-    }
+    FindDepthCueRanges(scene, frame);
   }
   return frame;
+}
+
+void FindDepthCueRanges(const Scene& scene, Frame& frame)
+{
+  // Each object's range of sample depths in this frame: what the cue spreads over. The tubes
+  // of one vessel tree share their root's range, so that depth reads across the tree, not
+  // across one vessel's width.
+  frame.depthCued = true;
+  const std::size_t pixels = frame.object.size();
+  const std::size_t blockSlot = scene.Objects().size();
+  frame.cueSlot.resize(blockSlot + 1);
+  std::unordered_map<int, std::size_t> objectOfTube;
+  for (std::size_t o = 0; o < blockSlot; ++o)
+  {
+    frame.cueSlot[o] = o;
+    if (scene.Object(o).kind == ObjectKind::Tube)
+    {
+      objectOfTube[scene.Object(o).tubeId] = o;
+    }
+  }
+  for (const int root : scene.Tubes().Roots())
+  {
+    for (const int id : scene.Tubes().Subtree(root))
+    {
+      frame.cueSlot[objectOfTube.at(id)] = objectOfTube.at(root);
+    }
+  }
+  frame.cueSlot[blockSlot] = blockSlot;
+  frame.cueRange.assign(
+    blockSlot + 1,
+    { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() });
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    const std::int32_t o = frame.object[p];
+    const float depth = frame.sampleDepth[p];
+    if (o == kNoObject || !std::isfinite(depth))
+    {
+      continue;
+    }
+    Interval& r =
+      frame.cueRange[frame.cueSlot[o == kBlockObject ? blockSlot : static_cast<std::size_t>(o)]];
+    r.lo = std::min(r.lo, static_cast<double>(depth));
+    r.hi = std::max(r.hi, static_cast<double>(depth));
+  }
 }
 
 PickResult Pick(const Frame& frame, const Camera& camera, int x, int y)

@@ -95,6 +95,12 @@ constexpr double kDepthCueStrength = 0.6;
 /// farthest.
 SEGRC_CORE_EXPORT double DepthCueFactor(const Frame& frame, std::size_t pixel);
 
+/// Marks a MIP/MinIP frame as depth-cued and finds its objects' ranges of sample depths
+/// (Frame::cueRange, Frame::cueSlot) from its ids and sample depths: what FrameRenderer does last
+/// when DisplayState::depthCue is on, and what a composed frame of a split study does once its
+/// pixels are complete.
+SEGRC_CORE_EXPORT void FindDepthCueRanges(const Scene& scene, Frame& frame);
+
 /// Half the image's smallest spacing: the default sample step.
 SEGRC_CORE_EXPORT double DefaultSampleStep(const Volume& image);
 

@@ -1,0 +1,114 @@
+#pragma once
+/// @file PieceRendering.h
+/// @brief Frames of a study split over processes (MPI ranks, ParaView's pieces), each holding
+/// a slab of slices: every rank ends with the frame one process would render, composed pixel
+/// by pixel through a few elementwise all-reductions.
+///
+/// Spheres are geometry only: a rank draws the spheres of the boundary voxels and tube points
+/// that lie in its own slices, and samples the image only inside its own slices. So a piece
+/// needs one ghost slice on each side (for the boundary test at its faces and the trilinear
+/// cells between slabs), whatever the margin or tube factor: the ghost does not grow with
+/// dilation.
+///
+/// A frame, in passes (each ends in all-reductions over the pixels):
+/// 1. fronts: each rank's nearest sphere per pixel; the minimum entry t, then among the ranks
+///    at that t the smallest (object, point): the single process's tie rule. The winner's exit
+///    goes along (superficial: the span's end).
+/// 2. deep backs: each rank extends the global owner's back over its own spheres of that object;
+///    the maximum.
+/// 3. samples: each rank's MIP (MinIP) over the part of the owner's span inside its slices, on
+///    the same samples (the multiples of the step along the ray); the maximum (minimum), then
+///    the nearest t among equal values.
+/// Block mode has no spheres: every rank finds the same spans, and only pass 3 is exchanged.
+
+#include <cstdint>
+#include <vector>
+
+#include "Camera.h"
+#include "DepthBuffers.h"
+#include "DisplayState.h"
+#include "Grid.h"
+#include "LabelMap.h"
+#include "Renderer.h"
+#include "Scene.h"
+#include "VesselTree.h"
+#include "Volume.h"
+#include "segrc_core_export.h"
+
+namespace segrc
+{
+
+/// One rank's slab of the whole grid: the slices it owns and the piece it holds (owned slices
+/// plus up to one ghost slice each side).
+struct SEGRC_CORE_EXPORT Slab
+{
+  Grid whole;
+  int ownedBegin = 0; ///< first owned slice (whole grid's k)
+  int ownedEnd = 0;   ///< one past the last owned slice
+  int pieceBegin = 0; ///< first slice of the piece (ownedBegin - 1, or 0)
+  int pieceEnd = 0;   ///< one past the piece's last slice (ownedEnd + 1, or the slice count)
+
+  /// Rank `rank` of `ranks` owns slices [k * rank / ranks, k * (rank + 1) / ranks). Throws
+  /// segrc::Error when there are more ranks than slices.
+  static Slab Split(const Grid& whole, int rank, int ranks);
+  /// The grid of the piece's slices (origin moved to its first slice).
+  Grid PieceGrid() const;
+  /// The piece's part of a whole-grid buffer starts this many voxels in.
+  std::size_t PieceOffset() const;
+};
+
+/// Copies of the piece's slices of a whole image or label map (what a rank keeps when it has
+/// read the whole file; a reader that reads only its slices makes the same).
+SEGRC_CORE_EXPORT Volume PieceOf(const Volume& whole, const Slab& slab);
+SEGRC_CORE_EXPORT LabelMap PieceOf(const LabelMap& whole, const Slab& slab);
+
+/// A rank's scene: its piece of the image and of the label map (both on Slab::PieceGrid()),
+/// the label objects of the whole study (the same list on every rank, so object indices agree),
+/// and the whole vessel tree (tubes are drawn by the rank that holds each point).
+SEGRC_CORE_EXPORT Scene MakePieceScene(const Slab& slab,
+                                       Volume pieceImage,
+                                       const LabelMap& pieceLabels,
+                                       const std::vector<LabelObject>& objects,
+                                       VesselTree tree);
+
+/// What the ranks share: elementwise all-reductions, each rank's vector replaced by the
+/// reduction over all ranks. Every rank calls them in the same order (MPI's collectives).
+class SEGRC_CORE_EXPORT PixelExchange
+{
+public:
+  virtual ~PixelExchange() = default;
+  virtual void AllMin(std::vector<double>& values) = 0;
+  virtual void AllMax(std::vector<double>& values) = 0;
+  virtual void AllMin(std::vector<float>& values) = 0;
+  virtual void AllMax(std::vector<float>& values) = 0;
+  virtual void AllMin(std::vector<std::uint64_t>& values) = 0;
+};
+
+/// @brief Renders one rank's part of a frame and composes it with the others' through a
+/// PixelExchange. Every rank gets the whole frame; its stats count this rank's own work.
+/// Superficial, deep and block modes with MIP or MinIP, stepped or exact, dilation, hidden
+/// objects and subtrees, depth cue and opaque depth behave as in FrameRenderer. Alpha
+/// compositing and gated deep rays are refused (segrc::Error): the first needs the samples of
+/// all ranks in ray order, the second the whole label map.
+class SEGRC_CORE_EXPORT PieceRenderer
+{
+public:
+  const Frame& Render(const Scene& piece,
+                      const Slab& slab,
+                      const Camera& camera,
+                      const DisplayState& display,
+                      PixelExchange& exchange,
+                      const std::vector<float>* opaqueDepth = nullptr);
+  /// Bytes this renderer keeps beyond the frame: buffers and what the exchange sends.
+  std::size_t MemoryBytes() const;
+
+private:
+  std::vector<Sphere> spheres_;
+  DepthBuffers buffers_;
+  std::vector<double> reduceT_;
+  std::vector<std::uint64_t> reduceKey_;
+  std::vector<float> reduceValue_;
+  Frame frame_;
+};
+
+} // namespace segrc

@@ -1,0 +1,320 @@
+// A study split into slabs of slices, one per rank, renders the frame one process renders:
+// the same object and point at every pixel, values within a grey level. The ranks are threads
+// here, exchanging through shared memory; the ParaView test runs the same code under MPI.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "BoundaryVoxels.h"
+#include "Error.h"
+#include "Phantom.h"
+#include "PieceRendering.h"
+#include "StandardViews.h"
+
+using namespace segrc;
+
+namespace
+{
+// Ranks as threads: each all-reduction lays out every rank's vector, reduces into its own copy,
+// and writes it back once all have read.
+class ThreadExchange
+{
+public:
+  explicit ThreadExchange(int ranks)
+    : slots_(static_cast<std::size_t>(ranks), nullptr)
+  {
+  }
+
+  class Rank : public PixelExchange
+  {
+  public:
+    Rank(ThreadExchange& shared, int rank)
+      : shared_(shared)
+      , rank_(rank)
+    {
+    }
+    void AllMin(std::vector<double>& v) override
+    {
+      Reduce(v, [](double a, double b) { return std::min(a, b); });
+    }
+    void AllMax(std::vector<double>& v) override
+    {
+      Reduce(v, [](double a, double b) { return std::max(a, b); });
+    }
+    void AllMin(std::vector<float>& v) override
+    {
+      Reduce(v, [](float a, float b) { return std::min(a, b); });
+    }
+    void AllMax(std::vector<float>& v) override
+    {
+      Reduce(v, [](float a, float b) { return std::max(a, b); });
+    }
+    void AllMin(std::vector<std::uint64_t>& v) override
+    {
+      Reduce(v, [](std::uint64_t a, std::uint64_t b) { return std::min(a, b); });
+    }
+
+  private:
+    template<typename T, typename Op>
+    void Reduce(std::vector<T>& v, Op op)
+    {
+      shared_.slots_[static_cast<std::size_t>(rank_)] = &v;
+      shared_.Wait();
+      std::vector<T> result(v);
+      for (void* slot : shared_.slots_)
+      {
+        const auto& other = *static_cast<std::vector<T>*>(slot);
+        ASSERT_EQ(other.size(), v.size());
+        for (std::size_t i = 0; i < v.size(); ++i)
+        {
+          result[i] = op(result[i], other[i]);
+        }
+      }
+      shared_.Wait();
+      v.swap(result);
+    }
+    ThreadExchange& shared_;
+    int rank_;
+  };
+
+private:
+  void Wait()
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const std::size_t generation = generation_;
+    if (++arrived_ == slots_.size())
+    {
+      arrived_ = 0;
+      ++generation_;
+      ready_.notify_all();
+      return;
+    }
+    ready_.wait(lock, [&] { return generation_ != generation; });
+  }
+  std::vector<void*> slots_;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::size_t arrived_ = 0;
+  std::size_t generation_ = 0;
+};
+
+const Phantom& SmallPhantom()
+{
+  static const Phantom phantom = MakePhantom({ 96, 96, 40 });
+  return phantom;
+}
+
+Scene WholeScene(const Phantom& p)
+{
+  Scene scene(p.image);
+  scene.SetLabels(p.labels, ExtractBoundaryVoxels(p.labels));
+  scene.SetTubes(p.tubes);
+  return scene;
+}
+
+// What one rank of `ranks` renders, composed with the others.
+std::vector<Frame> RenderSplit(const Phantom& p,
+                               int ranks,
+                               const Camera& camera,
+                               const DisplayState& display,
+                               int hiddenSubtree)
+{
+  ThreadExchange shared(ranks);
+  std::vector<Frame> frames(static_cast<std::size_t>(ranks));
+  std::vector<std::thread> threads;
+  for (int r = 0; r < ranks; ++r)
+  {
+    threads.emplace_back(
+      [&, r]
+      {
+        const Slab slab = Slab::Split(p.image.GetGrid(), r, ranks);
+        Scene piece = MakePieceScene(
+          slab, PieceOf(p.image, slab), PieceOf(p.labels, slab), p.labels.Objects(), p.tubes);
+        if (hiddenSubtree > 0)
+        {
+          piece.Tubes().SetSubtreeVisible(hiddenSubtree, false);
+        }
+        ThreadExchange::Rank exchange(shared, r);
+        PieceRenderer renderer;
+        frames[static_cast<std::size_t>(r)] =
+          renderer.Render(piece, slab, camera, display, exchange);
+      });
+  }
+  for (std::thread& t : threads)
+  {
+    t.join();
+  }
+  return frames;
+}
+
+struct Case
+{
+  StandardView view;
+  RenderMode mode;
+  Compositing compositing;
+  Sampling sampling;
+  double margin;
+  double factor;
+  int hiddenSubtree;
+};
+
+void ExpectSameFrame(const Case& c, int ranks)
+{
+  const Phantom& p = SmallPhantom();
+  Scene whole = WholeScene(p);
+  if (c.hiddenSubtree > 0)
+  {
+    whole.Tubes().SetSubtreeVisible(c.hiddenSubtree, false);
+  }
+  const Camera camera = MakeStandardView(p.image.GetGrid(), c.view, 96, 80);
+  DisplayState display;
+  display.mode = c.mode;
+  display.compositing = c.compositing;
+  display.sampling = c.sampling;
+  display.labelMarginMm = c.margin;
+  display.tubeFactor = c.factor;
+  display.window = 700.0;
+  display.level = 350.0;
+  const Frame one = Render(whole, { camera, display });
+  const std::vector<Frame> split = RenderSplit(p, ranks, camera, display, c.hiddenSubtree);
+  const float grey = static_cast<float>(display.window / 255.0);
+  std::size_t drawn = 0;
+  for (const Frame& f : split)
+  {
+    ASSERT_EQ(f.object.size(), one.object.size());
+    std::size_t idMismatch = 0;
+    std::size_t valueMismatch = 0;
+    for (std::size_t i = 0; i < one.object.size(); ++i)
+    {
+      idMismatch += f.object[i] != one.object[i] || f.point[i] != one.point[i];
+      valueMismatch +=
+        !(std::abs(f.value[i] - one.value[i]) <= grey) && !(f.value[i] == one.value[i]);
+      drawn += one.object[i] != kNoObject;
+    }
+    EXPECT_EQ(idMismatch, 0u) << ranks << " ranks";
+    EXPECT_EQ(valueMismatch, 0u) << ranks << " ranks";
+  }
+  EXPECT_GT(drawn, 0u);
+}
+} // namespace
+
+TEST(PieceRendering, SlabsCoverTheSlicesWithOneGhostEachSide)
+{
+  Grid g;
+  g.dims = { 4, 4, 10 };
+  int next = 0;
+  for (int r = 0; r < 3; ++r)
+  {
+    const Slab s = Slab::Split(g, r, 3);
+    EXPECT_EQ(s.ownedBegin, next);
+    next = s.ownedEnd;
+    EXPECT_EQ(s.pieceBegin, std::max(0, s.ownedBegin - 1));
+    EXPECT_EQ(s.pieceEnd, std::min(10, s.ownedEnd + 1));
+    EXPECT_EQ(s.PieceGrid().dims.z, s.pieceEnd - s.pieceBegin);
+  }
+  EXPECT_EQ(next, 10);
+  EXPECT_THROW(Slab::Split(g, 0, 11), Error);
+  EXPECT_THROW(Slab::Split(g, 3, 3), Error);
+}
+
+TEST(PieceRendering, SuperficialFramesMatchOneProcess)
+{
+  for (const StandardView view : { StandardView::Anterior, StandardView::Superior })
+  {
+    for (const double margin : { 0.0, 3.0 })
+    {
+      const Case c{
+        view, RenderMode::Superficial, Compositing::MaximumIntensity, Sampling::Step, margin, 1.0, 0
+      };
+      ExpectSameFrame(c, 2);
+      ExpectSameFrame(c, 3);
+    }
+  }
+}
+
+TEST(PieceRendering, DeepFramesMatchOneProcess)
+{
+  for (const StandardView view : { StandardView::Left, StandardView::Superior })
+  {
+    for (const Sampling sampling : { Sampling::Step, Sampling::Exact })
+    {
+      ExpectSameFrame(
+        { view, RenderMode::Deep, Compositing::MaximumIntensity, sampling, 0.0, 1.0, 0 }, 2);
+      ExpectSameFrame(
+        { view, RenderMode::Deep, Compositing::MaximumIntensity, sampling, 3.0, 2.0, 0 }, 3);
+    }
+  }
+  ExpectSameFrame({ StandardView::Anterior,
+                    RenderMode::Deep,
+                    Compositing::MinimumIntensity,
+                    Sampling::Step,
+                    1.5,
+                    1.0,
+                    0 },
+                  2);
+}
+
+TEST(PieceRendering, BlockFramesMatchOneProcess)
+{
+  ExpectSameFrame({ StandardView::Superior,
+                    RenderMode::Block,
+                    Compositing::MaximumIntensity,
+                    Sampling::Step,
+                    0.0,
+                    1.0,
+                    0 },
+                  3);
+  ExpectSameFrame({ StandardView::Anterior,
+                    RenderMode::Block,
+                    Compositing::MaximumIntensity,
+                    Sampling::Exact,
+                    0.0,
+                    1.0,
+                    0 },
+                  2);
+}
+
+TEST(PieceRendering, HiddenSubtreesStayHiddenOnEveryRank)
+{
+  ExpectSameFrame({ StandardView::Anterior,
+                    RenderMode::Deep,
+                    Compositing::MaximumIntensity,
+                    Sampling::Exact,
+                    2.0,
+                    2.0,
+                    PhantomTube::RightBranch },
+                  2);
+  ExpectSameFrame({ StandardView::Superior,
+                    RenderMode::Superficial,
+                    Compositing::MaximumIntensity,
+                    Sampling::Step,
+                    0.0,
+                    1.0,
+                    PhantomTube::LeftBranch },
+                  3);
+}
+
+TEST(PieceRendering, RefusesWhatNeedsTheWholeStudy)
+{
+  const Phantom& p = SmallPhantom();
+  const Slab slab = Slab::Split(p.image.GetGrid(), 0, 1);
+  const Scene piece = MakePieceScene(
+    slab, PieceOf(p.image, slab), PieceOf(p.labels, slab), p.labels.Objects(), p.tubes);
+  ThreadExchange shared(1);
+  ThreadExchange::Rank exchange(shared, 0);
+  PieceRenderer renderer;
+  const Camera camera = MakeStandardView(p.image.GetGrid(), StandardView::Anterior, 32, 32);
+  DisplayState alpha;
+  alpha.compositing = Compositing::Alpha;
+  EXPECT_THROW(renderer.Render(piece, slab, camera, alpha, exchange), Error);
+  DisplayState gated;
+  gated.deepRays = DeepRays::Gated;
+  EXPECT_THROW(renderer.Render(piece, slab, camera, gated, exchange), Error);
+  // A piece that is not the slab's.
+  const Slab other = Slab::Split(p.image.GetGrid(), 0, 2);
+  EXPECT_THROW(renderer.Render(piece, other, camera, DisplayState(), exchange), Error);
+}
