@@ -1,0 +1,246 @@
+#include "vtkSegmentedRayCastPieces.h"
+
+#include <string>
+#include <vector>
+
+#include <vtkCellData.h>
+#include <vtkCommunicator.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkIntArray.h>
+#include <vtkMatrix3x3.h>
+#include <vtkMultiProcessController.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
+#include <vtkUnsignedShortArray.h>
+
+#include "Error.h"
+
+namespace segrc::pv
+{
+
+namespace
+{
+[[noreturn]] void Bad(const std::string& what)
+{
+  throw Error("SegmentedRayCast piece: " + what +
+              " (is this a SegmentedRayCast study reader's output?)");
+}
+
+std::vector<int> IntArray(vtkFieldData* fields, const char* name, int count)
+{
+  vtkDataArray* a = fields ? fields->GetArray(name) : nullptr;
+  if (a == nullptr || a->GetNumberOfTuples() * a->GetNumberOfComponents() != count)
+  {
+    Bad(std::string("no field array ") + name);
+  }
+  std::vector<int> values(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i)
+  {
+    values[static_cast<std::size_t>(i)] = static_cast<int>(
+      a->GetComponent(i / a->GetNumberOfComponents(), i % a->GetNumberOfComponents()));
+  }
+  return values;
+}
+
+// The array's memory as the core's buffer, kept alive by the scene.
+std::shared_ptr<const void> Keep(vtkDataArray* array)
+{
+  return std::shared_ptr<const void>(array->GetVoidPointer(0),
+                                     [keep = vtkSmartPointer<vtkDataArray>(array)](const void*) {});
+}
+
+VesselTree TreeFromPolylines(vtkPolyData* tubes)
+{
+  std::vector<Tube> list;
+  if (tubes == nullptr || tubes->GetNumberOfCells() == 0)
+  {
+    return {};
+  }
+  vtkDataArray* radius = tubes->GetPointData()->GetArray("Radius");
+  vtkDataArray* ids = tubes->GetCellData()->GetArray("TubeId");
+  vtkDataArray* parents = tubes->GetCellData()->GetArray("ParentId");
+  vtkDataArray* parentPoints = tubes->GetCellData()->GetArray("ParentPoint");
+  vtkDataArray* colors = tubes->GetCellData()->GetArray("Color");
+  if (!radius || !ids || !parents)
+  {
+    Bad("the tubes lack their Radius, TubeId or ParentId arrays");
+  }
+  for (vtkIdType c = 0; c < tubes->GetNumberOfCells(); ++c)
+  {
+    Tube tube;
+    tube.id = static_cast<int>(ids->GetTuple1(c));
+    tube.parentId = static_cast<int>(parents->GetTuple1(c));
+    tube.parentPoint = parentPoints ? static_cast<int>(parentPoints->GetTuple1(c)) : -1;
+    if (colors && colors->GetNumberOfComponents() == 4)
+    {
+      double rgba[4];
+      colors->GetTuple(c, rgba);
+      tube.color = glm::vec4(rgba[0], rgba[1], rgba[2], rgba[3]);
+    }
+    vtkIdType n = 0;
+    const vtkIdType* points = nullptr;
+    tubes->GetCellPoints(c, n, points);
+    for (vtkIdType k = 0; k < n; ++k)
+    {
+      double x[3];
+      tubes->GetPoint(points[k], x);
+      tube.points.push_back({ glm::dvec3(x[0], x[1], x[2]), radius->GetTuple1(points[k]) });
+    }
+    list.push_back(std::move(tube));
+  }
+  return VesselTree::Build(std::move(list), "the tubes' polylines");
+}
+} // namespace
+
+Piece PieceFromReader(vtkImageData* image, vtkPolyData* tubes)
+{
+  if (image == nullptr)
+  {
+    Bad("no image");
+  }
+  vtkFieldData* fields = image->GetFieldData();
+  const std::vector<int> s = IntArray(fields, "SegmentedRayCastSlab", 5);
+  int extent[6];
+  image->GetExtent(extent);
+  Grid whole;
+  whole.dims = { extent[1] - extent[0] + 1, extent[3] - extent[2] + 1, s[4] };
+  if (extent[0] != 0 || extent[2] != 0 || extent[4] != s[2] || extent[5] != s[3] - 1)
+  {
+    Bad("the image's extent is not its slab's");
+  }
+  double spacing[3];
+  double origin[3];
+  image->GetSpacing(spacing);
+  image->GetOrigin(origin);
+  whole.spacing = { spacing[0], spacing[1], spacing[2] };
+  whole.origin = { origin[0], origin[1], origin[2] };
+  const vtkMatrix3x3* direction = image->GetDirectionMatrix();
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      whole.direction[c][r] = direction->GetElement(r, c);
+    }
+  }
+  Piece piece;
+  piece.slab.whole = whole;
+  piece.slab.ownedBegin = s[0];
+  piece.slab.ownedEnd = s[1];
+  piece.slab.pieceBegin = s[2];
+  piece.slab.pieceEnd = s[3];
+  const Grid grid = piece.slab.PieceGrid();
+
+  vtkDataArray* grey = image->GetPointData()->GetArray("Image");
+  if (grey == nullptr || grey->GetNumberOfComponents() != 1 ||
+      static_cast<std::size_t>(grey->GetNumberOfTuples()) != grid.VoxelCount())
+  {
+    Bad("no one-component \"Image\" array over the piece");
+  }
+  ScalarType type = ScalarType::Float32;
+  switch (grey->GetDataType())
+  {
+    case VTK_UNSIGNED_CHAR:
+      type = ScalarType::UInt8;
+      break;
+    case VTK_SHORT:
+      type = ScalarType::Int16;
+      break;
+    case VTK_UNSIGNED_SHORT:
+      type = ScalarType::UInt16;
+      break;
+    case VTK_FLOAT:
+      type = ScalarType::Float32;
+      break;
+    default:
+      Bad("the \"Image\" array's type is not one the renderer samples");
+  }
+  Volume volume(grid, type, Keep(grey), grey->GetVoidPointer(0));
+
+  LabelMap labels;
+  std::vector<LabelObject> objects;
+  if (vtkDataArray* l = image->GetPointData()->GetArray("Labels"))
+  {
+    if (l->GetDataType() != VTK_UNSIGNED_SHORT || l->GetNumberOfComponents() != 1 ||
+        static_cast<std::size_t>(l->GetNumberOfTuples()) != grid.VoxelCount())
+    {
+      Bad("the \"Labels\" array is not unsigned short over the piece");
+    }
+    labels = LabelMap(grid, Keep(l), static_cast<const std::uint16_t*>(l->GetVoidPointer(0)));
+    vtkDataArray* values = fields->GetArray("LabelValues");
+    vtkDataArray* colors = fields->GetArray("LabelColors");
+    auto* names = vtkStringArray::SafeDownCast(fields->GetAbstractArray("LabelNames"));
+    if (!values || !colors || !names || colors->GetNumberOfComponents() != 4 ||
+        colors->GetNumberOfTuples() != values->GetNumberOfTuples() ||
+        names->GetNumberOfValues() != values->GetNumberOfTuples())
+    {
+      Bad("the label objects' field arrays do not agree");
+    }
+    for (vtkIdType i = 0; i < values->GetNumberOfTuples(); ++i)
+    {
+      double rgba[4];
+      colors->GetTuple(i, rgba);
+      objects.push_back({ static_cast<std::uint16_t>(values->GetTuple1(i)),
+                          names->GetValue(i),
+                          glm::vec4(rgba[0], rgba[1], rgba[2], rgba[3]) });
+    }
+  }
+  piece.scene =
+    MakePieceScene(piece.slab, std::move(volume), labels, objects, TreeFromPolylines(tubes));
+  return piece;
+}
+
+ControllerExchange::ControllerExchange(vtkMultiProcessController* controller)
+  : controller_(controller)
+{
+  if (controller_ == nullptr)
+  {
+    throw Error("SegmentedRayCast: no multi-process controller");
+  }
+}
+
+namespace
+{
+template<typename T, typename U = T>
+void Reduce(vtkMultiProcessController* c, std::vector<T>& values, int op, std::size_t& bytes)
+{
+  std::vector<T> result(values.size());
+  if (!c->AllReduce(reinterpret_cast<const U*>(values.data()),
+                    reinterpret_cast<U*>(result.data()),
+                    static_cast<vtkIdType>(values.size()),
+                    op))
+  {
+    throw Error("SegmentedRayCast: an all-reduction between the ranks failed");
+  }
+  values.swap(result);
+  bytes += values.size() * sizeof(T);
+}
+} // namespace
+
+void ControllerExchange::AllMin(std::vector<double>& v)
+{
+  Reduce(controller_, v, vtkCommunicator::MIN_OP, bytes_);
+}
+void ControllerExchange::AllMax(std::vector<double>& v)
+{
+  Reduce(controller_, v, vtkCommunicator::MAX_OP, bytes_);
+}
+void ControllerExchange::AllMin(std::vector<float>& v)
+{
+  Reduce(controller_, v, vtkCommunicator::MIN_OP, bytes_);
+}
+void ControllerExchange::AllMax(std::vector<float>& v)
+{
+  Reduce(controller_, v, vtkCommunicator::MAX_OP, bytes_);
+}
+void ControllerExchange::AllMin(std::vector<std::uint64_t>& v)
+{
+  static_assert(sizeof(unsigned long long) == sizeof(std::uint64_t), "64-bit keys");
+  Reduce<std::uint64_t, unsigned long long>(controller_, v, vtkCommunicator::MIN_OP, bytes_);
+}
+
+} // namespace segrc::pv

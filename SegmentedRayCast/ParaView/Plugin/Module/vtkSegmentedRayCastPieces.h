@@ -1,0 +1,50 @@
+#pragma once
+/// @file vtkSegmentedRayCastPieces.h
+/// @brief A rank's piece of a study, from what vtkSegmentedRayCastStudyReader produced, and
+/// the all-reductions of segrc::PieceRenderer over a vtkMultiProcessController (MPI under
+/// mpirun and pvserver). Not wrapped: the core's types are not VTK's.
+
+#include "PieceRendering.h"
+#include "Scene.h"
+#include "SegmentedRayCastParaViewReadersModule.h" // for the export macro
+
+class vtkImageData;
+class vtkMultiProcessController;
+class vtkPolyData;
+
+namespace segrc::pv
+{
+
+/// A rank's scene and its slab.
+struct Piece
+{
+  Slab slab;
+  Scene scene;
+};
+
+/// The piece in the reader's outputs: the image and label arrays are shared, not copied (the
+/// scene keeps the arrays alive); the objects come from the field data and the tree from the
+/// polylines. Throws segrc::Error when the data are not a study reader's piece.
+SEGMENTEDRAYCASTPARAVIEWREADERS_EXPORT Piece PieceFromReader(vtkImageData* image,
+                                                             vtkPolyData* tubes);
+
+/// segrc::PixelExchange over a controller's AllReduce (MIN_OP, MAX_OP): one collective per
+/// call, so every rank must render the same frames in the same order.
+class SEGMENTEDRAYCASTPARAVIEWREADERS_EXPORT ControllerExchange : public PixelExchange
+{
+public:
+  explicit ControllerExchange(vtkMultiProcessController* controller);
+  void AllMin(std::vector<double>& values) override;
+  void AllMax(std::vector<double>& values) override;
+  void AllMin(std::vector<float>& values) override;
+  void AllMax(std::vector<float>& values) override;
+  void AllMin(std::vector<std::uint64_t>& values) override;
+  /// Bytes reduced so far (what each rank sent).
+  std::size_t BytesReduced() const { return bytes_; }
+
+private:
+  vtkMultiProcessController* controller_;
+  std::size_t bytes_ = 0;
+};
+
+} // namespace segrc::pv

@@ -1,0 +1,308 @@
+#include "vtkSegmentedRayCastStudyReader.h"
+
+#include <string>
+
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDataSetAttributes.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkIntArray.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkShortArray.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkStringArray.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnsignedShortArray.h>
+
+#include "Error.h"
+#include "PieceRendering.h"
+#include "Study.h"
+
+vtkStandardNewMacro(vtkSegmentedRayCastStudyReader);
+
+struct vtkSegmentedRayCastStudyReader::Loaded
+{
+  segrc::StudyFiles files;
+  segrc::Study study;
+};
+
+vtkSegmentedRayCastStudyReader::vtkSegmentedRayCastStudyReader()
+{
+  this->SetNumberOfInputPorts(0);
+  this->SetNumberOfOutputPorts(2);
+}
+
+vtkSegmentedRayCastStudyReader::~vtkSegmentedRayCastStudyReader()
+{
+  this->SetFileName(nullptr);
+  this->SetLabelFileName(nullptr);
+  this->SetLabelNamesFileName(nullptr);
+  this->SetTubeFileName(nullptr);
+}
+
+void vtkSegmentedRayCastStudyReader::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "LabelFileName: " << (this->LabelFileName ? this->LabelFileName : "(none)")
+     << "\n";
+  os << indent
+     << "LabelNamesFileName: " << (this->LabelNamesFileName ? this->LabelNamesFileName : "(none)")
+     << "\n";
+  os << indent << "TubeFileName: " << (this->TubeFileName ? this->TubeFileName : "(none)") << "\n";
+}
+
+vtkPolyData* vtkSegmentedRayCastStudyReader::GetTubesOutput()
+{
+  return vtkPolyData::SafeDownCast(this->GetOutputDataObject(1));
+}
+
+int vtkSegmentedRayCastStudyReader::FillOutputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), port == 0 ? "vtkImageData" : "vtkPolyData");
+  return 1;
+}
+
+namespace
+{
+std::string Or(const char* s)
+{
+  return s ? std::string(s) : std::string();
+}
+} // namespace
+
+bool vtkSegmentedRayCastStudyReader::Load()
+{
+  segrc::StudyFiles files;
+  files.image = Or(this->FileName);
+  files.labels = Or(this->LabelFileName);
+  files.labelDescriptions = Or(this->LabelNamesFileName);
+  files.tubes = Or(this->TubeFileName);
+  if (files.image.empty())
+  {
+    vtkErrorMacro("SegmentedRayCast study: no image file name");
+    return false;
+  }
+  if (this->Study && this->Study->files.image == files.image &&
+      this->Study->files.labels == files.labels &&
+      this->Study->files.labelDescriptions == files.labelDescriptions &&
+      this->Study->files.tubes == files.tubes)
+  {
+    return true;
+  }
+  this->Study.reset();
+  try
+  {
+    auto loaded = std::make_unique<Loaded>();
+    loaded->files = files;
+    loaded->study = segrc::LoadStudy(files);
+    if (!loaded->study.moreLayers.empty())
+    {
+      vtkErrorMacro("SegmentedRayCast study: "
+                    << files.labels
+                    << " is a layered segmentation; pieces read its first layer only");
+    }
+    this->Study = std::move(loaded);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("SegmentedRayCast study: " << e.what());
+    return false;
+  }
+  return true;
+}
+
+int vtkSegmentedRayCastStudyReader::RequestInformation(vtkInformation*,
+                                                       vtkInformationVector**,
+                                                       vtkInformationVector* outputs)
+{
+  if (!this->Load())
+  {
+    return 0;
+  }
+  const segrc::Grid& g = this->Study->study.image.GetGrid();
+  vtkInformation* info = outputs->GetInformationObject(0);
+  int whole[6] = { 0, g.dims.x - 1, 0, g.dims.y - 1, 0, g.dims.z - 1 };
+  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole, 6);
+  info->Set(vtkDataObject::SPACING(), g.spacing.x, g.spacing.y, g.spacing.z);
+  info->Set(vtkDataObject::ORIGIN(), g.origin.x, g.origin.y, g.origin.z);
+  double direction[9];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      direction[3 * r + c] = g.direction[c][r];
+    }
+  }
+  info->Set(vtkDataObject::DIRECTION(), direction, 9);
+  // Pieces are slabs of whole slices with their own ghosts, whatever extent is asked for.
+  info->Set(vtkAlgorithm::CAN_HANDLE_PIECE_REQUEST(), 1);
+  outputs->GetInformationObject(1)->Set(vtkAlgorithm::CAN_HANDLE_PIECE_REQUEST(), 1);
+  return 1;
+}
+
+namespace
+{
+template<typename ArrayT, typename T>
+vtkSmartPointer<vtkDataArray> CopySlices(const T* data, std::size_t begin, std::size_t count)
+{
+  auto array = vtkSmartPointer<ArrayT>::New();
+  array->SetNumberOfValues(static_cast<vtkIdType>(count));
+  std::copy(data + begin, data + begin + count, array->GetPointer(0));
+  return array;
+}
+
+void AddTubes(const segrc::VesselTree& tree, vtkPolyData* out)
+{
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkDoubleArray> radius;
+  radius->SetName("Radius");
+  vtkNew<vtkIntArray> ids;
+  ids->SetName("TubeId");
+  vtkNew<vtkIntArray> parents;
+  parents->SetName("ParentId");
+  vtkNew<vtkIntArray> parentPoints;
+  parentPoints->SetName("ParentPoint");
+  vtkNew<vtkFloatArray> colors;
+  colors->SetName("Color");
+  colors->SetNumberOfComponents(4);
+  for (const segrc::Tube& tube : tree.Tubes())
+  {
+    lines->InsertNextCell(static_cast<vtkIdType>(tube.points.size()));
+    for (const segrc::TubePoint& p : tube.points)
+    {
+      lines->InsertCellPoint(
+        points->InsertNextPoint(p.positionInWorld.x, p.positionInWorld.y, p.positionInWorld.z));
+      radius->InsertNextValue(p.radiusInMm);
+    }
+    ids->InsertNextValue(tube.id);
+    parents->InsertNextValue(tube.parentId);
+    parentPoints->InsertNextValue(tube.parentPoint);
+    colors->InsertNextTuple4(tube.color.r, tube.color.g, tube.color.b, tube.color.a);
+  }
+  out->SetPoints(points);
+  out->SetLines(lines);
+  out->GetPointData()->AddArray(radius);
+  out->GetCellData()->AddArray(ids);
+  out->GetCellData()->AddArray(parents);
+  out->GetCellData()->AddArray(parentPoints);
+  out->GetCellData()->AddArray(colors);
+}
+} // namespace
+
+int vtkSegmentedRayCastStudyReader::RequestData(vtkInformation*,
+                                                vtkInformationVector**,
+                                                vtkInformationVector* outputs)
+{
+  if (!this->Load())
+  {
+    return 0;
+  }
+  vtkInformation* info = outputs->GetInformationObject(0);
+  vtkImageData* image = vtkImageData::GetData(outputs, 0);
+  vtkPolyData* tubes = vtkPolyData::GetData(outputs, 1);
+  const segrc::Study& study = this->Study->study;
+  const int piece = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+                      ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+                      : 0;
+  const int pieces = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+                       ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+                       : 1;
+  segrc::Slab slab;
+  try
+  {
+    slab = segrc::Slab::Split(study.image.GetGrid(), piece, pieces);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("SegmentedRayCast study " << this->FileName << ": " << e.what());
+    return 0;
+  }
+  const segrc::Grid& g = slab.whole;
+  image->SetExtent(0, g.dims.x - 1, 0, g.dims.y - 1, slab.pieceBegin, slab.pieceEnd - 1);
+  image->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
+  image->SetOrigin(g.origin.x, g.origin.y, g.origin.z);
+  double direction[9];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      direction[3 * r + c] = g.direction[c][r];
+    }
+  }
+  image->SetDirectionMatrix(direction);
+  const std::size_t begin = slab.PieceOffset();
+  const std::size_t count = slab.PieceGrid().VoxelCount();
+  vtkSmartPointer<vtkDataArray> grey = study.image.Visit(
+    [&](const auto* data) -> vtkSmartPointer<vtkDataArray>
+    {
+      using T = std::remove_const_t<std::remove_pointer_t<decltype(data)>>;
+      if constexpr (std::is_same_v<T, std::uint8_t>)
+        return CopySlices<vtkUnsignedCharArray>(data, begin, count);
+      else if constexpr (std::is_same_v<T, std::int16_t>)
+        return CopySlices<vtkShortArray>(data, begin, count);
+      else if constexpr (std::is_same_v<T, std::uint16_t>)
+        return CopySlices<vtkUnsignedShortArray>(data, begin, count);
+      else
+        return CopySlices<vtkFloatArray>(data, begin, count);
+    });
+  grey->SetName("Image");
+  image->GetPointData()->AddArray(grey);
+  image->GetPointData()->SetActiveScalars("Image");
+
+  vtkNew<vtkUnsignedCharArray> ghosts;
+  ghosts->SetName(vtkDataSetAttributes::GhostArrayName());
+  ghosts->SetNumberOfValues(static_cast<vtkIdType>(count));
+  const std::size_t slice = static_cast<std::size_t>(g.dims.x) * static_cast<std::size_t>(g.dims.y);
+  for (std::size_t v = 0; v < count; ++v)
+  {
+    const int k = slab.pieceBegin + static_cast<int>(v / slice);
+    ghosts->SetValue(
+      static_cast<vtkIdType>(v),
+      k >= slab.ownedBegin && k < slab.ownedEnd ? 0 : vtkDataSetAttributes::DUPLICATEPOINT);
+  }
+  image->GetPointData()->AddArray(ghosts);
+
+  vtkNew<vtkIntArray> slabArray;
+  slabArray->SetName("SegmentedRayCastSlab");
+  for (const int v : { slab.ownedBegin, slab.ownedEnd, slab.pieceBegin, slab.pieceEnd, g.dims.z })
+  {
+    slabArray->InsertNextValue(v);
+  }
+  image->GetFieldData()->AddArray(slabArray);
+
+  if (!study.labels.Empty())
+  {
+    auto labels = CopySlices<vtkUnsignedShortArray>(study.labels.Voxels(), begin, count);
+    labels->SetName("Labels");
+    image->GetPointData()->AddArray(labels);
+    vtkNew<vtkUnsignedShortArray> values;
+    values->SetName("LabelValues");
+    vtkNew<vtkStringArray> names;
+    names->SetName("LabelNames");
+    vtkNew<vtkFloatArray> colors;
+    colors->SetName("LabelColors");
+    colors->SetNumberOfComponents(4);
+    for (const segrc::LabelObject& o : study.labels.Objects())
+    {
+      values->InsertNextValue(o.label);
+      names->InsertNextValue(o.name);
+      colors->InsertNextTuple4(o.color.r, o.color.g, o.color.b, o.color.a);
+    }
+    image->GetFieldData()->AddArray(values);
+    image->GetFieldData()->AddArray(names);
+    image->GetFieldData()->AddArray(colors);
+  }
+  AddTubes(study.tubes, tubes);
+  return 1;
+}

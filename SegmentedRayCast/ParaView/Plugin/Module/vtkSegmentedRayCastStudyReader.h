@@ -1,0 +1,73 @@
+#pragma once
+/// @file vtkSegmentedRayCastStudyReader.h
+
+#include <memory>
+#include <string>
+
+#include "SegmentedRayCastParaViewReadersModule.h" // for the export macro
+#include <vtkImageAlgorithm.h>
+
+class vtkPolyData;
+
+/**
+ * @class vtkSegmentedRayCastStudyReader
+ * @brief Reads a SegmentedRayCast study through the project's logic (every image, label map,
+ * label description and tube format it reads, with its checks) as pieces of slices.
+ *
+ * Output 0 is image data in world coordinates (LPS mm: origin, spacing and direction as in the
+ * file) with point arrays "Image" (the grey values, their own type), "Labels" (unsigned short,
+ * when a label map is given) and "vtkGhostType". A piece request (ParaView's rank of N) gets
+ * its slab of slices (segrc::Slab::Split) plus one ghost slice each side, marked as duplicate
+ * points; the field data "SegmentedRayCastSlab" holds the owned slices, the piece's slices and
+ * the whole slice count, and "LabelValues", "LabelNames" and "LabelColors" list the study's
+ * objects (the same on every rank). Output 1 is the whole vessel tree as polylines, one per tube,
+ * with point data "Radius" and cell data "TubeId" and "ParentId", on every piece: ranks draw the
+ * points that lie in their own slices but must agree on the tree.
+ *
+ * Each piece request loads the files once (the study is kept until a file name changes) and
+ * copies out its slices. A bad file is reported through vtkErrorMacro with the logic's message,
+ * which names the file and the problem, and the outputs are left empty.
+ */
+class SEGMENTEDRAYCASTPARAVIEWREADERS_EXPORT vtkSegmentedRayCastStudyReader
+  : public vtkImageAlgorithm
+{
+public:
+  static vtkSegmentedRayCastStudyReader* New();
+  vtkTypeMacro(vtkSegmentedRayCastStudyReader, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// The grey image (required), the label map, the ITK-SNAP label descriptions and the tubes
+  /// (.tre, .vtp, .vtk, .mrk.json): the files segrc_render's options name.
+  vtkSetStringMacro(FileName);
+  vtkGetStringMacro(FileName);
+  vtkSetStringMacro(LabelFileName);
+  vtkGetStringMacro(LabelFileName);
+  vtkSetStringMacro(LabelNamesFileName);
+  vtkGetStringMacro(LabelNamesFileName);
+  vtkSetStringMacro(TubeFileName);
+  vtkGetStringMacro(TubeFileName);
+  ///@}
+
+  /// The tubes' output (port 1).
+  vtkPolyData* GetTubesOutput();
+
+protected:
+  vtkSegmentedRayCastStudyReader();
+  ~vtkSegmentedRayCastStudyReader() override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+private:
+  vtkSegmentedRayCastStudyReader(const vtkSegmentedRayCastStudyReader&) = delete;
+  void operator=(const vtkSegmentedRayCastStudyReader&) = delete;
+  bool Load();
+
+  char* FileName = nullptr;
+  char* LabelFileName = nullptr;
+  char* LabelNamesFileName = nullptr;
+  char* TubeFileName = nullptr;
+  struct Loaded;
+  std::unique_ptr<Loaded> Study;
+};

@@ -1,0 +1,26 @@
+# The plugin's tests: the reader's pieces rendered over MPI on one rank and on two, each frame
+# against the single-process renderer and the one-rank frame; the plugin loaded into ParaView's
+# server manager.
+add_executable(segrc_pv_pieces SegmentedRayCastPiecesTest.cxx)
+target_link_libraries(segrc_pv_pieces PRIVATE SegmentedRayCast::ParaViewReaders
+  SegmentedRayCast::Core SegmentedRayCast::Logic VTK::ParallelMPI VTK::CommonDataModel)
+
+set(pieces_dir "${CMAKE_CURRENT_BINARY_DIR}/pieces")
+set(mpirun ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
+add_test(NAME pieces.one_rank_matches_one_process
+  COMMAND ${mpirun} -np 1 $<TARGET_FILE:segrc_pv_pieces> --phantom ${pieces_dir}/phantom --write ${pieces_dir}/one-rank)
+set_tests_properties(pieces.one_rank_matches_one_process PROPERTIES FIXTURES_SETUP one_rank_frames)
+add_test(NAME pieces.two_ranks_match_one_rank
+  COMMAND ${mpirun} -np 2 $<TARGET_FILE:segrc_pv_pieces> --phantom ${pieces_dir}/phantom --compare ${pieces_dir}/one-rank)
+add_test(NAME pieces.three_ranks_match_one_rank
+  COMMAND ${mpirun} -np 3 $<TARGET_FILE:segrc_pv_pieces> --phantom ${pieces_dir}/phantom --compare ${pieces_dir}/one-rank)
+set_tests_properties(pieces.two_ranks_match_one_rank pieces.three_ranks_match_one_rank PROPERTIES
+  FIXTURES_REQUIRED one_rank_frames TIMEOUT 300)
+
+add_executable(segrc_pv_plugin_load SegmentedRayCastPluginLoadTest.cxx)
+target_link_libraries(segrc_pv_plugin_load PRIVATE SegmentedRayCast::Logic
+  ParaView::RemotingApplication ParaView::RemotingServerManager ParaView::RemotingCore)
+add_test(NAME plugin.loads_into_the_server_manager
+  COMMAND segrc_pv_plugin_load $<TARGET_FILE:SegmentedRayCast> ${pieces_dir}/phantom)
+set_tests_properties(plugin.loads_into_the_server_manager PROPERTIES FIXTURES_REQUIRED one_rank_frames
+  FAIL_REGULAR_EXPRESSION "FAILED")

@@ -1,0 +1,311 @@
+// Renders the phantom through the ParaView plugin's reader and segrc::PieceRenderer over MPI
+// (vtkMPIController), one frame per mode, margin and hidden subtree. With --write DIR (one
+// rank) it checks each frame against the single-process FrameRenderer of the whole study and
+// keeps it; with --compare DIR (any number of ranks) it checks each rank's composed frame
+// against the kept one: the same object and point at every pixel, values within one grey level.
+// Exits 1 on any difference, 2 on bad arguments.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <vtkCommunicator.h>
+#include <vtkImageData.h>
+#include <vtkMPIController.h>
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+
+#include "Error.h"
+#include "Phantom.h"
+#include "PieceRendering.h"
+#include "StandardViews.h"
+#include "Study.h"
+#include "vtkSegmentedRayCastPieces.h"
+#include "vtkSegmentedRayCastStudyReader.h"
+
+namespace
+{
+struct Case
+{
+  std::string name;
+  segrc::StandardView view;
+  segrc::RenderMode mode;
+  segrc::Compositing compositing;
+  segrc::Sampling sampling;
+  double margin;
+  double factor;
+  int hiddenSubtree;
+};
+
+std::vector<Case> Cases()
+{
+  using segrc::Compositing;
+  using segrc::RenderMode;
+  using segrc::Sampling;
+  using segrc::StandardView;
+  std::vector<Case> cases;
+  for (const auto& [view, viewName] : { std::pair{ StandardView::Anterior, "anterior" },
+                                        std::pair{ StandardView::Superior, "superior" } })
+  {
+    const std::string v = viewName;
+    cases.push_back({ "superficial-" + v,
+                      view,
+                      RenderMode::Superficial,
+                      Compositing::MaximumIntensity,
+                      Sampling::Step,
+                      0.0,
+                      1.0,
+                      0 });
+    cases.push_back({ "superficial-3mm-" + v,
+                      view,
+                      RenderMode::Superficial,
+                      Compositing::MaximumIntensity,
+                      Sampling::Step,
+                      3.0,
+                      2.0,
+                      0 });
+    cases.push_back({ "deep-" + v,
+                      view,
+                      RenderMode::Deep,
+                      Compositing::MaximumIntensity,
+                      Sampling::Exact,
+                      0.0,
+                      1.0,
+                      0 });
+    cases.push_back({ "deep-3mm-" + v,
+                      view,
+                      RenderMode::Deep,
+                      Compositing::MaximumIntensity,
+                      Sampling::Exact,
+                      3.0,
+                      2.0,
+                      0 });
+    cases.push_back({ "deep-stepped-1.5mm-" + v,
+                      view,
+                      RenderMode::Deep,
+                      Compositing::MaximumIntensity,
+                      Sampling::Step,
+                      1.5,
+                      1.0,
+                      0 });
+    cases.push_back({ "deep-minip-" + v,
+                      view,
+                      RenderMode::Deep,
+                      Compositing::MinimumIntensity,
+                      Sampling::Step,
+                      0.0,
+                      1.0,
+                      0 });
+    cases.push_back({ "deep-3mm-hidden-right-branch-" + v,
+                      view,
+                      RenderMode::Deep,
+                      Compositing::MaximumIntensity,
+                      Sampling::Exact,
+                      3.0,
+                      2.0,
+                      segrc::PhantomTube::RightBranch });
+    cases.push_back({ "block-" + v,
+                      view,
+                      RenderMode::Block,
+                      Compositing::MaximumIntensity,
+                      Sampling::Exact,
+                      0.0,
+                      1.0,
+                      0 });
+  }
+  return cases;
+}
+
+segrc::DisplayState Display(const Case& c)
+{
+  segrc::DisplayState d;
+  d.mode = c.mode;
+  d.compositing = c.compositing;
+  d.sampling = c.sampling;
+  d.labelMarginMm = c.margin;
+  d.tubeFactor = c.factor;
+  d.window = 700.0;
+  d.level = 350.0;
+  return d;
+}
+
+void Write(const std::string& path, const segrc::Frame& f)
+{
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(f.object.data()),
+            static_cast<std::streamsize>(f.object.size() * sizeof(f.object[0])));
+  out.write(reinterpret_cast<const char*>(f.point.data()),
+            static_cast<std::streamsize>(f.point.size() * sizeof(f.point[0])));
+  out.write(reinterpret_cast<const char*>(f.value.data()),
+            static_cast<std::streamsize>(f.value.size() * sizeof(f.value[0])));
+}
+
+bool Read(const std::string& path, segrc::Frame& f, std::size_t pixels)
+{
+  std::ifstream in(path, std::ios::binary);
+  f.object.resize(pixels);
+  f.point.resize(pixels);
+  f.value.resize(pixels);
+  in.read(reinterpret_cast<char*>(f.object.data()),
+          static_cast<std::streamsize>(pixels * sizeof(f.object[0])));
+  in.read(reinterpret_cast<char*>(f.point.data()),
+          static_cast<std::streamsize>(pixels * sizeof(f.point[0])));
+  in.read(reinterpret_cast<char*>(f.value.data()),
+          static_cast<std::streamsize>(pixels * sizeof(f.value[0])));
+  return static_cast<bool>(in);
+}
+
+// Pixels whose ids differ, and whose values differ by more than one grey level.
+struct Difference
+{
+  std::size_t ids = 0;
+  std::size_t values = 0;
+  std::size_t drawn = 0;
+  double largest = 0.0;
+};
+
+Difference Compare(const segrc::Frame& a, const segrc::Frame& b, double grey)
+{
+  Difference d;
+  for (std::size_t i = 0; i < a.object.size(); ++i)
+  {
+    d.ids += a.object[i] != b.object[i] || a.point[i] != b.point[i];
+    d.drawn += a.object[i] != segrc::kNoObject;
+    if (a.value[i] != b.value[i])
+    {
+      const double off = std::abs(static_cast<double>(a.value[i]) - b.value[i]);
+      d.largest = std::max(d.largest, off);
+      d.values += !(off <= grey);
+    }
+  }
+  return d;
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  vtkNew<vtkMPIController> controller;
+  controller->Initialize(&argc, &argv);
+  vtkMultiProcessController::SetGlobalController(controller);
+  const int rank = controller->GetLocalProcessId();
+  const int ranks = controller->GetNumberOfProcesses();
+  std::string phantomDir;
+  std::string writeDir;
+  std::string compareDir;
+  for (int i = 1; i + 1 < argc; i += 2)
+  {
+    const std::string a = argv[i];
+    (a == "--phantom"   ? phantomDir
+     : a == "--write"   ? writeDir
+     : a == "--compare" ? compareDir
+                        : phantomDir) = argv[i + 1];
+    if (a != "--phantom" && a != "--write" && a != "--compare")
+    {
+      std::cerr << "usage: segrc_pv_pieces --phantom DIR (--write DIR | --compare DIR)\n";
+      return 2;
+    }
+  }
+  if (phantomDir.empty() || writeDir.empty() == compareDir.empty() ||
+      (!writeDir.empty() && ranks != 1))
+  {
+    std::cerr << "usage: segrc_pv_pieces --phantom DIR (--write DIR on one rank | --compare DIR)\n";
+    controller->Finalize();
+    return 2;
+  }
+  int failed = 0;
+  try
+  {
+    if (rank == 0 && !std::filesystem::exists(phantomDir + "/phantom-image.mha"))
+    {
+      segrc::WritePhantom(segrc::MakePhantom({ 128, 128, 50 }), phantomDir);
+    }
+    controller->Barrier();
+    const segrc::StudyFiles files = segrc::PhantomFiles(phantomDir);
+    vtkNew<vtkSegmentedRayCastStudyReader> reader;
+    reader->SetFileName(files.image.c_str());
+    reader->SetLabelFileName(files.labels.c_str());
+    reader->SetLabelNamesFileName(files.labelDescriptions.c_str());
+    reader->SetTubeFileName(files.tubes.c_str());
+    reader->UpdatePiece(rank, ranks, 0);
+    segrc::pv::Piece piece =
+      segrc::pv::PieceFromReader(reader->GetOutput(), reader->GetTubesOutput());
+    segrc::pv::ControllerExchange exchange(controller);
+    segrc::PieceRenderer renderer;
+    // One process's frames of the whole study, for --write.
+    segrc::Study study;
+    segrc::Scene whole;
+    if (!writeDir.empty())
+    {
+      study = segrc::LoadStudy(files);
+      whole = segrc::MakeScene(study);
+      std::filesystem::create_directories(writeDir);
+    }
+    for (const Case& c : Cases())
+    {
+      const segrc::Camera camera = segrc::MakeStandardView(piece.slab.whole, c.view, 200, 160);
+      const segrc::DisplayState display = Display(c);
+      piece.scene.Tubes().ShowAll();
+      if (c.hiddenSubtree > 0)
+      {
+        piece.scene.Tubes().SetSubtreeVisible(c.hiddenSubtree, false);
+      }
+      const std::size_t sent = exchange.BytesReduced();
+      const segrc::Frame& frame =
+        renderer.Render(piece.scene, piece.slab, camera, display, exchange);
+      segrc::Frame reference;
+      std::string against;
+      if (!writeDir.empty())
+      {
+        whole.Tubes().ShowAll();
+        if (c.hiddenSubtree > 0)
+        {
+          whole.Tubes().SetSubtreeVisible(c.hiddenSubtree, false);
+        }
+        reference = segrc::Render(whole, { camera, display });
+        against = "one process";
+        Write(writeDir + "/" + c.name + ".frame", frame);
+      }
+      else
+      {
+        if (!Read(compareDir + "/" + c.name + ".frame", reference, frame.object.size()))
+        {
+          throw segrc::Error("no one-rank frame " + compareDir + "/" + c.name +
+                             ".frame (run --write first)");
+        }
+        against = "the one-rank frame";
+      }
+      const Difference d = Compare(frame, reference, display.window / 255.0);
+      const bool bad = d.ids > 0 || d.values > 0 || d.drawn == 0;
+      if (rank == 0 || bad)
+      {
+        std::printf("rank %d of %d, %-34s %6zu drawn pixels; against %s: ids differ at %zu, values "
+                    "beyond a grey level at %zu (largest difference %.4g); %zu samples here, %.1f "
+                    "bytes a pixel reduced\n",
+                    rank,
+                    ranks,
+                    (c.name + ":").c_str(),
+                    d.drawn,
+                    against.c_str(),
+                    d.ids,
+                    d.values,
+                    d.largest,
+                    frame.stats.samples,
+                    static_cast<double>(exchange.BytesReduced() - sent) /
+                      static_cast<double>(frame.object.size()));
+      }
+      failed |= bad ? 1 : 0;
+    }
+    int local = failed;
+    controller->AllReduce(&local, &failed, 1, vtkCommunicator::MAX_OP);
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "segrc_pv_pieces (rank " << rank << "): " << e.what() << "\n";
+    failed = 1;
+  }
+  controller->Finalize();
+  return failed;
+}
