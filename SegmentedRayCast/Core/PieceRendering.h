@@ -82,6 +82,9 @@ public:
   virtual void AllMin(std::vector<float>& values) = 0;
   virtual void AllMax(std::vector<float>& values) = 0;
   virtual void AllMin(std::vector<std::uint64_t>& values) = 0;
+  /// This rank and how many there are (what a window that shows the frame splits its pixels by).
+  virtual int Rank() const = 0;
+  virtual int Ranks() const = 0;
 };
 
 /// @brief Renders one rank's part of a frame and composes it with the others' through a

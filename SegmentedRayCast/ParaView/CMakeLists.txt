@@ -29,7 +29,7 @@ set(_segrc_finding_paraview ON)
 find_package(ParaView 5.11 REQUIRED COMPONENTS RemotingCore RemotingServerManager RemotingApplication
   RemotingViews VTKExtensionsCore)
 # ParaView's own VTK, with the modules (and their find-packages: X11, GLEW) that rendering needs.
-find_package(VTK REQUIRED COMPONENTS RenderingOpenGL2 RenderingUI RenderingVolume ParallelMPI
+find_package(VTK REQUIRED COMPONENTS RenderingOpenGL2 RenderingUI RenderingVolume ParallelMPI IOImage
   PATHS "${ParaView_DIR}/vtk" NO_DEFAULT_PATH)
 set(_segrc_finding_paraview OFF)
 message(STATUS "ParaView ${ParaView_VERSION}: ${_segrc_missing_python_files} of its Python targets' files are absent (python3-paraview is not installed, and nothing here needs it)")
@@ -37,21 +37,45 @@ find_package(SegmentedRayCast REQUIRED)
 find_package(MPI REQUIRED COMPONENTS C)
 
 # Debian ships neither ParaView's wrapping hierarchy files (what the client-server wrapper reads
-# to know each class's superclasses) nor a package that has them. Where the system VTK 9.1
-# has the same module's file (the VTK modules: the same classes and headers), it stands in;
-# a ParaView-only module gets an empty one (nothing here derives from its classes).
+# to know each class's superclasses) nor a package that has them. Where the system VTK 9.1 has
+# the same module's file (the VTK modules: the same classes and headers), it stands in. For the
+# ParaView module whose classes the plugin derives from (RemotingViews: the representation's
+# superclass), the file is made here once, from its headers, by ParaView's own
+# vtkWrapHierarchy; the other ParaView modules get an empty one.
+set(_segrc_system_hierarchy "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/vtk/hierarchy/VTK")
+file(GLOB _segrc_vtk_hierarchies "${_segrc_system_hierarchy}/*-hierarchy.txt")
 get_property(_segrc_imported DIRECTORY PROPERTY IMPORTED_TARGETS)
 foreach(_target IN LISTS _segrc_imported)
   get_property(_hierarchy TARGET ${_target} PROPERTY INTERFACE_vtk_module_hierarchy)
-  if(_hierarchy AND NOT EXISTS "${_hierarchy}")
-    get_filename_component(_name "${_hierarchy}" NAME)
-    set(_system "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/vtk/hierarchy/VTK/${_name}")
-    if(NOT EXISTS "${_system}")
-      set(_system "${CMAKE_BINARY_DIR}/hierarchy/${_name}")
-      file(WRITE "${_system}" "")
-    endif()
-    set_property(TARGET ${_target} PROPERTY INTERFACE_vtk_module_hierarchy "${_system}")
+  if(NOT _hierarchy OR EXISTS "${_hierarchy}")
+    continue()
   endif()
+  get_filename_component(_name "${_hierarchy}" NAME)
+  set(_made "${CMAKE_BINARY_DIR}/hierarchy/${_name}")
+  if(EXISTS "${_segrc_system_hierarchy}/${_name}")
+    set(_made "${_segrc_system_hierarchy}/${_name}")
+  elseif(_target STREQUAL "ParaView::RemotingViews" AND NOT EXISTS "${_made}")
+    get_property(_headers TARGET ${_target} PROPERTY INTERFACE_vtk_module_headers)
+    get_property(_library TARGET ${_target} PROPERTY INTERFACE_vtk_module_library_name)
+    set(_data "")
+    foreach(_header IN LISTS _headers)
+      string(APPEND _data "${_header};${_library}\n")
+    endforeach()
+    file(WRITE "${CMAKE_BINARY_DIR}/hierarchy/${_library}.data" "${_data}")
+    list(JOIN _segrc_vtk_hierarchies "\"\n\"" _depends)
+    file(WRITE "${CMAKE_BINARY_DIR}/hierarchy/${_library}.depends" "\"${_depends}\"\n")
+    execute_process(
+      COMMAND vtkWrapHierarchy-pv5.11 -I/usr/include/paraview-5.11 -o "${_made}"
+        "${CMAKE_BINARY_DIR}/hierarchy/${_library}.data"
+        "@${CMAKE_BINARY_DIR}/hierarchy/${_library}.depends"
+      RESULT_VARIABLE _result ERROR_VARIABLE _error)
+    if(NOT _result EQUAL 0)
+      message(FATAL_ERROR "could not make ${_name} from ParaView's headers: ${_error}")
+    endif()
+  elseif(NOT EXISTS "${_made}")
+    file(WRITE "${_made}" "")
+  endif()
+  set_property(TARGET ${_target} PROPERTY INTERFACE_vtk_module_hierarchy "${_made}")
 endforeach()
 
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)

@@ -122,6 +122,18 @@ void vtkSegmentedRayCastMapper::SetDisplayState(const segrc::DisplayState& displ
 }
 
 //----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::SetPieces(const segrc::Slab* slab, segrc::PixelExchange* exchange)
+{
+  const bool on = slab != nullptr && exchange != nullptr;
+  if ((on ? slab : nullptr) != this->Slab || (on ? exchange : nullptr) != this->Exchange)
+  {
+    this->Slab = on ? slab : nullptr;
+    this->Exchange = on ? exchange : nullptr;
+    this->Modified();
+  }
+}
+
+//----------------------------------------------------------------------------
 int vtkSegmentedRayCastMapper::FillInputPortInformation(int port, vtkInformation* info)
 {
   // Without a scene there is no input; that is not an error.
@@ -145,8 +157,9 @@ double* vtkSegmentedRayCastMapper::GetBounds()
     vtkMath::UninitializeBounds(this->Bounds);
     return this->Bounds;
   }
-  // The block of voxel centres, as vtkImageData reports it.
-  const segrc::Grid& g = this->Scene->Image().GetGrid();
+  // The block of voxel centres, as vtkImageData reports it (of the whole study for a piece:
+  // every rank must draw, and cull, the same).
+  const segrc::Grid& g = this->Slab ? this->Slab->whole : this->Scene->Image().GetGrid();
   glm::dvec3 lo(1e300);
   glm::dvec3 hi(-1e300);
   for (int c = 0; c < 8; ++c)
@@ -234,7 +247,7 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 
   // Phase 2: the depth of the opaque geometry drawn so far.
   const std::vector<float>* opaque =
-    this->CaptureDepth(renderer, camera) ? &this->OpaqueDepth : nullptr;
+    !this->Slab && this->CaptureDepth(renderer, camera) ? &this->OpaqueDepth : nullptr;
   if (window && window->CheckAbortStatus())
   {
     return;
@@ -243,11 +256,12 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   // Phase 3: the core renders.
   try
   {
-    segrc::ToRgba8(this->Renderer.Render(*this->Scene, camera, this->Display, opaque),
-                   *this->Scene,
-                   this->Display.window,
-                   this->Display.level,
-                   this->Rgba);
+    this->Last =
+      this->Slab
+        ? &this->Pieces.Render(*this->Scene, *this->Slab, camera, this->Display, *this->Exchange)
+        : &this->Renderer.Render(*this->Scene, camera, this->Display, opaque);
+    segrc::ToRgba8(
+      *this->Last, *this->Scene, this->Display.window, this->Display.level, this->Rgba);
   }
   catch (const std::exception& e)
   {
@@ -259,6 +273,20 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     return;
   }
 
+  // A rank of a split study shows only its band of rows (the others transparent): every rank
+  // holds the whole frame, and a parallel view composites the ranks' windows in order, each
+  // pixel then coming from one rank alone.
+  if (this->Slab && this->Exchange->Ranks() > 1)
+  {
+    const int ranks = this->Exchange->Ranks();
+    const int rank = this->Exchange->Rank();
+    const auto band0 = static_cast<std::size_t>(static_cast<long>(height) * rank / ranks);
+    const auto band1 = static_cast<std::size_t>(static_cast<long>(height) * (rank + 1) / ranks);
+    const auto row = static_cast<std::size_t>(width) * 4;
+    std::fill(this->Rgba.begin(), this->Rgba.begin() + band0 * row, std::uint8_t(0));
+    std::fill(this->Rgba.begin() + band1 * row, this->Rgba.end(), std::uint8_t(0));
+  }
+
   // Phase 4: over the frame (occlusion was resolved per pixel above).
   (void)volume;
   this->BlendOver(window, width, height);
@@ -267,7 +295,7 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 //----------------------------------------------------------------------------
 void vtkSegmentedRayCastMapper::BlendOver(vtkRenderWindow* window, int width, int height)
 {
-  if (this->Renderer.LastFrame().stats.markedPixels == 0)
+  if (this->GetLastFrame().stats.markedPixels == 0)
   {
     return;
   }
@@ -318,13 +346,13 @@ void vtkSegmentedRayCastMapper::BlendOver(vtkRenderWindow* window, int width, in
 segrc::PickResult vtkSegmentedRayCastMapper::PickDisplay(int x, int y) const
 {
   return segrc::Pick(
-    this->Renderer.LastFrame(), this->LastCamera, x - this->LastOrigin[0], y - this->LastOrigin[1]);
+    this->GetLastFrame(), this->LastCamera, x - this->LastOrigin[0], y - this->LastOrigin[1]);
 }
 
 //----------------------------------------------------------------------------
 const segrc::Frame& vtkSegmentedRayCastMapper::GetLastFrame() const
 {
-  return this->Renderer.LastFrame();
+  return this->Last ? *this->Last : this->Renderer.LastFrame();
 }
 
 //----------------------------------------------------------------------------

@@ -11,6 +11,7 @@
 // VTK's Python wrapper sees only the VTK-facing part: parsing the core's headers (GLM's above
 // all) would take it minutes, and it cannot wrap their types anyway.
 #ifndef __VTK_WRAP__
+#include "PieceRendering.h"
 #include "Renderer.h"
 #endif
 #include "segrc_rendering_export.h"
@@ -61,6 +62,13 @@ public:
     return this->Display;
   }
 
+  /// Renders one rank's piece of a split study (segrc::PieceRenderer) instead: the scene is
+  /// the rank's piece, `slab` says which (not owned), and the frame is composed with the other
+  /// ranks' through `exchange` (not owned), so every rank's mapper must render the same frames in
+  /// the same order (ParaView's parallel render views do). The bounds become the whole study's.
+  /// Opaque geometry is not composed in this mode (each rank has only its own). nullptr for
+  /// either goes back to whole scenes.
+  void SetPieces(const segrc::Slab* slab, segrc::PixelExchange* exchange);
 #endif
 
   ///@{
@@ -104,6 +112,10 @@ private:
   const segrc::Scene* Scene = nullptr;
   segrc::DisplayState Display;
   segrc::FrameRenderer Renderer;
+  const segrc::Slab* Slab = nullptr;
+  segrc::PixelExchange* Exchange = nullptr;
+  segrc::PieceRenderer Pieces;
+  const segrc::Frame* Last = nullptr;
   segrc::Camera LastCamera;
   int LastOrigin[2] = { 0, 0 };
   std::vector<float> ZBuffer;

@@ -29,10 +29,10 @@ public:
   {
   }
 
-  class Rank : public PixelExchange
+  class Member : public PixelExchange
   {
   public:
-    Rank(ThreadExchange& shared, int rank)
+    Member(ThreadExchange& shared, int rank)
       : shared_(shared)
       , rank_(rank)
     {
@@ -53,6 +53,8 @@ public:
     {
       Reduce(v, [](float a, float b) { return std::max(a, b); });
     }
+    int Rank() const override { return rank_; }
+    int Ranks() const override { return static_cast<int>(shared_.slots_.size()); }
     void AllMin(std::vector<std::uint64_t>& v) override
     {
       Reduce(v, [](std::uint64_t a, std::uint64_t b) { return std::min(a, b); });
@@ -138,7 +140,7 @@ std::vector<Frame> RenderSplit(const Phantom& p,
         {
           piece.Tubes().SetSubtreeVisible(hiddenSubtree, false);
         }
-        ThreadExchange::Rank exchange(shared, r);
+        ThreadExchange::Member exchange(shared, r);
         PieceRenderer renderer;
         frames[static_cast<std::size_t>(r)] =
           renderer.Render(piece, slab, camera, display, exchange);
@@ -305,7 +307,7 @@ TEST(PieceRendering, RefusesWhatNeedsTheWholeStudy)
   const Scene piece = MakePieceScene(
     slab, PieceOf(p.image, slab), PieceOf(p.labels, slab), p.labels.Objects(), p.tubes);
   ThreadExchange shared(1);
-  ThreadExchange::Rank exchange(shared, 0);
+  ThreadExchange::Member exchange(shared, 0);
   PieceRenderer renderer;
   const Camera camera = MakeStandardView(p.image.GetGrid(), StandardView::Anterior, 32, 32);
   DisplayState alpha;

@@ -31,7 +31,105 @@
       </StringVectorProperty>
       <Hints>
         <ReaderFactory extensions="mha mhd" file_description="SegmentedRayCast study image" />
+        <Representation view="RenderView" type="Segmented Ray Cast" port="0" />
       </Hints>
     </SourceProxy>
+  </ProxyGroup>
+  <ProxyGroup name="representations">
+    <RepresentationProxy name="SegmentedRayCastRepresentation"
+                         class="vtkSegmentedRayCastRepresentation"
+                         processes="client|dataserver|renderserver"
+                         si_class="vtkSIProxy">
+      <Documentation>
+        Ray casting only through the segmented objects of a SegmentedRayCast study (the study
+        reader's image output), each rank rendering its slab and composing with the others.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+      </InputProperty>
+      <IntVectorProperty name="Visibility" command="SetVisibility" default_values="1"
+                         number_of_elements="1">
+        <BooleanDomain name="bool" />
+      </IntVectorProperty>
+      <IntVectorProperty name="SegmentedMode" label="Segmented Mode" command="SetMode"
+                         number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Superficial" />
+          <Entry value="1" text="Deep" />
+          <Entry value="2" text="Block" />
+        </EnumerationDomain>
+        <Documentation>Superficial: a shell at each object's surface; deep: through each object
+        from front to back; block: the whole image block.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="SegmentedCompositing" label="Segmented Compositing"
+                         command="SetCompositing" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Maximum intensity" />
+          <Entry value="1" text="Minimum intensity" />
+          <Entry value="2" text="Alpha (one process only)" />
+        </EnumerationDomain>
+      </IntVectorProperty>
+      <IntVectorProperty name="SegmentedSampling" label="Segmented Sampling"
+                         command="SetSampling" number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Stepped" />
+          <Entry value="1" text="Exact" />
+        </EnumerationDomain>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="LabelMargin" label="Label Margin (mm)"
+                            command="SetLabelMargin" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="10" />
+        <Documentation>Dilation: added to every label sphere's radius.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TubeFactor" label="Tube Factor" command="SetTubeFactor"
+                            number_of_elements="1" default_values="1">
+        <DoubleRangeDomain name="range" min="0.5" max="4" />
+        <Documentation>Dilation: multiplies every tube radius.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="SegmentedWindow" label="Segmented Window" command="SetWindow"
+                            number_of_elements="1" default_values="1000" />
+      <DoubleVectorProperty name="SegmentedLevel" label="Segmented Level" command="SetLevel"
+                            number_of_elements="1" default_values="500" />
+      <IntVectorProperty name="DepthCue" command="SetDepthCue" number_of_elements="1"
+                         default_values="0">
+        <BooleanDomain name="bool" />
+      </IntVectorProperty>
+      <IntVectorProperty name="HiddenLabels" label="Hidden Labels" command="AddHiddenLabel"
+                         clean_command="ClearHiddenLabels" repeat_command="1"
+                         number_of_elements_per_command="1" number_of_elements="0"
+                         default_values="" />
+      <IntVectorProperty name="HiddenSubtrees" label="Hidden Subtrees (tube ids)"
+                         command="AddHiddenSubtree" clean_command="ClearHiddenSubtrees"
+                         repeat_command="1" number_of_elements_per_command="1"
+                         number_of_elements="0" default_values="" />
+    </RepresentationProxy>
+
+    <Extension name="UniformGridRepresentation">
+      <RepresentationType subproxy="SegmentedRayCastRepresentation" text="Segmented Ray Cast" />
+      <SubProxy>
+        <Proxy name="SegmentedRayCastRepresentation" proxygroup="representations"
+               proxyname="SegmentedRayCastRepresentation" />
+        <ShareProperties subproxy="SurfaceRepresentation">
+          <Exception name="Input" />
+          <Exception name="Visibility" />
+        </ShareProperties>
+        <ExposedProperties>
+          <PropertyGroup label="Segmented Ray Cast">
+            <Property name="SegmentedMode" />
+            <Property name="SegmentedCompositing" />
+            <Property name="SegmentedSampling" />
+            <Property name="LabelMargin" />
+            <Property name="TubeFactor" />
+            <Property name="SegmentedWindow" />
+            <Property name="SegmentedLevel" />
+            <Property name="DepthCue" />
+            <Property name="HiddenLabels" />
+            <Property name="HiddenSubtrees" />
+          </PropertyGroup>
+        </ExposedProperties>
+      </SubProxy>
+    </Extension>
   </ProxyGroup>
 </ServerManagerConfiguration>

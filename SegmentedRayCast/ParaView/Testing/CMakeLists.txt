@@ -2,7 +2,7 @@
 # against the single-process renderer and the one-rank frame; the plugin loaded into ParaView's
 # server manager.
 add_executable(segrc_pv_pieces SegmentedRayCastPiecesTest.cxx)
-target_link_libraries(segrc_pv_pieces PRIVATE SegmentedRayCast::ParaViewReaders
+target_link_libraries(segrc_pv_pieces PRIVATE SegmentedRayCast::ParaViewModule
   SegmentedRayCast::Core SegmentedRayCast::Logic VTK::ParallelMPI VTK::CommonDataModel)
 
 set(pieces_dir "${CMAKE_CURRENT_BINARY_DIR}/pieces")
@@ -24,3 +24,17 @@ add_test(NAME plugin.loads_into_the_server_manager
   COMMAND segrc_pv_plugin_load $<TARGET_FILE:SegmentedRayCast> ${pieces_dir}/phantom)
 set_tests_properties(plugin.loads_into_the_server_manager PROPERTIES FIXTURES_REQUIRED one_rank_frames
   FAIL_REGULAR_EXPRESSION "FAILED")
+
+add_executable(segrc_pv_render_view SegmentedRayCastRenderViewTest.cxx)
+target_include_directories(segrc_pv_render_view PRIVATE
+  "${CMAKE_CURRENT_SOURCE_DIR}/../../Rendering" "${CMAKE_BINARY_DIR}/Plugin/Module")
+target_link_libraries(segrc_pv_render_view PRIVATE SegmentedRayCast::ParaViewModule
+  SegmentedRayCast::Logic ParaView::RemotingApplication ParaView::RemotingServerManager
+  ParaView::RemotingViews VTK::IOImage VTK::RenderingCore)
+foreach(ranks 1 2 3)
+  add_test(NAME render_view.${ranks}_ranks_match_one_process
+    COMMAND ${mpirun} -np ${ranks} $<TARGET_FILE:segrc_pv_render_view> $<TARGET_FILE:SegmentedRayCast>
+      ${pieces_dir}/phantom)
+  set_tests_properties(render_view.${ranks}_ranks_match_one_process PROPERTIES
+    FIXTURES_REQUIRED one_rank_frames TIMEOUT 300)
+endforeach()

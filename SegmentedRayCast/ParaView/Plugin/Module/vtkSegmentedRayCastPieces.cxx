@@ -6,12 +6,14 @@
 #include <vtkCellData.h>
 #include <vtkCommunicator.h>
 #include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkMatrix3x3.h>
 #include <vtkMultiProcessController.h>
+#include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
@@ -96,6 +98,77 @@ VesselTree TreeFromPolylines(vtkPolyData* tubes)
   return VesselTree::Build(std::move(list), "the tubes' polylines");
 }
 } // namespace
+
+void AddTreeFields(const VesselTree& tree, vtkFieldData* fields)
+{
+  vtkNew<vtkDoubleArray> points;
+  points->SetName("TubePoints");
+  points->SetNumberOfComponents(4);
+  vtkNew<vtkIntArray> table;
+  table->SetName("TubeTable");
+  table->SetNumberOfComponents(4);
+  vtkNew<vtkFloatArray> colors;
+  colors->SetName("TubeColors");
+  colors->SetNumberOfComponents(4);
+  for (const Tube& tube : tree.Tubes())
+  {
+    for (const TubePoint& p : tube.points)
+    {
+      points->InsertNextTuple4(
+        p.positionInWorld.x, p.positionInWorld.y, p.positionInWorld.z, p.radiusInMm);
+    }
+    table->InsertNextTuple4(
+      tube.id, tube.parentId, tube.parentPoint, static_cast<double>(tube.points.size()));
+    colors->InsertNextTuple4(tube.color.r, tube.color.g, tube.color.b, tube.color.a);
+  }
+  fields->AddArray(points);
+  fields->AddArray(table);
+  fields->AddArray(colors);
+}
+
+VesselTree TreeFromFields(vtkFieldData* fields)
+{
+  vtkDataArray* points = fields ? fields->GetArray("TubePoints") : nullptr;
+  vtkDataArray* table = fields ? fields->GetArray("TubeTable") : nullptr;
+  vtkDataArray* colors = fields ? fields->GetArray("TubeColors") : nullptr;
+  if (!points || !table || !colors)
+  {
+    return {};
+  }
+  if (points->GetNumberOfComponents() != 4 || table->GetNumberOfComponents() != 4 ||
+      colors->GetNumberOfComponents() != 4 ||
+      colors->GetNumberOfTuples() != table->GetNumberOfTuples())
+  {
+    Bad("the tubes' field arrays do not agree");
+  }
+  std::vector<Tube> list;
+  vtkIdType next = 0;
+  for (vtkIdType t = 0; t < table->GetNumberOfTuples(); ++t)
+  {
+    double row[4];
+    double rgba[4];
+    table->GetTuple(t, row);
+    colors->GetTuple(t, rgba);
+    Tube tube;
+    tube.id = static_cast<int>(row[0]);
+    tube.parentId = static_cast<int>(row[1]);
+    tube.parentPoint = static_cast<int>(row[2]);
+    tube.color = glm::vec4(rgba[0], rgba[1], rgba[2], rgba[3]);
+    const auto count = static_cast<vtkIdType>(row[3]);
+    if (count < 0 || next + count > points->GetNumberOfTuples())
+    {
+      Bad("the tubes' table counts more points than there are");
+    }
+    for (vtkIdType k = 0; k < count; ++k, ++next)
+    {
+      double p[4];
+      points->GetTuple(next, p);
+      tube.points.push_back({ glm::dvec3(p[0], p[1], p[2]), p[3] });
+    }
+    list.push_back(std::move(tube));
+  }
+  return VesselTree::Build(std::move(list), "the tubes' field data");
+}
 
 Piece PieceFromReader(vtkImageData* image, vtkPolyData* tubes)
 {
@@ -189,8 +262,11 @@ Piece PieceFromReader(vtkImageData* image, vtkPolyData* tubes)
                           glm::vec4(rgba[0], rgba[1], rgba[2], rgba[3]) });
     }
   }
-  piece.scene =
-    MakePieceScene(piece.slab, std::move(volume), labels, objects, TreeFromPolylines(tubes));
+  piece.scene = MakePieceScene(piece.slab,
+                               std::move(volume),
+                               labels,
+                               objects,
+                               tubes ? TreeFromPolylines(tubes) : TreeFromFields(fields));
   return piece;
 }
 
@@ -220,6 +296,16 @@ void Reduce(vtkMultiProcessController* c, std::vector<T>& values, int op, std::s
   bytes += values.size() * sizeof(T);
 }
 } // namespace
+
+int ControllerExchange::Rank() const
+{
+  return controller_->GetLocalProcessId();
+}
+
+int ControllerExchange::Ranks() const
+{
+  return controller_->GetNumberOfProcesses();
+}
 
 void ControllerExchange::AllMin(std::vector<double>& v)
 {

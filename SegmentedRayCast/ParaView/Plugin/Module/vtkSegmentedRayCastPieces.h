@@ -6,8 +6,9 @@
 
 #include "PieceRendering.h"
 #include "Scene.h"
-#include "SegmentedRayCastParaViewReadersModule.h" // for the export macro
+#include "SegmentedRayCastParaViewModule.h" // for the export macro
 
+class vtkFieldData;
 class vtkImageData;
 class vtkMultiProcessController;
 class vtkPolyData;
@@ -24,13 +25,18 @@ struct Piece
 
 /// The piece in the reader's outputs: the image and label arrays are shared, not copied (the
 /// scene keeps the arrays alive); the objects come from the field data and the tree from the
-/// polylines. Throws segrc::Error when the data are not a study reader's piece.
-SEGMENTEDRAYCASTPARAVIEWREADERS_EXPORT Piece PieceFromReader(vtkImageData* image,
-                                                             vtkPolyData* tubes);
+/// polylines, or (tubes nullptr) from the image's field data. Throws segrc::Error when the data
+/// are not a study reader's piece.
+SEGMENTEDRAYCASTPARAVIEW_EXPORT Piece PieceFromReader(vtkImageData* image, vtkPolyData* tubes);
+
+/// The vessel tree as field arrays "TubePoints" (x, y, z, radius per point), "TubeTable" (id,
+/// parent id, parent point, point count per tube) and "TubeColors" (RGBA per tube), and back.
+SEGMENTEDRAYCASTPARAVIEW_EXPORT void AddTreeFields(const VesselTree& tree, vtkFieldData* fields);
+SEGMENTEDRAYCASTPARAVIEW_EXPORT VesselTree TreeFromFields(vtkFieldData* fields);
 
 /// segrc::PixelExchange over a controller's AllReduce (MIN_OP, MAX_OP): one collective per
 /// call, so every rank must render the same frames in the same order.
-class SEGMENTEDRAYCASTPARAVIEWREADERS_EXPORT ControllerExchange : public PixelExchange
+class SEGMENTEDRAYCASTPARAVIEW_EXPORT ControllerExchange : public PixelExchange
 {
 public:
   explicit ControllerExchange(vtkMultiProcessController* controller);
@@ -39,6 +45,8 @@ public:
   void AllMin(std::vector<float>& values) override;
   void AllMax(std::vector<float>& values) override;
   void AllMin(std::vector<std::uint64_t>& values) override;
+  int Rank() const override;
+  int Ranks() const override;
   /// Bytes reduced so far (what each rank sent).
   std::size_t BytesReduced() const { return bytes_; }
 

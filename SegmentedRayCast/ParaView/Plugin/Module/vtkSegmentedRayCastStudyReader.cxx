@@ -25,6 +25,7 @@
 #include "Error.h"
 #include "PieceRendering.h"
 #include "Study.h"
+#include "vtkSegmentedRayCastPieces.h"
 
 vtkStandardNewMacro(vtkSegmentedRayCastStudyReader);
 
@@ -304,5 +305,8 @@ int vtkSegmentedRayCastStudyReader::RequestData(vtkInformation*,
     image->GetFieldData()->AddArray(colors);
   }
   AddTubes(study.tubes, tubes);
+  // The tree once more on the image, as field data: a representation has one input, and the
+  // renderer needs the tree (its structure decides what a hidden subtree hides).
+  segrc::pv::AddTreeFields(study.tubes, image->GetFieldData());
   return 1;
 }

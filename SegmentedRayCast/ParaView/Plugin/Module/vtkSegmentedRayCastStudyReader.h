@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "SegmentedRayCastParaViewReadersModule.h" // for the export macro
+#include "SegmentedRayCastParaViewModule.h" // for the export macro
 #include <vtkImageAlgorithm.h>
 
 class vtkPolyData;
@@ -28,8 +28,7 @@ class vtkPolyData;
  * copies out its slices. A bad file is reported through vtkErrorMacro with the logic's message,
  * which names the file and the problem, and the outputs are left empty.
  */
-class SEGMENTEDRAYCASTPARAVIEWREADERS_EXPORT vtkSegmentedRayCastStudyReader
-  : public vtkImageAlgorithm
+class SEGMENTEDRAYCASTPARAVIEW_EXPORT vtkSegmentedRayCastStudyReader : public vtkImageAlgorithm
 {
 public:
   static vtkSegmentedRayCastStudyReader* New();

@@ -1,0 +1,257 @@
+#include "vtkSegmentedRayCastRepresentation.h"
+
+#include <algorithm>
+#include <set>
+
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkMultiProcessController.h>
+#include <vtkObjectFactory.h>
+#include <vtkPVRenderView.h>
+#include <vtkPVView.h>
+#include <vtkPointData.h>
+#include <vtkRenderer.h>
+#include <vtkVolume.h>
+
+#include "vtkSegmentedRayCastMapper.h"
+#include "vtkSegmentedRayCastPieces.h"
+
+vtkStandardNewMacro(vtkSegmentedRayCastRepresentation);
+
+struct vtkSegmentedRayCastRepresentation::Internals
+{
+  vtkNew<vtkVolume> Volume;
+  vtkNew<vtkSegmentedRayCastMapper> Mapper;
+  std::unique_ptr<segrc::pv::Piece> Piece;
+  std::unique_ptr<segrc::pv::ControllerExchange> Exchange;
+  segrc::DisplayState Display;
+  std::set<int> HiddenLabels;
+  std::set<int> HiddenSubtrees;
+  double Bounds[6] = { 0, -1, 0, -1, 0, -1 };
+  double OwnedBounds[6] = { 0, -1, 0, -1, 0, -1 }; // this rank's slices' box
+};
+
+vtkSegmentedRayCastRepresentation::vtkSegmentedRayCastRepresentation()
+  : Internal(new Internals)
+{
+  this->Internal->Volume->SetMapper(this->Internal->Mapper);
+  this->Internal->Display.window = 1000.0;
+  this->Internal->Display.level = 500.0;
+}
+
+vtkSegmentedRayCastRepresentation::~vtkSegmentedRayCastRepresentation() = default;
+
+void vtkSegmentedRayCastRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Display: " << segrc::FormatPanelLine(this->Internal->Display) << "\n";
+}
+
+int vtkSegmentedRayCastRepresentation::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+int vtkSegmentedRayCastRepresentation::RequestData(vtkInformation* request,
+                                                   vtkInformationVector** inputs,
+                                                   vtkInformationVector* outputs)
+{
+  Internals& in = *this->Internal;
+  in.Mapper->SetScene(nullptr);
+  in.Mapper->SetPieces(nullptr, nullptr);
+  in.Piece.reset();
+  vtkImageData* image =
+    inputs[0]->GetNumberOfInformationObjects() > 0 ? vtkImageData::GetData(inputs[0], 0) : nullptr;
+  // The client of a pvserver holds no data; neither does a rank given no piece.
+  if (image && image->GetPointData()->GetArray("Image"))
+  {
+    try
+    {
+      in.Piece = std::make_unique<segrc::pv::Piece>(segrc::pv::PieceFromReader(image, nullptr));
+      const segrc::Slab& slab = in.Piece->slab;
+      in.Mapper->SetScene(&in.Piece->scene);
+      const bool split = slab.ownedBegin > 0 || slab.ownedEnd < slab.whole.dims.z;
+      if (split)
+      {
+        in.Exchange = std::make_unique<segrc::pv::ControllerExchange>(
+          vtkMultiProcessController::GetGlobalController());
+        in.Mapper->SetPieces(&in.Piece->slab, in.Exchange.get());
+      }
+      in.Mapper->GetBounds(in.Bounds);
+      image->GetBounds(in.OwnedBounds);
+      this->ApplyDisplay();
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro("SegmentedRayCast: " << e.what());
+      in.Piece.reset();
+      in.Mapper->SetScene(nullptr);
+    }
+  }
+  return this->Superclass::RequestData(request, inputs, outputs);
+}
+
+int vtkSegmentedRayCastRepresentation::ProcessViewRequest(vtkInformationRequestKey* request,
+                                                          vtkInformation* inInfo,
+                                                          vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request, inInfo, outInfo))
+  {
+    return 0;
+  }
+  if (request == vtkPVView::REQUEST_UPDATE())
+  {
+    // The pieces stay where they are; every rank renders (and composes) its own.
+    if (this->Internal->Piece)
+    {
+      vtkPVRenderView::SetGeometryBounds(inInfo, this, this->Internal->Bounds);
+    }
+    vtkPVRenderView::SetRequiresDistributedRendering(inInfo, this, true);
+    // Every rank holds the whole frame and shows its own band of rows: the view composites
+    // the ranks' windows in order (IceT's blend), not by a depth buffer this mapper does not
+    // write. The order follows the slabs' bounds.
+    outInfo->Set(vtkPVRenderView::NEED_ORDERED_COMPOSITING(), 1);
+    if (this->Internal->Piece)
+    {
+      vtkPVRenderView::SetOrderedCompositingConfiguration(
+        inInfo, this, vtkPVRenderView::USE_BOUNDS_FOR_REDISTRIBUTION, this->Internal->OwnedBounds);
+    }
+  }
+  else if (request == vtkPVView::REQUEST_UPDATE_LOD())
+  {
+    vtkPVRenderView::SetRequiresDistributedRenderingLOD(inInfo, this, true);
+  }
+  return 1;
+}
+
+bool vtkSegmentedRayCastRepresentation::AddToView(vtkView* view)
+{
+  if (auto* render = vtkPVRenderView::SafeDownCast(view))
+  {
+    render->GetRenderer()->AddVolume(this->Internal->Volume);
+    return this->Superclass::AddToView(view);
+  }
+  return false;
+}
+
+bool vtkSegmentedRayCastRepresentation::RemoveFromView(vtkView* view)
+{
+  if (auto* render = vtkPVRenderView::SafeDownCast(view))
+  {
+    render->GetRenderer()->RemoveVolume(this->Internal->Volume);
+    return this->Superclass::RemoveFromView(view);
+  }
+  return false;
+}
+
+void vtkSegmentedRayCastRepresentation::SetVisibility(bool visible)
+{
+  this->Superclass::SetVisibility(visible);
+  this->Internal->Volume->SetVisibility(visible);
+}
+
+void vtkSegmentedRayCastRepresentation::ApplyDisplay()
+{
+  Internals& in = *this->Internal;
+  if (in.Piece)
+  {
+    segrc::Scene& scene = in.Piece->scene;
+    for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+    {
+      segrc::SceneObject& object = scene.Object(o);
+      if (object.kind == segrc::ObjectKind::Label)
+      {
+        object.visible = in.HiddenLabels.count(object.label) == 0;
+      }
+    }
+    scene.Tubes().ShowAll();
+    for (const int id : in.HiddenSubtrees)
+    {
+      if (scene.Tubes().FindTube(id))
+      {
+        scene.Tubes().SetSubtreeVisible(id, false);
+      }
+    }
+  }
+  try
+  {
+    in.Mapper->SetDisplayState(in.Display);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("SegmentedRayCast: " << e.what());
+  }
+  in.Mapper->Modified();
+  this->MarkModified();
+}
+
+void vtkSegmentedRayCastRepresentation::SetMode(int mode)
+{
+  this->Internal->Display.mode = static_cast<segrc::RenderMode>(std::clamp(mode, 0, 2));
+  this->ApplyDisplay();
+}
+void vtkSegmentedRayCastRepresentation::SetCompositing(int compositing)
+{
+  this->Internal->Display.compositing =
+    static_cast<segrc::Compositing>(std::clamp(compositing, 0, 2));
+  this->ApplyDisplay();
+}
+void vtkSegmentedRayCastRepresentation::SetSampling(int sampling)
+{
+  this->Internal->Display.sampling = sampling ? segrc::Sampling::Exact : segrc::Sampling::Step;
+  this->ApplyDisplay();
+}
+void vtkSegmentedRayCastRepresentation::SetLabelMargin(double mm)
+{
+  this->Internal->Display.labelMarginMm = mm;
+  this->ApplyDisplay();
+}
+void vtkSegmentedRayCastRepresentation::SetTubeFactor(double factor)
+{
+  this->Internal->Display.tubeFactor = factor;
+  this->ApplyDisplay();
+}
+void vtkSegmentedRayCastRepresentation::SetWindow(double window)
+{
+  this->Internal->Display.window = window;
+  this->ApplyDisplay();
+}
+void vtkSegmentedRayCastRepresentation::SetLevel(double level)
+{
+  this->Internal->Display.level = level;
+  this->ApplyDisplay();
+}
+void vtkSegmentedRayCastRepresentation::SetDepthCue(int on)
+{
+  this->Internal->Display.depthCue = on != 0;
+  this->ApplyDisplay();
+}
+void vtkSegmentedRayCastRepresentation::AddHiddenLabel(int label)
+{
+  this->Internal->HiddenLabels.insert(label);
+  this->ApplyDisplay();
+}
+void vtkSegmentedRayCastRepresentation::ClearHiddenLabels()
+{
+  this->Internal->HiddenLabels.clear();
+  this->ApplyDisplay();
+}
+void vtkSegmentedRayCastRepresentation::AddHiddenSubtree(int tubeId)
+{
+  this->Internal->HiddenSubtrees.insert(tubeId);
+  this->ApplyDisplay();
+}
+void vtkSegmentedRayCastRepresentation::ClearHiddenSubtrees()
+{
+  this->Internal->HiddenSubtrees.clear();
+  this->ApplyDisplay();
+}
+
+vtkIdType vtkSegmentedRayCastRepresentation::GetLastMarkedPixels()
+{
+  const segrc::Frame& frame = this->Internal->Mapper->GetLastFrame();
+  return frame.width > 0 ? static_cast<vtkIdType>(frame.stats.markedPixels) : -1;
+}

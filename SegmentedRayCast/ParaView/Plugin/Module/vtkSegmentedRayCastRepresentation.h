@@ -1,0 +1,70 @@
+#pragma once
+/// @file vtkSegmentedRayCastRepresentation.h
+
+#include <memory>
+
+#include "SegmentedRayCastParaViewModule.h" // for the export macro
+#include <vtkPVDataRepresentation.h>
+
+/**
+ * @class vtkSegmentedRayCastRepresentation
+ * @brief ParaView's representation of a SegmentedRayCast study: ray casting only through the
+ * segmented objects of the study reader's image output, with this project's renderer.
+ *
+ * On each rank it renders that rank's piece (its slab of slices) and composes the frame with
+ * the other ranks' through MPI (segrc::PieceRenderer over the global controller), so every rank
+ * holds the frame one process would render; the render view then composites the ranks' windows
+ * (IceT), which agree. The data never move to the client: the representation asks for
+ * distributed rendering. One process (the builtin session) renders its whole study the same way.
+ *
+ * Properties, as segrc_render's options: Mode (0 superficial, 1 deep, 2 block), Compositing
+ * (0 MIP, 1 MinIP, 2 alpha: one process only), Sampling (0 stepped, 1 exact), LabelMargin (mm),
+ * TubeFactor, Window and Level, DepthCue, and the hidden label values and vessel subtrees.
+ */
+class SEGMENTEDRAYCASTPARAVIEW_EXPORT vtkSegmentedRayCastRepresentation
+  : public vtkPVDataRepresentation
+{
+public:
+  static vtkSegmentedRayCastRepresentation* New();
+  vtkTypeMacro(vtkSegmentedRayCastRepresentation, vtkPVDataRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  int ProcessViewRequest(vtkInformationRequestKey* request,
+                         vtkInformation* inInfo,
+                         vtkInformation* outInfo) override;
+  void SetVisibility(bool visible) override;
+
+  void SetMode(int mode);
+  void SetCompositing(int compositing);
+  void SetSampling(int sampling);
+  void SetLabelMargin(double mm);
+  void SetTubeFactor(double factor);
+  void SetWindow(double window);
+  void SetLevel(double level);
+  void SetDepthCue(int on);
+  ///@{
+  /// Label values whose objects are hidden, and tube ids whose subtrees are hidden.
+  void AddHiddenLabel(int label);
+  void ClearHiddenLabels();
+  void AddHiddenSubtree(int tubeId);
+  void ClearHiddenSubtrees();
+  ///@}
+  /// Objects drawn in the last frame's pixels (for tests): marked pixels, or -1 before a frame.
+  vtkIdType GetLastMarkedPixels();
+
+protected:
+  vtkSegmentedRayCastRepresentation();
+  ~vtkSegmentedRayCastRepresentation() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  bool AddToView(vtkView* view) override;
+  bool RemoveFromView(vtkView* view) override;
+
+private:
+  vtkSegmentedRayCastRepresentation(const vtkSegmentedRayCastRepresentation&) = delete;
+  void operator=(const vtkSegmentedRayCastRepresentation&) = delete;
+  void ApplyDisplay();
+
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+};
