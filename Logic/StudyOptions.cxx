@@ -1,6 +1,9 @@
 #include "StudyOptions.h"
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "Error.h"
 
@@ -123,6 +126,84 @@ StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
     files.threshold->largestComponent = keep == "largest";
   }
   return files;
+}
+
+StudyFiles ReadStudyFile(const std::string& path)
+{
+  constexpr std::uintmax_t kMaxBytes = 64 * 1024;
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (ec)
+  {
+    throw Error(path + ": no such study file");
+  }
+  if (bytes > kMaxBytes)
+  {
+    throw Error(path + ": a study file names a few files; this one is " + std::to_string(bytes) +
+                " bytes (at most 65536)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in)
+  {
+    throw Error(path + ": could not be read");
+  }
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  // The options whose values are files or folders, taken relative to the study file.
+  const std::set<std::string> paths = { "image", "labels", "label-names",
+                                        "tubes", "phantom", "threshold-of" };
+  const std::set<std::string> names = StudyOptionNames();
+  std::map<std::string, std::string> options;
+  std::string line;
+  int number = 0;
+  while (std::getline(text, line))
+  {
+    ++number;
+    const std::string where = path + " line " + std::to_string(number) + ": ";
+    if (line.find('\0') != std::string::npos)
+    {
+      throw Error(path + ": not a text file");
+    }
+    line = line.substr(0, line.find('#'));
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos)
+    {
+      continue;
+    }
+    const auto nameEnd = line.find_first_of(" \t\r", first);
+    std::string name = line.substr(first, nameEnd - first);
+    if (name.rfind("--", 0) == 0)
+    {
+      name = name.substr(2);
+    }
+    const auto valueStart =
+      nameEnd == std::string::npos ? std::string::npos : line.find_first_not_of(" \t\r", nameEnd);
+    if (names.count(name) == 0)
+    {
+      throw Error(where + "\"" + name + "\" is not a study option (image, labels, label-names, "
+                                         "tubes, phantom, ...)");
+    }
+    if (valueStart == std::string::npos)
+    {
+      throw Error(where + name + " has no value");
+    }
+    std::string value = line.substr(valueStart);
+    value = value.substr(0, value.find_last_not_of(" \t\r") + 1);
+    if (paths.count(name) != 0 && std::filesystem::path(value).is_relative())
+    {
+      value = (folder / value).lexically_normal().string();
+    }
+    if (!options.emplace(name, value).second)
+    {
+      throw Error(where + name + " is given twice");
+    }
+  }
+  if (options.empty())
+  {
+    throw Error(path + ": the study file names no files");
+  }
+  return StudyFromOptions(options);
 }
 
 } // namespace segrc

@@ -24,4 +24,11 @@ SEGRC_LOGIC_EXPORT extern const char* const kStudyUsage;
 /// segrc::Error naming the option for a bad value.
 SEGRC_LOGIC_EXPORT StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options);
 
+/// A study file (.segrc): the same options, one per line as "name value" ("--name value" too),
+/// '#' starting a comment, blank lines ignored; paths relative to the file's folder. What a host
+/// that opens one file (ParaView) reads a whole study from: "phantom ." names the phantom's files
+/// in that folder. Throws segrc::Error naming the file and line for an unknown option, one
+/// without a value or given twice, and the file for one that is missing, not text or over 64 KiB.
+SEGRC_LOGIC_EXPORT StudyFiles ReadStudyFile(const std::string& path);
+
 } // namespace segrc

@@ -12,7 +12,9 @@
       <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1"
                             panel_visibility="never">
         <FileListDomain name="files" />
-        <Documentation>The grey image (MetaImage, NRRD, NIfTI, GIPL, VTK).</Documentation>
+        <Documentation>A study file (.segrc: one option per line, as segrc_render takes them;
+        "phantom ." for the phantom's folder), or the grey image (MetaImage, NRRD, NIfTI, GIPL,
+        VTK).</Documentation>
       </StringVectorProperty>
       <StringVectorProperty name="LabelFileName" command="SetLabelFileName"
                             number_of_elements="1" default_values="">
@@ -30,8 +32,8 @@
         <Documentation>Vessel tubes (.tre, .vtp, .vtk, .mrk.json), optional.</Documentation>
       </StringVectorProperty>
       <Hints>
-        <ReaderFactory extensions="mha mhd" file_description="SegmentedRayCast study image" />
-        <Representation view="RenderView" type="Segmented Ray Cast" port="0" />
+        <ReaderFactory extensions="segrc" file_description="SegmentedRayCast study" />
+        <RepresentationType view="RenderView" type="Segmented Ray Cast" port="0" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

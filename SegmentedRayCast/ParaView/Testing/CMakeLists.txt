@@ -38,3 +38,12 @@ foreach(ranks 1 2 3)
   set_tests_properties(render_view.${ranks}_ranks_match_one_process PROPERTIES
     FIXTURES_REQUIRED one_rank_frames TIMEOUT 300)
 endforeach()
+
+add_executable(segrc_pv_state SegmentedRayCastStateTest.cxx)
+target_link_libraries(segrc_pv_state PRIVATE SegmentedRayCast::Core SegmentedRayCast::Logic
+  ParaView::RemotingApplication ParaView::RemotingServerManager ParaView::RemotingViews)
+add_test(NAME plugin.shows_the_study_as_segmented_ray_cast
+  COMMAND segrc_pv_state $<TARGET_FILE:SegmentedRayCast> ${pieces_dir}/phantom
+    ${pieces_dir}/phantom.pvsm)
+set_tests_properties(plugin.shows_the_study_as_segmented_ray_cast PROPERTIES
+  FIXTURES_REQUIRED one_rank_frames FAIL_REGULAR_EXPRESSION "FAILED")

@@ -3,6 +3,7 @@
 // what ParaView learns about its outputs; then gives it a missing file and checks that ParaView
 // reports it and keeps going. Exits 1 on any failure.
 #include <cstdio>
+#include <fstream>
 #include <string>
 
 #include <vtkInitializationHelper.h>
@@ -90,6 +91,20 @@ int main(int argc, char* argv[])
               std::to_string(tubes->GetNumberOfCells()) + ")");
       Check(tubes->GetNumberOfPoints() == static_cast<vtkIdType>(study.tubes.PointCount()),
             "and every tube point");
+    }
+    // A study file: "phantom ." in the phantom's folder names all four files.
+    {
+      const std::string studyFile = std::string(argv[2]) + "/phantom.segrc";
+      std::ofstream(studyFile) << "# the built-in phantom\nphantom .\n";
+      segrc::StudyFiles one;
+      one.image = studyFile;
+      vtkSmartPointer<vtkSMSourceProxy> fromFile = Reader(proxies, one);
+      Check(fromFile != nullptr &&
+              fromFile->GetDataInformation(0)->GetNumberOfPoints() ==
+                static_cast<vtkIdType>(grid.VoxelCount()) &&
+              fromFile->GetDataInformation(1)->GetNumberOfCells() ==
+                static_cast<vtkIdType>(study.tubes.Tubes().size()),
+            "a .segrc study file opens the whole study (image, labels, names, tubes)");
     }
     segrc::StudyFiles missing = files;
     missing.image = std::string(argv[2]) + "/no-such-image.mha";

@@ -25,6 +25,7 @@
 #include "Error.h"
 #include "PieceRendering.h"
 #include "Study.h"
+#include "StudyOptions.h"
 #include "vtkSegmentedRayCastPieces.h"
 
 vtkStandardNewMacro(vtkSegmentedRayCastStudyReader);
@@ -83,10 +84,38 @@ std::string Or(const char* s)
 bool vtkSegmentedRayCastStudyReader::Load()
 {
   segrc::StudyFiles files;
-  files.image = Or(this->FileName);
-  files.labels = Or(this->LabelFileName);
-  files.labelDescriptions = Or(this->LabelNamesFileName);
-  files.tubes = Or(this->TubeFileName);
+  const std::string name = Or(this->FileName);
+  const std::string extension = ".segrc";
+  const bool studyFile = name.size() > extension.size() &&
+                         name.compare(name.size() - extension.size(), extension.size(), extension) == 0;
+  if (studyFile)
+  {
+    // A study file names them all; the other file names, when given, override it.
+    try
+    {
+      files = segrc::ReadStudyFile(name);
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro("SegmentedRayCast study: " << e.what());
+      this->Study.reset();
+      return false;
+    }
+  }
+  else
+  {
+    files.image = name;
+  }
+  auto override = [](std::string& file, const char* given)
+  {
+    if (given && *given)
+    {
+      file = given;
+    }
+  };
+  override(files.labels, this->LabelFileName);
+  override(files.labelDescriptions, this->LabelNamesFileName);
+  override(files.tubes, this->TubeFileName);
   if (files.image.empty())
   {
     vtkErrorMacro("SegmentedRayCast study: no image file name");

@@ -36,8 +36,9 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// The grey image (required), the label map, the ITK-SNAP label descriptions and the tubes
-  /// (.tre, .vtp, .vtk, .mrk.json): the files segrc_render's options name.
+  /// The grey image (required) or a study file (.segrc: segrc::ReadStudyFile, which names them
+  /// all), the label map, the ITK-SNAP label descriptions and the tubes (.tre, .vtp, .vtk,
+  /// .mrk.json): the files segrc_render's options name. Those given override a study file's.
   vtkSetStringMacro(FileName);
   vtkGetStringMacro(FileName);
   vtkSetStringMacro(LabelFileName);
