@@ -38,6 +38,11 @@ foreach(ranks 1 2 3)
   set_tests_properties(render_view.${ranks}_ranks_match_one_process PROPERTIES
     FIXTURES_REQUIRED one_rank_frames TIMEOUT 300)
 endforeach()
+add_test(NAME render_view.a_rank_without_its_piece_draws_nothing
+  COMMAND ${mpirun} -np 2 $<TARGET_FILE:segrc_pv_render_view> $<TARGET_FILE:SegmentedRayCast>
+    ${pieces_dir}/phantom --lose-rank 1)
+set_tests_properties(render_view.a_rank_without_its_piece_draws_nothing PROPERTIES
+  FIXTURES_REQUIRED one_rank_frames TIMEOUT 120)
 
 add_executable(segrc_pv_state SegmentedRayCastStateTest.cxx)
 target_link_libraries(segrc_pv_state PRIVATE SegmentedRayCast::Core SegmentedRayCast::Logic

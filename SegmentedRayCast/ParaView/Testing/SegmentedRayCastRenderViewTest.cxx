@@ -73,7 +73,21 @@ int main(int argc, char* argv[])
   }
   const std::string plugin = argv[1];
   const std::string phantomDir = argv[2];
-  const std::string pngDir = argc > 3 ? argv[3] : "";
+  // --lose-rank R: rank R is given a file that does not exist, as when a node cannot see the
+  // data; every rank must then draw nothing (and none may wait for it in a reduction).
+  std::string pngDir;
+  int losing = -1;
+  for (int i = 3; i < argc; ++i)
+  {
+    if (std::string(argv[i]) == "--lose-rank" && i + 1 < argc)
+    {
+      losing = std::atoi(argv[++i]);
+    }
+    else
+    {
+      pngDir = argv[i];
+    }
+  }
   char* pvArgv[] = { argv[0], nullptr };
   vtkInitializationHelper::SetLoadSettingsFilesDuringInitialization(false);
   vtkProcessModuleConfiguration::GetInstance()->SetSymmetricMPIMode(true);
@@ -97,7 +111,8 @@ int main(int argc, char* argv[])
 
     const segrc::StudyFiles files = segrc::PhantomFiles(phantomDir);
     auto reader = NewProxy(proxies, "sources", "SegmentedRayCastStudyReader");
-    vtkSMPropertyHelper(reader, "FileName").Set(files.image.c_str());
+    const std::string image = rank == losing ? phantomDir + "/not-on-this-node.mha" : files.image;
+    vtkSMPropertyHelper(reader, "FileName").Set(image.c_str());
     vtkSMPropertyHelper(reader, "LabelFileName").Set(files.labels.c_str());
     vtkSMPropertyHelper(reader, "LabelNamesFileName").Set(files.labelDescriptions.c_str());
     vtkSMPropertyHelper(reader, "TubeFileName").Set(files.tubes.c_str());
@@ -171,7 +186,31 @@ int main(int argc, char* argv[])
     vtkSMPropertyHelper(view, "CameraViewAngle").Set(angle);
     view->UpdateVTKObjects();
 
-    for (const Case& c : cases)
+    if (losing >= 0)
+    {
+      // One frame: ParaView's picture must be the background alone, on every rank.
+      vtkSMViewProxy::SafeDownCast(view)->StillRender();
+      vtkSmartPointer<vtkImageData> picture;
+      picture.TakeReference(vtkSMViewProxy::SafeDownCast(view)->CaptureWindow(1));
+      if (rank == 0)
+      {
+        const auto* rgb = static_cast<const unsigned char*>(picture->GetScalarPointer());
+        const int channels = picture->GetNumberOfScalarComponents();
+        std::size_t lit = 0;
+        for (vtkIdType p = 0; p < picture->GetNumberOfPoints(); ++p)
+        {
+          lit += rgb[p * channels] != 0 || rgb[p * channels + 1] != 0 || rgb[p * channels + 2] != 0;
+        }
+        const bool ok = lit == 0;
+        std::printf("%s %d ranks, rank %d without its piece: %zu pixels drawn\n",
+                    ok ? "ok:" : "FAILED:",
+                    ranks,
+                    losing,
+                    lit);
+        failures += ok ? 0 : 1;
+      }
+    }
+    for (const Case& c : losing >= 0 ? std::vector<Case>{} : cases)
     {
       vtkSMPropertyHelper(representation, "SegmentedMode").Set(c.mode);
       vtkSMPropertyHelper(representation, "SegmentedSampling").Set(c.sampling);

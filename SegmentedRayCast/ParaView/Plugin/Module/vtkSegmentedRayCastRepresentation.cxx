@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include <vtkCommunicator.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
@@ -63,6 +64,7 @@ int vtkSegmentedRayCastRepresentation::RequestData(vtkInformation* request,
   in.Mapper->SetScene(nullptr);
   in.Mapper->SetPieces(nullptr, nullptr);
   in.Piece.reset();
+  in.Exchange.reset();
   vtkImageData* image =
     inputs[0]->GetNumberOfInformationObjects() > 0 ? vtkImageData::GetData(inputs[0], 0) : nullptr;
   // The client of a pvserver holds no data; neither does a rank given no piece.
@@ -91,6 +93,24 @@ int vtkSegmentedRayCastRepresentation::RequestData(vtkInformation* request,
       in.Mapper->SetScene(nullptr);
     }
   }
+  // Every rank renders, and exchanges, only if every rank has its piece: one that could not
+  // read its slab (a file another node cannot see) would leave the others waiting in the
+  // frame's all-reductions.
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (controller && controller->GetNumberOfProcesses() > 1)
+  {
+    const int mine = in.Piece ? 1 : 0;
+    int all = 0;
+    controller->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
+    if (all == 0 && in.Piece)
+    {
+      vtkErrorMacro("SegmentedRayCast: a rank has no piece of the study; nothing is drawn");
+      in.Mapper->SetScene(nullptr);
+      in.Mapper->SetPieces(nullptr, nullptr);
+      in.Piece.reset();
+      in.Exchange.reset();
+    }
+  }
   return this->Superclass::RequestData(request, inputs, outputs);
 }
 
@@ -113,9 +133,11 @@ int vtkSegmentedRayCastRepresentation::ProcessViewRequest(vtkInformationRequestK
     // Every rank holds the whole frame and shows its own band of rows: the view composites
     // the ranks' windows in order (IceT's blend), not by a depth buffer this mapper does not
     // write. The order follows the slabs' bounds.
-    outInfo->Set(vtkPVRenderView::NEED_ORDERED_COMPOSITING(), 1);
-    if (this->Internal->Piece)
+    // Only where the study is split (then on every rank: RequestData agreed on it), so that
+    // every rank builds the order the same way.
+    if (this->Internal->Piece && this->Internal->Exchange)
     {
+      outInfo->Set(vtkPVRenderView::NEED_ORDERED_COMPOSITING(), 1);
       vtkPVRenderView::SetOrderedCompositingConfiguration(
         inInfo, this, vtkPVRenderView::USE_BOUNDS_FOR_REDISTRIBUTION, this->Internal->OwnedBounds);
     }
