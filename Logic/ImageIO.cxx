@@ -15,6 +15,7 @@
 #include "ItkSupport.h"
 #include "LabelDescriptionIO.h"
 #include "Parallel.h"
+#include "PieceRendering.h"
 #include "SlicerSegmentation.h"
 
 namespace segrc
@@ -143,11 +144,27 @@ LabelMap ToLabels(const itkbridge::Pixels<T>& pixels, const std::string& path)
   }
 }
 
-LabelMap ReadLabelVoxels(const OpenedImage& opened)
+LabelMap ReadLabelVoxels(const OpenedImage& opened, itkbridge::SliceRange slices = {})
 {
   return itkbridge::DispatchComponent(
     opened.io->GetComponentType(),
-    [&](auto tag) { return ToLabels(itkbridge::ReadPixels<decltype(tag)>(opened), opened.path); });
+    [&](auto tag)
+    { return ToLabels(itkbridge::ReadPixels<decltype(tag)>(opened, slices), opened.path); });
+}
+
+itkbridge::SliceRange Bridge(SliceRange slices)
+{
+  return { slices.begin, slices.end };
+}
+
+// The slices' part of a whole-grid label map.
+LabelMap CutSlices(const LabelMap& whole, SliceRange slices)
+{
+  Slab slab;
+  slab.whole = whole.GetGrid();
+  slab.ownedBegin = slab.pieceBegin = slices.begin;
+  slab.ownedEnd = slab.pieceEnd = slices.end;
+  return PieceOf(whole, slab);
 }
 
 // Conservative test: the image block's corners, taken into the label map's index space, span a
@@ -207,6 +224,23 @@ void RegisterImageFormats()
 
 Volume ReadVolume(const std::string& path, std::vector<std::string>* warnings)
 {
+  return ReadVolumeSlices(path, {}, warnings);
+}
+
+Grid ReadImageGrid(const std::string& path)
+{
+  const OpenedImage opened = itkbridge::OpenScalarImage(path, "image");
+  if (!opened.dicomFiles.empty())
+  {
+    return ReadVolume(path).GetGrid();
+  }
+  return itkbridge::HeaderGrid(opened);
+}
+
+Volume ReadVolumeSlices(const std::string& path,
+                        SliceRange slices,
+                        std::vector<std::string>* warnings)
+{
   const OpenedImage opened = itkbridge::OpenScalarImage(path, "image");
   if (warnings)
   {
@@ -217,7 +251,7 @@ Volume ReadVolume(const std::string& path, std::vector<std::string>* warnings)
     [&](auto tag) -> Volume
     {
       using T = decltype(tag);
-      const itkbridge::Pixels<T> pixels = itkbridge::ReadPixels<T>(opened);
+      const itkbridge::Pixels<T> pixels = itkbridge::ReadPixels<T>(opened, Bridge(slices));
       if constexpr (kKeptAsIs<T>)
       {
         if constexpr (std::is_same_v<T, float>)
@@ -285,8 +319,9 @@ void PlaceLayer(LabelMap& labels,
                        "): the two files place the scan differently in space (origin or "
                        "direction); check that they belong together");
   }
-  else if (labels.Objects().empty())
+  else if (labels.Objects().empty() && options.slices.All())
   {
+    // (Some slices of a map may well hold no label.)
     warnings.push_back(path + ": the label map is empty (every voxel is 0)");
   }
   // A grey image given as the label map makes one "object" per intensity.
@@ -383,8 +418,20 @@ std::vector<LabelMap> ReadLabelLayers(const std::string& path,
                 "); a scalar label map is needed, or a layered 3D Slicer segmentation (.seg.nrrd "
                 "with its Segment0_... fields)");
   }
+  if (!options.slices.All() && options.imageGrid == nullptr)
+  {
+    throw Error(path + ": reading some slices of a label map needs the image grid");
+  }
   std::vector<LabelMap> layers;
-  if (components == 1)
+  // Some slices of a single-layer map on the image grid: read those alone. Otherwise the whole,
+  // placed on the image grid, is cut below.
+  const bool sliced = !options.slices.All() && components == 1 &&
+                      itkbridge::HeaderGrid(opened).SameGeometry(*options.imageGrid);
+  if (sliced)
+  {
+    layers.push_back(ReadLabelVoxels(opened, Bridge(options.slices)));
+  }
+  else if (components == 1)
   {
     layers.push_back(ReadLabelVoxels(opened));
   }
@@ -405,9 +452,24 @@ std::vector<LabelMap> ReadLabelLayers(const std::string& path,
       described.push_back({ label, segments[i].name, segments[i].color });
     }
   }
+  Grid sliceGrid;
+  LabelMapReadOptions placed = options;
+  if (sliced)
+  {
+    // The slices lie on the image grid's part that holds them.
+    sliceGrid = *options.imageGrid;
+    sliceGrid.dims.z = options.slices.end - options.slices.begin;
+    sliceGrid.origin =
+      options.imageGrid->WorldFromIndex(glm::dvec3(0.0, 0.0, options.slices.begin));
+    placed.imageGrid = &sliceGrid;
+  }
   for (LabelMap& layer : layers)
   {
-    PlaceLayer(layer, path, options, described, warnings);
+    PlaceLayer(layer, path, placed, described, warnings);
+    if (!options.slices.All() && !sliced)
+    {
+      layer = CutSlices(layer, options.slices);
+    }
   }
   return layers;
 }

@@ -24,6 +24,27 @@ namespace segrc
 SEGRC_LOGIC_EXPORT Volume ReadVolume(const std::string& path,
                                      std::vector<std::string>* warnings = nullptr);
 
+/// Slices [begin, end) of a volume's third axis, for ReadVolumeSlices and ReadLabelLayers: what
+/// one rank of a split study holds. begin == end == 0 means all of them.
+struct SliceRange
+{
+  int begin = 0;
+  int end = 0;
+  bool All() const { return begin == 0 && end == 0; }
+};
+
+/// ReadVolume for some slices only: the volume's grid is those slices' part of the file's.
+/// Uncompressed MetaImage (.mha/.mhd) files are read for those slices alone; other formats are
+/// read whole and cut (the whole file's pixels are held while that lasts). Throws as ReadVolume,
+/// and for slices the file does not have.
+SEGRC_LOGIC_EXPORT Volume ReadVolumeSlices(const std::string& path,
+                                           SliceRange slices,
+                                           std::vector<std::string>* warnings = nullptr);
+
+/// The grid an image file's header gives (validated), without reading its pixels; for a DICOM
+/// folder, the series' (read whole).
+SEGRC_LOGIC_EXPORT Grid ReadImageGrid(const std::string& path);
+
 /// Where ReadLabelMap puts the label map.
 struct LabelMapReadOptions
 {
@@ -32,6 +53,11 @@ struct LabelMapReadOptions
   const Grid* imageGrid = nullptr;
   /// An ITK-SNAP label description file with names and colours; empty for the default palette.
   std::string descriptionPath;
+  /// Only these slices of the image grid (which must then be given): the maps hold that part of
+  /// it. A single-layer map on the image grid itself is read for those slices alone as
+  /// ReadVolumeSlices reads; one on another grid, or a layered one, is read whole, placed and
+  /// cut. The objects are those in the slices.
+  SliceRange slices;
 };
 
 /// Reads a label map: integer pixels of any type in 0..65535, or floating-point pixels that are

@@ -345,48 +345,108 @@ Grid GridOfHeader(const itk::ImageIOBase& io)
 }
 } // namespace
 
+namespace
+{
+// Reads slices [begin, begin + count) of the file's third axis (all of them when they are all
+// the file has) into a new buffer, checking that the file held them.
 template<typename T>
-Pixels<T> ReadPixels(const OpenedImage& opened)
+Pixels<T> ReadSlices(const OpenedImage& opened, const Grid& file, int begin, int count)
+{
+  itk::ImageIOBase& io = *opened.io;
+  Pixels<T> pixels;
+  pixels.grid = file;
+  pixels.grid.dims.z = count;
+  pixels.grid.origin = file.WorldFromIndex(glm::dvec3(0.0, 0.0, begin));
+  pixels.components = std::max(1u, io.GetNumberOfComponents());
+  const std::size_t count3 = pixels.grid.VoxelCount() * pixels.components;
+  std::shared_ptr<T[]> buffer(new T[count3]);
+  auto* bytes = reinterpret_cast<std::uint8_t*>(buffer.get());
+  const std::size_t total = count3 * sizeof(T);
+  const std::size_t tail = std::min(kTailBytes, total);
+  for (std::size_t i = 0; i < tail; ++i)
+  {
+    bytes[total - tail + i] = TailByte(i);
+  }
+  itk::ImageIORegion region(io.GetNumberOfDimensions());
+  for (unsigned d = 0; d < io.GetNumberOfDimensions(); ++d)
+  {
+    region.SetIndex(d, 0);
+    region.SetSize(d, io.GetDimensions(d));
+  }
+  if (count != file.dims.z)
+  {
+    io.SetUseStreamedReading(true);
+    region.SetIndex(2, begin);
+    region.SetSize(2, static_cast<itk::SizeValueType>(count));
+  }
+  io.SetIORegion(region);
+  io.Read(buffer.get());
+  if (TailUntouched(bytes + total - tail, tail, sizeof(T)))
+  {
+    throw Error(opened.path +
+                ": the file ends before its pixel data does (truncated or corrupt file)");
+  }
+  pixels.data = buffer.get();
+  pixels.owner = std::move(buffer);
+  return pixels;
+}
+} // namespace
+
+Grid HeaderGrid(const OpenedImage& opened)
+{
+  Grid grid = GridOfHeader(*opened.io);
+  grid.Validate(opened.path.c_str());
+  return grid;
+}
+
+template<typename T>
+Pixels<T> ReadPixels(const OpenedImage& opened, SliceRange slices)
 {
   try
   {
-    if (!opened.dicomFiles.empty())
+    if (!opened.dicomFiles.empty() && slices.All())
     {
       return ReadDicomSeries<T>(opened);
     }
     itk::ImageIOBase& io = *opened.io;
-    Pixels<T> pixels;
-    pixels.grid = GridOfHeader(io);
-    pixels.grid.Validate(opened.path.c_str());
-    pixels.components = std::max(1u, io.GetNumberOfComponents());
-    const std::size_t count = pixels.grid.VoxelCount() * pixels.components;
-    if (static_cast<std::size_t>(io.GetImageSizeInBytes()) != count * sizeof(T))
+    const Grid file = opened.dicomFiles.empty() ? HeaderGrid(opened) : Grid{};
+    const std::size_t components = std::max(1u, io.GetNumberOfComponents());
+    if (opened.dicomFiles.empty() && static_cast<std::size_t>(io.GetImageSizeInBytes()) !=
+                                       file.VoxelCount() * components * sizeof(T))
     {
       throw Error(opened.path + ": the header's pixel size does not match its pixel type");
     }
-    std::shared_ptr<T[]> buffer(new T[count]);
-    auto* bytes = reinterpret_cast<std::uint8_t*>(buffer.get());
-    const std::size_t total = count * sizeof(T);
-    const std::size_t tail = std::min(kTailBytes, total);
-    for (std::size_t i = 0; i < tail; ++i)
+    if (slices.All())
     {
-      bytes[total - tail + i] = TailByte(i);
+      return ReadSlices<T>(opened, file, 0, file.dims.z);
     }
-    itk::ImageIORegion region(io.GetNumberOfDimensions());
-    for (unsigned d = 0; d < io.GetNumberOfDimensions(); ++d)
+    const Pixels<T> whole = opened.dicomFiles.empty() ? Pixels<T>{} : ReadDicomSeries<T>(opened);
+    const Grid& grid = opened.dicomFiles.empty() ? file : whole.grid;
+    if (slices.begin < 0 || slices.end > grid.dims.z || slices.begin >= slices.end)
     {
-      region.SetIndex(d, 0);
-      region.SetSize(d, io.GetDimensions(d));
+      throw Error(opened.path + ": slices " + std::to_string(slices.begin) + ".." +
+                  std::to_string(slices.end - 1) + " are not slices of its " +
+                  std::to_string(grid.dims.z));
     }
-    io.SetIORegion(region);
-    io.Read(buffer.get());
-    if (TailUntouched(bytes + total - tail, tail, sizeof(T)))
+    const int count = slices.end - slices.begin;
+    if (opened.dicomFiles.empty() && io.GetNumberOfDimensions() == 3 && io.CanStreamRead())
     {
-      throw Error(opened.path +
-                  ": the file ends before its pixel data does (truncated or corrupt file)");
+      return ReadSlices<T>(opened, file, slices.begin, count);
     }
-    pixels.data = buffer.get();
-    pixels.owner = std::move(buffer);
+    // The format does not stream (compressed, NRRD, NIfTI, DICOM): the whole, then the slices.
+    const Pixels<T> all =
+      opened.dicomFiles.empty() ? ReadSlices<T>(opened, file, 0, file.dims.z) : whole;
+    const std::size_t slice = static_cast<std::size_t>(grid.dims.x) *
+                              static_cast<std::size_t>(grid.dims.y) * all.components;
+    auto part = std::make_shared<std::vector<T>>(all.data + slice * slices.begin,
+                                                 all.data + slice * slices.end);
+    Pixels<T> pixels;
+    pixels.grid = grid;
+    pixels.grid.dims.z = count;
+    pixels.grid.origin = grid.WorldFromIndex(glm::dvec3(0.0, 0.0, slices.begin));
+    pixels.components = all.components;
+    pixels.data = part->data();
+    pixels.owner = std::move(part);
     return pixels;
   }
   catch (const itk::ExceptionObject& e)
@@ -410,15 +470,15 @@ std::map<std::string, std::string> HeaderKeyValues(const OpenedImage& opened)
   return values;
 }
 
-template Pixels<std::uint8_t> ReadPixels(const OpenedImage&);
-template Pixels<std::int8_t> ReadPixels(const OpenedImage&);
-template Pixels<std::uint16_t> ReadPixels(const OpenedImage&);
-template Pixels<std::int16_t> ReadPixels(const OpenedImage&);
-template Pixels<std::uint32_t> ReadPixels(const OpenedImage&);
-template Pixels<std::int32_t> ReadPixels(const OpenedImage&);
-template Pixels<std::uint64_t> ReadPixels(const OpenedImage&);
-template Pixels<std::int64_t> ReadPixels(const OpenedImage&);
-template Pixels<float> ReadPixels(const OpenedImage&);
-template Pixels<double> ReadPixels(const OpenedImage&);
+template Pixels<std::uint8_t> ReadPixels(const OpenedImage&, SliceRange);
+template Pixels<std::int8_t> ReadPixels(const OpenedImage&, SliceRange);
+template Pixels<std::uint16_t> ReadPixels(const OpenedImage&, SliceRange);
+template Pixels<std::int16_t> ReadPixels(const OpenedImage&, SliceRange);
+template Pixels<std::uint32_t> ReadPixels(const OpenedImage&, SliceRange);
+template Pixels<std::int32_t> ReadPixels(const OpenedImage&, SliceRange);
+template Pixels<std::uint64_t> ReadPixels(const OpenedImage&, SliceRange);
+template Pixels<std::int64_t> ReadPixels(const OpenedImage&, SliceRange);
+template Pixels<float> ReadPixels(const OpenedImage&, SliceRange);
+template Pixels<double> ReadPixels(const OpenedImage&, SliceRange);
 
 } // namespace segrc::itkbridge

@@ -57,8 +57,22 @@ struct Pixels
 /// into a buffer the core can adopt: no conversion, no second copy. A file that ends before its
 /// pixel data does is an error, even where ITK's reader only prints a message (MetaImage, NIfTI,
 /// GIPL and VTK in ITK 5.2 do).
+/// Slices [begin, end) of the third axis; begin == end == 0 means every slice.
+struct SliceRange
+{
+  int begin = 0;
+  int end = 0;
+  bool All() const { return begin == 0 && end == 0; }
+};
+
+/// With `slices`, only those slices: read alone where the format streams (uncompressed
+/// MetaImage), else read whole and cut (the whole file's pixels held for the while). The grid is
+/// then those slices' part of the file's.
 template<typename T>
-Pixels<T> ReadPixels(const OpenedImage& opened);
+Pixels<T> ReadPixels(const OpenedImage& opened, SliceRange slices = {});
+
+/// The geometry the header gives (validated), without reading the pixels.
+Grid HeaderGrid(const OpenedImage& opened);
 
 /// Calls f(T{}) with T the C++ type of an ITK component type.
 template<typename F>

@@ -7,11 +7,15 @@
 #include "Error.h"
 #include "ImageIO.h"
 #include "LabelDescriptionIO.h"
+#include "PieceRendering.h"
 
 namespace segrc
 {
 
-Study LoadStudy(const StudyFiles& files)
+namespace
+{
+// LoadStudy, or (slices not all) its slices of the image's grid `whole`.
+Study Load(const StudyFiles& files, SliceRange slices, const Grid* whole)
 {
   if (files.image.empty())
   {
@@ -19,8 +23,9 @@ Study LoadStudy(const StudyFiles& files)
   }
   Study study;
   study.files = files;
-  study.image = ReadVolume(files.image, &study.warnings);
-  const glm::ivec3 dims = study.image.GetGrid().dims;
+  study.image = ReadVolumeSlices(files.image, slices, &study.warnings);
+  const Grid& grid = whole ? *whole : study.image.GetGrid();
+  const glm::ivec3 dims = grid.dims;
   if (dims.x < 2 || dims.y < 2 || dims.z < 2)
   {
     throw Error(files.image + ": the image is " + std::to_string(dims.x) + "x" +
@@ -56,8 +61,9 @@ Study LoadStudy(const StudyFiles& files)
   else if (!files.labels.empty())
   {
     LabelMapReadOptions options;
-    options.imageGrid = &study.image.GetGrid();
+    options.imageGrid = &grid;
     options.descriptionPath = files.labelDescriptions;
+    options.slices = slices;
     std::vector<LabelMap> layers = ReadLabelLayers(files.labels, options, study.warnings);
     if (!layers.empty())
     {
@@ -84,16 +90,63 @@ Study LoadStudy(const StudyFiles& files)
     options.warnings = &study.warnings;
     if (options.radiusUnit == RadiusUnit::Voxel && options.voxelSizeInMm <= 0.0)
     {
-      options.voxelSizeInMm = study.image.GetGrid().SmallestSpacing();
+      options.voxelSizeInMm = grid.SmallestSpacing();
     }
     study.tubes = ReadTubeTree(files.tubes, options);
     ColorTreesDistinctly(study.tubes); // one colour for all says nothing; a colour per tree does
-    for (std::string& w : CheckTubesAgainstImage(study.tubes, study.image.GetGrid(), files.tubes))
+    for (std::string& w : CheckTubesAgainstImage(study.tubes, grid, files.tubes))
     {
       study.warnings.push_back(std::move(w));
     }
   }
   return study;
+}
+} // namespace
+
+Study LoadStudy(const StudyFiles& files)
+{
+  return Load(files, {}, nullptr);
+}
+
+Study LoadStudySlices(const StudyFiles& files, int begin, int end, Grid& grid)
+{
+  if (files.image.empty())
+  {
+    throw Error("no image given: a study needs a grey image (MRA, CT)");
+  }
+  auto check = [&](const Grid& g)
+  {
+    if (begin < 0 || end > g.dims.z || begin >= end)
+    {
+      throw Error(files.image + ": slices " + std::to_string(begin) + ".." +
+                  std::to_string(end - 1) + " are not slices of its " + std::to_string(g.dims.z));
+    }
+  };
+  std::error_code ec;
+  if (files.threshold || std::filesystem::is_directory(files.image, ec))
+  {
+    // A threshold (its largest component) and a DICOM series need the whole image.
+    Study study = LoadStudy(files);
+    grid = study.image.GetGrid();
+    Slab slab;
+    slab.whole = grid;
+    slab.ownedBegin = slab.pieceBegin = begin;
+    slab.ownedEnd = slab.pieceEnd = end;
+    check(grid);
+    study.image = PieceOf(study.image, slab);
+    if (!study.labels.Empty())
+    {
+      study.labels = PieceOf(study.labels, slab);
+    }
+    for (LabelMap& layer : study.moreLayers)
+    {
+      layer = PieceOf(layer, slab);
+    }
+    return study;
+  }
+  grid = ReadImageGrid(files.image);
+  check(grid);
+  return Load(files, { begin, end }, &grid);
 }
 
 std::vector<const LabelMap*> LabelLayers(const Study& study)

@@ -151,7 +151,7 @@ StudyFiles ReadStudyFile(const std::string& path)
   }
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   // The options whose values are files or folders, taken relative to the study file.
-  const std::set<std::string> paths = { "image", "labels", "label-names",
+  const std::set<std::string> paths = { "image", "labels",  "label-names",
                                         "tubes", "phantom", "threshold-of" };
   const std::set<std::string> names = StudyOptionNames();
   std::map<std::string, std::string> options;
@@ -181,8 +181,9 @@ StudyFiles ReadStudyFile(const std::string& path)
       nameEnd == std::string::npos ? std::string::npos : line.find_first_not_of(" \t\r", nameEnd);
     if (names.count(name) == 0)
     {
-      throw Error(where + "\"" + name + "\" is not a study option (image, labels, label-names, "
-                                         "tubes, phantom, ...)");
+      throw Error(where + "\"" + name +
+                  "\" is not a study option (image, labels, label-names, "
+                  "tubes, phantom, ...)");
     }
     if (valueStart == std::string::npos)
     {

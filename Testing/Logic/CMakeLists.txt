@@ -1,6 +1,6 @@
 add_executable(segrc_logic_tests
   TestCenterlineIO.cxx TestHostileFiles.cxx TestImageIO.cxx TestLabelMapIO.cxx TestMarginQaReport.cxx TestPrograms.cxx TestSharedData.cxx TestSlicerFiles.cxx
-  TestTubeTreeIO.cxx TestSegmentedRayCastLogic.cxx TestStudyFile.cxx TestSupport.cxx TestSupport.h)
+  TestTubeTreeIO.cxx TestSegmentedRayCastLogic.cxx TestStudyFile.cxx TestStudySlices.cxx TestSupport.cxx TestSupport.h)
 # The tests write their own bad files with ITK (vector, 4-D, truncated) and VTK (centrelines).
 target_link_libraries(segrc_logic_tests PRIVATE segrc_logic segrc_core GTest::gtest_main ${ITK_LIBRARIES} ZLIB::ZLIB
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy nlohmann_json::nlohmann_json segrc_sanitizers)

@@ -32,7 +32,8 @@ TEST(StudyFile, NamesFilesRelativeToItsFolder)
                                            "tube-frame RAS\n");
   const StudyFiles files = ReadStudyFile(path);
   EXPECT_EQ(files.image, (std::filesystem::path(dir) / "scan.mha").lexically_normal().string());
-  EXPECT_EQ(files.labels, (std::filesystem::path(dir) / "sub/labels.nrrd").lexically_normal().string());
+  EXPECT_EQ(files.labels,
+            (std::filesystem::path(dir) / "sub/labels.nrrd").lexically_normal().string());
   EXPECT_EQ(files.tubes, "/data/vessels.tre");
   EXPECT_EQ(files.tubeOptions.frame, CoordinateFrame::RAS);
 }
@@ -43,14 +44,17 @@ TEST(StudyFile, ThePhantomLineNamesThePhantomsFiles)
   const StudyFiles files = ReadStudyFile(test::WriteText(dir + "/phantom.segrc", "phantom .\n"));
   const StudyFiles expected = PhantomFiles(std::filesystem::path(dir).lexically_normal().string());
   EXPECT_EQ(files.image, std::filesystem::path(expected.image).lexically_normal().string());
-  EXPECT_EQ(std::filesystem::path(files.tubes).filename(), std::filesystem::path(expected.tubes).filename());
+  EXPECT_EQ(std::filesystem::path(files.tubes).filename(),
+            std::filesystem::path(expected.tubes).filename());
 }
 
 TEST(StudyFile, BadFilesNameTheFileAndLine)
 {
   const std::string dir = test::ScratchDir("study-file-bad");
-  const std::string unknown = test::WriteText(dir + "/unknown.segrc", "image a.mha\nlabel b.nrrd\n");
-  EXPECT_NE(Refusal(unknown).find("unknown.segrc line 2: \"label\" is not a study option"), std::string::npos)
+  const std::string unknown =
+    test::WriteText(dir + "/unknown.segrc", "image a.mha\nlabel b.nrrd\n");
+  EXPECT_NE(Refusal(unknown).find("unknown.segrc line 2: \"label\" is not a study option"),
+            std::string::npos)
     << Refusal(unknown);
   const std::string empty = test::WriteText(dir + "/novalue.segrc", "image\n");
   EXPECT_NE(Refusal(empty).find("novalue.segrc line 1: image has no value"), std::string::npos);
@@ -58,11 +62,13 @@ TEST(StudyFile, BadFilesNameTheFileAndLine)
   EXPECT_NE(Refusal(twice).find("twice.segrc line 2: image is given twice"), std::string::npos);
   const std::string nothing = test::WriteText(dir + "/nothing.segrc", "# nothing\n\n");
   EXPECT_NE(Refusal(nothing).find("names no files"), std::string::npos);
-  EXPECT_NE(Refusal(dir + "/absent.segrc").find("absent.segrc: no such study file"), std::string::npos);
+  EXPECT_NE(Refusal(dir + "/absent.segrc").find("absent.segrc: no such study file"),
+            std::string::npos);
   const std::string big = test::WriteText(dir + "/big.segrc", std::string(70000, '#'));
   EXPECT_NE(Refusal(big).find("at most 65536"), std::string::npos);
   const std::string binary = test::WriteText(dir + "/binary.segrc", std::string("image a\0b", 9));
   EXPECT_NE(Refusal(binary).find("not a text file"), std::string::npos);
-  const std::string badValue = test::WriteText(dir + "/frame.segrc", "image a.mha\ntube-frame XYZ\n");
+  const std::string badValue =
+    test::WriteText(dir + "/frame.segrc", "image a.mha\ntube-frame XYZ\n");
   EXPECT_NE(Refusal(badValue).find("--tube-frame must be LPS or RAS"), std::string::npos);
 }

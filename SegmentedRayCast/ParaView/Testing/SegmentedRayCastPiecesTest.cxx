@@ -230,8 +230,11 @@ int main(int argc, char* argv[])
     reader->SetLabelNamesFileName(files.labelDescriptions.c_str());
     reader->SetTubeFileName(files.tubes.c_str());
     reader->UpdatePiece(rank, ranks, 0);
+    // Each rank read its slices alone; the ranks agree on the label objects of all of them.
+    const segrc::pv::Agreement agreed =
+      segrc::pv::Agree(segrc::pv::ObjectsFromReader(reader->GetOutput()), true, controller);
     segrc::pv::Piece piece =
-      segrc::pv::PieceFromReader(reader->GetOutput(), reader->GetTubesOutput());
+      segrc::pv::PieceFromReader(reader->GetOutput(), reader->GetTubesOutput(), &agreed.objects);
     segrc::pv::ControllerExchange exchange(controller);
     segrc::PieceRenderer renderer;
     // One process's frames of the whole study, for --write.

@@ -60,8 +60,8 @@ int main(int argc, char* argv[])
 
     const segrc::StudyFiles files = segrc::PhantomFiles(argv[2]);
     vtkSmartPointer<vtkSMSourceProxy> reader;
-    reader.TakeReference(vtkSMSourceProxy::SafeDownCast(
-      proxies->NewProxy("sources", "SegmentedRayCastStudyReader")));
+    reader.TakeReference(
+      vtkSMSourceProxy::SafeDownCast(proxies->NewProxy("sources", "SegmentedRayCastStudyReader")));
     controller->PreInitializeProxy(reader);
     vtkSMPropertyHelper(reader, "FileName").Set(files.image.c_str());
     vtkSMPropertyHelper(reader, "LabelFileName").Set(files.labels.c_str());
@@ -80,7 +80,8 @@ int main(int argc, char* argv[])
     controller->RegisterViewProxy(view, "RenderView1");
     // A layout holding the view, as the GUI keeps one per tab.
     vtkSmartPointer<vtkSMViewLayoutProxy> layout;
-    layout.TakeReference(vtkSMViewLayoutProxy::SafeDownCast(proxies->NewProxy("misc", "ViewLayout")));
+    layout.TakeReference(
+      vtkSMViewLayoutProxy::SafeDownCast(proxies->NewProxy("misc", "ViewLayout")));
     controller->InitializeProxy(layout);
     proxies->RegisterProxy("layouts", "Layout #1", layout);
     layout->AssignView(0, view);
@@ -118,8 +119,9 @@ int main(int argc, char* argv[])
       {
         lit += rgb[p * channels] > 160 || rgb[p * channels + 1] > 160;
       }
-      Check(lit > 1000, "it draws the phantom through the GUI's representation (" +
-                          std::to_string(lit) + " bright pixels)");
+      Check(lit > 1000,
+            "it draws the phantom through the GUI's representation (" + std::to_string(lit) +
+              " bright pixels)");
     }
     Check(proxies->SaveXMLState(argv[3]), std::string("the state is saved: ") + argv[3]);
     reader = nullptr;

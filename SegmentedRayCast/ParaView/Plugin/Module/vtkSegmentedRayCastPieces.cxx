@@ -1,5 +1,7 @@
 #include "vtkSegmentedRayCastPieces.h"
 
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -170,7 +172,96 @@ VesselTree TreeFromFields(vtkFieldData* fields)
   return VesselTree::Build(std::move(list), "the tubes' field data");
 }
 
-Piece PieceFromReader(vtkImageData* image, vtkPolyData* tubes)
+std::vector<LabelObject> ObjectsFromReader(vtkImageData* image)
+{
+  std::vector<LabelObject> objects;
+  vtkFieldData* fields = image ? image->GetFieldData() : nullptr;
+  vtkDataArray* values = fields ? fields->GetArray("LabelValues") : nullptr;
+  if (values == nullptr)
+  {
+    return objects;
+  }
+  vtkDataArray* colors = fields->GetArray("LabelColors");
+  auto* names = vtkStringArray::SafeDownCast(fields->GetAbstractArray("LabelNames"));
+  if (!colors || !names || colors->GetNumberOfComponents() != 4 ||
+      colors->GetNumberOfTuples() != values->GetNumberOfTuples() ||
+      names->GetNumberOfValues() != values->GetNumberOfTuples())
+  {
+    Bad("the label objects' field arrays do not agree");
+  }
+  for (vtkIdType i = 0; i < values->GetNumberOfTuples(); ++i)
+  {
+    double rgba[4];
+    colors->GetTuple(i, rgba);
+    objects.push_back({ static_cast<std::uint16_t>(values->GetTuple1(i)),
+                        names->GetValue(i),
+                        glm::vec4(rgba[0], rgba[1], rgba[2], rgba[3]) });
+  }
+  return objects;
+}
+
+Agreement Agree(const std::vector<LabelObject>& local,
+                bool mine,
+                vtkMultiProcessController* controller)
+{
+  Agreement agreement;
+  agreement.objects = local;
+  agreement.everyRankHasItsPiece = mine;
+  if (controller == nullptr || controller->GetNumberOfProcesses() < 2)
+  {
+    return agreement;
+  }
+  // Each rank's list as text, one object a line ("label r g b a name"), a first line saying
+  // whether it has its piece; gathered to every rank (its length first).
+  std::ostringstream text;
+  text.precision(9);
+  text << (mine ? 1 : 0) << "\n";
+  for (const LabelObject& o : local)
+  {
+    text << o.label << ' ' << o.color.r << ' ' << o.color.g << ' ' << o.color.b << ' ' << o.color.a
+         << ' ' << o.name << "\n";
+  }
+  const std::string sent = text.str();
+  const int ranks = controller->GetNumberOfProcesses();
+  const vtkIdType length = static_cast<vtkIdType>(sent.size());
+  std::vector<vtkIdType> lengths(static_cast<std::size_t>(ranks));
+  controller->AllGather(&length, lengths.data(), 1);
+  std::vector<vtkIdType> offsets(static_cast<std::size_t>(ranks), 0);
+  for (int r = 1; r < ranks; ++r)
+  {
+    offsets[r] = offsets[r - 1] + lengths[r - 1];
+  }
+  std::string all(static_cast<std::size_t>(offsets.back() + lengths.back()), '\0');
+  controller->AllGatherV(sent.data(), all.data(), length, lengths.data(), offsets.data());
+  std::map<std::uint16_t, LabelObject> merged;
+  for (int r = 0; r < ranks; ++r)
+  {
+    std::istringstream in(
+      all.substr(static_cast<std::size_t>(offsets[r]), static_cast<std::size_t>(lengths[r])));
+    int has = 0;
+    in >> has;
+    agreement.everyRankHasItsPiece = agreement.everyRankHasItsPiece && has == 1;
+    unsigned label = 0;
+    LabelObject o;
+    while (in >> label >> o.color.r >> o.color.g >> o.color.b >> o.color.a)
+    {
+      in.get(); // the space before the name
+      std::getline(in, o.name);
+      o.label = static_cast<std::uint16_t>(label);
+      merged.emplace(o.label, o); // the same on every rank that has it
+    }
+  }
+  agreement.objects.clear();
+  for (const auto& entry : merged)
+  {
+    agreement.objects.push_back(entry.second);
+  }
+  return agreement;
+}
+
+Piece PieceFromReader(vtkImageData* image,
+                      vtkPolyData* tubes,
+                      const std::vector<LabelObject>* objects)
 {
   if (image == nullptr)
   {
@@ -235,7 +326,6 @@ Piece PieceFromReader(vtkImageData* image, vtkPolyData* tubes)
   Volume volume(grid, type, Keep(grey), grey->GetVoidPointer(0));
 
   LabelMap labels;
-  std::vector<LabelObject> objects;
   if (vtkDataArray* l = image->GetPointData()->GetArray("Labels"))
   {
     if (l->GetDataType() != VTK_UNSIGNED_SHORT || l->GetNumberOfComponents() != 1 ||
@@ -244,28 +334,13 @@ Piece PieceFromReader(vtkImageData* image, vtkPolyData* tubes)
       Bad("the \"Labels\" array is not unsigned short over the piece");
     }
     labels = LabelMap(grid, Keep(l), static_cast<const std::uint16_t*>(l->GetVoidPointer(0)));
-    vtkDataArray* values = fields->GetArray("LabelValues");
-    vtkDataArray* colors = fields->GetArray("LabelColors");
-    auto* names = vtkStringArray::SafeDownCast(fields->GetAbstractArray("LabelNames"));
-    if (!values || !colors || !names || colors->GetNumberOfComponents() != 4 ||
-        colors->GetNumberOfTuples() != values->GetNumberOfTuples() ||
-        names->GetNumberOfValues() != values->GetNumberOfTuples())
-    {
-      Bad("the label objects' field arrays do not agree");
-    }
-    for (vtkIdType i = 0; i < values->GetNumberOfTuples(); ++i)
-    {
-      double rgba[4];
-      colors->GetTuple(i, rgba);
-      objects.push_back({ static_cast<std::uint16_t>(values->GetTuple1(i)),
-                          names->GetValue(i),
-                          glm::vec4(rgba[0], rgba[1], rgba[2], rgba[3]) });
-    }
   }
+  const std::vector<LabelObject> own =
+    objects ? std::vector<LabelObject>{} : ObjectsFromReader(image);
   piece.scene = MakePieceScene(piece.slab,
                                std::move(volume),
                                labels,
-                               objects,
+                               objects ? *objects : own,
                                tubes ? TreeFromPolylines(tubes) : TreeFromFields(fields));
   return piece;
 }

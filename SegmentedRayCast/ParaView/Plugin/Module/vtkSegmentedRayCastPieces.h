@@ -27,7 +27,26 @@ struct Piece
 /// scene keeps the arrays alive); the objects come from the field data and the tree from the
 /// polylines, or (tubes nullptr) from the image's field data. Throws segrc::Error when the data
 /// are not a study reader's piece.
-SEGMENTEDRAYCASTPARAVIEW_EXPORT Piece PieceFromReader(vtkImageData* image, vtkPolyData* tubes);
+SEGMENTEDRAYCASTPARAVIEW_EXPORT Piece
+PieceFromReader(vtkImageData* image,
+                vtkPolyData* tubes,
+                const std::vector<LabelObject>* objects = nullptr);
+
+/// The label objects the reader found in this rank's slices (its field data), or none.
+SEGMENTEDRAYCASTPARAVIEW_EXPORT std::vector<LabelObject> ObjectsFromReader(vtkImageData* image);
+
+/// What the ranks agree on before they split a study: the label objects of all their slices
+/// (sorted by label; the same list, so the same object indices, on every rank), and whether every
+/// rank has its piece (`mine` false for a rank that could not read one). Collective: every rank
+/// calls it, pieces or not. One rank alone gets its own list back.
+struct Agreement
+{
+  std::vector<LabelObject> objects;
+  bool everyRankHasItsPiece = true;
+};
+SEGMENTEDRAYCASTPARAVIEW_EXPORT Agreement Agree(const std::vector<LabelObject>& local,
+                                                bool mine,
+                                                vtkMultiProcessController* controller);
 
 /// The vessel tree as field arrays "TubePoints" (x, y, z, radius per point), "TubeTable" (id,
 /// parent id, parent point, point count per tube) and "TubeColors" (RGBA per tube), and back.

@@ -67,49 +67,66 @@ int vtkSegmentedRayCastRepresentation::RequestData(vtkInformation* request,
   in.Exchange.reset();
   vtkImageData* image =
     inputs[0]->GetNumberOfInformationObjects() > 0 ? vtkImageData::GetData(inputs[0], 0) : nullptr;
-  // The client of a pvserver holds no data; neither does a rank given no piece.
-  if (image && image->GetPointData()->GetArray("Image"))
+  // The client of a pvserver holds no data; neither does a rank whose reader failed. Every rank
+  // renders, and exchanges, only if every rank has its piece: one that could not read its slab
+  // (a file another node cannot see) would leave the others waiting in the frame's reductions.
+  // So the ranks first agree on the label objects of all their slices (the same list, so the
+  // same object indices, everywhere), then on whether every piece was built.
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  std::vector<segrc::LabelObject> local;
+  bool mine = image && image->GetPointData()->GetArray("Image");
+  if (mine)
   {
     try
     {
-      in.Piece = std::make_unique<segrc::pv::Piece>(segrc::pv::PieceFromReader(image, nullptr));
-      const segrc::Slab& slab = in.Piece->slab;
-      in.Mapper->SetScene(&in.Piece->scene);
-      const bool split = slab.ownedBegin > 0 || slab.ownedEnd < slab.whole.dims.z;
-      if (split)
-      {
-        in.Exchange = std::make_unique<segrc::pv::ControllerExchange>(
-          vtkMultiProcessController::GetGlobalController());
-        in.Mapper->SetPieces(&in.Piece->slab, in.Exchange.get());
-      }
-      in.Mapper->GetBounds(in.Bounds);
-      image->GetBounds(in.OwnedBounds);
-      this->ApplyDisplay();
+      local = segrc::pv::ObjectsFromReader(image);
     }
     catch (const std::exception& e)
     {
       vtkErrorMacro("SegmentedRayCast: " << e.what());
-      in.Piece.reset();
-      in.Mapper->SetScene(nullptr);
+      mine = false;
     }
   }
-  // Every rank renders, and exchanges, only if every rank has its piece: one that could not
-  // read its slab (a file another node cannot see) would leave the others waiting in the
-  // frame's all-reductions.
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if (controller && controller->GetNumberOfProcesses() > 1)
+  const segrc::pv::Agreement agreed = segrc::pv::Agree(local, mine, controller);
+  if (mine && agreed.everyRankHasItsPiece)
   {
-    const int mine = in.Piece ? 1 : 0;
-    int all = 0;
-    controller->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
-    if (all == 0 && in.Piece)
+    try
     {
-      vtkErrorMacro("SegmentedRayCast: a rank has no piece of the study; nothing is drawn");
-      in.Mapper->SetScene(nullptr);
-      in.Mapper->SetPieces(nullptr, nullptr);
-      in.Piece.reset();
-      in.Exchange.reset();
+      in.Piece = std::make_unique<segrc::pv::Piece>(
+        segrc::pv::PieceFromReader(image, nullptr, &agreed.objects));
     }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro("SegmentedRayCast: " << e.what());
+    }
+  }
+  else if (mine)
+  {
+    vtkErrorMacro("SegmentedRayCast: a rank has no piece of the study; nothing is drawn");
+  }
+  if (mine && agreed.everyRankHasItsPiece && controller && controller->GetNumberOfProcesses() > 1)
+  {
+    const int built = in.Piece ? 1 : 0;
+    int all = 0;
+    controller->AllReduce(&built, &all, 1, vtkCommunicator::MIN_OP);
+    if (all == 0)
+    {
+      vtkErrorMacro("SegmentedRayCast: a rank could not build its piece; nothing is drawn");
+      in.Piece.reset();
+    }
+  }
+  if (in.Piece)
+  {
+    const segrc::Slab& slab = in.Piece->slab;
+    in.Mapper->SetScene(&in.Piece->scene);
+    if (slab.ownedBegin > 0 || slab.ownedEnd < slab.whole.dims.z)
+    {
+      in.Exchange = std::make_unique<segrc::pv::ControllerExchange>(controller);
+      in.Mapper->SetPieces(&in.Piece->slab, in.Exchange.get());
+    }
+    in.Mapper->GetBounds(in.Bounds);
+    image->GetBounds(in.OwnedBounds);
+    this->ApplyDisplay();
   }
   return this->Superclass::RequestData(request, inputs, outputs);
 }

@@ -23,6 +23,7 @@
 #include <vtkUnsignedShortArray.h>
 
 #include "Error.h"
+#include "ImageIO.h"
 #include "PieceRendering.h"
 #include "Study.h"
 #include "StudyOptions.h"
@@ -30,11 +31,25 @@
 
 vtkStandardNewMacro(vtkSegmentedRayCastStudyReader);
 
+// The files, the image's whole grid (from its header), and the slices last read.
 struct vtkSegmentedRayCastStudyReader::Loaded
 {
   segrc::StudyFiles files;
+  segrc::Grid grid;
+  int begin = -1;
+  int end = -1;
   segrc::Study study;
 };
+
+namespace
+{
+bool SameFiles(const segrc::StudyFiles& a, const segrc::StudyFiles& b)
+{
+  return a.image == b.image && a.labels == b.labels && a.labelDescriptions == b.labelDescriptions &&
+         a.tubes == b.tubes && a.thresholdImage == b.thresholdImage &&
+         a.threshold.has_value() == b.threshold.has_value();
+}
+} // namespace
 
 vtkSegmentedRayCastStudyReader::vtkSegmentedRayCastStudyReader()
 {
@@ -86,8 +101,9 @@ bool vtkSegmentedRayCastStudyReader::Load()
   segrc::StudyFiles files;
   const std::string name = Or(this->FileName);
   const std::string extension = ".segrc";
-  const bool studyFile = name.size() > extension.size() &&
-                         name.compare(name.size() - extension.size(), extension.size(), extension) == 0;
+  const bool studyFile =
+    name.size() > extension.size() &&
+    name.compare(name.size() - extension.size(), extension.size(), extension) == 0;
   if (studyFile)
   {
     // A study file names them all; the other file names, when given, override it.
@@ -121,25 +137,17 @@ bool vtkSegmentedRayCastStudyReader::Load()
     vtkErrorMacro("SegmentedRayCast study: no image file name");
     return false;
   }
-  if (this->Study && this->Study->files.image == files.image &&
-      this->Study->files.labels == files.labels &&
-      this->Study->files.labelDescriptions == files.labelDescriptions &&
-      this->Study->files.tubes == files.tubes)
+  if (this->Study && SameFiles(this->Study->files, files))
   {
     return true;
   }
   this->Study.reset();
   try
   {
+    // The header alone: a rank reads its slices later, in RequestData.
     auto loaded = std::make_unique<Loaded>();
     loaded->files = files;
-    loaded->study = segrc::LoadStudy(files);
-    if (!loaded->study.moreLayers.empty())
-    {
-      vtkErrorMacro("SegmentedRayCast study: "
-                    << files.labels
-                    << " is a layered segmentation; pieces read its first layer only");
-    }
+    loaded->grid = segrc::ReadImageGrid(files.image);
     this->Study = std::move(loaded);
   }
   catch (const std::exception& e)
@@ -147,6 +155,36 @@ bool vtkSegmentedRayCastStudyReader::Load()
     vtkErrorMacro("SegmentedRayCast study: " << e.what());
     return false;
   }
+  return true;
+}
+
+bool vtkSegmentedRayCastStudyReader::LoadSlices(int begin, int end, bool whole)
+{
+  Loaded& loaded = *this->Study;
+  if (loaded.begin == begin && loaded.end == end)
+  {
+    return true;
+  }
+  loaded.begin = loaded.end = -1;
+  try
+  {
+    segrc::Grid grid;
+    loaded.study = whole ? segrc::LoadStudy(loaded.files)
+                         : segrc::LoadStudySlices(loaded.files, begin, end, grid);
+    if (!loaded.study.moreLayers.empty())
+    {
+      vtkWarningMacro("SegmentedRayCast study: "
+                      << loaded.files.labels
+                      << " is a layered segmentation; its first layer is shown");
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("SegmentedRayCast study: " << e.what());
+    return false;
+  }
+  loaded.begin = begin;
+  loaded.end = end;
   return true;
 }
 
@@ -158,7 +196,7 @@ int vtkSegmentedRayCastStudyReader::RequestInformation(vtkInformation*,
   {
     return 0;
   }
-  const segrc::Grid& g = this->Study->study.image.GetGrid();
+  const segrc::Grid& g = this->Study->grid;
   vtkInformation* info = outputs->GetInformationObject(0);
   int whole[6] = { 0, g.dims.x - 1, 0, g.dims.y - 1, 0, g.dims.z - 1 };
   info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole, 6);
@@ -241,7 +279,6 @@ int vtkSegmentedRayCastStudyReader::RequestData(vtkInformation*,
   vtkInformation* info = outputs->GetInformationObject(0);
   vtkImageData* image = vtkImageData::GetData(outputs, 0);
   vtkPolyData* tubes = vtkPolyData::GetData(outputs, 1);
-  const segrc::Study& study = this->Study->study;
   const int piece = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
                       ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
                       : 0;
@@ -251,13 +288,19 @@ int vtkSegmentedRayCastStudyReader::RequestData(vtkInformation*,
   segrc::Slab slab;
   try
   {
-    slab = segrc::Slab::Split(study.image.GetGrid(), piece, pieces);
+    slab = segrc::Slab::Split(this->Study->grid, piece, pieces);
   }
   catch (const std::exception& e)
   {
     vtkErrorMacro("SegmentedRayCast study " << this->FileName << ": " << e.what());
     return 0;
   }
+  // One piece is the whole study; a rank of several reads its slices and their ghosts alone.
+  if (!this->LoadSlices(slab.pieceBegin, slab.pieceEnd, pieces == 1))
+  {
+    return 0;
+  }
+  const segrc::Study& study = this->Study->study;
   const segrc::Grid& g = slab.whole;
   image->SetExtent(0, g.dims.x - 1, 0, g.dims.y - 1, slab.pieceBegin, slab.pieceEnd - 1);
   image->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
@@ -271,8 +314,16 @@ int vtkSegmentedRayCastStudyReader::RequestData(vtkInformation*,
     }
   }
   image->SetDirectionMatrix(direction);
-  const std::size_t begin = slab.PieceOffset();
+  // The study holds the piece's slices only.
+  const std::size_t begin = 0;
   const std::size_t count = slab.PieceGrid().VoxelCount();
+  if (study.image.GetGrid().VoxelCount() != count ||
+      (!study.labels.Empty() && study.labels.GetGrid().VoxelCount() != count))
+  {
+    vtkErrorMacro("SegmentedRayCast study " << this->FileName
+                                            << ": the slices read are not the piece's");
+    return 0;
+  }
   vtkSmartPointer<vtkDataArray> grey = study.image.Visit(
     [&](const auto* data) -> vtkSmartPointer<vtkDataArray>
     {

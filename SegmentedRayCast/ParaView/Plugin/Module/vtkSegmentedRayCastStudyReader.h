@@ -19,14 +19,16 @@ class vtkPolyData;
  * when a label map is given) and "vtkGhostType". A piece request (ParaView's rank of N) gets
  * its slab of slices (segrc::Slab::Split) plus one ghost slice each side, marked as duplicate
  * points; the field data "SegmentedRayCastSlab" holds the owned slices, the piece's slices and
- * the whole slice count, and "LabelValues", "LabelNames" and "LabelColors" list the study's
- * objects (the same on every rank). Output 1 is the whole vessel tree as polylines, one per tube,
+ * the whole slice count, and "LabelValues", "LabelNames" and "LabelColors" list the label
+ * objects of the piece's slices. Output 1 is the whole vessel tree as polylines, one per tube,
  * with point data "Radius" and cell data "TubeId" and "ParentId", on every piece: ranks draw the
  * points that lie in their own slices but must agree on the tree.
  *
- * Each piece request loads the files once (the study is kept until a file name changes) and
- * copies out its slices. A bad file is reported through vtkErrorMacro with the logic's message,
- * which names the file and the problem, and the outputs are left empty.
+ * Each piece request reads its slices and ghosts alone (segrc::LoadStudySlices: an uncompressed
+ * MetaImage only those slices' bytes; other formats whole, then cut), kept until a file name or
+ * the piece changes; the label objects are those its slices hold (the representation makes the
+ * ranks agree on all of them). A bad file is reported through vtkErrorMacro with the logic's
+ * message, which names the file and the problem, and the outputs are left empty.
  */
 class SEGMENTEDRAYCASTPARAVIEW_EXPORT vtkSegmentedRayCastStudyReader : public vtkImageAlgorithm
 {
@@ -63,6 +65,7 @@ private:
   vtkSegmentedRayCastStudyReader(const vtkSegmentedRayCastStudyReader&) = delete;
   void operator=(const vtkSegmentedRayCastStudyReader&) = delete;
   bool Load();
+  bool LoadSlices(int begin, int end, bool whole);
 
   char* FileName = nullptr;
   char* LabelFileName = nullptr;
