@@ -23,16 +23,14 @@ struct Written
   Study whole;
 };
 
-const Written& PhantomStudy()
+// Each test writes its own phantom: ctest runs the tests as processes side by side, and one
+// folder shared between them would be read while another rewrites it.
+Written PhantomStudy(const std::string& folder)
 {
-  static const Written written = []
-  {
-    Written w;
-    w.files = WritePhantom(MakePhantom({ 64, 64, 30 }), test::ScratchDir("study-slices"));
-    w.whole = LoadStudy(w.files);
-    return w;
-  }();
-  return written;
+  Written w;
+  w.files = WritePhantom(MakePhantom({ 64, 64, 30 }), test::ScratchDir(folder));
+  w.whole = LoadStudy(w.files);
+  return w;
 }
 
 // The bytes of slices [begin, end) of a whole-grid buffer.
@@ -46,7 +44,7 @@ bool SameSlices(const T* whole, const T* part, const Grid& grid, int begin, int 
 
 TEST(StudySlices, HoldTheWholeStudysVoxelsOfThoseSlices)
 {
-  const Written& w = PhantomStudy();
+  const Written w = PhantomStudy("study-slices-whole");
   for (const auto& [begin, end] : { std::pair{ 0, 11 }, std::pair{ 9, 21 }, std::pair{ 19, 30 } })
   {
     Grid grid;
@@ -83,7 +81,7 @@ TEST(StudySlices, AnUncompressedMetaImageIsReadForThoseSlices)
 {
   // MetaIO streams an uncompressed file: ITK reads the slices' bytes alone (the phantom's own
   // .mha is compressed, so it is read whole and cut).
-  const Written& w = PhantomStudy();
+  const Written w = PhantomStudy("study-slices-streamed");
   const Grid& g = w.whole.image.GetGrid();
   const std::string dir = test::ScratchDir("study-slices-raw");
   std::string header = "ObjectType = Image\nNDims = 3\nBinaryData = True\n"
@@ -107,7 +105,7 @@ TEST(StudySlices, AnUncompressedMetaImageIsReadForThoseSlices)
 
 TEST(StudySlices, AFormatThatDoesNotStreamIsReadWholeAndCut)
 {
-  const Written& w = PhantomStudy();
+  const Written w = PhantomStudy("study-slices-cut");
   // The phantom's label map is NRRD (it does not stream); the image written as NRRD too.
   const std::string nrrd = test::ScratchDir("study-slices-nrrd") + "/image.nrrd";
   WriteVolume(w.whole.image, nrrd);
@@ -120,7 +118,7 @@ TEST(StudySlices, AFormatThatDoesNotStreamIsReadWholeAndCut)
 
 TEST(StudySlices, SlicesTheImageLacksAreRefused)
 {
-  const Written& w = PhantomStudy();
+  const Written w = PhantomStudy("study-slices-refused");
   Grid grid;
   EXPECT_NE(test::ErrorOf([&] { LoadStudySlices(w.files, 25, 31, grid); })
               .find("slices 25..30 are not slices of its 30"),
