@@ -160,11 +160,7 @@ itkbridge::SliceRange Bridge(SliceRange slices)
 // The slices' part of a whole-grid label map.
 LabelMap CutSlices(const LabelMap& whole, SliceRange slices)
 {
-  Slab slab;
-  slab.whole = whole.GetGrid();
-  slab.ownedBegin = slab.pieceBegin = slices.begin;
-  slab.ownedEnd = slab.pieceEnd = slices.end;
-  return PieceOf(whole, slab);
+  return PieceOf(whole, Slab::Slices(whole.GetGrid(), slices.begin, slices.end));
 }
 
 // Conservative test: the image block's corners, taken into the label map's index space, span a

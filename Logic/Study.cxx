@@ -128,11 +128,8 @@ Study LoadStudySlices(const StudyFiles& files, int begin, int end, Grid& grid)
     // A threshold (its largest component) and a DICOM series need the whole image.
     Study study = LoadStudy(files);
     grid = study.image.GetGrid();
-    Slab slab;
-    slab.whole = grid;
-    slab.ownedBegin = slab.pieceBegin = begin;
-    slab.ownedEnd = slab.pieceEnd = end;
     check(grid);
+    const Slab slab = Slab::Slices(grid, begin, end);
     study.image = PieceOf(study.image, slab);
     if (!study.labels.Empty())
     {

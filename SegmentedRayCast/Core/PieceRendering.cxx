@@ -41,6 +41,15 @@ Slab Slab::Split(const Grid& whole, int rank, int ranks)
   return slab;
 }
 
+Slab Slab::Slices(const Grid& whole, int begin, int end)
+{
+  Slab slab;
+  slab.whole = whole;
+  slab.ownedBegin = slab.pieceBegin = begin;
+  slab.ownedEnd = slab.pieceEnd = end;
+  return slab;
+}
+
 Grid Slab::PieceGrid() const
 {
   Grid grid = whole;
@@ -241,12 +250,6 @@ void OwnSpheres(const Scene& piece, const Slab& slab, std::vector<Sphere>& spher
   }
   spheres.resize(kept);
 }
-
-template<typename T>
-void Fill(std::vector<T>& values, std::size_t n, T value)
-{
-  values.assign(n, value);
-}
 } // namespace
 
 const Frame& PieceRenderer::Render(const Scene& piece,
@@ -362,8 +365,11 @@ const Frame& PieceRenderer::Render(const Scene& piece,
   const bool maximum = display.compositing == Compositing::MaximumIntensity;
   const float none =
     maximum ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::infinity();
-  Fill(frame.value, pixels, none);
-  Fill(frame.viewDepth, pixels, std::numeric_limits<float>::infinity());
+  frame.value.assign(pixels, none);
+  frame.viewDepth.assign(pixels, std::numeric_limits<float>::infinity());
+  // Per pixel, view depth per unit of ray t, kept from the cast for the sample depths below.
+  depthPerT_.resize(pixels);
+  frame.sampleDepth.resize(pixels);
   reduceT_.assign(pixels, std::numeric_limits<double>::infinity());
   const ViewFrame view(camera);
   const raycast::Block wholeBlock(slab.whole);
@@ -407,8 +413,9 @@ const Frame& PieceRenderer::Render(const Scene& piece,
                 buffers_.point[p] = 0;
                 continue;
               }
-              frame.viewDepth[p] =
-                static_cast<float>(buffers_.frontT[p] * glm::dot(ray.direction, view.forward));
+              const double depthPerT = glm::dot(ray.direction, view.forward);
+              depthPerT_[p] = depthPerT;
+              frame.viewDepth[p] = static_cast<float>(buffers_.frontT[p] * depthPerT);
               const glm::dvec3 oL = localBlock.IndexOrigin(ray);
               const glm::dvec3 dL = localBlock.IndexDirection(ray);
               const std::optional<Interval> part = owned.Part(oW.z, dW.z, *span);
@@ -480,26 +487,17 @@ const Frame& PieceRenderer::Render(const Scene& piece,
     }
   }
   exchange.AllMin(reduceT_);
-  frame.sampleDepth.resize(pixels);
-  ParallelFor(static_cast<std::size_t>(camera.height),
-              [&](std::size_t row)
-              {
-                const int y = static_cast<int>(row);
-                for (int x = 0; x < camera.width; ++x)
-                {
-                  const std::size_t p = frame.Index(x, y);
-                  if (buffers_.object[p] == kNoObject)
-                  {
-                    frame.value[p] = 0.0f;
-                    frame.viewDepth[p] = std::numeric_limits<float>::infinity();
-                    frame.sampleDepth[p] = std::numeric_limits<float>::infinity();
-                    continue;
-                  }
-                  const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
-                  frame.sampleDepth[p] =
-                    static_cast<float>(reduceT_[p] * glm::dot(ray.direction, view.forward));
-                }
-              });
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    if (buffers_.object[p] == kNoObject)
+    {
+      frame.value[p] = 0.0f;
+      frame.viewDepth[p] = std::numeric_limits<float>::infinity();
+      frame.sampleDepth[p] = std::numeric_limits<float>::infinity();
+      continue;
+    }
+    frame.sampleDepth[p] = static_cast<float>(reduceT_[p] * depthPerT_[p]);
+  }
   frame.object.assign(buffers_.object.begin(), buffers_.object.end());
   frame.point.assign(buffers_.point.begin(), buffers_.point.end());
   frame.stats.castMs = MsSince(start);
@@ -517,7 +515,7 @@ std::size_t PieceRenderer::MemoryBytes() const
 {
   return buffers_.MemoryBytes() + reduceT_.capacity() * sizeof(double) +
          reduceKey_.capacity() * sizeof(std::uint64_t) + reduceValue_.capacity() * sizeof(float) +
-         spheres_.capacity() * sizeof(Sphere);
+         depthPerT_.capacity() * sizeof(double) + spheres_.capacity() * sizeof(Sphere);
 }
 
 } // namespace segrc

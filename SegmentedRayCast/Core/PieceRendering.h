@@ -51,6 +51,8 @@ struct SEGRC_CORE_EXPORT Slab
   /// Rank `rank` of `ranks` owns slices [k * rank / ranks, k * (rank + 1) / ranks). Throws
   /// segrc::Error when there are more ranks than slices.
   static Slab Split(const Grid& whole, int rank, int ranks);
+  /// Slices [begin, end) alone, no ghosts (what PieceOf then cuts out of a whole buffer).
+  static Slab Slices(const Grid& whole, int begin, int end);
   /// The grid of the piece's slices (origin moved to its first slice).
   Grid PieceGrid() const;
   /// The piece's part of a whole-grid buffer starts this many voxels in.
@@ -111,6 +113,8 @@ private:
   std::vector<double> reduceT_;
   std::vector<std::uint64_t> reduceKey_;
   std::vector<float> reduceValue_;
+  std::vector<double> depthPerT_; // view depth per unit of ray t, per pixel
+
   Frame frame_;
 };
 

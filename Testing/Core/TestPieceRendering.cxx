@@ -190,15 +190,23 @@ void ExpectSameFrame(const Case& c, int ranks)
     ASSERT_EQ(f.object.size(), one.object.size());
     std::size_t idMismatch = 0;
     std::size_t valueMismatch = 0;
+    std::size_t depthMismatch = 0;
     for (std::size_t i = 0; i < one.object.size(); ++i)
     {
       idMismatch += f.object[i] != one.object[i] || f.point[i] != one.point[i];
       valueMismatch +=
         !(std::abs(f.value[i] - one.value[i]) <= grey) && !(f.value[i] == one.value[i]);
+      // What a pick reports: the front's depth, and (where the value is the same) where along
+      // the ray it was found.
+      depthMismatch += f.viewDepth[i] != one.viewDepth[i];
+      depthMismatch += f.value[i] == one.value[i] &&
+                       !(std::abs(f.sampleDepth[i] - one.sampleDepth[i]) <= 1e-3f) &&
+                       !(f.sampleDepth[i] == one.sampleDepth[i]);
       drawn += one.object[i] != kNoObject;
     }
     EXPECT_EQ(idMismatch, 0u) << ranks << " ranks";
     EXPECT_EQ(valueMismatch, 0u) << ranks << " ranks";
+    EXPECT_EQ(depthMismatch, 0u) << ranks << " ranks";
   }
   EXPECT_GT(drawn, 0u);
 }

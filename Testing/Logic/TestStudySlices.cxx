@@ -59,14 +59,7 @@ TEST(StudySlices, HoldTheWholeStudysVoxelsOfThoseSlices)
     ASSERT_FALSE(part.labels.Empty());
     EXPECT_TRUE(SameSlices(w.whole.labels.Voxels(), part.labels.Voxels(), grid, begin, end));
     // The objects are those the slices hold, named as in the whole study.
-    const LabelMap expected = [&]
-    {
-      Slab slab;
-      slab.whole = grid;
-      slab.ownedBegin = slab.pieceBegin = begin;
-      slab.ownedEnd = slab.pieceEnd = end;
-      return PieceOf(w.whole.labels, slab);
-    }();
+    const LabelMap expected = PieceOf(w.whole.labels, Slab::Slices(grid, begin, end));
     ASSERT_EQ(part.labels.Objects().size(), expected.Objects().size());
     for (std::size_t o = 0; o < expected.Objects().size(); ++o)
     {

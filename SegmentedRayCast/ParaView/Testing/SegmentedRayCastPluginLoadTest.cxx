@@ -8,6 +8,7 @@
 
 #include <vtkInitializationHelper.h>
 #include <vtkNew.h>
+#include <vtkOutputWindow.h>
 #include <vtkPVArrayInformation.h>
 #include <vtkPVDataInformation.h>
 #include <vtkPVDataSetAttributesInformation.h>
@@ -19,6 +20,7 @@
 #include <vtkSMSessionProxyManager.h>
 #include <vtkSMSourceProxy.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringOutputWindow.h>
 
 #include "Study.h"
 
@@ -108,10 +110,16 @@ int main(int argc, char* argv[])
     }
     segrc::StudyFiles missing = files;
     missing.image = std::string(argv[2]) + "/no-such-image.mha";
-    std::printf("-- a missing file (ParaView prints the reader's error):\n");
+    // The reader's error, as ParaView's output window receives it.
+    vtkNew<vtkStringOutputWindow> messages;
+    vtkSmartPointer<vtkOutputWindow> previous = vtkOutputWindow::GetInstance();
+    vtkOutputWindow::SetInstance(messages);
     vtkSmartPointer<vtkSMSourceProxy> bad = Reader(proxies, missing);
+    vtkOutputWindow::SetInstance(previous);
     Check(bad != nullptr && bad->GetDataInformation(0)->GetNumberOfPoints() == 0,
           "a missing image gives an empty output, not a crash");
+    Check(messages->GetOutput().find("no-such-image.mha: no such file") != std::string::npos,
+          "and an error that names the file: " + messages->GetOutput().substr(0, 200));
     reader = nullptr;
     bad = nullptr;
     vtkProcessModule::GetProcessModule()->UnRegisterSession(session);
