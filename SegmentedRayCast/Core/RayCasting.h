@@ -17,6 +17,7 @@
 #include "BrickExtremes.h"
 #include "Camera.h"
 #include "DepthBuffers.h"
+#include "SampleFour.h"
 #include "TransferFunction.h"
 #include "Volume.h"
 
@@ -90,6 +91,21 @@ struct MaximumPolicy
       at = t;
     }
   }
+  /// Four samples in turn; returns 4, the number used. Most samples of a ray are below its
+  /// maximum so far, and one branch settles four of those. (A NaN compares false, so four with
+  /// a NaN among them are added one by one, where it never wins.)
+  int AddFour(const float v[4], const double t[4])
+  {
+    if ((v[0] < value) & (v[1] < value) & (v[2] < value) & (v[3] < value))
+    {
+      return 4;
+    }
+    for (int j = 0; j < 4; ++j)
+    {
+      Add(v[j], t[j]);
+    }
+    return 4;
+  }
   bool Done() const { return false; }
   /// No sample between lo and hi, from ray t0 on, can change the maximum or where it lies: none
   /// can exceed it, and an equal one would lie farther than the one kept.
@@ -112,6 +128,18 @@ struct MinimumPolicy
       value = v;
       at = t;
     }
+  }
+  int AddFour(const float v[4], const double t[4])
+  {
+    if ((v[0] > value) & (v[1] > value) & (v[2] > value) & (v[3] > value))
+    {
+      return 4;
+    }
+    for (int j = 0; j < 4; ++j)
+    {
+      Add(v[j], t[j]);
+    }
+    return 4;
   }
   bool Done() const { return false; }
   bool Unchanged(float lo, float, double t0) const
@@ -143,6 +171,19 @@ struct AlphaPolicy
     const float weight = (1.0f - color.a) * a;
     color += glm::vec4(weight * glm::vec3(c), weight);
   }
+  /// Four samples in turn, up to the one after which the ray is done; returns how many it used.
+  int AddFour(const float v[4], const double t[4])
+  {
+    for (int j = 0; j < 4; ++j)
+    {
+      Add(v[j], t[j]);
+      if (Done())
+      {
+        return j + 1;
+      }
+    }
+    return 4;
+  }
   // Past 99.6% opacity nothing behind changes an 8-bit pixel.
   bool Done() const { return color.a >= 0.996f; }
   // Every sample adds colour unless the transfer function is clear there: never skipped.
@@ -152,6 +193,46 @@ struct AlphaPolicy
   float step;
   glm::vec4 color{ 0.0f }; // premultiplied while accumulating
 };
+
+/// Feeds the policy the samples at t = k * step for k = first, first + 1, ..., last (whole
+/// numbers), four at a time, in order, stopping once the policy is done; returns how many it
+/// was given.
+template<typename T, typename Policy>
+std::size_t SampleSteps(const T* data,
+                        const glm::ivec3& dims,
+                        const glm::dvec3& o,
+                        const glm::dvec3& d,
+                        double first,
+                        double last,
+                        double step,
+                        Policy& policy)
+{
+  std::size_t taken = 0;
+  double k = first;
+  for (; k + 3.0 <= last; k += 4.0)
+  {
+    const double t[4] = { k * step, (k + 1.0) * step, (k + 2.0) * step, (k + 3.0) * step };
+    float v[4];
+    SampleFour(data, dims, o, d, t, v);
+    const int used = policy.AddFour(v, t);
+    taken += static_cast<std::size_t>(used);
+    if (used < 4 || policy.Done())
+    {
+      return taken;
+    }
+  }
+  for (; k <= last; k += 1.0)
+  {
+    const double t = k * step;
+    policy.Add(SampleInside(data, dims, o + t * d), t);
+    ++taken;
+    if (policy.Done())
+    {
+      break;
+    }
+  }
+  return taken;
+}
 
 /// Samples at the multiples of `step` along the ray (t = k * step) that fall inside the span,
 /// feeding the policy; returns the number of samples taken. Anchoring the samples to the ray,
@@ -177,18 +258,7 @@ std::size_t March(const T* data,
     policy.Add(SampleInside(data, dims, indexOrigin + middle * indexDirection), middle);
     return 1;
   }
-  std::size_t taken = 0;
-  for (double k = first; k <= last; k += 1.0)
-  {
-    const double t = k * step;
-    policy.Add(SampleInside(data, dims, indexOrigin + t * indexDirection), t);
-    ++taken;
-    if (policy.Done())
-    {
-      break;
-    }
-  }
-  return taken;
+  return SampleSteps(data, dims, indexOrigin, indexDirection, first, last, step, policy);
 }
 
 /// The voxel nearest to a continuous index (ties go up), clamped to the grid: the cell a gated
@@ -334,39 +404,49 @@ std::size_t MarchBricks(const T* data,
 {
   const double first = std::ceil(span.lo / step);
   const double last = std::floor(span.hi / step);
-  if (first > last)
+  // A span of fewer than kShort samples (a superficial shell, mostly) is sampled straight
+  // through: walking its bricks would cost more than any brick it could leave out saves.
+  constexpr double kShort = 32.0;
+  if (first > last || last - first + 1.0 < kShort)
   {
     return March(data, dims, o, d, span, step, policy);
   }
   constexpr bool maximum = std::is_same_v<Policy, MaximumPolicy>;
-  // The ray's runs, in order: from a run's first sample, the brick it falls in (as SampleInside
-  // finds its cell) and the ray t at which the ray leaves that brick. Every sample before the
-  // exit lies in the brick or, by a rounding error, in its one-voxel apron.
+  // The ray's runs, in order, found by walking from brick to brick (a 3-D DDA over bricks):
+  // the first sample's brick as SampleInside finds its cell, then for each brick the ray t at
+  // which the ray leaves it, and the brick that holds the next run's first sample. The exits are
+  // exact up to rounding, so every sample of a run lies in its brick or, by a rounding error,
+  // in the brick's one-voxel apron, which its bounds cover.
   runs.clear();
-  std::size_t best = 0;
-  for (double k = first; k <= last;)
+  constexpr int kCells = BrickExtremes::kCells;
+  const double inf = std::numeric_limits<double>::infinity();
+  const glm::dvec3 p0 = o + (first * step) * d;
+  glm::ivec3 brick;
+  int dir[3];
+  double next[3];
+  double delta[3];
+  // Past the block's last face samples clamp to the edge cells: the edge brick never ends.
+  auto lastAlong = [&](int a)
+  { return dir[a] > 0 ? brick[a] + 1 >= bricks.bricks[a] : brick[a] <= 0; };
+  for (int a = 0; a < 3; ++a)
   {
-    const glm::dvec3 p = o + (k * step) * d;
-    glm::ivec3 brick;
-    double exit = std::numeric_limits<double>::infinity();
-    for (int a = 0; a < 3; ++a)
-    {
-      const double c = std::min(std::max(p[a], 0.0), static_cast<double>(dims[a] - 1));
-      const int cell = std::min(static_cast<int>(c), std::max(dims[a] - 2, 0));
-      const int b = cell / BrickExtremes::kCells;
-      brick[a] = b;
-      // Past the block's last face samples clamp to the edge cells: such a brick never ends.
-      if (d[a] > 0.0 && b + 1 < bricks.bricks[a])
-      {
-        exit = std::min(exit, ((b + 1) * BrickExtremes::kCells - o[a]) / d[a]);
-      }
-      else if (d[a] < 0.0 && b > 0)
-      {
-        exit = std::min(exit, (b * BrickExtremes::kCells - o[a]) / d[a]);
-      }
-    }
+    const double c = std::min(std::max(p0[a], 0.0), static_cast<double>(dims[a] - 1));
+    brick[a] = std::min(static_cast<int>(c), std::max(dims[a] - 2, 0)) / kCells;
+    dir[a] = d[a] > 0.0 ? 1 : (d[a] < 0.0 ? -1 : 0);
+    delta[a] = dir[a] != 0 ? kCells / std::abs(d[a]) : inf;
+    next[a] = dir[a] == 0 || lastAlong(a)
+                ? inf
+                : ((brick[a] + (dir[a] > 0 ? 1 : 0)) * kCells - o[a]) / d[a];
+  }
+  // The axis whose brick face the ray reaches first.
+  auto nearest = [&]()
+  { return next[0] <= next[1] && next[0] <= next[2] ? 0 : (next[1] <= next[2] ? 1 : 2); };
+  std::size_t best = 0;
+  for (double k = first;;)
+  {
+    const int axis = nearest();
+    const double end = std::min(last, std::max(k, std::floor(next[axis] / step)));
     const std::size_t index = bricks.Index(brick);
-    const double end = std::min(last, std::max(k, std::floor(exit / step)));
     runs.push_back({ k, end, bricks.min[index], bricks.max[index] });
     const BrickRun& top = runs[best];
     if (maximum ? runs.back().max > top.max : runs.back().min < top.min)
@@ -374,24 +454,54 @@ std::size_t MarchBricks(const T* data,
       best = runs.size() - 1;
     }
     k = end + 1.0;
+    if (k > last)
+    {
+      break;
+    }
+    // Into the brick of sample k: past every face the ray crosses before it.
+    const double tk = k * step;
+    for (int a = axis; next[a] <= tk; a = nearest())
+    {
+      brick[a] += dir[a];
+      next[a] = lastAlong(a) ? inf : next[a] + delta[a];
+    }
   }
   std::size_t taken = 0;
-  auto take = [&](const BrickRun& run)
+  taken += SampleSteps(data, dims, o, d, runs[best].first, runs[best].last, step, policy);
+  // Runs to take that follow one another are taken as one stretch, so that samples go four at
+  // a time across brick faces. A stretch is taken before a run is left out, before the best run
+  // (already taken), at the end, and once it holds kStretch samples: a run is judged by the
+  // value before the stretch it would join, which can only keep more samples than needed, never
+  // fewer, and the cap bounds how far behind that value falls.
+  constexpr double kStretch = 32.0;
+  double from = 0.0;
+  double to = -1.0; // empty
+  auto flush = [&]()
   {
-    for (double k = run.first; k <= run.last; k += 1.0)
+    if (to >= from)
     {
-      policy.Add(SampleInside(data, dims, o + (k * step) * d), k * step);
-      ++taken;
+      taken += SampleSteps(data, dims, o, d, from, to, step, policy);
     }
+    to = from - 1.0;
   };
-  take(runs[best]);
   for (std::size_t r = 0; r < runs.size(); ++r)
   {
-    if (r != best && !policy.Unchanged(runs[r].min, runs[r].max, runs[r].first * step))
+    if (r == best || policy.Unchanged(runs[r].min, runs[r].max, runs[r].first * step))
     {
-      take(runs[r]);
+      flush();
+      continue;
+    }
+    if (to < from)
+    {
+      from = runs[r].first;
+    }
+    to = runs[r].last;
+    if (to - from + 1.0 >= kStretch)
+    {
+      flush();
     }
   }
+  flush();
   return taken;
 }
 

@@ -1,0 +1,150 @@
+// Four samples at once equal four scalar samples bit for bit: every image type, points inside,
+// on and beyond the block's faces, flat axes, negative zero, NaN voxels; and a ray marched four
+// at a time gives March's old one-at-a-time value, its t and its sample count.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "RayCasting.h"
+
+using namespace segrc;
+using namespace segrc::raycast;
+
+namespace
+{
+bool SameBits(float a, float b)
+{
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+template<typename T>
+std::vector<T> RandomVoxels(const glm::ivec3& n, unsigned seed)
+{
+  std::vector<T> v(static_cast<std::size_t>(n.x) * n.y * n.z);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (T& x : v)
+  {
+    const double lo = std::is_floating_point_v<T> ? -3000.0 : double(std::numeric_limits<T>::min());
+    const double hi = std::is_floating_point_v<T> ? 3000.0 : double(std::numeric_limits<T>::max());
+    x = static_cast<T>(lo + (hi - lo) * u(rng));
+    if constexpr (std::is_floating_point_v<T>)
+    {
+      if (rng() % 50 == 0)
+        x = std::numeric_limits<T>::quiet_NaN();
+    }
+  }
+  return v;
+}
+
+// Points on random rays, many beyond the block (clamped), with t from a ray's multiples of a step.
+template<typename T>
+void ExpectFourEqualScalar(const glm::ivec3& n, unsigned seed)
+{
+  const std::vector<T> v = RandomVoxels<T>(n, seed);
+  std::mt19937 rng(seed + 1);
+  std::uniform_real_distribution<double> u(-0.2, 1.2);
+  int compared = 0;
+  for (int ray = 0; ray < 400; ++ray)
+  {
+    const glm::dvec3 o(u(rng) * n.x, u(rng) * n.y, u(rng) * n.z);
+    glm::dvec3 d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+    if (ray % 7 == 0)
+      d = { 0.0, -0.0, 1.0 }; // axis-aligned, with a negative zero
+    const double step = 0.37;
+    for (double k = -8.0; k < 60.0; k += 4.0)
+    {
+      const double t[4] = { k * step, (k + 1.0) * step, (k + 2.0) * step, (k + 3.0) * step };
+      float four[4];
+      SampleFour(v.data(), n, o, d, t, four);
+      for (int j = 0; j < 4; ++j)
+      {
+        const float one = SampleInside(v.data(), n, o + t[j] * d);
+        ASSERT_TRUE(SameBits(one, four[j]) || (std::isnan(one) && std::isnan(four[j])))
+          << "ray " << ray << " t " << t[j] << ": " << one << " vs " << four[j];
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 20000);
+}
+} // namespace
+
+TEST(SampleFour, EqualsScalarSamplesForEveryImageType)
+{
+  ExpectFourEqualScalar<std::uint8_t>({ 13, 11, 9 }, 1);
+  ExpectFourEqualScalar<std::int16_t>({ 13, 11, 9 }, 2);
+  ExpectFourEqualScalar<std::uint16_t>({ 13, 11, 9 }, 3);
+  ExpectFourEqualScalar<float>({ 13, 11, 9 }, 4);
+}
+
+TEST(SampleFour, EqualsScalarSamplesOnFlatAndThinGrids)
+{
+  ExpectFourEqualScalar<std::int16_t>({ 7, 1, 5 }, 5); // one slice in y
+  ExpectFourEqualScalar<std::int16_t>({ 6, 5, 1 }, 6); // one slice in z
+  ExpectFourEqualScalar<std::int16_t>({ 2, 2, 2 }, 7); // one cell
+  ExpectFourEqualScalar<std::int16_t>({ 1, 4, 4 }, 8); // one voxel wide in x: scalar path
+  ExpectFourEqualScalar<float>({ 1, 1, 6 }, 9);
+}
+
+// The value, t and count of a MIP, MinIP and alpha ray, against a one-at-a-time march written
+// out here as March was before it took samples four at a time.
+template<typename T>
+void ExpectMarchAsOneAtATime(unsigned seed)
+{
+  const glm::ivec3 n(21, 17, 12);
+  const std::vector<T> v = RandomVoxels<T>(n, seed);
+  const TransferFunction tf =
+    TransferFunction::Ramp(-20000.0f, 30000.0f, { 1.0f, 0.8f, 0.6f }, 0.3f);
+  std::mt19937 rng(seed + 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int ray = 0; ray < 300; ++ray)
+  {
+    const glm::dvec3 o(u(rng) * n.x, u(rng) * n.y, -2.0);
+    const glm::dvec3 d(u(rng) - 0.5, u(rng) - 0.5, 1.0);
+    const Interval span{ 2.0 + 3.0 * u(rng), 2.0 + 12.0 * u(rng) + 3.0 };
+    const double step = 0.25;
+    MaximumPolicy max;
+    MinimumPolicy min;
+    AlphaPolicy alpha(tf, step);
+    MaximumPolicy max1;
+    MinimumPolicy min1;
+    AlphaPolicy alpha1(tf, step);
+    std::size_t n1 = 0;
+    std::size_t a1 = 0;
+    const double first = std::ceil(span.lo / step);
+    const double last = std::floor(span.hi / step);
+    for (double k = first; k <= last; k += 1.0)
+    {
+      const float s = SampleInside(v.data(), n, o + (k * step) * d);
+      max1.Add(s, k * step);
+      min1.Add(s, k * step);
+      ++n1;
+      if (!alpha1.Done())
+      {
+        alpha1.Add(s, k * step);
+        ++a1;
+      }
+    }
+    EXPECT_EQ(March(v.data(), n, o, d, span, step, max), n1);
+    EXPECT_EQ(March(v.data(), n, o, d, span, step, min), n1);
+    EXPECT_EQ(March(v.data(), n, o, d, span, step, alpha), a1);
+    EXPECT_TRUE(SameBits(max.value, max1.value));
+    EXPECT_EQ(max.at, max1.at);
+    EXPECT_TRUE(SameBits(min.value, min1.value));
+    EXPECT_EQ(min.at, min1.at);
+    for (int c = 0; c < 4; ++c)
+      EXPECT_TRUE(SameBits(alpha.color[c], alpha1.color[c]));
+  }
+}
+
+TEST(SampleFour, MarchGivesTheOneAtATimeResult)
+{
+  ExpectMarchAsOneAtATime<std::int16_t>(11);
+  ExpectMarchAsOneAtATime<float>(13); // NaN voxels, which never win
+}
