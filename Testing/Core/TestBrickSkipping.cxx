@@ -14,6 +14,7 @@
 #include "FrameCompare.h"
 #include "Parallel.h"
 #include "Phantom.h"
+#include "RayCasting.h"
 #include "Renderer.h"
 #include "StandardViews.h"
 
@@ -171,4 +172,81 @@ TEST(BrickSkipping, SameFrameOnAnyThreadCount)
     EXPECT_TRUE(SameFrame(one, Render(scene, { camera, display }))) << threads << " threads";
   }
   SetThreadCount(before);
+}
+
+// The brick walk, ray by ray: rays in every direction, along the axes (zero components, and a
+// negative zero), starting on brick faces and on the block's faces, short and long, through a
+// ball whose bricks are tight enough to be left out. MarchBricks gives March's value and t.
+TEST(BrickSkipping, TheBrickWalkGivesMarchsValueOnEveryRay)
+{
+  Grid g;
+  g.dims = { 41, 35, 27 };
+  auto values = std::make_shared<std::vector<std::int16_t>>(g.VoxelCount());
+  std::mt19937 rng(5);
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int j = 0; j < g.dims.y; ++j)
+      for (int i = 0; i < g.dims.x; ++i)
+      {
+        const int r2 = (i - 20) * (i - 20) + (j - 17) * (j - 17) + (k - 13) * (k - 13);
+        (*values)[g.LinearIndex(i, j, k)] =
+          static_cast<std::int16_t>((r2 < 60 ? 900 : -400) + static_cast<int>(rng() % 40));
+      }
+  const Volume image = Volume::FromVector(g, values);
+  const BrickExtremes bricks = BrickExtremes::Compute(image);
+  const raycast::Block block(g);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<raycast::BrickRun> runs;
+  std::size_t skipped = 0;
+  std::size_t all = 0;
+  for (int ray = 0; ray < 3000; ++ray)
+  {
+    glm::dvec3 o(u(rng) * 40.0, u(rng) * 34.0, u(rng) * 26.0);
+    glm::dvec3 d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+    switch (ray % 6)
+    {
+      case 1: // along an axis, both ways, with zero and negative-zero components
+        d = { 0.0, -0.0, ray % 12 == 1 ? 1.0 : -1.0 };
+        break;
+      case 2: // in a plane of two axes, from a brick face
+        d.z = 0.0;
+        o.x = 8.0 * std::floor(o.x / 8.0);
+        break;
+      case 3: // from the block's face
+        o.y = 0.0;
+        break;
+      default:
+        break;
+    }
+    const std::optional<Interval> span = block.Clip(o, d, { -1e3, 1e3 });
+    if (!span)
+      continue;
+    const double step = 0.05 + 0.6 * u(rng);
+    for (const bool maximum : { true, false })
+    {
+      if (maximum)
+      {
+        raycast::MaximumPolicy plain;
+        raycast::MaximumPolicy walked;
+        const std::size_t n = raycast::March(values->data(), g.dims, o, d, *span, step, plain);
+        const std::size_t m =
+          raycast::MarchBricks(values->data(), g.dims, bricks, o, d, *span, step, walked, runs);
+        ASSERT_EQ(plain.value, walked.value) << "ray " << ray;
+        ASSERT_EQ(plain.at, walked.at) << "ray " << ray;
+        all += n;
+        skipped += n - m;
+      }
+      else
+      {
+        raycast::MinimumPolicy plain;
+        raycast::MinimumPolicy walked;
+        raycast::March(values->data(), g.dims, o, d, *span, step, plain);
+        raycast::MarchBricks(values->data(), g.dims, bricks, o, d, *span, step, walked, runs);
+        ASSERT_EQ(plain.value, walked.value) << "ray " << ray;
+        ASSERT_EQ(plain.at, walked.at) << "ray " << ray;
+      }
+    }
+  }
+  // Rays through the ball leave out the background's bricks once they have seen it (the rays
+  // that miss it see only noise, whose bricks all reach the same bound): about 8% of all.
+  EXPECT_GT(skipped, all / 20);
 }
