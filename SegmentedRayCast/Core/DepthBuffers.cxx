@@ -556,9 +556,67 @@ public:
     return true;
   }
 
-  void Front(std::uint32_t s)
+  // A tile whose pixels all have a front nearer than the sphere's nearest depth: the sphere
+  // can own none of them. frontMax_ only overstates a tile's farthest front (a front replaced
+  // by a nearer one leaves it as it was), so the test never drops a pixel the sphere would win.
+  bool TileHidesFront(int t, double nearestDepth) const
   {
-    for (const PixelRect& rect : fronts_[s].part)
+    const auto i = static_cast<std::size_t>(t);
+    return uncovered_[i] == 0 && frontMax_[i] < nearestDepth;
+  }
+
+  // A tile where every owned pixel's back lies at or beyond the sphere's farthest depth
+  // (backMin_ is refreshed now and then, and backs only grow, so it only understates them).
+  bool TileHidesBack(int t, double farthestDepth) const
+  {
+    return farthestDepth <= backMin_[static_cast<std::size_t>(t)];
+  }
+
+  // With culling, a large sphere's rectangle is visited only over the tiles it is not hidden in
+  // (neighbouring ones as one stretch): a dilated surface's spheres mostly lie behind the
+  // fronts their neighbours drew, tile by tile, though rarely over the whole rectangle.
+  template<typename Hidden, typename Draw>
+  void VisitUnhiddenTiles(const PixelRect& rect, Hidden&& hidden, Draw&& draw) const
+  {
+    if (rect.x1 - rect.x0 < kTile)
+    {
+      draw(rect);
+      return;
+    }
+    PixelRect run = rect;
+    run.x1 = rect.x0 - 1; // empty
+    for (int t = rect.x0 / kTile; t <= rect.x1 / kTile; ++t)
+    {
+      const int a = std::max(rect.x0, t * kTile);
+      const int b = std::min(rect.x1, t * kTile + kTile - 1);
+      if (hidden(t))
+      {
+        if (run.x0 <= run.x1)
+        {
+          draw(run);
+        }
+        run.x0 = b + 1;
+        run.x1 = b;
+        continue;
+      }
+      if (run.x1 < run.x0)
+      {
+        run.x0 = a;
+      }
+      run.x1 = b;
+    }
+    if (run.x0 <= run.x1)
+    {
+      draw(run);
+    }
+  }
+
+  // The sphere's fronts over its rectangles; with culling (its nearest view depth given), only
+  // over the tiles that nearer fronts do not already hide.
+  void Front(std::uint32_t s, std::optional<double> nearestDepth = std::nullopt)
+  {
+    auto draw = [&](const PixelRect& rect)
+    {
       Visit(s,
             rect,
             [&](std::size_t p, int x, const Sphere& sphere, double lo, double hi, double scale)
@@ -583,11 +641,27 @@ public:
                 buffers_.radius[p] = static_cast<float>(sphere.radius);
               }
             });
+    };
+    for (const PixelRect& rect : fronts_[s].part)
+    {
+      if (nearestDepth)
+      {
+        VisitUnhiddenTiles(
+          rect, [&](int t) { return TileHidesFront(t, *nearestDepth); }, draw);
+      }
+      else
+      {
+        draw(rect);
+      }
+    }
   }
 
-  void Back(std::uint32_t s)
+  // The owner's backs over the sphere's rectangles; with culling (its farthest view depth given,
+  // and the tiles' minima refreshed), only over the tiles whose backs do not already reach it.
+  void Back(std::uint32_t s, std::optional<double> farthestDepth = std::nullopt)
   {
-    for (const PixelRect& rect : backs_[s].part)
+    auto draw = [&](const PixelRect& rect)
+    {
       Visit(s,
             rect,
             [&](std::size_t p, int, const Sphere& sphere, double, double hi, double)
@@ -597,6 +671,19 @@ public:
                 buffers_.backT[p] = std::max(buffers_.backT[p], hi);
               }
             });
+    };
+    for (const PixelRect& rect : backs_[s].part)
+    {
+      if (farthestDepth)
+      {
+        VisitUnhiddenTiles(
+          rect, [&](int t) { return TileHidesBack(t, *farthestDepth); }, draw);
+      }
+      else
+      {
+        draw(rect);
+      }
+    }
   }
 
   void RefreshBackTiles()
@@ -883,7 +970,7 @@ void DrawBand(const RasterInputs& in,
   {
     if (fronts && !band.FrontCulled(in.fronts[s].Bounding(), nearest[s]))
     {
-      band.Front(s);
+      band.Front(s, nearest[s]);
     }
   }
   if (!deep)
@@ -903,7 +990,7 @@ void DrawBand(const RasterInputs& in,
     const std::uint32_t s = list[k];
     if (!band.BackCulled(in.backs[s].Bounding(), farthest[s]))
     {
-      band.Back(s);
+      band.Back(s, farthest[s]);
     }
   }
 }

@@ -79,14 +79,22 @@ inline __m128 Lerp(__m128 a, __m128 b, __m128 w)
 } // namespace four
 #endif
 
-/// The trilinear samples at o + t[j] * d, j = 0..3, each equal to SampleInside's there.
+#if defined(__GNUC__)
+#define SEGRC_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define SEGRC_ALWAYS_INLINE inline
+#endif
+
+/// The trilinear samples at o + t[j] * d, j = 0..3, each equal to SampleInside's there. Always
+/// inlined: a call would pass the four t and the four values through memory, and the ray loop
+/// that calls it is all there is around it.
 template<typename T>
-inline void SampleFour(const T* data,
-                       const glm::ivec3& n,
-                       const glm::dvec3& o,
-                       const glm::dvec3& d,
-                       const double t[4],
-                       float out[4])
+SEGRC_ALWAYS_INLINE void SampleFour(const T* data,
+                                    const glm::ivec3& n,
+                                    const glm::dvec3& o,
+                                    const glm::dvec3& d,
+                                    const double t[4],
+                                    float out[4])
 {
 #if defined(__SSE2__)
   if (n.x > 1)

@@ -1,0 +1,192 @@
+// The z-buffers against every sphere at every pixel: for each pixel's ray, the owner is the
+// sphere with the smallest entry (ties to the smaller object, then point), its front is that
+// entry and its back the owner's sphere exit (superficial) or the farthest exit among the
+// owner's spheres (deep), within the clipping range. At large margins the rasterizer sorts
+// spheres and leaves out rectangles and tiles that nearer fronts or farther backs already hide
+// (and caps); every such shortcut must leave these buffers as the brute force finds them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "BoundaryVoxels.h"
+#include "DepthBuffers.h"
+#include "Phantom.h"
+#include "Renderer.h"
+#include "StandardViews.h"
+
+using namespace segrc;
+
+namespace
+{
+struct Owner
+{
+  double front = std::numeric_limits<double>::infinity();
+  double back = -std::numeric_limits<double>::infinity();
+  std::int32_t object = -1;
+  std::uint32_t point = 0;
+};
+
+// Every sphere through one pixel's ray, as the definitions say.
+Owner BruteForce(const ViewFrame& view,
+                 const Camera& camera,
+                 const std::vector<Sphere>& spheres,
+                 int x,
+                 int y,
+                 bool deep)
+{
+  const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
+  const double scale = 1.0 / glm::dot(ray.direction, view.forward); // t per unit view depth
+  Owner best;
+  auto clipped = [&](const Sphere& s) -> std::optional<Interval>
+  {
+    const std::optional<Interval> i = SphereInterval(ray, s, false);
+    if (!i)
+      return std::nullopt;
+    const Interval c{ std::max(i->lo, camera.clipNear * scale),
+                      std::min(i->hi, camera.clipFar * scale) };
+    if (c.lo > c.hi)
+      return std::nullopt;
+    return c;
+  };
+  for (const Sphere& s : spheres)
+  {
+    const std::optional<Interval> c = clipped(s);
+    if (!c)
+      continue;
+    const auto o = static_cast<std::int32_t>(s.object);
+    if (c->lo < best.front ||
+        (c->lo == best.front && (o < best.object || (o == best.object && s.point < best.point))))
+    {
+      best = { c->lo, c->hi, o, s.point };
+    }
+  }
+  if (deep && best.object >= 0)
+  {
+    for (const Sphere& s : spheres)
+    {
+      if (static_cast<std::int32_t>(s.object) != best.object)
+        continue;
+      if (const std::optional<Interval> c = clipped(s))
+        best.back = std::max(best.back, c->hi);
+    }
+  }
+  return best;
+}
+
+// Counts of one comparison of the buffers with the brute force.
+struct Agreement
+{
+  std::size_t compared = 0;
+  std::size_t owned = 0;
+  std::size_t differ = 0; // owners told apart by a rounding error on an exact tie
+};
+
+void ExpectBuffersAsBruteForce(const Scene& scene,
+                               const Camera& camera,
+                               const std::vector<Sphere>& spheres,
+                               bool deep,
+                               const std::string& what,
+                               Agreement& agreement)
+{
+  const ViewFrame view(camera);
+  DepthBuffers buffers;
+  RasterizeSpheres(camera, scene, spheres, deep, nullptr, buffers);
+  EXPECT_GT(buffers.footprintPixels, 0u) << what;
+  for (int y = 0; y < camera.height; ++y)
+    for (int x = 0; x < camera.width; ++x)
+    {
+      const std::size_t p = static_cast<std::size_t>(y) * camera.width + x;
+      const Owner want = BruteForce(view, camera, spheres, x, y, deep);
+      ++agreement.compared;
+      ASSERT_EQ(buffers.object[p] >= 0, want.object >= 0) << what << " at " << x << "," << y;
+      if (want.object < 0)
+        continue;
+      ++agreement.owned;
+      // The two compute a ray's entry a rounding error apart, so an exact tie of two spheres'
+      // entries may fall either way; such pixels are counted, and must be rare.
+      if (buffers.object[p] != want.object || buffers.point[p] != want.point)
+      {
+        ++agreement.differ;
+        continue;
+      }
+      EXPECT_NEAR(buffers.frontT[p], want.front, 1e-9 * std::abs(want.front) + 1e-9)
+        << what << " at " << x << "," << y;
+      EXPECT_NEAR(buffers.backT[p], want.back, 1e-9 * std::abs(want.back) + 1e-9)
+        << what << " at " << x << "," << y;
+    }
+}
+
+// The phantom's labels seen close in.
+Camera CloseView(const Scene& scene)
+{
+  Camera camera = MakeStandardView(scene.Image().GetGrid(), StandardView::Anterior, 96, 80);
+  camera = Azimuth(camera, 25.0);
+  // Close in, so that dilated spheres cover many tiles of 8 columns.
+  camera.position = camera.focalPoint + 0.45 * (camera.position - camera.focalPoint);
+  const double distance = glm::length(camera.position - camera.focalPoint);
+  camera.clipNear = std::max(1.0, distance - 60.0); // through the dilated objects' near side
+  camera.clipFar = distance + 300.0;
+  return camera;
+}
+
+Scene PhantomLabels()
+{
+  const Phantom phantom = MakePhantom({ 64, 64, 26 });
+  Scene scene(phantom.image);
+  scene.SetLabels(phantom.labels, ExtractBoundaryVoxels(phantom.labels));
+  return scene;
+}
+} // namespace
+
+// Large margins: the rasterizer sorts the spheres and leaves out what is hidden.
+TEST(DepthBuffers, EveryPixelAgreesWithEverySphereAtLargeMargins)
+{
+  const Scene scene = PhantomLabels();
+  const Camera camera = CloseView(scene);
+  Agreement agreement;
+  for (const bool deep : { false, true })
+    for (const double margin : { 0.0, 4.0, 12.0 })
+    {
+      DisplayState display;
+      display.mode = deep ? RenderMode::Deep : RenderMode::Superficial;
+      display.labelMarginMm = margin;
+      std::vector<Sphere> spheres;
+      scene.GatherSpheres(display, spheres);
+      ExpectBuffersAsBruteForce(scene,
+                                camera,
+                                spheres,
+                                deep,
+                                std::string(deep ? "deep" : "superficial") + " margin " +
+                                  std::to_string(margin),
+                                agreement);
+    }
+  EXPECT_GT(agreement.owned, agreement.compared / 5);
+  EXPECT_LE(agreement.differ, agreement.owned / 1000);
+}
+
+// Small spheres with a few large ones among them: the rasterizer neither sorts nor culls, and
+// the large ones' rectangles, many tiles wide, must still be drawn whole.
+TEST(DepthBuffers, AFewLargeSpheresAmongSmallOnes)
+{
+  const Scene scene = PhantomLabels();
+  const Camera camera = CloseView(scene);
+  Agreement agreement;
+  for (const bool deep : { false, true })
+  {
+    DisplayState display;
+    display.mode = deep ? RenderMode::Deep : RenderMode::Superficial;
+    std::vector<Sphere> spheres;
+    scene.GatherSpheres(display, spheres);
+    for (std::size_t s = 0; s < spheres.size(); s += 150)
+      spheres[s].radius *= 5.0;
+    ExpectBuffersAsBruteForce(
+      scene, camera, spheres, deep, deep ? "deep" : "superficial", agreement);
+  }
+  EXPECT_GT(agreement.owned, agreement.compared / 5);
+  EXPECT_LE(agreement.differ, agreement.owned / 1000);
+}
