@@ -983,7 +983,10 @@ void DrawBand(const RasterInputs& in,
             { return farthest[i] > farthest[j] || (farthest[i] == farthest[j] && i < j); });
   for (std::size_t k = 0; k < list.size(); ++k)
   {
-    if (k % 1024 == 0)
+    // Refreshing the tiles' minima costs a pass over the band's pixels; every 128 spheres
+    // (1024 before tile-by-tile culling) took a fifth to two fifths off the deep backs of the
+    // zoomed phantom organs at +6 mm, and every 32 cost more than it saved.
+    if (k % 128 == 0)
     {
       band.RefreshBackTiles();
     }
