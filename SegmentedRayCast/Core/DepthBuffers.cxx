@@ -662,6 +662,9 @@ public:
   {
     auto draw = [&](const PixelRect& rect)
     {
+      backWork_ +=
+        static_cast<std::size_t>(std::max(0, std::min(y1_, rect.y1) - std::max(y0_, rect.y0) + 1)) *
+        static_cast<std::size_t>(std::max(0, rect.x1 - rect.x0 + 1));
       Visit(s,
             rect,
             [&](std::size_t p, int, const Sphere& sphere, double, double hi, double)
@@ -686,8 +689,18 @@ public:
     }
   }
 
+  // Whether the backs drawn since the last refresh of the tiles' minima have visited as many
+  // pixels as a refresh reads (the band's): refreshing then at most doubles the work, and keeps
+  // the minima close enough to cull by when the backs are large.
+  bool BackTilesStale() const
+  {
+    return backWork_ >=
+           static_cast<std::size_t>(view_.width) * static_cast<std::size_t>(y1_ - y0_ + 1);
+  }
+
   void RefreshBackTiles()
   {
+    backWork_ = 0;
     std::fill(backMin_.begin(), backMin_.end(), std::numeric_limits<double>::infinity());
     for (int y = y0_; y <= y1_; ++y)
     {
@@ -811,6 +824,7 @@ private:
   std::vector<double> frontMax_;
   std::vector<int> uncovered_;
   std::vector<double> backMin_;
+  std::size_t backWork_ = 0; // pixels the backs visited since the last refresh
 };
 } // namespace
 
@@ -983,10 +997,10 @@ void DrawBand(const RasterInputs& in,
             { return farthest[i] > farthest[j] || (farthest[i] == farthest[j] && i < j); });
   for (std::size_t k = 0; k < list.size(); ++k)
   {
-    // Refreshing the tiles' minima costs a pass over the band's pixels; every 128 spheres
-    // (1024 before tile-by-tile culling) took a fifth to two fifths off the deep backs of the
-    // zoomed phantom organs at +6 mm, and every 32 cost more than it saved.
-    if (k % 128 == 0)
+    // Refreshing the tiles' minima costs a pass over the band's pixels: it is done once the
+    // backs have visited that many since the last one. (A fixed count of spheres was either
+    // too rare for large backs or, every 128 spheres, a quarter of a far view's z-buffer.)
+    if (k == 0 || band.BackTilesStale())
     {
       band.RefreshBackTiles();
     }

@@ -2,11 +2,13 @@
 // Private to the core: four of a ray's trilinear samples at once. A MIP or deep ray spends
 // nearly all its time sampling, and a sample's cost is mostly arithmetic (its position, clamp,
 // cell and weights) rather than memory, so doing four samples' arithmetic in one set of SSE2
-// instructions takes about half the time of four scalar samples.
+// instructions takes about a third less time than four scalar samples (measured on int16 rays
+// through noise on this project's 2-core machine).
 //
 // Every operation is the scalar SampleInside's, in the same order and precision (SSE2 double
-// and single arithmetic rounds exactly as scalar arithmetic does, and x86-64 has no fused
-// multiply-add unless asked), so each sample is bit-identical to SampleInside's at the same t.
+// and single arithmetic rounds exactly as scalar arithmetic does, and the build enables no fused
+// multiply-add, which a compiler could apply to one form and not the other), so each sample is
+// bit-identical to SampleInside's at the same t; TestSampleFour checks it on every pixel type.
 // That keeps every path that samples one at a time (a short span's middle, gated and piece
 // rendering) in agreement with this one. Without SSE2, or on a grid one voxel wide in x, the
 // samples are taken one at a time.
