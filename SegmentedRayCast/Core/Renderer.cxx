@@ -53,6 +53,58 @@ std::vector<TransferFunction> TransferFunctions(const Scene& scene, const Displa
   return result;
 }
 
+// The pixel rays of one row in index space, from terms computed once per column and once per
+// row: each ray is ViewFrame::RayThrough's, bit for bit (the same terms, added in the same
+// order, then normalized), and a perspective ray's index-space origin, the eye's, is found once.
+class RowRays
+{
+public:
+  RowRays(const ViewFrame& view, const raycast::Block& block)
+    : view_(view)
+    , block_(block)
+    , across_(static_cast<std::size_t>(view.width))
+    , eye_(block.IndexOrigin(Ray{ view.position, view.forward }))
+  {
+    for (int x = 0; x < view.width; ++x)
+    {
+      const double nx = 2.0 * (x + 0.5) / view.width - 1.0;
+      across_[static_cast<std::size_t>(x)] = (nx * view.halfWidth) * view.right;
+    }
+  }
+
+  void SetRow(int y)
+  {
+    const double ny = 2.0 * (y + 0.5) / view_.height - 1.0;
+    upward_ = (ny * view_.halfHeight) * view_.up;
+  }
+
+  // Pixel x of the row: its world ray, and that ray's origin and direction in index space.
+  void At(int x, Ray& ray, glm::dvec3& indexOrigin, glm::dvec3& indexDirection) const
+  {
+    const glm::dvec3& a = across_[static_cast<std::size_t>(x)];
+    if (view_.parallel)
+    {
+      ray.origin = view_.position + a + upward_;
+      ray.direction = view_.forward;
+      indexOrigin = block_.IndexOrigin(ray);
+    }
+    else
+    {
+      ray.origin = view_.position;
+      ray.direction = glm::normalize(view_.forward + a + upward_);
+      indexOrigin = eye_;
+    }
+    indexDirection = block_.IndexDirection(ray);
+  }
+
+private:
+  const ViewFrame& view_;
+  const raycast::Block& block_;
+  std::vector<glm::dvec3> across_;
+  glm::dvec3 upward_{ 0.0 };
+  glm::dvec3 eye_;
+};
+
 // Casts the rays of one band of rows through the marked pixels.
 template<typename T>
 std::size_t CastBand(const T* data,
@@ -72,8 +124,10 @@ std::size_t CastBand(const T* data,
   std::size_t samples = 0;
   std::vector<raycast::BrickRun> runs;
   std::vector<Interval> inside;
+  RowRays rays(view, block);
   for (int y = y0; y <= y1; ++y)
   {
+    rays.SetRow(y);
     for (int x = 0; x < frame.width; ++x)
     {
       const std::size_t p = frame.Index(x, y);
@@ -97,9 +151,10 @@ std::size_t CastBand(const T* data,
         undrawn();
         continue;
       }
-      const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
-      const glm::dvec3 o = block.IndexOrigin(ray);
-      const glm::dvec3 d = block.IndexDirection(ray);
+      Ray ray;
+      glm::dvec3 o;
+      glm::dvec3 d;
+      rays.At(x, ray, o, d);
       const std::optional<Interval> span =
         block.Clip(o, d, { buffers.frontT[p], buffers.backT[p] });
       if (!span)
