@@ -5,6 +5,7 @@
 #include <limits>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 
 #include "Error.h"
 #include "Parallel.h"
@@ -57,29 +58,39 @@ struct PixelRect
 
 PixelRect Footprint(const ViewFrame& view, const Camera& camera, const Sphere& s)
 {
-  const glm::dvec3 p = view.Project(s.center);
-  const double z = p.z;
+  // The projection written out (ViewFrame::Project's) so that its terms serve the bounds too,
+  // with two divisions where there were eight: a tube tree's many small spheres spend much of
+  // their cost here. The rectangle only bounds the pixels tested, with a slack far above the
+  // rounding either way, so the buffers do not depend on how it is computed.
+  const glm::dvec3 e = s.center - view.position;
+  const double ex = glm::dot(e, view.right);
+  const double ey = glm::dot(e, view.up);
+  const double z = glm::dot(e, view.forward);
   const double r = s.radius;
   if (z + r < camera.clipNear || z - r > camera.clipFar)
   {
     return {};
   }
+  const double pixelsX = 0.5 * view.width / view.halfWidth; // per unit of x (or x/z)
+  const double pixelsY = 0.5 * view.height / view.halfHeight;
+  glm::dvec2 p;
   double rx = 0.0;
   double ry = 0.0;
   if (view.parallel)
   {
-    rx = r / view.halfWidth * 0.5 * view.width;
-    ry = r / view.halfHeight * 0.5 * view.height;
+    p = { 0.5 * view.width + ex * pixelsX, 0.5 * view.height + ey * pixelsY };
+    rx = r * pixelsX;
+    ry = r * pixelsY;
   }
   else if (z - r > 1e-9 * std::max(1.0, z))
   {
     // Bound on how far a sphere point's projection strays from the centre's: with q on the
     // sphere, |q.x/q.z - c.x/c.z| <= r * |(c.x, c.z)| / ((c.z - r) c.z), and likewise in y.
-    const glm::dvec3 e = s.center - view.position;
-    const double ex = glm::dot(e, view.right);
-    const double ey = glm::dot(e, view.up);
-    rx = r * std::sqrt(z * z + ex * ex) / ((z - r) * z) / view.halfWidth * 0.5 * view.width;
-    ry = r * std::sqrt(z * z + ey * ey) / ((z - r) * z) / view.halfHeight * 0.5 * view.height;
+    const double inverseZ = 1.0 / z;
+    const double reach = r * inverseZ / (z - r);
+    p = { 0.5 * view.width + ex * inverseZ * pixelsX, 0.5 * view.height + ey * inverseZ * pixelsY };
+    rx = reach * std::sqrt(z * z + ex * ex) * pixelsX;
+    ry = reach * std::sqrt(z * z + ey * ey) * pixelsY;
   }
   else
   {
