@@ -583,9 +583,25 @@ public:
     return farthestDepth <= backMin_[static_cast<std::size_t>(t)];
   }
 
-  // With culling, a large sphere's rectangle is visited only over the tiles it is not hidden in
-  // (neighbouring ones as one stretch): a dilated surface's spheres mostly lie behind the
+  // With culling, a large sphere's rectangles are visited only over the tiles it is not hidden
+  // in (neighbouring ones as one stretch): a dilated surface's spheres mostly lie behind the
   // fronts their neighbours drew, tile by tile, though rarely over the whole rectangle.
+  template<typename Hidden, typename Draw>
+  void VisitUnhiddenTiles(const SphereRects& rects, bool cull, Hidden&& hidden, Draw&& draw) const
+  {
+    for (const PixelRect& rect : rects.part)
+    {
+      if (cull)
+      {
+        VisitUnhiddenTiles(rect, hidden, draw);
+      }
+      else
+      {
+        draw(rect);
+      }
+    }
+  }
+
   template<typename Hidden, typename Draw>
   void VisitUnhiddenTiles(const PixelRect& rect, Hidden&& hidden, Draw&& draw) const
   {
@@ -653,18 +669,11 @@ public:
               }
             });
     };
-    for (const PixelRect& rect : fronts_[s].part)
-    {
-      if (nearestDepth)
-      {
-        VisitUnhiddenTiles(
-          rect, [&](int t) { return TileHidesFront(t, *nearestDepth); }, draw);
-      }
-      else
-      {
-        draw(rect);
-      }
-    }
+    VisitUnhiddenTiles(
+      fronts_[s],
+      nearestDepth.has_value(),
+      [&](int t) { return TileHidesFront(t, *nearestDepth); },
+      draw);
   }
 
   // The owner's backs over the sphere's rectangles; with culling (its farthest view depth given,
@@ -686,18 +695,11 @@ public:
               }
             });
     };
-    for (const PixelRect& rect : backs_[s].part)
-    {
-      if (farthestDepth)
-      {
-        VisitUnhiddenTiles(
-          rect, [&](int t) { return TileHidesBack(t, *farthestDepth); }, draw);
-      }
-      else
-      {
-        draw(rect);
-      }
-    }
+    VisitUnhiddenTiles(
+      backs_[s],
+      farthestDepth.has_value(),
+      [&](int t) { return TileHidesBack(t, *farthestDepth); },
+      draw);
   }
 
   // Whether the backs drawn since the last refresh of the tiles' minima have visited as many
