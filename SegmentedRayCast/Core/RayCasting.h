@@ -407,9 +407,13 @@ std::size_t MarchBricks(const T* data,
   // A span of fewer than kShort samples (a superficial shell, mostly) is sampled straight
   // through: walking its bricks would cost more than any brick it could leave out saves.
   constexpr double kShort = 32.0;
-  if (first > last || last - first + 1.0 < kShort)
+  if (first > last)
   {
-    return March(data, dims, o, d, span, step, policy);
+    return March(data, dims, o, d, span, step, policy); // its one sample at the middle
+  }
+  if (last - first + 1.0 < kShort)
+  {
+    return SampleSteps(data, dims, o, d, first, last, step, policy);
   }
   constexpr bool maximum = std::is_same_v<Policy, MaximumPolicy>;
   // The ray's runs, in order, found by walking from brick to brick (a 3-D DDA over bricks):

@@ -53,16 +53,18 @@ std::vector<TransferFunction> TransferFunctions(const Scene& scene, const Displa
   return result;
 }
 
-// The pixel rays of one row in index space, from terms computed once per column and once per
-// row: each ray is ViewFrame::RayThrough's, bit for bit (the same terms, added in the same
-// order, then normalized), and a perspective ray's index-space origin, the eye's, is found once.
-class RowRays
+// The frame's pixel rays, and their origins and directions in index space, from terms computed
+// once a frame per column and per row: each ray is ViewFrame::RayThrough's, bit for bit (the
+// same terms, added in the same order, then normalized), and a perspective ray's index-space
+// origin, the eye's, is found once.
+class PixelRays
 {
 public:
-  RowRays(const ViewFrame& view, const raycast::Block& block)
+  PixelRays(const ViewFrame& view, const raycast::Block& block)
     : view_(view)
     , block_(block)
     , across_(static_cast<std::size_t>(view.width))
+    , upward_(static_cast<std::size_t>(view.height))
     , eye_(block.IndexOrigin(Ray{ view.position, view.forward }))
   {
     for (int x = 0; x < view.width; ++x)
@@ -70,28 +72,28 @@ public:
       const double nx = 2.0 * (x + 0.5) / view.width - 1.0;
       across_[static_cast<std::size_t>(x)] = (nx * view.halfWidth) * view.right;
     }
+    for (int y = 0; y < view.height; ++y)
+    {
+      const double ny = 2.0 * (y + 0.5) / view.height - 1.0;
+      upward_[static_cast<std::size_t>(y)] = (ny * view.halfHeight) * view.up;
+    }
   }
 
-  void SetRow(int y)
-  {
-    const double ny = 2.0 * (y + 0.5) / view_.height - 1.0;
-    upward_ = (ny * view_.halfHeight) * view_.up;
-  }
-
-  // Pixel x of the row: its world ray, and that ray's origin and direction in index space.
-  void At(int x, Ray& ray, glm::dvec3& indexOrigin, glm::dvec3& indexDirection) const
+  // Pixel (x, y): its world ray, and that ray's origin and direction in index space.
+  void At(int x, int y, Ray& ray, glm::dvec3& indexOrigin, glm::dvec3& indexDirection) const
   {
     const glm::dvec3& a = across_[static_cast<std::size_t>(x)];
+    const glm::dvec3& b = upward_[static_cast<std::size_t>(y)];
     if (view_.parallel)
     {
-      ray.origin = view_.position + a + upward_;
+      ray.origin = view_.position + a + b;
       ray.direction = view_.forward;
       indexOrigin = block_.IndexOrigin(ray);
     }
     else
     {
       ray.origin = view_.position;
-      ray.direction = glm::normalize(view_.forward + a + upward_);
+      ray.direction = glm::normalize(view_.forward + a + b);
       indexOrigin = eye_;
     }
     indexDirection = block_.IndexDirection(ray);
@@ -101,7 +103,7 @@ private:
   const ViewFrame& view_;
   const raycast::Block& block_;
   std::vector<glm::dvec3> across_;
-  glm::dvec3 upward_{ 0.0 };
+  std::vector<glm::dvec3> upward_;
   glm::dvec3 eye_;
 };
 
@@ -110,6 +112,7 @@ template<typename T>
 std::size_t CastBand(const T* data,
                      const raycast::Block& block,
                      const ViewFrame& view,
+                     const PixelRays& rays,
                      DepthBuffers& buffers,
                      Compositing compositing,
                      Sampling sampling,
@@ -124,10 +127,8 @@ std::size_t CastBand(const T* data,
   std::size_t samples = 0;
   std::vector<raycast::BrickRun> runs;
   std::vector<Interval> inside;
-  RowRays rays(view, block);
   for (int y = y0; y <= y1; ++y)
   {
-    rays.SetRow(y);
     for (int x = 0; x < frame.width; ++x)
     {
       const std::size_t p = frame.Index(x, y);
@@ -154,7 +155,7 @@ std::size_t CastBand(const T* data,
       Ray ray;
       glm::dvec3 o;
       glm::dvec3 d;
-      rays.At(x, ray, o, d);
+      rays.At(x, y, ray, o, d);
       const std::optional<Interval> span =
         block.Clip(o, d, { buffers.frontT[p], buffers.backT[p] });
       if (!span)
@@ -376,6 +377,7 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   // Phase 3: rays through the marked pixels, in fixed bands of rows.
   start = Clock::now();
   const ViewFrame view(camera);
+  const PixelRays rays(view, block);
   const std::vector<TransferFunction> transfer = display.compositing == Compositing::Alpha
                                                    ? TransferFunctions(scene, display)
                                                    : std::vector<TransferFunction>{};
@@ -400,6 +402,7 @@ const Frame& FrameRenderer::Render(const Scene& scene,
                     return CastBand(data,
                                     block,
                                     view,
+                                    rays,
                                     buffers_,
                                     display.compositing,
                                     display.sampling,

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,17 +87,29 @@ struct Agreement
   std::size_t differ = 0; // owners told apart by a rounding error on an exact tie
 };
 
+// The rasterizer sorts and culls once its spheres' rectangles (fronts and, deep, backs) average
+// over 64 pixels; each test says which side of that it means to be on, and checks it.
+constexpr double kCullingArea = 64.0;
+
 void ExpectBuffersAsBruteForce(const Scene& scene,
                                const Camera& camera,
                                const std::vector<Sphere>& spheres,
                                bool deep,
                                const std::string& what,
-                               Agreement& agreement)
+                               Agreement& agreement,
+                               std::optional<bool> culled = std::nullopt)
 {
   const ViewFrame view(camera);
   DepthBuffers buffers;
   RasterizeSpheres(camera, scene, spheres, deep, nullptr, buffers);
   EXPECT_GT(buffers.footprintPixels, 0u) << what;
+  if (culled)
+  {
+    // (The rasterizer averages over the spheres on screen, all of them here.)
+    const double average =
+      static_cast<double>(buffers.footprintPixels) / static_cast<double>(spheres.size());
+    EXPECT_EQ(average > kCullingArea, *culled) << what << ": " << average << " pixels a sphere";
+  }
   for (int y = 0; y < camera.height; ++y)
     for (int x = 0; x < camera.width; ++x)
     {
@@ -150,7 +163,7 @@ TEST(DepthBuffers, EveryPixelAgreesWithEverySphereAtLargeMargins)
   const Camera camera = CloseView(scene);
   Agreement agreement;
   for (const bool deep : { false, true })
-    for (const double margin : { 0.0, 4.0, 12.0 })
+    for (const double margin : { 0.0, 4.0, 8.0, 12.0 })
     {
       DisplayState display;
       display.mode = deep ? RenderMode::Deep : RenderMode::Superficial;
@@ -163,7 +176,8 @@ TEST(DepthBuffers, EveryPixelAgreesWithEverySphereAtLargeMargins)
                                 deep,
                                 std::string(deep ? "deep" : "superficial") + " margin " +
                                   std::to_string(margin),
-                                agreement);
+                                agreement,
+                                margin >= 8.0 ? std::optional<bool>(true) : std::nullopt);
     }
   EXPECT_GT(agreement.owned, agreement.compared / 5);
   EXPECT_LE(agreement.differ, agreement.owned / 1000);
@@ -185,7 +199,7 @@ TEST(DepthBuffers, AFewLargeSpheresAmongSmallOnes)
     for (std::size_t s = 0; s < spheres.size(); s += 150)
       spheres[s].radius *= 5.0;
     ExpectBuffersAsBruteForce(
-      scene, camera, spheres, deep, deep ? "deep" : "superficial", agreement);
+      scene, camera, spheres, deep, deep ? "deep" : "superficial", agreement, false);
   }
   EXPECT_GT(agreement.owned, agreement.compared / 5);
   EXPECT_LE(agreement.differ, agreement.owned / 1000);
