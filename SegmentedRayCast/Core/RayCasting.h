@@ -17,6 +17,7 @@
 #include "BrickExtremes.h"
 #include "Camera.h"
 #include "DepthBuffers.h"
+#include "SampleEight.h"
 #include "SampleFour.h"
 #include "TransferFunction.h"
 #include "Volume.h"
@@ -194,9 +195,56 @@ struct AlphaPolicy
   glm::vec4 color{ 0.0f }; // premultiplied while accumulating
 };
 
+#if SEGRC_HAS_AVX2_PATH
+/// SampleSteps eight at a time, handed to the policy four by four in order. The last eight may
+/// reach past `last`: the samples beyond are computed (inside the block, as every clamped
+/// sample is) and not used, which costs less than taking the rest one at a time. Out of line by
+/// necessity: an AVX2 function is never inlined into baseline code.
+template<typename T, typename Policy>
+__attribute__((target("avx2"))) std::size_t SampleEightSteps(const T* data,
+                                                             const glm::ivec3& dims,
+                                                             const glm::dvec3& o,
+                                                             const glm::dvec3& d,
+                                                             double first,
+                                                             double last,
+                                                             double step,
+                                                             Policy& policy)
+{
+  std::size_t taken = 0;
+  for (double k = first; k <= last; k += 8.0)
+  {
+    const double t[8] = { k * step,         (k + 1.0) * step, (k + 2.0) * step, (k + 3.0) * step,
+                          (k + 4.0) * step, (k + 5.0) * step, (k + 6.0) * step, (k + 7.0) * step };
+    float v[8];
+    SampleEight(data, dims, o, d, t, v);
+    const int count = last - k >= 7.0 ? 8 : static_cast<int>(last - k) + 1;
+    int j = 0;
+    for (; j + 4 <= count; j += 4)
+    {
+      const int used = policy.AddFour(v + j, t + j);
+      taken += static_cast<std::size_t>(used);
+      if (used < 4 || policy.Done())
+      {
+        return taken;
+      }
+    }
+    for (; j < count; ++j)
+    {
+      policy.Add(v[j], t[j]);
+      ++taken;
+      if (policy.Done())
+      {
+        return taken;
+      }
+    }
+  }
+  return taken;
+}
+#endif
+
 /// Feeds the policy the samples at t = k * step for k = first, first + 1, ..., last (whole
-/// numbers), four at a time, in order, stopping once the policy is done; returns how many it
-/// was given.
+/// numbers), eight or four at a time, in order, stopping once the policy is done; returns how
+/// many it was given.
 template<typename T, typename Policy>
 std::size_t SampleSteps(const T* data,
                         const glm::ivec3& dims,
@@ -207,6 +255,13 @@ std::size_t SampleSteps(const T* data,
                         double step,
                         Policy& policy)
 {
+#if SEGRC_HAS_AVX2_PATH
+  // From three samples on, eight at once cost less than the samples one at a time.
+  if (last - first >= 2.0 && EightWide() && EightWideFits<T>(dims))
+  {
+    return SampleEightSteps(data, dims, o, d, first, last, step, policy);
+  }
+#endif
   std::size_t taken = 0;
   double k = first;
   for (; k + 3.0 <= last; k += 4.0)

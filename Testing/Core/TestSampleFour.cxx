@@ -1,10 +1,13 @@
-// Four samples at once equal four scalar samples bit for bit: every image type, points inside,
-// on and beyond the block's faces, flat axes, negative zero, NaN voxels; and a ray marched four
-// at a time gives March's old one-at-a-time value, its t and its sample count.
+// Four (SSE2) and eight (AVX2) samples at once equal scalar samples bit for bit: every image
+// type, points inside, on and beyond the block's faces, flat axes, negative zero, NaN voxels;
+// and a ray marched several at a time gives March's old one-at-a-time value, its t and its
+// sample count. ctest runs these once more with SEGRC_NO_AVX2 set, so both paths are checked on
+// a processor with AVX2.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -42,9 +45,10 @@ std::vector<T> RandomVoxels(const glm::ivec3& n, unsigned seed)
   return v;
 }
 
-// Points on random rays, many beyond the block (clamped), with t from a ray's multiples of a step.
-template<typename T>
-void ExpectFourEqualScalar(const glm::ivec3& n, unsigned seed)
+// Points on random rays, many beyond the block (clamped), with t from a ray's multiples of a
+// step, `Width` at a time through `sample`.
+template<typename T, int Width, typename Sample>
+void ExpectWideEqualScalar(const glm::ivec3& n, unsigned seed, Sample&& sample)
 {
   const std::vector<T> v = RandomVoxels<T>(n, seed);
   std::mt19937 rng(seed + 1);
@@ -57,22 +61,58 @@ void ExpectFourEqualScalar(const glm::ivec3& n, unsigned seed)
     if (ray % 7 == 0)
       d = { 0.0, -0.0, 1.0 }; // axis-aligned, with a negative zero
     const double step = 0.37;
-    for (double k = -8.0; k < 60.0; k += 4.0)
+    for (double k = -8.0; k < 60.0; k += Width)
     {
-      const double t[4] = { k * step, (k + 1.0) * step, (k + 2.0) * step, (k + 3.0) * step };
-      float four[4];
-      SampleFour(v.data(), n, o, d, t, four);
-      for (int j = 0; j < 4; ++j)
+      double t[Width];
+      for (int j = 0; j < Width; ++j)
+        t[j] = (k + j) * step;
+      float wide[Width];
+      sample(v.data(), n, o, d, t, wide);
+      for (int j = 0; j < Width; ++j)
       {
         const float one = SampleInside(v.data(), n, o + t[j] * d);
-        ASSERT_TRUE(SameBits(one, four[j]) || (std::isnan(one) && std::isnan(four[j])))
-          << "ray " << ray << " t " << t[j] << ": " << one << " vs " << four[j];
+        ASSERT_TRUE(SameBits(one, wide[j]) || (std::isnan(one) && std::isnan(wide[j])))
+          << "ray " << ray << " t " << t[j] << ": " << one << " vs " << wide[j];
         ++compared;
       }
     }
   }
   EXPECT_GT(compared, 20000);
 }
+
+template<typename T>
+void ExpectFourEqualScalar(const glm::ivec3& n, unsigned seed)
+{
+  ExpectWideEqualScalar<T, 4>(n,
+                              seed,
+                              [](const T* data,
+                                 const glm::ivec3& dims,
+                                 const glm::dvec3& o,
+                                 const glm::dvec3& d,
+                                 const double* t,
+                                 float* out) { SampleFour(data, dims, o, d, t, out); });
+}
+
+#if SEGRC_HAS_AVX2_PATH
+// Out of line and marked AVX2, as SampleEight may be inlined only there.
+template<typename T>
+__attribute__((target("avx2"))) void CallSampleEight(const T* data,
+                                                     const glm::ivec3& n,
+                                                     const glm::dvec3& o,
+                                                     const glm::dvec3& d,
+                                                     const double* t,
+                                                     float* out)
+{
+  SampleEight(data, n, o, d, t, out);
+}
+
+template<typename T>
+void ExpectEightEqualScalar(const glm::ivec3& n, unsigned seed)
+{
+  ASSERT_TRUE(EightWideFits<T>(n));
+  ExpectWideEqualScalar<T, 8>(n, seed, CallSampleEight<T>);
+}
+#endif
 } // namespace
 
 TEST(SampleFour, EqualsScalarSamplesForEveryImageType)
@@ -81,6 +121,40 @@ TEST(SampleFour, EqualsScalarSamplesForEveryImageType)
   ExpectFourEqualScalar<std::int16_t>({ 13, 11, 9 }, 2);
   ExpectFourEqualScalar<std::uint16_t>({ 13, 11, 9 }, 3);
   ExpectFourEqualScalar<float>({ 13, 11, 9 }, 4);
+}
+
+TEST(SampleEight, EqualsScalarSamplesForEveryImageTypeItServes)
+{
+#if SEGRC_HAS_AVX2_PATH
+  if (!EightWide())
+  {
+    GTEST_SKIP() << "no AVX2 here, or SEGRC_NO_AVX2 is set";
+  }
+  ExpectEightEqualScalar<std::int16_t>({ 13, 11, 9 }, 2);
+  ExpectEightEqualScalar<std::uint16_t>({ 13, 11, 9 }, 3);
+  ExpectEightEqualScalar<float>({ 13, 11, 9 }, 4);
+  ExpectEightEqualScalar<std::int16_t>({ 7, 1, 5 }, 5); // one slice in y
+  ExpectEightEqualScalar<std::int16_t>({ 6, 5, 1 }, 6); // one slice in z
+  ExpectEightEqualScalar<std::int16_t>({ 2, 2, 2 }, 7); // one cell
+  ExpectEightEqualScalar<float>({ 2, 1, 6 }, 9);
+#else
+  GTEST_SKIP() << "not built for x86";
+#endif
+}
+
+TEST(SampleEight, ServesOnlyWhatItCanRead)
+{
+  // 8-bit pairs would be read past the image's end; one voxel wide in x has no pairs; a gather
+  // lane holds indices below 2^31.
+  EXPECT_FALSE(EightWideFits<std::uint8_t>({ 13, 11, 9 }));
+  EXPECT_FALSE(EightWideFits<std::int16_t>({ 1, 11, 9 }));
+  EXPECT_FALSE(EightWideFits<std::int16_t>({ 2048, 1024, 1024 }));
+  EXPECT_TRUE(EightWideFits<std::int16_t>({ 1024, 1024, 1024 }));
+  // The environment's switch is what the second ctest run of these tests relies on.
+  if (std::getenv("SEGRC_NO_AVX2"))
+  {
+    EXPECT_FALSE(EightWide());
+  }
 }
 
 TEST(SampleFour, EqualsScalarSamplesOnFlatAndThinGrids)
