@@ -896,6 +896,34 @@ void FindFootprints(RasterInputs& in)
     });
 }
 
+// How far, in view depth and in units of its radius r, a tube sphere's span can reach from its
+// centre. A label sphere's span ends on the sphere, within r. A tube sphere's span is the
+// segment of length 2r about the point of the ray nearest the centre: its ends are
+// c + m -+ r D, with m across the ray (|m| <= r) and D the ray's unit direction, so their view
+// depths differ from the centre's by m . f -+ r (D . f), at most r (sin b + cos b) where b is
+// the angle between D and the view direction f (m . f <= |m| sin b). In parallel projection
+// b = 0 and m . f = 0: exactly r. In perspective b is at most the angle between f and the
+// direction to the centre plus the sphere's angular radius, and sin b + cos b grows up to
+// sqrt(2) at 45 degrees. (Bounding by r alone culled tube spheres that own pixels off the
+// view's axis: the tube test of TestDepthBuffers found it.)
+double TubeSpanReach(const ViewFrame& view, const Sphere& s)
+{
+  if (view.parallel)
+  {
+    return 1.0;
+  }
+  const glm::dvec3 w = s.center - view.position;
+  const double distance = glm::length(w);
+  constexpr double kQuarter = 0.7853981633974483; // pi / 4
+  if (!(distance > s.radius))
+  {
+    return std::sqrt(2.0) + 1e-9; // the eye inside: any direction
+  }
+  const double off = std::acos(std::min(1.0, std::max(-1.0, glm::dot(w, view.forward) / distance)));
+  const double b = off + std::asin(s.radius / distance);
+  return (b >= kQuarter ? std::sqrt(2.0) : std::sin(b) + std::cos(b)) + 1e-9;
+}
+
 // Phase 3: the spheres of each band of rows (fixed bands: the split never depends on the thread
 // count, and the per-pixel rule makes the result independent of order anyway). Also decides
 // whether to sort and cull: that pays only when spheres are large on screen (a margin, a close
@@ -933,8 +961,10 @@ std::vector<std::vector<std::uint32_t>> ListBands(RasterInputs& in, int bandCoun
     in.farthest.resize(in.spheres.size());
     for (std::size_t s = 0; s < in.spheres.size(); ++s)
     {
-      in.nearest[s] = in.centreDepth[s] - in.spheres[s].radius;
-      in.farthest[s] = in.centreDepth[s] + in.spheres[s].radius;
+      const double reach =
+        in.isTube[in.spheres[s].object] ? TubeSpanReach(in.view, in.spheres[s]) : 1.0;
+      in.nearest[s] = in.centreDepth[s] - reach * in.spheres[s].radius;
+      in.farthest[s] = in.centreDepth[s] + reach * in.spheres[s].radius;
     }
   }
   return bands;

@@ -1,7 +1,8 @@
 // The z-buffers against every sphere at every pixel: for each pixel's ray, the owner is the
 // sphere with the smallest entry (ties to the smaller object, then point), its front is that
 // entry and its back the owner's sphere exit (superficial) or the farthest exit among the
-// owner's spheres (deep), within the clipping range. At large margins the rasterizer sorts
+// owner's spheres (deep), within the clipping range; label spheres span their chord, tube
+// spheres the segment of length 2r about their point. At large margins the rasterizer sorts
 // spheres and leaves out rectangles and tiles that nearer fronts or farther backs already hide
 // (and caps); every such shortcut must leave these buffers as the brute force finds them.
 #include <gtest/gtest.h>
@@ -38,14 +39,15 @@ Owner BruteForce(const ViewFrame& view,
                  const std::vector<Sphere>& spheres,
                  int x,
                  int y,
-                 bool deep)
+                 bool deep,
+                 const std::vector<char>& isTube)
 {
   const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
   const double scale = 1.0 / glm::dot(ray.direction, view.forward); // t per unit view depth
   Owner best;
   auto clipped = [&](const Sphere& s) -> std::optional<Interval>
   {
-    const std::optional<Interval> i = SphereInterval(ray, s, false);
+    const std::optional<Interval> i = SphereInterval(ray, s, isTube[s.object] != 0);
     if (!i)
       return std::nullopt;
     const Interval c{ std::max(i->lo, camera.clipNear * scale),
@@ -100,6 +102,9 @@ void ExpectBuffersAsBruteForce(const Scene& scene,
                                std::optional<bool> culled = std::nullopt)
 {
   const ViewFrame view(camera);
+  std::vector<char> isTube;
+  for (const SceneObject& o : scene.Objects())
+    isTube.push_back(o.kind == ObjectKind::Tube ? 1 : 0);
   DepthBuffers buffers;
   RasterizeSpheres(camera, scene, spheres, deep, nullptr, buffers);
   EXPECT_GT(buffers.footprintPixels, 0u) << what;
@@ -114,7 +119,7 @@ void ExpectBuffersAsBruteForce(const Scene& scene,
     for (int x = 0; x < camera.width; ++x)
     {
       const std::size_t p = static_cast<std::size_t>(y) * camera.width + x;
-      const Owner want = BruteForce(view, camera, spheres, x, y, deep);
+      const Owner want = BruteForce(view, camera, spheres, x, y, deep, isTube);
       ++agreement.compared;
       ASSERT_EQ(buffers.object[p] >= 0, want.object >= 0) << what << " at " << x << "," << y;
       if (want.object < 0)
@@ -202,5 +207,45 @@ TEST(DepthBuffers, AFewLargeSpheresAmongSmallOnes)
       scene, camera, spheres, deep, deep ? "deep" : "superficial", agreement, false);
   }
   EXPECT_GT(agreement.owned, agreement.compared / 5);
+  EXPECT_LE(agreement.differ, agreement.owned / 1000);
+}
+
+// Tubes grown by a factor, seen close in: a tube sphere's span is the segment of length 2r about
+// its point's depth along the ray, which reaches nearer and farther (in view depth) than the
+// sphere itself off the view's axis; culling must allow for that.
+TEST(DepthBuffers, EveryPixelAgreesWithEveryTubeSphereAtLargeFactors)
+{
+  const Phantom phantom = MakePhantom({ 64, 64, 26 });
+  Scene scene(phantom.image);
+  scene.SetTubes(phantom.tubes);
+  Camera camera = MakeStandardView(scene.Image().GetGrid(), StandardView::Anterior, 96, 80);
+  camera = Azimuth(camera, 25.0);
+  camera.position = camera.focalPoint + 0.45 * (camera.position - camera.focalPoint);
+  const double distance = glm::length(camera.position - camera.focalPoint);
+  camera.clipNear = std::max(1.0, distance - 80.0);
+  camera.clipFar = distance + 300.0;
+  Agreement agreement;
+  for (const bool parallel : { false, true })
+    for (const bool deep : { false, true })
+      for (const double factor : { 1.0, 4.0, 8.0 })
+      {
+        camera.parallel = parallel;
+        camera.parallelScale = 0.5 * 0.45 * distance; // about the perspective view's field
+        DisplayState display;
+        display.mode = deep ? RenderMode::Deep : RenderMode::Superficial;
+        display.tubeFactor = factor;
+        std::vector<Sphere> spheres;
+        scene.GatherSpheres(display, spheres);
+        ExpectBuffersAsBruteForce(scene,
+                                  camera,
+                                  spheres,
+                                  deep,
+                                  std::string(parallel ? "parallel, " : "perspective, ") +
+                                    (deep ? "deep" : "superficial") + " tubes x" +
+                                    std::to_string(factor),
+                                  agreement,
+                                  factor >= 4.0 ? std::optional<bool>(true) : std::nullopt);
+      }
+  EXPECT_GT(agreement.owned, agreement.compared / 10);
   EXPECT_LE(agreement.differ, agreement.owned / 1000);
 }
