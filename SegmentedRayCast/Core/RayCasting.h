@@ -211,7 +211,28 @@ __attribute__((target("avx2"))) std::size_t SampleEightSteps(const T* data,
                                                              Policy& policy)
 {
   std::size_t taken = 0;
-  for (double k = first; k <= last; k += 8.0)
+  double k = first;
+  for (; k + 15.0 <= last; k += 16.0)
+  {
+    double t[16];
+    for (int j = 0; j < 16; ++j)
+    {
+      t[j] = (k + j) * step;
+    }
+    float v[16];
+    SampleEight(data, dims, o, d, t, v);
+    SampleEight(data, dims, o, d, t + 8, v + 8);
+    for (int j = 0; j < 16; j += 4)
+    {
+      const int used = policy.AddFour(v + j, t + j);
+      taken += static_cast<std::size_t>(used);
+      if (used < 4 || policy.Done())
+      {
+        return taken;
+      }
+    }
+  }
+  for (; k <= last; k += 8.0)
   {
     const double t[8] = { k * step,         (k + 1.0) * step, (k + 2.0) * step, (k + 3.0) * step,
                           (k + 4.0) * step, (k + 5.0) * step, (k + 6.0) * step, (k + 7.0) * step };
