@@ -164,78 +164,159 @@ struct Neighbourhood
   double length[26] = {}; // its distance (mm)
 };
 
-// The largest w . u over |u| <= 1 with u . a <= ga (and u . b <= gb when b is given), a, b
-// unit, ga, gb >= 0 (u = 0 is feasible). The maximum lies where some constraints are active: at
-// w itself, on the circle where one plane meets the sphere, or where both planes and the sphere
-// meet; the maximum is the largest of these candidates that satisfies every constraint.
-// Feasibility is checked with a slack, and a slack is added, which can only enlarge the bound.
-double MaxOverCap(const glm::dvec3& w,
-                  const glm::dvec3& a,
-                  double ga,
-                  const glm::dvec3* b,
-                  double gb)
+// The planes of the caps at one radius R: plane k is u . d_k/|d_k| <= g[k] = |d_k| / (2R), and
+// every pair's two-plane candidate (below), which does not depend on the direction bounded:
+// found once a frame for each label radius instead of for every sphere and direction.
+struct CapPlanes
 {
-  constexpr double kSlack = 1e-9;
-  auto feasible = [&](const glm::dvec3& u)
-  { return glm::dot(u, a) <= ga + kSlack && (!b || glm::dot(u, *b) <= gb + kSlack); };
-  double best = -1.0;
-  if (feasible(w))
+  struct Pair
   {
-    return 1.0;
-  }
-  // One plane active: u = g p + sqrt(1 - g^2) t, t the unit part of w across p.
-  auto onCircle = [&](const glm::dvec3& p, double g)
-  {
-    const glm::dvec3 across = w - glm::dot(w, p) * p;
-    const double len = glm::length(across);
-    const glm::dvec3 t = len > 1e-12 ? across / len : glm::dvec3(0.0);
-    const glm::dvec3 u = g * p + std::sqrt(std::max(0.0, 1.0 - g * g)) * t;
-    if (feasible(u))
-    {
-      best = std::max(best, glm::dot(w, u));
-    }
+    glm::dvec3 base{ 0.0 }; // the point of both planes nearest the origin
+    glm::dvec3 m{ 0.0 };    // the unit direction along both planes
+    double root = 0.0;      // how far along m the sphere lies from base
+    bool valid = false;     // the planes are not parallel and meet inside the ball
   };
-  onCircle(a, ga);
-  if (b)
+  double radius = 0.0;
+  double g[26] = {};
+  Pair pair[26][26];
+};
+
+CapPlanes MakeCapPlanes(const Neighbourhood& n, double radius)
+{
+  CapPlanes planes;
+  planes.radius = radius;
+  for (int k = 0; k < 26; ++k)
   {
-    onCircle(*b, gb);
-    // Both planes active: u = alpha a + beta b + gamma m on the sphere.
-    const double ab = glm::dot(a, *b);
-    const double det = 1.0 - ab * ab;
-    if (det > 1e-12)
+    planes.g[k] = n.length[k] / (2.0 * radius);
+  }
+  for (int i = 0; i < 26; ++i)
+  {
+    for (int j = 0; j < 26; ++j)
     {
+      const glm::dvec3& a = n.unit[i];
+      const glm::dvec3& b = n.unit[j];
+      const double ga = planes.g[i];
+      const double gb = planes.g[j];
+      // Both planes active: u = alpha a + beta b + gamma m on the sphere.
+      const double ab = glm::dot(a, b);
+      const double det = 1.0 - ab * ab;
+      CapPlanes::Pair& p = planes.pair[i][j];
+      if (i == j || !(det > 1e-12))
+      {
+        continue;
+      }
       const double alpha = (ga - ab * gb) / det;
       const double beta = (gb - ab * ga) / det;
-      const glm::dvec3 base = alpha * a + beta * (*b);
-      const double rest = 1.0 - glm::dot(base, base);
+      p.base = alpha * a + beta * b;
+      const double rest = 1.0 - glm::dot(p.base, p.base);
       if (rest >= 0.0)
       {
-        const glm::dvec3 m = glm::normalize(glm::cross(a, *b));
-        best = std::max(best, glm::dot(w, base) + std::abs(glm::dot(w, m)) * std::sqrt(rest));
+        p.m = glm::normalize(glm::cross(a, b));
+        p.root = std::sqrt(rest);
+        p.valid = true;
       }
     }
   }
-  // The set holds u = 0, so its maximum is at least 0: a smaller value can only come from
-  // rounding, and nothing feasible found at all means no bound.
-  return best < -0.5 ? 1.0 : std::min(1.0, std::max(best, 0.0) + kSlack);
+  return planes;
+}
+
+// The largest w . u over |u| <= 1 with u . a <= ga and u . b <= gb, a, b unit, ga, gb >= 0
+// (u = 0 is feasible), and the same with one constraint. The maximum lies where some
+// constraints are active: at w itself, on the circle where one plane meets the sphere, or where
+// both planes and the sphere meet; it is the largest of these candidates that satisfies every
+// constraint. Feasibility is checked with a slack, and a slack is added, which can only enlarge
+// the bound. CapBound bounds by many pairs of a few planes, so each plane's circle candidate is
+// found once (Circle) and each pair only adds its own two-plane candidate.
+constexpr double kCapSlack = 1e-9;
+
+// The circle candidate of plane (a, g): u = g a + sqrt(1 - g^2) t, t the unit part of w across a.
+struct CircleCandidate
+{
+  glm::dvec3 u{ 0.0 };
+  double value = 0.0;   // w . u
+  bool wInside = false; // w itself satisfies u . a <= g
+};
+
+CircleCandidate Circle(const glm::dvec3& w, const glm::dvec3& a, double g)
+{
+  CircleCandidate c;
+  c.wInside = glm::dot(w, a) <= g + kCapSlack;
+  const glm::dvec3 across = w - glm::dot(w, a) * a;
+  const double len = glm::length(across);
+  const glm::dvec3 t = len > 1e-12 ? across / len : glm::dvec3(0.0);
+  c.u = g * a + std::sqrt(std::max(0.0, 1.0 - g * g)) * t;
+  c.value = glm::dot(w, c.u);
+  return c;
+}
+
+// The set holds u = 0, so its maximum is at least 0: a smaller value can only come from
+// rounding, and nothing feasible found at all means no bound.
+double FinishCapBound(double best)
+{
+  return best < -0.5 ? 1.0 : std::min(1.0, std::max(best, 0.0) + kCapSlack);
+}
+
+// The bound with the one plane (a, ga) of candidate ca.
+double MaxOverCap(const CircleCandidate& ca, const glm::dvec3& a, double ga)
+{
+  if (ca.wInside)
+  {
+    return 1.0;
+  }
+  return FinishCapBound(glm::dot(ca.u, a) <= ga + kCapSlack ? ca.value : -1.0);
+}
+
+// The bound with both planes (a, ga) and (b, gb), of candidates ca and cb and their pair.
+double MaxOverCap(const glm::dvec3& w,
+                  const CircleCandidate& ca,
+                  const glm::dvec3& a,
+                  double ga,
+                  const CircleCandidate& cb,
+                  const glm::dvec3& b,
+                  double gb,
+                  const CapPlanes::Pair& both)
+{
+  if (ca.wInside && cb.wInside)
+  {
+    return 1.0;
+  }
+  auto feasible = [&](const glm::dvec3& u)
+  { return glm::dot(u, a) <= ga + kCapSlack && glm::dot(u, b) <= gb + kCapSlack; };
+  double best = -1.0;
+  if (feasible(ca.u))
+  {
+    best = std::max(best, ca.value);
+  }
+  if (feasible(cb.u))
+  {
+    best = std::max(best, cb.value);
+  }
+  if (both.valid)
+  {
+    best = std::max(best, glm::dot(w, both.base) + std::abs(glm::dot(w, both.m)) * both.root);
+  }
+  return FinishCapBound(best);
 }
 
 // The bound on w . u over the cap: the tightest of a single constraint and every pair among the
 // few neighbours that point most along w (any pair gives a bound; these give the tight ones).
-double CapBound(const glm::dvec3& w, std::uint32_t mask, double radius, const Neighbourhood& n)
+// `dots` holds w . d for each neighbour direction d (the caller finds them once per axis, for
+// both signs of it and every mask).
+double CapBound(const glm::dvec3& w,
+                const double (&dots)[26],
+                std::uint32_t mask,
+                const CapPlanes& planes,
+                const Neighbourhood& n)
 {
   // The neighbours that point most along w (at most kTop of them, by w . d, largest first).
   constexpr int kTop = 4;
   int top[kTop];
   double along[kTop];
   int count = 0;
-  for (int k = 0; k < 26; ++k)
+  for (std::uint32_t rest = mask & ((1u << 26) - 1); rest != 0; rest &= rest - 1)
   {
-    if (!(mask & (1u << k)))
-    {
-      continue;
-    }
-    const double s = glm::dot(w, n.unit[k]);
+    const int k = __builtin_ctz(rest);
+    const double s = dots[k];
     if (!(s > 0.0))
     {
       continue; // a neighbour behind w never limits the cap along w
@@ -259,13 +340,25 @@ double CapBound(const glm::dvec3& w, std::uint32_t mask, double radius, const Ne
   {
     return 1.0; // nothing limits the cap along w
   }
-  auto g = [&](int k) { return n.length[k] / (2.0 * radius); };
-  double bound = MaxOverCap(w, n.unit[top[0]], g(top[0]), nullptr, 0.0);
+  CircleCandidate circle[kTop];
+  for (int i = 0; i < count; ++i)
+  {
+    circle[i] = Circle(w, n.unit[top[i]], planes.g[top[i]]);
+  }
+  double bound = MaxOverCap(circle[0], n.unit[top[0]], planes.g[top[0]]);
   for (int i = 0; i < count; ++i)
   {
     for (int j = i + 1; j < count; ++j)
     {
-      bound = std::min(bound, MaxOverCap(w, n.unit[top[i]], g(top[i]), &n.unit[top[j]], g(top[j])));
+      bound = std::min(bound,
+                       MaxOverCap(w,
+                                  circle[i],
+                                  n.unit[top[i]],
+                                  planes.g[top[i]],
+                                  circle[j],
+                                  n.unit[top[j]],
+                                  planes.g[top[j]],
+                                  planes.pair[top[i]][top[j]]));
     }
   }
   return bound;
@@ -323,13 +416,14 @@ void CapRects(const ViewFrame& view,
               const Sphere& s,
               double centreDepth,
               const Neighbourhood& n,
+              const CapPlanes& planes,
               const PixelRect& full,
               SphereRects& front,
               SphereRects& back)
 {
   front = { { full, PixelRect{} } };
   back = front;
-  if (s.neighbours == 0 || !(centreDepth - s.radius > camera.clipNear) ||
+  if ((s.frontNeighbours | s.neighbours) == 0 || !(centreDepth - s.radius > camera.clipNear) ||
       !(centreDepth - s.radius > 1e-9 * std::max(1.0, centreDepth)))
   {
     return;
@@ -342,17 +436,30 @@ void CapRects(const ViewFrame& view,
   axis[0] = glm::normalize(view.right - glm::dot(view.right, e) * e);
   axis[1] = glm::cross(e, axis[0]);
   axis[2] = e;
-  double lo[3];
-  double hi[3];
+  // The cap's bounds along each axis, given the neighbours in `mask`.
+  // Each axis's dot products with the neighbour directions, and the opposite axis's (negated,
+  // as exact as computing them anew).
+  double dots[3][26];
+  double opposite[3][26];
   for (int a = 0; a < 3; ++a)
   {
-    hi[a] = CapBound(axis[a], s.neighbours, s.radius, n);
-    lo[a] = -CapBound(-axis[a], s.neighbours, s.radius, n);
+    for (int k = 0; k < 26; ++k)
+    {
+      dots[a][k] = glm::dot(axis[a], n.unit[k]);
+      opposite[a][k] = -dots[a][k];
+    }
   }
-  if (hi[0] >= 1.0 && lo[0] <= -1.0 && hi[1] >= 1.0 && lo[1] <= -1.0)
+  double lo[3];
+  double hi[3];
+  auto bound = [&](std::uint32_t mask)
   {
-    return;
-  }
+    for (int a = 0; a < 3; ++a)
+    {
+      hi[a] = CapBound(axis[a], dots[a], mask, planes, n);
+      lo[a] = -CapBound(-axis[a], opposite[a], mask, planes, n);
+    }
+    return !(hi[0] >= 1.0 && lo[0] <= -1.0 && hi[1] >= 1.0 && lo[1] <= -1.0);
+  };
   // The pixels of one box c + R [b0] axis0 + R [b1] axis1 + R [b2] e.
   auto boxRect = [&](const double(&bl)[3], const double(&bh)[3])
   {
@@ -464,8 +571,19 @@ void CapRects(const ViewFrame& view,
         }
     return result;
   };
-  front = pass(-1.0, sigma);
-  back = pass(-sigma, 1.0);
+  // Fronts are bounded by the neighbours of any drawn object of the same radius, backs only by
+  // the owner's own (another object's sphere does not carry the owner's back farther).
+  // (The front's neighbours hold the back's, so a sphere with no front bound has no back bound.)
+  const std::uint32_t frontMask = s.frontNeighbours | s.neighbours;
+  const bool frontBounded = bound(frontMask);
+  if (frontBounded)
+  {
+    front = pass(-1.0, sigma);
+  }
+  if (s.neighbours != 0 && (s.neighbours == frontMask ? frontBounded : bound(s.neighbours)))
+  {
+    back = pass(-sigma, 1.0);
+  }
 }
 } // namespace
 
@@ -494,6 +612,8 @@ struct RasterInputs
   std::vector<char> isTube;
   bool capCulling = false;
   Neighbourhood neighbourhood;
+  std::vector<CapPlanes> capPlanes; // one per label radius of the frame
+  std::vector<int> planesOf;        // per object: its capPlanes entry (-1: none)
   std::vector<double> ax;
   std::vector<double> by;
   bool cull = false;
@@ -884,6 +1004,7 @@ void FindFootprints(RasterInputs& in)
                    spheres[s],
                    in.centreDepth[s],
                    in.neighbourhood,
+                   in.capPlanes[static_cast<std::size_t>(in.planesOf[spheres[s].object])],
                    full,
                    in.fronts[s],
                    back);
@@ -1083,6 +1204,31 @@ void Rasterize(const Camera& camera,
     const glm::dvec3 d = grid.direction * (grid.spacing * glm::dvec3(NeighbourOffset(k)));
     in.neighbourhood.length[k] = glm::length(d);
     in.neighbourhood.unit[k] = d / in.neighbourhood.length[k];
+  }
+  // Each label object's cap planes (its spheres share one radius; objects may share planes).
+  in.planesOf.assign(scene.Objects().size(), -1);
+  if (capCulling)
+  {
+    for (const Sphere& s : spheres)
+    {
+      int& index = in.planesOf[s.object];
+      if (index >= 0 || in.isTube[s.object])
+      {
+        continue;
+      }
+      for (std::size_t p = 0; p < in.capPlanes.size() && index < 0; ++p)
+      {
+        if (in.capPlanes[p].radius == s.radius)
+        {
+          index = static_cast<int>(p);
+        }
+      }
+      if (index < 0)
+      {
+        index = static_cast<int>(in.capPlanes.size());
+        in.capPlanes.push_back(MakeCapPlanes(in.neighbourhood, s.radius));
+      }
+    }
   }
   FindFootprints(in);
   const int height = camera.height;

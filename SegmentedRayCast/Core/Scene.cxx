@@ -60,6 +60,7 @@ void Scene::SetLabels(const Grid& grid,
   layers_.clear();
   Touch();
   neighbours_ = BoundaryNeighbours(labelGrid_, boundary_);
+  touching_ = BoundaryNeighboursOfOtherObjects(labelGrid_, boundary_);
   // Label objects go first; keep any tube objects after them.
   std::vector<SceneObject> tubes;
   for (const SceneObject& o : objects_)
@@ -152,6 +153,74 @@ std::vector<std::uint32_t> BoundaryNeighbours(const Grid& grid, const BoundaryVo
   return masks;
 }
 
+TouchingObjects BoundaryNeighboursOfOtherObjects(const Grid& grid, const BoundaryVoxels& boundary)
+{
+  // Every boundary voxel with its object, by voxel index: one search finds a neighbour's objects
+  // (more than one where label layers overlap).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> owners;
+  owners.reserve(boundary.indices.size());
+  for (std::size_t o = 0; o < boundary.objects.size(); ++o)
+  {
+    const BoundaryObject& object = boundary.objects[o];
+    for (std::uint32_t k = object.first; k < object.first + object.count; ++k)
+    {
+      owners.emplace_back(boundary.indices[k], static_cast<std::uint32_t>(o));
+    }
+  }
+  std::sort(owners.begin(), owners.end());
+  TouchingObjects result;
+  result.masks.assign(boundary.indices.size(), 0);
+  result.touching.resize(boundary.objects.size());
+  std::vector<std::vector<std::uint32_t>> touching(boundary.objects.size());
+  for (std::size_t o = 0; o < boundary.objects.size(); ++o)
+  {
+    const BoundaryObject& object = boundary.objects[o];
+    const std::size_t chunks = (object.count + 4095) / 4096;
+    std::vector<std::vector<std::uint32_t>> found(chunks);
+    ParallelFor(chunks,
+                [&](std::size_t chunk)
+                {
+                  const std::uint32_t k0 = object.first + static_cast<std::uint32_t>(chunk * 4096);
+                  const std::uint32_t k1 = std::min(object.first + object.count, k0 + 4096u);
+                  for (std::uint32_t k = k0; k < k1; ++k)
+                  {
+                    const glm::ivec3 v = grid.IndexFromLinear(boundary.indices[k]);
+                    std::uint32_t mask = 0;
+                    for (int n = 0; n < 26; ++n)
+                    {
+                      const glm::ivec3 w = v + NeighbourOffset(n);
+                      if (w.x < 0 || w.y < 0 || w.z < 0 || w.x >= grid.dims.x ||
+                          w.y >= grid.dims.y || w.z >= grid.dims.z)
+                      {
+                        continue;
+                      }
+                      const auto linear =
+                        static_cast<std::uint32_t>(grid.LinearIndex(w.x, w.y, w.z));
+                      auto at = std::lower_bound(
+                        owners.begin(), owners.end(), std::make_pair(linear, std::uint32_t{ 0 }));
+                      for (; at != owners.end() && at->first == linear; ++at)
+                      {
+                        if (at->second != o)
+                        {
+                          mask |= 1u << n;
+                          found[chunk].push_back(at->second);
+                        }
+                      }
+                    }
+                    result.masks[k] = mask;
+                  }
+                });
+    std::vector<std::uint32_t>& all = result.touching[o];
+    for (const std::vector<std::uint32_t>& f : found)
+    {
+      all.insert(all.end(), f.begin(), f.end());
+    }
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+  }
+  return result;
+}
+
 int Scene::FindLabelObject(std::uint16_t label) const
 {
   for (std::size_t i = 0; i < objects_.size(); ++i)
@@ -203,6 +272,14 @@ void Scene::GatherSpheres(const DisplayState& display, std::vector<Sphere>& sphe
       {
         continue;
       }
+      // The spheres of touching objects bound this one's fronts too, when every such object is
+      // drawn with the same radius (the cap's bounds assume one radius).
+      bool touchingAlike = true;
+      for (const std::uint32_t j : touching_.touching[i])
+      {
+        touchingAlike = touchingAlike && IsDrawn(j) && objects_[j].kind == ObjectKind::Label &&
+                        voxelRadius + display.LabelMarginOf(j) == r;
+      }
       for (std::uint32_t k = b.first; k < b.first + b.count; ++k)
       {
         const std::uint32_t v = boundary_.indices[k];
@@ -210,7 +287,8 @@ void Scene::GatherSpheres(const DisplayState& display, std::vector<Sphere>& sphe
                             r,
                             object,
                             v,
-                            neighbours_[k] });
+                            neighbours_[k],
+                            neighbours_[k] | (touchingAlike ? touching_.masks[k] : 0u) });
       }
     }
     else

@@ -50,8 +50,13 @@ struct Sphere
   std::uint32_t point = 0;
   /// For a label sphere: which of the 26 neighbouring voxels (bit k for NeighbourOffset(k)) are
   /// boundary voxels of the same object, whose spheres have the same radius. The rasterizer uses
-  /// it to bound where this sphere can be the nearest (BoundaryNeighbours). 0 for tubes.
+  /// it to bound where this sphere can set its object's deep back (BoundaryNeighbours). 0 for
+  /// tubes.
   std::uint32_t neighbours = 0;
+  /// `neighbours` plus the neighbouring boundary voxels of other label objects that are drawn
+  /// with the same radius (labels that touch): any sphere, of any object, that holds a sphere's
+  /// entry point is entered first, so these bound where the sphere can own a front.
+  std::uint32_t frontNeighbours = 0;
 };
 
 /// The k-th of the 26 voxel offsets of a neighbourhood (k in 0..25), as BoundaryNeighbours numbers
@@ -64,6 +69,18 @@ SEGRC_CORE_EXPORT glm::ivec3 NeighbourOffset(int k);
 /// boundary voxel.
 SEGRC_CORE_EXPORT std::vector<std::uint32_t> BoundaryNeighbours(const Grid& grid,
                                                                 const BoundaryVoxels& boundary);
+
+/// Where label objects touch: per boundary voxel (in `boundary.indices` order), a 26-bit mask of
+/// its neighbours that are boundary voxels of another object, and per object (in
+/// `boundary.objects` order) the other objects whose boundary voxels neighbour its own, in
+/// ascending order. Found once per label map; margin-independent. 4 bytes per boundary voxel.
+struct SEGRC_CORE_EXPORT TouchingObjects
+{
+  std::vector<std::uint32_t> masks;
+  std::vector<std::vector<std::uint32_t>> touching;
+};
+SEGRC_CORE_EXPORT TouchingObjects BoundaryNeighboursOfOtherObjects(const Grid& grid,
+                                                                   const BoundaryVoxels& boundary);
 
 /// @brief The image plus its objects: label objects first (in label order), then one object per
 /// tube (in the tree's order). Object indices are stable for the life of the scene; they are
@@ -142,6 +159,7 @@ private:
   Grid labelGrid_;
   BoundaryVoxels boundary_;
   std::vector<std::uint32_t> neighbours_; // BoundaryNeighbours(labelGrid_, boundary_)
+  TouchingObjects touching_;              // BoundaryNeighboursOfOtherObjects(labelGrid_, boundary_)
   VesselTree tree_;
   std::vector<SceneObject> objects_;
   std::vector<LabelMap> layers_;

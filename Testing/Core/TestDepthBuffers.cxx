@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -247,5 +248,124 @@ TEST(DepthBuffers, EveryPixelAgreesWithEveryTubeSphereAtLargeFactors)
                                   factor >= 4.0 ? std::optional<bool>(true) : std::nullopt);
       }
   EXPECT_GT(agreement.owned, agreement.compared / 10);
+  EXPECT_LE(agreement.differ, agreement.owned / 1000);
+}
+
+namespace
+{
+// Three labels that touch: the two halves of a ball and a box against both.
+struct TouchingLabels
+{
+  LabelMap labels;
+  Scene scene;
+};
+
+std::unique_ptr<TouchingLabels> MakeTouchingLabels()
+{
+  Grid g;
+  g.dims = { 40, 36, 28 };
+  g.spacing = { 1.0, 0.9, 1.2 };
+  g.origin = -(g.spacing * (glm::dvec3(g.dims) * 0.5));
+  auto grey = std::make_shared<std::vector<std::int16_t>>(g.VoxelCount(), 100);
+  auto labels = std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 0);
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int j = 0; j < g.dims.y; ++j)
+      for (int i = 0; i < g.dims.x; ++i)
+      {
+        const glm::dvec3 p = glm::dvec3(i - 16.0, j - 18.0, k - 14.0) * g.spacing;
+        std::uint16_t& l = (*labels)[g.LinearIndex(i, j, k)];
+        if (glm::length(p) < 11.0)
+          l = p.x < 0.0 ? 1 : 2;
+        else if (i >= 26 && i < 36 && j >= 6 && j < 30 && k >= 4 && k < 24)
+          l = 3;
+      }
+  auto t = std::make_unique<TouchingLabels>();
+  t->labels = LabelMap::FromVector(g, labels);
+  t->labels.DiscoverObjects();
+  t->scene = Scene(Volume::FromVector(g, grey));
+  t->scene.SetLabels(t->labels, ExtractBoundaryVoxels(t->labels));
+  return t;
+}
+} // namespace
+
+// Labels that touch bound one another's fronts (a sphere that holds another's entry point is
+// entered first, whatever its object), when drawn with the same radius; backs stay bounded by
+// the owner's own spheres. With a margin of its own, or with a neighbour hidden, an object falls
+// back to its own neighbours. Every case must match the brute force, and the touching objects'
+// neighbours must leave the z-buffer less to scan.
+TEST(DepthBuffers, TouchingLabelsBoundEachOthersFronts)
+{
+  const auto t = MakeTouchingLabels();
+  const Scene& scene = t->scene;
+  Camera camera = MakeStandardView(scene.Image().GetGrid(), StandardView::Anterior, 120, 108);
+  camera = Azimuth(camera, 30.0);
+  camera.position = camera.focalPoint + 0.6 * (camera.position - camera.focalPoint);
+  const double distance = glm::length(camera.position - camera.focalPoint);
+  camera.clipNear = std::max(1.0, distance - 60.0);
+  camera.clipFar = distance + 200.0;
+  Agreement agreement;
+  for (const int variant : { 0, 1, 2 })
+    for (const bool deep : { false, true })
+      for (const double margin : { 0.0, 8.0 })
+      {
+        Scene shown = scene;
+        DisplayState display;
+        display.mode = deep ? RenderMode::Deep : RenderMode::Superficial;
+        display.labelMarginMm = margin;
+        if (variant == 1)
+        {
+          display.objects[0].labelMarginMm = 8.0 - margin; // a margin of its own
+        }
+        if (variant == 2)
+        {
+          shown.Object(0).visible = false; // a neighbour hidden
+        }
+        std::vector<Sphere> spheres;
+        shown.GatherSpheres(display, spheres);
+        // Spheres bounded by another object's neighbours: of every object, and of the two
+        // halves of the ball (objects 0 and 1, which touch each other; the box touches only
+        // object 1).
+        std::size_t bounded = 0;
+        std::size_t halvesBounded = 0;
+        for (const Sphere& s : spheres)
+        {
+          const bool other = s.frontNeighbours != s.neighbours;
+          bounded += other ? 1 : 0;
+          halvesBounded += other && s.object < 2 ? 1 : 0;
+        }
+        const std::string what = "variant " + std::to_string(variant) + (deep ? " deep" : "") +
+                                 " margin " + std::to_string(margin);
+        if (variant == 0)
+        {
+          EXPECT_GT(halvesBounded, 300u) << what << ": the labels should touch";
+        }
+        else
+        {
+          EXPECT_EQ(halvesBounded, 0u) << what << ": object 0 differs or object 1 is hidden";
+          EXPECT_GT(bounded, 0u) << what << ": the box and object 1 still bound each other";
+        }
+        ExpectBuffersAsBruteForce(shown,
+                                  camera,
+                                  spheres,
+                                  deep,
+                                  what,
+                                  agreement,
+                                  margin >= 8.0 ? std::optional<bool>(true) : std::nullopt);
+        if (variant == 0 && margin == 8.0)
+        {
+          // Only the objects' own neighbours: more to scan.
+          std::vector<Sphere> own = spheres;
+          for (Sphere& s : own)
+            s.frontNeighbours = s.neighbours;
+          DepthBuffers a;
+          DepthBuffers b;
+          RasterizeSpheres(camera, shown, spheres, deep, nullptr, a);
+          RasterizeSpheres(camera, shown, own, deep, nullptr, b);
+          EXPECT_LT(static_cast<double>(a.footprintPixels),
+                    0.95 * static_cast<double>(b.footprintPixels))
+            << what;
+        }
+      }
+  EXPECT_GT(agreement.owned, agreement.compared / 5);
   EXPECT_LE(agreement.differ, agreement.owned / 1000);
 }
