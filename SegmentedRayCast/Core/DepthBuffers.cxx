@@ -996,7 +996,7 @@ void FindFootprints(RasterInputs& in)
         in.fronts[s] = { { full, PixelRect{} } };
         back = in.fronts[s];
         in.centreDepth[s] = glm::dot(spheres[s].center - in.view.position, in.view.forward);
-        if (in.capCulling && !in.isTube[spheres[s].object] &&
+        if (in.capCulling && in.planesOf[spheres[s].object] >= 0 &&
             static_cast<double>(full.x1 - full.x0 + 1) * (full.y1 - full.y0 + 1) > kCapArea)
         {
           CapRects(in.view,
@@ -1206,13 +1206,20 @@ void Rasterize(const Camera& camera,
     in.neighbourhood.unit[k] = d / in.neighbourhood.length[k];
   }
   // Each label object's cap planes (its spheres share one radius; objects may share planes).
+  // Scene::GatherSpheres puts label spheres before tube spheres, so the search stops at the
+  // first tube sphere; a label sphere after it (spheres in another order) is left without caps,
+  // which only costs time.
   in.planesOf.assign(scene.Objects().size(), -1);
   if (capCulling)
   {
     for (const Sphere& s : spheres)
     {
+      if (in.isTube[s.object])
+      {
+        break;
+      }
       int& index = in.planesOf[s.object];
-      if (index >= 0 || in.isTube[s.object])
+      if (index >= 0)
       {
         continue;
       }
