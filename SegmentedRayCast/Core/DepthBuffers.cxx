@@ -660,6 +660,7 @@ public:
       uncovered_[t] = columns * (y1 - y0 + 1);
     }
     backMin_.assign(tiles, std::numeric_limits<double>::infinity());
+    owners_.assign(tiles, 0);
   }
 
   bool FrontCulled(const PixelRect& r, double nearestDepth) const
@@ -675,16 +676,45 @@ public:
     return r.x0 <= r.x1;
   }
 
-  bool BackCulled(const PixelRect& r, double farthestDepth) const
+  bool BackCulled(const PixelRect& r,
+                  std::uint32_t object,
+                  std::optional<double> farthestDepth) const
   {
     for (int t = r.x0 / kTile; t <= r.x1 / kTile; ++t)
     {
-      if (!(farthestDepth <= backMin_[static_cast<std::size_t>(t)]))
+      if (!TileHidesBack(t, object, farthestDepth))
       {
         return false;
       }
     }
     return true;
+  }
+
+  // Whether any pixel of tile t may be owned by the object (its bit among the tile's owners,
+  // objects taken modulo 64: a shared bit only costs a visit).
+  bool TileMayOwn(int t, std::uint32_t object) const
+  {
+    return (owners_[static_cast<std::size_t>(t)] >> (object & 63u)) & 1u;
+  }
+
+  // Each tile's owners, once the fronts are done: a sphere's back changes only the pixels its
+  // object owns, so in deep mode it skips the tiles where its object owns none (an object
+  // behind others, a tube crossing another).
+  void FindTileOwners()
+  {
+    std::fill(owners_.begin(), owners_.end(), 0);
+    for (int y = y0_; y <= y1_; ++y)
+    {
+      for (int x = 0; x < view_.width; ++x)
+      {
+        const std::int32_t o = buffers_.object[Pixel(x, y)];
+        if (o >= 0)
+        {
+          owners_[static_cast<std::size_t>(x / kTile)] |= std::uint64_t{ 1 }
+                                                          << (static_cast<std::uint32_t>(o) & 63u);
+        }
+      }
+    }
   }
 
   // A tile whose pixels all have a front nearer than the sphere's nearest depth: the sphere
@@ -696,11 +726,13 @@ public:
     return uncovered_[i] == 0 && frontMax_[i] < nearestDepth;
   }
 
-  // A tile where every owned pixel's back lies at or beyond the sphere's farthest depth
-  // (backMin_ is refreshed now and then, and backs only grow, so it only understates them).
-  bool TileHidesBack(int t, double farthestDepth) const
+  // A tile where the object owns no pixel, or (given) where every owned pixel's back lies at or
+  // beyond the sphere's farthest depth (backMin_ is refreshed now and then, and backs only grow,
+  // so it only understates them).
+  bool TileHidesBack(int t, std::uint32_t object, std::optional<double> farthestDepth) const
   {
-    return farthestDepth <= backMin_[static_cast<std::size_t>(t)];
+    return !TileMayOwn(t, object) ||
+           (farthestDepth && *farthestDepth <= backMin_[static_cast<std::size_t>(t)]);
   }
 
   // With culling, a large sphere's rectangles are visited only over the tiles it is not hidden
@@ -815,11 +847,14 @@ public:
               }
             });
     };
+    const std::uint32_t object = spheres_[s].object;
+    const SphereRects& rects = backs_[s];
+    if (BackCulled(rects.Bounding(), object, farthestDepth))
+    {
+      return;
+    }
     VisitUnhiddenTiles(
-      backs_[s],
-      farthestDepth.has_value(),
-      [&](int t) { return TileHidesBack(t, *farthestDepth); },
-      draw);
+      rects, true, [&](int t) { return TileHidesBack(t, object, farthestDepth); }, draw);
   }
 
   // Whether the backs drawn since the last refresh of the tiles' minima have visited as many
@@ -957,7 +992,8 @@ private:
   std::vector<double> frontMax_;
   std::vector<int> uncovered_;
   std::vector<double> backMin_;
-  std::size_t backWork_ = 0; // pixels the backs visited since the last refresh
+  std::vector<std::uint64_t> owners_; // per tile, FindTileOwners
+  std::size_t backWork_ = 0;          // pixels the backs visited since the last refresh
 };
 } // namespace
 
@@ -1131,6 +1167,7 @@ void DrawBand(const RasterInputs& in,
     }
     if (deep)
     {
+      band.FindTileOwners();
       for (const std::uint32_t s : list)
       {
         band.Back(s);
@@ -1164,15 +1201,15 @@ void DrawBand(const RasterInputs& in,
     // Refreshing the tiles' minima costs a pass over the band's pixels: it is done once the
     // backs have visited that many since the last one. (A fixed count of spheres was either
     // too rare for large backs or, every 128 spheres, a quarter of a far view's z-buffer.)
+    if (k == 0)
+    {
+      band.FindTileOwners();
+    }
     if (k == 0 || band.BackTilesStale())
     {
       band.RefreshBackTiles();
     }
-    const std::uint32_t s = list[k];
-    if (!band.BackCulled(in.backs[s].Bounding(), farthest[s]))
-    {
-      band.Back(s, farthest[s]);
-    }
+    band.Back(list[k], farthest[list[k]]);
   }
 }
 } // namespace
