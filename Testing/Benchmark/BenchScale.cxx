@@ -112,7 +112,8 @@ void TimeScale(const Options& options)
   Scene scene(phantom.image); // the image's range and brick bounds
   const double sceneSeconds = Seconds(start);
   start = Clock::now();
-  scene.SetLabels(phantom.labels, std::move(boundary)); // the boundary voxels' neighbour masks
+  // The boundary voxels' neighbour masks: of their own object, and of the other objects.
+  scene.SetLabels(phantom.labels, std::move(boundary));
   const double masksSeconds = Seconds(start);
   start = Clock::now();
   scene.SetTubes(RandomTree(phantom.image.GetGrid(), 1000000));
@@ -127,7 +128,7 @@ void TimeScale(const Options& options)
               sceneSeconds,
               MiB(scene.Bricks().MemoryBytes()),
               masksSeconds,
-              MiB(boundaryCount * sizeof(std::uint32_t)),
+              MiB(2 * boundaryCount * sizeof(std::uint32_t)),
               scene.Tubes().PointCount(),
               scene.Tubes().Tubes().size(),
               MiB(scene.Tubes().PointCount() * sizeof(TubePoint)),
