@@ -195,6 +195,33 @@ struct AlphaPolicy
   glm::vec4 color{ 0.0f }; // premultiplied while accumulating
 };
 
+/// Hands the policy the samples v[0..count) at t[0..count) in order, four at a time while four
+/// remain, counting them in `taken`; true once the policy is done.
+template<typename Policy>
+bool Feed(Policy& policy, const float* v, const double* t, int count, std::size_t& taken)
+{
+  int j = 0;
+  for (; j + 4 <= count; j += 4)
+  {
+    const int used = policy.AddFour(v + j, t + j);
+    taken += static_cast<std::size_t>(used);
+    if (used < 4 || policy.Done())
+    {
+      return true;
+    }
+  }
+  for (; j < count; ++j)
+  {
+    policy.Add(v[j], t[j]);
+    ++taken;
+    if (policy.Done())
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
 #if SEGRC_HAS_AVX2_PATH
 /// SampleSteps eight at a time, handed to the policy four by four in order. The last eight may
 /// reach past `last`: the samples beyond are computed (inside the block, as every clamped
@@ -222,14 +249,9 @@ __attribute__((target("avx2"))) std::size_t SampleEightSteps(const T* data,
     float v[16];
     SampleEight(data, dims, o, d, t, v);
     SampleEight(data, dims, o, d, t + 8, v + 8);
-    for (int j = 0; j < 16; j += 4)
+    if (Feed(policy, v, t, 16, taken))
     {
-      const int used = policy.AddFour(v + j, t + j);
-      taken += static_cast<std::size_t>(used);
-      if (used < 4 || policy.Done())
-      {
-        return taken;
-      }
+      return taken;
     }
   }
   for (; k <= last; k += 8.0)
@@ -239,24 +261,9 @@ __attribute__((target("avx2"))) std::size_t SampleEightSteps(const T* data,
     float v[8];
     SampleEight(data, dims, o, d, t, v);
     const int count = last - k >= 7.0 ? 8 : static_cast<int>(last - k) + 1;
-    int j = 0;
-    for (; j + 4 <= count; j += 4)
+    if (Feed(policy, v, t, count, taken))
     {
-      const int used = policy.AddFour(v + j, t + j);
-      taken += static_cast<std::size_t>(used);
-      if (used < 4 || policy.Done())
-      {
-        return taken;
-      }
-    }
-    for (; j < count; ++j)
-    {
-      policy.Add(v[j], t[j]);
-      ++taken;
-      if (policy.Done())
-      {
-        return taken;
-      }
+      return taken;
     }
   }
   return taken;

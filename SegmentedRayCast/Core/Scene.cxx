@@ -115,6 +115,46 @@ glm::ivec3 NeighbourOffset(int k)
   return { n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1 };
 }
 
+namespace
+{
+// For each boundary voxel of `object` (in parallel, in chunks of 4096 voxels), the 26-bit mask
+// of its neighbours inside the grid for which counts(chunk, bit, linear index) is true.
+template<typename Counts>
+void NeighbourMasks(const Grid& grid,
+                    const BoundaryVoxels& boundary,
+                    const BoundaryObject& object,
+                    std::vector<std::uint32_t>& masks,
+                    Counts&& counts)
+{
+  ParallelFor((object.count + 4095) / 4096,
+              [&](std::size_t chunk)
+              {
+                const std::uint32_t k0 = object.first + static_cast<std::uint32_t>(chunk * 4096);
+                const std::uint32_t k1 = std::min(object.first + object.count, k0 + 4096u);
+                for (std::uint32_t k = k0; k < k1; ++k)
+                {
+                  const glm::ivec3 v = grid.IndexFromLinear(boundary.indices[k]);
+                  std::uint32_t mask = 0;
+                  for (int n = 0; n < 26; ++n)
+                  {
+                    const glm::ivec3 w = v + NeighbourOffset(n);
+                    if (w.x < 0 || w.y < 0 || w.z < 0 || w.x >= grid.dims.x || w.y >= grid.dims.y ||
+                        w.z >= grid.dims.z)
+                    {
+                      continue;
+                    }
+                    const auto linear = static_cast<std::uint32_t>(grid.LinearIndex(w.x, w.y, w.z));
+                    if (counts(chunk, linear))
+                    {
+                      mask |= 1u << n;
+                    }
+                  }
+                  masks[k] = mask;
+                }
+              });
+}
+} // namespace
+
 std::vector<std::uint32_t> BoundaryNeighbours(const Grid& grid, const BoundaryVoxels& boundary)
 {
   std::vector<std::uint32_t> masks(boundary.indices.size(), 0);
@@ -122,33 +162,12 @@ std::vector<std::uint32_t> BoundaryNeighbours(const Grid& grid, const BoundaryVo
   {
     const auto begin = boundary.indices.begin() + object.first;
     const auto end = begin + object.count;
-    ParallelFor((object.count + 4095) / 4096,
-                [&](std::size_t chunk)
-                {
-                  const std::uint32_t k0 = object.first + static_cast<std::uint32_t>(chunk * 4096);
-                  const std::uint32_t k1 = std::min(object.first + object.count, k0 + 4096u);
-                  for (std::uint32_t k = k0; k < k1; ++k)
-                  {
-                    const glm::ivec3 v = grid.IndexFromLinear(boundary.indices[k]);
-                    std::uint32_t mask = 0;
-                    for (int n = 0; n < 26; ++n)
-                    {
-                      const glm::ivec3 w = v + NeighbourOffset(n);
-                      if (w.x < 0 || w.y < 0 || w.z < 0 || w.x >= grid.dims.x ||
-                          w.y >= grid.dims.y || w.z >= grid.dims.z)
-                      {
-                        continue;
-                      }
-                      const auto linear =
-                        static_cast<std::uint32_t>(grid.LinearIndex(w.x, w.y, w.z));
-                      if (std::binary_search(begin, end, linear))
-                      {
-                        mask |= 1u << n;
-                      }
-                    }
-                    masks[k] = mask;
-                  }
-                });
+    NeighbourMasks(grid,
+                   boundary,
+                   object,
+                   masks,
+                   [&](std::size_t, std::uint32_t linear)
+                   { return std::binary_search(begin, end, linear); });
   }
   return masks;
 }
@@ -171,45 +190,30 @@ TouchingObjects BoundaryNeighboursOfOtherObjects(const Grid& grid, const Boundar
   TouchingObjects result;
   result.masks.assign(boundary.indices.size(), 0);
   result.touching.resize(boundary.objects.size());
-  std::vector<std::vector<std::uint32_t>> touching(boundary.objects.size());
   for (std::size_t o = 0; o < boundary.objects.size(); ++o)
   {
     const BoundaryObject& object = boundary.objects[o];
-    const std::size_t chunks = (object.count + 4095) / 4096;
-    std::vector<std::vector<std::uint32_t>> found(chunks);
-    ParallelFor(chunks,
-                [&](std::size_t chunk)
-                {
-                  const std::uint32_t k0 = object.first + static_cast<std::uint32_t>(chunk * 4096);
-                  const std::uint32_t k1 = std::min(object.first + object.count, k0 + 4096u);
-                  for (std::uint32_t k = k0; k < k1; ++k)
-                  {
-                    const glm::ivec3 v = grid.IndexFromLinear(boundary.indices[k]);
-                    std::uint32_t mask = 0;
-                    for (int n = 0; n < 26; ++n)
-                    {
-                      const glm::ivec3 w = v + NeighbourOffset(n);
-                      if (w.x < 0 || w.y < 0 || w.z < 0 || w.x >= grid.dims.x ||
-                          w.y >= grid.dims.y || w.z >= grid.dims.z)
-                      {
-                        continue;
-                      }
-                      const auto linear =
-                        static_cast<std::uint32_t>(grid.LinearIndex(w.x, w.y, w.z));
-                      auto at = std::lower_bound(
-                        owners.begin(), owners.end(), std::make_pair(linear, std::uint32_t{ 0 }));
-                      for (; at != owners.end() && at->first == linear; ++at)
-                      {
-                        if (at->second != o)
-                        {
-                          mask |= 1u << n;
-                          found[chunk].push_back(at->second);
-                        }
-                      }
-                    }
-                    result.masks[k] = mask;
-                  }
-                });
+    // The other objects each chunk met, merged after.
+    std::vector<std::vector<std::uint32_t>> found((object.count + 4095) / 4096);
+    NeighbourMasks(grid,
+                   boundary,
+                   object,
+                   result.masks,
+                   [&](std::size_t chunk, std::uint32_t linear)
+                   {
+                     bool other = false;
+                     auto at = std::lower_bound(
+                       owners.begin(), owners.end(), std::make_pair(linear, std::uint32_t{ 0 }));
+                     for (; at != owners.end() && at->first == linear; ++at)
+                     {
+                       if (at->second != o)
+                       {
+                         other = true;
+                         found[chunk].push_back(at->second);
+                       }
+                     }
+                     return other;
+                   });
     std::vector<std::uint32_t>& all = result.touching[o];
     for (const std::vector<std::uint32_t>& f : found)
     {

@@ -140,15 +140,15 @@ void ExpectBuffersAsBruteForce(const Scene& scene,
     }
 }
 
-// The phantom's labels seen close in.
-Camera CloseView(const Scene& scene)
+// The phantom seen close in, the near plane `nearReach` mm in front of the focal point.
+Camera CloseView(const Scene& scene, double nearReach = 60.0)
 {
   Camera camera = MakeStandardView(scene.Image().GetGrid(), StandardView::Anterior, 96, 80);
   camera = Azimuth(camera, 25.0);
   // Close in, so that dilated spheres cover many tiles of 8 columns.
   camera.position = camera.focalPoint + 0.45 * (camera.position - camera.focalPoint);
   const double distance = glm::length(camera.position - camera.focalPoint);
-  camera.clipNear = std::max(1.0, distance - 60.0); // through the dilated objects' near side
+  camera.clipNear = std::max(1.0, distance - nearReach); // through the objects' near side
   camera.clipFar = distance + 300.0;
   return camera;
 }
@@ -219,12 +219,8 @@ TEST(DepthBuffers, EveryPixelAgreesWithEveryTubeSphereAtLargeFactors)
   const Phantom phantom = MakePhantom({ 64, 64, 26 });
   Scene scene(phantom.image);
   scene.SetTubes(phantom.tubes);
-  Camera camera = MakeStandardView(scene.Image().GetGrid(), StandardView::Anterior, 96, 80);
-  camera = Azimuth(camera, 25.0);
-  camera.position = camera.focalPoint + 0.45 * (camera.position - camera.focalPoint);
+  Camera camera = CloseView(scene, 80.0);
   const double distance = glm::length(camera.position - camera.focalPoint);
-  camera.clipNear = std::max(1.0, distance - 80.0);
-  camera.clipFar = distance + 300.0;
   Agreement agreement;
   for (const bool parallel : { false, true })
     for (const bool deep : { false, true })
