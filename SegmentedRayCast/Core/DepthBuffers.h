@@ -71,8 +71,9 @@ struct SEGRC_CORE_EXPORT DepthBuffers
 /// pixel the view depth of opaque geometry: nothing behind it is drawn or sampled.
 ///
 /// With `capCulling` (the default) a large label sphere is scanned only over the pixels where it
-/// can be the nearest, given its same-object neighbours (Sphere::neighbours): about a voxel's
-/// worth of pixels whatever the margin, where its footprint grows with the margin squared. The
+/// can own a front, given its neighbouring spheres of the same radius (Sphere::frontNeighbours),
+/// and set a deep back, given its own object's (Sphere::neighbours): about a voxel's worth of
+/// pixels whatever the margin, where its footprint grows with the margin squared. The
 /// buffers are the same either way; off is for the tests and the benchmark that show it.
 SEGRC_CORE_EXPORT void RasterizeSpheres(const Camera& camera,
                                         const Scene& scene,

@@ -297,9 +297,7 @@ std::size_t SampleSteps(const T* data,
     const double t[4] = { k * step, (k + 1.0) * step, (k + 2.0) * step, (k + 3.0) * step };
     float v[4];
     SampleFour(data, dims, o, d, t, v);
-    const int used = policy.AddFour(v, t);
-    taken += static_cast<std::size_t>(used);
-    if (used < 4 || policy.Done())
+    if (Feed(policy, v, t, 4, taken))
     {
       return taken;
     }

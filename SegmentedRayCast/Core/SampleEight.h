@@ -36,7 +36,10 @@ namespace segrc::raycast
 inline bool EightWide()
 {
 #if SEGRC_HAS_AVX2_PATH
-  static const bool wide = __builtin_cpu_supports("avx2") && !std::getenv("SEGRC_NO_AVX2");
+  // (__builtin_cpu_init first: the processor's features may not be read yet when a static
+  // initializer of the host renders.)
+  static const bool wide =
+    (__builtin_cpu_init(), __builtin_cpu_supports("avx2")) && !std::getenv("SEGRC_NO_AVX2");
   return wide;
 #else
   return false;

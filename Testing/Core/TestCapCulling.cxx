@@ -1,5 +1,5 @@
 // A large label sphere is scanned only over the pixels where it can be the nearest (its cap,
-// bounded from its same-object neighbours): the frame must be bit-identical to scanning every
+// bounded from its neighbours): the frame must be bit-identical to scanning every
 // footprint, in both modes, at every margin, in perspective and parallel views, on rotated and
 // anisotropic grids, with the near plane cutting the dilated objects and with opaque geometry;
 // and the z-buffer's work must shrink where the margin is large.
