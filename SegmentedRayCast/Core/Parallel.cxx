@@ -43,19 +43,23 @@ void ParallelFor(std::size_t count, const std::function<void(std::size_t)>& body
   }
   std::exception_ptr failure;
   std::mutex failureMutex;
-  auto run = [&](std::size_t t)
+  // Items are handed out one at a time, to whichever thread is free: a contiguous split left a
+  // thread idle while the other drew the crowded half of a frame (a vessel tree's bands of rows
+  // differ in work many times over). Which thread runs an item never changes what it writes.
+  std::atomic<std::size_t> next{ 0 };
+  std::atomic<bool> failed{ false };
+  auto run = [&]()
   {
-    const std::size_t begin = count * t / threads;
-    const std::size_t end = count * (t + 1) / threads;
     try
     {
-      for (std::size_t i = begin; i < end; ++i)
+      for (std::size_t i = next++; i < count && !failed; i = next++)
       {
         body(i);
       }
     }
     catch (...)
     {
+      failed = true;
       const std::lock_guard<std::mutex> lock(failureMutex);
       if (!failure)
       {
@@ -67,9 +71,9 @@ void ParallelFor(std::size_t count, const std::function<void(std::size_t)>& body
   pool.reserve(threads - 1);
   for (std::size_t t = 1; t < threads; ++t)
   {
-    pool.emplace_back(run, t);
+    pool.emplace_back(run);
   }
-  run(0);
+  run();
   for (std::thread& thread : pool)
   {
     thread.join();

@@ -16,9 +16,10 @@ SEGRC_CORE_EXPORT unsigned GetThreadCount();
 
 /// Runs body(i) for every i in [0, count), spread over GetThreadCount() threads.
 ///
-/// Work items are handed out in a fixed, contiguous split, and each item must write only to its
-/// own output slot, so the result never depends on how many threads ran. An exception thrown
-/// by a body is rethrown on the calling thread after all threads have joined.
+/// Work items are handed out one at a time to whichever thread is free (items of uneven cost
+/// balance out), and each item must write only to its own output slot, so the result never
+/// depends on how many threads ran or which thread ran an item. An exception thrown by a body
+/// stops the handing out and is rethrown on the calling thread after all threads have joined.
 SEGRC_CORE_EXPORT void ParallelFor(std::size_t count, const std::function<void(std::size_t)>& body);
 
 } // namespace segrc

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -44,6 +47,36 @@ TEST(Parallel, RethrowsOnTheCaller)
                                   }),
                std::runtime_error);
   EXPECT_GE(ran.load(), 1);
+}
+
+// A slow item must not hold back the items after it: while item 0 runs, the other thread takes
+// every other item (a fixed split in halves would leave items 1..9 queued behind item 0, which
+// is what left one thread idle while the other drew the crowded rows of a frame).
+TEST(Parallel, ASlowItemDoesNotHoldBackTheRest)
+{
+  ThreadCountGuard guard;
+  segrc::SetThreadCount(2);
+  constexpr std::size_t kItems = 20;
+  std::mutex mutex;
+  std::condition_variable done;
+  std::size_t others = 0;
+  bool othersRanWhileFirstWaited = false;
+  segrc::ParallelFor(kItems,
+                     [&](std::size_t i)
+                     {
+                       std::unique_lock<std::mutex> lock(mutex);
+                       if (i == 0)
+                       {
+                         // Bounded, so that a regression fails instead of hanging.
+                         othersRanWhileFirstWaited = done.wait_for(
+                           lock, std::chrono::seconds(20), [&] { return others == kItems - 1; });
+                         return;
+                       }
+                       ++others;
+                       done.notify_all();
+                     });
+  EXPECT_TRUE(othersRanWhileFirstWaited);
+  EXPECT_EQ(others, kItems - 1);
 }
 
 TEST(Parallel, ZeroCountIsANoOp)
