@@ -743,6 +743,10 @@ public:
   {
     for (const PixelRect& rect : rects.part)
     {
+      if (rect.x1 < rect.x0 || rect.y1 < rect.y0)
+      {
+        continue; // the second rectangle is most often empty: its sphere's set-up is not repeated
+      }
       if (cull)
       {
         VisitUnhiddenTiles(rect, hidden, draw);
