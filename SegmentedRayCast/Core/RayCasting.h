@@ -270,6 +270,16 @@ __attribute__((target("avx2"))) std::size_t SampleEightSteps(const T* data,
 }
 #endif
 
+template<typename T, typename Policy>
+std::size_t SampleFourSteps(const T* data,
+                            const glm::ivec3& dims,
+                            const glm::dvec3& o,
+                            const glm::dvec3& d,
+                            double first,
+                            double last,
+                            double step,
+                            Policy& policy);
+
 /// Feeds the policy the samples at t = k * step for k = first, first + 1, ..., last (whole
 /// numbers), eight or four at a time, in order, stopping once the policy is done; returns how
 /// many it was given.
@@ -290,6 +300,20 @@ std::size_t SampleSteps(const T* data,
     return SampleEightSteps(data, dims, o, d, first, last, step, policy);
   }
 #endif
+  return SampleFourSteps(data, dims, o, d, first, last, step, policy);
+}
+
+/// SampleSteps four at a time (SSE2), the rest one at a time.
+template<typename T, typename Policy>
+std::size_t SampleFourSteps(const T* data,
+                            const glm::ivec3& dims,
+                            const glm::dvec3& o,
+                            const glm::dvec3& d,
+                            double first,
+                            double last,
+                            double step,
+                            Policy& policy)
+{
   std::size_t taken = 0;
   double k = first;
   for (; k + 3.0 <= last; k += 4.0)

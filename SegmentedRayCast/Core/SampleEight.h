@@ -20,6 +20,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "segrc_core_export.h"
+
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
 #define SEGRC_HAS_AVX2_PATH 1
 #include <immintrin.h>
@@ -30,20 +32,48 @@
 namespace segrc::raycast
 {
 
-/// Whether this processor runs the eight-sample path (AVX2 reported by the processor and enabled
-/// by the system), unless the environment sets SEGRC_NO_AVX2 (to time or check the SSE2 path
-/// on the same machine). Decided once.
-inline bool EightWide()
+/// What one trilinear sample costs on this machine, in ns, four at a time (SSE2) and eight at a
+/// time (AVX2; 0 where there is none), both measured on the same small block of noise and the
+/// same rays (about a millisecond in all, the fastest of a few alternating rounds).
+struct SamplePathTimes
+{
+  double four = 0.0;
+  double eight = 0.0;
+};
+SEGRC_CORE_EXPORT SamplePathTimes MeasureSamplePaths();
+
+/// Whether this processor has the eight-sample path (AVX2 reported by the processor and enabled
+/// by the system).
+inline bool HasEightWide()
 {
 #if SEGRC_HAS_AVX2_PATH
   // (__builtin_cpu_init first: the processor's features may not be read yet when a static
   // initializer of the host renders.)
-  static const bool wide =
-    (__builtin_cpu_init(), __builtin_cpu_supports("avx2")) && !std::getenv("SEGRC_NO_AVX2");
-  return wide;
+  static const bool has = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+  return has;
 #else
   return false;
 #endif
+}
+
+/// Whether samples go eight at a time: where the processor has AVX2 and eight at a time measured
+/// faster than four (MeasureSamplePaths, once). The eight-wide path reads each corner of eight
+/// samples with one gather, and what a gather costs differs between processors and their
+/// microcode many times over: on one machine of this project's kind eight at a time took a
+/// third less time than four, on another a third more. Either path gives the same samples bit
+/// for bit, so the choice changes only the speed. The environment may force it: SEGRC_NO_AVX2
+/// (four at a time) or SEGRC_AVX2 (eight at a time where there is AVX2), for the tests of each
+/// path and to time both on one machine.
+inline bool EightWide()
+{
+  static const bool wide = HasEightWide() && !std::getenv("SEGRC_NO_AVX2") &&
+                           (std::getenv("SEGRC_AVX2") != nullptr ||
+                            []
+                            {
+                              const SamplePathTimes t = MeasureSamplePaths();
+                              return t.eight < t.four;
+                            }());
+  return wide;
 }
 
 /// Whether an image of this type and these dimensions can be sampled eight at a time.

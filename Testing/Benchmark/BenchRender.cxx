@@ -20,6 +20,7 @@
 #include "BoundaryVoxels.h"
 #include "Parallel.h"
 #include "Phantom.h"
+#include "SampleEight.h"
 #include "StandardViews.h"
 
 using namespace segrc;
@@ -323,6 +324,19 @@ int main(int argc, char** argv)
               GetThreadCount(),
               options.brickSkipping ? "" : ", no brick skipping",
               options.capCulling ? "" : ", no cap culling");
+  {
+    // Which sampling path the frames take, and what a sample cost each way (SampleEight.h).
+    const raycast::SamplePathTimes times = raycast::MeasureSamplePaths();
+    char eight[64] = "no AVX2";
+    if (times.eight > 0.0)
+    {
+      std::snprintf(eight, sizeof eight, "%.2f eight at a time", times.eight);
+    }
+    std::printf("sampling %s (probe, ns a sample: %.2f four at a time, %s)\n",
+                raycast::EightWide() ? "eight at a time (AVX2)" : "four at a time (SSE2)",
+                times.four,
+                eight);
+  }
   const glm::ivec3 dims = options.quick ? glm::ivec3(256, 256, 100) : glm::ivec3(512, 512, 108);
   const Phantom phantom = MakePhantom(dims);
   Scene scene(phantom.image);

@@ -150,11 +150,37 @@ TEST(SampleEight, ServesOnlyWhatItCanRead)
   EXPECT_FALSE(EightWideFits<std::int16_t>({ 1, 11, 9 }));
   EXPECT_FALSE(EightWideFits<std::int16_t>({ 2048, 1024, 1024 }));
   EXPECT_TRUE(EightWideFits<std::int16_t>({ 1024, 1024, 1024 }));
-  // The environment's switch is what the second ctest run of these tests relies on.
+  // The environment's switches are what ctest's two runs of these tests rely on: the first
+  // forces eight at a time where there is AVX2, the second four at a time.
   if (std::getenv("SEGRC_NO_AVX2"))
   {
     EXPECT_FALSE(EightWide());
   }
+  else if (std::getenv("SEGRC_AVX2"))
+  {
+    EXPECT_EQ(EightWide(), HasEightWide());
+  }
+}
+
+// Without either switch, the path is the one that measured faster here; the measurement times
+// both paths over the same samples.
+TEST(SampleEight, ThePathIsChosenByTimingBoth)
+{
+  const SamplePathTimes times = MeasureSamplePaths();
+  EXPECT_TRUE(std::isfinite(times.four) && times.four > 0.0) << times.four;
+  if (HasEightWide())
+  {
+    EXPECT_TRUE(std::isfinite(times.eight) && times.eight > 0.0) << times.eight;
+  }
+  else
+  {
+    EXPECT_EQ(times.eight, 0.0);
+    EXPECT_FALSE(EightWide());
+  }
+  // A sample costs nanoseconds either way; a microsecond would mean the probe timed something
+  // else (a page fault per sample, a wrong count).
+  EXPECT_LT(times.four, 1000.0);
+  EXPECT_LT(times.eight, 1000.0);
 }
 
 TEST(SampleFour, EqualsScalarSamplesOnFlatAndThinGrids)
