@@ -270,40 +270,7 @@ __attribute__((target("avx2"))) std::size_t SampleEightSteps(const T* data,
 }
 #endif
 
-template<typename T, typename Policy>
-std::size_t SampleFourSteps(const T* data,
-                            const glm::ivec3& dims,
-                            const glm::dvec3& o,
-                            const glm::dvec3& d,
-                            double first,
-                            double last,
-                            double step,
-                            Policy& policy);
-
-/// Feeds the policy the samples at t = k * step for k = first, first + 1, ..., last (whole
-/// numbers), eight or four at a time, in order, stopping once the policy is done; returns how
-/// many it was given.
-template<typename T, typename Policy>
-std::size_t SampleSteps(const T* data,
-                        const glm::ivec3& dims,
-                        const glm::dvec3& o,
-                        const glm::dvec3& d,
-                        double first,
-                        double last,
-                        double step,
-                        Policy& policy)
-{
-#if SEGRC_HAS_AVX2_PATH
-  // From three samples on, eight at once cost less than the samples one at a time.
-  if (last - first >= 2.0 && EightWide() && EightWideFits<T>(dims))
-  {
-    return SampleEightSteps(data, dims, o, d, first, last, step, policy);
-  }
-#endif
-  return SampleFourSteps(data, dims, o, d, first, last, step, policy);
-}
-
-/// SampleSteps four at a time (SSE2), the rest one at a time.
+/// SampleSteps (below) four at a time (SSE2), the rest one at a time.
 template<typename T, typename Policy>
 std::size_t SampleFourSteps(const T* data,
                             const glm::ivec3& dims,
@@ -337,6 +304,29 @@ std::size_t SampleFourSteps(const T* data,
     }
   }
   return taken;
+}
+
+/// Feeds the policy the samples at t = k * step for k = first, first + 1, ..., last (whole
+/// numbers), eight or four at a time, in order, stopping once the policy is done; returns how
+/// many it was given.
+template<typename T, typename Policy>
+std::size_t SampleSteps(const T* data,
+                        const glm::ivec3& dims,
+                        const glm::dvec3& o,
+                        const glm::dvec3& d,
+                        double first,
+                        double last,
+                        double step,
+                        Policy& policy)
+{
+#if SEGRC_HAS_AVX2_PATH
+  // From three samples on, eight at once cost less than the samples one at a time.
+  if (last - first >= 2.0 && EightWide() && EightWideFits<T>(dims))
+  {
+    return SampleEightSteps(data, dims, o, d, first, last, step, policy);
+  }
+#endif
+  return SampleFourSteps(data, dims, o, d, first, last, step, policy);
 }
 
 /// Samples at the multiples of `step` along the ray (t = k * step) that fall inside the span,
