@@ -34,7 +34,7 @@ namespace segrc::raycast
 
 /// What one trilinear sample costs on this machine, in ns, four at a time (SSE2) and eight at a
 /// time (AVX2; 0 where there is none), both measured on the same small block of noise and the
-/// same rays (about a millisecond in all, the fastest of a few alternating rounds).
+/// same rays (about 2 ms in all, the fastest of three alternating rounds).
 struct SamplePathTimes
 {
   double four = 0.0;
@@ -56,23 +56,22 @@ inline bool HasEightWide()
 #endif
 }
 
-/// Whether samples go eight at a time: where the processor has AVX2 and eight at a time measured
-/// faster than four (MeasureSamplePaths, once). The eight-wide path reads each corner of eight
-/// samples with one gather, and what a gather costs differs between processors and their
-/// microcode many times over: on one machine of this project's kind eight at a time took a
-/// third less time than four, on another a third more. Either path gives the same samples bit
-/// for bit, so the choice changes only the speed. The environment may force it: SEGRC_NO_AVX2
-/// (four at a time) or SEGRC_AVX2 (eight at a time where there is AVX2), for the tests of each
-/// path and to time both on one machine.
+/// Whether samples go eight at a time in this process, decided once for the whole process (the
+/// first call measures; every library and program that samples then takes the same path): where
+/// the processor has AVX2 and eight at a time measured faster than four (MeasureSamplePaths).
+/// The eight-wide path reads each corner pair of eight samples with one gather, and what a
+/// gather costs differs between processors and their microcode: on one machine of this
+/// project's kind eight at a time took a fifth to a third less time than four, on the same kind
+/// of machine hours later half as long again. Either path gives the same samples bit for bit,
+/// so the choice changes only the speed. The environment may force it: SEGRC_NO_AVX2 (four at a
+/// time) or SEGRC_AVX2 (eight at a time where there is AVX2), for the tests of each path and to
+/// time both on one machine.
+SEGRC_CORE_EXPORT bool ChooseEightWide();
+
+/// ChooseEightWide's answer, kept where it is asked (a span's samples ask it every time).
 inline bool EightWide()
 {
-  static const bool wide = HasEightWide() && !std::getenv("SEGRC_NO_AVX2") &&
-                           (std::getenv("SEGRC_AVX2") != nullptr ||
-                            []
-                            {
-                              const SamplePathTimes t = MeasureSamplePaths();
-                              return t.eight < t.four;
-                            }());
+  static const bool wide = ChooseEightWide();
   return wide;
 }
 

@@ -1,7 +1,9 @@
-// Which sampling path is faster on this machine: MeasureSamplePaths (SampleEight.h).
+// Which sampling path is faster on this machine: MeasureSamplePaths and ChooseEightWide
+// (SampleEight.h).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <vector>
 
@@ -14,7 +16,7 @@ namespace
 {
 // A 64^3 block of 16-bit noise (512 KiB, about a core's cache) and a fan of 256 oblique rays
 // through it at half a voxel, about 30,000 samples: a deep ray's work without the rest of a
-// frame, large enough for the clock and small enough to cost a millisecond in all.
+// frame, large enough for the clock and small enough to cost about 2 ms in all.
 struct Probe
 {
   glm::ivec3 dims{ 64, 64, 64 };
@@ -80,6 +82,18 @@ SamplePathTimes MeasureSamplePaths()
     }
   }
   return times;
+}
+
+bool ChooseEightWide()
+{
+  static const bool wide = HasEightWide() && !std::getenv("SEGRC_NO_AVX2") &&
+                           (std::getenv("SEGRC_AVX2") != nullptr ||
+                            []
+                            {
+                              const SamplePathTimes t = MeasureSamplePaths();
+                              return t.eight < t.four;
+                            }());
+  return wide;
 }
 
 } // namespace segrc::raycast

@@ -181,6 +181,8 @@ TEST(SampleEight, ThePathIsChosenByTimingBoth)
   // else (a page fault per sample, a wrong count).
   EXPECT_LT(times.four, 1000.0);
   EXPECT_LT(times.eight, 1000.0);
+  // One decision for the process: what this program asks is what the library chose.
+  EXPECT_EQ(EightWide(), ChooseEightWide());
 }
 
 TEST(SampleFour, EqualsScalarSamplesOnFlatAndThinGrids)
