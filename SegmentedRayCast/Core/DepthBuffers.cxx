@@ -1200,15 +1200,15 @@ void DrawBand(const RasterInputs& in,
             list.end(),
             [&](std::uint32_t i, std::uint32_t j)
             { return farthest[i] > farthest[j] || (farthest[i] == farthest[j] && i < j); });
+  if (!list.empty())
+  {
+    band.FindTileOwners();
+  }
   for (std::size_t k = 0; k < list.size(); ++k)
   {
     // Refreshing the tiles' minima costs a pass over the band's pixels: it is done once the
     // backs have visited that many since the last one. (A fixed count of spheres was either
     // too rare for large backs or, every 128 spheres, a quarter of a far view's z-buffer.)
-    if (k == 0)
-    {
-      band.FindTileOwners();
-    }
     if (k == 0 || band.BackTilesStale())
     {
       band.RefreshBackTiles();

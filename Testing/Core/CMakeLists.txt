@@ -12,3 +12,6 @@ gtest_discover_tests(segrc_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMEN
 add_test(NAME segrc_core_tests_sse2_path
   COMMAND segrc_core_tests "--gtest_filter=SampleFour.*:SampleEight.*:BrickSkipping.*:Renderer*.*")
 set_tests_properties(segrc_core_tests_sse2_path PROPERTIES ENVIRONMENT SEGRC_NO_AVX2=1)
+# The choice of path itself, with neither switch set: it must take the path that timed faster.
+add_test(NAME segrc_core_tests_path_choice
+  COMMAND segrc_core_tests "--gtest_filter=SampleEight.ThePathIsChosenByTimingBoth")

@@ -183,6 +183,14 @@ TEST(SampleEight, ThePathIsChosenByTimingBoth)
   EXPECT_LT(times.eight, 1000.0);
   // One decision for the process: what this program asks is what the library chose.
   EXPECT_EQ(EightWide(), ChooseEightWide());
+  // Unforced (ctest runs this test once more with neither switch set), the decision is the
+  // faster path, wherever the two differ by more than a fresh measurement's noise.
+  if (!std::getenv("SEGRC_NO_AVX2") && !std::getenv("SEGRC_AVX2") && HasEightWide() &&
+      std::abs(times.eight - times.four) > 0.25 * std::min(times.eight, times.four))
+  {
+    EXPECT_EQ(ChooseEightWide(), times.eight < times.four)
+      << "four " << times.four << " ns, eight " << times.eight << " ns a sample";
+  }
 }
 
 TEST(SampleFour, EqualsScalarSamplesOnFlatAndThinGrids)
