@@ -14,7 +14,7 @@ endif()
 
 # The benchmark runs in the tests as a short smoke run (a small phantom, one frame, the main and
 # window sections): it must print its summary lines. Its figures come from a full run alone on
-# the machine (README, Benchmarks), never from a test.
+# the machine (docs/Benchmarks.md), never from a test.
 find_program(XVFB_RUN xvfb-run)
 if(SEGRC_WITH_VTK AND SEGRC_WITH_ITK AND XVFB_RUN)
   add_test(NAME bench_render_smoke COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24"
