@@ -13,7 +13,7 @@ namespace segrc::files
 {
 
 /// The most pixel data (or point data) one file may claim: 16 GiB, and never more than three
-/// quarters of this machine's memory. The README states it.
+/// quarters of this machine's memory. docs/UserGuide.md states it.
 std::uint64_t MaxPayloadBytes();
 
 /// Throws unless `bytes` is within MaxPayloadBytes(); `what` names the field ("DimSize").

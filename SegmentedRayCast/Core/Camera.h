@@ -38,8 +38,8 @@ struct SEGRC_CORE_EXPORT ViewFrame
   int width, height;
 };
 
-/// What a camera may ask for (the README states these). The frame buffers cost 48 bytes a pixel
-/// (MIP/MinIP), so the largest viewport needs about 810 MB.
+/// What a camera may ask for (docs/UserGuide.md states these). The frame buffers cost 48 bytes a
+/// pixel (MIP/MinIP), so the largest viewport needs about 810 MB.
 struct CameraLimits
 {
   static constexpr int kMaxSide = 8192;             ///< pixels along either axis

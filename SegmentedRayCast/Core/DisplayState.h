@@ -57,7 +57,7 @@ enum class DeepRays
   Gated
 };
 
-/// The limits every way in (options, sliders, keys, scripts) is held to. The README states them.
+/// The limits every way in (options, sliders, keys, scripts) is held to (docs/UserGuide.md).
 struct DisplayLimits
 {
   static constexpr double kMaxLabelMarginMm = 1000.0; ///< margins are 0 ..this

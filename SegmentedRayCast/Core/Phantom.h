@@ -16,7 +16,7 @@ namespace segrc
 {
 
 /// Where the phantom's structures sit, in world mm (LPS, the volume centred on the origin).
-/// Tests and the README use these to find each structure without reading pixels.
+/// Tests and docs/Design.md use these to find each structure without reading pixels.
 struct PhantomLayout
 {
   glm::dvec3 fieldOfView{ 204.8, 204.8, 100.0 };

@@ -1,6 +1,6 @@
 # libFuzzer targets, one per reader: the fuzzer's bytes are written to a file with the format's
 # extension and read the way the programs read them. Built only with -DSEGRC_SANITIZE=fuzzer
-# (clang). Testing/Fuzz/run runs them: .ci/test briefly, the README gives the long command.
+# (clang). Testing/Fuzz/run runs them: .ci/test briefly; docs/Testing.md gives the long command.
 set(segrc_fuzz_targets
   "image_mha:.mha:IMAGE" "image_nrrd:.nrrd:IMAGE" "image_nifti:.nii:IMAGE" "image_gipl:.gipl:IMAGE"
   "image_vtk:.vtk:IMAGE" "labels_nrrd:.nrrd:LABELS" "descriptions:.txt:DESCRIPTIONS"

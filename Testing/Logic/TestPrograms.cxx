@@ -38,7 +38,7 @@ TEST(Programs, PhantomThenInfo)
   EXPECT_EQ(out.find("warning"), std::string::npos) << out;
 }
 
-// Usage errors (options) exit 2, input errors (files) exit 1, as the README says.
+// Usage errors (options) exit 2, input errors (files) exit 1, as docs/UserGuide.md says.
 TEST(Programs, InfoErrorsNameTheProblem)
 {
   std::string out;

@@ -1,6 +1,6 @@
 # segrc_soak: thousands of random frames through the logic and through the mapper in a window;
 # it fails on memory growth or a slowdown. CTest runs a 1,000-frame version under Xvfb; the
-# README gives the 10,000-frame command and figures.
+# docs/Testing.md gives the 10,000-frame command and figures.
 add_executable(segrc_soak SoakRender.cxx)
 target_link_libraries(segrc_soak PRIVATE segrc_logic segrc_rendering VTK::RenderingCore
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 segrc_vtk_warnings segrc_sanitizers)

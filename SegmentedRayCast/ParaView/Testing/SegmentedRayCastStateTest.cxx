@@ -1,9 +1,9 @@
 // What the paraview GUI does with the plugin, without the GUI: open the study through the
 // reader, Show() it in a render view (the composite representation, whose type the reader's
 // hint picks: "Segmented Ray Cast"), set the representation's exposed properties, render, and
-// save the state, which the GUI loads with --state (the README's screenshot). Checks that the
-// type was picked, that the properties reach the representation and that it drew. Exits 1 on
-// any failure.
+// save the state, which the GUI loads with --state (the screenshot in docs/UserGuide.md). Checks
+// that the type was picked, that the properties reach the representation and that it drew. Exits
+// 1 on any failure.
 #include <cstdio>
 #include <string>
 
