@@ -28,13 +28,31 @@ using test::FramePair;
 // Renders with the shortcut under test on, then off.
 constexpr auto kShortcut = &FrameRenderer::SetCapCulling;
 
-// Checks every mode and margin at one camera; returns the work with and without culling at the
-// largest margin (superficial).
-std::pair<std::size_t, std::size_t> ExpectSameAtEveryMargin(const Scene& scene,
-                                                            const Camera& camera,
-                                                            const std::string& what)
+// The z-buffer's work (FrameStats::footprintPixels, the pixels its spheres' rectangles hold) with
+// and without culling.
+struct Work
 {
-  std::pair<std::size_t, std::size_t> work;
+  std::size_t culled = 0;
+  std::size_t full = 0;
+};
+
+// Asserts that culling tested fewer pixels than the full scan: at most `mostKept` of them. The
+// cases here keep a few percent, except where the near plane cuts the spheres (those are
+// scanned whole); the message gives the counts.
+void ExpectLessWork(const Work& work, double mostKept, const std::string& what)
+{
+  EXPECT_GT(work.full, 0u) << what;
+  EXPECT_LT(static_cast<double>(work.culled), mostKept * static_cast<double>(work.full))
+    << what << ": " << work.culled << " pixels tested with culling, " << work.full << " without";
+}
+
+// Checks every mode and margin at one camera: the frames are the same, and at the largest margin
+// (10 mm) culling tests at most `mostKept` of the pixels the full scan does, in both modes.
+void ExpectSameAtEveryMargin(const Scene& scene,
+                             const Camera& camera,
+                             double mostKept,
+                             const std::string& what)
+{
   for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
     for (const double margin : { 0.0, 1.5, 3.0, 6.0, 10.0 })
     {
@@ -43,13 +61,13 @@ std::pair<std::size_t, std::size_t> ExpectSameAtEveryMargin(const Scene& scene,
       display.sampling = Sampling::Step;
       display.labelMarginMm = margin;
       const FramePair p = test::RenderOnAndOff(kShortcut, scene, camera, display);
-      EXPECT_TRUE(SameFrame(p.on, p.off))
-        << what << ", " << ModeName(mode) << ", margin " << margin;
-      EXPECT_GT(p.off.stats.markedPixels, 50u) << what;
-      if (mode == RenderMode::Superficial && margin == 10.0)
-        work = { p.on.stats.footprintPixels, p.off.stats.footprintPixels };
+      const std::string where = what + ", " + ModeName(mode) + ", margin " + std::to_string(margin);
+      EXPECT_TRUE(SameFrame(p.on, p.off)) << where;
+      EXPECT_GT(p.off.stats.markedPixels, 50u) << where;
+      if (margin == 10.0)
+        ExpectLessWork(
+          { p.on.stats.footprintPixels, p.off.stats.footprintPixels }, mostKept, where);
     }
-  return work;
 }
 
 // A torus (concave, with a hole) and a box on a grid with the given spacing and direction.
@@ -101,9 +119,14 @@ TEST(CapCulling, PhantomFramesAreBitIdentical)
   {
     Camera camera = Azimuth(MakeStandardView(g, view, 160, 140), 23.0);
     camera.position += 0.3 * glm::length(camera.position - camera.focalPoint) * camera.viewUp;
-    ExpectSameAtEveryMargin(scene, camera, "perspective");
+    // Zoomed in three times (as vtkCamera::Zoom): framing the whole phantom in 160 x 140
+    // pixels, even a 10 mm margin's spheres cover fewer pixels than the rasterizer bounds caps
+    // for (500), and culling would be compared with itself.
+    camera.viewAngle /= 3.0;
+    camera.parallelScale /= 3.0;
+    ExpectSameAtEveryMargin(scene, camera, 0.3, "perspective");
     camera.parallel = true;
-    ExpectSameAtEveryMargin(scene, camera, "parallel");
+    ExpectSameAtEveryMargin(scene, camera, 0.3, "parallel");
   }
 }
 
@@ -119,7 +142,7 @@ TEST(CapCulling, RotatedAnisotropicGridsAreBitIdentical)
     Camera camera =
       MakeStandardView(shapes->scene.Image().GetGrid(), StandardView::Anterior, 150, 120);
     camera = Azimuth(camera, 37.0);
-    ExpectSameAtEveryMargin(shapes->scene, camera, "shapes");
+    ExpectSameAtEveryMargin(shapes->scene, camera, 0.3, "shapes");
   }
 }
 
@@ -132,14 +155,18 @@ TEST(CapCulling, NearPlaneInsideTheDilatedObjectsAndOpaqueGeometry)
   const double distance = glm::length(camera.position - camera.focalPoint);
   camera.clipNear = distance - 3.0;
   camera.clipFar = distance + 40.0;
-  ExpectSameAtEveryMargin(shapes->scene, camera, "near plane cutting");
+  // Spheres that reach the near plane are scanned whole (their entries are clipped there and
+  // tie), so culling saves less here.
+  ExpectSameAtEveryMargin(shapes->scene, camera, 0.9, "near plane cutting");
   // The eye close to the dilated spheres (their caps' boxes reach behind the eye's plane) with a
   // near plane just in front of it.
   camera.position = camera.focalPoint + 0.35 * (camera.position - camera.focalPoint);
   camera.clipNear = 0.1;
   camera.viewAngle = 60.0;
-  ExpectSameAtEveryMargin(shapes->scene, camera, "eye close to the objects");
-  // Opaque geometry: a plane of view depth that cuts through the objects.
+  ExpectSameAtEveryMargin(shapes->scene, camera, 0.3, "eye close to the objects");
+  // Opaque geometry: a plane of view depth that cuts through the objects, at a margin whose
+  // spheres are large enough here to be culled (at 5 mm none was, and the frames were compared
+  // with themselves).
   camera = MakeStandardView(shapes->scene.Image().GetGrid(), StandardView::Left, 120, 100);
   std::vector<float> opaque(120 * 100);
   const double mid = glm::length(camera.position - camera.focalPoint);
@@ -151,8 +178,10 @@ TEST(CapCulling, NearPlaneInsideTheDilatedObjectsAndOpaqueGeometry)
     DisplayState display;
     display.mode = mode;
     display.sampling = Sampling::Step;
-    display.labelMarginMm = 5.0;
+    display.labelMarginMm = 10.0;
     const FramePair p = test::RenderOnAndOff(kShortcut, shapes->scene, camera, display, &opaque);
     EXPECT_TRUE(SameFrame(p.on, p.off)) << ModeName(mode);
+    ExpectLessWork(
+      { p.on.stats.footprintPixels, p.off.stats.footprintPixels }, 0.3, "opaque geometry");
   }
 }
