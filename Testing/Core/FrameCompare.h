@@ -9,7 +9,9 @@
 namespace segrc::test
 {
 
-/// Value, object, point and depth images equal bit for bit.
+/// Every per-pixel buffer of the frames (value, rgba, view depth, sample depth, object, point),
+/// their size and their depth cue (whether cued, each object's slot and each slot's range) equal
+/// bit for bit. The stats are not compared: they are what a shortcut changes.
 inline bool SameFrame(const Frame& a, const Frame& b)
 {
   auto same = [](const auto& x, const auto& y)
@@ -17,8 +19,10 @@ inline bool SameFrame(const Frame& a, const Frame& b)
     return x.size() == y.size() &&
            (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
   };
-  return same(a.value, b.value) && same(a.object, b.object) && same(a.point, b.point) &&
-         same(a.viewDepth, b.viewDepth) && same(a.sampleDepth, b.sampleDepth);
+  return a.width == b.width && a.height == b.height && same(a.value, b.value) &&
+         same(a.rgba, b.rgba) && same(a.viewDepth, b.viewDepth) &&
+         same(a.sampleDepth, b.sampleDepth) && same(a.object, b.object) && same(a.point, b.point) &&
+         a.depthCued == b.depthCued && same(a.cueRange, b.cueRange) && same(a.cueSlot, b.cueSlot);
 }
 
 /// A frame with the renderer as it comes (every shortcut on), then with one shortcut turned off

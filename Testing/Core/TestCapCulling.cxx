@@ -185,3 +185,31 @@ TEST(CapCulling, NearPlaneInsideTheDilatedObjectsAndOpaqueGeometry)
       { p.on.stats.footprintPixels, p.off.stats.footprintPixels }, 0.3, "opaque geometry");
   }
 }
+
+TEST(CapCulling, AlphaCompositedFramesAreBitIdentical)
+{
+  // Alpha compositing draws into the frame's colours (Frame::rgba), which MIP leaves empty: the
+  // same buffers under culling must give the same colours too.
+  const auto shapes = Shapes(glm::dvec3(0.7, 0.9, 1.6), glm::dmat3(1.0));
+  const Camera camera = Azimuth(
+    MakeStandardView(shapes->scene.Image().GetGrid(), StandardView::Anterior, 150, 120), 37.0);
+  const Volume::Range range = shapes->scene.ImageRange();
+  for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
+    for (const double margin : { 3.0, 10.0 })
+    {
+      DisplayState display;
+      display.mode = mode;
+      display.compositing = Compositing::Alpha;
+      display.window = range.max - range.min;
+      display.level = 0.5 * (range.max + range.min);
+      display.labelMarginMm = margin;
+      const FramePair p = test::RenderOnAndOff(kShortcut, shapes->scene, camera, display);
+      const std::string where =
+        std::string("alpha, ") + ModeName(mode) + ", margin " + std::to_string(margin);
+      ASSERT_EQ(p.off.rgba.size(), 150u * 120u) << where;
+      EXPECT_GT(p.off.stats.markedPixels, 50u) << where;
+      EXPECT_TRUE(SameFrame(p.on, p.off)) << where;
+      if (margin == 10.0)
+        ExpectLessWork({ p.on.stats.footprintPixels, p.off.stats.footprintPixels }, 0.3, where);
+    }
+}
