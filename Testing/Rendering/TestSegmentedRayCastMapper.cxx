@@ -1,21 +1,20 @@
 // The render delegate in a real VTK window (offscreen, Mesa under Xvfb).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <filesystem>
+#include <cstdlib>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkImageActor.h>
 #include <vtkImageData.h>
-#include <vtkImageDifference.h>
 #include <vtkImageMapper3D.h>
 #include <vtkImageProperty.h>
 #include <vtkNew.h>
-#include <vtkPNGReader.h>
-#include <vtkPNGWriter.h>
 #include <vtkPlaneSource.h>
 #include <vtkPointData.h>
 #include <vtkPolyDataMapper.h>
@@ -26,7 +25,6 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkVolume.h>
-#include <vtkWindowToImageFilter.h>
 
 #include "BoundaryVoxels.h"
 #include "vtkSegmentedRayCastConversions.h"
@@ -168,6 +166,61 @@ vtkSmartPointer<vtkImageActor> Slice(const Volume& image)
   actor->GetProperty()->SetInterpolationTypeToNearest();
   return actor;
 }
+
+// A perspective view with a surface in front of part of the ball, a surface behind it and the
+// image slice through it.
+void AddComposition(View& view, const Volume& image)
+{
+  vtkCamera* camera = view.renderer->GetActiveCamera();
+  camera->ParallelProjectionOff();
+  camera->SetPosition(40, 30, 90);
+  camera->SetViewAngle(30);
+  camera->SetClippingRange(40, 160);
+  view.renderer->AddActor(Quad(-30, 0, 5, { 0.2, 0.6, 0.2 }));
+  view.renderer->AddActor(Quad(0, 30, -15, { 0.2, 0.3, 0.8 }));
+  view.renderer->AddActor(Slice(image));
+}
+
+// What the window holds when the mapper draws: the geometry alone (RGB, bottom row first) and
+// its depth as view depth.
+struct Geometry
+{
+  std::vector<unsigned char> rgb;
+  std::vector<float> viewDepth;
+};
+
+Geometry DrawGeometryAlone(View& view, const Camera& camera)
+{
+  view.volume->VisibilityOff();
+  Geometry g;
+  g.rgb = view.Pixels();
+  std::vector<float> zbuffer(static_cast<std::size_t>(kSize * kSize));
+  EXPECT_TRUE(view.window->GetZbufferData(0, 0, kSize - 1, kSize - 1, zbuffer.data()));
+  ViewDepthFromZBuffer(camera, zbuffer.data(), zbuffer.size(), g.viewDepth);
+  view.volume->VisibilityOn();
+  return g;
+}
+
+// The largest difference (in levels of 255) between the window's RGB and the premultiplied
+// frame `over` put over `under` with "src + (1 - src.a) dst", and the pixel where it is.
+std::pair<int, std::size_t> WorstDifferenceFromOver(const std::vector<unsigned char>& rgb,
+                                                    const std::vector<std::uint8_t>& over,
+                                                    const std::vector<unsigned char>& under)
+{
+  std::pair<int, std::size_t> worst{ 0, 0 };
+  for (std::size_t p = 0; p < static_cast<std::size_t>(kSize * kSize); ++p)
+  {
+    const int a = over[4 * p + 3];
+    for (std::size_t c = 0; c < 3; ++c)
+    {
+      const int want = std::min(255, over[4 * p + c] + (under[3 * p + c] * (255 - a) + 127) / 255);
+      const int error = std::abs(int(rgb[3 * p + c]) - want);
+      if (error > worst.first)
+        worst = { error, p };
+    }
+  }
+  return worst;
+}
 } // namespace
 
 TEST(SegmentedRayCastMapper, DrawsTheCoreFrameInAVtkWindow)
@@ -304,39 +357,44 @@ TEST(SegmentedRayCastMapper, PicksFromTheIdBuffer)
   EXPECT_DOUBLE_EQ(b[5], 20.0);
 }
 
-TEST(SegmentedRayCastMapper, MatchesTheBaselineImage)
+TEST(SegmentedRayCastMapper, ComposesAPerspectiveSceneAsTheCoreFrameSays)
 {
-  // A perspective view of a partly opaque ball (alpha 0.7) with a surface in front of part of it,
-  // a surface behind it and an image slice through it, checked against a stored picture with
-  // vtkImageDifference. llvmpipe renders the same bits on every run, so the thresholded error
-  // must stay below 1 (VTK's tests allow 10).
+  // A partly opaque ball (alpha 0.7) among geometry (AddComposition). The window must be the
+  // core's frame, made with the geometry's depth, put "over" what the geometry alone drew. Held
+  // to the core rather than to a stored picture, the test passes on any OpenGL that draws the
+  // same geometry the same way twice, and fails on any error of the mapper's camera, depth
+  // read-back or blend.
   auto t = MakeScene(0.7f);
   View view(t->scene);
-  view.renderer->GetActiveCamera()->ParallelProjectionOff();
-  view.renderer->GetActiveCamera()->SetPosition(40, 30, 90);
-  view.renderer->GetActiveCamera()->SetViewAngle(30);
-  view.renderer->GetActiveCamera()->SetClippingRange(40, 160);
-  view.renderer->AddActor(Quad(-30, 0, 5, { 0.2, 0.6, 0.2 }));
-  view.renderer->AddActor(Quad(0, 30, -15, { 0.2, 0.3, 0.8 }));
-  view.renderer->AddActor(Slice(t->image));
-  view.window->Render();
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(view.window);
-  grab->ReadFrontBufferOff();
-  grab->Update();
-  const std::string out = std::string(SEGRC_RENDER_OUTPUT_DIR) + "/Composition.png";
-  std::filesystem::create_directories(SEGRC_RENDER_OUTPUT_DIR);
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetInputConnection(grab->GetOutputPort());
-  writer->SetFileName(out.c_str());
-  writer->Write();
-  const std::string baseline = std::string(SEGRC_BASELINE_DIR) + "/Composition.png";
-  ASSERT_TRUE(std::filesystem::exists(baseline)) << "no baseline: the picture is in " << out;
-  vtkNew<vtkPNGReader> reader;
-  reader->SetFileName(baseline.c_str());
-  vtkNew<vtkImageDifference> diff;
-  diff->SetInputConnection(grab->GetOutputPort());
-  diff->SetImageConnection(reader->GetOutputPort());
-  diff->Update();
-  EXPECT_LT(diff->GetThresholdedError(), 1.0) << "compare " << out << " with " << baseline;
+  AddComposition(view, t->image);
+  RenderSettings s;
+  s.display = view.mapper->GetDisplayState();
+  s.camera = CameraFromRenderer(view.renderer);
+  const Geometry geometry = DrawGeometryAlone(view, s.camera);
+  const std::vector<unsigned char> rgb = view.Pixels();
+  s.opaqueDepth = &geometry.viewDepth;
+  const Frame f = Render(t->scene, s);
+  // One level of 255: the window's blend rounds once, in its own arithmetic, where the test
+  // rounds in integers (the consumer test of the installed mapper allows the same).
+  constexpr int kTolerance = 1;
+  const auto [worst, at] = WorstDifferenceFromOver(
+    rgb, ToRgba8(f, t->scene, s.display.window, s.display.level), geometry.rgb);
+  EXPECT_LE(worst, kTolerance) << "at pixel " << at % kSize << "," << at / kSize;
+  // The case is the one meant: the ball is drawn, and the geometry hides part of it.
+  RenderSettings whole = s;
+  whole.opaqueDepth = nullptr;
+  const Frame uncut = Render(t->scene, whole);
+  std::size_t drawn = 0;
+  std::size_t hidden = 0;
+  for (std::size_t p = 0; p < f.object.size(); ++p)
+  {
+    drawn += f.object[p] >= 0 ? 1 : 0;
+    hidden += f.object[p] < 0 && uncut.object[p] >= 0 ? 1 : 0;
+  }
+  EXPECT_GT(drawn, 500u);
+  EXPECT_GT(hidden, 50u);
+  EXPECT_NE(f.value, uncut.value);
+  // The mapper's own frame is the core's.
+  EXPECT_EQ(view.mapper->GetLastFrame().object, f.object);
+  EXPECT_EQ(view.mapper->GetLastFrame().value, f.value);
 }
