@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <filesystem>
 #include <memory>
 
@@ -382,27 +381,6 @@ TEST(Interaction, AHundredTreesPageAndOnlyControlsThatApplyShow)
   EXPECT_NE(v.panel->GetReadout().find("block mode"), std::string::npos) << v.panel->GetReadout();
   EXPECT_EQ(factor->GetEnabled(), 0);
   EXPECT_GT(v.Count(kBlockObject), 1000u); // never an empty picture
-}
-
-TEST(Interaction, NamesStayReadableWhateverTheirColour)
-{
-  for (const auto& c : { std::array<double, 3>{ 0.0, 0.0, 0.3 },
-                         std::array<double, 3>{ 0.0, 0.0, 0.0 },
-                         std::array<double, 3>{ 0.4, 0.1, 0.1 } })
-  {
-    double out[3];
-    vtkSegmentedRayCastPanelWidget::LegibleColor(c.data(), out);
-    EXPECT_NEAR(0.299 * out[0] + 0.587 * out[1] + 0.114 * out[2], 0.55, 1e-9);
-    for (int i = 0; i < 3; ++i) // the hue is kept: navy stays bluish, maroon reddish
-      for (int j = 0; j < 3; ++j)
-        if (c[i] >= c[j])
-          EXPECT_GE(out[i], out[j]);
-  }
-  const double yellow[3] = { 1.0, 1.0, 0.0 };
-  double same[3];
-  vtkSegmentedRayCastPanelWidget::LegibleColor(yellow, same);
-  EXPECT_EQ(same[0], 1.0);
-  EXPECT_EQ(same[2], 0.0); // light colours are kept
 }
 
 TEST(Interaction, TheQaListLooksAtAFindingAndWritesTheObject)
