@@ -4,18 +4,11 @@
 
 #include <glm/vec3.hpp>
 
+#include "Geometry.h"
 #include "segrc_core_export.h"
 
 namespace segrc
 {
-
-/// A ray in world space: origin + t * direction, with direction of unit length (t in mm).
-struct Ray
-{
-  glm::dvec3 origin{ 0.0 };
-  glm::dvec3 direction{ 0.0, 0.0, -1.0 };
-  glm::dvec3 At(double t) const { return origin + t * direction; }
-};
 
 struct Camera;
 

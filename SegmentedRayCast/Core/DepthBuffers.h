@@ -10,18 +10,12 @@
 #include <vector>
 
 #include "Camera.h"
+#include "Geometry.h"
 #include "Scene.h"
 #include "segrc_core_export.h"
 
 namespace segrc
 {
-
-/// A span of a ray, in its parameter t (mm along the ray).
-struct Interval
-{
-  double lo = 0.0;
-  double hi = 0.0;
-};
 
 /// Half the span a ray spends in a point's sphere of radius r, given the squared distance
 /// `miss2` by which the ray misses its centre (miss2 <= r^2). Label spheres give the exact chord,

@@ -13,6 +13,7 @@
 #include "Bounds.h"
 #include "BrickExtremes.h"
 #include "DisplayState.h"
+#include "Geometry.h"
 #include "LabelMap.h"
 #include "VesselTree.h"
 #include "Volume.h"
@@ -38,25 +39,6 @@ struct SceneObject
   bool visible = true;
   // How the object is drawn (its own margin, factor, transfer function) is display state, not
   // scene: see DisplayState::objects.
-};
-
-/// A point seen as a sphere: world centre, radius (mm), owning object and the point's id there
-/// (the voxel's linear index for labels, the point's index in the tube for tubes).
-struct Sphere
-{
-  glm::dvec3 center{ 0.0 };
-  double radius = 0.0;
-  std::uint32_t object = 0;
-  std::uint32_t point = 0;
-  /// For a label sphere: which of the 26 neighbouring voxels (bit k for NeighbourOffset(k)) are
-  /// boundary voxels of the same object, whose spheres have the same radius. The rasterizer uses
-  /// it to bound where this sphere can set its object's deep back (BoundaryNeighbours). 0 for
-  /// tubes.
-  std::uint32_t neighbours = 0;
-  /// `neighbours` plus the neighbouring boundary voxels of other label objects that are drawn
-  /// with the same radius (labels that touch): any sphere, of any object, that holds a sphere's
-  /// entry point is entered first, so these bound where the sphere can own a front.
-  std::uint32_t frontNeighbours = 0;
 };
 
 /// The k-th of the 26 voxel offsets of a neighbourhood (k in 0..25), as BoundaryNeighbours numbers
