@@ -49,26 +49,13 @@ std::string Mm(double v)
   return out.str();
 }
 
-// What one object's shell holds, from its distance map.
-template<typename T>
-ObjectQa InspectObject(const T* image,
-                       const Scene& scene,
-                       const LabelVoxels& labels,
-                       std::size_t object,
-                       const QaOptions& options,
-                       std::size_t& workingBytes)
+// Refuses an object whose report would need more than QaOptions::maxWorkingBytes, before any
+// buffer is allocated. At most, per box voxel: the distance (4 bytes), the component (4), the
+// tube mask (1), a shell entry (8) and its value in one margin's list (4); per object voxel its
+// value (4).
+void CheckWorkingBytes(const Scene& scene, const SceneObject& so, const QaOptions& options)
 {
-  const SceneObject& so = scene.Object(object);
-  const Grid& grid = scene.LabelGrid();
-  ObjectQa qa;
-  qa.object = object;
-  qa.label = so.label;
-  qa.name = so.name;
-  const double r0 = scene.VoxelSphereRadius();
   const double largest = options.marginsMm.back();
-  // What the buffers below will need, at most: per box voxel the distance (4), the component (4),
-  // the tube mask (1), a shell entry (8) and its value in one margin's list (4); per object
-  // voxel its value (4).
   const std::size_t boxVoxels = ObjectDistance::GrownBox(scene, so.label, largest).Count();
   const BoundaryObject* own = scene.Boundary().FindObject(so.label);
   const double need = 21.0 * static_cast<double>(boxVoxels) +
@@ -83,46 +70,110 @@ ObjectQa InspectObject(const T* image,
         << " GiB allowed: give smaller margins";
     throw Error(out.str());
   }
-  const ObjectDistance distance(scene, so.label, largest);
-  const BoxIndex& box = distance.Box();
-  const std::size_t count = box.Count();
+}
 
+// Per margin m, the squared distance (mm^2) within which a voxel centre lies in the dilated
+// spheres: (r0 + m)^2.
+std::vector<double> ReachSquared(double r0, const std::vector<double>& marginsMm)
+{
   std::vector<double> reach2;
-  for (double m : options.marginsMm)
+  for (double m : marginsMm)
   {
     reach2.push_back((r0 + m) * (r0 + m));
   }
-  // Pass 1: the object's own values, and every left-out shell voxel's value with the first
-  // margin whose shell holds it. NaN-marked voxels (float images) have no value to count.
-  std::vector<float> inside;
-  std::vector<std::pair<std::uint8_t, float>> shell;
-  for (std::size_t b = 0; b < count; ++b)
+  return reach2;
+}
+
+// What every phase of one object's inspection reads: the image, who owns each voxel, the
+// object's distance map over its box grown by the largest margin, and per margin the squared
+// distance (mm^2) within which a voxel centre lies in the object's dilated spheres.
+template<typename T>
+struct Inspection
+{
+  Inspection(const T* i,
+             const Scene& s,
+             const LabelVoxels& l,
+             const QaOptions& o,
+             std::uint16_t objectLabel,
+             const ObjectDistance& d)
+    : image(i)
+    , scene(s)
+    , grid(s.LabelGrid())
+    , labels(l)
+    , options(o)
+    , label(objectLabel)
+    , distance(d)
+    , box(d.Box())
+    , r0(s.VoxelSphereRadius())
+    , reach2(ReachSquared(r0, o.marginsMm))
   {
-    const std::size_t v = box.Linear(b);
+  }
+  const T* image;
+  const Scene& scene;
+  const Grid& grid;
+  const LabelVoxels& labels;
+  const QaOptions& options;
+  std::uint16_t label;
+  const ObjectDistance& distance;
+  const BoxIndex& box;
+  double r0; // a boundary voxel's sphere radius before dilation (mm)
+  std::vector<double> reach2;
+
+  // The smallest reported margin whose shell holds a voxel at squared distance d2 (the largest
+  // for one beyond them all).
+  double MarginHolding(double d2) const
+  {
+    const std::size_t i =
+      static_cast<std::size_t>(std::lower_bound(reach2.begin(), reach2.end(), d2) - reach2.begin());
+    return options.marginsMm[std::min(i, reach2.size() - 1)];
+  }
+  // A voxel within the largest margin that no object owns: what the segmentation left out.
+  bool LeftOut(std::size_t b, std::size_t v) const
+  {
+    return distance.Squared(b) <= reach2.back() && !labels.Has(v, label) && !labels.Any(v);
+  }
+};
+
+// Pass 1: the object's own values, and every left-out shell voxel's value with the first margin
+// whose shell holds it. NaN-marked voxels (float images) have no value to count.
+template<typename T>
+void CollectValues(const Inspection<T>& in,
+                   std::vector<float>& inside,
+                   std::vector<std::pair<std::uint8_t, float>>& shell)
+{
+  const T* image = in.image;
+  for (std::size_t b = 0; b < in.box.Count(); ++b)
+  {
+    const std::size_t v = in.box.Linear(b);
     if (!(image[v] == image[v]))
     {
       continue;
     }
-    if (labels.Has(v, so.label))
+    if (in.labels.Has(v, in.label))
     {
       inside.push_back(static_cast<float>(image[v]));
       continue;
     }
-    const double d2 = distance.Squared(b);
-    if (d2 > reach2.back() || labels.Any(v))
+    const double d2 = in.distance.Squared(b);
+    if (d2 > in.reach2.back() || in.labels.Any(v))
     {
       continue;
     }
     const std::uint8_t bucket = static_cast<std::uint8_t>(
-      std::lower_bound(reach2.begin(), reach2.end(), d2) - reach2.begin());
+      std::lower_bound(in.reach2.begin(), in.reach2.end(), d2) - in.reach2.begin());
     shell.emplace_back(bucket, static_cast<float>(image[v]));
   }
-  workingBytes = distance.MemoryBytes() + inside.capacity() * sizeof(float) +
-                 shell.capacity() * sizeof(shell[0]);
-  qa.inside = Summarise(inside);
-  const float threshold = qa.inside.p95;
+}
+
+// Each margin's shell statistics, from the shell voxels' values and first margins; returns the
+// bytes of the list it sorts them in.
+std::size_t SummariseShells(const std::vector<std::pair<std::uint8_t, float>>& shell,
+                            float threshold,
+                            const std::vector<double>& marginsMm,
+                            std::vector<ShellStats>& shells)
+{
   std::vector<float> values;
-  for (std::size_t i = 0; i < reach2.size(); ++i)
+  for (std::size_t i = 0; i < marginsMm.size(); ++i)
   {
     values.clear();
     std::size_t bright = 0;
@@ -135,306 +186,436 @@ ObjectQa InspectObject(const T* image,
       }
     }
     ShellStats stats;
-    stats.marginMm = options.marginsMm[i];
+    stats.marginMm = marginsMm[i];
     stats.brightShare =
       values.empty() ? 0.0 : static_cast<double>(bright) / static_cast<double>(values.size());
     stats.stats = Summarise(values);
-    qa.shells.push_back(stats);
+    shells.push_back(stats);
   }
-  workingBytes += values.capacity() * sizeof(float);
-  if (qa.inside.voxels == 0)
-  {
-    qa.reason = "no voxels";
-    return qa;
-  }
+  return values.capacity() * sizeof(float);
+}
 
-  // The search is for bright misses (contrast-filled vessels, enhancing tissue): an object no
-  // brighter than what surrounds it (a ventricle in T1, fat) has bright surroundings by nature.
+// The search is for bright misses (contrast-filled vessels, enhancing tissue): an object no
+// brighter than what surrounds it (a ventricle in T1, fat) has bright surroundings by nature.
+// Empty when the object is brighter; else why it is not searched.
+std::string NotSearchedReason(const ObjectQa& qa, double largest)
+{
   const float around = qa.shells.back().stats.median;
-  if (qa.shells.back().stats.voxels > 0 && !(qa.inside.median > around))
+  if (!(qa.shells.back().stats.voxels > 0 && !(qa.inside.median > around)))
   {
-    std::ostringstream out;
-    out.precision(4);
-    out << "not searched: the " << qa.name << " is no brighter than its surroundings (median "
-        << qa.inside.median << " inside, " << around << " in its " << Mm(largest)
-        << " mm margin), so bright structures there are what surrounds it";
-    qa.reason = out.str();
-    return qa;
+    return {};
   }
+  std::ostringstream out;
+  out.precision(4);
+  out << "not searched: the " << qa.name << " is no brighter than its surroundings (median "
+      << qa.inside.median << " inside, " << around << " in its " << Mm(largest)
+      << " mm margin), so bright structures there are what surrounds it";
+  return out.str();
+}
 
-  // A label drawn inside the object's edge: its first shell still looks like the object.
+// A label drawn inside the object's edge: its first shell still looks like the object.
+bool EdgeLiesOutside(const ObjectQa& qa)
+{
+  const float around = qa.shells.back().stats.median;
   const float inner = qa.shells.front().stats.median;
   const float spread = qa.inside.p95 - qa.inside.median;
-  qa.edgeOutside = qa.shells.front().stats.voxels > 0 &&
-                   qa.inside.median - around >= 2.0f * spread &&
-                   inner > 0.5f * (qa.inside.median + around);
+  return qa.shells.front().stats.voxels > 0 && qa.inside.median - around >= 2.0f * spread &&
+         inner > 0.5f * (qa.inside.median + around);
+}
 
-  // Pass 2: bright left-out shell voxels, joined into 26-connected structures.
-  std::vector<std::int32_t> component(count, 0);
-  for (std::size_t b = 0; b < count; ++b)
+// Pass 2's seeds: per box voxel, -1 where a left-out voxel is brighter than `threshold`, else 0.
+template<typename T>
+std::vector<std::int32_t> MarkBrightVoxels(const Inspection<T>& in, float threshold)
+{
+  std::vector<std::int32_t> component(in.box.Count(), 0);
+  for (std::size_t b = 0; b < component.size(); ++b)
   {
-    const std::size_t v = box.Linear(b);
-    if (distance.Squared(b) <= reach2.back() && !labels.Has(v, so.label) && !labels.Any(v) &&
-        static_cast<float>(image[v]) > threshold)
+    const std::size_t v = in.box.Linear(b);
+    if (in.LeftOut(b, v) && static_cast<float>(in.image[v]) > threshold)
     {
       component[b] = -1;
     }
   }
-  workingBytes += count * sizeof(std::int32_t);
-  const glm::dvec3 spacing = grid.spacing;
-  const double voxelMm3 = spacing.x * spacing.y * spacing.z;
-  std::vector<std::size_t> queue;
-  std::vector<double> nearest2;
-  for (std::size_t seed = 0; seed < count; ++seed)
-  {
-    if (component[seed] != -1)
-    {
-      continue;
-    }
-    const std::int32_t id = static_cast<std::int32_t>(qa.structures.size()) + 1;
-    ShellStructure st;
-    std::set<std::uint16_t> touches;
-    double best2 = std::numeric_limits<double>::infinity();
-    double worst2 = 0.0;
-    glm::dvec3 sum(0.0);
-    double total = 0.0;
-    queue.assign(1, seed);
-    component[seed] = id;
-    while (!queue.empty())
-    {
-      const std::size_t b = queue.back();
-      queue.pop_back();
-      const glm::ivec3 p = box.Index(b);
-      const std::size_t v = box.Linear(b);
-      const glm::dvec3 world = grid.WorldFromIndex(glm::dvec3(p));
-      ++st.voxels;
-      sum += world;
-      st.bounds.Add(world, 0.5 * glm::length(spacing));
-      st.peak = std::max(st.peak, static_cast<float>(image[v]));
-      total += static_cast<double>(image[v]);
-      best2 = std::min(best2, distance.Squared(b));
-      worst2 = std::max(worst2, distance.Squared(b));
-      st.voxelIndices.push_back(static_cast<std::uint32_t>(v));
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx)
+  return component;
+}
+
+// Joins the unvisited bright voxels among p's 26 neighbours to structure `id` (queued to visit),
+// and collects the other labels found there.
+template<typename T>
+void JoinNeighbours(const Inspection<T>& in,
+                    const glm::ivec3& p,
+                    std::int32_t id,
+                    std::vector<std::int32_t>& component,
+                    std::vector<std::size_t>& queue,
+                    std::set<std::uint16_t>& touches)
+{
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+      {
+        const glm::ivec3 q = p + glm::ivec3(dx, dy, dz);
+        if (!in.grid.ContainsIndex(q))
+        {
+          continue;
+        }
+        in.labels.Collect(in.grid.LinearIndex(q.x, q.y, q.z), in.label, touches);
+        if (in.box.Contains(q))
+        {
+          const std::size_t c = in.box.FromIndex(q);
+          if (component[c] == -1)
           {
-            const glm::ivec3 q = p + glm::ivec3(dx, dy, dz);
-            if (!grid.ContainsIndex(q))
+            component[c] = id;
+            queue.push_back(c);
+          }
+        }
+      }
+}
+
+// The 26-connected structure of bright voxels that holds `seed`, numbered `id` in `component`.
+template<typename T>
+ShellStructure GrowStructure(const Inspection<T>& in,
+                             std::size_t seed,
+                             std::int32_t id,
+                             std::vector<std::int32_t>& component,
+                             std::vector<std::size_t>& queue)
+{
+  const glm::dvec3 spacing = in.grid.spacing;
+  ShellStructure st;
+  std::set<std::uint16_t> touches;
+  double best2 = std::numeric_limits<double>::infinity();
+  double worst2 = 0.0;
+  glm::dvec3 sum(0.0);
+  double total = 0.0;
+  queue.assign(1, seed);
+  component[seed] = id;
+  while (!queue.empty())
+  {
+    const std::size_t b = queue.back();
+    queue.pop_back();
+    const glm::ivec3 p = in.box.Index(b);
+    const std::size_t v = in.box.Linear(b);
+    const glm::dvec3 world = in.grid.WorldFromIndex(glm::dvec3(p));
+    ++st.voxels;
+    sum += world;
+    st.bounds.Add(world, 0.5 * glm::length(spacing));
+    st.peak = std::max(st.peak, static_cast<float>(in.image[v]));
+    total += static_cast<double>(in.image[v]);
+    best2 = std::min(best2, in.distance.Squared(b));
+    worst2 = std::max(worst2, in.distance.Squared(b));
+    st.voxelIndices.push_back(static_cast<std::uint32_t>(v));
+    JoinNeighbours(in, p, id, component, queue, touches);
+  }
+  st.volumeMm3 = static_cast<double>(st.voxels) * (spacing.x * spacing.y * spacing.z);
+  st.centroidLps = sum / static_cast<double>(st.voxels);
+  st.mean = static_cast<float>(total / static_cast<double>(st.voxels));
+  st.nearestMm = std::sqrt(best2) - in.r0;
+  st.firstMarginMm = in.MarginHolding(best2);
+  st.wholeMarginMm = in.MarginHolding(worst2);
+  st.touchesLabels.assign(touches.begin(), touches.end());
+  std::sort(st.voxelIndices.begin(), st.voxelIndices.end());
+  return st;
+}
+
+// Marks the box voxels of structures that lie in a tube's spheres (its radius plus half a
+// voxel's diagonal, for the partial-volume rim), scanning every tube sphere over the box, and
+// collects per structure the tubes that reach it.
+template<typename T>
+void MarkTubeVoxels(const Inspection<T>& in,
+                    const std::vector<std::int32_t>& component,
+                    std::vector<std::uint8_t>& inTube,
+                    std::vector<std::set<int>>& tubes)
+{
+  const glm::dvec3 spacing = in.grid.spacing;
+  for (const Tube& tube : in.scene.Tubes().Tubes())
+  {
+    for (const TubePoint& point : tube.points)
+    {
+      const double r = point.radiusInMm + in.r0;
+      const glm::dvec3 c = in.grid.IndexFromWorld(point.positionInWorld);
+      const glm::ivec3 lo = glm::max(glm::ivec3(glm::floor(c - r / spacing)), in.box.lo);
+      const glm::ivec3 hi = glm::min(glm::ivec3(glm::ceil(c + r / spacing)), in.box.hi);
+      for (int k = lo.z; k <= hi.z; ++k)
+        for (int j = lo.y; j <= hi.y; ++j)
+          for (int i = lo.x; i <= hi.x; ++i)
+          {
+            const std::size_t b = in.box.FromIndex({ i, j, k });
+            if (component[b] <= 0 || inTube[b])
             {
               continue;
             }
-            const std::size_t w = grid.LinearIndex(q.x, q.y, q.z);
-            labels.Collect(w, so.label, touches);
-            if (box.Contains(q))
+            const glm::dvec3 world = in.grid.WorldFromIndex(glm::dvec3(i, j, k));
+            if (glm::distance(world, point.positionInWorld) <= r)
             {
-              const std::size_t c = box.FromIndex(q);
-              if (component[c] == -1)
-              {
-                component[c] = id;
-                queue.push_back(c);
-              }
+              inTube[b] = 1;
+              tubes[static_cast<std::size_t>(component[b] - 1)].insert(tube.id);
             }
           }
     }
-    st.volumeMm3 = static_cast<double>(st.voxels) * voxelMm3;
-    st.centroidLps = sum / static_cast<double>(st.voxels);
-    st.mean = static_cast<float>(total / static_cast<double>(st.voxels));
-    st.nearestMm = std::sqrt(best2) - r0;
-    // The shell of margin i holds a voxel whose squared distance is at most reach2[i].
-    auto margin = [&](double d2)
-    {
-      const std::size_t i = static_cast<std::size_t>(
-        std::lower_bound(reach2.begin(), reach2.end(), d2) - reach2.begin());
-      return options.marginsMm[std::min(i, reach2.size() - 1)];
-    };
-    st.firstMarginMm = margin(best2);
-    st.wholeMarginMm = margin(worst2);
-    st.touchesLabels.assign(touches.begin(), touches.end());
-    std::sort(st.voxelIndices.begin(), st.voxelIndices.end());
-    qa.structures.push_back(std::move(st));
   }
+}
 
-  // Which tubes reach each structure: every tube sphere (its radius plus half a voxel's
-  // diagonal, for the partial-volume rim) scanned over the box.
-  if (!qa.structures.empty())
+// Which tubes reach each structure, and the share of its voxels they hold; returns the bytes of
+// the tube mask.
+template<typename T>
+std::size_t FindTubesReaching(const Inspection<T>& in,
+                              const std::vector<std::int32_t>& component,
+                              std::vector<ShellStructure>& structures)
+{
+  std::vector<std::uint8_t> inTube(component.size(), 0);
+  std::vector<std::set<int>> tubes(structures.size());
+  MarkTubeVoxels(in, component, inTube, tubes);
+  std::vector<std::uint64_t> tubeVoxels(structures.size(), 0);
+  for (std::size_t b = 0; b < component.size(); ++b)
   {
-    std::vector<std::uint8_t> inTube(count, 0);
-    std::vector<std::set<int>> tubes(qa.structures.size());
-    for (const Tube& tube : scene.Tubes().Tubes())
+    if (inTube[b])
     {
-      for (const TubePoint& point : tube.points)
-      {
-        const double r = point.radiusInMm + r0;
-        const glm::dvec3 c = grid.IndexFromWorld(point.positionInWorld);
-        const glm::ivec3 lo = glm::max(glm::ivec3(glm::floor(c - r / spacing)), box.lo);
-        const glm::ivec3 hi = glm::min(glm::ivec3(glm::ceil(c + r / spacing)), box.hi);
-        for (int k = lo.z; k <= hi.z; ++k)
-          for (int j = lo.y; j <= hi.y; ++j)
-            for (int i = lo.x; i <= hi.x; ++i)
-            {
-              const std::size_t b = box.FromIndex({ i, j, k });
-              if (component[b] <= 0 || inTube[b])
-              {
-                continue;
-              }
-              const glm::dvec3 world = grid.WorldFromIndex(glm::dvec3(i, j, k));
-              if (glm::distance(world, point.positionInWorld) <= r)
-              {
-                inTube[b] = 1;
-                tubes[static_cast<std::size_t>(component[b] - 1)].insert(tube.id);
-              }
-            }
-      }
-    }
-    std::vector<std::uint64_t> tubeVoxels(qa.structures.size(), 0);
-    for (std::size_t b = 0; b < count; ++b)
-    {
-      if (inTube[b])
-      {
-        ++tubeVoxels[static_cast<std::size_t>(component[b] - 1)];
-      }
-    }
-    workingBytes += count;
-    for (std::size_t s = 0; s < qa.structures.size(); ++s)
-    {
-      ShellStructure& st = qa.structures[s];
-      st.touchesTubes.assign(tubes[s].begin(), tubes[s].end());
-      st.shareInTubes = static_cast<double>(tubeVoxels[s]) / static_cast<double>(st.voxels);
+      ++tubeVoxels[static_cast<std::size_t>(component[b] - 1)];
     }
   }
-  std::stable_sort(qa.structures.begin(),
-                   qa.structures.end(),
+  for (std::size_t s = 0; s < structures.size(); ++s)
+  {
+    ShellStructure& st = structures[s];
+    st.touchesTubes.assign(tubes[s].begin(), tubes[s].end());
+    st.shareInTubes = static_cast<double>(tubeVoxels[s]) / static_cast<double>(st.voxels);
+  }
+  return component.size();
+}
+
+// Pass 2: the bright left-out shell voxels (brighter than `threshold`), joined into
+// 26-connected structures with the tubes that reach them, largest first. Returns the bytes of
+// the buffers it used.
+template<typename T>
+std::size_t FindStructures(const Inspection<T>& in,
+                           float threshold,
+                           std::vector<ShellStructure>& structures)
+{
+  std::vector<std::int32_t> component = MarkBrightVoxels(in, threshold);
+  std::size_t bytes = component.size() * sizeof(std::int32_t);
+  std::vector<std::size_t> queue;
+  for (std::size_t seed = 0; seed < component.size(); ++seed)
+  {
+    if (component[seed] == -1)
+    {
+      const std::int32_t id = static_cast<std::int32_t>(structures.size()) + 1;
+      structures.push_back(GrowStructure(in, seed, id, component, queue));
+    }
+  }
+  if (!structures.empty())
+  {
+    bytes += FindTubesReaching(in, component, structures);
+  }
+  std::stable_sort(structures.begin(),
+                   structures.end(),
                    [](const ShellStructure& a, const ShellStructure& b)
                    { return a.voxels > b.voxels; });
+  return bytes;
+}
 
-  // On which of the 6 axis directions from each structure's centroid the object lies.
-  const BoundaryObject* bounds = scene.Boundary().FindObject(so.label);
-  for (ShellStructure& st : qa.structures)
-  {
-    const glm::ivec3 c = glm::ivec3(glm::round(grid.IndexFromWorld(st.centroidLps)));
-    for (int a = 0; a < 3; ++a)
-      for (int sign = -1; sign <= 1; sign += 2)
+// On how many of the 6 axis directions from a structure's centroid the object lies, within
+// the object's index box.
+template<typename T>
+int EnclosedSides(const Inspection<T>& in, const BoundaryObject& object, const glm::dvec3& centroid)
+{
+  const glm::ivec3 c = glm::ivec3(glm::round(in.grid.IndexFromWorld(centroid)));
+  int sides = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int sign = -1; sign <= 1; sign += 2)
+    {
+      for (glm::ivec3 p = c; p[a] >= object.boundsMin[a] && p[a] <= object.boundsMax[a];
+           p[a] += sign)
       {
-        for (glm::ivec3 p = c; p[a] >= bounds->boundsMin[a] && p[a] <= bounds->boundsMax[a];
-             p[a] += sign)
+        if (in.grid.ContainsIndex(p) && in.labels.Has(in.grid.LinearIndex(p.x, p.y, p.z), in.label))
         {
-          if (grid.ContainsIndex(p) && labels.Has(grid.LinearIndex(p.x, p.y, p.z), so.label))
-          {
-            ++st.enclosedSides;
-            break;
-          }
+          ++sides;
+          break;
         }
       }
-  }
+    }
+  return sides;
+}
 
-  // The verdicts, in plain words.
+// How many of an object's structures each verdict went to.
+struct VerdictCounts
+{
   std::size_t flagged = 0;
   std::size_t noise = 0;
   std::size_t explained = 0;
-  const float clear = threshold + (threshold - qa.inside.median);
-  for (ShellStructure& st : qa.structures)
+};
+
+// Why a flagged structure is a likely miss, in plain words.
+void DescribeMiss(const ShellStructure& st,
+                  const ObjectQa& qa,
+                  bool inTube,
+                  bool notch,
+                  std::ostream& why)
+{
+  why << Mm(st.volumeMm3) << " mm3 brighter than 95% of the " << qa.name << " (mean " << st.mean
+      << ", peak " << st.peak << ", its p95 " << qa.inside.p95 << "), in no object, from the "
+      << Mm(st.firstMarginMm) << " mm margin on";
+  if (notch)
   {
-    std::ostringstream why;
-    why.precision(4); // intensities to 4 significant digits
-    const bool inTube = st.shareInTubes >= 0.5 && !st.touchesTubes.empty();
-    const bool notch = st.enclosedSides >= 4;
-    if (st.volumeMm3 < options.minStructureMm3)
+    why << "; it lies in a notch of the " << qa.name << " (the object on " << st.enclosedSides
+        << " of 6 sides)";
+    if (inTube)
     {
-      why << "smaller than " << Mm(options.minStructureMm3) << " mm3: noise or partial volume";
-      ++noise;
+      why << " where tube " << st.touchesTubes.front() << " enters";
     }
-    else if (!(st.mean >= clear))
-    {
-      why << "mean " << st.mean << " is not clearly brighter than the " << qa.name << " (under "
-          << clear << "): noise at its own brightness";
-      ++noise;
-    }
-    else if (inTube && !notch)
-    {
-      why << "tube " << st.touchesTubes.front() << " holds "
-          << static_cast<int>(std::round(100.0 * st.shareInTubes))
-          << "% of it: a segmented vessel passing the " << qa.name;
-      ++explained;
-    }
-    else
-    {
-      st.flagged = true;
-      ++flagged;
-      why << Mm(st.volumeMm3) << " mm3 brighter than 95% of the " << qa.name << " (mean " << st.mean
-          << ", peak " << st.peak << ", its p95 " << threshold << "), in no object, from the "
-          << Mm(st.firstMarginMm) << " mm margin on";
-      if (notch)
-      {
-        why << "; it lies in a notch of the " << qa.name << " (the object on " << st.enclosedSides
-            << " of 6 sides)";
-        if (inTube)
-        {
-          why << " where tube " << st.touchesTubes.front() << " enters";
-        }
-        why << ": the label may leave out a hilum or neck";
-      }
-      else if (!st.touchesTubes.empty())
-      {
-        why << "; it touches tube " << st.touchesTubes.front()
-            << " but is mostly outside it: a likely miss";
-      }
-      else
-      {
-        why << ": in neither the label map nor the tubes, a likely miss";
-      }
-      if (!st.touchesLabels.empty())
-      {
-        why << "; it touches label " << st.touchesLabels.front();
-      }
-    }
-    if (!st.flagged)
-    {
-      st.voxelIndices.clear();
-      st.voxelIndices.shrink_to_fit();
-    }
-    st.reason = why.str();
+    why << ": the label may leave out a hilum or neck";
   }
-  qa.flagged = flagged > 0 || qa.edgeOutside;
+  else if (!st.touchesTubes.empty())
+  {
+    why << "; it touches tube " << st.touchesTubes.front()
+        << " but is mostly outside it: a likely miss";
+  }
+  else
+  {
+    why << ": in neither the label map nor the tubes, a likely miss";
+  }
+  if (!st.touchesLabels.empty())
+  {
+    why << "; it touches label " << st.touchesLabels.front();
+  }
+}
+
+// A structure's verdict (noise, a segmented vessel passing the object, or flagged as a likely
+// miss) and its reason; only a flagged one keeps its voxels.
+void JudgeStructure(ShellStructure& st,
+                    const ObjectQa& qa,
+                    const QaOptions& options,
+                    VerdictCounts& counts)
+{
+  const float threshold = qa.inside.p95;
+  const float clear = threshold + (threshold - qa.inside.median);
+  std::ostringstream why;
+  why.precision(4); // intensities to 4 significant digits
+  const bool inTube = st.shareInTubes >= 0.5 && !st.touchesTubes.empty();
+  const bool notch = st.enclosedSides >= 4;
+  if (st.volumeMm3 < options.minStructureMm3)
+  {
+    why << "smaller than " << Mm(options.minStructureMm3) << " mm3: noise or partial volume";
+    ++counts.noise;
+  }
+  else if (!(st.mean >= clear))
+  {
+    why << "mean " << st.mean << " is not clearly brighter than the " << qa.name << " (under "
+        << clear << "): noise at its own brightness";
+    ++counts.noise;
+  }
+  else if (inTube && !notch)
+  {
+    why << "tube " << st.touchesTubes.front() << " holds "
+        << static_cast<int>(std::round(100.0 * st.shareInTubes))
+        << "% of it: a segmented vessel passing the " << qa.name;
+    ++counts.explained;
+  }
+  else
+  {
+    st.flagged = true;
+    ++counts.flagged;
+    DescribeMiss(st, qa, inTube, notch, why);
+  }
+  if (!st.flagged)
+  {
+    st.voxelIndices.clear();
+    st.voxelIndices.shrink_to_fit();
+  }
+  st.reason = why.str();
+}
+
+// The object's summary in plain words, once its structures are judged.
+std::string ObjectSummary(const ObjectQa& qa, const VerdictCounts& n, const QaOptions& options)
+{
+  const double largest = options.marginsMm.back();
   std::ostringstream summary;
   summary.precision(4);
   if (qa.edgeOutside)
   {
     summary << "likely under-segmented all round: its " << Mm(options.marginsMm.front())
-            << " mm shell (median " << inner << ") is nearer its own brightness ("
-            << qa.inside.median << ") than its surroundings' (" << around
+            << " mm shell (median " << qa.shells.front().stats.median
+            << ") is nearer its own brightness (" << qa.inside.median
+            << ") than its surroundings' (" << qa.shells.back().stats.median
             << "); the edge lies outside the label";
-    if (flagged > 0)
+    if (n.flagged > 0)
       summary << "; and ";
   }
-  else if (flagged > 0)
+  else if (n.flagged > 0)
   {
     summary << "likely under-segmented: ";
   }
-  if (flagged > 0)
+  if (n.flagged > 0)
   {
-    summary << flagged << " bright structure" << (flagged > 1 ? "s" : "") << " in its "
+    summary << n.flagged << " bright structure" << (n.flagged > 1 ? "s" : "") << " in its "
             << Mm(largest) << " mm margin that no object holds";
   }
   else if (qa.edgeOutside)
   {
+    // The edge is the whole finding.
   }
-  else if (noise + explained > 0)
+  else if (n.noise + n.explained > 0)
   {
     summary << "complete: in its margin only";
-    if (explained > 0)
-      summary << " " << explained << " segmented vessel" << (explained > 1 ? "s" : "");
-    if (explained > 0 && noise > 0)
+    if (n.explained > 0)
+      summary << " " << n.explained << " segmented vessel" << (n.explained > 1 ? "s" : "");
+    if (n.explained > 0 && n.noise > 0)
       summary << " and";
-    if (noise > 0)
-      summary << " " << noise << " noise-sized bright spot" << (noise > 1 ? "s" : "");
+    if (n.noise > 0)
+      summary << " " << n.noise << " noise-sized bright spot" << (n.noise > 1 ? "s" : "");
   }
   else
   {
     summary << "complete: nothing in its " << Mm(largest)
             << " mm margin is brighter than its own 95th percentile";
   }
-  qa.reason = summary.str();
+  return summary.str();
+}
+
+// What one object's shell holds, from its distance map: the object's and each margin's values,
+// then the bright structures in the largest margin and the verdicts on them. `workingBytes` is
+// set to the most its buffers held.
+template<typename T>
+ObjectQa InspectObject(const T* image,
+                       const Scene& scene,
+                       const LabelVoxels& labels,
+                       std::size_t object,
+                       const QaOptions& options,
+                       std::size_t& workingBytes)
+{
+  const SceneObject& so = scene.Object(object);
+  ObjectQa qa;
+  qa.object = object;
+  qa.label = so.label;
+  qa.name = so.name;
+  CheckWorkingBytes(scene, so, options);
+  const ObjectDistance distance(scene, so.label, options.marginsMm.back());
+  const Inspection<T> in(image, scene, labels, options, so.label, distance);
+  std::vector<float> inside;
+  std::vector<std::pair<std::uint8_t, float>> shell;
+  CollectValues(in, inside, shell);
+  workingBytes = distance.MemoryBytes() + inside.capacity() * sizeof(float) +
+                 shell.capacity() * sizeof(shell[0]);
+  qa.inside = Summarise(inside);
+  workingBytes += SummariseShells(shell, qa.inside.p95, options.marginsMm, qa.shells);
+  if (qa.inside.voxels == 0)
+  {
+    qa.reason = "no voxels";
+    return qa;
+  }
+  qa.reason = NotSearchedReason(qa, options.marginsMm.back());
+  if (!qa.reason.empty())
+  {
+    return qa;
+  }
+  qa.edgeOutside = EdgeLiesOutside(qa);
+  workingBytes += FindStructures(in, qa.inside.p95, qa.structures);
+  const BoundaryObject* bounds = scene.Boundary().FindObject(so.label);
+  VerdictCounts counts;
+  for (ShellStructure& st : qa.structures)
+  {
+    st.enclosedSides = EnclosedSides(in, *bounds, st.centroidLps);
+    JudgeStructure(st, qa, options, counts);
+  }
+  qa.flagged = counts.flagged > 0 || qa.edgeOutside;
+  qa.reason = ObjectSummary(qa, counts, options);
   return qa;
 }
 
