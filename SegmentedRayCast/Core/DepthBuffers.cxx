@@ -56,6 +56,30 @@ struct PixelRect
   int x0 = 0, x1 = -1, y0 = 0, y1 = -1;
 };
 
+// The pixels whose centres may lie in [left, right] x [bottom, top] (pixel i's centre at
+// i + 0.5, so each bound is given less 0.5), within `within`. A slack of 1e-6 pixel (plus a
+// relative 1e-12 for large coordinates) covers the rounding of the projection, far below a
+// pixel. The bounds are clamped to the viewport while still doubles: a far-off or tiny-angle
+// projection would overflow an int.
+inline PixelRect PixelsBetween(double left,
+                               double right,
+                               double bottom,
+                               double top,
+                               const PixelRect& within,
+                               int width,
+                               int height)
+{
+  auto slack = [](double v) { return 1e-6 + 1e-12 * std::abs(v); };
+  auto clamp = [](double v, int hi)
+  { return static_cast<int>(std::min(std::max(v, -1.0), hi + 1.0)); };
+  PixelRect rect;
+  rect.x0 = std::max(within.x0, clamp(std::ceil(left - slack(left)), width));
+  rect.x1 = std::min(within.x1, clamp(std::floor(right + slack(right)), width));
+  rect.y0 = std::max(within.y0, clamp(std::ceil(bottom - slack(bottom)), height));
+  rect.y1 = std::min(within.y1, clamp(std::floor(top + slack(top)), height));
+  return rect;
+}
+
 PixelRect Footprint(const ViewFrame& view, const Camera& camera, const Sphere& s)
 {
   // The projection written out (ViewFrame::Project's) so that its terms serve the bounds too,
@@ -102,25 +126,16 @@ PixelRect Footprint(const ViewFrame& view, const Camera& camera, const Sphere& s
     return {};
   }
   // Pixel i's centre is at i + 0.5 and may be covered when |i + 0.5 - p.x| <= rx, so the first
-  // column is ceil(p.x - rx - 0.5) and the last floor(p.x + rx - 0.5). rx and ry are already
-  // upper bounds; a slack of 1e-6 pixel (plus a relative 1e-12 for large coordinates) covers
-  // the rounding of the projection, far below a pixel. A tight rectangle matters: a sphere of a
-  // few pixels tested over one more pixel on each side costs three times the tests. The bounds
-  // are clamped to the viewport while still doubles: a far-off or tiny-angle projection would
-  // overflow an int.
-  auto slack = [](double v) { return 1e-6 + 1e-12 * std::abs(v); };
-  auto clamp = [](double v, int hi)
-  { return static_cast<int>(std::min(std::max(v, -1.0), hi + 1.0)); };
-  const double left = p.x - rx - 0.5;
-  const double right = p.x + rx - 0.5;
-  const double bottom = p.y - ry - 0.5;
-  const double top = p.y + ry - 0.5;
-  PixelRect rect;
-  rect.x0 = std::max(0, clamp(std::ceil(left - slack(left)), view.width));
-  rect.x1 = std::min(view.width - 1, clamp(std::floor(right + slack(right)), view.width));
-  rect.y0 = std::max(0, clamp(std::ceil(bottom - slack(bottom)), view.height));
-  rect.y1 = std::min(view.height - 1, clamp(std::floor(top + slack(top)), view.height));
-  return rect;
+  // column is ceil(p.x - rx - 0.5) and the last floor(p.x + rx - 0.5); rx and ry are already
+  // upper bounds. A tight rectangle matters: a sphere of a few pixels tested over one more pixel
+  // on each side costs three times the tests.
+  return PixelsBetween(p.x - rx - 0.5,
+                       p.x + rx - 0.5,
+                       p.y - ry - 0.5,
+                       p.y + ry - 0.5,
+                       { 0, view.width - 1, 0, view.height - 1 },
+                       view.width,
+                       view.height);
 }
 
 bool Precedes(double t,
@@ -399,6 +414,194 @@ struct SphereRects
   }
 };
 
+// The frame a sphere's caps are bounded in (CapRects): two unit directions across e and e
+// itself, e the direction from the eye to the centre (the view direction in parallel
+// projection), with the sphere and its footprint. Per axis, its dot products with the
+// neighbour directions, and the opposite axis's (negated, as exact as computing them anew).
+struct CapFrame
+{
+  glm::dvec3 centre{ 0.0 };
+  double radius = 0.0;
+  double centreDepth = 0.0;
+  PixelRect full; // the sphere's footprint
+  glm::dvec3 axis[3];
+  double dots[3][26];
+  double opposite[3][26];
+};
+
+inline CapFrame MakeCapFrame(const ViewFrame& view,
+                             const Sphere& s,
+                             double centreDepth,
+                             const PixelRect& full,
+                             const glm::dvec3& e,
+                             const Neighbourhood& n)
+{
+  CapFrame f;
+  f.centre = s.center;
+  f.radius = s.radius;
+  f.centreDepth = centreDepth;
+  f.full = full;
+  f.axis[0] = glm::normalize(view.right - glm::dot(view.right, e) * e);
+  f.axis[1] = glm::cross(e, f.axis[0]);
+  f.axis[2] = e;
+  for (int a = 0; a < 3; ++a)
+  {
+    for (int k = 0; k < 26; ++k)
+    {
+      f.dots[a][k] = glm::dot(f.axis[a], n.unit[k]);
+      f.opposite[a][k] = -f.dots[a][k];
+    }
+  }
+  return f;
+}
+
+// A box of unit normals u in the cap's frame: lo[a] <= u . axis[a] <= hi[a].
+struct CapBox
+{
+  double lo[3];
+  double hi[3];
+};
+
+// The box that holds the cap given the neighbours in `mask`. False when it bounds nothing
+// across e (each of the two axes across it spans [-1, 1]), so the footprint stays whole.
+inline bool BoundCap(const CapFrame& f,
+                     std::uint32_t mask,
+                     const CapPlanes& planes,
+                     const Neighbourhood& n,
+                     CapBox& box)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    box.hi[a] = CapBound(f.axis[a], f.dots[a], mask, planes, n);
+    box.lo[a] = -CapBound(-f.axis[a], f.opposite[a], mask, planes, n);
+  }
+  return !(box.hi[0] >= 1.0 && box.lo[0] <= -1.0 && box.hi[1] >= 1.0 && box.lo[1] <= -1.0);
+}
+
+// The pixels, within the footprint, of one box c + R [bl0, bh0] axis0 + R [bl1, bh1] axis1 +
+// R [bl2, bh2] e: the footprint itself when the box's projected corners do not bound it.
+inline PixelRect BoxPixels(const ViewFrame& view,
+                           const CapFrame& f,
+                           const double (&bl)[3],
+                           const double (&bh)[3])
+{
+  double plo[2] = { 1e300, 1e300 };
+  double phi[2] = { -1e300, -1e300 };
+  for (int c = 0; c < 8; ++c)
+  {
+    const glm::dvec3 corner = f.centre + f.radius * ((c & 1 ? bh[0] : bl[0]) * f.axis[0] +
+                                                     (c & 2 ? bh[1] : bl[1]) * f.axis[1] +
+                                                     (c & 4 ? bh[2] : bl[2]) * f.axis[2]);
+    const glm::dvec3 p = view.Project(corner);
+    // A box reaches R sqrt(3) from the centre: in perspective it may cross the eye's plane,
+    // where projected corners no longer bound it.
+    if (!view.parallel && !(p.z > 1e-9 * std::max(1.0, f.centreDepth)))
+    {
+      return f.full;
+    }
+    plo[0] = std::min(plo[0], p.x);
+    plo[1] = std::min(plo[1], p.y);
+    phi[0] = std::max(phi[0], p.x);
+    phi[1] = std::max(phi[1], p.y);
+  }
+  if (!std::isfinite(plo[0] + plo[1] + phi[0] + phi[1]))
+  {
+    return f.full;
+  }
+  // A pixel's centre is the projection of its entry (exit) point, so pixel i is in range when
+  // lo <= i + 0.5 <= hi.
+  const PixelRect r = PixelsBetween(
+    plo[0] - 0.5, phi[0] - 0.5, plo[1] - 0.5, phi[1] - 0.5, f.full, view.width, view.height);
+  return r.x0 > r.x1 || r.y0 > r.y1 ? PixelRect{} : r;
+}
+
+// The normals of a box on the unit sphere, per axis: one interval, or the two ends of it beyond
+// +-t, where the other two axes' bounds M_b and M_c force |u_a| >= t = sqrt(1 - M_b^2 - M_c^2).
+struct BoxPieces
+{
+  double from[3][2];
+  double to[3][2];
+  int count[3];
+};
+
+// False when the bounds leave no point of the sphere.
+inline bool SplitOnSphere(const double (&l)[3], const double (&h)[3], BoxPieces& p)
+{
+  double m[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    m[a] = std::max(std::abs(l[a]), std::abs(h[a]));
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    const double mb = m[(a + 1) % 3];
+    const double mc = m[(a + 2) % 3];
+    const double t = std::sqrt(std::max(0.0, 1.0 - mb * mb - mc * mc)) - 1e-9;
+    p.count[a] = 0;
+    if (t > 0.0)
+    {
+      for (const auto& [f, g] :
+           { std::pair{ l[a], std::min(h[a], -t) }, std::pair{ std::max(l[a], t), h[a] } })
+      {
+        if (f <= g)
+        {
+          p.from[a][p.count[a]] = f;
+          p.to[a][p.count[a]] = g;
+          ++p.count[a];
+        }
+      }
+    }
+    else
+    {
+      p.from[a][0] = l[a];
+      p.to[a][0] = h[a];
+      p.count[a] = 1;
+    }
+    if (p.count[a] == 0)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+// One pass's pixels (front: u . e <= sigma; back: u . e >= -sigma, given as [eLo, eHi]) for the
+// cap's box: at most two rectangles.
+inline SphereRects PassRects(const ViewFrame& view,
+                             const CapFrame& f,
+                             const CapBox& box,
+                             double eLo,
+                             double eHi)
+{
+  const double l[3] = { box.lo[0], box.lo[1], std::max(box.lo[2], eLo) };
+  const double h[3] = { box.hi[0], box.hi[1], std::min(box.hi[2], eHi) };
+  SphereRects result;
+  BoxPieces pieces;
+  if (l[2] > h[2] || !SplitOnSphere(l, h, pieces))
+  {
+    return result; // no normal of the cap faces this way, or none is on the sphere
+  }
+  int count = 0;
+  for (int i = 0; i < pieces.count[0]; ++i)
+    for (int j = 0; j < pieces.count[1]; ++j)
+      for (int k = 0; k < pieces.count[2]; ++k)
+      {
+        const double bl[3] = { pieces.from[0][i], pieces.from[1][j], pieces.from[2][k] };
+        const double bh[3] = { pieces.to[0][i], pieces.to[1][j], pieces.to[2][k] };
+        const PixelRect r = BoxPixels(view, f, bl, bh);
+        if (count < 2)
+        {
+          result.part[count++] = r;
+        }
+        else
+        {
+          // More than two boxes: the second rectangle grows to hold the rest.
+          result.part[1] = SphereRects{ { result.part[1], r } }.Bounding();
+        }
+      }
+  return result;
+}
+
 // The pixels of `full` (the sphere's footprint) where the sphere can own a pixel's front, and
 // where it can set a pixel's deep back; each `full` when the cap cannot be bounded (a sphere that
 // reaches the near plane, where entries are clipped and tie, or one nothing constrains).
@@ -432,157 +635,21 @@ void CapRects(const ViewFrame& view,
   const double distance = glm::length(toCentre);
   const glm::dvec3 e = view.parallel ? view.forward : toCentre / distance;
   const double sigma = view.parallel ? 1e-9 : s.radius / distance + 1e-9;
-  glm::dvec3 axis[3];
-  axis[0] = glm::normalize(view.right - glm::dot(view.right, e) * e);
-  axis[1] = glm::cross(e, axis[0]);
-  axis[2] = e;
-  // The cap's bounds along each axis, given the neighbours in `mask`.
-  // Each axis's dot products with the neighbour directions, and the opposite axis's (negated,
-  // as exact as computing them anew).
-  double dots[3][26];
-  double opposite[3][26];
-  for (int a = 0; a < 3; ++a)
-  {
-    for (int k = 0; k < 26; ++k)
-    {
-      dots[a][k] = glm::dot(axis[a], n.unit[k]);
-      opposite[a][k] = -dots[a][k];
-    }
-  }
-  double lo[3];
-  double hi[3];
-  auto bound = [&](std::uint32_t mask)
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      hi[a] = CapBound(axis[a], dots[a], mask, planes, n);
-      lo[a] = -CapBound(-axis[a], opposite[a], mask, planes, n);
-    }
-    return !(hi[0] >= 1.0 && lo[0] <= -1.0 && hi[1] >= 1.0 && lo[1] <= -1.0);
-  };
-  // The pixels of one box c + R [b0] axis0 + R [b1] axis1 + R [b2] e.
-  auto boxRect = [&](const double(&bl)[3], const double(&bh)[3])
-  {
-    double plo[2] = { 1e300, 1e300 };
-    double phi[2] = { -1e300, -1e300 };
-    for (int c = 0; c < 8; ++c)
-    {
-      const glm::dvec3 corner = s.center + s.radius * ((c & 1 ? bh[0] : bl[0]) * axis[0] +
-                                                       (c & 2 ? bh[1] : bl[1]) * axis[1] +
-                                                       (c & 4 ? bh[2] : bl[2]) * axis[2]);
-      const glm::dvec3 p = view.Project(corner);
-      // A box reaches R sqrt(3) from the centre: in perspective it may cross the eye's plane,
-      // where projected corners no longer bound it.
-      if (!view.parallel && !(p.z > 1e-9 * std::max(1.0, centreDepth)))
-      {
-        return full;
-      }
-      plo[0] = std::min(plo[0], p.x);
-      plo[1] = std::min(plo[1], p.y);
-      phi[0] = std::max(phi[0], p.x);
-      phi[1] = std::max(phi[1], p.y);
-    }
-    if (!std::isfinite(plo[0] + plo[1] + phi[0] + phi[1]))
-    {
-      return full;
-    }
-    // A pixel's centre is the projection of its entry (exit) point, so pixel i is in range when
-    // lo <= i + 0.5 <= hi; the slack covers the projection's rounding, as Footprint's does.
-    auto slack = [](double v) { return 1e-6 + 1e-12 * std::abs(v); };
-    auto clamp = [](double v, int hiPixel)
-    { return static_cast<int>(std::min(std::max(v, -1.0), hiPixel + 1.0)); };
-    const double left = plo[0] - 0.5;
-    const double right = phi[0] - 0.5;
-    const double bottom = plo[1] - 0.5;
-    const double top = phi[1] - 0.5;
-    PixelRect r;
-    r.x0 = std::max(full.x0, clamp(std::ceil(left - slack(left)), view.width));
-    r.x1 = std::min(full.x1, clamp(std::floor(right + slack(right)), view.width));
-    r.y0 = std::max(full.y0, clamp(std::ceil(bottom - slack(bottom)), view.height));
-    r.y1 = std::min(full.y1, clamp(std::floor(top + slack(top)), view.height));
-    return r.x0 > r.x1 || r.y0 > r.y1 ? PixelRect{} : r;
-  };
-  // One pass (front: u . e <= sigma; back: u . e >= -sigma): its boxes, at most two rectangles.
-  auto pass = [&](double eLo, double eHi)
-  {
-    double l[3] = { lo[0], lo[1], std::max(lo[2], eLo) };
-    double h[3] = { hi[0], hi[1], std::min(hi[2], eHi) };
-    SphereRects result;
-    if (l[2] > h[2])
-    {
-      return result; // no normal of the cap faces this way
-    }
-    double m[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      m[a] = std::max(std::abs(l[a]), std::abs(h[a]));
-    }
-    // Per axis, one interval or the two ends of it beyond +-t.
-    double from[3][2];
-    double to[3][2];
-    int pieces[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      const double mb = m[(a + 1) % 3];
-      const double mc = m[(a + 2) % 3];
-      const double t = std::sqrt(std::max(0.0, 1.0 - mb * mb - mc * mc)) - 1e-9;
-      pieces[a] = 0;
-      if (t > 0.0)
-      {
-        for (const auto& [f, g] :
-             { std::pair{ l[a], std::min(h[a], -t) }, std::pair{ std::max(l[a], t), h[a] } })
-        {
-          if (f <= g)
-          {
-            from[a][pieces[a]] = f;
-            to[a][pieces[a]] = g;
-            ++pieces[a];
-          }
-        }
-      }
-      else
-      {
-        from[a][0] = l[a];
-        to[a][0] = h[a];
-        pieces[a] = 1;
-      }
-      if (pieces[a] == 0)
-      {
-        return result; // the bounds leave no point of the sphere
-      }
-    }
-    int count = 0;
-    for (int i = 0; i < pieces[0]; ++i)
-      for (int j = 0; j < pieces[1]; ++j)
-        for (int k = 0; k < pieces[2]; ++k)
-        {
-          const double bl[3] = { from[0][i], from[1][j], from[2][k] };
-          const double bh[3] = { to[0][i], to[1][j], to[2][k] };
-          const PixelRect r = boxRect(bl, bh);
-          if (count < 2)
-          {
-            result.part[count++] = r;
-          }
-          else
-          {
-            // More than two boxes: the second rectangle grows to hold the rest.
-            result.part[1] = SphereRects{ { result.part[1], r } }.Bounding();
-          }
-        }
-    return result;
-  };
+  const CapFrame frame = MakeCapFrame(view, s, centreDepth, full, e, n);
   // Fronts are bounded by the neighbours of any drawn object of the same radius, backs only by
   // the owner's own (another object's sphere does not carry the owner's back farther).
   // (The front's neighbours hold the back's, so a sphere with no front bound has no back bound.)
   const std::uint32_t frontMask = s.frontNeighbours | s.neighbours;
-  const bool frontBounded = bound(frontMask);
+  CapBox box;
+  const bool frontBounded = BoundCap(frame, frontMask, planes, n, box);
   if (frontBounded)
   {
-    front = pass(-1.0, sigma);
+    front = PassRects(view, frame, box, -1.0, sigma);
   }
-  if (s.neighbours != 0 && (s.neighbours == frontMask ? frontBounded : bound(s.neighbours)))
+  if (s.neighbours != 0 &&
+      (s.neighbours == frontMask ? frontBounded : BoundCap(frame, s.neighbours, planes, n, box)))
   {
-    back = pass(-sigma, 1.0);
+    back = PassRects(view, frame, box, -sigma, 1.0);
   }
 }
 } // namespace
