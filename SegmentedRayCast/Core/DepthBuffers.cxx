@@ -1215,37 +1215,37 @@ void FindScreenOffsets(RasterInputs& in)
   }
 }
 
-// Phase 5, per band: the fronts, then (deep) the owners' backs. With culling, fronts go front
-// to back so the first spheres hide the rest, and backs back to front with the tiles' minima
-// refreshed now and then.
-void DrawBand(const RasterInputs& in,
-              std::vector<std::uint32_t>& list,
-              bool fronts,
-              bool deep,
-              int y0,
-              int y1,
-              DepthBuffers& buffers)
+// Without culling: the fronts, then (deep) the owners' backs, in the band's list order.
+void DrawBandInOrder(const std::vector<std::uint32_t>& list,
+                     bool fronts,
+                     bool deep,
+                     BandRasterizer& band)
 {
-  BandRasterizer band(in, y0, y1, buffers);
-  if (!in.cull)
+  for (const std::uint32_t s : list)
   {
+    if (fronts)
+    {
+      band.Front(s);
+    }
+  }
+  if (deep)
+  {
+    band.FindTileOwners();
     for (const std::uint32_t s : list)
     {
-      if (fronts)
-      {
-        band.Front(s);
-      }
+      band.Back(s);
     }
-    if (deep)
-    {
-      band.FindTileOwners();
-      for (const std::uint32_t s : list)
-      {
-        band.Back(s);
-      }
-    }
-    return;
   }
+}
+
+// With culling: fronts front to back so the first spheres hide the rest, then (deep) backs back
+// to front with the tiles' minima refreshed now and then.
+void DrawBandCulled(const RasterInputs& in,
+                    std::vector<std::uint32_t>& list,
+                    bool fronts,
+                    bool deep,
+                    BandRasterizer& band)
+{
   const std::vector<double>& nearest = in.nearest;
   const std::vector<double>& farthest = in.farthest;
   std::sort(list.begin(),
@@ -1283,10 +1283,75 @@ void DrawBand(const RasterInputs& in,
     band.Back(list[k], farthest[list[k]]);
   }
 }
+
+// Phase 5, per band: the fronts, then (deep) the owners' backs.
+void DrawBand(const RasterInputs& in,
+              std::vector<std::uint32_t>& list,
+              bool fronts,
+              bool deep,
+              int y0,
+              int y1,
+              DepthBuffers& buffers)
+{
+  BandRasterizer band(in, y0, y1, buffers);
+  if (in.cull)
+  {
+    DrawBandCulled(in, list, fronts, deep, band);
+  }
+  else
+  {
+    DrawBandInOrder(list, fronts, deep, band);
+  }
+}
 } // namespace
 
 namespace
 {
+// The world direction and distance of each of a voxel's 26 neighbours.
+Neighbourhood MakeNeighbourhood(const Grid& grid)
+{
+  Neighbourhood n;
+  for (int k = 0; k < 26; ++k)
+  {
+    const glm::dvec3 d = grid.direction * (grid.spacing * glm::dvec3(NeighbourOffset(k)));
+    n.length[k] = glm::length(d);
+    n.unit[k] = d / n.length[k];
+  }
+  return n;
+}
+
+// Each label object's cap planes (its spheres share one radius; objects may share planes).
+// Scene::GatherSpheres puts label spheres before tube spheres, so the search stops at the first
+// tube sphere; a label sphere after it (spheres in another order) is left without caps, which
+// only costs time.
+void FindCapPlanes(RasterInputs& in)
+{
+  for (const Sphere& s : in.spheres)
+  {
+    if (in.isTube[s.object])
+    {
+      break;
+    }
+    int& index = in.planesOf[s.object];
+    if (index >= 0)
+    {
+      continue;
+    }
+    for (std::size_t p = 0; p < in.capPlanes.size() && index < 0; ++p)
+    {
+      if (in.capPlanes[p].radius == s.radius)
+      {
+        index = static_cast<int>(p);
+      }
+    }
+    if (index < 0)
+    {
+      index = static_cast<int>(in.capPlanes.size());
+      in.capPlanes.push_back(MakeCapPlanes(in.neighbourhood, s.radius));
+    }
+  }
+}
+
 // Both passes of RasterizeSpheres, or (fronts false) only the deep backs over buffers that
 // already hold the fronts.
 void Rasterize(const Camera& camera,
@@ -1306,44 +1371,11 @@ void Rasterize(const Camera& camera,
   FindTubeObjects(scene, in);
   in.capCulling = capCulling;
   in.deep = deep;
-  const Grid& grid = scene.LabelGrid();
-  for (int k = 0; k < 26; ++k)
-  {
-    const glm::dvec3 d = grid.direction * (grid.spacing * glm::dvec3(NeighbourOffset(k)));
-    in.neighbourhood.length[k] = glm::length(d);
-    in.neighbourhood.unit[k] = d / in.neighbourhood.length[k];
-  }
-  // Each label object's cap planes (its spheres share one radius; objects may share planes).
-  // Scene::GatherSpheres puts label spheres before tube spheres, so the search stops at the
-  // first tube sphere; a label sphere after it (spheres in another order) is left without caps,
-  // which only costs time.
+  in.neighbourhood = MakeNeighbourhood(scene.LabelGrid());
   in.planesOf.assign(scene.Objects().size(), -1);
   if (capCulling)
   {
-    for (const Sphere& s : spheres)
-    {
-      if (in.isTube[s.object])
-      {
-        break;
-      }
-      int& index = in.planesOf[s.object];
-      if (index >= 0)
-      {
-        continue;
-      }
-      for (std::size_t p = 0; p < in.capPlanes.size() && index < 0; ++p)
-      {
-        if (in.capPlanes[p].radius == s.radius)
-        {
-          index = static_cast<int>(p);
-        }
-      }
-      if (index < 0)
-      {
-        index = static_cast<int>(in.capPlanes.size());
-        in.capPlanes.push_back(MakeCapPlanes(in.neighbourhood, s.radius));
-      }
-    }
+    FindCapPlanes(in);
   }
   FindFootprints(in);
   const int height = camera.height;
