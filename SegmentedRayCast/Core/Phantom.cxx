@@ -260,111 +260,148 @@ void DrawTube(const std::vector<TubePoint>& points,
     }
   }
 }
-} // namespace
 
-Phantom MakePhantom(const glm::ivec3& dims, unsigned seed, const PhantomLayout& layout)
+// The phantom's grid: `dims` voxels over the layout's field of view, centred on the origin.
+Grid PhantomGrid(const glm::ivec3& dims, const PhantomLayout& l)
 {
   if (dims.x < 16 || dims.y < 16 || dims.z < 16)
   {
     throw Error("phantom: each dimension must be at least 16 voxels");
   }
-  Phantom phantom;
-  phantom.layout = layout;
-  const PhantomLayout& l = layout;
   Grid grid;
   grid.dims = dims;
   grid.spacing = l.fieldOfView / glm::dvec3(dims);
   grid.origin = -0.5 * (glm::dvec3(dims) - 1.0) * grid.spacing;
   grid.Validate("phantom");
+  return grid;
+}
 
-  const std::vector<Tube> tubes = TreeTubes(l);
-  const std::vector<Vessel> vessels = ImageOnlyVessels(l);
-  auto image = std::make_shared<std::vector<std::int16_t>>(grid.VoxelCount());
-  auto labels = std::make_shared<std::vector<std::uint16_t>>(grid.VoxelCount());
-  const double h = glm::length(grid.spacing) / std::sqrt(3.0);
+// The tumour's tail: it runs along +i from the tumour's surface, on one row of voxels.
+struct TumourTail
+{
+  glm::ivec3 row{ 0 }; // the row's j (y) and k (z)
+  int first = 0;       // its first and last i
+  int last = 0;
 
-  // The tail runs along +i from the tumour's surface, on one row of voxels.
+  bool Holds(int i, int j, int k) const
+  {
+    return j == row.y && k == row.z && i >= first && i <= last;
+  }
+};
+
+TumourTail FindTumourTail(const Grid& grid, const PhantomLayout& l)
+{
   const glm::dvec3 tailStart =
     grid.IndexFromWorld(l.tumourCentre + glm::dvec3(l.tumourRadius - 0.5 * grid.spacing.x, 0, 0));
   const glm::dvec3 tailEnd =
     grid.IndexFromWorld(l.tumourCentre + glm::dvec3(l.tumourRadius + l.tailLength, 0, 0));
-  const glm::ivec3 tailRow(
+  TumourTail tail;
+  tail.row = glm::ivec3(
     0, static_cast<int>(std::lround(tailStart.y)), static_cast<int>(std::lround(tailStart.z)));
-  const int tailFirst = static_cast<int>(std::lround(tailStart.x));
-  const int tailLast = static_cast<int>(std::lround(tailEnd.x));
+  tail.first = static_cast<int>(std::lround(tailStart.x));
+  tail.last = static_cast<int>(std::lround(tailEnd.x));
+  return tail;
+}
 
-  ParallelFor(static_cast<std::size_t>(dims.z),
-              [&](std::size_t slice)
-              {
-                const int k = static_cast<int>(slice);
-                for (int j = 0; j < dims.y; ++j)
-                {
-                  for (int i = 0; i < dims.x; ++i)
-                  {
-                    const glm::dvec3 p = grid.WorldFromIndex({ i, j, k });
-                    const std::size_t v = grid.LinearIndex(i, j, k);
-                    double value = l.background;
-                    std::uint16_t label = 0;
-                    const double organ = EllipsoidDistance(p, l.organCentre, l.organSemiAxes);
-                    value += Coverage(organ, h) * (l.parenchyma - value);
-                    label = organ < 0 ? 1 : label;
-                    const double kidney = EllipsoidDistance(p, l.kidneyCentre, l.kidneySemiAxes);
-                    const double hilum = glm::distance(p, l.hilumCentre) - l.hilumRadius;
-                    value += Coverage(kidney, h) * (l.kidneyCortex - value);
-                    value += Coverage(std::max(kidney, hilum), h) * (l.sinusFat - value);
-                    label = (kidney < 0 && hilum >= 0) ? 2 : label;
-                    const double tumour = glm::distance(p, l.tumourCentre) - l.tumourRadius;
-                    const bool tail =
-                      j == tailRow.y && k == tailRow.z && i >= tailFirst && i <= tailLast;
-                    value += (tail ? 1.0 : Coverage(tumour, h)) * (l.tumour - value);
-                    label = (tumour < 0 || tail) ? 3 : label;
-                    (*image)[v] = static_cast<std::int16_t>(std::lround(value));
-                    (*labels)[v] = label;
-                  }
-                }
-              });
+// One voxel's tissue before vessels and noise: its intensity, blending one voxel (h mm) of
+// partial volume at each surface, and its label.
+struct Tissue
+{
+  double value = 0.0;
+  std::uint16_t label = 0;
+};
 
-  // Vessels by slabs of slices; max-compositing makes the result independent of the split.
-  const int slabs = std::min(dims.z, 32);
+Tissue TissueAt(const PhantomLayout& l, const glm::dvec3& p, bool tail, double h)
+{
+  double value = l.background;
+  std::uint16_t label = 0;
+  const double organ = EllipsoidDistance(p, l.organCentre, l.organSemiAxes);
+  value += Coverage(organ, h) * (l.parenchyma - value);
+  label = organ < 0 ? 1 : label;
+  const double kidney = EllipsoidDistance(p, l.kidneyCentre, l.kidneySemiAxes);
+  const double hilum = glm::distance(p, l.hilumCentre) - l.hilumRadius;
+  value += Coverage(kidney, h) * (l.kidneyCortex - value);
+  value += Coverage(std::max(kidney, hilum), h) * (l.sinusFat - value);
+  label = (kidney < 0 && hilum >= 0) ? 2 : label;
+  const double tumour = glm::distance(p, l.tumourCentre) - l.tumourRadius;
+  value += (tail ? 1.0 : Coverage(tumour, h)) * (l.tumour - value);
+  label = (tumour < 0 || tail) ? 3 : label;
+  return { value, label };
+}
+
+// The organ, kidney and tumour, in parallel over slices.
+void PaintTissues(const Grid& grid,
+                  const PhantomLayout& l,
+                  std::vector<std::int16_t>& image,
+                  std::vector<std::uint16_t>& labels)
+{
+  const glm::ivec3 dims = grid.dims;
+  const double h = glm::length(grid.spacing) / std::sqrt(3.0);
+  const TumourTail tail = FindTumourTail(grid, l);
+  ParallelFor(
+    static_cast<std::size_t>(dims.z),
+    [&](std::size_t slice)
+    {
+      const int k = static_cast<int>(slice);
+      for (int j = 0; j < dims.y; ++j)
+      {
+        for (int i = 0; i < dims.x; ++i)
+        {
+          const std::size_t v = grid.LinearIndex(i, j, k);
+          const Tissue t = TissueAt(l, grid.WorldFromIndex({ i, j, k }), tail.Holds(i, j, k), h);
+          image[v] = static_cast<std::int16_t>(std::lround(t.value));
+          labels[v] = t.label;
+        }
+      }
+    });
+}
+
+// The tree's tubes and the image-only vessels, by slabs of slices; max-compositing makes the
+// result independent of the split.
+void PaintVessels(const Grid& grid,
+                  const std::vector<Tube>& tubes,
+                  double tubeIntensity,
+                  const std::vector<Vessel>& vessels,
+                  std::vector<std::int16_t>& image)
+{
+  const int slabs = std::min(grid.dims.z, 32);
   ParallelFor(static_cast<std::size_t>(slabs),
               [&](std::size_t s)
               {
-                const int kBegin = static_cast<int>(dims.z * static_cast<long>(s) / slabs);
-                const int kEnd = static_cast<int>(dims.z * static_cast<long>(s + 1) / slabs);
+                const int kBegin = static_cast<int>(grid.dims.z * static_cast<long>(s) / slabs);
+                const int kEnd = static_cast<int>(grid.dims.z * static_cast<long>(s + 1) / slabs);
                 for (const Tube& tube : tubes)
                 {
-                  DrawTube(tube.points, l.vessel, grid, kBegin, kEnd, image->data());
+                  DrawTube(tube.points, tubeIntensity, grid, kBegin, kEnd, image.data());
                 }
                 for (const Vessel& vessel : vessels)
                 {
-                  DrawTube(vessel.points, vessel.intensity, grid, kBegin, kEnd, image->data());
+                  DrawTube(vessel.points, vessel.intensity, grid, kBegin, kEnd, image.data());
                 }
               });
+}
 
-  ParallelFor(static_cast<std::size_t>(dims.z),
+// Gaussian noise of `sigma` on every voxel, each voxel's from its index and the seed alone.
+void AddNoise(const Grid& grid, unsigned seed, double sigma, std::vector<std::int16_t>& image)
+{
+  const std::size_t sliceVoxels =
+    static_cast<std::size_t>(grid.dims.x) * static_cast<std::size_t>(grid.dims.y);
+  ParallelFor(static_cast<std::size_t>(grid.dims.z),
               [&](std::size_t slice)
               {
-                const std::size_t first =
-                  slice * static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y);
-                const std::size_t last =
-                  first + static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y);
-                for (std::size_t v = first; v < last; ++v)
+                const std::size_t first = slice * sliceVoxels;
+                for (std::size_t v = first; v < first + sliceVoxels; ++v)
                 {
-                  const double noisy = (*image)[v] + l.noiseSigma * GaussianNoise(seed, v);
-                  (*image)[v] =
+                  const double noisy = image[v] + sigma * GaussianNoise(seed, v);
+                  image[v] =
                     static_cast<std::int16_t>(std::clamp<long>(std::lround(noisy), 0, 32767));
                 }
               });
+}
 
-  phantom.image = Volume::FromVector(grid, image);
-  phantom.labels = LabelMap::FromVector(grid, labels);
-  phantom.labels.DiscoverObjects({
-    { 1, "organ", { 0.80f, 0.55f, 0.40f, 1.0f } },
-    { 2, "kidney", { 0.70f, 0.30f, 0.35f, 1.0f } },
-    { 3, "tumour", { 0.55f, 0.75f, 0.30f, 1.0f } },
-  });
-  phantom.tubes = VesselTree::Build(tubes, "phantom");
-  phantom.features = {
+std::vector<PhantomFeature> PhantomFeatures()
+{
+  return {
     { "vessel tree (tubes 1-7)",
       "a branching tree bright as in TOF MRA, with parent links; hide a subtree by its root" },
     { "tortuous branch (tube 4)",
@@ -382,6 +419,29 @@ Phantom MakePhantom(const glm::ivec3& dims, unsigned seed, const PhantomLayout& 
       "a sphere with a tail one voxel thick along +x: every tail voxel is a boundary voxel" },
     { "noise", "Gaussian, sigma 15, on a background of 60" },
   };
+}
+} // namespace
+
+Phantom MakePhantom(const glm::ivec3& dims, unsigned seed, const PhantomLayout& layout)
+{
+  const Grid grid = PhantomGrid(dims, layout);
+  Phantom phantom;
+  phantom.layout = layout;
+  const std::vector<Tube> tubes = TreeTubes(layout);
+  auto image = std::make_shared<std::vector<std::int16_t>>(grid.VoxelCount());
+  auto labels = std::make_shared<std::vector<std::uint16_t>>(grid.VoxelCount());
+  PaintTissues(grid, layout, *image, *labels);
+  PaintVessels(grid, tubes, layout.vessel, ImageOnlyVessels(layout), *image);
+  AddNoise(grid, seed, layout.noiseSigma, *image);
+  phantom.image = Volume::FromVector(grid, image);
+  phantom.labels = LabelMap::FromVector(grid, labels);
+  phantom.labels.DiscoverObjects({
+    { 1, "organ", { 0.80f, 0.55f, 0.40f, 1.0f } },
+    { 2, "kidney", { 0.70f, 0.30f, 0.35f, 1.0f } },
+    { 3, "tumour", { 0.55f, 0.75f, 0.30f, 1.0f } },
+  });
+  phantom.tubes = VesselTree::Build(tubes, "phantom");
+  phantom.features = PhantomFeatures();
   return phantom;
 }
 
