@@ -84,24 +84,24 @@ void ScanSlab(const LabelMap& labels,
     }
   }
 }
-} // namespace
 
-BoundaryVoxels ExtractBoundaryVoxels(const LabelMap& labels)
+// Each label value's dense object number (its place in `objects`), kNoObject for the rest.
+std::vector<std::uint32_t> ObjectOfLabel(const std::vector<LabelObject>& objects)
 {
-  BoundaryVoxels result;
-  if (labels.Empty())
-  {
-    return result;
-  }
-  const auto& objects = labels.Objects();
-  const std::size_t objectCount = objects.size();
   std::vector<std::uint32_t> objectOfLabel(65536, kNoObject);
-  for (std::size_t o = 0; o < objectCount; ++o)
+  for (std::size_t o = 0; o < objects.size(); ++o)
   {
     objectOfLabel[objects[o].label] = static_cast<std::uint32_t>(o);
   }
+  return objectOfLabel;
+}
 
-  // Fixed slabs (not one per thread) keep the work split independent of the thread count.
+// Every slab's scan, in parallel. Fixed slabs (not one per thread) keep the work split
+// independent of the thread count. Throws for a voxel label that no object has.
+std::vector<SlabResult> ScanSlabs(const LabelMap& labels,
+                                  const std::vector<std::uint32_t>& objectOfLabel,
+                                  std::size_t objectCount)
+{
   const int nz = labels.GetGrid().dims.z;
   const int slabCount = std::min(nz, 64);
   std::vector<SlabResult> slabs(static_cast<std::size_t>(slabCount));
@@ -119,7 +119,6 @@ BoundaryVoxels ExtractBoundaryVoxels(const LabelMap& labels)
                   static_cast<int>(static_cast<long>(nz) * static_cast<long>(s + 1) / slabCount);
                 ScanSlab(labels, objectOfLabel, begin, end, slab);
               });
-
   for (const SlabResult& slab : slabs)
   {
     if (slab.unknownLabel != 0)
@@ -128,11 +127,20 @@ BoundaryVoxels ExtractBoundaryVoxels(const LabelMap& labels)
                   " is not among the map's objects");
     }
   }
-  result.objects.resize(objectCount);
+  return slabs;
+}
+
+// Each object's summary from its slabs' counts and bounds, with where its voxels start in
+// `indices` (the objects one after another); returns the number of boundary voxels.
+std::size_t SumObjects(const std::vector<LabelObject>& objects,
+                       const std::vector<SlabResult>& slabs,
+                       std::vector<BoundaryObject>& out)
+{
+  out.resize(objects.size());
   std::size_t total = 0;
-  for (std::size_t o = 0; o < objectCount; ++o)
+  for (std::size_t o = 0; o < objects.size(); ++o)
   {
-    BoundaryObject& object = result.objects[o];
+    BoundaryObject& object = out[o];
     object.label = objects[o].label;
     object.first = static_cast<std::uint32_t>(total);
     object.boundsMin = glm::ivec3(std::numeric_limits<int>::max());
@@ -149,24 +157,45 @@ BoundaryVoxels ExtractBoundaryVoxels(const LabelMap& labels)
     }
     total += object.count;
   }
+  return total;
+}
 
-  // Each slab scatters its voxels to precomputed offsets, in parallel; slabs run in slice order,
-  // so every object's indices come out ascending.
+// Where each slab's first boundary voxel of each object goes in `indices`.
+std::vector<std::vector<std::uint32_t>> SlabOffsets(const std::vector<BoundaryObject>& objects,
+                                                    const std::vector<SlabResult>& slabs)
+{
   std::vector<std::vector<std::uint32_t>> slabOffsets(slabs.size());
-  std::vector<std::uint32_t> cursor(objectCount);
-  for (std::size_t o = 0; o < objectCount; ++o)
+  std::vector<std::uint32_t> cursor(objects.size());
+  for (std::size_t o = 0; o < objects.size(); ++o)
   {
-    cursor[o] = result.objects[o].first;
+    cursor[o] = objects[o].first;
   }
   for (std::size_t s = 0; s < slabs.size(); ++s)
   {
     slabOffsets[s] = cursor;
-    for (std::size_t o = 0; o < objectCount; ++o)
+    for (std::size_t o = 0; o < objects.size(); ++o)
     {
       cursor[o] += slabs[s].boundaryCount[o];
     }
   }
-  result.indices.resize(total);
+  return slabOffsets;
+}
+} // namespace
+
+BoundaryVoxels ExtractBoundaryVoxels(const LabelMap& labels)
+{
+  BoundaryVoxels result;
+  if (labels.Empty())
+  {
+    return result;
+  }
+  const auto& objects = labels.Objects();
+  const std::vector<std::uint32_t> objectOfLabel = ObjectOfLabel(objects);
+  const std::vector<SlabResult> slabs = ScanSlabs(labels, objectOfLabel, objects.size());
+  result.indices.resize(SumObjects(objects, slabs, result.objects));
+  // Each slab scatters its voxels to precomputed offsets, in parallel; slabs run in slice order,
+  // so every object's indices come out ascending.
+  std::vector<std::vector<std::uint32_t>> slabOffsets = SlabOffsets(result.objects, slabs);
   const std::uint16_t* p = labels.Voxels();
   ParallelFor(slabs.size(),
               [&](std::size_t s)
