@@ -78,6 +78,7 @@ if(SEGRC_WITH_ITK)
 endif()
 
 add_subdirectory(SegmentedRayCast/Core)
+add_subdirectory(SegmentedRayCast/Options)
 if(SEGRC_WITH_VTK)
   add_subdirectory(SegmentedRayCast/Rendering)
 endif()
@@ -120,6 +121,6 @@ install(FILES ${PROJECT_BINARY_DIR}/SegmentedRayCastConfig.cmake
 
 # The dependency graph in docs/Design.md is the build's (see cmake/CheckDependencyGraph.cmake).
 include(cmake/CheckDependencyGraph.cmake)
-segrc_check_dependency_graph(${PROJECT_SOURCE_DIR}/docs/Design.md segrc_core segrc_logic
+segrc_check_dependency_graph(${PROJECT_SOURCE_DIR}/docs/Design.md segrc_core segrc_options segrc_logic
   segrc_rendering segrc_widgets SegmentedRayCast::VTK SegmentedRayCastVTKPython segrc_cli_support
-  segrc_module segrc_plugin_api segrc_host segrc_viewer segrc_render segrc_info segrc_phantom)
+  segrc_module segrc_plugin_api segrc_host segrc_viewer segrc_render segrc_info segrc_phantom segrc_qa)

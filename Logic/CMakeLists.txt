@@ -11,7 +11,7 @@ segrc_add_library(segrc_logic NAME Logic INSTALL
 # ITK's include directories come through its targets; UseITK.cmake's directory-wide factory
 # registration is not used (ItkSupport.cxx registers the formats it needs explicitly).
 target_link_libraries(segrc_logic PUBLIC segrc_core
-  PRIVATE ${ITK_LIBRARIES} ZLIB::ZLIB $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+  PRIVATE segrc_options ${ITK_LIBRARIES} ZLIB::ZLIB $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
     $<BUILD_INTERFACE:segrc_warnings>)
 target_include_directories(segrc_logic SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -1,11 +1,11 @@
 #include "StudyOptions.h"
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "Error.h"
+#include "OptionValues.h"
 
 namespace segrc
 {
@@ -72,13 +72,8 @@ StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
   files.tubeOptions.voxelSizeInMm = 0.0;
   if (has("voxel-size"))
   {
-    char* end = nullptr;
-    const std::string text = get("voxel-size");
-    files.tubeOptions.voxelSizeInMm = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0')
-    {
-      files.tubeOptions.voxelSizeInMm = -1.0; // refused below
-    }
+    // Not a number: refused below.
+    files.tubeOptions.voxelSizeInMm = options::ParseNumber(get("voxel-size")).value_or(-1.0);
   }
   if (has("voxel-size") &&
       !(files.tubeOptions.voxelSizeInMm > 0.0 && files.tubeOptions.voxelSizeInMm <= 1e6))
@@ -88,10 +83,9 @@ StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
   files.tubeOptions.radiusArray = get("radius-array");
   if (has("curve-radius"))
   {
-    char* end = nullptr;
     const std::string text = get("curve-radius");
-    const double r = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || !(r > 0.0 && r <= 1000.0))
+    const double r = options::ParseNumber(text).value_or(-1.0);
+    if (!(r > 0.0 && r <= 1000.0))
     {
       throw Error("--curve-radius must be a radius in mm above 0 and at most 1000, not \"" + text +
                   "\"");

@@ -1,8 +1,11 @@
 #include "HostCommandLine.h"
 
-#include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <new>
+#include <optional>
+
+#include "OptionValues.h"
 
 namespace segrc::host
 {
@@ -13,10 +16,9 @@ int RunHost(const char* name, const std::function<int()>& body)
   {
     return body();
   }
-  catch (const UsageError& e)
+  catch (const options::UsageError& e)
   {
-    std::cerr << name << ": error: " << e.what() << " (see --help)\n";
-    return 2;
+    return options::ReportUsageError(name, e);
   }
   catch (const std::bad_alloc&)
   {
@@ -30,31 +32,16 @@ int RunHost(const char* name, const std::function<int()>& body)
   }
 }
 
-std::string FindOption(int argc, char** argv, const std::string& name)
-{
-  for (int a = 1; a + 1 < argc; ++a)
-  {
-    if (argv[a] == "--" + name)
-    {
-      return argv[a + 1];
-    }
-  }
-  return "";
-}
-
 std::pair<int, int> ParseSize(const std::string& text, const std::string& option)
 {
-  char* end = nullptr;
-  const long w = std::strtol(text.c_str(), &end, 10);
-  const bool separator = *end == 'x' || *end == 'X';
-  const char* rest = separator ? end + 1 : end;
-  const long h = std::strtol(rest, &end, 10);
-  if (!separator || *end != '\0' || end == rest || w <= 0 || h <= 0 || w > 1000000 || h > 1000000)
+  constexpr long kLargest = 1000000;
+  const std::optional<std::vector<int>> size = options::ParseSizes(text, { "xX", false, kLargest });
+  if (!size || !options::IsWidthAndHeight(*size, kLargest, std::numeric_limits<long>::max()))
   {
-    throw UsageError("--" + option + " needs a width and a height like 900x700, not \"" + text +
-                     "\"");
+    throw options::UsageError("--" + option + " needs a width and a height like 900x700, not \"" +
+                              text + "\"");
   }
-  return { static_cast<int>(w), static_cast<int>(h) };
+  return { (*size)[0], (*size)[1] };
 }
 
 CommandLine::CommandLine(int argc,
@@ -63,54 +50,35 @@ CommandLine::CommandLine(int argc,
                          const std::set<std::string>& flags,
                          const std::vector<plugin::Module*>& modules)
 {
-  for (int a = 1; a < argc; ++a)
+  // The host's own options first; any other belongs to the first module that claims it.
+  std::map<std::string, const plugin::Module*> owners;
+  auto kindOf = [&](const std::string& name)
   {
-    const std::string arg = argv[a];
-    if (arg.rfind("--", 0) != 0 || arg.size() < 3)
-    {
-      throw UsageError("unexpected argument \"" + arg + "\" (options start with --)");
-    }
-    const std::string name = arg.substr(2);
-    int kind = flags.count(name) ? 0 : valued.count(name) ? 1 : -1;
-    const plugin::Module* owner = nullptr;
+    if (flags.count(name))
+      return options::Kind::Flag;
+    if (valued.count(name))
+      return options::Kind::Valued;
     for (const plugin::Module* m : modules)
     {
-      if (kind < 0 && (kind = m->OptionKind(name.c_str())) >= 0)
+      const int kind = m->OptionKind(name.c_str());
+      if (kind >= 0)
       {
-        owner = m;
+        owners[name] = m;
+        return kind == 1 ? options::Kind::Valued : options::Kind::Flag;
       }
     }
-    if (kind < 0)
-    {
-      throw UsageError("unknown option " + arg);
-    }
-    std::string value;
-    if (kind == 1)
-    {
-      // "--labels --tubes t.tre": the next word is an option, not the value.
-      const bool nextIsOption = a + 1 < argc && std::string(argv[a + 1]).rfind("--", 0) == 0 &&
-                                std::string(argv[a + 1]).size() > 2;
-      if (a + 1 >= argc || nextIsOption)
-      {
-        throw UsageError(
-          "option --" + name + " needs a value" +
-          (nextIsOption ? std::string(" (it is followed by ") + argv[a + 1] + ")" : ""));
-      }
-      value = argv[++a];
-    }
-    if (owner)
-      moduleOptions_[owner].emplace_back(name, value);
-    else if (kind == 1)
-      values_[name] = value;
+    return options::Kind::Unknown;
+  };
+  std::vector<options::Given> own;
+  for (const options::Given& given : options::ReadArguments(argc, argv, kindOf))
+  {
+    const auto owner = owners.find(given.name);
+    if (owner != owners.end())
+      moduleOptions_[owner->second].emplace_back(given.name, given.value);
     else
-      flags_.insert(name);
+      own.push_back(given);
   }
-}
-
-std::string CommandLine::Get(const std::string& name, const std::string& fallback) const
-{
-  const auto it = values_.find(name);
-  return it == values_.end() ? fallback : it->second;
+  own_ = options::Values(own);
 }
 
 plugin::Options CommandLine::ModuleOptions(const plugin::Module* module) const

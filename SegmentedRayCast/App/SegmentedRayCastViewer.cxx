@@ -1,8 +1,8 @@
 // segrc_viewer: a host viewer. It loads modules from the module path, opens a window, gives each
 // module the renderer and interactor, and hands each the command-line options it says are its
 // own (a study, or nothing for its example data); or runs the modules' self-tests (exit code =
-// the result). It knows the modules' interface only: it links VTK and the module loader, not
-// the logic or the programs' option parser.
+// the result). It knows the modules' interface only: it links VTK, the module loader and the
+// project's option parser (the programs' own), never the logic.
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -21,6 +21,7 @@
 
 #include "HostCommandLine.h"
 #include "ModuleLoader.h"
+#include "OptionParser.h"
 
 namespace
 {
@@ -50,7 +51,7 @@ int main(int argc, char** argv)
     {
       ModuleLoader loader;
       std::vector<std::string> messages;
-      const std::string modulePath = host::FindOption(argc, argv, "module-path");
+      const std::string modulePath = options::FindValue(argc, argv, "module-path");
       const std::vector<std::string> path = ModuleLoader::SearchPath(modulePath, argv[0]);
       loader.LoadFrom(path, messages);
       for (const std::string& m : messages)
@@ -112,7 +113,7 @@ int main(int argc, char** argv)
       {
         const std::string refusal = m->CheckViewportSize(width, height);
         if (!refusal.empty())
-          throw host::UsageError("--size " + args.Get("size") + ": " + refusal);
+          throw options::UsageError("--size " + args.Get("size") + ": " + refusal);
       }
       const bool screenshot = args.Has("screenshot");
       if (screenshot)
@@ -154,7 +155,7 @@ int main(int argc, char** argv)
         std::string message;
         const int status = m->Load(args.ModuleOptions(m), message);
         if (status == 2)
-          throw host::UsageError(message);
+          throw options::UsageError(message);
         if (status != 0)
           throw std::runtime_error(message);
         for (const std::string& w : m->Warnings())

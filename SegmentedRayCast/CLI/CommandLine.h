@@ -1,14 +1,14 @@
 #pragma once
-// A small option parser shared by the command-line programs: `--name value` and `--flag`.
+// The command-line programs' options: the study options and each program's own, read by the
+// project's one parser (OptionParser.h): `--name value`, `--name=value` and `--flag`.
 
 #include <functional>
-#include <map>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "Error.h"
+#include "OptionParser.h"
 #include "Study.h"
 #include "StudyOptions.h"
 
@@ -16,12 +16,9 @@ namespace segrc::cli
 {
 
 /// A request the program cannot take as given (an unknown option, a missing or malformed value,
-/// a value out of its range): the programs exit 2 for these, and 1 for bad input files.
-class UsageError : public Error
-{
-public:
-  using Error::Error;
-};
+/// a value out of its range): the programs exit 2 for these, and 1 for bad input files. The
+/// parser's own type: every program, the viewer and its module throw this one.
+using UsageError = options::UsageError;
 
 /// The one error path of the programs: runs `body` and returns its exit code, or prints
 /// "NAME: error: MESSAGE" on stderr and returns 2 for a UsageError, 1 for any other error
@@ -31,39 +28,29 @@ int RunProgram(const char* name, const std::function<int()>& body);
 /// "segrc_render 0.1.0": what --version prints.
 std::string VersionLine(const char* program);
 
-class CommandLine
+class CommandLine : public options::Values
 {
 public:
   /// `valued` options take a value, `flags` do not; every program also takes --version, --quiet
-  /// (errors only) and --verbose (what was chosen and what it cost). Throws segrc::Error for an
+  /// (errors only) and --verbose (what was chosen and what it cost). Throws UsageError for an
   /// unknown option or a missing value, and for --quiet with --verbose.
   CommandLine(int argc,
               char** argv,
               const std::set<std::string>& valued,
               const std::set<std::string>& flags);
 
-  bool Has(const std::string& name) const { return values_.count(name) || flags_.count(name); }
-  std::string Get(const std::string& name, const std::string& fallback = "") const;
-  double GetNumber(const std::string& name, double fallback) const;
-  int GetInt(const std::string& name, int fallback) const;
-  /// Every option that took a value, by name.
-  const std::map<std::string, std::string>& Values() const { return values_; }
-
   /// Notes (warnings, the chosen window and framing) go to stderr unless --quiet; details
   /// (timings, buffer sizes) only with --verbose. Results go to stdout either way.
-  bool Quiet() const { return flags_.count("quiet") != 0; }
-  bool Verbose() const { return flags_.count("verbose") != 0; }
+  bool Quiet() const { return Has("quiet"); }
+  bool Verbose() const { return Has("verbose"); }
   /// Prints "PROGRAM: TEXT" on stderr unless --quiet.
   void Note(const char* program, const std::string& text) const;
   /// Prints "PROGRAM: TEXT" on stderr with --verbose only.
   void Detail(const char* program, const std::string& text) const;
-
-private:
-  std::map<std::string, std::string> values_;
-  std::set<std::string> flags_;
 };
 
-/// Parses "256x256x100" (or "256,256,100") into three positive sizes.
+/// Parses "256x256x100" (or "256,256,100") into positive sizes of at most 100000, as many as
+/// are given (the caller says how many it needs).
 std::vector<int> ParseSize(const std::string& text, const std::string& option);
 
 /// Parses a viewport or window size "WxH" within the limits every camera has (CameraLimits);

@@ -36,7 +36,7 @@ int main(int argc, char** argv)
         std::cout << kUsage << cli::kStudyUsage;
         return 0;
       }
-      SetThreadCount(static_cast<unsigned>(std::max(0, args.GetInt("threads", 0))));
+      SetThreadCount(static_cast<unsigned>(std::max(0, args.GetWholeNumber("threads", 0))));
       const StudyFiles files = cli::StudyFromOptions(args);
       if (files.image.empty())
       {

@@ -56,7 +56,7 @@ int main(int argc, char** argv)
         }
         dims = { size[0], size[1], size[2] };
       }
-      const int seed = args.GetInt("seed", 2002);
+      const int seed = args.GetWholeNumber("seed", 2002);
       const Phantom phantom = MakePhantom(dims, static_cast<unsigned>(seed));
       const StudyFiles files = WritePhantom(phantom, args.Get("output"));
       std::cout << "phantom " << dims.x << "x" << dims.y << "x" << dims.z << " written:\n  "

@@ -181,7 +181,7 @@ Camera CameraFromOptions(const cli::CommandLine& args, const SegmentedRayCastLog
       throw cli::UsageError(std::string("--focus: ") + e.what());
     }
   }
-  const int turntable = std::max(0, args.GetInt("turntable", 0));
+  const int turntable = std::max(0, args.GetWholeNumber("turntable", 0));
   Camera camera = logic.FramedView(*view, width, height, args.Has("parallel"), focus, turntable);
   if (args.Has("position") || args.Has("focal"))
   {
@@ -384,14 +384,14 @@ int main(int argc, char** argv)
         return 2;
       }
       CheckOutputs(args);
-      SetThreadCount(static_cast<unsigned>(std::max(0, args.GetInt("threads", 0))));
+      SetThreadCount(static_cast<unsigned>(std::max(0, args.GetWholeNumber("threads", 0))));
       const StudyFiles files = cli::StudyFromOptions(args);
       if (files.image.empty())
       {
         throw cli::UsageError("give --image FILE or --phantom DIR");
       }
 
-      const int turntable = args.GetInt("turntable", 0);
+      const int turntable = args.GetWholeNumber("turntable", 0);
       if (turntable < 0 || turntable > 3600)
       {
         throw cli::UsageError("--turntable needs 0 to 3600 frames");

@@ -7,7 +7,7 @@ set_target_properties(segrc_module PROPERTIES OUTPUT_NAME SegmentedRayCastModule
   LIBRARY_OUTPUT_DIRECTORY ${SEGRC_MODULE_DIR} INSTALL_RPATH "$ORIGIN/..")
 target_include_directories(segrc_module PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(segrc_module PRIVATE SegmentedRayCast::VTK segrc_logic segrc_widgets segrc_rendering segrc_core
-  VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingFreeType
+  segrc_options VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingFreeType
   VTK::InteractionStyle segrc_vtk_warnings segrc_sanitizers)
 vtk_module_autoinit(TARGETS segrc_module MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
   VTK::RenderingFreeType VTK::InteractionStyle)

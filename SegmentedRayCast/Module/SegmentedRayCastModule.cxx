@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -18,6 +18,7 @@
 
 #include "Camera.h"
 #include "Error.h"
+#include "OptionValues.h"
 #include "Parallel.h"
 #include "StandardViews.h"
 #include "StudyOptions.h"
@@ -29,6 +30,20 @@
 
 namespace segrc
 {
+
+namespace
+{
+// --threads: 0 (all cores) to 1024 worker threads, as a decimal integer.
+unsigned ThreadCountFrom(const std::string& text)
+{
+  const std::optional<long> threads = options::ParseInteger(text);
+  if (!threads || *threads < 0 || *threads > 1024)
+  {
+    throw Error("--threads needs a whole number from 0 (all cores) to 1024, not \"" + text + "\"");
+  }
+  return static_cast<unsigned>(*threads);
+}
+} // namespace
 
 SegmentedRayCastModule::SegmentedRayCastModule()
   : study_(vtkSmartPointer<vtkSegmentedRayCastStudy>::New())
@@ -158,14 +173,7 @@ int SegmentedRayCastModule::Load(const plugin::Options& options, std::string& me
     files = StudyFromOptions(values);
     if (values.count("threads"))
     {
-      char* end = nullptr;
-      const long threads = std::strtol(values["threads"].c_str(), &end, 10);
-      if (values["threads"].empty() || *end != '\0' || threads < 0 || threads > 1024)
-      {
-        throw Error("--threads needs a whole number from 0 (all cores) to 1024, not \"" +
-                    values["threads"] + "\"");
-      }
-      SetThreadCount(static_cast<unsigned>(threads));
+      SetThreadCount(ThreadCountFrom(values["threads"]));
     }
   }
   catch (const std::exception& e)

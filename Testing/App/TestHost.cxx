@@ -6,7 +6,10 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <utility>
+#include <vector>
 
+#include "HostCommandLine.h"
 #include "ModuleLoader.h"
 
 namespace
@@ -108,4 +111,50 @@ TEST(Host, ViewerRefusesWhatItCannotDo)
   EXPECT_EQ(out.find("wrote"), std::string::npos) << out;
   EXPECT_EQ(RunCommand("env -u DISPLAY " + viewer, out), 1) << out;
   EXPECT_NE(out.find("no display"), std::string::npos) << out;
+}
+
+// The host reads its own options and the module's as the programs do, "--name=value" included,
+// and hands the module its own in the order given.
+TEST(Host, CommandLineTakesNameEqualsValueForItselfAndTheModule)
+{
+  segrc::ModuleLoader loader;
+  std::vector<std::string> messages;
+  loader.LoadFrom({ SEGRC_MODULE_DIR }, messages);
+  ASSERT_EQ(loader.Modules().size(), 1u) << (messages.empty() ? "" : messages[0]);
+  std::vector<std::string> words = { "segrc_viewer", "--image=a.mha", "--size=9x7",  "--tube-frame",
+                                     "RAS",          "--self-test",   "--labels=--b" };
+  std::vector<char*> argv;
+  for (std::string& w : words)
+    argv.push_back(w.data());
+  const segrc::host::CommandLine args(
+    static_cast<int>(argv.size()), argv.data(), { "size" }, { "self-test" }, loader.Modules());
+  EXPECT_EQ(args.Get("size"), "9x7");
+  EXPECT_TRUE(args.Has("self-test"));
+  EXPECT_FALSE(args.Has("image")); // the module's, handed on unread
+  const segrc::plugin::Options expected = { { "image", "a.mha" },
+                                            { "tube-frame", "RAS" },
+                                            { "labels", "--b" } };
+  EXPECT_EQ(args.ModuleOptions(loader.Modules()[0]), expected);
+  EXPECT_EQ(segrc::host::ParseSize("900X700", "size"), std::make_pair(900, 700));
+  EXPECT_THROW(segrc::host::ParseSize("900x700x", "size"), segrc::options::UsageError);
+}
+
+TEST(Host, ViewerTakesNameEqualsValue)
+{
+  const std::string viewer = SEGRC_VIEWER_PROGRAM;
+  std::string out;
+  EXPECT_EQ(RunCommand(viewer + " --module-path=" + SEGRC_MODULE_DIR + " --self-test", out), 0)
+    << out;
+  EXPECT_NE(out.find("all self-tests passed"), std::string::npos) << out;
+  const std::string host = viewer + " --module-path " + SEGRC_MODULE_DIR;
+  std::string spaced;
+  EXPECT_EQ(RunCommand(host + " --size 100000x100000", spaced), 2) << spaced;
+  EXPECT_EQ(RunCommand(host + " --size=100000x100000", out), 2) << out;
+  EXPECT_EQ(out, spaced);
+  EXPECT_EQ(RunCommand(host + " --size=", out), 2) << out;
+  EXPECT_EQ(out, "segrc_viewer: error: option --size needs a value (see --help)\n");
+  EXPECT_EQ(RunCommand(host + " --self-test=yes", out), 2) << out;
+  EXPECT_EQ(out, "segrc_viewer: error: option --self-test takes no value (see --help)\n");
+  EXPECT_EQ(RunCommand(host + " --frobnicate=3", out), 2) << out;
+  EXPECT_EQ(out, "segrc_viewer: error: unknown option --frobnicate (see --help)\n");
 }
