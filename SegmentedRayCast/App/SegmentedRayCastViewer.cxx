@@ -204,6 +204,19 @@ void ShowModulesInWindow(const ModuleLoader& loader, const CommandLine& args, Vi
   }
 }
 
+// Takes the modules out of the window however the viewer leaves it, a refused load too, while
+// the window is still there: a module left in a window that is gone would disable its widgets
+// on a deleted interactor and, when the loader destroys it, reach a deleted renderer.
+struct ModulesLeaveWindow
+{
+  const ModuleLoader& loader;
+  ~ModulesLeaveWindow()
+  {
+    for (Module* m : loader.Modules())
+      m->RemoveFromViewer();
+  }
+};
+
 // An anterior view: patient's right on the left, superior up.
 void ShowAnteriorView(vtkRenderer* renderer)
 {
@@ -238,6 +251,7 @@ int ShowModules(const CommandLine& args, const ModuleLoader& loader)
   const auto [width, height] = CheckWindowRequest(args, loader);
   const bool screenshot = args.Has("screenshot");
   ViewerWindow viewer(width, height, screenshot);
+  const ModulesLeaveWindow leave{ loader };
   ShowModulesInWindow(loader, args, viewer);
   ShowAnteriorView(viewer.renderer);
   viewer.window->Render();
@@ -245,8 +259,6 @@ int ShowModules(const CommandLine& args, const ModuleLoader& loader)
     WriteScreenshot(viewer.window, args.Get("screenshot"));
   else
     viewer.interactor->Start();
-  for (Module* m : loader.Modules())
-    m->RemoveFromViewer();
   return 0;
 }
 
