@@ -15,6 +15,8 @@
 
 namespace
 {
+using namespace segrc;
+
 const char* const kUsage =
   "usage: segrc_qa --image FILE --labels FILE [study options] [--margins 1,2,3,5]\n"
   "                [--min-volume MM3] [--json FILE] [--pictures DIR] [--size WxH]\n"
@@ -40,111 +42,154 @@ std::vector<double> ParseMargins(const std::string& text)
     const double m = std::strtod(item.c_str(), &end);
     if (item.empty() || *end != '\0')
     {
-      throw segrc::cli::UsageError("--margins: '" + item + "' is not a number (give e.g. 1,2,3,5)");
+      throw cli::UsageError("--margins: '" + item + "' is not a number (give e.g. 1,2,3,5)");
     }
     margins.push_back(m);
   }
   return margins;
 }
+
+cli::CommandLine ReadQaOptions(int argc, char** argv)
+{
+  std::set<std::string> valued = cli::StudyOptionNames();
+  valued.insert(
+    { "margins", "min-volume", "json", "pictures", "size", "export", "object", "margin" });
+  return cli::CommandLine(argc, argv, valued, { "help", "no-structures" });
+}
+
+QaOptions QaOptionsFrom(const cli::CommandLine& args)
+{
+  QaOptions options;
+  if (args.Has("margins"))
+  {
+    options.marginsMm = ParseMargins(args.Get("margins"));
+  }
+  options.minStructureMm3 = args.GetNumber("min-volume", options.minStructureMm3);
+  if (!(options.minStructureMm3 >= 0.0) || options.minStructureMm3 > 1e9)
+  {
+    throw cli::UsageError("--min-volume needs 0 to 1e9 mm3");
+  }
+  return options;
+}
+
+// Loads the study the options name, its warnings said on stderr (not with --quiet).
+void LoadQaStudy(const cli::CommandLine& args, SegmentedRayCastLogic& logic)
+{
+  const StudyFiles files = cli::StudyFromOptions(args);
+  if (files.image.empty())
+  {
+    throw cli::UsageError("give --image FILE and --labels FILE (or --phantom DIR)");
+  }
+  logic.LoadStudy(files);
+  for (const std::string& w : logic.Warnings())
+  {
+    args.Note("segrc_qa", "warning: " + w);
+  }
+}
+
+// The report, written as a table on stdout (and what it took with --verbose).
+QaReport ReportMargins(const cli::CommandLine& args,
+                       const SegmentedRayCastLogic& logic,
+                       const QaOptions& options)
+{
+  const auto start = std::chrono::steady_clock::now();
+  QaReport report = MarginQa(logic.GetScene(), options);
+  const double ms =
+    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (report.objects.empty())
+  {
+    args.Note("segrc_qa", "warning: the study has no label objects: nothing to report");
+  }
+  WriteQaTable(report, std::cout);
+  args.Detail("segrc_qa", "report took " + std::to_string(static_cast<int>(ms)) + " ms");
+  return report;
+}
+
+// --pictures and --json: a picture per flag, and the report with each flag's camera.
+void WritePicturesAndJson(const cli::CommandLine& args,
+                          SegmentedRayCastLogic& logic,
+                          const QaReport& report,
+                          std::vector<QaPicture>& views)
+{
+  if (args.Has("pictures"))
+  {
+    RenderQaPictures(logic, report, views, args.Get("pictures"));
+    for (const QaPicture& p : views)
+    {
+      std::cout << "picture: " << p.png << "\n";
+    }
+  }
+  if (args.Has("json"))
+  {
+    WriteQaJson(report, views, args.Get("json"));
+  }
+}
+
+// --export: the --object dilated by --margin, with its flagged structures unless
+// --no-structures, and the voxels of each label written.
+void ExportObject(const cli::CommandLine& args,
+                  const SegmentedRayCastLogic& logic,
+                  const QaReport& report,
+                  const QaOptions& options)
+{
+  const std::size_t object = logic.FindObject(args.Get("object"));
+  const double margin = args.GetNumber("margin", options.marginsMm.back());
+  const ObjectQa* found = nullptr;
+  for (const ObjectQa& o : report.objects)
+  {
+    found = o.object == object ? &o : found;
+  }
+  if (found == nullptr)
+  {
+    throw cli::UsageError("--object " + args.Get("object") + " is a tube, not a label object");
+  }
+  const auto counts = ExportDilatedObject(logic.GetScene(),
+                                          object,
+                                          margin,
+                                          args.Has("no-structures") ? nullptr : found,
+                                          args.Get("export"));
+  std::cout << "exported " << args.Get("export") << ":";
+  for (const auto& [label, n] : counts)
+  {
+    std::cout << " label " << label << " " << n << " voxels;";
+  }
+  std::cout << "\n";
+}
+
+int RunQa(int argc, char** argv)
+{
+  const cli::CommandLine args = ReadQaOptions(argc, argv);
+  if (args.Has("version"))
+  {
+    std::cout << cli::VersionLine("segrc_qa") << "\n";
+    return 0;
+  }
+  if (args.Has("help"))
+  {
+    std::cout << kUsage << cli::kStudyUsage;
+    return 0;
+  }
+  SetThreadCount(static_cast<unsigned>(std::max(0, args.GetWholeNumber("threads", 0))));
+  const QaOptions options = QaOptionsFrom(args);
+  const auto [width, height] = cli::ParseViewportSize(args.Get("size", "512x512"), "--size");
+  if (args.Has("export") && !args.Has("object"))
+  {
+    throw cli::UsageError("--export needs --object NAME (a label value or name)");
+  }
+  SegmentedRayCastLogic logic;
+  LoadQaStudy(args, logic);
+  const QaReport report = ReportMargins(args, logic, options);
+  std::vector<QaPicture> views = QaViews(report, logic.GetScene(), width, height);
+  WritePicturesAndJson(args, logic, report, views);
+  if (args.Has("export"))
+  {
+    ExportObject(args, logic, report, options);
+  }
+  return 0;
+}
 } // namespace
 
 int main(int argc, char** argv)
 {
-  using namespace segrc;
-  return cli::RunProgram(
-    "segrc_qa",
-    [&]
-    {
-      std::set<std::string> valued = cli::StudyOptionNames();
-      valued.insert(
-        { "margins", "min-volume", "json", "pictures", "size", "export", "object", "margin" });
-      const cli::CommandLine args(argc, argv, valued, { "help", "no-structures" });
-      if (args.Has("version"))
-      {
-        std::cout << cli::VersionLine("segrc_qa") << "\n";
-        return 0;
-      }
-      if (args.Has("help"))
-      {
-        std::cout << kUsage << cli::kStudyUsage;
-        return 0;
-      }
-      SetThreadCount(static_cast<unsigned>(std::max(0, args.GetWholeNumber("threads", 0))));
-      QaOptions options;
-      if (args.Has("margins"))
-      {
-        options.marginsMm = ParseMargins(args.Get("margins"));
-      }
-      options.minStructureMm3 = args.GetNumber("min-volume", options.minStructureMm3);
-      if (!(options.minStructureMm3 >= 0.0) || options.minStructureMm3 > 1e9)
-      {
-        throw cli::UsageError("--min-volume needs 0 to 1e9 mm3");
-      }
-      const auto [width, height] = cli::ParseViewportSize(args.Get("size", "512x512"), "--size");
-      if (args.Has("export") && !args.Has("object"))
-      {
-        throw cli::UsageError("--export needs --object NAME (a label value or name)");
-      }
-      const StudyFiles files = cli::StudyFromOptions(args);
-      if (files.image.empty())
-      {
-        throw cli::UsageError("give --image FILE and --labels FILE (or --phantom DIR)");
-      }
-      SegmentedRayCastLogic logic;
-      logic.LoadStudy(files);
-      for (const std::string& w : logic.Warnings())
-      {
-        args.Note("segrc_qa", "warning: " + w);
-      }
-      const auto start = std::chrono::steady_clock::now();
-      const QaReport report = MarginQa(logic.GetScene(), options);
-      const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-      if (report.objects.empty())
-      {
-        args.Note("segrc_qa", "warning: the study has no label objects: nothing to report");
-      }
-      WriteQaTable(report, std::cout);
-      args.Detail("segrc_qa", "report took " + std::to_string(static_cast<int>(ms)) + " ms");
-      std::vector<QaPicture> views = QaViews(report, logic.GetScene(), width, height);
-      if (args.Has("pictures"))
-      {
-        RenderQaPictures(logic, report, views, args.Get("pictures"));
-        for (const QaPicture& p : views)
-        {
-          std::cout << "picture: " << p.png << "\n";
-        }
-      }
-      if (args.Has("json"))
-      {
-        WriteQaJson(report, views, args.Get("json"));
-      }
-      if (args.Has("export"))
-      {
-        const std::size_t object = logic.FindObject(args.Get("object"));
-        const double margin = args.GetNumber("margin", options.marginsMm.back());
-        const ObjectQa* found = nullptr;
-        for (const ObjectQa& o : report.objects)
-        {
-          found = o.object == object ? &o : found;
-        }
-        if (found == nullptr)
-        {
-          throw cli::UsageError("--object " + args.Get("object") +
-                                " is a tube, not a label object");
-        }
-        const auto counts = ExportDilatedObject(logic.GetScene(),
-                                                object,
-                                                margin,
-                                                args.Has("no-structures") ? nullptr : found,
-                                                args.Get("export"));
-        std::cout << "exported " << args.Get("export") << ":";
-        for (const auto& [label, n] : counts)
-        {
-          std::cout << " label " << label << " " << n << " voxels;";
-        }
-        std::cout << "\n";
-      }
-      return 0;
-    });
+  return segrc::cli::RunProgram("segrc_qa", [&] { return RunQa(argc, argv); });
 }

@@ -158,44 +158,42 @@ void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
   }
 }
 
-Camera CameraFromOptions(const cli::CommandLine& args, const SegmentedRayCastLogic& logic)
+// The object --focus names (a label value, a label name or tube:ID), or -1 for all.
+int FocusObject(const cli::CommandLine& args, const SegmentedRayCastLogic& logic)
 {
-  const Grid& grid = logic.GetScene().Image().GetGrid();
-  const auto [width, height] = cli::ParseViewportSize(args.Get("size", "512x512"), "size");
-  const std::string viewName = args.Get("view", "anterior");
-  const std::optional<StandardView> view = ParseStandardView(viewName);
-  if (!view)
+  if (!args.Has("focus"))
   {
-    throw cli::UsageError("--view: unknown view \"" + viewName +
-                          "\" (anterior, posterior, left, right, superior, inferior)");
+    return -1;
   }
-  int focus = -1;
-  if (args.Has("focus"))
+  try
   {
-    try
-    {
-      focus = static_cast<int>(logic.FindObject(args.Get("focus")));
-    }
-    catch (const Error& e)
-    {
-      throw cli::UsageError(std::string("--focus: ") + e.what());
-    }
+    return static_cast<int>(logic.FindObject(args.Get("focus")));
   }
-  const int turntable = std::max(0, args.GetWholeNumber("turntable", 0));
-  Camera camera = logic.FramedView(*view, width, height, args.Has("parallel"), focus, turntable);
-  if (args.Has("position") || args.Has("focal"))
+  catch (const Error& e)
   {
-    if (!args.Has("position") || !args.Has("focal"))
-    {
-      throw cli::UsageError("an explicit camera needs both --position and --focal");
-    }
-    camera.position = ParseVector(args.Get("position"), "position");
-    camera.focalPoint = ParseVector(args.Get("focal"), "focal");
-    camera.viewUp = args.Has("up") ? ParseVector(args.Get("up"), "up") : glm::dvec3(0, 0, 1);
-    const double distance = glm::length(camera.position - camera.focalPoint);
-    camera.clipNear = 1e-3 * distance;
-    camera.clipFar = distance + 4.0 * glm::length(glm::dvec3(grid.dims) * grid.spacing);
+    throw cli::UsageError(std::string("--focus: ") + e.what());
   }
+}
+
+// --position and --focal (and --up) in world mm, in place of the framed view's.
+void PlaceExplicitCamera(const cli::CommandLine& args, const Grid& grid, Camera& camera)
+{
+  if (!args.Has("position") || !args.Has("focal"))
+  {
+    throw cli::UsageError("an explicit camera needs both --position and --focal");
+  }
+  camera.position = ParseVector(args.Get("position"), "position");
+  camera.focalPoint = ParseVector(args.Get("focal"), "focal");
+  camera.viewUp = args.Has("up") ? ParseVector(args.Get("up"), "up") : glm::dvec3(0, 0, 1);
+  const double distance = glm::length(camera.position - camera.focalPoint);
+  camera.clipNear = 1e-3 * distance;
+  camera.clipFar = distance + 4.0 * glm::length(glm::dvec3(grid.dims) * grid.spacing);
+}
+
+// --view-angle, --parallel-scale and --zoom over the camera, checked by the camera's own
+// validation (a refusal being a usage error).
+void ApplyLens(const cli::CommandLine& args, Camera& camera)
+{
   camera.viewAngle = args.GetNumber("view-angle", camera.viewAngle);
   if (args.Has("parallel-scale"))
   {
@@ -219,6 +217,26 @@ Camera CameraFromOptions(const cli::CommandLine& args, const SegmentedRayCastLog
                           " (from --view-angle, --parallel-scale, --zoom, --position, --focal "
                           "and --up)");
   }
+}
+
+Camera CameraFromOptions(const cli::CommandLine& args, const SegmentedRayCastLogic& logic)
+{
+  const auto [width, height] = cli::ParseViewportSize(args.Get("size", "512x512"), "size");
+  const std::string viewName = args.Get("view", "anterior");
+  const std::optional<StandardView> view = ParseStandardView(viewName);
+  if (!view)
+  {
+    throw cli::UsageError("--view: unknown view \"" + viewName +
+                          "\" (anterior, posterior, left, right, superior, inferior)");
+  }
+  const int focus = FocusObject(args, logic);
+  const int turntable = std::max(0, args.GetWholeNumber("turntable", 0));
+  Camera camera = logic.FramedView(*view, width, height, args.Has("parallel"), focus, turntable);
+  if (args.Has("position") || args.Has("focal"))
+  {
+    PlaceExplicitCamera(args, logic.GetScene().Image().GetGrid(), camera);
+  }
+  ApplyLens(args, camera);
   return camera;
 }
 
@@ -346,86 +364,116 @@ void WriteOutputs(const cli::CommandLine& args,
     std::cerr << "\rsegrc_render: " << number + 1 << "/" << frames << " frames"
               << (number + 1 == frames ? "\n" : "") << std::flush;
 }
+
+cli::CommandLine ReadRenderOptions(int argc, char** argv)
+{
+  std::set<std::string> valued = cli::StudyOptionNames();
+  for (const char* o :
+       { "output",       "mode",  "compositing", "margin",         "tube-factor", "hide",
+         "hide-subtree", "step",  "window",      "level",          "view",        "position",
+         "focal",        "up",    "view-angle",  "parallel-scale", "size",        "turntable",
+         "values",       "depth", "ids",         "zoom",           "preset",      "focus",
+         "sampling",     "deep",  "sample-depth" })
+  {
+    valued.insert(o);
+  }
+  return cli::CommandLine(
+    argc, argv, valued, { "help", "grey", "transparent", "parallel", "depth-cue" });
+}
+
+bool HasAnOutput(const cli::CommandLine& args)
+{
+  return args.Has("output") || args.Has("values") || args.Has("depth") || args.Has("ids") ||
+         args.Has("sample-depth");
+}
+
+// --turntable: 0 (a single picture) to 3600 frames.
+int TurntableFrames(const cli::CommandLine& args)
+{
+  const int turntable = args.GetWholeNumber("turntable", 0);
+  if (turntable < 0 || turntable > 3600)
+  {
+    throw cli::UsageError("--turntable needs 0 to 3600 frames");
+  }
+  return turntable;
+}
+
+// Mode and compositing names are checked before the study is read.
+void CheckDisplayNames(const cli::CommandLine& args)
+{
+  try
+  {
+    ParseMode(args.Get("mode", "deep"), "--mode");
+    ParseCompositing(args.Get("compositing", "mip"), "--compositing");
+    ParseSampling(args.Get("sampling", "exact"), "--sampling");
+    ParseDeepRays(args.Get("deep", "span"), "--deep");
+  }
+  catch (const Error& e)
+  {
+    throw cli::UsageError(e.what());
+  }
+}
+
+// The picture, or `turntable` pictures around the framed centre, with their raw buffers.
+void RenderFrames(const cli::CommandLine& args,
+                  SegmentedRayCastLogic& logic,
+                  const Camera& camera,
+                  int turntable)
+{
+  const int frames = std::max(1, turntable);
+  for (int f = 0; f < frames; ++f)
+  {
+    const Frame& frame = logic.Render(turntable ? Azimuth(camera, 360.0 * f / frames) : camera);
+    WriteOutputs(args, logic, frame, turntable ? f : -1, frames);
+  }
+}
+
+int RunRender(int argc, char** argv)
+{
+  const cli::CommandLine args = ReadRenderOptions(argc, argv);
+  if (args.Has("version"))
+  {
+    std::cout << cli::VersionLine("segrc_render") << "\n";
+    return 0;
+  }
+  if (args.Has("help"))
+  {
+    std::cout << kUsage << cli::kStudyUsage;
+    return 0;
+  }
+  if (!HasAnOutput(args))
+  {
+    std::cerr << "segrc_render: give --output FILE.png (or a raw buffer output)\n"
+              << kUsage << cli::kStudyUsage;
+    return 2;
+  }
+  CheckOutputs(args);
+  SetThreadCount(static_cast<unsigned>(std::max(0, args.GetWholeNumber("threads", 0))));
+  const StudyFiles files = cli::StudyFromOptions(args);
+  if (files.image.empty())
+  {
+    throw cli::UsageError("give --image FILE or --phantom DIR");
+  }
+  const int turntable = TurntableFrames(args);
+  CheckDisplayNames(args);
+
+  // The same logic the viewer's module drives: load, hide, display state, render.
+  SegmentedRayCastLogic logic;
+  logic.LoadStudy(files);
+  for (const std::string& w : logic.Warnings())
+  {
+    args.Note("segrc_render", "warning: " + w);
+  }
+  Hide(logic, args);
+  SetDisplay(logic, args);
+  const Camera camera = CameraFromOptions(args, logic);
+  ReportChoices(args, logic, camera);
+  RenderFrames(args, logic, camera, turntable);
+  return 0;
+}
 } // namespace
 
 int main(int argc, char** argv)
 {
-  return cli::RunProgram(
-    "segrc_render",
-    [&]
-    {
-      std::set<std::string> valued = cli::StudyOptionNames();
-      for (const char* o :
-           { "output",       "mode",  "compositing", "margin",         "tube-factor", "hide",
-             "hide-subtree", "step",  "window",      "level",          "view",        "position",
-             "focal",        "up",    "view-angle",  "parallel-scale", "size",        "turntable",
-             "values",       "depth", "ids",         "zoom",           "preset",      "focus",
-             "sampling",     "deep",  "sample-depth" })
-      {
-        valued.insert(o);
-      }
-      const cli::CommandLine args(
-        argc, argv, valued, { "help", "grey", "transparent", "parallel", "depth-cue" });
-      if (args.Has("version"))
-      {
-        std::cout << cli::VersionLine("segrc_render") << "\n";
-        return 0;
-      }
-      if (args.Has("help"))
-      {
-        std::cout << kUsage << cli::kStudyUsage;
-        return 0;
-      }
-      if (!args.Has("output") && !args.Has("values") && !args.Has("depth") && !args.Has("ids") &&
-          !args.Has("sample-depth"))
-      {
-        std::cerr << "segrc_render: give --output FILE.png (or a raw buffer output)\n"
-                  << kUsage << cli::kStudyUsage;
-        return 2;
-      }
-      CheckOutputs(args);
-      SetThreadCount(static_cast<unsigned>(std::max(0, args.GetWholeNumber("threads", 0))));
-      const StudyFiles files = cli::StudyFromOptions(args);
-      if (files.image.empty())
-      {
-        throw cli::UsageError("give --image FILE or --phantom DIR");
-      }
-
-      const int turntable = args.GetWholeNumber("turntable", 0);
-      if (turntable < 0 || turntable > 3600)
-      {
-        throw cli::UsageError("--turntable needs 0 to 3600 frames");
-      }
-      // Mode and compositing names are checked before the study is read.
-      try
-      {
-        ParseMode(args.Get("mode", "deep"), "--mode");
-        ParseCompositing(args.Get("compositing", "mip"), "--compositing");
-        ParseSampling(args.Get("sampling", "exact"), "--sampling");
-        ParseDeepRays(args.Get("deep", "span"), "--deep");
-      }
-      catch (const Error& e)
-      {
-        throw cli::UsageError(e.what());
-      }
-
-      // The same logic the viewer's module drives: load, hide, display state, render.
-      SegmentedRayCastLogic logic;
-      logic.LoadStudy(files);
-      for (const std::string& w : logic.Warnings())
-      {
-        args.Note("segrc_render", "warning: " + w);
-      }
-      Hide(logic, args);
-      SetDisplay(logic, args);
-      const Camera camera = CameraFromOptions(args, logic);
-      ReportChoices(args, logic, camera);
-      const int frames = std::max(1, turntable);
-      for (int f = 0; f < frames; ++f)
-      {
-        const Frame& frame = logic.Render(turntable ? Azimuth(camera, 360.0 * f / frames) : camera);
-        WriteOutputs(args, logic, frame, turntable ? f : -1, frames);
-      }
-      return 0;
-    });
+  return cli::RunProgram("segrc_render", [&] { return RunRender(argc, argv); });
 }
