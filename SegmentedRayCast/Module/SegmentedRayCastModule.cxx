@@ -319,31 +319,78 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
   {
     return;
   }
-  using Panel = vtkSegmentedRayCastPanelWidget;
-  using QaList = vtkSegmentedRayCastQaListWidget;
-  using Limits = DisplayLimits;
   if (caller == qa_.GetPointer())
   {
-    if (event == QaList::ToggleListEvent)
-      ToggleQaList();
-    else if (event == QaList::SelectEvent)
-      SelectFinding(*static_cast<int*>(callData));
-    else if (event == QaList::ExportEvent)
-      ExportCurrentObject();
-    Render();
-    return;
+    HandleQaListEvent(event, callData);
   }
-  if (event == vtkCommand::InteractionEvent)
+  else if (event == vtkCommand::InteractionEvent)
   {
-    sender_ = caller;
-    if (caller == margin_.GetPointer())
-      logic_.SetLabelMargin(std::clamp(margin_->GetValue(), 0.0, Limits::kSliderMarginMm));
-    else
-      logic_.SetTubeFactor(
-        std::clamp(factor_->GetValue(), Limits::kSliderFactorLow, Limits::kSliderFactorHigh));
-    sender_ = nullptr;
-    return;
+    FollowSlider(caller);
   }
+  else if (!ChangeDisplay(event, callData) && !ChangeVisibility(event, callData))
+  {
+    HandleViewEvent(event, static_cast<const int*>(callData));
+  }
+}
+
+void SegmentedRayCastModule::HandleQaListEvent(unsigned long event, void* callData)
+{
+  using QaList = vtkSegmentedRayCastQaListWidget;
+  if (event == QaList::ToggleListEvent)
+    ToggleQaList();
+  else if (event == QaList::SelectEvent)
+    SelectFinding(*static_cast<int*>(callData));
+  else if (event == QaList::ExportEvent)
+    ExportCurrentObject();
+  Render();
+}
+
+void SegmentedRayCastModule::FollowSlider(vtkObject* slider)
+{
+  using Limits = DisplayLimits;
+  sender_ = slider;
+  if (slider == margin_.GetPointer())
+    logic_.SetLabelMargin(std::clamp(margin_->GetValue(), 0.0, Limits::kSliderMarginMm));
+  else
+    logic_.SetTubeFactor(
+      std::clamp(factor_->GetValue(), Limits::kSliderFactorLow, Limits::kSliderFactorHigh));
+  sender_ = nullptr;
+}
+
+bool SegmentedRayCastModule::ChangeDisplay(unsigned long event, void* callData)
+{
+  using Panel = vtkSegmentedRayCastPanelWidget;
+  switch (event)
+  {
+    case Panel::ToggleModeEvent:
+      logic_.CycleMode();
+      return true;
+    case Panel::CycleCompositingEvent:
+      logic_.CycleCompositing();
+      return true;
+    case Panel::ToggleSamplingEvent:
+      logic_.ToggleSampling();
+      return true;
+    case Panel::ToggleDeepRaysEvent:
+      logic_.ToggleDeepRays();
+      return true;
+    case Panel::ToggleDepthCueEvent:
+      logic_.SetDepthCue(!logic_.Display().depthCue);
+      return true;
+    case Panel::MarginStepEvent:
+      logic_.SetLabelMargin(
+        std::clamp(logic_.Display().labelMarginMm + *static_cast<double*>(callData),
+                   0.0,
+                   DisplayLimits::kMaxLabelMarginMm));
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool SegmentedRayCastModule::ChangeVisibility(unsigned long event, void* callData)
+{
+  using Panel = vtkSegmentedRayCastPanelWidget;
   switch (event)
   {
     case Panel::ToggleObjectEvent:
@@ -355,45 +402,33 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
       else
         logic_.SetObjectVisible(static_cast<std::size_t>(t.object),
                                 !logic_.IsObjectVisible(static_cast<std::size_t>(t.object)));
-      break;
+      return true;
     }
-    case Panel::ToggleModeEvent:
-      logic_.CycleMode();
-      break;
-    case Panel::CycleCompositingEvent:
-      logic_.CycleCompositing();
-      break;
-    case Panel::ToggleSamplingEvent:
-      logic_.ToggleSampling();
-      break;
-    case Panel::ToggleDeepRaysEvent:
-      logic_.ToggleDeepRays();
-      break;
-    case Panel::ToggleDepthCueEvent:
-      logic_.SetDepthCue(!logic_.Display().depthCue);
-      break;
     case Panel::ShowAllEvent:
       logic_.ShowAll();
-      break;
+      return true;
     case Panel::UndoEvent:
       logic_.UndoVisibility();
-      break;
-    case Panel::MarginStepEvent:
-      logic_.SetLabelMargin(
-        std::clamp(logic_.Display().labelMarginMm + *static_cast<double*>(callData),
-                   0.0,
-                   Limits::kMaxLabelMarginMm));
-      break;
+      return true;
     case Panel::PickEvent:
     {
       const int* p = static_cast<int*>(callData);
       logic_.HidePicked(mapper_->PickDisplay(p[0], p[1]));
-      break;
+      return true;
     }
+    default:
+      return false;
+  }
+}
+
+void SegmentedRayCastModule::HandleViewEvent(unsigned long event, const int* position)
+{
+  using Panel = vtkSegmentedRayCastPanelWidget;
+  switch (event)
+  {
     case Panel::FrameEvent:
     {
-      const int* p = static_cast<int*>(callData);
-      const PickResult pick = mapper_->PickDisplay(p[0], p[1]);
+      const PickResult pick = mapper_->PickDisplay(position[0], position[1]);
       FrameObjects(pick.hit ? pick.object : -1);
       Render();
       break;
@@ -404,8 +439,7 @@ void SegmentedRayCastModule::HandleWidgetEvent(vtkObject* caller,
       break;
     case Panel::HoverEvent:
     {
-      const int* p = static_cast<int*>(callData);
-      const std::string text = logic_.Describe(mapper_->PickDisplay(p[0], p[1]));
+      const std::string text = logic_.Describe(mapper_->PickDisplay(position[0], position[1]));
       if (text != panel_->GetReadout())
       {
         panel_->SetReadout(text);

@@ -66,6 +66,15 @@ private:
                             void* clientData,
                             void* callData);
   void HandleWidgetEvent(vtkObject* caller, unsigned long event, void* callData);
+  // The phases of a widget event: the QA list's, a slider dragged, then the panel's display
+  // changes (mode, compositing, sampling, deep rays, depth cue, a margin step), its visibility
+  // changes (a name, show all, undo, a pick) and its view events (frame, reset, hover). The
+  // panel's pick, frame and hover events carry the mouse's display position.
+  void HandleQaListEvent(unsigned long event, void* callData);
+  void FollowSlider(vtkObject* slider);
+  bool ChangeDisplay(unsigned long event, void* callData);
+  bool ChangeVisibility(unsigned long event, void* callData);
+  void HandleViewEvent(unsigned long event, const int* position);
   void OnLogicChange(const SegmentedRayCastLogic::Change& change);
   void ShowEntries();
   void ShowDisplay(unsigned changed);
