@@ -2,7 +2,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include "Error.h"
 #include "OptionValues.h"
@@ -40,78 +42,98 @@ std::set<std::string> StudyOptionNames()
            "threshold",   "threshold-keep", "curve-radius", "threshold-of" };
 }
 
-StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
+namespace
 {
-  auto get = [&](const std::string& name, const std::string& fallback = "")
+// The options given, by name.
+struct OptionMap
+{
+  const std::map<std::string, std::string>& options;
+
+  bool Has(const std::string& name) const { return options.count(name) != 0; }
+  std::string Get(const std::string& name, const std::string& fallback = "") const
   {
     const auto it = options.find(name);
     return it == options.end() ? fallback : it->second;
-  };
-  auto has = [&](const std::string& name) { return options.count(name) != 0; };
-  StudyFiles files;
-  if (has("phantom"))
-  {
-    files = PhantomFiles(get("phantom"));
   }
-  files.image = get("image", files.image);
-  files.labels = get("labels", files.labels);
-  files.labelDescriptions = get("label-names", files.labelDescriptions);
-  files.tubes = get("tubes", files.tubes);
-  const std::string frame = get("tube-frame", "LPS");
+};
+
+// --phantom DIR's files, and the files named one by one over them.
+StudyFiles FilesFrom(const OptionMap& given)
+{
+  StudyFiles files;
+  if (given.Has("phantom"))
+  {
+    files = PhantomFiles(given.Get("phantom"));
+  }
+  files.image = given.Get("image", files.image);
+  files.labels = given.Get("labels", files.labels);
+  files.labelDescriptions = given.Get("label-names", files.labelDescriptions);
+  files.tubes = given.Get("tubes", files.tubes);
+  return files;
+}
+
+// How the tube file is read: its frame, its radii's unit and the voxel size, the radius array
+// and the radius of curves without one.
+void SetTubeOptions(const OptionMap& given, TubeReadOptions& tubes)
+{
+  const std::string frame = given.Get("tube-frame", "LPS");
   if (frame != "LPS" && frame != "RAS")
   {
     throw Error("--tube-frame must be LPS or RAS, not \"" + frame + "\"");
   }
-  files.tubeOptions.frame = frame == "RAS" ? CoordinateFrame::RAS : CoordinateFrame::LPS;
-  const std::string unit = get("tube-radius", "mm");
+  tubes.frame = frame == "RAS" ? CoordinateFrame::RAS : CoordinateFrame::LPS;
+  const std::string unit = given.Get("tube-radius", "mm");
   if (unit != "mm" && unit != "voxel")
   {
     throw Error("--tube-radius must be mm or voxel, not \"" + unit + "\"");
   }
-  files.tubeOptions.radiusUnit = unit == "voxel" ? RadiusUnit::Voxel : RadiusUnit::Millimetre;
-  files.tubeOptions.voxelSizeInMm = 0.0;
-  if (has("voxel-size"))
+  tubes.radiusUnit = unit == "voxel" ? RadiusUnit::Voxel : RadiusUnit::Millimetre;
+  tubes.voxelSizeInMm = 0.0;
+  if (given.Has("voxel-size"))
   {
-    // Not a number: refused below.
-    files.tubeOptions.voxelSizeInMm = options::ParseNumber(get("voxel-size")).value_or(-1.0);
+    tubes.voxelSizeInMm = options::ParseNumber(given.Get("voxel-size")).value_or(-1.0);
+    if (!(tubes.voxelSizeInMm > 0.0 && tubes.voxelSizeInMm <= 1e6))
+    {
+      throw Error("--voxel-size must be a positive size in mm, not " + given.Get("voxel-size"));
+    }
   }
-  if (has("voxel-size") &&
-      !(files.tubeOptions.voxelSizeInMm > 0.0 && files.tubeOptions.voxelSizeInMm <= 1e6))
+  tubes.radiusArray = given.Get("radius-array");
+  if (given.Has("curve-radius"))
   {
-    throw Error("--voxel-size must be a positive size in mm, not " + get("voxel-size"));
-  }
-  files.tubeOptions.radiusArray = get("radius-array");
-  if (has("curve-radius"))
-  {
-    const std::string text = get("curve-radius");
+    const std::string text = given.Get("curve-radius");
     const double r = options::ParseNumber(text).value_or(-1.0);
     if (!(r > 0.0 && r <= 1000.0))
     {
       throw Error("--curve-radius must be a radius in mm above 0 and at most 1000, not \"" + text +
                   "\"");
     }
-    files.tubeOptions.curveRadiusMm = r;
+    tubes.curveRadiusMm = r;
   }
-  if (has("threshold"))
+}
+
+// --threshold (and --threshold-keep, --threshold-of) in place of a label map.
+void SetThreshold(const OptionMap& given, StudyFiles& files)
+{
+  if (given.Has("threshold"))
   {
-    files.threshold = ParseThreshold(get("threshold"), "--threshold");
-    if (has("phantom") && !has("labels"))
+    files.threshold = ParseThreshold(given.Get("threshold"), "--threshold");
+    if (given.Has("phantom") && !given.Has("labels"))
     {
       files.labels.clear(); // the threshold stands in for the phantom's label map
       files.labelDescriptions.clear();
     }
   }
-  const std::string keep = get("threshold-keep", "all");
+  const std::string keep = given.Get("threshold-keep", "all");
   if (keep != "all" && keep != "largest")
   {
     throw Error("--threshold-keep must be all or largest, not \"" + keep + "\"");
   }
-  files.thresholdImage = get("threshold-of");
-  if (has("threshold-of") && !files.threshold)
+  files.thresholdImage = given.Get("threshold-of");
+  if (given.Has("threshold-of") && !files.threshold)
   {
     throw Error("--threshold-of needs --threshold");
   }
-  if (has("threshold-keep") && !files.threshold)
+  if (given.Has("threshold-keep") && !files.threshold)
   {
     throw Error("--threshold-keep needs --threshold");
   }
@@ -119,10 +141,11 @@ StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
   {
     files.threshold->largestComponent = keep == "largest";
   }
-  return files;
 }
 
-StudyFiles ReadStudyFile(const std::string& path)
+// The whole text of a study file, which names a few files: refused when it is missing, over
+// 64 KiB or unreadable.
+std::string ReadStudyText(const std::string& path)
 {
   constexpr std::uintmax_t kMaxBytes = 64 * 1024;
   std::error_code ec;
@@ -143,11 +166,65 @@ StudyFiles ReadStudyFile(const std::string& path)
   {
     throw Error(path + ": could not be read");
   }
+  return text.str();
+}
+
+// One line of the study file `path` as its option's name and value, or nothing for a blank or
+// comment line; `where` names the file and the line in a refusal.
+std::optional<std::pair<std::string, std::string>> ReadStudyLine(std::string line,
+                                                                 const std::string& path,
+                                                                 const std::string& where)
+{
+  if (line.find('\0') != std::string::npos)
+  {
+    throw Error(path + ": not a text file");
+  }
+  line = line.substr(0, line.find('#'));
+  const auto first = line.find_first_not_of(" \t\r");
+  if (first == std::string::npos)
+  {
+    return std::nullopt;
+  }
+  const auto nameEnd = line.find_first_of(" \t\r", first);
+  std::string name = line.substr(first, nameEnd - first);
+  if (name.rfind("--", 0) == 0)
+  {
+    name = name.substr(2);
+  }
+  const auto valueStart =
+    nameEnd == std::string::npos ? std::string::npos : line.find_first_not_of(" \t\r", nameEnd);
+  if (StudyOptionNames().count(name) == 0)
+  {
+    throw Error(where + "\"" + name +
+                "\" is not a study option (image, labels, label-names, "
+                "tubes, phantom, ...)");
+  }
+  if (valueStart == std::string::npos)
+  {
+    throw Error(where + name + " has no value");
+  }
+  std::string value = line.substr(valueStart);
+  value = value.substr(0, value.find_last_not_of(" \t\r") + 1);
+  return std::make_pair(name, value);
+}
+} // namespace
+
+StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
+{
+  const OptionMap given{ options };
+  StudyFiles files = FilesFrom(given);
+  SetTubeOptions(given, files.tubeOptions);
+  SetThreshold(given, files);
+  return files;
+}
+
+StudyFiles ReadStudyFile(const std::string& path)
+{
+  std::istringstream text(ReadStudyText(path));
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   // The options whose values are files or folders, taken relative to the study file.
   const std::set<std::string> paths = { "image", "labels",  "label-names",
                                         "tubes", "phantom", "threshold-of" };
-  const std::set<std::string> names = StudyOptionNames();
   std::map<std::string, std::string> options;
   std::string line;
   int number = 0;
@@ -155,36 +232,12 @@ StudyFiles ReadStudyFile(const std::string& path)
   {
     ++number;
     const std::string where = path + " line " + std::to_string(number) + ": ";
-    if (line.find('\0') != std::string::npos)
-    {
-      throw Error(path + ": not a text file");
-    }
-    line = line.substr(0, line.find('#'));
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos)
+    std::optional<std::pair<std::string, std::string>> option = ReadStudyLine(line, path, where);
+    if (!option)
     {
       continue;
     }
-    const auto nameEnd = line.find_first_of(" \t\r", first);
-    std::string name = line.substr(first, nameEnd - first);
-    if (name.rfind("--", 0) == 0)
-    {
-      name = name.substr(2);
-    }
-    const auto valueStart =
-      nameEnd == std::string::npos ? std::string::npos : line.find_first_not_of(" \t\r", nameEnd);
-    if (names.count(name) == 0)
-    {
-      throw Error(where + "\"" + name +
-                  "\" is not a study option (image, labels, label-names, "
-                  "tubes, phantom, ...)");
-    }
-    if (valueStart == std::string::npos)
-    {
-      throw Error(where + name + " has no value");
-    }
-    std::string value = line.substr(valueStart);
-    value = value.substr(0, value.find_last_not_of(" \t\r") + 1);
+    auto& [name, value] = *option;
     if (paths.count(name) != 0 && std::filesystem::path(value).is_relative())
     {
       value = (folder / value).lexically_normal().string();
