@@ -65,6 +65,18 @@ plugin::Module* ModuleLoader::Load(const std::string& path, std::vector<std::str
   return module;
 }
 
+void* ModuleLoader::EntryPoint(const plugin::Module* module, const char* name) const
+{
+  for (const Opened& o : opened_)
+  {
+    if (o.module == module)
+    {
+      return dlsym(o.handle, name);
+    }
+  }
+  return nullptr;
+}
+
 void ModuleLoader::LoadFrom(const std::vector<std::string>& folders,
                             std::vector<std::string>& messages)
 {

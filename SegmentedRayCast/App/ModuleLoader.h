@@ -30,6 +30,11 @@ public:
 
   const std::vector<plugin::Module*>& Modules() const { return modules_; }
 
+  /// A C entry point `name` of the library that made `module`, beside the plugin interface's
+  /// three (a module's test interface, SegmentedRayCastModuleTesting.h); nullptr when that
+  /// library has none of that name or `module` is not one this loader opened.
+  void* EntryPoint(const plugin::Module* module, const char* name) const;
+
   /// The folders to search: `explicitPath` (colon-separated) if given, else $SEGRC_MODULE_PATH,
   /// then the segrc-modules folder next to the host's own lib folder.
   static std::vector<std::string> SearchPath(const std::string& explicitPath,

@@ -2,7 +2,7 @@
 # It is the one target that links the study (logic and mapper) and the widgets together.
 set(SEGRC_MODULE_DIR ${PROJECT_BINARY_DIR}/lib/segrc-modules CACHE INTERNAL "where the module is built")
 add_library(segrc_module MODULE SegmentedRayCastModule.cxx SegmentedRayCastModule.h
-  SegmentedRayCastModuleQa.cxx SegmentedRayCastPluginAPI.h)
+  SegmentedRayCastModuleQa.cxx SegmentedRayCastModuleTesting.h SegmentedRayCastPluginAPI.h)
 set_target_properties(segrc_module PROPERTIES OUTPUT_NAME SegmentedRayCastModule
   LIBRARY_OUTPUT_DIRECTORY ${SEGRC_MODULE_DIR} INSTALL_RPATH "$ORIGIN/..")
 target_include_directories(segrc_module PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

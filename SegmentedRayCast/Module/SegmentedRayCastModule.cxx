@@ -238,22 +238,29 @@ std::string SegmentedRayCastModule::CheckViewportSize(int width, int height) con
   return "";
 }
 
-vtkObject* SegmentedRayCastModule::ViewerObject(const char* role)
+vtkSegmentedRayCastStudy* SegmentedRayCastModule::Study()
 {
-  const std::string r = role ? role : "";
-  if (r == "study")
-    return study_;
-  if (r == "mapper")
-    return mapper_;
-  if (r == "panel")
-    return panel_;
-  if (r == "qa-list")
-    return qa_;
-  if (r == "margin-slider")
-    return margin_;
-  if (r == "factor-slider")
-    return factor_;
-  return nullptr;
+  return study_;
+}
+
+vtkSegmentedRayCastPanelWidget* SegmentedRayCastModule::Panel()
+{
+  return panel_;
+}
+
+vtkSegmentedRayCastDilationWidget* SegmentedRayCastModule::MarginSlider()
+{
+  return margin_;
+}
+
+vtkSegmentedRayCastDilationWidget* SegmentedRayCastModule::FactorSlider()
+{
+  return factor_;
+}
+
+vtkSegmentedRayCastQaListWidget* SegmentedRayCastModule::QaList()
+{
+  return qa_;
 }
 
 void SegmentedRayCastModule::AddToViewer(vtkRenderer* renderer,
@@ -649,5 +656,9 @@ extern "C"
   void segrc_module_destroy(segrc::plugin::Module* module)
   {
     delete module;
+  }
+  segrc::ModuleTesting* segrc_module_testing(segrc::plugin::Module* module)
+  {
+    return dynamic_cast<segrc::SegmentedRayCastModule*>(module);
   }
 }

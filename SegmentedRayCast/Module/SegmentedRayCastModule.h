@@ -10,6 +10,7 @@
 
 #include "MarginQaReport.h"
 #include "SegmentedRayCastLogic.h"
+#include "SegmentedRayCastModuleTesting.h"
 #include "SegmentedRayCastPluginAPI.h"
 #include "vtkSegmentedRayCastStudy.h"
 
@@ -28,8 +29,11 @@ namespace segrc
 
 /// @brief The SegmentedRayCast module. The only place where the study (logic and mapper) and the
 /// widgets meet: widget events become logic calls, and each logic change updates what it changed
-/// (the panel's list, its mode line, a slider) and renders once.
-class SegmentedRayCastModule : public plugin::Module
+/// (the panel's list, its mode line, a slider) and renders once. Its tests reach its parts through
+/// ModuleTesting, beside the plugin interface.
+class SegmentedRayCastModule
+  : public plugin::Module
+  , public ModuleTesting
 {
 public:
   SegmentedRayCastModule();
@@ -51,7 +55,11 @@ public:
   void RemoveFromViewer() override;
   int RunSelfTests(std::ostream& log) override;
 
-  vtkObject* ViewerObject(const char* role) override;
+  vtkSegmentedRayCastStudy* Study() override;
+  vtkSegmentedRayCastPanelWidget* Panel() override;
+  vtkSegmentedRayCastDilationWidget* MarginSlider() override;
+  vtkSegmentedRayCastDilationWidget* FactorSlider() override;
+  vtkSegmentedRayCastQaListWidget* QaList() override;
 
 private:
   // What an entry of the panel's list stands for: a label object, or a whole vessel tree.

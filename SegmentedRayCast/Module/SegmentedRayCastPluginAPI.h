@@ -5,15 +5,17 @@
 /// A module is a shared library that exports three C functions. The host calls
 /// segrc_module_interface_version() first and refuses the module unless it returns the host's
 /// own kInterfaceVersion; only then does it call segrc_module_create(). The C++ objects that
-/// cross the boundary are the abstract Module below and VTK objects (the host and the modules
-/// must use the same VTK and the same C++ standard library, as Slicer's loadable modules do).
+/// cross the boundary are the abstract Module below and the host's VTK renderer and interactor
+/// (the host and the modules must use the same VTK and the same C++ standard library, as
+/// Slicer's loadable modules do). A module hands out none of its own objects: what a host learns
+/// of it, it learns through Module's calls, and what a host does to it, it does through them or
+/// through the events of the window it gave the module.
 
 #include <iosfwd>
 #include <string>
 #include <utility>
 #include <vector>
 
-class vtkObject;
 class vtkRenderer;
 class vtkRenderWindowInteractor;
 
@@ -22,8 +24,9 @@ namespace segrc
 namespace plugin
 {
 
-/// Bump on any change to Module or to the C entry points.
-constexpr int kInterfaceVersion = 2;
+/// Bump on any change to Module or to the C entry points (3: Module no longer hands out its VTK
+/// objects by role).
+constexpr int kInterfaceVersion = 3;
 
 /// Options from the host's command line, in order: name without "--", and value ("" for a flag).
 using Options = std::vector<std::pair<std::string, std::string>>;
@@ -68,10 +71,6 @@ public:
   virtual void RemoveFromViewer() = 0;
   /// The shortcuts and what they do, one per line (shown by the help overlay).
   virtual const char* Shortcuts() const = 0;
-  /// The VTK objects the module put in the viewer, by role ("study", "mapper", "panel",
-  /// "margin-slider", "factor-slider"), for hosts that script them and for tests; nullptr for an
-  /// unknown role.
-  virtual vtkObject* ViewerObject(const char* role) = 0;
 
   /// Runs the module's self-tests, writing what each checks to `log`; returns the number that
   /// failed (0 = all passed).

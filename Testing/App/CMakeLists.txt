@@ -14,8 +14,9 @@ target_compile_definitions(segrc_host_tests PRIVATE SEGRC_MODULE_DIR="${SEGRC_MO
 add_dependencies(segrc_host_tests segrc_module segrc_viewer segrc_test_bad_module segrc_test_not_a_module)
 gtest_discover_tests(segrc_host_tests DISCOVERY_TIMEOUT 60)
 
-# The interaction test opens the module with dlopen like any host and reaches its widgets
-# through Module::ViewerObject.
+# The interaction test opens the module with dlopen like any host and reaches its study and
+# widgets through the module's own test interface (SegmentedRayCastModuleTesting.h), which is not
+# part of the plugin API; it links the libraries the module links, so the types are the same.
 add_executable(segrc_interaction_tests TestInteraction.cxx)
 target_link_libraries(segrc_interaction_tests PRIVATE segrc_host SegmentedRayCast::VTK segrc_logic segrc_widgets segrc_rendering
   GTest::gtest_main VTK::RenderingCore VTK::InteractionStyle VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2

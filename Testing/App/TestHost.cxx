@@ -11,6 +11,7 @@
 
 #include "HostCommandLine.h"
 #include "ModuleLoader.h"
+#include "SegmentedRayCastModuleTesting.h"
 
 namespace
 {
@@ -57,8 +58,15 @@ TEST(Host, LoadsTheModuleFromItsPathAndRunsItsSelfTests)
   EXPECT_TRUE(m.Warnings().empty());
   EXPECT_EQ(m.CheckViewportSize(900, 700), "");
   EXPECT_NE(m.CheckViewportSize(9000, 100), "");
-  EXPECT_NE(m.ViewerObject("study"), nullptr);
-  EXPECT_EQ(m.ViewerObject("logic"), nullptr);
+  // The plugin interface hands out no object; the module's test interface lies beside it, in
+  // its library, and answers only for a module that library made.
+  const auto testing =
+    reinterpret_cast<segrc_module_testing_fn>(loader.EntryPoint(&m, "segrc_module_testing"));
+  ASSERT_NE(testing, nullptr);
+  EXPECT_NE(testing(&m), nullptr);
+  EXPECT_EQ(testing(nullptr), nullptr);
+  EXPECT_EQ(loader.EntryPoint(&m, "segrc_no_such_entry_point"), nullptr);
+  EXPECT_EQ(loader.EntryPoint(nullptr, "segrc_module_testing"), nullptr);
 }
 
 TEST(Host, RefusesAModuleBuiltForAnotherInterfaceVersion)
@@ -71,7 +79,7 @@ TEST(Host, RefusesAModuleBuiltForAnotherInterfaceVersion)
   const std::string all = messages[0] + "\n" + messages[1];
   EXPECT_NE(all.find("libsegrc_test_bad_module.so: refused: the module was built for module "
                      "interface version 999, and "
-                     "this host speaks version 2"),
+                     "this host speaks version 3"),
             std::string::npos)
     << all;
   EXPECT_NE(all.find("libsegrc_test_not_a_module.so: not a SegmentedRayCast module"),

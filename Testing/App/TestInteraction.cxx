@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
@@ -17,6 +18,7 @@
 
 #include "ModuleLoader.h"
 #include "SegmentedRayCastLogic.h"
+#include "SegmentedRayCastModuleTesting.h"
 #include "Study.h"
 #include "TubeTreeIO.h"
 #include "vtkSegmentedRayCastDilationWidget.h"
@@ -37,6 +39,8 @@ struct Viewer
   vtkNew<vtkRenderWindowInteractor> interactor;
   vtkNew<vtkInteractorStyleTrackballCamera> style;
   plugin::Module* module = nullptr;
+  // The module's parts, by their own types, from its test interface (not the plugin API).
+  ModuleTesting* parts = nullptr;
   vtkSegmentedRayCastMapper* mapper = nullptr;
   vtkSegmentedRayCastPanelWidget* panel = nullptr;
   vtkSegmentedRayCastDilationWidget* margin = nullptr;
@@ -48,9 +52,15 @@ struct Viewer
     std::vector<std::string> messages;
     loader.LoadFrom({ SEGRC_MODULE_DIR }, messages);
     module = loader.Modules().at(0);
-    mapper = vtkSegmentedRayCastMapper::SafeDownCast(module->ViewerObject("mapper"));
-    panel = vtkSegmentedRayCastPanelWidget::SafeDownCast(module->ViewerObject("panel"));
-    margin = vtkSegmentedRayCastDilationWidget::SafeDownCast(module->ViewerObject("margin-slider"));
+    const auto testing =
+      reinterpret_cast<segrc_module_testing_fn>(loader.EntryPoint(module, "segrc_module_testing"));
+    parts = testing ? testing(module) : nullptr;
+    if (!parts)
+      throw std::runtime_error("the module has no test interface");
+    study = parts->Study();
+    mapper = study->GetMapper();
+    panel = parts->Panel();
+    margin = parts->MarginSlider();
     window->SetOffScreenRendering(1);
     window->SetMultiSamples(0);
     window->SetSize(400, 400);
@@ -59,7 +69,6 @@ struct Viewer
     interactor->SetInteractorStyle(style);
     interactor->Initialize();
     module->AddToViewer(renderer, interactor);
-    study = vtkSegmentedRayCastStudy::SafeDownCast(module->ViewerObject("study"));
     std::string message;
     EXPECT_EQ(module->LoadExample(128, 128, 50, message), 0) << message;
     vtkCamera* c = renderer->GetActiveCamera();
@@ -363,8 +372,7 @@ TEST(Interaction, AHundredTreesPageAndOnlyControlsThatApplyShow)
   EXPECT_NE(scene.Object(0).color, scene.Object(1).color);
   EXPECT_NE(scene.Object(1).color, scene.Object(2).color);
   // No label objects: no margin slider; tubes: the factor slider.
-  auto* factor =
-    vtkSegmentedRayCastDilationWidget::SafeDownCast(v.module->ViewerObject("factor-slider"));
+  vtkSegmentedRayCastDilationWidget* factor = v.parts->FactorSlider();
   EXPECT_EQ(v.margin->GetEnabled(), 0);
   EXPECT_EQ(factor->GetEnabled(), 1);
   ASSERT_EQ(v.module->Load({ { "image", phantom.image }, { "labels", phantom.labels } }, message),
@@ -392,7 +400,7 @@ TEST(Interaction, TheQaListLooksAtAFindingAndWritesTheObject)
   std::filesystem::create_directories(dir);
   const StudyFiles files = WritePhantom(MakePhantom({ 128, 128, 50 }), dir);
   v.Logic().LoadStudy(files);
-  auto* qa = vtkSegmentedRayCastQaListWidget::SafeDownCast(v.module->ViewerObject("qa-list"));
+  vtkSegmentedRayCastQaListWidget* qa = v.parts->QaList();
   ASSERT_NE(qa, nullptr);
   EXPECT_FALSE(qa->GetListVisible());
   v.Key('v');
