@@ -16,5 +16,5 @@ target_link_libraries(segrc_logic PUBLIC segrc_core
 target_include_directories(segrc_logic SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   # Debian's ITK headers accept only GCC; see the shim for why clang is safe (fuzzer build).
-  target_compile_options(segrc_logic PRIVATE -include ${PROJECT_SOURCE_DIR}/Testing/Fuzz/ItkClangShim.h)
+  target_compile_options(segrc_logic PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/ItkClangShim.h)
 endif()

@@ -1,5 +1,7 @@
 #pragma once
 // Force-included into the Logic sources when they are compiled with clang (the fuzzer build).
+// It belongs to the library's build, not to the fuzz targets: production code includes nothing
+// from Testing/.
 // Debian's ITK 5.2 was configured with GCC, and its generated itk_compiler_detection.h stops
 // with "Unsupported compiler" for any other compiler. Clang 14 accepts everything that header
 // switches on for GCC 12, so it is included here once as if the compiler were GCC 12.2; its
