@@ -119,8 +119,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/SegmentedRayCastConfigVer
 install(FILES ${PROJECT_BINARY_DIR}/SegmentedRayCastConfig.cmake
   ${PROJECT_BINARY_DIR}/SegmentedRayCastConfigVersion.cmake DESTINATION ${SEGRC_CMAKE_DIR})
 
-# The dependency graph in docs/Design.md is the build's (see cmake/CheckDependencyGraph.cmake).
+# The dependency graph in docs/Design.md is the build's: every target, the forbidden edges, the
+# shared sources (see cmake/CheckDependencyGraph.cmake).
 include(cmake/CheckDependencyGraph.cmake)
-segrc_check_dependency_graph(${PROJECT_SOURCE_DIR}/docs/Design.md segrc_core segrc_options segrc_logic
-  segrc_rendering segrc_widgets SegmentedRayCast::VTK SegmentedRayCastVTKPython segrc_cli_support
-  segrc_module segrc_plugin_api segrc_host segrc_viewer segrc_render segrc_info segrc_phantom segrc_qa)
+segrc_check_dependency_graph(${PROJECT_SOURCE_DIR}/docs/Design.md)

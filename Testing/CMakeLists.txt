@@ -1,5 +1,6 @@
 include(GoogleTest)
 add_subdirectory(Core)
+add_subdirectory(DependencyGraph)
 if(SEGRC_WITH_ITK)
   add_subdirectory(Logic)
 endif()

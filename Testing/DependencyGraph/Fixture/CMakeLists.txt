@@ -1,0 +1,35 @@
+# A project for RunChecks.cmake: a library, a program, a settings target, a test in Testing/,
+# and per CASE the one fault the check must find. GRAPH is the graph file of the case.
+cmake_minimum_required(VERSION 3.20)
+project(DependencyGraphFixture LANGUAGES CXX)
+add_library(fx_flags INTERFACE)
+add_library(fx_core STATIC core.cxx)
+add_executable(fx_app app.cxx)
+target_link_libraries(fx_app PRIVATE fx_core fx_flags)
+add_subdirectory(Testing)
+
+if(CASE STREQUAL "extra_target")
+  add_library(fx_extra STATIC extra.cxx)
+elseif(CASE STREQUAL "third_party")
+  # fx_app sees it only through fx_core, which passes it on.
+  add_library(Third::Party INTERFACE IMPORTED)
+  target_link_libraries(fx_core PUBLIC Third::Party)
+elseif(CASE STREQUAL "include_testing")
+  target_include_directories(fx_core PRIVATE Testing)
+elseif(CASE STREQUAL "force_include")
+  target_compile_options(fx_app PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/Testing/Shim.h)
+elseif(CASE STREQUAL "variants")
+  # Programs drawn by one "*" line, and their common library by a line of its own.
+  add_library(fx_variant_common STATIC extra.cxx)
+  target_link_libraries(fx_variant_common PUBLIC fx_core)
+  foreach(variant a b)
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${variant}.cxx "int main() { return 0; }\n")
+    add_executable(fx_variant_${variant} ${CMAKE_CURRENT_BINARY_DIR}/${variant}.cxx)
+    target_link_libraries(fx_variant_${variant} PRIVATE fx_variant_common)
+  endforeach()
+elseif(CASE STREQUAL "shared_source")
+  target_sources(fx_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core.cxx)
+endif()
+
+include(${CHECK})
+segrc_check_dependency_graph(${GRAPH})

@@ -1,0 +1,2 @@
+add_executable(fx_tests test.cxx)
+target_link_libraries(fx_tests PRIVATE fx_core)

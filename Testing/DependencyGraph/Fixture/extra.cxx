@@ -1,0 +1,1 @@
+int extra_unused() { return 0; }
