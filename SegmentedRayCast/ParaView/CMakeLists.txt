@@ -97,3 +97,9 @@ paraview_plugin_build(
 
 enable_testing()
 add_subdirectory(Testing)
+
+# The same dependency graph as the main project's (see cmake/CheckDependencyGraph.cmake), over
+# this project's targets.
+include("${CMAKE_CURRENT_SOURCE_DIR}/../../cmake/CheckDependencyGraph.cmake")
+segrc_check_dependency_graph("${CMAKE_CURRENT_SOURCE_DIR}/../../docs/Design.md"
+  ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../..")

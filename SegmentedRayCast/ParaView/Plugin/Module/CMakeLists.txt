@@ -1,6 +1,13 @@
 # The reader and the representation are wrapped for ParaView's server manager. The pieces'
-# helpers and the project's VTK mapper (its own sources, compiled here against ParaView's VTK)
-# use the core's types, which the wrappers cannot parse, so they are left out of the wrapping.
+# helpers and the project's VTK mapper use the core's types, which the wrappers cannot parse, so
+# they are left out of the wrapping.
+#
+# The mapper, and the conversions it calls, are the project's Rendering sources compiled here a
+# second time, against ParaView's VTK 9.2: they take VTK objects (vtkRenderer, vtkCamera,
+# vtkImageData), and the installed SegmentedRayCast::Rendering is built against Debian's VTK
+# 9.1, which cannot be loaded beside ParaView's in one process. The dependency graph names these
+# two files as the only sources compiled by two targets (its shared-source lines); nothing else
+# is compiled twice: the core and the logic come from the installed package.
 set(rendering "${CMAKE_CURRENT_SOURCE_DIR}/../../../Rendering")
 # The mapper's sources name their export macro after the main build's library; here they are
 # part of this module.
