@@ -94,6 +94,18 @@ std::string Or(const char* s)
 {
   return s ? std::string(s) : std::string();
 }
+
+// VTK's direction matrix (row-major) from the grid's (GLM, column-major).
+void DirectionOf(const segrc::Grid& g, double direction[9])
+{
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      direction[3 * r + c] = g.direction[c][r];
+    }
+  }
+}
 } // namespace
 
 bool vtkSegmentedRayCastStudyReader::Load()
@@ -203,13 +215,7 @@ int vtkSegmentedRayCastStudyReader::RequestInformation(vtkInformation*,
   info->Set(vtkDataObject::SPACING(), g.spacing.x, g.spacing.y, g.spacing.z);
   info->Set(vtkDataObject::ORIGIN(), g.origin.x, g.origin.y, g.origin.z);
   double direction[9];
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      direction[3 * r + c] = g.direction[c][r];
-    }
-  }
+  DirectionOf(g, direction);
   info->Set(vtkDataObject::DIRECTION(), direction, 9);
   // Pieces are slabs of whole slices with their own ghosts, whatever extent is asked for.
   info->Set(vtkAlgorithm::CAN_HANDLE_PIECE_REQUEST(), 1);
@@ -266,65 +272,36 @@ void AddTubes(const segrc::VesselTree& tree, vtkPolyData* out)
   out->GetCellData()->AddArray(parentPoints);
   out->GetCellData()->AddArray(colors);
 }
-} // namespace
 
-int vtkSegmentedRayCastStudyReader::RequestData(vtkInformation*,
-                                                vtkInformationVector**,
-                                                vtkInformationVector* outputs)
+// The piece the request asks for, and of how many (one whole piece when it names none).
+void RequestedPiece(vtkInformation* info, int& piece, int& pieces)
 {
-  if (!this->Load())
-  {
-    return 0;
-  }
-  vtkInformation* info = outputs->GetInformationObject(0);
-  vtkImageData* image = vtkImageData::GetData(outputs, 0);
-  vtkPolyData* tubes = vtkPolyData::GetData(outputs, 1);
-  const int piece = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
-                      ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
-                      : 0;
-  const int pieces = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
-                       ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
-                       : 1;
-  segrc::Slab slab;
-  try
-  {
-    slab = segrc::Slab::Split(this->Study->grid, piece, pieces);
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorMacro("SegmentedRayCast study " << this->FileName << ": " << e.what());
-    return 0;
-  }
-  // One piece is the whole study; a rank of several reads its slices and their ghosts alone.
-  if (!this->LoadSlices(slab.pieceBegin, slab.pieceEnd, pieces == 1))
-  {
-    return 0;
-  }
-  const segrc::Study& study = this->Study->study;
+  piece = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+            ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+            : 0;
+  pieces = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+             ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+             : 1;
+}
+
+// The image over the piece's slices, in the whole grid's index space and world geometry.
+void SetPieceGeometry(vtkImageData* image, const segrc::Slab& slab)
+{
   const segrc::Grid& g = slab.whole;
   image->SetExtent(0, g.dims.x - 1, 0, g.dims.y - 1, slab.pieceBegin, slab.pieceEnd - 1);
   image->SetSpacing(g.spacing.x, g.spacing.y, g.spacing.z);
   image->SetOrigin(g.origin.x, g.origin.y, g.origin.z);
   double direction[9];
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      direction[3 * r + c] = g.direction[c][r];
-    }
-  }
+  DirectionOf(g, direction);
   image->SetDirectionMatrix(direction);
-  // The study holds the piece's slices only.
+}
+
+// The grey values as the active scalars "Image", copied in their own type. The study holds the
+// piece's slices only, so its first `count` voxels are the piece's.
+void AddGreyArray(vtkImageData* image, const segrc::Volume& volume, std::size_t count)
+{
   const std::size_t begin = 0;
-  const std::size_t count = slab.PieceGrid().VoxelCount();
-  if (study.image.GetGrid().VoxelCount() != count ||
-      (!study.labels.Empty() && study.labels.GetGrid().VoxelCount() != count))
-  {
-    vtkErrorMacro("SegmentedRayCast study " << this->FileName
-                                            << ": the slices read are not the piece's");
-    return 0;
-  }
-  vtkSmartPointer<vtkDataArray> grey = study.image.Visit(
+  vtkSmartPointer<vtkDataArray> grey = volume.Visit(
     [&](const auto* data) -> vtkSmartPointer<vtkDataArray>
     {
       using T = std::remove_const_t<std::remove_pointer_t<decltype(data)>>;
@@ -340,7 +317,13 @@ int vtkSegmentedRayCastStudyReader::RequestData(vtkInformation*,
   grey->SetName("Image");
   image->GetPointData()->AddArray(grey);
   image->GetPointData()->SetActiveScalars("Image");
+}
 
+// The ghost slices (the piece's slices that another rank owns) as duplicate points, and the
+// slab itself as the field "SegmentedRayCastSlab", which the representation reads back.
+void AddGhostsAndSlab(vtkImageData* image, const segrc::Slab& slab, std::size_t count)
+{
+  const segrc::Grid& g = slab.whole;
   vtkNew<vtkUnsignedCharArray> ghosts;
   ghosts->SetName(vtkDataSetAttributes::GhostArrayName());
   ghosts->SetNumberOfValues(static_cast<vtkIdType>(count));
@@ -361,28 +344,77 @@ int vtkSegmentedRayCastStudyReader::RequestData(vtkInformation*,
     slabArray->InsertNextValue(v);
   }
   image->GetFieldData()->AddArray(slabArray);
+}
 
+// The piece's labels as "Labels", and the objects its slices hold as the fields "LabelValues",
+// "LabelNames" and "LabelColors".
+void AddLabelArrays(vtkImageData* image, const segrc::LabelMap& labelMap, std::size_t count)
+{
+  auto labels = CopySlices<vtkUnsignedShortArray>(labelMap.Voxels(), 0, count);
+  labels->SetName("Labels");
+  image->GetPointData()->AddArray(labels);
+  vtkNew<vtkUnsignedShortArray> values;
+  values->SetName("LabelValues");
+  vtkNew<vtkStringArray> names;
+  names->SetName("LabelNames");
+  vtkNew<vtkFloatArray> colors;
+  colors->SetName("LabelColors");
+  colors->SetNumberOfComponents(4);
+  for (const segrc::LabelObject& o : labelMap.Objects())
+  {
+    values->InsertNextValue(o.label);
+    names->InsertNextValue(o.name);
+    colors->InsertNextTuple4(o.color.r, o.color.g, o.color.b, o.color.a);
+  }
+  image->GetFieldData()->AddArray(values);
+  image->GetFieldData()->AddArray(names);
+  image->GetFieldData()->AddArray(colors);
+}
+} // namespace
+
+int vtkSegmentedRayCastStudyReader::RequestData(vtkInformation*,
+                                                vtkInformationVector**,
+                                                vtkInformationVector* outputs)
+{
+  if (!this->Load())
+  {
+    return 0;
+  }
+  vtkImageData* image = vtkImageData::GetData(outputs, 0);
+  vtkPolyData* tubes = vtkPolyData::GetData(outputs, 1);
+  int piece = 0;
+  int pieces = 1;
+  RequestedPiece(outputs->GetInformationObject(0), piece, pieces);
+  segrc::Slab slab;
+  try
+  {
+    slab = segrc::Slab::Split(this->Study->grid, piece, pieces);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("SegmentedRayCast study " << this->FileName << ": " << e.what());
+    return 0;
+  }
+  // One piece is the whole study; a rank of several reads its slices and their ghosts alone.
+  if (!this->LoadSlices(slab.pieceBegin, slab.pieceEnd, pieces == 1))
+  {
+    return 0;
+  }
+  const segrc::Study& study = this->Study->study;
+  SetPieceGeometry(image, slab);
+  const std::size_t count = slab.PieceGrid().VoxelCount();
+  if (study.image.GetGrid().VoxelCount() != count ||
+      (!study.labels.Empty() && study.labels.GetGrid().VoxelCount() != count))
+  {
+    vtkErrorMacro("SegmentedRayCast study " << this->FileName
+                                            << ": the slices read are not the piece's");
+    return 0;
+  }
+  AddGreyArray(image, study.image, count);
+  AddGhostsAndSlab(image, slab, count);
   if (!study.labels.Empty())
   {
-    auto labels = CopySlices<vtkUnsignedShortArray>(study.labels.Voxels(), begin, count);
-    labels->SetName("Labels");
-    image->GetPointData()->AddArray(labels);
-    vtkNew<vtkUnsignedShortArray> values;
-    values->SetName("LabelValues");
-    vtkNew<vtkStringArray> names;
-    names->SetName("LabelNames");
-    vtkNew<vtkFloatArray> colors;
-    colors->SetName("LabelColors");
-    colors->SetNumberOfComponents(4);
-    for (const segrc::LabelObject& o : study.labels.Objects())
-    {
-      values->InsertNextValue(o.label);
-      names->InsertNextValue(o.name);
-      colors->InsertNextTuple4(o.color.r, o.color.g, o.color.b, o.color.a);
-    }
-    image->GetFieldData()->AddArray(values);
-    image->GetFieldData()->AddArray(names);
-    image->GetFieldData()->AddArray(colors);
+    AddLabelArrays(image, study.labels, count);
   }
   AddTubes(study.tubes, tubes);
   // The tree once more on the image, as field data: a representation has one input, and the
