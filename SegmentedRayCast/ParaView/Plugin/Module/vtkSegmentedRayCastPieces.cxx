@@ -259,16 +259,13 @@ Agreement Agree(const std::vector<LabelObject>& local,
   return agreement;
 }
 
-Piece PieceFromReader(vtkImageData* image,
-                      vtkPolyData* tubes,
-                      const std::vector<LabelObject>* objects)
+namespace
 {
-  if (image == nullptr)
-  {
-    Bad("no image");
-  }
-  vtkFieldData* fields = image->GetFieldData();
-  const std::vector<int> s = IntArray(fields, "SegmentedRayCastSlab", 5);
+// The whole grid and this piece's slices, from the image's extent, geometry and the reader's
+// "SegmentedRayCastSlab" field (owned begin, owned end, piece begin, piece end, whole depth).
+Slab SlabFromReader(vtkImageData* image)
+{
+  const std::vector<int> s = IntArray(image->GetFieldData(), "SegmentedRayCastSlab", 5);
   int extent[6];
   image->GetExtent(extent);
   Grid whole;
@@ -291,14 +288,18 @@ Piece PieceFromReader(vtkImageData* image,
       whole.direction[c][r] = direction->GetElement(r, c);
     }
   }
-  Piece piece;
-  piece.slab.whole = whole;
-  piece.slab.ownedBegin = s[0];
-  piece.slab.ownedEnd = s[1];
-  piece.slab.pieceBegin = s[2];
-  piece.slab.pieceEnd = s[3];
-  const Grid grid = piece.slab.PieceGrid();
+  Slab slab;
+  slab.whole = whole;
+  slab.ownedBegin = s[0];
+  slab.ownedEnd = s[1];
+  slab.pieceBegin = s[2];
+  slab.pieceEnd = s[3];
+  return slab;
+}
 
+// The "Image" array over the piece's grid as the core's volume, sharing the array's memory.
+Volume VolumeFromReader(vtkImageData* image, const Grid& grid)
+{
   vtkDataArray* grey = image->GetPointData()->GetArray("Image");
   if (grey == nullptr || grey->GetNumberOfComponents() != 1 ||
       static_cast<std::size_t>(grey->GetNumberOfTuples()) != grid.VoxelCount())
@@ -323,18 +324,41 @@ Piece PieceFromReader(vtkImageData* image,
     default:
       Bad("the \"Image\" array's type is not one the renderer samples");
   }
-  Volume volume(grid, type, Keep(grey), grey->GetVoidPointer(0));
+  return Volume(grid, type, Keep(grey), grey->GetVoidPointer(0));
+}
 
-  LabelMap labels;
-  if (vtkDataArray* l = image->GetPointData()->GetArray("Labels"))
+// The "Labels" array over the piece's grid as the core's label map (shared), or an empty map
+// when the study has no labels.
+LabelMap LabelsFromReader(vtkImageData* image, const Grid& grid)
+{
+  vtkDataArray* l = image->GetPointData()->GetArray("Labels");
+  if (l == nullptr)
   {
-    if (l->GetDataType() != VTK_UNSIGNED_SHORT || l->GetNumberOfComponents() != 1 ||
-        static_cast<std::size_t>(l->GetNumberOfTuples()) != grid.VoxelCount())
-    {
-      Bad("the \"Labels\" array is not unsigned short over the piece");
-    }
-    labels = LabelMap(grid, Keep(l), static_cast<const std::uint16_t*>(l->GetVoidPointer(0)));
+    return LabelMap();
   }
+  if (l->GetDataType() != VTK_UNSIGNED_SHORT || l->GetNumberOfComponents() != 1 ||
+      static_cast<std::size_t>(l->GetNumberOfTuples()) != grid.VoxelCount())
+  {
+    Bad("the \"Labels\" array is not unsigned short over the piece");
+  }
+  return LabelMap(grid, Keep(l), static_cast<const std::uint16_t*>(l->GetVoidPointer(0)));
+}
+} // namespace
+
+Piece PieceFromReader(vtkImageData* image,
+                      vtkPolyData* tubes,
+                      const std::vector<LabelObject>* objects)
+{
+  if (image == nullptr)
+  {
+    Bad("no image");
+  }
+  vtkFieldData* fields = image->GetFieldData();
+  Piece piece;
+  piece.slab = SlabFromReader(image);
+  const Grid grid = piece.slab.PieceGrid();
+  Volume volume = VolumeFromReader(image, grid);
+  LabelMap labels = LabelsFromReader(image, grid);
   const std::vector<LabelObject> own =
     objects ? std::vector<LabelObject>{} : ObjectsFromReader(image);
   piece.scene = MakePieceScene(piece.slab,
