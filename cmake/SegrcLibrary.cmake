@@ -2,7 +2,9 @@
 # One shared library of the project: the alias SegmentedRayCast::<Name>, the file name
 # libSegmentedRayCast<Name>.so, a generated <target>_export.h, and its folder on the include
 # path. INSTALL also installs it with its headers into the exported package, in the export set
-# SegmentedRayCastTargets (no VTK needed) or the one EXPORT names.
+# SegmentedRayCastTargets (no VTK needed) or the one EXPORT names. Installed, every library's
+# headers share include/segrc and consumers write #include <segrc/Grid.h>; the headers' own
+# quoted includes ("Grid.h", "segrc_core_export.h") find their siblings in that folder.
 function(segrc_add_library target)
   cmake_parse_arguments(ARG "INSTALL" "NAME;EXPORT" "SOURCES;HEADERS" ${ARGN})
   if(NOT ARG_EXPORT)
@@ -16,7 +18,6 @@ function(segrc_add_library target)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
     $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/SegmentedRayCast>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:segrc_sanitizers>)
   if(ARG_INSTALL)
@@ -24,6 +25,6 @@ function(segrc_add_library target)
       LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
       RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
     install(FILES ${ARG_HEADERS} ${CMAKE_CURRENT_BINARY_DIR}/${target}_export.h
-      DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/SegmentedRayCast)
+      DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/segrc)
   endif()
 endfunction()

@@ -34,6 +34,11 @@ find_package(VTK REQUIRED COMPONENTS RenderingOpenGL2 RenderingUI RenderingVolum
 set(_segrc_finding_paraview OFF)
 message(STATUS "ParaView ${ParaView_VERSION}: ${_segrc_missing_python_files} of its Python targets' files are absent (python3-paraview is not installed, and nothing here needs it)")
 find_package(SegmentedRayCast REQUIRED)
+# The project's mapper sources, compiled here a second time (Plugin/Module), were written beside
+# the core's headers and include them as "Camera.h"; the installed headers' own folder
+# (include/segrc, where this project's sources find them as <segrc/Camera.h>) stands in for that.
+get_target_property(_segrc_include SegmentedRayCast::Core INTERFACE_INCLUDE_DIRECTORIES)
+list(TRANSFORM _segrc_include APPEND "/segrc" OUTPUT_VARIABLE SEGRC_INSTALLED_HEADER_DIRS)
 find_package(MPI REQUIRED COMPONENTS C)
 
 # Debian ships neither ParaView's wrapping hierarchy files (what the client-server wrapper reads

@@ -1,9 +1,9 @@
 // Writes a small phantom with the installed Logic library, reads it back and checks what it got.
 #include <iostream>
 
-#include <SegmentedRayCast/BoundaryVoxels.h>
-#include <SegmentedRayCast/Phantom.h>
-#include <SegmentedRayCast/Study.h>
+#include <segrc/BoundaryVoxels.h>
+#include <segrc/Phantom.h>
+#include <segrc/Study.h>
 
 int main(int argc, char** argv)
 {

@@ -10,11 +10,11 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkVolume.h>
 
-#include <SegmentedRayCast/Phantom.h>
-#include <SegmentedRayCast/Renderer.h>
-#include <SegmentedRayCast/Study.h>
-#include <SegmentedRayCast/vtkSegmentedRayCastConversions.h>
-#include <SegmentedRayCast/vtkSegmentedRayCastMapper.h>
+#include <segrc/Phantom.h>
+#include <segrc/Renderer.h>
+#include <segrc/Study.h>
+#include <segrc/vtkSegmentedRayCastConversions.h>
+#include <segrc/vtkSegmentedRayCastMapper.h>
 
 int main()
 {

@@ -26,8 +26,10 @@ set_tests_properties(plugin.loads_into_the_server_manager PROPERTIES FIXTURES_RE
   FAIL_REGULAR_EXPRESSION "FAILED")
 
 add_executable(segrc_pv_render_view SegmentedRayCastRenderViewTest.cxx)
+# The conversions' header is the one the plugin module compiled (see Plugin/Module).
 target_include_directories(segrc_pv_render_view PRIVATE
-  "${CMAKE_CURRENT_SOURCE_DIR}/../../Rendering" "${CMAKE_BINARY_DIR}/Plugin/Module")
+  "${CMAKE_CURRENT_SOURCE_DIR}/../../Rendering" "${CMAKE_BINARY_DIR}/Plugin/Module"
+  ${SEGRC_INSTALLED_HEADER_DIRS})
 target_link_libraries(segrc_pv_render_view PRIVATE SegmentedRayCast::ParaViewModule
   SegmentedRayCast::Logic ParaView::RemotingApplication ParaView::RemotingServerManager
   ParaView::RemotingViews VTK::IOImage VTK::RenderingCore)

@@ -18,11 +18,12 @@
 #include <vtkNew.h>
 #include <vtkPolyData.h>
 
-#include "Error.h"
-#include "Phantom.h"
-#include "PieceRendering.h"
-#include "StandardViews.h"
-#include "Study.h"
+#include <segrc/Error.h>
+#include <segrc/Phantom.h>
+#include <segrc/PieceRendering.h>
+#include <segrc/StandardViews.h>
+#include <segrc/Study.h>
+
 #include "vtkSegmentedRayCastPieces.h"
 #include "vtkSegmentedRayCastStudyReader.h"
 

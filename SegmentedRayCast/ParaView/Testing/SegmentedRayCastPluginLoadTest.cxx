@@ -22,7 +22,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkStringOutputWindow.h>
 
-#include "Study.h"
+#include <segrc/Study.h>
 
 namespace
 {

@@ -31,10 +31,11 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 
-#include "Phantom.h"
-#include "Renderer.h"
-#include "StandardViews.h"
-#include "Study.h"
+#include <segrc/Phantom.h>
+#include <segrc/Renderer.h>
+#include <segrc/StandardViews.h>
+#include <segrc/Study.h>
+
 #include "vtkSegmentedRayCastConversions.h"
 
 namespace

@@ -24,9 +24,9 @@
 #include <vtkSMViewProxy.h>
 #include <vtkSmartPointer.h>
 
-#include "Phantom.h"
-#include "StandardViews.h"
-#include "Study.h"
+#include <segrc/Phantom.h>
+#include <segrc/StandardViews.h>
+#include <segrc/Study.h>
 
 namespace
 {

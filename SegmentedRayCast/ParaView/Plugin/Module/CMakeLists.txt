@@ -19,7 +19,8 @@ vtk_module_add_module(SegmentedRayCast::ParaViewModule
   SOURCES vtkSegmentedRayCastPieces.cxx "${rendering}/vtkSegmentedRayCastMapper.cxx"
     "${rendering}/vtkSegmentedRayCastConversions.cxx"
   NOWRAP_HEADERS vtkSegmentedRayCastPieces.h)
+# The export header above comes before the installed one of the same name.
 vtk_module_include(SegmentedRayCast::ParaViewModule PRIVATE "${rendering}"
-  "${CMAKE_CURRENT_BINARY_DIR}")
+  "${CMAKE_CURRENT_BINARY_DIR}" ${SEGRC_INSTALLED_HEADER_DIRS})
 vtk_module_link(SegmentedRayCast::ParaViewModule PUBLIC SegmentedRayCast::Core
   PRIVATE SegmentedRayCast::Logic)

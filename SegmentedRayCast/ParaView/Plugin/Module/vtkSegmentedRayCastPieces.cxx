@@ -22,7 +22,7 @@
 #include <vtkStringArray.h>
 #include <vtkUnsignedShortArray.h>
 
-#include "Error.h"
+#include <segrc/Error.h>
 
 namespace segrc::pv
 {

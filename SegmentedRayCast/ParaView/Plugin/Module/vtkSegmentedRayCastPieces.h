@@ -4,8 +4,9 @@
 /// the all-reductions of segrc::PieceRenderer over a vtkMultiProcessController (MPI under
 /// mpirun and pvserver). Not wrapped: the core's types are not VTK's.
 
-#include "PieceRendering.h"
-#include "Scene.h"
+#include <segrc/PieceRendering.h>
+#include <segrc/Scene.h>
+
 #include "SegmentedRayCastParaViewModule.h" // for the export macro
 
 class vtkFieldData;

@@ -22,11 +22,12 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnsignedShortArray.h>
 
-#include "Error.h"
-#include "ImageIO.h"
-#include "PieceRendering.h"
-#include "Study.h"
-#include "StudyOptions.h"
+#include <segrc/Error.h>
+#include <segrc/ImageIO.h>
+#include <segrc/PieceRendering.h>
+#include <segrc/Study.h>
+#include <segrc/StudyOptions.h>
+
 #include "vtkSegmentedRayCastPieces.h"
 
 vtkStandardNewMacro(vtkSegmentedRayCastStudyReader);
