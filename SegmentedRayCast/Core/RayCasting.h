@@ -22,6 +22,12 @@
 #include "TransferFunction.h"
 #include "Volume.h"
 
+#if defined(__GNUC__)
+#define SEGRC_NEVER_INLINE __attribute__((noinline))
+#else
+#define SEGRC_NEVER_INLINE
+#endif
+
 namespace segrc::raycast
 {
 
@@ -478,77 +484,89 @@ struct BrickRun
   float max = 0.0f;
 };
 
-/// March's samples for MIP or MinIP (a policy whose result does not depend on the order of its
-/// samples: std::max and std::min are exact, and ties keep the nearest), taken brick by brick:
-/// first the run in the most promising brick (for MIP: the largest bound), which brings the
-/// running value near its end at once, then the others in order, leaving out each whose bounds
-/// cannot change the result (for MIP: its largest value is below the running maximum, or equal
-/// to it with the run beyond the sample kept). The value and its t are bit-identical to March's;
-/// only the number of samples taken (returned) drops. `runs` is scratch space, kept
-/// by the caller from ray to ray.
-template<typename T, typename Policy>
-std::size_t MarchBricks(const T* data,
-                        const glm::ivec3& dims,
-                        const BrickExtremes& bricks,
-                        const glm::dvec3& o,
-                        const glm::dvec3& d,
-                        const Interval& span,
-                        double step,
-                        Policy& policy,
-                        std::vector<BrickRun>& runs)
+/// MarchBricks' walk from brick to brick along a ray (a 3-D DDA over bricks): the brick the ray
+/// is in, and per axis the way it goes, the ray t of the next brick face and the t from one face
+/// to the next. Past the block's last face samples clamp to the edge cells, so the edge brick
+/// never ends.
+struct BrickWalk
 {
-  const double first = std::ceil(span.lo / step);
-  const double last = std::floor(span.hi / step);
-  // A span of fewer than kShort samples (a superficial shell, mostly) is sampled straight
-  // through: walking its bricks would cost more than any brick it could leave out saves.
-  constexpr double kShort = 32.0;
-  if (first > last)
+  /// Starts in the brick of the sample at continuous index p0, found as SampleInside finds its
+  /// cell.
+  SEGRC_ALWAYS_INLINE BrickWalk(const BrickExtremes& bricks,
+                                const glm::ivec3& dims,
+                                const glm::dvec3& o,
+                                const glm::dvec3& d,
+                                const glm::dvec3& p0)
+    : count(bricks.bricks)
   {
-    return March(data, dims, o, d, span, step, policy); // its one sample at the middle
+    constexpr int kCells = BrickExtremes::kCells;
+    const double inf = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a)
+    {
+      const double c = std::min(std::max(p0[a], 0.0), static_cast<double>(dims[a] - 1));
+      brick[a] = std::min(static_cast<int>(c), std::max(dims[a] - 2, 0)) / kCells;
+      dir[a] = d[a] > 0.0 ? 1 : (d[a] < 0.0 ? -1 : 0);
+      delta[a] = dir[a] != 0 ? kCells / std::abs(d[a]) : inf;
+      next[a] = dir[a] == 0 || LastAlong(a)
+                  ? inf
+                  : ((brick[a] + (dir[a] > 0 ? 1 : 0)) * kCells - o[a]) / d[a];
+    }
   }
-  if (last - first + 1.0 < kShort)
+
+  /// Whether the brick is the last one the ray meets along axis a.
+  bool LastAlong(int a) const { return dir[a] > 0 ? brick[a] + 1 >= count[a] : brick[a] <= 0; }
+
+  /// The axis whose brick face the ray reaches first.
+  int Nearest() const
   {
-    return SampleSteps(data, dims, o, d, first, last, step, policy);
+    return next[0] <= next[1] && next[0] <= next[2] ? 0 : (next[1] <= next[2] ? 1 : 2);
   }
-  constexpr bool maximum = std::is_same_v<Policy, MaximumPolicy>;
-  // The ray's runs, in order, found by walking from brick to brick (a 3-D DDA over bricks):
-  // the first sample's brick as SampleInside finds its cell, then for each brick the ray t at
-  // which the ray leaves it, and the brick that holds the next run's first sample. The exits are
-  // exact up to rounding, so every sample of a run lies in its brick or, by a rounding error,
-  // in the brick's one-voxel apron, which its bounds cover.
+
+  /// Into the brick of the sample at ray t: past every face the ray crosses before it, the
+  /// first of them along `axis`.
+  SEGRC_ALWAYS_INLINE void Enter(double t, int axis)
+  {
+    for (int a = axis; next[a] <= t; a = Nearest())
+    {
+      brick[a] += dir[a];
+      next[a] = LastAlong(a) ? std::numeric_limits<double>::infinity() : next[a] + delta[a];
+    }
+  }
+
+  // Vectors, not arrays: indexed through glm's operator[], the walk's state can live in
+  // registers.
+  glm::ivec3 count; ///< bricks per axis
+  glm::ivec3 brick{ 0 };
+  glm::ivec3 dir{ 0 };
+  glm::dvec3 next{ 0.0 };
+  glm::dvec3 delta{ 0.0 };
+};
+
+/// The ray's runs of the samples k = first..last, in order, one per brick it passes through.
+/// The brick exits are exact up to rounding, so every sample of a run lies in its brick or, by
+/// a rounding error, in the brick's one-voxel apron, which its bounds cover. Returns the index
+/// of the most promising run: the largest bound for MIP (Maximum), the smallest for MinIP.
+template<bool Maximum>
+SEGRC_ALWAYS_INLINE std::size_t FindBrickRuns(const BrickExtremes& bricks,
+                                              const glm::ivec3& dims,
+                                              const glm::dvec3& o,
+                                              const glm::dvec3& d,
+                                              double first,
+                                              double last,
+                                              double step,
+                                              std::vector<BrickRun>& runs)
+{
   runs.clear();
-  constexpr int kCells = BrickExtremes::kCells;
-  const double inf = std::numeric_limits<double>::infinity();
-  const glm::dvec3 p0 = o + (first * step) * d;
-  glm::ivec3 brick;
-  int dir[3];
-  double next[3];
-  double delta[3];
-  // Past the block's last face samples clamp to the edge cells: the edge brick never ends.
-  auto lastAlong = [&](int a)
-  { return dir[a] > 0 ? brick[a] + 1 >= bricks.bricks[a] : brick[a] <= 0; };
-  for (int a = 0; a < 3; ++a)
-  {
-    const double c = std::min(std::max(p0[a], 0.0), static_cast<double>(dims[a] - 1));
-    brick[a] = std::min(static_cast<int>(c), std::max(dims[a] - 2, 0)) / kCells;
-    dir[a] = d[a] > 0.0 ? 1 : (d[a] < 0.0 ? -1 : 0);
-    delta[a] = dir[a] != 0 ? kCells / std::abs(d[a]) : inf;
-    next[a] = dir[a] == 0 || lastAlong(a)
-                ? inf
-                : ((brick[a] + (dir[a] > 0 ? 1 : 0)) * kCells - o[a]) / d[a];
-  }
-  // The axis whose brick face the ray reaches first.
-  auto nearest = [&]()
-  { return next[0] <= next[1] && next[0] <= next[2] ? 0 : (next[1] <= next[2] ? 1 : 2); };
+  BrickWalk walk(bricks, dims, o, d, o + (first * step) * d);
   std::size_t best = 0;
   for (double k = first;;)
   {
-    const int axis = nearest();
-    const double end = std::min(last, std::max(k, std::floor(next[axis] / step)));
-    const std::size_t index = bricks.Index(brick);
+    const int axis = walk.Nearest();
+    const double end = std::min(last, std::max(k, std::floor(walk.next[axis] / step)));
+    const std::size_t index = bricks.Index(walk.brick);
     runs.push_back({ k, end, bricks.min[index], bricks.max[index] });
     const BrickRun& top = runs[best];
-    if (maximum ? runs.back().max > top.max : runs.back().min < top.min)
+    if (Maximum ? runs.back().max > top.max : runs.back().min < top.min)
     {
       best = runs.size() - 1;
     }
@@ -557,14 +575,23 @@ std::size_t MarchBricks(const T* data,
     {
       break;
     }
-    // Into the brick of sample k: past every face the ray crosses before it.
-    const double tk = k * step;
-    for (int a = axis; next[a] <= tk; a = nearest())
-    {
-      brick[a] += dir[a];
-      next[a] = lastAlong(a) ? inf : next[a] + delta[a];
-    }
+    walk.Enter(k * step, axis);
   }
+  return best;
+}
+
+/// Takes the runs' samples: the best run first, then the others in order, less those whose
+/// bounds cannot change the policy's value. Returns the samples taken.
+template<typename T, typename Policy>
+SEGRC_ALWAYS_INLINE std::size_t TakeBrickRuns(const T* data,
+                                              const glm::ivec3& dims,
+                                              const glm::dvec3& o,
+                                              const glm::dvec3& d,
+                                              double step,
+                                              Policy& policy,
+                                              const std::vector<BrickRun>& runs,
+                                              std::size_t best)
+{
   std::size_t taken = 0;
   taken += SampleSteps(data, dims, o, d, runs[best].first, runs[best].last, step, policy);
   // Runs to take that follow one another are taken as one stretch, so that samples go four at
@@ -604,6 +631,268 @@ std::size_t MarchBricks(const T* data,
   return taken;
 }
 
+/// March's samples for MIP or MinIP (a policy whose result does not depend on the order of its
+/// samples: std::max and std::min are exact, and ties keep the nearest), taken brick by brick:
+/// first the run in the most promising brick (for MIP: the largest bound), which brings the
+/// running value near its end at once, then the others in order, leaving out each whose bounds
+/// cannot change the result (for MIP: its largest value is below the running maximum, or equal
+/// to it with the run beyond the sample kept). The value and its t are bit-identical to March's;
+/// only the number of samples taken (returned) drops. `runs` is scratch space, kept
+/// by the caller from ray to ray. Never inlined: in the pixel loop that calls it, its walk's
+/// state and the loop's would compete for registers (1.7% more instructions, counted).
+template<typename T, typename Policy>
+SEGRC_NEVER_INLINE std::size_t MarchBricks(const T* data,
+                                           const glm::ivec3& dims,
+                                           const BrickExtremes& bricks,
+                                           const glm::dvec3& o,
+                                           const glm::dvec3& d,
+                                           const Interval& span,
+                                           double step,
+                                           Policy& policy,
+                                           std::vector<BrickRun>& runs)
+{
+  const double first = std::ceil(span.lo / step);
+  const double last = std::floor(span.hi / step);
+  // A span of fewer than kShort samples (a superficial shell, mostly) is sampled straight
+  // through: walking its bricks would cost more than any brick it could leave out saves.
+  constexpr double kShort = 32.0;
+  if (first > last)
+  {
+    return March(data, dims, o, d, span, step, policy); // its one sample at the middle
+  }
+  if (last - first + 1.0 < kShort)
+  {
+    return SampleSteps(data, dims, o, d, first, last, step, policy);
+  }
+  constexpr bool maximum = std::is_same_v<Policy, MaximumPolicy>;
+  const std::size_t best = FindBrickRuns<maximum>(bricks, dims, o, d, first, last, step, runs);
+  return TakeBrickRuns(data, dims, o, d, step, policy, runs, best);
+}
+
+/// MarchExact's walk over the cells between voxel centres along a ray (a 3-D DDA): the cell the
+/// ray is in, the last cell per axis, and per axis the way the ray goes, the ray t of the next
+/// cell face and the t from one face to the next.
+struct CellWalk
+{
+  /// Starts in the cell holding the ray at t (on a face, heading down: the cell below).
+  SEGRC_ALWAYS_INLINE CellWalk(const glm::ivec3& dims,
+                               const glm::dvec3& o,
+                               const glm::dvec3& d,
+                               double t)
+  {
+    const glm::dvec3 start = o + t * d;
+    for (int a = 0; a < 3; ++a)
+    {
+      last[a] = std::max(dims[a] - 2, 0);
+      const double p = std::min(std::max(start[a], 0.0), static_cast<double>(dims[a] - 1));
+      int c = static_cast<int>(std::floor(p));
+      if (d[a] < 0.0 && p == std::floor(p))
+      {
+        --c; // on a boundary, heading down: the cell below
+      }
+      cell[a] = std::min(std::max(c, 0), last[a]);
+      if (dims[a] < 2 || std::abs(d[a]) < 1e-300)
+      {
+        step[a] = 0;
+        next[a] = std::numeric_limits<double>::infinity();
+        delta[a] = std::numeric_limits<double>::infinity();
+      }
+      else
+      {
+        step[a] = d[a] > 0.0 ? 1 : -1;
+        next[a] = ((d[a] > 0.0 ? cell[a] + 1 : cell[a]) - o[a]) / d[a];
+        delta[a] = 1.0 / std::abs(d[a]);
+      }
+    }
+  }
+
+  /// The ray t where the ray leaves the cell, or `hi` if the span ends first.
+  double Exit(double hi) const { return std::min({ hi, next[0], next[1], next[2] }); }
+
+  /// Into the next cell along the axis whose face comes first; false when that leaves the block.
+  SEGRC_ALWAYS_INLINE bool Advance()
+  {
+    const int axis = next[0] <= next[1] && next[0] <= next[2] ? 0 : (next[1] <= next[2] ? 1 : 2);
+    cell[axis] += step[axis];
+    if (cell[axis] < 0 || cell[axis] > last[axis])
+    {
+      return false;
+    }
+    next[axis] += delta[axis];
+    return true;
+  }
+
+  int cell[3];
+  int last[3];
+  int step[3];
+  double next[3];
+  double delta[3];
+};
+
+/// Where a cell's 8 corners lie in the image: the strides per axis (0 along a flat axis) and the
+/// offsets of the corners from the first, in the order c000, c100, c010, c110, c001, c101, c011,
+/// c111.
+struct CellLayout
+{
+  explicit CellLayout(const glm::ivec3& dims)
+    : stride{ dims.x > 1 ? 1u : 0u,
+              dims.y > 1 ? static_cast<std::size_t>(dims.x) : 0u,
+              dims.z > 1 ? static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y)
+                         : 0u }
+  {
+    for (int k = 0; k < 8; ++k)
+    {
+      corner[k] = ((k & 1) ? stride[0] : 0) + ((k & 2) ? stride[1] : 0) + ((k & 4) ? stride[2] : 0);
+    }
+  }
+
+  std::size_t stride[3];
+  std::size_t corner[8];
+};
+
+/// A cell's 8 corner values (CellLayout's order), each read once, their extremes, and whether
+/// all of them are finite.
+struct CellCorners
+{
+  double c[8];
+  double max;
+  double min;
+  bool finite;
+};
+
+template<typename T>
+SEGRC_ALWAYS_INLINE void ReadCorners(const T* data,
+                                     const CellLayout& layout,
+                                     const int cell[3],
+                                     CellCorners& out)
+{
+  const T* q = data + static_cast<std::size_t>(cell[0]) * (layout.stride[0] ? 1 : 0) +
+               static_cast<std::size_t>(cell[1]) * layout.stride[1] +
+               static_cast<std::size_t>(cell[2]) * layout.stride[2];
+  out.finite = true;
+  out.max = -std::numeric_limits<double>::infinity();
+  out.min = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 8; ++k)
+  {
+    out.c[k] = static_cast<double>(q[layout.corner[k]]);
+    out.finite = out.finite && std::isfinite(out.c[k]);
+    out.max = std::max(out.max, out.c[k]);
+    out.min = std::min(out.min, out.c[k]);
+  }
+}
+
+/// The trilinear interpolant along the ray inside one cell, from the ray t where the ray
+/// enters it: f(s) = a0 + a1 s + a2 s^2 + a3 s^3 for s = t - ta.
+struct CellCubic
+{
+  double a0;
+  double a1;
+  double a2;
+  double a3;
+  double At(double s) const { return a0 + s * (a1 + s * (a2 + s * a3)); }
+};
+
+SEGRC_ALWAYS_INLINE CellCubic CubicInCell(const double c[8],
+                                          const glm::ivec3& dims,
+                                          const glm::dvec3& o,
+                                          const glm::dvec3& d,
+                                          const int cell[3],
+                                          double ta)
+{
+  // The interpolant as a + b u + c v + e w + g uv + h uw + k vw + m uvw in the cell's local
+  // coordinates.
+  const double a0 = c[0];
+  const double b = c[1] - c[0];
+  const double cv = c[2] - c[0];
+  const double e = c[4] - c[0];
+  const double g = c[3] - c[1] - c[2] + c[0];
+  const double h = c[5] - c[1] - c[4] + c[0];
+  const double k = c[6] - c[2] - c[4] + c[0];
+  const double m = c[7] - c[3] - c[5] - c[6] + c[1] + c[2] + c[4] - c[0];
+  const glm::dvec3 pa = o + ta * d;
+  double u[3];
+  double du[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const bool flat = dims[a] < 2;
+    u[a] = flat ? 0.0 : std::min(std::max(pa[a] - cell[a], 0.0), 1.0);
+    du[a] = flat ? 0.0 : d[a];
+  }
+  CellCubic f;
+  f.a0 = a0 + b * u[0] + cv * u[1] + e * u[2] + g * u[0] * u[1] + h * u[0] * u[2] +
+         k * u[1] * u[2] + m * u[0] * u[1] * u[2];
+  f.a1 = b * du[0] + cv * du[1] + e * du[2] + g * (u[0] * du[1] + u[1] * du[0]) +
+         h * (u[0] * du[2] + u[2] * du[0]) + k * (u[1] * du[2] + u[2] * du[1]) +
+         m * (u[0] * u[1] * du[2] + u[0] * u[2] * du[1] + u[1] * u[2] * du[0]);
+  f.a2 = g * du[0] * du[1] + h * du[0] * du[2] + k * du[1] * du[2] +
+         m * (u[0] * du[1] * du[2] + u[1] * du[0] * du[2] + u[2] * du[0] * du[1]);
+  f.a3 = m * du[0] * du[1] * du[2];
+  return f;
+}
+
+/// The extreme found so far (Maximum: the largest), and the ray t where it lies: the nearest
+/// where it is reached more than once.
+template<bool Maximum>
+struct ExactExtreme
+{
+  double best =
+    Maximum ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+  double bestAt = 0.0;
+  bool any = false;
+
+  /// The value v at ray t = ta + s.
+  SEGRC_ALWAYS_INLINE void Keep(double v, double ta, double s)
+  {
+    const bool better = Maximum ? v > best : v < best;
+    if (!any || better || (v == best && ta + s < bestAt))
+    {
+      best = v;
+      bestAt = ta + s;
+    }
+    any = true;
+  }
+
+  /// The interpolant inside a cell lies between its corners' extremes: a cell that cannot beat
+  /// the best so far needs no polynomial.
+  bool Hopeless(const CellCorners& corners) const
+  {
+    return any && (Maximum ? corners.max <= best : corners.min >= best);
+  }
+};
+
+/// Keeps the cubic's extreme over the piece s in [0, length] of the ray in one cell: at an end,
+/// or where its derivative f'(s) = 3 a3 s^2 + 2 a2 s + a1 vanishes inside the piece.
+template<bool Maximum>
+SEGRC_ALWAYS_INLINE void KeepCellExtreme(const CellCubic& f,
+                                         double ta,
+                                         double length,
+                                         ExactExtreme<Maximum>& extreme)
+{
+  extreme.Keep(f.At(0.0), ta, 0.0);
+  extreme.Keep(f.At(length), ta, length);
+  const double qa = 3.0 * f.a3;
+  const double qb = 2.0 * f.a2;
+  if (std::abs(qa) > 1e-300)
+  {
+    const double disc = qb * qb - 4.0 * qa * f.a1;
+    if (disc >= 0.0)
+    {
+      const double root = std::sqrt(disc);
+      for (const double s : { (-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa) })
+      {
+        if (s > 0.0 && s < length)
+          extreme.Keep(f.At(s), ta, s);
+      }
+    }
+  }
+  else if (std::abs(qb) > 1e-300)
+  {
+    const double s = -f.a1 / qb;
+    if (s > 0.0 && s < length)
+      extreme.Keep(f.At(s), ta, s);
+  }
+}
+
 /// The exact maximum (Maximum = true) or minimum of the trilinear interpolant over the span, with
 /// no step: the span is walked cell by cell (a 3-D DDA over the cells between voxel centres), and
 /// inside one cell the interpolant along the ray is a cubic in t, whose extreme over the piece of
@@ -622,161 +911,35 @@ std::size_t MarchExact(const T* data,
                        float& value,
                        double& bestT)
 {
-  const std::size_t stride[3] = {
-    dims.x > 1 ? 1u : 0u,
-    dims.y > 1 ? static_cast<std::size_t>(dims.x) : 0u,
-    dims.z > 1 ? static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y) : 0u
-  };
-  int cell[3];
-  int last[3];
-  int step[3];
-  double next[3];
-  double delta[3];
-  const glm::dvec3 start = o + span.lo * d;
-  for (int a = 0; a < 3; ++a)
-  {
-    last[a] = std::max(dims[a] - 2, 0);
-    const double p = std::min(std::max(start[a], 0.0), static_cast<double>(dims[a] - 1));
-    int c = static_cast<int>(std::floor(p));
-    if (d[a] < 0.0 && p == std::floor(p))
-    {
-      --c; // on a boundary, heading down: the cell below
-    }
-    cell[a] = std::min(std::max(c, 0), last[a]);
-    if (dims[a] < 2 || std::abs(d[a]) < 1e-300)
-    {
-      step[a] = 0;
-      next[a] = std::numeric_limits<double>::infinity();
-      delta[a] = std::numeric_limits<double>::infinity();
-    }
-    else
-    {
-      step[a] = d[a] > 0.0 ? 1 : -1;
-      next[a] = ((d[a] > 0.0 ? cell[a] + 1 : cell[a]) - o[a]) / d[a];
-      delta[a] = 1.0 / std::abs(d[a]);
-    }
-  }
-  // The offsets of a cell's 8 corners from its first, in the order c000, c100, c010, c110,
-  // c001, c101, c011, c111.
-  std::size_t corner[8];
-  for (int k = 0; k < 8; ++k)
-  {
-    corner[k] = ((k & 1) ? stride[0] : 0) + ((k & 2) ? stride[1] : 0) + ((k & 4) ? stride[2] : 0);
-  }
-  double best =
-    Maximum ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
-  double bestAt = span.lo;
-  bool any = false;
+  const CellLayout layout(dims);
+  CellWalk walk(dims, o, d, span.lo);
+  ExactExtreme<Maximum> extreme;
+  extreme.bestAt = span.lo;
   std::size_t visited = 0;
   double ta = span.lo;
   const std::size_t limit = static_cast<std::size_t>(dims.x) + static_cast<std::size_t>(dims.y) +
                             static_cast<std::size_t>(dims.z) + 3;
   while (visited < limit)
   {
-    const double tb = std::min({ span.hi, next[0], next[1], next[2] });
+    const double tb = walk.Exit(span.hi);
     ++visited;
-    // The cell's corners, and the trilinear interpolant as a + b u + c v + e w + g uv + h uw
-    // + k vw + m uvw in the cell's local coordinates.
-    const T* q = data + static_cast<std::size_t>(cell[0]) * (stride[0] ? 1 : 0) +
-                 static_cast<std::size_t>(cell[1]) * stride[1] +
-                 static_cast<std::size_t>(cell[2]) * stride[2];
-    double c[8];
-    bool finite = true;
-    double cornerMax = -std::numeric_limits<double>::infinity();
-    double cornerMin = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < 8; ++k)
+    CellCorners corners;
+    ReadCorners(data, layout, walk.cell, corners);
+    if (corners.finite && !extreme.Hopeless(corners))
     {
-      c[k] = static_cast<double>(q[corner[k]]);
-      finite = finite && std::isfinite(c[k]);
-      cornerMax = std::max(cornerMax, c[k]);
-      cornerMin = std::min(cornerMin, c[k]);
+      const CellCubic f = CubicInCell(corners.c, dims, o, d, walk.cell, ta);
+      KeepCellExtreme(f, ta, std::max(tb - ta, 0.0), extreme);
     }
-    // The interpolant inside a cell lies between its corners' extremes: a cell that cannot beat
-    // the best so far needs no polynomial.
-    const bool hopeless = any && (Maximum ? cornerMax <= best : cornerMin >= best);
-    if (finite && !hopeless)
-    {
-      const double a0 = c[0];
-      const double b = c[1] - c[0];
-      const double cv = c[2] - c[0];
-      const double e = c[4] - c[0];
-      const double g = c[3] - c[1] - c[2] + c[0];
-      const double h = c[5] - c[1] - c[4] + c[0];
-      const double k = c[6] - c[2] - c[4] + c[0];
-      const double m = c[7] - c[3] - c[5] - c[6] + c[1] + c[2] + c[4] - c[0];
-      const glm::dvec3 pa = o + ta * d;
-      double u[3];
-      double du[3];
-      for (int a = 0; a < 3; ++a)
-      {
-        const bool flat = dims[a] < 2;
-        u[a] = flat ? 0.0 : std::min(std::max(pa[a] - cell[a], 0.0), 1.0);
-        du[a] = flat ? 0.0 : d[a];
-      }
-      // f(s) = A0 + A1 s + A2 s^2 + A3 s^3 for s = t - ta in [0, tb - ta].
-      const double A0 = a0 + b * u[0] + cv * u[1] + e * u[2] + g * u[0] * u[1] + h * u[0] * u[2] +
-                        k * u[1] * u[2] + m * u[0] * u[1] * u[2];
-      const double A1 = b * du[0] + cv * du[1] + e * du[2] + g * (u[0] * du[1] + u[1] * du[0]) +
-                        h * (u[0] * du[2] + u[2] * du[0]) + k * (u[1] * du[2] + u[2] * du[1]) +
-                        m * (u[0] * u[1] * du[2] + u[0] * u[2] * du[1] + u[1] * u[2] * du[0]);
-      const double A2 = g * du[0] * du[1] + h * du[0] * du[2] + k * du[1] * du[2] +
-                        m * (u[0] * du[1] * du[2] + u[1] * du[0] * du[2] + u[2] * du[0] * du[1]);
-      const double A3 = m * du[0] * du[1] * du[2];
-      const double length = std::max(tb - ta, 0.0);
-      auto at = [&](double sv) { return A0 + sv * (A1 + sv * (A2 + sv * A3)); };
-      auto keep = [&](double v, double sv)
-      {
-        const bool better = Maximum ? v > best : v < best;
-        if (!any || better || (v == best && ta + sv < bestAt))
-        {
-          best = v;
-          bestAt = ta + sv;
-        }
-        any = true;
-      };
-      keep(at(0.0), 0.0);
-      keep(at(length), length);
-      // Where f'(s) = 3 A3 s^2 + 2 A2 s + A1 vanishes inside the piece.
-      const double qa = 3.0 * A3;
-      const double qb = 2.0 * A2;
-      if (std::abs(qa) > 1e-300)
-      {
-        const double disc = qb * qb - 4.0 * qa * A1;
-        if (disc >= 0.0)
-        {
-          const double root = std::sqrt(disc);
-          for (const double sv : { (-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa) })
-          {
-            if (sv > 0.0 && sv < length)
-              keep(at(sv), sv);
-          }
-        }
-      }
-      else if (std::abs(qb) > 1e-300)
-      {
-        const double sv = -A1 / qb;
-        if (sv > 0.0 && sv < length)
-          keep(at(sv), sv);
-      }
-    }
-    if (tb >= span.hi)
+    if (tb >= span.hi || !walk.Advance())
     {
       break;
     }
-    // Into the next cell along the axis whose boundary comes first.
-    const int axis = next[0] <= next[1] && next[0] <= next[2] ? 0 : (next[1] <= next[2] ? 1 : 2);
-    cell[axis] += step[axis];
-    if (cell[axis] < 0 || cell[axis] > last[axis])
-    {
-      break;
-    }
-    next[axis] += delta[axis];
     ta = tb;
   }
-  if (any)
+  if (extreme.any)
   {
-    value = static_cast<float>(best);
-    bestT = bestAt;
+    value = static_cast<float>(extreme.best);
+    bestT = extreme.bestAt;
   }
   return visited;
 }
