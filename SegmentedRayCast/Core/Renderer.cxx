@@ -107,145 +107,224 @@ private:
   glm::dvec3 eye_;
 };
 
-// Casts the rays of one band of rows through the marked pixels.
-template<typename T>
-std::size_t CastBand(const T* data,
-                     const raycast::Block& block,
-                     const ViewFrame& view,
-                     const PixelRays& rays,
-                     DepthBuffers& buffers,
-                     Compositing compositing,
-                     Sampling sampling,
-                     const std::vector<TransferFunction>& transfer,
-                     double step,
-                     const BrickExtremes* bricks,
-                     const DeepGates* gates,
-                     int y0,
-                     int y1,
-                     Frame& frame)
+// What a frame's cast needs, the same for every band: where the image lies, the view and its
+// pixel rays, the z-buffers (each band takes the owner from those of its pixels whose span
+// misses the block), how samples combine, the transfer functions (alpha compositing; the
+// block's last), the step (mm), and the bricks (stepped MIP and MinIP step over them) and the
+// gates (gated deep rays), each nullptr when not used.
+struct FrameCast
 {
-  std::size_t samples = 0;
+  const raycast::Block& block;
+  const ViewFrame& view;
+  const PixelRays& rays;
+  DepthBuffers& buffers;
+  Compositing compositing;
+  Sampling sampling;
+  const std::vector<TransferFunction>& transfer;
+  double step;
+  const BrickExtremes* bricks;
+  const DeepGates* gates;
+};
+
+// What a band keeps from one ray to the next: scratch space, and the samples it took.
+struct BandScratch
+{
   std::vector<raycast::BrickRun> runs;
   std::vector<Interval> inside;
-  for (int y = y0; y <= y1; ++y)
+  std::size_t samples = 0;
+};
+
+// Gated deep rays count only the samples inside the owner: its gate at this frame's margin or
+// factor. `gate` is nullptr for ungated rays and for the block, which has no gate.
+struct InsideGate
+{
+  const GateMap* gate = nullptr;
+  double threshold = 0.0;
+  bool operator()(const glm::ivec3& cell) const { return gate->Inside(cell, threshold); }
+};
+
+// One drawn pixel's ray: its owner, its origin and direction in index space, the part of the
+// owner's span inside the block of voxel centres (ray t), and the view depth per unit of t.
+struct PixelRay
+{
+  std::size_t p = 0;
+  std::int32_t owner = kNoObject;
+  glm::dvec3 o{ 0.0 };
+  glm::dvec3 d{ 0.0 };
+  Interval span;
+  double depthPerT = 0.0;
+  InsideGate in;
+};
+
+// The frame's outputs are cleared pixel by pixel as the bands are cast, in parallel, not by a
+// pass of their own: an undrawn pixel has value 0, infinite depth and no colour.
+inline void ClearPixel(Compositing compositing, std::size_t p, Frame& frame)
+{
+  frame.value[p] = 0.0f;
+  frame.viewDepth[p] = std::numeric_limits<float>::infinity();
+  if (compositing == Compositing::Alpha)
+  {
+    frame.rgba[p] = glm::vec4(0.0f);
+  }
+  else
+  {
+    frame.sampleDepth[p] = std::numeric_limits<float>::infinity();
+  }
+}
+
+// Pixel (x, y)'s ray through its owner's span; false when it has no owner, or when the span
+// lies wholly outside the block of voxel centres (a sphere reaching past the volume's face):
+// there is no image data to show, so the pixel loses its owner and is not drawn. Each band
+// writes only its own rows of the buffers.
+inline bool FindPixelRay(const FrameCast& cast, int x, int y, std::size_t p, PixelRay& pixel)
+{
+  DepthBuffers& buffers = cast.buffers;
+  pixel.owner = buffers.object[p];
+  if (pixel.owner == kNoObject)
+  {
+    return false;
+  }
+  Ray ray;
+  cast.rays.At(x, y, ray, pixel.o, pixel.d);
+  const std::optional<Interval> span =
+    cast.block.Clip(pixel.o, pixel.d, { buffers.frontT[p], buffers.backT[p] });
+  if (!span)
+  {
+    buffers.object[p] = kNoObject;
+    buffers.point[p] = 0;
+    return false;
+  }
+  pixel.p = p;
+  pixel.span = *span;
+  pixel.depthPerT = glm::dot(ray.direction, cast.view.forward);
+  pixel.in = InsideGate{};
+  if (cast.gates != nullptr && pixel.owner >= 0)
+  {
+    const auto object = static_cast<std::size_t>(pixel.owner);
+    pixel.in = { &cast.gates->Gate(object), cast.gates->Threshold(object) };
+  }
+  return true;
+}
+
+// Gated exact MIP or MinIP: the exact extreme over each part of the span inside the owner, or
+// when there is none, one sample at the span's start (inside the owner's nearest sphere).
+template<bool Maximum, typename T, typename Policy>
+inline std::size_t MarchExactGated(const T* data,
+                                   const glm::ivec3& dims,
+                                   const PixelRay& pixel,
+                                   std::vector<Interval>& inside,
+                                   Policy& policy)
+{
+  std::size_t visited = 0;
+  raycast::GateIntervals(dims, pixel.o, pixel.d, pixel.span, pixel.in, inside);
+  for (const Interval& part : inside)
+  {
+    float v = policy.value;
+    double t = policy.at;
+    visited += raycast::MarchExact<Maximum>(data, dims, pixel.o, pixel.d, part, v, t);
+    policy.Add(v, t);
+  }
+  if (inside.empty())
+  {
+    policy.Add(raycast::SampleInside(data, dims, pixel.o + pixel.span.lo * pixel.d), pixel.span.lo);
+    ++visited;
+  }
+  return visited;
+}
+
+// MIP or MinIP (Policy) of one pixel, stepped or exact, gated or not: one value, since March
+// takes at least one sample of a span and MarchExact visits at least one cell.
+template<typename Policy, typename T>
+inline void CastExtreme(const T* data,
+                        const FrameCast& cast,
+                        const PixelRay& pixel,
+                        BandScratch& scratch,
+                        Frame& frame)
+{
+  constexpr bool maximum = std::is_same_v<Policy, raycast::MaximumPolicy>;
+  const glm::ivec3& dims = cast.block.dims;
+  const glm::dvec3& o = pixel.o;
+  const glm::dvec3& d = pixel.d;
+  Policy policy;
+  if (pixel.in.gate != nullptr && cast.sampling == Sampling::Exact)
+  {
+    scratch.samples += MarchExactGated<maximum>(data, dims, pixel, scratch.inside, policy);
+  }
+  else if (pixel.in.gate != nullptr)
+  {
+    scratch.samples +=
+      raycast::MarchGated(data, dims, o, d, pixel.span, cast.step, policy, pixel.in);
+  }
+  else if (cast.sampling == Sampling::Exact)
+  {
+    scratch.samples +=
+      raycast::MarchExact<maximum>(data, dims, o, d, pixel.span, policy.value, policy.at);
+  }
+  else
+  {
+    scratch.samples +=
+      cast.bricks ? raycast::MarchBricks(
+                      data, dims, *cast.bricks, o, d, pixel.span, cast.step, policy, scratch.runs)
+                  : raycast::March(data, dims, o, d, pixel.span, cast.step, policy);
+  }
+  frame.value[pixel.p] = policy.value;
+  // The view depth of the sample that gave the value (the nearest of equal ones).
+  frame.sampleDepth[pixel.p] = static_cast<float>(policy.at * pixel.depthPerT);
+}
+
+// Alpha compositing of one pixel through its owner's transfer function (the block's is last).
+template<typename T>
+inline void CastAlpha(const T* data,
+                      const FrameCast& cast,
+                      const PixelRay& pixel,
+                      BandScratch& scratch,
+                      Frame& frame)
+{
+  const std::size_t owner =
+    pixel.owner == kBlockObject ? cast.transfer.size() - 1 : static_cast<std::size_t>(pixel.owner);
+  raycast::AlphaPolicy alpha(cast.transfer[owner], cast.step);
+  const glm::ivec3& dims = cast.block.dims;
+  scratch.samples +=
+    pixel.in.gate != nullptr
+      ? raycast::MarchGated(data, dims, pixel.o, pixel.d, pixel.span, cast.step, alpha, pixel.in)
+      : raycast::March(data, dims, pixel.o, pixel.d, pixel.span, cast.step, alpha);
+  frame.rgba[pixel.p] = alpha.color; // premultiplied, as accumulated
+  frame.value[pixel.p] = 0.0f;       // MIP/MinIP only
+}
+
+// Casts the rays of one band of rows, [y0, y1), through its marked pixels, and clears the
+// others; returns the samples taken.
+template<typename T>
+std::size_t CastBand(const T* data, const FrameCast& cast, int y0, int y1, Frame& frame)
+{
+  BandScratch scratch;
+  PixelRay pixel;
+  for (int y = y0; y < y1; ++y)
   {
     for (int x = 0; x < frame.width; ++x)
     {
       const std::size_t p = frame.Index(x, y);
-      // The frame's outputs are cleared here, band by band in parallel, not by a pass of
-      // their own: an undrawn pixel has value 0, infinite depth and no colour.
-      auto undrawn = [&]
+      if (!FindPixelRay(cast, x, y, p, pixel))
       {
-        frame.value[p] = 0.0f;
-        frame.viewDepth[p] = std::numeric_limits<float>::infinity();
-        if (compositing == Compositing::Alpha)
-        {
-          frame.rgba[p] = glm::vec4(0.0f);
-        }
-        else
-        {
-          frame.sampleDepth[p] = std::numeric_limits<float>::infinity();
-        }
-      };
-      if (buffers.object[p] == kNoObject)
-      {
-        undrawn();
+        ClearPixel(cast.compositing, p, frame);
         continue;
       }
-      Ray ray;
-      glm::dvec3 o;
-      glm::dvec3 d;
-      rays.At(x, y, ray, o, d);
-      const std::optional<Interval> span =
-        block.Clip(o, d, { buffers.frontT[p], buffers.backT[p] });
-      if (!span)
-      {
-        // The owner's span lies wholly outside the block of voxel centres (a sphere reaching
-        // past the volume's face): there is no image data to show, so the pixel is not drawn.
-        // Each band writes only its own rows of the buffers.
-        buffers.object[p] = kNoObject;
-        buffers.point[p] = 0;
-        undrawn();
-        continue;
-      }
-      frame.viewDepth[p] =
-        static_cast<float>(buffers.frontT[p] * glm::dot(ray.direction, view.forward));
-      // Gated deep rays count only the samples inside the owner (its gate at this frame's
-      // margin or factor); the block has no gate.
-      const GateMap* gate = gates != nullptr && buffers.object[p] >= 0
-                              ? &gates->Gate(static_cast<std::size_t>(buffers.object[p]))
-                              : nullptr;
-      const double threshold =
-        gate != nullptr ? gates->Threshold(static_cast<std::size_t>(buffers.object[p])) : 0.0;
-      auto in = [&](const glm::ivec3& cell) { return gate->Inside(cell, threshold); };
-      // MIP and MinIP keep one value (March takes at least one sample of a span; MarchExact
-      // visits at least one cell), stepped or exact.
-      auto extreme = [&](auto policy)
-      {
-        constexpr bool maximum = std::is_same_v<decltype(policy), raycast::MaximumPolicy>;
-        if (gate != nullptr && sampling == Sampling::Exact)
-        {
-          // The exact extreme over each part of the span inside the owner.
-          raycast::GateIntervals(block.dims, o, d, *span, in, inside);
-          for (const Interval& part : inside)
-          {
-            float v = policy.value;
-            double t = policy.at;
-            samples += raycast::MarchExact<maximum>(data, block.dims, o, d, part, v, t);
-            policy.Add(v, t);
-          }
-          if (inside.empty())
-          {
-            policy.Add(raycast::SampleInside(data, block.dims, o + span->lo * d), span->lo);
-            ++samples;
-          }
-        }
-        else if (gate != nullptr)
-        {
-          samples += raycast::MarchGated(data, block.dims, o, d, *span, step, policy, in);
-        }
-        else if (sampling == Sampling::Exact)
-        {
-          samples +=
-            raycast::MarchExact<maximum>(data, block.dims, o, d, *span, policy.value, policy.at);
-        }
-        else
-        {
-          samples +=
-            bricks
-              ? raycast::MarchBricks(data, block.dims, *bricks, o, d, *span, step, policy, runs)
-              : raycast::March(data, block.dims, o, d, *span, step, policy);
-        }
-        frame.value[p] = policy.value;
-        // The view depth of the sample that gave the value (the nearest of equal ones).
-        frame.sampleDepth[p] =
-          static_cast<float>(policy.at * glm::dot(ray.direction, view.forward));
-      };
-      switch (compositing)
+      frame.viewDepth[p] = static_cast<float>(cast.buffers.frontT[p] * pixel.depthPerT);
+      switch (cast.compositing)
       {
         case Compositing::MaximumIntensity:
-          extreme(raycast::MaximumPolicy{});
+          CastExtreme<raycast::MaximumPolicy>(data, cast, pixel, scratch, frame);
           break;
         case Compositing::MinimumIntensity:
-          extreme(raycast::MinimumPolicy{});
+          CastExtreme<raycast::MinimumPolicy>(data, cast, pixel, scratch, frame);
           break;
         case Compositing::Alpha:
-        {
-          const std::size_t owner = buffers.object[p] == kBlockObject
-                                      ? transfer.size() - 1
-                                      : static_cast<std::size_t>(buffers.object[p]);
-          raycast::AlphaPolicy alpha(transfer[owner], step);
-          samples += gate != nullptr
-                       ? raycast::MarchGated(data, block.dims, o, d, *span, step, alpha, in)
-                       : raycast::March(data, block.dims, o, d, *span, step, alpha);
-          frame.rgba[p] = alpha.color; // premultiplied, as accumulated
-          frame.value[p] = 0.0f;       // MIP/MinIP only
+          CastAlpha(data, cast, pixel, scratch, frame);
           break;
-        }
       }
     }
   }
-  return samples;
+  return scratch.samples;
 }
 } // namespace
 
@@ -388,6 +467,16 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   {
     gates_.Prepare(scene, display); // margin-independent maps, built once per object and reach
   }
+  const FrameCast cast{ block,
+                        view,
+                        rays,
+                        buffers_,
+                        display.compositing,
+                        display.sampling,
+                        transfer,
+                        step,
+                        bricks,
+                        gated ? &gates_ : nullptr };
   const int bandCount = std::min(frame.height, 64);
   std::vector<std::size_t> samples(static_cast<std::size_t>(bandCount), 0);
   ParallelFor(samples.size(),
@@ -395,25 +484,9 @@ const Frame& FrameRenderer::Render(const Scene& scene,
               {
                 const int y0 = static_cast<int>(static_cast<long>(b) * frame.height / bandCount);
                 const int y1 =
-                  static_cast<int>(static_cast<long>(b + 1) * frame.height / bandCount) - 1;
-                samples[b] = scene.Image().Visit(
-                  [&](const auto* data)
-                  {
-                    return CastBand(data,
-                                    block,
-                                    view,
-                                    rays,
-                                    buffers_,
-                                    display.compositing,
-                                    display.sampling,
-                                    transfer,
-                                    step,
-                                    bricks,
-                                    gated ? &gates_ : nullptr,
-                                    y0,
-                                    y1,
-                                    frame);
-                  });
+                  static_cast<int>(static_cast<long>(b + 1) * frame.height / bandCount);
+                samples[b] = scene.Image().Visit([&](const auto* data)
+                                                 { return CastBand(data, cast, y0, y1, frame); });
               });
   frame.stats.castMs = MsSince(start);
   for (const std::size_t s : samples)
