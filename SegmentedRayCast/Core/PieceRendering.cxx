@@ -273,6 +273,8 @@ const Frame& PieceRenderer::Render(const Scene& piece,
   {
     throw Error("pieces: the scene does not hold this slab's piece");
   }
+  // The sample step is held to the piece's spacing, the whole study's, as one process holds it.
+  display.Validate(&piece.Image().GetGrid());
   const double step =
     display.sampleStepMm > 0.0 ? display.sampleStepMm : DefaultSampleStep(piece.Image());
   const std::size_t pixels =

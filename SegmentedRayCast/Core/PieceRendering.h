@@ -94,7 +94,9 @@ public:
 /// Superficial, deep and block modes with MIP or MinIP, stepped or exact, dilation, hidden
 /// objects and subtrees, depth cue and opaque depth behave as in FrameRenderer. Alpha
 /// compositing and gated deep rays are refused (segrc::Error): the first needs the samples of
-/// all ranks in ray order, the second the whole label map.
+/// all ranks in ray order, the second the whole label map. So are a bad camera and a display
+/// state out of its limits, with the sample step held to the piece's spacing, as
+/// FrameRenderer holds it.
 class SEGRC_CORE_EXPORT PieceRenderer
 {
 public:

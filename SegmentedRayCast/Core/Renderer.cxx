@@ -409,13 +409,10 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   {
     throw Error("render: the scene has no image");
   }
-  display.Validate();
+  // The sample step is held to the image's spacing, as everywhere a step comes in.
+  display.Validate(&scene.Image().GetGrid());
   const double step =
     display.sampleStepMm > 0.0 ? display.sampleStepMm : DefaultSampleStep(scene.Image());
-  if (!std::isfinite(step) || step < 1e-3 * DefaultSampleStep(scene.Image()))
-  {
-    throw Error("render: the sample step must be a positive number of mm, not absurdly small");
-  }
   Frame& frame = frame_;
   ResetFrame(camera, display.compositing, frame);
   const std::size_t pixels = frame.value.size();

@@ -111,7 +111,8 @@ class SEGRC_CORE_EXPORT FrameRenderer
 public:
   /// Renders one frame, in parallel over fixed bands of rows; the frame is bit-identical on any
   /// thread count. The reference stays valid until the next call. Throws segrc::Error for a bad
-  /// camera or display state. `opaqueDepth` as RenderSettings::opaqueDepth.
+  /// camera or display state (DisplayState::Validate with the image's grid: a sample step of at
+  /// least a hundredth of its smallest spacing). `opaqueDepth` as RenderSettings::opaqueDepth.
   const Frame& Render(const Scene& scene,
                       const Camera& camera,
                       const DisplayState& display,
