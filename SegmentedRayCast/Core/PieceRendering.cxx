@@ -250,17 +250,143 @@ void OwnSpheres(const Scene& piece, const Slab& slab, std::vector<Sphere>& spher
   }
   spheres.resize(kept);
 }
-} // namespace
 
-const Frame& PieceRenderer::Render(const Scene& piece,
-                                   const Slab& slab,
-                                   const Camera& camera,
-                                   const DisplayState& display,
-                                   PixelExchange& exchange,
-                                   const std::vector<float>* opaqueDepth)
+// What a rank's cast needs, the same for every band: the view; the whole grid's block (a span
+// is clipped as one process clips it) and the piece's (its samples); the slices the rank
+// samples; the bricks (nullptr: none); the sampling and the step (mm); the z-buffers (each band
+// takes the owner from those of its pixels whose span misses the block); and per pixel, written
+// by the band that holds it, the view depth per unit of ray t and the ray t of the extreme.
+struct SlabCast
 {
-  camera.Validate();
-  display.Validate();
+  const ViewFrame& view;
+  const raycast::Block& whole;
+  const raycast::Block& local;
+  const OwnedRange& owned;
+  const BrickExtremes* bricks;
+  Sampling sampling;
+  double step;
+  DepthBuffers& buffers;
+  std::vector<double>& depthPerT;
+  std::vector<double>& extremeT;
+};
+
+// A drawn pixel's ray: its origin and direction in the piece's index space, the whole grid's
+// k where it starts and its k per unit of t, the owner's span inside the block (ray t), and the
+// part of that span in the rank's own slices.
+struct SlabRay
+{
+  glm::dvec3 o{ 0.0 };
+  glm::dvec3 d{ 0.0 };
+  double k0 = 0.0;
+  double dk = 0.0;
+  Interval span;
+  std::optional<Interval> part;
+};
+
+// The rank's samples of one pixel's span: those in its own slices, on the samples one process
+// takes; returns how many.
+template<typename Policy, typename T>
+inline std::size_t SampleSlab(const T* data,
+                              const SlabCast& cast,
+                              const SlabRay& ray,
+                              Policy& policy,
+                              std::vector<raycast::BrickRun>& runs)
+{
+  constexpr bool maximum = std::is_same_v<Policy, raycast::MaximumPolicy>;
+  const glm::ivec3& dims = cast.local.dims;
+  if (cast.sampling == Sampling::Exact)
+  {
+    return ray.part ? raycast::MarchExact<maximum>(
+                        data, dims, ray.o, ray.d, *ray.part, policy.value, policy.at)
+                    : 0;
+  }
+  if (!HoldsSample(ray.span, cast.step))
+  {
+    // One process samples such a span once, at its middle: so does the rank that holds the
+    // middle.
+    const double middle = 0.5 * (ray.span.lo + ray.span.hi);
+    if (!cast.owned.Holds(ray.k0 + middle * ray.dk))
+    {
+      return 0;
+    }
+    policy.Add(raycast::SampleInside(data, dims, ray.o + middle * ray.d), middle);
+    return 1;
+  }
+  if (!ray.part || !HoldsSample(*ray.part, cast.step))
+  {
+    return 0;
+  }
+  return cast.bricks ? raycast::MarchBricks(
+                         data, dims, *cast.bricks, ray.o, ray.d, *ray.part, cast.step, policy, runs)
+                     : raycast::March(data, dims, ray.o, ray.d, *ray.part, cast.step, policy);
+}
+
+// One marked pixel's MIP or MinIP (Policy) over the rank's slices; returns the samples taken.
+template<typename Policy, typename T>
+inline std::size_t CastSlabPixel(const T* data,
+                                 const SlabCast& cast,
+                                 int x,
+                                 int y,
+                                 std::vector<raycast::BrickRun>& runs,
+                                 Frame& frame)
+{
+  const std::size_t p = frame.Index(x, y);
+  const Ray ray = cast.view.RayThrough(x + 0.5, y + 0.5);
+  const glm::dvec3 oW = cast.whole.IndexOrigin(ray);
+  const glm::dvec3 dW = cast.whole.IndexDirection(ray);
+  const std::optional<Interval> span =
+    cast.whole.Clip(oW, dW, { cast.buffers.frontT[p], cast.buffers.backT[p] });
+  if (!span)
+  {
+    // As in one process: a span wholly outside the block of voxel centres draws nothing
+    // (every rank finds the same).
+    cast.buffers.object[p] = kNoObject;
+    cast.buffers.point[p] = 0;
+    return 0;
+  }
+  const double depthPerT = glm::dot(ray.direction, cast.view.forward);
+  cast.depthPerT[p] = depthPerT;
+  frame.viewDepth[p] = static_cast<float>(cast.buffers.frontT[p] * depthPerT);
+  SlabRay slabRay;
+  slabRay.o = cast.local.IndexOrigin(ray);
+  slabRay.d = cast.local.IndexDirection(ray);
+  slabRay.k0 = oW.z;
+  slabRay.dk = dW.z;
+  slabRay.span = *span;
+  slabRay.part = cast.owned.Part(oW.z, dW.z, *span);
+  Policy policy;
+  const std::size_t taken = SampleSlab(data, cast, slabRay, policy, runs);
+  frame.value[p] = policy.value;
+  cast.extremeT[p] = policy.at;
+  return taken;
+}
+
+// Casts the rank's rays of one band of rows through its marked pixels; returns the samples
+// taken. Unmarked pixels keep the values the cast phase started them with.
+template<typename Policy, typename T>
+std::size_t CastSlabBand(const T* data,
+                         const SlabCast& cast,
+                         const phase::RowBand& band,
+                         Frame& frame)
+{
+  std::vector<raycast::BrickRun> runs;
+  std::size_t taken = 0;
+  for (int y = band.y0; y < band.y1; ++y)
+  {
+    for (int x = 0; x < frame.width; ++x)
+    {
+      if (cast.buffers.object[frame.Index(x, y)] != kNoObject)
+      {
+        taken += CastSlabPixel<Policy>(data, cast, x, y, runs, frame);
+      }
+    }
+  }
+  return taken;
+}
+
+// What a split study cannot draw, refused before anything else.
+void CheckPiece(const Scene& piece, const Slab& slab, const DisplayState& display)
+{
   if (display.compositing == Compositing::Alpha)
   {
     throw Error("pieces: alpha compositing is not available across ranks (use MIP or MinIP)");
@@ -273,204 +399,182 @@ const Frame& PieceRenderer::Render(const Scene& piece,
   {
     throw Error("pieces: the scene does not hold this slab's piece");
   }
-  // The sample step is held to the piece's spacing, the whole study's, as one process holds it.
-  display.Validate(&piece.Image().GetGrid());
-  const double step =
-    display.sampleStepMm > 0.0 ? display.sampleStepMm : DefaultSampleStep(piece.Image());
-  const std::size_t pixels =
-    static_cast<std::size_t>(camera.width) * static_cast<std::size_t>(camera.height);
-  if (opaqueDepth && opaqueDepth->size() != pixels)
-  {
-    throw Error("pieces: the opaque depth image does not match the viewport");
-  }
-  const float* opaque = opaqueDepth ? opaqueDepth->data() : nullptr;
-  Frame& frame = frame_;
-  frame.stats = FrameStats();
-  frame.width = camera.width;
-  frame.height = camera.height;
-  frame.rgba.clear();
-  frame.depthCued = false;
-  frame.cueRange.clear();
-  frame.cueSlot.clear();
+}
+} // namespace
 
+const Frame& PieceRenderer::Render(const Scene& piece,
+                                   const Slab& slab,
+                                   const Camera& camera,
+                                   const DisplayState& display,
+                                   PixelExchange& exchange,
+                                   const std::vector<float>* opaqueDepth)
+{
+  CheckPiece(piece, slab, display);
+  const double step = phase::CheckInputs("pieces", piece.Image(), camera, display, opaqueDepth);
+  phase::Reset(camera, display.compositing, frame_);
+  ZBuffer(piece, slab, camera, display, opaqueDepth ? opaqueDepth->data() : nullptr, exchange);
+  Cast(piece, slab, camera, display, step, phase::Bands(frame_.height), exchange);
+  Finish(piece, display);
+  return frame_;
+}
+
+void PieceRenderer::ZBuffer(const Scene& piece,
+                            const Slab& slab,
+                            const Camera& camera,
+                            const DisplayState& display,
+                            const float* opaqueDepth,
+                            PixelExchange& exchange)
+{
   // Passes 1 and 2: the owners, fronts and backs of all ranks.
   auto start = Clock::now();
   if (display.mode == RenderMode::Block)
   {
     spheres_.clear();
-    FillBlockBuffers(camera, slab.whole, opaque, buffers_);
+    FillBlockBuffers(camera, slab.whole, opaqueDepth, buffers_);
   }
   else
   {
     piece.GatherSpheres(display, spheres_);
     OwnSpheres(piece, slab, spheres_);
-    frame.stats.spheres = spheres_.size();
-    frame.stats.gatherMs = MsSince(start);
+    frame_.stats.spheres = spheres_.size();
+    frame_.stats.gatherMs = MsSince(start);
     start = Clock::now();
-    RasterizeSpheres(camera, piece, spheres_, false, opaque, buffers_);
-    frame.stats.footprintPixels = buffers_.footprintPixels;
-    const double inf = std::numeric_limits<double>::infinity();
-    reduceT_.resize(pixels);
-    for (std::size_t p = 0; p < pixels; ++p)
-    {
-      reduceT_[p] = buffers_.object[p] >= 0 ? buffers_.frontT[p] : inf;
-    }
-    exchange.AllMin(reduceT_);
-    reduceKey_.resize(pixels);
-    for (std::size_t p = 0; p < pixels; ++p)
-    {
-      const bool nearest = buffers_.object[p] >= 0 && buffers_.frontT[p] == reduceT_[p];
-      reduceKey_[p] = nearest ? Key(buffers_.object[p], buffers_.point[p]) : kNoKey;
-    }
-    exchange.AllMin(reduceKey_);
-    // The winner's exit: its own back (superficial), where a deep back starts.
-    std::vector<double>& back = buffers_.backT;
-    for (std::size_t p = 0; p < pixels; ++p)
-    {
-      const bool winner = buffers_.object[p] >= 0 && buffers_.frontT[p] == reduceT_[p] &&
-                          Key(buffers_.object[p], buffers_.point[p]) == reduceKey_[p];
-      if (!winner)
-      {
-        back[p] = -inf;
-      }
-    }
-    exchange.AllMax(back);
-    for (std::size_t p = 0; p < pixels; ++p)
-    {
-      if (reduceKey_[p] == kNoKey)
-      {
-        buffers_.object[p] = kNoObject;
-        buffers_.point[p] = 0;
-        continue;
-      }
-      buffers_.object[p] = static_cast<std::int32_t>(reduceKey_[p] >> 32);
-      buffers_.point[p] = static_cast<std::uint32_t>(reduceKey_[p] & 0xffffffffu);
-      buffers_.frontT[p] = reduceT_[p];
-    }
+    RasterizeSpheres(camera, piece, spheres_, false, opaqueDepth, buffers_);
+    frame_.stats.footprintPixels = buffers_.footprintPixels;
+    ExchangeFronts(exchange);
     if (display.mode == RenderMode::Deep)
     {
-      ExtendDeepBacks(camera, piece, spheres_, opaque, buffers_);
-      for (std::size_t p = 0; p < pixels; ++p)
-      {
-        if (buffers_.object[p] < 0)
-        {
-          back[p] = -inf;
-        }
-      }
-      exchange.AllMax(back);
+      ExchangeDeepBacks(camera, piece, opaqueDepth, exchange);
     }
   }
-  frame.stats.rasterMs = MsSince(start);
+  frame_.stats.rasterMs = MsSince(start);
+}
 
+void PieceRenderer::ExchangeFronts(PixelExchange& exchange)
+{
+  // Each pixel's nearest front over all ranks, then among the ranks at that front the smallest
+  // (object, point): the single process's tie rule.
+  const std::size_t pixels = buffers_.object.size();
+  const double inf = std::numeric_limits<double>::infinity();
+  reduceT_.resize(pixels);
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    reduceT_[p] = buffers_.object[p] >= 0 ? buffers_.frontT[p] : inf;
+  }
+  exchange.AllMin(reduceT_);
+  reduceKey_.resize(pixels);
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    const bool nearest = buffers_.object[p] >= 0 && buffers_.frontT[p] == reduceT_[p];
+    reduceKey_[p] = nearest ? Key(buffers_.object[p], buffers_.point[p]) : kNoKey;
+  }
+  exchange.AllMin(reduceKey_);
+  // The winner's exit: its own back (superficial), where a deep back starts.
+  std::vector<double>& back = buffers_.backT;
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    const bool winner = buffers_.object[p] >= 0 && buffers_.frontT[p] == reduceT_[p] &&
+                        Key(buffers_.object[p], buffers_.point[p]) == reduceKey_[p];
+    if (!winner)
+    {
+      back[p] = -inf;
+    }
+  }
+  exchange.AllMax(back);
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    if (reduceKey_[p] == kNoKey)
+    {
+      buffers_.object[p] = kNoObject;
+      buffers_.point[p] = 0;
+      continue;
+    }
+    buffers_.object[p] = static_cast<std::int32_t>(reduceKey_[p] >> 32);
+    buffers_.point[p] = static_cast<std::uint32_t>(reduceKey_[p] & 0xffffffffu);
+    buffers_.frontT[p] = reduceT_[p];
+  }
+}
+
+void PieceRenderer::ExchangeDeepBacks(const Camera& camera,
+                                      const Scene& piece,
+                                      const float* opaqueDepth,
+                                      PixelExchange& exchange)
+{
+  // Each rank extends the global owner's back over its own spheres of that object.
+  ExtendDeepBacks(camera, piece, spheres_, opaqueDepth, buffers_);
+  std::vector<double>& back = buffers_.backT;
+  for (std::size_t p = 0; p < back.size(); ++p)
+  {
+    if (buffers_.object[p] < 0)
+    {
+      back[p] = -std::numeric_limits<double>::infinity();
+    }
+  }
+  exchange.AllMax(back);
+}
+
+void PieceRenderer::Cast(const Scene& piece,
+                         const Slab& slab,
+                         const Camera& camera,
+                         const DisplayState& display,
+                         double step,
+                         const std::vector<phase::RowBand>& bands,
+                         PixelExchange& exchange)
+{
   // Pass 3: each rank's samples in its own slices, then the extreme over all ranks.
-  start = Clock::now();
+  const auto start = Clock::now();
   const bool maximum = display.compositing == Compositing::MaximumIntensity;
-  const float none =
-    maximum ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::infinity();
-  frame.value.assign(pixels, none);
-  frame.viewDepth.assign(pixels, std::numeric_limits<float>::infinity());
-  // Per pixel, view depth per unit of ray t, kept from the cast for the sample depths below.
-  depthPerT_.resize(pixels);
-  frame.sampleDepth.resize(pixels);
-  reduceT_.assign(pixels, std::numeric_limits<double>::infinity());
+  StartSamples(maximum);
   const ViewFrame view(camera);
   const raycast::Block wholeBlock(slab.whole);
   const raycast::Block localBlock(piece.Image().GetGrid());
   const OwnedRange owned{ static_cast<double>(slab.ownedBegin),
                           static_cast<double>(std::min(slab.ownedEnd, slab.whole.dims.z - 1)),
                           slab.ownedEnd == slab.whole.dims.z };
-  const BrickExtremes* bricks = piece.Bricks().Empty() ? nullptr : &piece.Bricks();
-  const int bandCount = std::min(camera.height, 64);
-  std::vector<std::size_t> samples(static_cast<std::size_t>(bandCount), 0);
-  ParallelFor(
-    samples.size(),
-    [&](std::size_t b)
+  const SlabCast cast{ view,
+                       wholeBlock,
+                       localBlock,
+                       owned,
+                       piece.Bricks().Empty() ? nullptr : &piece.Bricks(),
+                       display.sampling,
+                       step,
+                       buffers_,
+                       depthPerT_,
+                       reduceT_ };
+  frame_.stats.samples = phase::CastBands(
+    bands,
+    [&](const phase::RowBand& band)
     {
-      const int y0 = static_cast<int>(static_cast<long>(b) * camera.height / bandCount);
-      const int y1 = static_cast<int>(static_cast<long>(b + 1) * camera.height / bandCount);
-      std::vector<raycast::BrickRun> runs;
-      samples[b] = piece.Image().Visit(
+      return piece.Image().Visit(
         [&](const auto* data)
         {
-          std::size_t taken = 0;
-          for (int y = y0; y < y1; ++y)
-          {
-            for (int x = 0; x < camera.width; ++x)
-            {
-              const std::size_t p = frame.Index(x, y);
-              if (buffers_.object[p] == kNoObject)
-              {
-                continue;
-              }
-              const Ray ray = view.RayThrough(x + 0.5, y + 0.5);
-              const glm::dvec3 oW = wholeBlock.IndexOrigin(ray);
-              const glm::dvec3 dW = wholeBlock.IndexDirection(ray);
-              const std::optional<Interval> span =
-                wholeBlock.Clip(oW, dW, { buffers_.frontT[p], buffers_.backT[p] });
-              if (!span)
-              {
-                // As in one process: a span wholly outside the block of voxel centres draws
-                // nothing (every rank finds the same).
-                buffers_.object[p] = kNoObject;
-                buffers_.point[p] = 0;
-                continue;
-              }
-              const double depthPerT = glm::dot(ray.direction, view.forward);
-              depthPerT_[p] = depthPerT;
-              frame.viewDepth[p] = static_cast<float>(buffers_.frontT[p] * depthPerT);
-              const glm::dvec3 oL = localBlock.IndexOrigin(ray);
-              const glm::dvec3 dL = localBlock.IndexDirection(ray);
-              const std::optional<Interval> part = owned.Part(oW.z, dW.z, *span);
-              auto extreme = [&](auto policy)
-              {
-                constexpr bool isMax = std::is_same_v<decltype(policy), raycast::MaximumPolicy>;
-                if (display.sampling == Sampling::Exact)
-                {
-                  if (part)
-                  {
-                    taken += raycast::MarchExact<isMax>(
-                      data, localBlock.dims, oL, dL, *part, policy.value, policy.at);
-                  }
-                }
-                else if (!HoldsSample(*span, step))
-                {
-                  // One process samples such a span once, at its middle: so does the rank
-                  // that holds the middle.
-                  const double middle = 0.5 * (span->lo + span->hi);
-                  if (owned.Holds(oW.z + middle * dW.z))
-                  {
-                    policy.Add(raycast::SampleInside(data, localBlock.dims, oL + middle * dL),
-                               middle);
-                    ++taken;
-                  }
-                }
-                else if (part && HoldsSample(*part, step))
-                {
-                  taken += bricks
-                             ? raycast::MarchBricks(
-                                 data, localBlock.dims, *bricks, oL, dL, *part, step, policy, runs)
-                             : raycast::March(data, localBlock.dims, oL, dL, *part, step, policy);
-                }
-                frame.value[p] = policy.value;
-                reduceT_[p] = policy.at;
-              };
-              if (maximum)
-              {
-                extreme(raycast::MaximumPolicy{});
-              }
-              else
-              {
-                extreme(raycast::MinimumPolicy{});
-              }
-            }
-          }
-          return taken;
+          return maximum ? CastSlabBand<raycast::MaximumPolicy>(data, cast, band, frame_)
+                         : CastSlabBand<raycast::MinimumPolicy>(data, cast, band, frame_);
         });
     });
-  for (const std::size_t s : samples)
-  {
-    frame.stats.samples += s;
-  }
+  ExchangeSamples(maximum, exchange);
+  TakeSamples();
+  frame_.stats.castMs = MsSince(start);
+}
+
+void PieceRenderer::StartSamples(bool maximum)
+{
+  // Every pixel starts with no sample (so that another rank's extreme always wins over it),
+  // infinite view depth and no ray t.
+  const std::size_t pixels = frame_.value.size();
+  const float none =
+    maximum ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::infinity();
+  frame_.value.assign(pixels, none);
+  frame_.viewDepth.assign(pixels, std::numeric_limits<float>::infinity());
+  // Per pixel, view depth per unit of ray t, kept from the cast for the sample depths.
+  depthPerT_.resize(pixels);
+  reduceT_.assign(pixels, std::numeric_limits<double>::infinity());
+}
+
+void PieceRenderer::ExchangeSamples(bool maximum, PixelExchange& exchange)
+{
+  Frame& frame = frame_;
+  const std::size_t pixels = frame.value.size();
   reduceValue_.assign(frame.value.begin(), frame.value.end()); // this rank's own
   if (maximum)
   {
@@ -489,6 +593,13 @@ const Frame& PieceRenderer::Render(const Scene& piece,
     }
   }
   exchange.AllMin(reduceT_);
+}
+
+void PieceRenderer::TakeSamples()
+{
+  // The sample depths from the ray t where each pixel's extreme lies; undrawn pixels cleared.
+  Frame& frame = frame_;
+  const std::size_t pixels = frame.value.size();
   for (std::size_t p = 0; p < pixels; ++p)
   {
     if (buffers_.object[p] == kNoObject)
@@ -502,15 +613,13 @@ const Frame& PieceRenderer::Render(const Scene& piece,
   }
   frame.object.assign(buffers_.object.begin(), buffers_.object.end());
   frame.point.assign(buffers_.point.begin(), buffers_.point.end());
-  frame.stats.castMs = MsSince(start);
-  frame.stats.markedPixels = static_cast<std::size_t>(std::count_if(
-    frame.object.begin(), frame.object.end(), [](std::int32_t o) { return o != kNoObject; }));
-  frame.stats.bufferBytes = MemoryBytes() + pixels * (3 * sizeof(float) + 8);
-  if (display.depthCue)
-  {
-    FindDepthCueRanges(piece, frame);
-  }
-  return frame;
+}
+
+void PieceRenderer::Finish(const Scene& piece, const DisplayState& display)
+{
+  const std::size_t pixels = frame_.value.size();
+  frame_.stats.bufferBytes = MemoryBytes() + pixels * (3 * sizeof(float) + 8);
+  phase::Finish(piece, display, frame_);
 }
 
 std::size_t PieceRenderer::MemoryBytes() const

@@ -110,6 +110,31 @@ public:
   std::size_t MemoryBytes() const;
 
 private:
+  // The phases of Render after validate and reset (RayCasting.h lists them all), and the
+  // exchanges that make a rank's part of a frame the whole frame's.
+  void ZBuffer(const Scene& piece,
+               const Slab& slab,
+               const Camera& camera,
+               const DisplayState& display,
+               const float* opaqueDepth,
+               PixelExchange& exchange);
+  void ExchangeFronts(PixelExchange& exchange);
+  void ExchangeDeepBacks(const Camera& camera,
+                         const Scene& piece,
+                         const float* opaqueDepth,
+                         PixelExchange& exchange);
+  void Cast(const Scene& piece,
+            const Slab& slab,
+            const Camera& camera,
+            const DisplayState& display,
+            double step,
+            const std::vector<phase::RowBand>& bands,
+            PixelExchange& exchange);
+  void StartSamples(bool maximum);
+  void ExchangeSamples(bool maximum, PixelExchange& exchange);
+  void TakeSamples();
+  void Finish(const Scene& piece, const DisplayState& display);
+
   std::vector<Sphere> spheres_;
   DepthBuffers buffers_;
   std::vector<double> reduceT_;

@@ -1,10 +1,12 @@
 #pragma once
 // Private to the core: sampling a volume along a ray and combining the samples. The compositing
-// rules are small policies of one templated ray loop, so the loop is written once.
+// rules are small policies of one templated ray loop, so the loop is written once. Last, the
+// phases of a frame that FrameRenderer and PieceRenderer share.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <type_traits>
@@ -17,6 +19,8 @@
 #include "BrickExtremes.h"
 #include "Camera.h"
 #include "DepthBuffers.h"
+#include "DisplayState.h"
+#include "Renderer.h"
 #include "SampleEight.h"
 #include "SampleFour.h"
 #include "TransferFunction.h"
@@ -945,3 +949,54 @@ std::size_t MarchExact(const T* data,
 }
 
 } // namespace segrc::raycast
+
+namespace segrc::phase
+{
+
+// A frame is drawn in five phases, in this order, by FrameRenderer and PieceRenderer alike; a
+// piece differs only where its slab or its exchange with the other ranks makes it:
+//  1. validate: CheckInputs (a piece first refuses what a split study cannot draw);
+//  2. reset: Reset sizes the frame's outputs for the camera;
+//  3. z-buffer: the modified z-buffer of the drawn objects' spheres, or block mode's spans
+//     (a piece keeps its own spheres, then exchanges owners, fronts and backs);
+//  4. cast: rays through the marked pixels of a list of bands of rows (Bands: the whole
+//     frame's), run by CastBands; FrameRenderer's bands clear and write only their own pixels,
+//     so a shorter list casts only those again (a piece starts every pixel empty, casts its
+//     bands, then exchanges its samples);
+//  5. finish: each renderer's ids and memory, then Finish: the drawn pixels and the depth cue.
+
+/// Rows [y0, y1) of a frame, row 0 at the bottom: what the cast phase runs in parallel.
+struct RowBand
+{
+  int y0 = 0;
+  int y1 = 0;
+};
+
+/// Throws segrc::Error, its message starting with `who`, for a bad camera, an empty image, a
+/// display state out of DisplayLimits (its sample step held to the image's spacing), or an
+/// opaque depth image (RenderSettings::opaqueDepth) of another size than the viewport. Returns
+/// the frame's sample step in mm: the state's, or DefaultSampleStep's.
+double CheckInputs(const char* who,
+                   const Volume& image,
+                   const Camera& camera,
+                   const DisplayState& display,
+                   const std::vector<float>* opaqueDepth);
+
+/// The frame's outputs, sized for the camera (not cleared: the cast writes every pixel), its
+/// stats zeroed and its depth cue off.
+void Reset(const Camera& camera, Compositing compositing, Frame& frame);
+
+/// A frame's fixed bands of rows, in order, covering all `height` rows: at most 64, the same on
+/// any thread count, so a frame is bit-identical however many threads cast it.
+std::vector<RowBand> Bands(int height);
+
+/// castBand(band), which returns the samples it took, for every band in parallel; returns
+/// their sum.
+std::size_t CastBands(const std::vector<RowBand>& bands,
+                      const std::function<std::size_t(const RowBand&)>& castBand);
+
+/// Counts the frame's drawn pixels from its ids, and finds its depth cue's ranges when
+/// DisplayState::depthCue asks for them (MIP and MinIP).
+void Finish(const Scene& scene, const DisplayState& display, Frame& frame);
+
+} // namespace segrc::phase

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <string>
 #include <type_traits>
 #include <unordered_map>
 
@@ -292,14 +294,14 @@ inline void CastAlpha(const T* data,
   frame.value[pixel.p] = 0.0f;       // MIP/MinIP only
 }
 
-// Casts the rays of one band of rows, [y0, y1), through its marked pixels, and clears the
-// others; returns the samples taken.
+// Casts the rays of one band of rows through its marked pixels, and clears the others; returns
+// the samples taken.
 template<typename T>
-std::size_t CastBand(const T* data, const FrameCast& cast, int y0, int y1, Frame& frame)
+std::size_t CastBand(const T* data, const FrameCast& cast, const phase::RowBand& band, Frame& frame)
 {
   BandScratch scratch;
   PixelRay pixel;
-  for (int y = y0; y < y1; ++y)
+  for (int y = band.y0; y < band.y1; ++y)
   {
     for (int x = 0; x < frame.width; ++x)
     {
@@ -370,17 +372,38 @@ Frame Render(const Scene& scene, const RenderSettings& settings)
   return renderer.Render(scene, settings.camera, settings.display, settings.opaqueDepth);
 }
 
-namespace
+namespace phase
 {
-// The frame's outputs, sized for the camera.
-void ResetFrame(const Camera& camera, Compositing compositing, Frame& frame)
+double CheckInputs(const char* who,
+                   const Volume& image,
+                   const Camera& camera,
+                   const DisplayState& display,
+                   const std::vector<float>* opaqueDepth)
+{
+  camera.Validate();
+  if (image.Empty())
+  {
+    throw Error(std::string(who) + ": the scene has no image");
+  }
+  // The sample step is held to the image's spacing here, as everywhere a step comes in.
+  display.Validate(&image.GetGrid());
+  const std::size_t pixels =
+    static_cast<std::size_t>(camera.width) * static_cast<std::size_t>(camera.height);
+  if (opaqueDepth && opaqueDepth->size() != pixels)
+  {
+    throw Error(std::string(who) + ": the opaque depth image does not match the viewport");
+  }
+  return display.sampleStepMm > 0.0 ? display.sampleStepMm : DefaultSampleStep(image);
+}
+
+void Reset(const Camera& camera, Compositing compositing, Frame& frame)
 {
   frame.stats = FrameStats();
   frame.width = camera.width;
   frame.height = camera.height;
   const std::size_t pixels =
     static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
-  // Sized only: CastBand writes every pixel of them.
+  // Sized only: the cast writes every pixel of them.
   frame.value.resize(pixels);
   frame.viewDepth.resize(pixels);
   if (compositing == Compositing::Alpha)
@@ -397,6 +420,50 @@ void ResetFrame(const Camera& camera, Compositing compositing, Frame& frame)
   frame.cueRange.clear();
   frame.cueSlot.clear();
 }
+
+std::vector<RowBand> Bands(int height)
+{
+  const int count = std::min(height, 64);
+  std::vector<RowBand> bands(static_cast<std::size_t>(count));
+  for (int b = 0; b < count; ++b)
+  {
+    RowBand& band = bands[static_cast<std::size_t>(b)];
+    band.y0 = static_cast<int>(static_cast<long>(b) * height / count);
+    band.y1 = static_cast<int>(static_cast<long>(b + 1) * height / count);
+  }
+  return bands;
+}
+
+std::size_t CastBands(const std::vector<RowBand>& bands,
+                      const std::function<std::size_t(const RowBand&)>& castBand)
+{
+  std::vector<std::size_t> samples(bands.size(), 0);
+  ParallelFor(bands.size(), [&](std::size_t b) { samples[b] = castBand(bands[b]); });
+  std::size_t total = 0;
+  for (const std::size_t s : samples)
+  {
+    total += s;
+  }
+  return total;
+}
+
+void Finish(const Scene& scene, const DisplayState& display, Frame& frame)
+{
+  frame.stats.markedPixels = static_cast<std::size_t>(std::count_if(
+    frame.object.begin(), frame.object.end(), [](std::int32_t o) { return o != kNoObject; }));
+  if (display.depthCue && display.compositing != Compositing::Alpha)
+  {
+    FindDepthCueRanges(scene, frame);
+  }
+}
+} // namespace phase
+
+namespace
+{
+bool GatedRays(const DisplayState& display)
+{
+  return display.mode == RenderMode::Deep && display.deepRays == DeepRays::Gated;
+}
 } // namespace
 
 const Frame& FrameRenderer::Render(const Scene& scene,
@@ -404,63 +471,52 @@ const Frame& FrameRenderer::Render(const Scene& scene,
                                    const DisplayState& display,
                                    const std::vector<float>* opaqueDepth)
 {
-  camera.Validate();
-  if (scene.Image().Empty())
-  {
-    throw Error("render: the scene has no image");
-  }
-  // The sample step is held to the image's spacing, as everywhere a step comes in.
-  display.Validate(&scene.Image().GetGrid());
-  const double step =
-    display.sampleStepMm > 0.0 ? display.sampleStepMm : DefaultSampleStep(scene.Image());
-  Frame& frame = frame_;
-  ResetFrame(camera, display.compositing, frame);
-  const std::size_t pixels = frame.value.size();
-  if (opaqueDepth && opaqueDepth->size() != pixels)
-  {
-    throw Error("render: the opaque depth image does not match the viewport");
-  }
+  const double step = phase::CheckInputs("render", scene.Image(), camera, display, opaqueDepth);
+  phase::Reset(camera, display.compositing, frame_);
+  ZBuffer(scene, camera, display, opaqueDepth ? opaqueDepth->data() : nullptr);
+  Cast(scene, camera, display, step, phase::Bands(frame_.height));
+  Finish(scene, display);
+  return frame_;
+}
 
-  const raycast::Block block(scene.Image().GetGrid());
+void FrameRenderer::ZBuffer(const Scene& scene,
+                            const Camera& camera,
+                            const DisplayState& display,
+                            const float* opaqueDepth)
+{
   auto start = Clock::now();
   if (display.mode == RenderMode::Block)
   {
     spheres_.clear();
-    FillBlockBuffers(
-      camera, scene.Image().GetGrid(), opaqueDepth ? opaqueDepth->data() : nullptr, buffers_);
-    frame.stats.rasterMs = MsSince(start);
+    FillBlockBuffers(camera, scene.Image().GetGrid(), opaqueDepth, buffers_);
+    frame_.stats.rasterMs = MsSince(start);
+    return;
   }
-  else
-  {
-    // Phase 1: the spheres of the drawn objects, dilated.
-    scene.GatherSpheres(display, spheres_);
-    frame.stats.spheres = spheres_.size();
-    frame.stats.gatherMs = MsSince(start);
-
-    // Phase 2: the modified z-buffer.
-    start = Clock::now();
-    RasterizeSpheres(camera,
-                     scene,
-                     spheres_,
-                     display.mode == RenderMode::Deep,
-                     opaqueDepth ? opaqueDepth->data() : nullptr,
-                     buffers_,
-                     capCulling_);
-    frame.stats.rasterMs = MsSince(start);
-    frame.stats.footprintPixels = buffers_.footprintPixels;
-  }
-
-  // Phase 3: rays through the marked pixels, in fixed bands of rows.
+  // The spheres of the drawn objects, dilated, then the modified z-buffer.
+  scene.GatherSpheres(display, spheres_);
+  frame_.stats.spheres = spheres_.size();
+  frame_.stats.gatherMs = MsSince(start);
   start = Clock::now();
+  RasterizeSpheres(
+    camera, scene, spheres_, display.mode == RenderMode::Deep, opaqueDepth, buffers_, capCulling_);
+  frame_.stats.rasterMs = MsSince(start);
+  frame_.stats.footprintPixels = buffers_.footprintPixels;
+}
+
+void FrameRenderer::Cast(const Scene& scene,
+                         const Camera& camera,
+                         const DisplayState& display,
+                         double step,
+                         const std::vector<phase::RowBand>& bands)
+{
+  const auto start = Clock::now();
+  const raycast::Block block(scene.Image().GetGrid());
   const ViewFrame view(camera);
   const PixelRays rays(view, block);
   const std::vector<TransferFunction> transfer = display.compositing == Compositing::Alpha
                                                    ? TransferFunctions(scene, display)
                                                    : std::vector<TransferFunction>{};
-  const BrickExtremes* bricks =
-    brickSkipping_ && !scene.Bricks().Empty() ? &scene.Bricks() : nullptr;
-  const bool gated = display.mode == RenderMode::Deep && display.deepRays == DeepRays::Gated;
-  if (gated)
+  if (GatedRays(display))
   {
     gates_.Prepare(scene, display); // margin-independent maps, built once per object and reach
   }
@@ -472,42 +528,32 @@ const Frame& FrameRenderer::Render(const Scene& scene,
                         display.sampling,
                         transfer,
                         step,
-                        bricks,
-                        gated ? &gates_ : nullptr };
-  const int bandCount = std::min(frame.height, 64);
-  std::vector<std::size_t> samples(static_cast<std::size_t>(bandCount), 0);
-  ParallelFor(samples.size(),
-              [&](std::size_t b)
-              {
-                const int y0 = static_cast<int>(static_cast<long>(b) * frame.height / bandCount);
-                const int y1 =
-                  static_cast<int>(static_cast<long>(b + 1) * frame.height / bandCount);
-                samples[b] = scene.Image().Visit([&](const auto* data)
-                                                 { return CastBand(data, cast, y0, y1, frame); });
-              });
-  frame.stats.castMs = MsSince(start);
-  for (const std::size_t s : samples)
-  {
-    frame.stats.samples += s;
-  }
+                        brickSkipping_ && !scene.Bricks().Empty() ? &scene.Bricks() : nullptr,
+                        GatedRays(display) ? &gates_ : nullptr };
+  frame_.stats.samples =
+    phase::CastBands(bands,
+                     [&](const phase::RowBand& band)
+                     {
+                       return scene.Image().Visit([&](const auto* data)
+                                                  { return CastBand(data, cast, band, frame_); });
+                     });
+  frame_.stats.castMs = MsSince(start);
+}
 
-  // Phase 4: the id buffers become the frame's by swapping, not copying; the next frame's
-  // rasterization resets what the buffers get back.
+void FrameRenderer::Finish(const Scene& scene, const DisplayState& display)
+{
+  Frame& frame = frame_;
+  // The id buffers become the frame's by swapping, not copying; the next frame's rasterization
+  // resets what the buffers get back.
   frame.object.swap(buffers_.object);
   frame.point.swap(buffers_.point);
-  frame.stats.markedPixels = static_cast<std::size_t>(std::count_if(
-    frame.object.begin(), frame.object.end(), [](std::int32_t o) { return o != kNoObject; }));
   frame.stats.bufferBytes =
     buffers_.MemoryBytes() + frame.value.capacity() * sizeof(float) +
     frame.viewDepth.capacity() * sizeof(float) + frame.rgba.capacity() * sizeof(glm::vec4) +
     frame.sampleDepth.capacity() * sizeof(float) + frame.object.capacity() * sizeof(std::int32_t) +
     frame.point.capacity() * sizeof(std::uint32_t);
-  frame.stats.gateBytes = gated ? gates_.MemoryBytes() : 0;
-  if (display.depthCue && display.compositing != Compositing::Alpha)
-  {
-    FindDepthCueRanges(scene, frame);
-  }
-  return frame;
+  frame.stats.gateBytes = GatedRays(display) ? gates_.MemoryBytes() : 0;
+  phase::Finish(scene, display, frame);
 }
 
 void FindDepthCueRanges(const Scene& scene, Frame& frame)

@@ -104,6 +104,11 @@ SEGRC_CORE_EXPORT void FindDepthCueRanges(const Scene& scene, Frame& frame);
 /// Half the image's smallest spacing: the default sample step.
 SEGRC_CORE_EXPORT double DefaultSampleStep(const Volume& image);
 
+namespace phase
+{
+struct RowBand; // the cast phase's unit of work (RayCasting.h, private to the core)
+}
+
 /// @brief Renders frames, keeping its z-buffers and its frame from one call to the next, so an
 /// interactive view pays no allocation (and no page faults) per frame.
 class SEGRC_CORE_EXPORT FrameRenderer
@@ -130,6 +135,18 @@ public:
   void SetGateBudget(std::size_t bytes) { gates_.SetBudget(bytes); }
 
 private:
+  // The phases of Render after validate and reset (RayCasting.h lists them all).
+  void ZBuffer(const Scene& scene,
+               const Camera& camera,
+               const DisplayState& display,
+               const float* opaqueDepth);
+  void Cast(const Scene& scene,
+            const Camera& camera,
+            const DisplayState& display,
+            double step,
+            const std::vector<phase::RowBand>& bands);
+  void Finish(const Scene& scene, const DisplayState& display);
+
   bool brickSkipping_ = true;
   bool capCulling_ = true;
   std::vector<Sphere> spheres_;
