@@ -328,3 +328,27 @@ TEST(PieceRendering, RefusesWhatNeedsTheWholeStudy)
   const Slab other = Slab::Split(p.image.GetGrid(), 0, 2);
   EXPECT_THROW(renderer.Render(piece, other, camera, DisplayState(), exchange), Error);
 }
+
+TEST(PieceRendering, BothRenderersRefuseAStepBelowAHundredthOfTheSpacing)
+{
+  // A step of a two-hundredth of the spacing: the frame renderer once took it (its own limit was
+  // twenty times laxer) and the piece renderer checked none; the display state's one limit
+  // holds for both.
+  const Phantom& p = SmallPhantom();
+  const Camera camera = MakeStandardView(p.image.GetGrid(), StandardView::Anterior, 32, 32);
+  DisplayState display;
+  display.sampleStepMm = 0.005 * p.image.GetGrid().SmallestSpacing();
+  FrameRenderer frames;
+  EXPECT_THROW(frames.Render(WholeScene(p), camera, display), Error);
+
+  const Slab slab = Slab::Split(p.image.GetGrid(), 0, 1);
+  const Scene piece = MakePieceScene(
+    slab, PieceOf(p.image, slab), PieceOf(p.labels, slab), p.labels.Objects(), p.tubes);
+  ThreadExchange shared(1);
+  ThreadExchange::Member exchange(shared, 0);
+  PieceRenderer pieces;
+  EXPECT_THROW(pieces.Render(piece, slab, camera, display, exchange), Error);
+
+  display.sampleStepMm = 0.02 * p.image.GetGrid().SmallestSpacing(); // within the limit
+  EXPECT_NO_THROW(pieces.Render(piece, slab, camera, display, exchange));
+}
