@@ -52,6 +52,21 @@ std::string VersionLine(const char* program)
   return std::string(program) + " " + SEGRC_VERSION;
 }
 
+bool AnsweredVersionOrHelp(const CommandLine& args, const char* program, const std::string& usage)
+{
+  if (args.Has("version"))
+  {
+    std::cout << VersionLine(program) << "\n";
+    return true;
+  }
+  if (args.Has("help"))
+  {
+    std::cout << usage;
+    return true;
+  }
+  return false;
+}
+
 void CommandLine::Note(const char* program, const std::string& text) const
 {
   if (!Quiet())

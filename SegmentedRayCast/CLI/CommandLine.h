@@ -28,6 +28,11 @@ int RunProgram(const char* name, const std::function<int()>& body);
 /// "segrc_render 0.1.0": what --version prints.
 std::string VersionLine(const char* program);
 
+class CommandLine;
+/// What every program does first: prints the version line for --version, or `usage` for
+/// --help, on stdout. Returns whether it did (the program then exits 0).
+bool AnsweredVersionOrHelp(const CommandLine& args, const char* program, const std::string& usage);
+
 class CommandLine : public options::Values
 {
 public:

@@ -26,14 +26,8 @@ int main(int argc, char** argv)
     [&]
     {
       const cli::CommandLine args(argc, argv, cli::StudyOptionNames(), { "help" });
-      if (args.Has("version"))
+      if (cli::AnsweredVersionOrHelp(args, "segrc_info", kUsage + std::string(cli::kStudyUsage)))
       {
-        std::cout << cli::VersionLine("segrc_info") << "\n";
-        return 0;
-      }
-      if (args.Has("help"))
-      {
-        std::cout << kUsage << cli::kStudyUsage;
         return 0;
       }
       SetThreadCount(static_cast<unsigned>(std::max(0, args.GetWholeNumber("threads", 0))));

@@ -27,14 +27,8 @@ int main(int argc, char** argv)
     [&]
     {
       const cli::CommandLine args(argc, argv, { "output", "size", "seed" }, { "large", "help" });
-      if (args.Has("version"))
+      if (cli::AnsweredVersionOrHelp(args, "segrc_phantom", kUsage))
       {
-        std::cout << cli::VersionLine("segrc_phantom") << "\n";
-        return 0;
-      }
-      if (args.Has("help"))
-      {
-        std::cout << kUsage;
         return 0;
       }
       if (!args.Has("output"))

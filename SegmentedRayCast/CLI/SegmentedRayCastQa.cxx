@@ -159,14 +159,8 @@ void ExportObject(const cli::CommandLine& args,
 int RunQa(int argc, char** argv)
 {
   const cli::CommandLine args = ReadQaOptions(argc, argv);
-  if (args.Has("version"))
+  if (cli::AnsweredVersionOrHelp(args, "segrc_qa", kUsage + std::string(cli::kStudyUsage)))
   {
-    std::cout << cli::VersionLine("segrc_qa") << "\n";
-    return 0;
-  }
-  if (args.Has("help"))
-  {
-    std::cout << kUsage << cli::kStudyUsage;
     return 0;
   }
   SetThreadCount(static_cast<unsigned>(std::max(0, args.GetWholeNumber("threads", 0))));

@@ -431,14 +431,8 @@ void RenderFrames(const cli::CommandLine& args,
 int RunRender(int argc, char** argv)
 {
   const cli::CommandLine args = ReadRenderOptions(argc, argv);
-  if (args.Has("version"))
+  if (cli::AnsweredVersionOrHelp(args, "segrc_render", kUsage + std::string(cli::kStudyUsage)))
   {
-    std::cout << cli::VersionLine("segrc_render") << "\n";
-    return 0;
-  }
-  if (args.Has("help"))
-  {
-    std::cout << kUsage << cli::kStudyUsage;
     return 0;
   }
   if (!HasAnOutput(args))
