@@ -905,14 +905,16 @@ SEGRC_ALWAYS_INLINE void KeepCellExtreme(const CellCubic& f,
 /// step sampler skips samples that touch one. A larger span visits a superset of the same
 /// pieces, so dilation never lowers an exact MIP. `bestT` gets the ray t of the extreme (the
 /// nearest where it is reached more than once). `value` and `bestT` are left as they are when
-/// every cell was skipped; returns the number of cells visited.
-template<bool Maximum, typename T>
+/// every cell was skipped; returns the number of cells visited. `value` is a float for a frame's
+/// value, or a double where margin reuse keeps the extreme to compare with later pieces of the
+/// span as one walk would.
+template<bool Maximum, typename T, typename Value>
 std::size_t MarchExact(const T* data,
                        const glm::ivec3& dims,
                        const glm::dvec3& o,
                        const glm::dvec3& d,
                        const Interval& span,
-                       float& value,
+                       Value& value,
                        double& bestT)
 {
   const CellLayout layout(dims);
@@ -942,7 +944,7 @@ std::size_t MarchExact(const T* data,
   }
   if (extreme.any)
   {
-    value = static_cast<float>(extreme.best);
+    value = static_cast<Value>(extreme.best);
     bestT = extreme.bestAt;
   }
   return visited;

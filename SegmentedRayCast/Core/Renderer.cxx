@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <string>
@@ -328,6 +329,180 @@ std::size_t CastBand(const T* data, const FrameCast& cast, const phase::RowBand&
   }
   return scratch.samples;
 }
+
+// Margin reuse: the previous frame's fronts and backs (ray t, before clipping) and, per pixel,
+// the exact extreme as found (a double: the frame's value is it rounded to a float, and pieces
+// must be compared as one walk compares them, or two values within a float's rounding would
+// pick another place). `valid` is false when nothing may be kept; `extreme` is written for this
+// frame's drawn pixels as they are cast.
+struct KeptSpans
+{
+  const std::vector<double>& frontT;
+  const std::vector<double>& backT;
+  std::vector<double>& extreme;
+  bool superficial;
+  bool valid;
+};
+
+// The part of the span (clipped) that a pixel's previous span, clipped the same way, lies inside;
+// false when nothing is kept, when its owner or (superficial) its front sphere changed, when the
+// previous span missed the block, or when the new span does not hold the old one: then the
+// pixel is cast afresh. `frame` still holds the previous frame's ids and sample depths.
+inline bool FindKeptSpan(const FrameCast& cast,
+                         const KeptSpans& kept,
+                         const PixelRay& pixel,
+                         const Frame& frame,
+                         Interval& old)
+{
+  const std::size_t p = pixel.p;
+  if (!kept.valid || frame.object[p] != pixel.owner ||
+      (kept.superficial && frame.point[p] != cast.buffers.point[p]))
+  {
+    return false;
+  }
+  const double front = cast.buffers.frontT[p];
+  const double back = cast.buffers.backT[p];
+  if (!(front <= kept.frontT[p] && kept.backT[p] <= back))
+  {
+    return false;
+  }
+  const std::optional<Interval> span =
+    cast.block.Clip(pixel.o, pixel.d, { kept.frontT[p], kept.backT[p] });
+  if (!span || span->lo < pixel.span.lo || span->hi > pixel.span.hi)
+  {
+    return false;
+  }
+  old = *span;
+  return true;
+}
+
+// An exact extreme and the view depth of where it lies.
+struct Extreme
+{
+  double value;
+  float depth;
+};
+
+// The exact extreme over [lo, hi] of the pixel's ray, none when the piece is empty or every
+// cell of it was skipped.
+template<bool Maximum, typename T>
+inline Extreme CastPiece(const T* data,
+                         const FrameCast& cast,
+                         const PixelRay& pixel,
+                         double lo,
+                         double hi,
+                         BandScratch& scratch)
+{
+  double value =
+    Maximum ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+  double at = std::numeric_limits<double>::infinity();
+  if (hi >= lo)
+  {
+    scratch.samples +=
+      raycast::MarchExact<Maximum>(data, cast.block.dims, pixel.o, pixel.d, { lo, hi }, value, at);
+  }
+  return { value, static_cast<float>(at * pixel.depthPerT) };
+}
+
+// Writes a pixel's extreme to the frame, as CastExtreme does, and keeps it for the next frame.
+inline void StoreExtreme(const Extreme& e, const PixelRay& pixel, KeptSpans& kept, Frame& frame)
+{
+  kept.extreme[pixel.p] = e.value;
+  frame.value[pixel.p] = static_cast<float>(e.value);
+  frame.sampleDepth[pixel.p] = e.depth;
+}
+
+// The exact extreme over the previous span's new front end [span.lo, old.lo] and back end
+// [old.hi, span.hi], combined with the one kept: the extreme over a span is the extreme of those
+// over its pieces, and of equal ones the nearest wins, so near to far a piece wins only when
+// strictly better (the front end is nearer than the kept span, the back end farther). An end of
+// no length is not cast: its one point is the kept span's.
+template<bool Maximum, typename T>
+inline void CombineNewEnds(const T* data,
+                           const FrameCast& cast,
+                           const PixelRay& pixel,
+                           const Interval& old,
+                           BandScratch& scratch,
+                           KeptSpans& kept,
+                           Frame& frame)
+{
+  const auto better = [](double v, double than) { return Maximum ? v > than : v < than; };
+  Extreme best{ Maximum ? -std::numeric_limits<double>::infinity()
+                        : std::numeric_limits<double>::infinity(),
+                std::numeric_limits<float>::infinity() };
+  if (old.lo > pixel.span.lo)
+  {
+    best = CastPiece<Maximum>(data, cast, pixel, pixel.span.lo, old.lo, scratch);
+  }
+  const Extreme previous{ kept.extreme[pixel.p], frame.sampleDepth[pixel.p] };
+  if (better(previous.value, best.value))
+  {
+    best = previous;
+  }
+  if (pixel.span.hi > old.hi)
+  {
+    const Extreme back = CastPiece<Maximum>(data, cast, pixel, old.hi, pixel.span.hi, scratch);
+    if (better(back.value, best.value))
+    {
+      best = back;
+    }
+  }
+  StoreExtreme(best, pixel, kept, frame);
+}
+
+// One pixel with margin reuse: its span's new ends where FindKeptSpan allows it, else its whole
+// span afresh (as CastExtreme's ungated exact cast, bit for bit); returns whether it was reused.
+template<bool Maximum, typename T>
+inline bool CastReusingPixel(const T* data,
+                             const FrameCast& cast,
+                             const PixelRay& pixel,
+                             BandScratch& scratch,
+                             KeptSpans& kept,
+                             Frame& frame)
+{
+  Interval old;
+  if (FindKeptSpan(cast, kept, pixel, frame, old))
+  {
+    CombineNewEnds<Maximum>(data, cast, pixel, old, scratch, kept, frame);
+    return true;
+  }
+  StoreExtreme(CastPiece<Maximum>(data, cast, pixel, pixel.span.lo, pixel.span.hi, scratch),
+               pixel,
+               kept,
+               frame);
+  return false;
+}
+
+// CastBand with margin reuse (exact MIP or MinIP over spans only): each drawn pixel is cast by
+// CastReusingPixel. Returns the samples taken and counts the pixels reused in `reused`.
+template<typename T>
+std::size_t CastBandReusing(const T* data,
+                            const FrameCast& cast,
+                            KeptSpans& kept,
+                            const phase::RowBand& band,
+                            Frame& frame,
+                            std::size_t& reused)
+{
+  const bool maximum = cast.compositing == Compositing::MaximumIntensity;
+  BandScratch scratch;
+  PixelRay pixel;
+  for (int y = band.y0; y < band.y1; ++y)
+  {
+    for (int x = 0; x < frame.width; ++x)
+    {
+      const std::size_t p = frame.Index(x, y);
+      if (!FindPixelRay(cast, x, y, p, pixel))
+      {
+        ClearPixel(cast.compositing, p, frame);
+        continue;
+      }
+      frame.viewDepth[p] = static_cast<float>(cast.buffers.frontT[p] * pixel.depthPerT);
+      reused += maximum ? CastReusingPixel<true>(data, cast, pixel, scratch, kept, frame)
+                        : CastReusingPixel<false>(data, cast, pixel, scratch, kept, frame);
+    }
+  }
+  return scratch.samples;
+}
 } // namespace
 
 // No spheres, so nothing here depends on the objects.
@@ -466,16 +641,86 @@ bool GatedRays(const DisplayState& display)
 }
 } // namespace
 
+namespace
+{
+bool SameCamera(const Camera& a, const Camera& b)
+{
+  return a.position == b.position && a.focalPoint == b.focalPoint && a.viewUp == b.viewUp &&
+         a.viewAngle == b.viewAngle && a.parallel == b.parallel &&
+         a.parallelScale == b.parallelScale && a.clipNear == b.clipNear && a.clipFar == b.clipFar &&
+         a.width == b.width && a.height == b.height;
+}
+
+// What margin reuse can combine: the exact extreme over ungated spans.
+bool ExtremeOverSpans(const DisplayState& display)
+{
+  return display.compositing != Compositing::Alpha && display.sampling == Sampling::Exact &&
+         display.mode != RenderMode::Block && !GatedRays(display);
+}
+
+// Whether `now` differs from `before` only in label margins, the global one and each object's
+// own, and none of the `objects` draws with a smaller margin than before.
+bool OnlyMarginsGrew(const DisplayState& before, const DisplayState& now, std::size_t objects)
+{
+  DisplayState probe = now;
+  probe.labelMarginMm = before.labelMarginMm;
+  for (auto& [object, own] : probe.objects)
+  {
+    const auto was = before.objects.find(object);
+    if (was != before.objects.end())
+    {
+      own.labelMarginMm = was->second.labelMarginMm;
+    }
+  }
+  if (probe != before)
+  {
+    return false;
+  }
+  for (std::size_t o = 0; o < objects; ++o)
+  {
+    if (now.LabelMarginOf(o) < before.LabelMarginOf(o))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The same sphere, grown or not: what the z-buffer reads of the scene and the margins.
+bool SameSphereGrown(const Sphere& before, const Sphere& now)
+{
+  return before.center == now.center && before.object == now.object && before.point == now.point &&
+         now.radius >= before.radius;
+}
+} // namespace
+
 const Frame& FrameRenderer::Render(const Scene& scene,
                                    const Camera& camera,
                                    const DisplayState& display,
                                    const std::vector<float>* opaqueDepth)
 {
   const double step = phase::CheckInputs("render", scene.Image(), camera, display, opaqueDepth);
+  // With reuse on, every frame it could serve is cast by CastReusing, which keeps what the next
+  // frame needs; it reuses pixels only when this frame differs from the last in grown margins.
+  const bool keeping = marginReuse_ && ExtremeOverSpans(display);
+  bool reuse = keeping && MarginsOnlyGrew(scene, camera, display, opaqueDepth);
+  previousValid_ = false; // until a kept frame is complete
   phase::Reset(camera, display.compositing, frame_);
   ZBuffer(scene, camera, display, opaqueDepth ? opaqueDepth->data() : nullptr);
-  Cast(scene, camera, display, step, phase::Bands(frame_.height));
+  reuse = reuse && SpheresOnlyGrew();
+  if (keeping)
+  {
+    CastReusing(scene, camera, display, phase::Bands(frame_.height), reuse);
+  }
+  else
+  {
+    Cast(scene, camera, display, step, phase::Bands(frame_.height));
+  }
   Finish(scene, display);
+  if (keeping)
+  {
+    Remember(scene, camera, display, opaqueDepth);
+  }
   return frame_;
 }
 
@@ -554,6 +799,95 @@ void FrameRenderer::Finish(const Scene& scene, const DisplayState& display)
     frame.point.capacity() * sizeof(std::uint32_t);
   frame.stats.gateBytes = GatedRays(display) ? gates_.MemoryBytes() : 0;
   phase::Finish(scene, display, frame);
+  frame.stats.freshPixels = frame.stats.markedPixels - frame.stats.reusedPixels;
+}
+
+bool FrameRenderer::MarginsOnlyGrew(const Scene& scene,
+                                    const Camera& camera,
+                                    const DisplayState& display,
+                                    const std::vector<float>* opaqueDepth) const
+{
+  // The same Scene object, whose objects were not replaced (its serial): its image is the same.
+  // What else of it the cast reads, the spheres, SpheresOnlyGrew compares after they are
+  // gathered.
+  if (!previousValid_ || previous_.scene != &scene || previous_.serial != scene.Serial() ||
+      !SameCamera(previous_.camera, camera) || !ExtremeOverSpans(display) ||
+      previous_.opaque != (opaqueDepth != nullptr))
+  {
+    return false;
+  }
+  if (opaqueDepth && (opaqueDepth->size() != previous_.opaqueDepth.size() ||
+                      std::memcmp(opaqueDepth->data(),
+                                  previous_.opaqueDepth.data(),
+                                  opaqueDepth->size() * sizeof(float)) != 0))
+  {
+    return false;
+  }
+  return OnlyMarginsGrew(previous_.display, display, scene.Objects().size());
+}
+
+bool FrameRenderer::SpheresOnlyGrew() const
+{
+  return spheres_.size() == previous_.spheres.size() &&
+         std::equal(
+           previous_.spheres.begin(), previous_.spheres.end(), spheres_.begin(), SameSphereGrown);
+}
+
+void FrameRenderer::CastReusing(const Scene& scene,
+                                const Camera& camera,
+                                const DisplayState& display,
+                                const std::vector<phase::RowBand>& bands,
+                                bool reuse)
+{
+  const auto start = Clock::now();
+  const raycast::Block block(scene.Image().GetGrid());
+  const ViewFrame view(camera);
+  const PixelRays rays(view, block);
+  const std::vector<TransferFunction> transfer;
+  // Exact sampling takes no step and steps over no bricks; gated rays are never reused.
+  const FrameCast cast{ block,    view, rays,    buffers_, display.compositing, display.sampling,
+                        transfer, 0.0,  nullptr, nullptr };
+  previous_.extreme.resize(frame_.value.size());
+  KeptSpans kept{ previous_.frontT,
+                  previous_.backT,
+                  previous_.extreme,
+                  display.mode == RenderMode::Superficial,
+                  reuse };
+  std::vector<std::size_t> reused(bands.size(), 0);
+  frame_.stats.samples = phase::CastBands(
+    bands,
+    [&](const phase::RowBand& band)
+    {
+      std::size_t& count = reused[static_cast<std::size_t>(&band - bands.data())];
+      return scene.Image().Visit(
+        [&](const auto* data) { return CastBandReusing(data, cast, kept, band, frame_, count); });
+    });
+  for (const std::size_t count : reused)
+  {
+    frame_.stats.reusedPixels += count;
+  }
+  frame_.stats.castMs = MsSince(start);
+}
+
+void FrameRenderer::Remember(const Scene& scene,
+                             const Camera& camera,
+                             const DisplayState& display,
+                             const std::vector<float>* opaqueDepth)
+{
+  // Swapped, not copied: the next frame's rasterization overwrites what the buffers get back.
+  previous_.frontT.swap(buffers_.frontT);
+  previous_.backT.swap(buffers_.backT);
+  previous_.spheres.swap(spheres_);
+  previous_.scene = &scene;
+  previous_.serial = scene.Serial();
+  previous_.camera = camera;
+  previous_.display = display;
+  previous_.opaque = opaqueDepth != nullptr;
+  if (opaqueDepth)
+  {
+    previous_.opaqueDepth.assign(opaqueDepth->begin(), opaqueDepth->end());
+  }
+  previousValid_ = true;
 }
 
 void FindDepthCueRanges(const Scene& scene, Frame& frame)

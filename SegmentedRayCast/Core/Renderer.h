@@ -48,6 +48,11 @@ struct FrameStats
   double castMs = 0.0;
   std::size_t bufferBytes = 0; ///< the z-buffers plus this frame's outputs
   std::size_t gateBytes = 0;   ///< gated deep rays: the objects' gates (DeepGates), kept
+  /// Margin reuse (FrameRenderer::SetMarginReuse): drawn pixels whose extreme was kept from the
+  /// frame before (only their spans' new ends were cast), and drawn pixels cast afresh. Without
+  /// reuse every drawn pixel is cast afresh.
+  std::size_t reusedPixels = 0;
+  std::size_t freshPixels = 0;
 };
 
 /// @brief A rendered frame, row-major with row 0 at the bottom (VTK display order).
@@ -133,6 +138,21 @@ public:
   void SetCapCulling(bool on) { capCulling_ = on; }
   /// The most memory gated deep rays' gates may take together (DeepGates::SetBudget).
   void SetGateBudget(std::size_t bytes) { gates_.SetBudget(bytes); }
+  /// Margin reuse, off by default (for interactive frames only): when the only change since
+  /// this renderer's previous frame is that label margins grew (the global one and each
+  /// object's own, none shrinking), with the same Scene object and spheres, camera (so the same
+  /// grid size), opaque depth and everything else in the display state, and that frame and this
+  /// one are exact MIP or MinIP in superficial mode or deep mode with span rays, a pixel whose
+  /// owner (and in superficial mode front sphere) is unchanged and whose new span holds its old
+  /// one casts only the span's two new ends and combines them with the extreme it kept. Every
+  /// other pixel, and every frame after any other change (a shrinking margin included), is cast
+  /// afresh. Frames then match fresh ones in ids and view depths, with values within rounding
+  /// (1e-5 relative) and sample depths where the extreme's place is not a tie within it.
+  /// Memory kept: 24 bytes per pixel (the previous fronts and backs, and each pixel's extreme
+  /// as a double; the previous sample depths and ids are the frame's own), plus 4 with opaque
+  /// depth (its copy), plus the previous frame's spheres. Off, frames are cast by the same code
+  /// as ever.
+  void SetMarginReuse(bool on) { marginReuse_ = on; }
 
 private:
   // The phases of Render after validate and reset (RayCasting.h lists them all).
@@ -146,9 +166,43 @@ private:
             double step,
             const std::vector<phase::RowBand>& bands);
   void Finish(const Scene& scene, const DisplayState& display);
+  // Margin reuse: whether this frame may reuse the previous one (before and after the z-buffer),
+  // its cast, and what the next frame needs from this one.
+  bool MarginsOnlyGrew(const Scene& scene,
+                       const Camera& camera,
+                       const DisplayState& display,
+                       const std::vector<float>* opaqueDepth) const;
+  bool SpheresOnlyGrew() const;
+  void CastReusing(const Scene& scene,
+                   const Camera& camera,
+                   const DisplayState& display,
+                   const std::vector<phase::RowBand>& bands,
+                   bool reuse);
+  void Remember(const Scene& scene,
+                const Camera& camera,
+                const DisplayState& display,
+                const std::vector<float>* opaqueDepth);
+
+  // What margin reuse keeps of the previous frame (valid only while `previousValid_`).
+  struct Previous
+  {
+    const Scene* scene = nullptr;
+    std::uint64_t serial = 0;
+    Camera camera;
+    DisplayState display;
+    bool opaque = false;
+    std::vector<float> opaqueDepth;
+    std::vector<Sphere> spheres;
+    std::vector<double> frontT;
+    std::vector<double> backT;
+    std::vector<double> extreme; // per pixel, the exact extreme before rounding to a float
+  };
 
   bool brickSkipping_ = true;
   bool capCulling_ = true;
+  bool marginReuse_ = false;
+  bool previousValid_ = false;
+  Previous previous_;
   std::vector<Sphere> spheres_;
   DepthBuffers buffers_;
   DeepGates gates_;
