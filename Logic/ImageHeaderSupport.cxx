@@ -131,6 +131,40 @@ std::uint64_t CountTextValues(const std::string& path, std::uint64_t offset, std
   return count;
 }
 
+std::vector<std::int64_t> AxisSizes(const std::string& path,
+                                    const std::string& field,
+                                    const std::vector<std::string>& words)
+{
+  std::vector<std::int64_t> sizes;
+  for (const std::string& w : words)
+  {
+    sizes.push_back(files::Integer(path, field, w, 1, kMaxAxis));
+  }
+  return sizes;
+}
+
+void CheckRawPixels(const std::string& file,
+                    std::uint64_t fileBytes,
+                    std::uint64_t offset,
+                    std::uint64_t bytes)
+{
+  files::CheckComplete(file, "pixel data", bytes, fileBytes > offset ? fileBytes - offset : 0);
+}
+
+void CheckCompressedPixels(const std::string& file,
+                           std::uint64_t offset,
+                           files::Wrapper wrapper,
+                           std::uint64_t bytes)
+{
+  const std::uint64_t inflated = files::InflatedSize(file, offset, wrapper, bytes);
+  files::CheckComplete(file, "compressed pixel data", bytes, inflated);
+}
+
+void CheckTextPixels(const std::string& file, std::uint64_t offset, std::uint64_t count)
+{
+  files::CheckComplete(file, "text pixel values", count, CountTextValues(file, offset, count));
+}
+
 void CheckFinite(const std::string& path, const std::string& field, double value)
 {
   if (!std::isfinite(value))

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "FileChecks.h"
+
 namespace segrc::itkbridge::headers
 {
 
@@ -48,6 +50,29 @@ void CheckNoBinary(const std::string& path, const TextHeader& header);
 
 /// Counts whitespace- or comma-separated values from `offset`, stopping at `enough`.
 std::uint64_t CountTextValues(const std::string& path, std::uint64_t offset, std::uint64_t enough);
+
+/// Each word as a size along one axis, in 1..kMaxAxis; `field` names them in a message.
+std::vector<std::int64_t> AxisSizes(const std::string& path,
+                                    const std::string& field,
+                                    const std::vector<std::string>& words);
+
+// The data's extent against the file: each check throws when the file holds less than the
+// header claims (files::CheckComplete says how much less).
+
+/// `bytes` of plain pixel data from `offset` of `file`, which holds `fileBytes` bytes.
+void CheckRawPixels(const std::string& file,
+                    std::uint64_t fileBytes,
+                    std::uint64_t offset,
+                    std::uint64_t bytes);
+
+/// A compressed stream from `offset` of `file` that must decompress to `bytes` of pixel data.
+void CheckCompressedPixels(const std::string& file,
+                           std::uint64_t offset,
+                           files::Wrapper wrapper,
+                           std::uint64_t bytes);
+
+/// `count` text pixel values from `offset` of `file`.
+void CheckTextPixels(const std::string& file, std::uint64_t offset, std::uint64_t count);
 
 /// Binary headers, read field by field in either byte order.
 struct BinaryHeader

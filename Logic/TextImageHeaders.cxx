@@ -66,88 +66,106 @@ namespace
 {
 constexpr std::size_t kMaxMetaKey = 64;
 constexpr std::size_t kMaxMetaValue = 1024;
-} // namespace
 
-void CheckMetaImage(const std::string& path)
+using Fields = std::map<std::string, std::string>;
+
+const std::string* Find(const Fields& fields, const std::string& key)
 {
-  const TextHeader header = ReadTextHeader(
-    path,
-    [](const std::string& line) { return Trim(line).rfind("ElementDataFile", 0) == 0; },
-    false);
-  std::map<std::string, std::string> fields;
+  const auto it = fields.find(key);
+  return it == fields.end() ? nullptr : &it->second;
+}
+
+// Header line `number` (counted from 1), "Key = Value", into `fields`.
+void AddMetaField(const std::string& path,
+                  const std::string& line,
+                  std::size_t number,
+                  Fields& fields)
+{
+  const auto eq = line.find('=');
+  if (eq == std::string::npos)
+  {
+    // Binary bytes where a header line belongs: the ElementDataFile line (always the last)
+    // was lost, and MetaIO would read the pixels as header text.
+    throw Error(path +
+                ": the MetaImage header has no ElementDataFile line, so it is not known "
+                "where the pixels are (line " +
+                std::to_string(number) + ", " + Quote(line) +
+                ", is not \"Key = Value\"; damaged header?)");
+  }
+  const std::string key = Trim(line.substr(0, eq));
+  // MetaIO copies every key, known or not, into a fixed 255-byte name field and each value
+  // into a fixed array of 255 doubles, unchecked: a longer one overruns them (a fuzzer-found
+  // crash). Real keys are under 30 characters and values a few hundred.
+  if (key.size() > kMaxMetaKey || line.size() - eq - 1 > kMaxMetaValue)
+  {
+    throw Error(path + ": the MetaImage header's line " + std::to_string(number) + " has a " +
+                (key.size() > kMaxMetaKey ? "key longer than " + std::to_string(kMaxMetaKey)
+                                          : "value longer than " + std::to_string(kMaxMetaValue)) +
+                " characters (damaged header?)");
+  }
+  if (!fields.emplace(key, Trim(line.substr(eq + 1))).second)
+  {
+    throw Error(path + ": the header gives " + key + " twice");
+  }
+}
+
+// Every "Key = Value" line of the header, each key once; blank lines are skipped.
+Fields ReadMetaFields(const std::string& path, const TextHeader& header)
+{
+  Fields fields;
   for (std::size_t n = 0; n < header.lines.size(); ++n)
   {
-    const std::string& line = header.lines[n];
-    const auto eq = line.find('=');
-    if (Trim(line).empty())
+    if (!Trim(header.lines[n]).empty())
     {
-      continue;
-    }
-    if (eq == std::string::npos)
-    {
-      // Binary bytes where a header line belongs: the ElementDataFile line (always the last)
-      // was lost, and MetaIO would read the pixels as header text.
-      throw Error(path +
-                  ": the MetaImage header has no ElementDataFile line, so it is not known "
-                  "where the pixels are (line " +
-                  std::to_string(n + 1) + ", " + Quote(line) +
-                  ", is not \"Key = Value\"; damaged header?)");
-    }
-    const std::string key = Trim(line.substr(0, eq));
-    // MetaIO copies every key, known or not, into a fixed 255-byte name field and each value
-    // into a fixed array of 255 doubles, unchecked: a longer one overruns them (a fuzzer-found
-    // crash). Real keys are under 30 characters and values a few hundred.
-    if (key.size() > kMaxMetaKey || line.size() - eq - 1 > kMaxMetaValue)
-    {
-      throw Error(path + ": the MetaImage header's line " + std::to_string(n + 1) + " has a " +
-                  (key.size() > kMaxMetaKey
-                     ? "key longer than " + std::to_string(kMaxMetaKey)
-                     : "value longer than " + std::to_string(kMaxMetaValue)) +
-                  " characters (damaged header?)");
-    }
-    if (!fields.emplace(key, Trim(line.substr(eq + 1))).second)
-    {
-      throw Error(path + ": the header gives " + key + " twice");
+      AddMetaField(path, header.lines[n], n + 1, fields);
     }
   }
-  auto field = [&](const std::string& key) -> const std::string*
-  {
-    const auto it = fields.find(key);
-    return it == fields.end() ? nullptr : &it->second;
-  };
-  if (!field("ElementDataFile"))
+  return fields;
+}
+
+void CheckMetaRequiredFields(const std::string& path, const Fields& fields)
+{
+  if (!Find(fields, "ElementDataFile"))
   {
     throw Error(path + ": the MetaImage header has no ElementDataFile line, so it is not known "
                        "where the pixels are (damaged header?)");
   }
-  if (!field("NDims") || !field("DimSize") || !field("ElementType"))
+  if (!Find(fields, "NDims") || !Find(fields, "DimSize") || !Find(fields, "ElementType"))
   {
     throw Error(path + ": the MetaImage header lacks NDims, DimSize or ElementType");
   }
-  const auto dims = static_cast<std::size_t>(Integer(path, "NDims", *field("NDims"), 1, 4));
+}
+
+// NDims and DimSize: the image's size along each of its 2 to 4 axes.
+std::vector<std::int64_t> MetaSizes(const std::string& path, const Fields& fields)
+{
+  const auto dims = static_cast<std::size_t>(Integer(path, "NDims", *Find(fields, "NDims"), 1, 4));
   if (dims < 2)
   {
     throw Error(path + ": NDims = " + std::to_string(dims) + "; a 2-D or 3-D image is needed");
   }
-  std::vector<std::int64_t> sizes;
-  const std::vector<std::string> dimWords = Words(*field("DimSize"));
+  const std::vector<std::string> dimWords = Words(*Find(fields, "DimSize"));
   if (dimWords.size() != dims)
   {
     throw Error(path + ": DimSize holds " + std::to_string(dimWords.size()) +
                 " sizes but NDims = " + std::to_string(dims));
   }
-  for (const std::string& w : dimWords)
-  {
-    sizes.push_back(Integer(path, "DimSize", w, 1, kMaxAxis));
-  }
-  std::uint64_t channels = 1;
-  if (const std::string* c = field("ElementNumberOfChannels"))
-  {
-    channels = static_cast<std::uint64_t>(Integer(path, "ElementNumberOfChannels", *c, 1, 64));
-  }
+  return AxisSizes(path, "DimSize", dimWords);
+}
+
+std::uint64_t MetaChannels(const std::string& path, const Fields& fields)
+{
+  const std::string* c = Find(fields, "ElementNumberOfChannels");
+  return c ? static_cast<std::uint64_t>(Integer(path, "ElementNumberOfChannels", *c, 1, 64)) : 1;
+}
+
+// The spacing, origin and orientation fields: `dims` numbers each (a matrix: dims x dims), the
+// spacings positive.
+void CheckMetaGeometry(const std::string& path, const Fields& fields, std::size_t dims)
+{
   for (const char* key : { "ElementSpacing", "ElementSize" })
   {
-    if (const std::string* v = field(key))
+    if (const std::string* v = Find(fields, key))
     {
       for (const double s : Numbers(path, key, *v, dims))
       {
@@ -161,76 +179,123 @@ void CheckMetaImage(const std::string& path)
   }
   for (const char* key : { "Offset", "Origin", "Position", "CenterOfRotation" })
   {
-    if (const std::string* v = field(key))
+    if (const std::string* v = Find(fields, key))
     {
       Numbers(path, key, *v, dims);
     }
   }
   for (const char* key : { "TransformMatrix", "Rotation", "Orientation" })
   {
-    if (const std::string* v = field(key))
+    if (const std::string* v = Find(fields, key))
     {
       Numbers(path, key, *v, dims * dims);
     }
   }
-  if (const std::string* binary = field("BinaryData"); binary && !IsTrue(*binary))
+}
+
+void CheckMetaBinaryData(const std::string& path, const Fields& fields)
+{
+  if (const std::string* binary = Find(fields, "BinaryData"); binary && !IsTrue(*binary))
   {
     throw Error(path + ": BinaryData = False (pixels as text) is not supported; save the "
                        "image with binary pixel data");
   }
-  const std::uint64_t bytes =
-    PayloadBytes(path, "DimSize", sizes, MetaTypeSize(path, *field("ElementType")) * channels);
-  const bool compressed = field("CompressedData") && IsTrue(*field("CompressedData"));
+}
+
+// How the pixels are stored: compressed or not, and HeaderSize (-1: the file's last bytes).
+struct MetaStorage
+{
+  bool compressed = false;
   std::int64_t headerSize = 0;
-  if (const std::string* h = field("HeaderSize"))
+};
+
+MetaStorage ReadMetaStorage(const std::string& path, const Fields& fields)
+{
+  MetaStorage storage;
+  storage.compressed = Find(fields, "CompressedData") && IsTrue(*Find(fields, "CompressedData"));
+  if (const std::string* h = Find(fields, "HeaderSize"))
   {
-    headerSize = Integer(path, "HeaderSize", *h, -1, std::numeric_limits<std::int32_t>::max());
+    storage.headerSize =
+      Integer(path, "HeaderSize", *h, -1, std::numeric_limits<std::int32_t>::max());
   }
-  if (const std::string* c = field("CompressedDataSize"))
+  if (const std::string* c = Find(fields, "CompressedDataSize"))
   {
     Integer(path, "CompressedDataSize", *c, 0, std::numeric_limits<std::int64_t>::max());
   }
+  return storage;
+}
 
-  const std::vector<std::string> source = Words(*field("ElementDataFile"));
+// Where the pixels start: a file and the byte in it.
+struct DataStart
+{
+  std::string file;
+  std::uint64_t offset = 0;
+};
+
+// ElementDataFile: LOCAL (after the header) or one file beside the header.
+DataStart MetaDataStart(const std::string& path,
+                        const Fields& fields,
+                        const TextHeader& header,
+                        const MetaStorage& storage)
+{
+  const std::string& value = *Find(fields, "ElementDataFile");
+  const std::vector<std::string> source = Words(value);
   if (source.empty())
   {
     throw Error(path + ": ElementDataFile is empty");
   }
-  std::vector<std::string> dataFiles;
-  std::uint64_t dataOffset = 0;
   if (source.size() == 1 && source[0] == "LOCAL")
   {
-    dataFiles.push_back(path);
-    dataOffset = header.bytes;
+    return { path, header.bytes };
   }
-  else if (source[0] == "LIST" || source.size() > 1 || source[0].find('%') != std::string::npos)
+  if (source[0] == "LIST" || source.size() > 1 || source[0].find('%') != std::string::npos)
   {
-    throw Error(path + ": ElementDataFile = " + Quote(*field("ElementDataFile")) +
+    throw Error(path + ": ElementDataFile = " + Quote(value) +
                 " (a list or pattern of slice files) is not supported; save the image as one "
                 "file");
   }
-  else
+  return { DataPath(path, source[0]),
+           storage.headerSize > 0 ? static_cast<std::uint64_t>(storage.headerSize) : 0 };
+}
+
+// The pixel bytes the header claims against those the data file holds or decompresses to.
+void CheckMetaPixels(const std::string& path,
+                     const DataStart& data,
+                     const MetaStorage& storage,
+                     std::uint64_t bytes)
+{
+  const std::uint64_t fileBytes = files::FileSize(data.file);
+  if (storage.compressed)
   {
-    dataFiles.push_back(DataPath(path, source[0]));
-    dataOffset = headerSize > 0 ? static_cast<std::uint64_t>(headerSize) : 0;
-  }
-  const std::string& data = dataFiles.front();
-  const std::uint64_t fileBytes = files::FileSize(data);
-  if (compressed)
-  {
-    if (headerSize < 0 || dataOffset > fileBytes)
+    if (storage.headerSize < 0 || data.offset > fileBytes)
     {
       throw Error(path + ": HeaderSize does not fit compressed pixel data");
     }
-    const std::uint64_t inflated =
-      files::InflatedSize(data, dataOffset, files::Wrapper::Zlib, bytes);
-    files::CheckComplete(data, "compressed pixel data", bytes, inflated);
+    CheckCompressedPixels(data.file, data.offset, files::Wrapper::Zlib, bytes);
     return;
   }
-  // HeaderSize = -1: the pixels are the last bytes of the file.
-  const std::uint64_t available =
-    headerSize < 0 ? fileBytes : (fileBytes > dataOffset ? fileBytes - dataOffset : 0);
-  files::CheckComplete(data, "pixel data", bytes, available);
+  // HeaderSize = -1: the pixels are the last bytes of the file, so all of it counts.
+  CheckRawPixels(data.file, fileBytes, storage.headerSize < 0 ? 0 : data.offset, bytes);
+}
+
+} // namespace
+
+void CheckMetaImage(const std::string& path)
+{
+  const TextHeader header = ReadTextHeader(
+    path,
+    [](const std::string& line) { return Trim(line).rfind("ElementDataFile", 0) == 0; },
+    false);
+  const Fields fields = ReadMetaFields(path, header);
+  CheckMetaRequiredFields(path, fields);
+  const std::vector<std::int64_t> sizes = MetaSizes(path, fields);
+  const std::uint64_t channels = MetaChannels(path, fields);
+  CheckMetaGeometry(path, fields, sizes.size());
+  CheckMetaBinaryData(path, fields);
+  const std::uint64_t bytes = PayloadBytes(
+    path, "DimSize", sizes, MetaTypeSize(path, *Find(fields, "ElementType")) * channels);
+  const MetaStorage storage = ReadMetaStorage(path, fields);
+  CheckMetaPixels(path, MetaDataStart(path, fields, header, storage), storage, bytes);
 }
 
 namespace
@@ -362,19 +427,24 @@ std::vector<std::string> NrrdDataFiles(const std::string& path,
   return result;
 }
 
-} // namespace
-
-void CheckNrrd(const std::string& path)
+// The "field: value" lines after the magic line, each field once, under its standard name;
+// after "data file: LIST" the lines are the data files' names instead.
+struct NrrdFields
 {
-  const TextHeader header = ReadTextHeader(
-    path, [](const std::string&) { return false; }, true);
-  CheckNoBinary(path, header);
-  if (header.lines.empty() || header.lines[0].rfind("NRRD000", 0) != 0)
-  {
-    throw Error(path + ": not a NRRD file (it should start with NRRD0001 ... NRRD0005)");
-  }
-  std::map<std::string, std::string> fields;
+  Fields fields;
   std::vector<std::string> following; // lines after "data file: LIST"
+};
+
+bool ListsDataFiles(const Fields& fields)
+{
+  const std::string* source = Find(fields, "data file");
+  const std::vector<std::string> words = source ? Words(*source) : std::vector<std::string>{};
+  return !words.empty() && words[0] == "LIST";
+}
+
+NrrdFields ReadNrrdFields(const std::string& path, const TextHeader& header)
+{
+  NrrdFields result;
   for (std::size_t n = 1; n < header.lines.size(); ++n)
   {
     const std::string& line = header.lines[n];
@@ -382,11 +452,9 @@ void CheckNrrd(const std::string& path)
     {
       continue;
     }
-    const std::vector<std::string> source =
-      fields.count("data file") ? Words(fields["data file"]) : std::vector<std::string>{};
-    if (!source.empty() && source[0] == "LIST")
+    if (ListsDataFiles(result.fields))
     {
-      following.push_back(line);
+      result.following.push_back(line);
       continue;
     }
     const auto colon = line.find(':');
@@ -404,11 +472,16 @@ void CheckNrrd(const std::string& path)
           : key == "lineskip" ? "line skip"
           : key == "byteskip" ? "byte skip"
                               : key;
-    if (!fields.emplace(key, Trim(line.substr(colon + 1))).second)
+    if (!result.fields.emplace(key, Trim(line.substr(colon + 1))).second)
     {
       throw Error(path + ": the header gives \"" + key + "\" twice");
     }
   }
+  return result;
+}
+
+void CheckNrrdRequiredFields(const std::string& path, const Fields& fields)
+{
   for (const char* required : { "dimension", "type", "sizes", "encoding" })
   {
     if (!fields.count(required))
@@ -416,24 +489,30 @@ void CheckNrrd(const std::string& path)
       throw Error(path + ": the NRRD header lacks the \"" + std::string(required) + "\" field");
     }
   }
+}
+
+// "dimension" and "sizes": the image's size along each axis.
+std::vector<std::int64_t> NrrdSizes(const std::string& path, const Fields& fields)
+{
   const auto dims =
-    static_cast<std::size_t>(Integer(path, "dimension", fields["dimension"], 1, 16));
-  const std::vector<std::string> sizeWords = Words(fields["sizes"]);
+    static_cast<std::size_t>(Integer(path, "dimension", fields.at("dimension"), 1, 16));
+  const std::vector<std::string> sizeWords = Words(fields.at("sizes"));
   if (sizeWords.size() != dims)
   {
     throw Error(path + ": \"sizes\" holds " + std::to_string(sizeWords.size()) +
                 " sizes but the dimension is " + std::to_string(dims));
   }
-  std::vector<std::int64_t> sizes;
-  for (const std::string& w : sizeWords)
-  {
-    sizes.push_back(Integer(path, "sizes", w, 1, kMaxAxis));
-  }
+  return AxisSizes(path, "sizes", sizeWords);
+}
+
+// The per-axis numbers (nan allowed where an axis has none) and the space vectors: all finite.
+void CheckNrrdGeometry(const std::string& path, const Fields& fields)
+{
   for (const char* key : { "spacings", "thicknesses", "axis mins", "axis maxs" })
   {
-    if (fields.count(key))
+    if (const std::string* value = Find(fields, key))
     {
-      for (const std::string& w : Words(fields[key]))
+      for (const std::string& w : Words(*value))
       {
         if (w != "nan" && w != "NaN")
         {
@@ -444,103 +523,171 @@ void CheckNrrd(const std::string& path)
   }
   for (const char* key : { "space directions", "space origin", "measurement frame" })
   {
-    if (fields.count(key))
+    if (const std::string* value = Find(fields, key))
     {
-      CheckNrrdVectors(path, key, fields[key]);
+      CheckNrrdVectors(path, key, *value);
     }
   }
-  const std::uint64_t typeSize = NrrdTypeSize(path, fields["type"]);
-  const std::uint64_t bytes = PayloadBytes(path, "sizes", sizes, typeSize);
-  if (typeSize > 1 && !fields.count("endian") &&
-      (fields["encoding"] == "raw" || fields["encoding"].find("gz") == 0))
+}
+
+// Multi-byte raw or gzip data is unreadable without its byte order.
+void CheckNrrdEndian(const std::string& path, const Fields& fields, std::uint64_t typeSize)
+{
+  const std::string& encoding = fields.at("encoding");
+  if (typeSize > 1 && !fields.count("endian") && (encoding == "raw" || encoding.find("gz") == 0))
   {
-    throw Error(path + ": the NRRD header lacks \"endian\", which a " + fields["type"] +
+    throw Error(path + ": the NRRD header lacks \"endian\", which a " + fields.at("type") +
                 " image needs");
   }
-  std::int64_t lineSkip = 0;
-  std::int64_t byteSkip = 0;
-  if (fields.count("line skip"))
-  {
-    lineSkip = Integer(path, "line skip", fields["line skip"], 0, 1 << 20);
-  }
-  if (fields.count("byte skip"))
-  {
-    byteSkip =
-      Integer(path, "byte skip", fields["byte skip"], -1, std::numeric_limits<std::int32_t>::max());
-  }
+}
 
-  std::vector<std::string> data;
-  std::uint64_t start = 0;
-  if (fields.count("data file"))
+// "line skip" and "byte skip": what comes before the data in each data file (byte skip -1:
+// the data are the file's last bytes).
+struct NrrdSkips
+{
+  std::int64_t lines = 0;
+  std::int64_t bytes = 0;
+};
+
+NrrdSkips ReadNrrdSkips(const std::string& path, const Fields& fields)
+{
+  NrrdSkips skips;
+  if (const std::string* lines = Find(fields, "line skip"))
   {
-    data = NrrdDataFiles(path, fields["data file"], following);
-    if (data.empty())
+    skips.lines = Integer(path, "line skip", *lines, 0, 1 << 20);
+  }
+  if (const std::string* bytes = Find(fields, "byte skip"))
+  {
+    skips.bytes = Integer(path, "byte skip", *bytes, -1, std::numeric_limits<std::int32_t>::max());
+  }
+  return skips;
+}
+
+// The files holding the data: those "data file" names, or this one after its header.
+std::vector<DataStart> NrrdDataStarts(const std::string& path,
+                                      const NrrdFields& header,
+                                      std::uint64_t headerBytes)
+{
+  const std::string* source = Find(header.fields, "data file");
+  if (!source)
+  {
+    return { { path, headerBytes } };
+  }
+  std::vector<DataStart> starts;
+  for (const std::string& file : NrrdDataFiles(path, *source, header.following))
+  {
+    starts.push_back({ file, 0 }); // a detached header's data start at the top of each file
+  }
+  if (starts.empty())
+  {
+    throw Error(path + ": the \"data file\" list names no file");
+  }
+  return starts;
+}
+// Line skip: whole lines before the data (counted here as the bytes up to that newline).
+std::uint64_t SkipLines(const std::string& file, std::uint64_t offset, std::int64_t lines)
+{
+  if (lines > 0)
+  {
+    std::ifstream in(file, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(offset));
+    std::string skipped;
+    for (std::int64_t l = 0; l < lines && std::getline(in, skipped); ++l)
     {
-      throw Error(path + ": the \"data file\" list names no file");
+      offset += skipped.size() + 1;
     }
+  }
+  return offset;
+}
+
+// What each data file must hold, in the header's encoding.
+struct NrrdPayload
+{
+  std::string encoding;
+  std::uint64_t bytes = 0; // per data file
+  std::uint64_t typeSize = 0;
+  NrrdSkips skips;
+};
+
+// One data file's data from `offset` (after the skipped lines) against the payload.
+void CheckNrrdData(const std::string& path,
+                   const std::string& file,
+                   std::uint64_t fileBytes,
+                   std::uint64_t offset,
+                   const NrrdPayload& payload)
+{
+  const std::string& encoding = payload.encoding;
+  const auto byteSkip = static_cast<std::uint64_t>(payload.skips.bytes);
+  if (encoding == "raw")
+  {
+    // Byte skip -1: the data are the file's last bytes, so all of it counts.
+    CheckRawPixels(file, fileBytes, payload.skips.bytes < 0 ? 0 : offset + byteSkip, payload.bytes);
+  }
+  else if (encoding == "gz" || encoding == "gzip")
+  {
+    if (payload.skips.bytes < 0)
+    {
+      throw Error(path + ": \"byte skip: -1\" cannot be used with gzip encoding");
+    }
+    CheckCompressedPixels(file, offset, files::Wrapper::Gzip, payload.bytes + byteSkip);
+  }
+  else if (encoding == "ascii" || encoding == "text" || encoding == "txt")
+  {
+    CheckTextPixels(file, offset, payload.bytes / payload.typeSize);
+  }
+  else if (encoding == "hex")
+  {
+    // Two digits a byte; white space between them only makes the file longer.
+    files::CheckComplete(
+      file, "hex pixel data", 2 * payload.bytes, fileBytes > offset ? fileBytes - offset : 0);
   }
   else
   {
-    data.push_back(path);
-    start = header.bytes;
+    throw Error(path + ": NRRD encoding " + Quote(encoding) +
+                " is not supported (raw, gzip, ascii or hex)");
   }
-  const std::string encoding = fields["encoding"];
-  if (data.size() > 1 && bytes % data.size() != 0)
+}
+
+// The data bytes the header claims, split equally over its data files.
+std::uint64_t BytesPerFile(const std::string& path, std::uint64_t bytes, std::size_t fileCount)
+{
+  if (fileCount > 1 && bytes % fileCount != 0)
   {
-    throw Error(path + ": " + std::to_string(data.size()) +
+    throw Error(path + ": " + std::to_string(fileCount) +
                 " data files cannot hold equal parts of " + std::to_string(bytes) + " bytes");
   }
-  const std::uint64_t perFile = bytes / data.size();
-  for (const std::string& file : data)
+  return bytes / fileCount;
+}
+
+} // namespace
+
+void CheckNrrd(const std::string& path)
+{
+  const TextHeader header = ReadTextHeader(
+    path, [](const std::string&) { return false; }, true);
+  CheckNoBinary(path, header);
+  if (header.lines.empty() || header.lines[0].rfind("NRRD000", 0) != 0)
   {
-    const std::uint64_t size = files::FileSize(file);
-    std::uint64_t offset = file == path ? start : 0;
-    // Line skip: whole lines before the data (counted here as the bytes up to that newline).
-    if (lineSkip > 0)
-    {
-      std::ifstream in(file, std::ios::binary);
-      in.seekg(static_cast<std::streamoff>(offset));
-      std::string skipped;
-      for (std::int64_t l = 0; l < lineSkip && std::getline(in, skipped); ++l)
-      {
-        offset += skipped.size() + 1;
-      }
-    }
-    if (encoding == "raw")
-    {
-      const std::uint64_t available = byteSkip < 0
-                                        ? size
-                                        : (size > offset + static_cast<std::uint64_t>(byteSkip)
-                                             ? size - offset - static_cast<std::uint64_t>(byteSkip)
-                                             : 0);
-      files::CheckComplete(file, "pixel data", perFile, available);
-    }
-    else if (encoding == "gz" || encoding == "gzip")
-    {
-      if (byteSkip < 0)
-      {
-        throw Error(path + ": \"byte skip: -1\" cannot be used with gzip encoding");
-      }
-      const std::uint64_t inflated = files::InflatedSize(
-        file, offset, files::Wrapper::Gzip, perFile + static_cast<std::uint64_t>(byteSkip));
-      files::CheckComplete(
-        file, "compressed pixel data", perFile + static_cast<std::uint64_t>(byteSkip), inflated);
-    }
-    else if (encoding == "ascii" || encoding == "text" || encoding == "txt")
-    {
-      const std::uint64_t values = CountTextValues(file, offset, perFile / typeSize);
-      files::CheckComplete(file, "text pixel values", perFile / typeSize, values);
-    }
-    else if (encoding == "hex")
-    {
-      // Two digits a byte; white space between them only makes the file longer.
-      files::CheckComplete(file, "hex pixel data", 2 * perFile, size > offset ? size - offset : 0);
-    }
-    else
-    {
-      throw Error(path + ": NRRD encoding " + Quote(encoding) +
-                  " is not supported (raw, gzip, ascii or hex)");
-    }
+    throw Error(path + ": not a NRRD file (it should start with NRRD0001 ... NRRD0005)");
+  }
+  const NrrdFields nrrd = ReadNrrdFields(path, header);
+  const Fields& fields = nrrd.fields;
+  CheckNrrdRequiredFields(path, fields);
+  const std::vector<std::int64_t> sizes = NrrdSizes(path, fields);
+  CheckNrrdGeometry(path, fields);
+  NrrdPayload payload;
+  payload.typeSize = NrrdTypeSize(path, fields.at("type"));
+  const std::uint64_t bytes = PayloadBytes(path, "sizes", sizes, payload.typeSize);
+  CheckNrrdEndian(path, fields, payload.typeSize);
+  payload.skips = ReadNrrdSkips(path, fields);
+  const std::vector<DataStart> data = NrrdDataStarts(path, nrrd, header.bytes);
+  payload.encoding = fields.at("encoding");
+  payload.bytes = BytesPerFile(path, bytes, data.size());
+  for (const DataStart& start : data)
+  {
+    const std::uint64_t fileBytes = files::FileSize(start.file);
+    const std::uint64_t offset = SkipLines(start.file, start.offset, payload.skips.lines);
+    CheckNrrdData(path, start.file, fileBytes, offset, payload);
   }
 }
 
@@ -562,13 +709,9 @@ std::uint64_t VtkTypeSize(const std::string& path, const std::string& type)
   return it->second;
 }
 
-} // namespace
-
-void CheckVtkImage(const std::string& path)
+// Lines 1, 3 and 4: the magic line, ASCII or BINARY (returned) and the dataset type.
+std::string ReadVtkImageFormat(const std::string& path, const TextHeader& header)
 {
-  const TextHeader header = ReadTextHeader(
-    path, [](const std::string& line) { return line.rfind("LOOKUP_TABLE", 0) == 0; }, false);
-  CheckNoBinary(path, header);
   if (header.lines.size() < 4 || header.lines[0].rfind("# vtk DataFile", 0) != 0)
   {
     throw Error(path + ": not a VTK legacy file (it should start with \"# vtk DataFile\")");
@@ -582,73 +725,100 @@ void CheckVtkImage(const std::string& path)
   {
     throw Error(path + ": the VTK file is not an image (DATASET STRUCTURED_POINTS)");
   }
+  return format;
+}
+
+// What the structured points header gives: the grid, the point count and the scalars' type.
+struct VtkImageFields
+{
   std::vector<std::int64_t> dims;
   std::int64_t points = -1;
   std::uint64_t typeSize = 0;
   std::uint64_t components = 1;
+};
+
+// One header line after line 4, split into words `w` (not empty).
+void ReadVtkImageLine(const std::string& path,
+                      const std::string& line,
+                      const std::vector<std::string>& w,
+                      VtkImageFields& fields)
+{
+  if (w[0] == "DIMENSIONS" && w.size() == 4)
+  {
+    const std::vector<std::int64_t> dims =
+      AxisSizes(path, "DIMENSIONS", std::vector<std::string>(w.begin() + 1, w.end()));
+    fields.dims.insert(fields.dims.end(), dims.begin(), dims.end());
+  }
+  else if ((w[0] == "SPACING" || w[0] == "ASPECT_RATIO" || w[0] == "ORIGIN") && w.size() == 4)
+  {
+    for (std::size_t a = 1; a < 4; ++a)
+    {
+      const double v = Number(path, w[0], w[a]);
+      if (w[0] != "ORIGIN" && !(v > 0.0))
+      {
+        throw Error(path + ": " + w[0] + " must be positive");
+      }
+    }
+  }
+  else if (w[0] == "POINT_DATA" && w.size() == 2)
+  {
+    fields.points = Integer(path, "POINT_DATA", w[1], 1, std::numeric_limits<std::int64_t>::max());
+  }
+  else if (w[0] == "SCALARS" && (w.size() == 3 || w.size() == 4))
+  {
+    fields.typeSize = VtkTypeSize(path, w[2]);
+    fields.components =
+      w.size() == 4 ? static_cast<std::uint64_t>(Integer(path, "SCALARS", w[3], 1, 4)) : 1;
+  }
+  else if (w[0] != "LOOKUP_TABLE")
+  {
+    throw Error(path + ": unexpected header line " + Quote(line) +
+                " in a VTK image (DIMENSIONS, SPACING, ORIGIN, POINT_DATA, SCALARS expected)");
+  }
+}
+
+VtkImageFields ReadVtkImageFields(const std::string& path, const TextHeader& header)
+{
+  VtkImageFields fields;
   for (std::size_t n = 4; n < header.lines.size(); ++n)
   {
     const std::vector<std::string> w = Words(header.lines[n]);
-    if (w.empty())
+    if (!w.empty())
     {
-      continue;
-    }
-    if (w[0] == "DIMENSIONS" && w.size() == 4)
-    {
-      for (std::size_t a = 1; a < 4; ++a)
-      {
-        dims.push_back(Integer(path, "DIMENSIONS", w[a], 1, kMaxAxis));
-      }
-    }
-    else if ((w[0] == "SPACING" || w[0] == "ASPECT_RATIO" || w[0] == "ORIGIN") && w.size() == 4)
-    {
-      for (std::size_t a = 1; a < 4; ++a)
-      {
-        const double v = Number(path, w[0], w[a]);
-        if (w[0] != "ORIGIN" && !(v > 0.0))
-        {
-          throw Error(path + ": " + w[0] + " must be positive");
-        }
-      }
-    }
-    else if (w[0] == "POINT_DATA" && w.size() == 2)
-    {
-      points = Integer(path, "POINT_DATA", w[1], 1, std::numeric_limits<std::int64_t>::max());
-    }
-    else if (w[0] == "SCALARS" && (w.size() == 3 || w.size() == 4))
-    {
-      typeSize = VtkTypeSize(path, w[2]);
-      components =
-        w.size() == 4 ? static_cast<std::uint64_t>(Integer(path, "SCALARS", w[3], 1, 4)) : 1;
-    }
-    else if (w[0] != "LOOKUP_TABLE")
-    {
-      throw Error(path + ": unexpected header line " + Quote(header.lines[n]) +
-                  " in a VTK image (DIMENSIONS, SPACING, ORIGIN, POINT_DATA, SCALARS expected)");
+      ReadVtkImageLine(path, header.lines[n], w, fields);
     }
   }
-  if (dims.size() != 3 || points < 0 || typeSize == 0 ||
+  if (fields.dims.size() != 3 || fields.points < 0 || fields.typeSize == 0 ||
       header.lines.back().rfind("LOOKUP_TABLE", 0) != 0)
   {
     throw Error(path + ": the VTK image header is incomplete (it needs DIMENSIONS, POINT_DATA, "
                        "SCALARS and LOOKUP_TABLE)");
   }
-  const std::uint64_t bytes = PayloadBytes(path, "DIMENSIONS", dims, typeSize * components);
-  if (static_cast<std::uint64_t>(points) * typeSize * components != bytes)
+  return fields;
+}
+
+} // namespace
+
+void CheckVtkImage(const std::string& path)
+{
+  const TextHeader header = ReadTextHeader(
+    path, [](const std::string& line) { return line.rfind("LOOKUP_TABLE", 0) == 0; }, false);
+  CheckNoBinary(path, header);
+  const std::string format = ReadVtkImageFormat(path, header);
+  const VtkImageFields f = ReadVtkImageFields(path, header);
+  const std::uint64_t bytes = PayloadBytes(path, "DIMENSIONS", f.dims, f.typeSize * f.components);
+  if (static_cast<std::uint64_t>(f.points) * f.typeSize * f.components != bytes)
   {
-    throw Error(path + ": POINT_DATA " + std::to_string(points) + " does not match DIMENSIONS (" +
-                std::to_string(dims[0] * dims[1] * dims[2]) + " points)");
+    throw Error(path + ": POINT_DATA " + std::to_string(f.points) + " does not match DIMENSIONS (" +
+                std::to_string(f.dims[0] * f.dims[1] * f.dims[2]) + " points)");
   }
   if (format == "BINARY")
   {
-    const std::uint64_t size = files::FileSize(path);
-    files::CheckComplete(path, "pixel data", bytes, size - std::min(size, header.bytes));
+    CheckRawPixels(path, files::FileSize(path), header.bytes, bytes);
   }
   else
   {
-    const std::uint64_t values = bytes / typeSize;
-    files::CheckComplete(
-      path, "text pixel values", values, CountTextValues(path, header.bytes, values));
+    CheckTextPixels(path, header.bytes, bytes / f.typeSize);
   }
 }
 
