@@ -63,37 +63,58 @@ double TypeMaximum(std::int64_t datatype)
   }
 }
 
-} // namespace
-
-void CheckNifti(const std::string& path)
+// A NIfTI-1 or NIfTI-2 header: the same fields at other offsets and widths in each version.
+struct NiftiHeader
 {
-  const bool gz = files::EndsWith(path, ".gz");
-  const std::vector<std::uint8_t> head = Head(path, 544);
-  if (head.size() < 348)
+  BinaryHeader h;
+  bool nifti2 = false;
+
+  // dim[i]: 16-bit at 40 (NIfTI-1), 64-bit at 16 (NIfTI-2).
+  std::int64_t Dimension(std::size_t i) const
   {
-    throw Error(path + ": the file is too short to hold a NIfTI header (" +
-                std::to_string(head.size()) + " of 348 bytes)");
+    return nifti2 ? static_cast<std::int64_t>(h.Unsigned(16 + 8 * i, 8)) : h.Signed16(40 + 2 * i);
   }
-  BinaryHeader h{ head.data(), false };
-  const std::uint64_t sizeofHdr = h.Unsigned(0, 4);
-  h.swap = sizeofHdr != 348 && sizeofHdr != 540;
-  const bool nifti2 = h.Unsigned(0, 4) == 540;
-  if (h.Unsigned(0, 4) != 348 && !nifti2)
+  // A float field at `at1` (NIfTI-1), a double at `at2` (NIfTI-2).
+  double Real(std::size_t at1, std::size_t at2) const
+  {
+    return nifti2 ? h.Double(at2) : static_cast<double>(h.Float(at1));
+  }
+  // A 16-bit code at `at1` (NIfTI-1), 32-bit at `at2` (NIfTI-2).
+  std::int64_t Code(std::size_t at1, std::size_t at2) const
+  {
+    return nifti2 ? static_cast<std::int64_t>(static_cast<std::int32_t>(h.Unsigned(at2, 4)))
+                  : h.Signed16(at1);
+  }
+  double VoxOffset() const
+  {
+    return nifti2 ? static_cast<double>(static_cast<std::int64_t>(h.Unsigned(168, 8)))
+                  : static_cast<double>(h.Float(108));
+  }
+};
+
+// sizeof_hdr gives the version (348 or 540) and the byte order (in which it reads so).
+NiftiHeader ReadNiftiVersion(const std::string& path, const std::vector<std::uint8_t>& head)
+{
+  CheckHeadLength(path, head, "NIfTI", 348);
+  NiftiHeader n{ BinaryHeader{ head.data(), false } };
+  const std::uint64_t sizeofHdr = n.h.Unsigned(0, 4);
+  n.h.swap = sizeofHdr != 348 && sizeofHdr != 540;
+  n.nifti2 = n.h.Unsigned(0, 4) == 540;
+  if (n.h.Unsigned(0, 4) != 348 && !n.nifti2)
   {
     throw Error(path + ": sizeof_hdr is neither 348 (NIfTI-1) nor 540 (NIfTI-2)");
   }
-  if (nifti2 && head.size() < 540)
+  if (n.nifti2 && head.size() < 540)
   {
     throw Error(path + ": the file is too short to hold a NIfTI-2 header");
   }
-  const std::size_t dimAt = nifti2 ? 16 : 40;
-  const std::size_t dimSize = nifti2 ? 8 : 2;
-  auto dimension = [&](std::size_t i)
-  {
-    const std::uint64_t raw = h.Unsigned(dimAt + dimSize * i, dimSize);
-    return nifti2 ? static_cast<std::int64_t>(raw) : h.Signed16(dimAt + dimSize * i);
-  };
-  const std::int64_t ndim = dimension(0);
+  return n;
+}
+
+// dim[0] axes, each of dim[1..] voxels.
+std::vector<std::int64_t> NiftiSizes(const std::string& path, const NiftiHeader& n)
+{
+  const std::int64_t ndim = n.Dimension(0);
   if (ndim < 1 || ndim > 7)
   {
     throw Error(path + ": NIfTI dim[0] = " + std::to_string(ndim) + "; it must be 1 to 7");
@@ -101,28 +122,22 @@ void CheckNifti(const std::string& path)
   std::vector<std::int64_t> sizes;
   for (std::int64_t d = 1; d <= ndim; ++d)
   {
-    const std::int64_t n = dimension(static_cast<std::size_t>(d));
-    if (n < 1 || n > kMaxAxis)
+    const std::int64_t size = n.Dimension(static_cast<std::size_t>(d));
+    if (size < 1 || size > kMaxAxis)
     {
-      throw Error(path + ": NIfTI dim[" + std::to_string(d) + "] = " + std::to_string(n) +
+      throw Error(path + ": NIfTI dim[" + std::to_string(d) + "] = " + std::to_string(size) +
                   "; sizes must be 1 to " + std::to_string(kMaxAxis));
     }
-    sizes.push_back(n);
+    sizes.push_back(size);
   }
-  const std::int64_t datatype = static_cast<std::int64_t>(h.Unsigned(nifti2 ? 12 : 70, 2));
-  const std::int64_t bitpix = static_cast<std::int64_t>(h.Unsigned(nifti2 ? 14 : 72, 2));
-  const std::uint64_t bytes =
-    PayloadBytes(path, "the NIfTI dim field", sizes, NiftiTypeSize(path, datatype, bitpix));
+  return sizes;
+}
 
-  // pixdim[1..ndim], vox_offset, scl_slope/inter, the quaternion and the sform rows.
-  auto real = [&](std::size_t n1, std::size_t n2)
-  { return nifti2 ? h.Double(n2) : static_cast<double>(h.Float(n1)); };
-  const double voxOffset = nifti2
-                             ? static_cast<double>(static_cast<std::int64_t>(h.Unsigned(168, 8)))
-                             : static_cast<double>(h.Float(108));
-  CheckFinite(path, "vox_offset", voxOffset);
-  const double slope = real(112, 176);
-  const double inter = real(116, 184);
+// scl_slope and scl_inter: finite, and not scaling the data type's range beyond float's.
+void CheckNiftiScaling(const std::string& path, const NiftiHeader& n, std::int64_t datatype)
+{
+  const double slope = n.Real(112, 176);
+  const double inter = n.Real(116, 184);
   CheckFinite(path, "scl_slope", slope);
   CheckFinite(path, "scl_inter", inter);
   if (slope != 0.0 && std::abs(slope) * TypeMaximum(datatype) + std::abs(inter) >
@@ -131,49 +146,66 @@ void CheckNifti(const std::string& path)
     throw Error(path + ": scl_slope " + std::to_string(slope) + " and scl_inter " +
                 std::to_string(inter) + " scale this data type beyond the float range");
   }
-  // The orientation: ITK takes an SVD of the sform or the qform matrix in float, which never
-  // ends for entries whose squares overflow. Real transforms are rotations (|b|, |c|, |d| <= 1)
-  // times spacings and offsets within the bounds every grid has (1e6 mm, 1e8 mm).
-  auto bounded = [&](const std::string& field, double value, double bound)
+}
+
+// The orientation: ITK takes an SVD of the sform or the qform matrix in float, which never
+// ends for entries whose squares overflow. Real transforms are rotations (|b|, |c|, |d| <= 1)
+// times spacings and offsets within the bounds every grid has (1e6 mm, 1e8 mm).
+double Bounded(const std::string& path, const std::string& field, double value, double bound)
+{
+  CheckFinite(path, field, value);
+  if (!(std::abs(value) <= bound))
   {
-    CheckFinite(path, field, value);
-    if (!(std::abs(value) <= bound))
-    {
-      throw Error(path + ": " + field + " holds " + FormatNumber(value) + "; at most " +
-                  FormatNumber(bound) + " in magnitude is meaningful");
-    }
-    return value;
-  };
+    throw Error(path + ": " + field + " holds " + FormatNumber(value) + "; at most " +
+                FormatNumber(bound) + " in magnitude is meaningful");
+  }
+  return value;
+}
+
+// The quaternion, its offset and pixdim[1..3] (of the first ndim axes).
+void CheckNiftiQform(const std::string& path, const NiftiHeader& n, std::int64_t ndim)
+{
   for (std::size_t q = 0; q < 6; ++q)
   {
-    bounded(
-      q < 3 ? "quatern_b/c/d" : "qoffset_x/y/z", real(256 + 4 * q, 352 + 8 * q), q < 3 ? 2.0 : 1e8);
+    Bounded(path,
+            q < 3 ? "quatern_b/c/d" : "qoffset_x/y/z",
+            n.Real(256 + 4 * q, 352 + 8 * q),
+            q < 3 ? 2.0 : 1e8);
   }
   for (std::int64_t d = 1; d <= std::min<std::int64_t>(ndim, 3); ++d)
   {
-    bounded("pixdim[" + std::to_string(d) + "]",
-            real(76 + 4 * static_cast<std::size_t>(d), 104 + 8 * static_cast<std::size_t>(d)),
+    Bounded(path,
+            "pixdim[" + std::to_string(d) + "]",
+            n.Real(76 + 4 * static_cast<std::size_t>(d), 104 + 8 * static_cast<std::size_t>(d)),
             1e6);
   }
-  const auto code = [&](std::size_t at1, std::size_t at2, const char* field)
+}
+
+std::int64_t NiftiCode(const std::string& path,
+                       const NiftiHeader& n,
+                       std::size_t at1,
+                       std::size_t at2,
+                       const char* field)
+{
+  const std::int64_t v = n.Code(at1, at2);
+  if (v < 0 || v > 5)
   {
-    const auto v = nifti2 ? static_cast<std::int64_t>(static_cast<std::int32_t>(h.Unsigned(at2, 4)))
-                          : h.Signed16(at1);
-    if (v < 0 || v > 5)
-    {
-      throw Error(path + ": " + field + " is " + std::to_string(v) + "; NIfTI defines 0 to 5");
-    }
-    return v;
-  };
-  code(252, 344, "qform_code");
-  const std::int64_t sformCode = code(254, 348, "sform_code");
+    throw Error(path + ": " + field + " is " + std::to_string(v) + "; NIfTI defines 0 to 5");
+  }
+  return v;
+}
+
+// The sform rows: bounded entries and, when the sform is used, no (nearly) zero axis.
+void CheckNiftiSform(const std::string& path, const NiftiHeader& n, std::int64_t sformCode)
+{
   std::array<std::array<double, 4>, 3> srow{};
   for (std::size_t r = 0; r < 3; ++r)
   {
     for (std::size_t c = 0; c < 4; ++c)
     {
-      srow[r][c] = bounded("the sform (srow_x..srow_z)",
-                           real(280 + 16 * r + 4 * c, 400 + 32 * r + 8 * c),
+      srow[r][c] = Bounded(path,
+                           "the sform (srow_x..srow_z)",
+                           n.Real(280 + 16 * r + 4 * c, 400 + 32 * r + 8 * c),
                            c < 3 ? 1e6 : 1e8);
     }
   }
@@ -189,8 +221,12 @@ void CheckNifti(const std::string& path)
       }
     }
   }
+}
 
-  // Where the pixels are: after vox_offset in this file (.nii), or in the .img beside a .hdr.
+// Where the pixels are: after vox_offset in this file (.nii), or in the .img beside a .hdr.
+void CheckNiftiPixels(const std::string& path, bool nifti2, double voxOffset, std::uint64_t bytes)
+{
+  const bool gz = files::EndsWith(path, ".gz");
   std::string data = path;
   if (files::EndsWith(path, ".hdr") || files::EndsWith(path, ".hdr.gz"))
   {
@@ -203,10 +239,27 @@ void CheckNifti(const std::string& path)
                 " lies outside the file (at least " +
                 std::to_string(static_cast<int>(minimumOffset)) + ")");
   }
-  const auto offset = static_cast<std::uint64_t>(voxOffset);
-  const std::uint64_t available =
-    gz ? files::InflatedSize(data, 0, files::Wrapper::Gzip, offset + bytes) : files::FileSize(data);
-  files::CheckComplete(data, "pixel data", offset + bytes, available);
+  CheckWholeFile(data, gz, static_cast<std::uint64_t>(voxOffset) + bytes);
+}
+
+} // namespace
+
+void CheckNifti(const std::string& path)
+{
+  const std::vector<std::uint8_t> head = Head(path, 544);
+  const NiftiHeader n = ReadNiftiVersion(path, head);
+  const std::vector<std::int64_t> sizes = NiftiSizes(path, n);
+  const auto datatype = static_cast<std::int64_t>(n.h.Unsigned(n.nifti2 ? 12 : 70, 2));
+  const auto bitpix = static_cast<std::int64_t>(n.h.Unsigned(n.nifti2 ? 14 : 72, 2));
+  const std::uint64_t bytes =
+    PayloadBytes(path, "the NIfTI dim field", sizes, NiftiTypeSize(path, datatype, bitpix));
+  const double voxOffset = n.VoxOffset();
+  CheckFinite(path, "vox_offset", voxOffset);
+  CheckNiftiScaling(path, n, datatype);
+  CheckNiftiQform(path, n, static_cast<std::int64_t>(sizes.size()));
+  NiftiCode(path, n, 252, 344, "qform_code");
+  CheckNiftiSform(path, n, NiftiCode(path, n, 254, 348, "sform_code"));
+  CheckNiftiPixels(path, n.nifti2, voxOffset, bytes);
 }
 
 // GIPL (.gipl, .gipl.gz): a 256-byte big-endian header.
@@ -214,11 +267,7 @@ void CheckGipl(const std::string& path)
 {
   const bool gz = files::EndsWith(path, ".gz");
   const std::vector<std::uint8_t> head = Head(path, 256);
-  if (head.size() < 256)
-  {
-    throw Error(path + ": the file is too short to hold a GIPL header (" +
-                std::to_string(head.size()) + " of 256 bytes)");
-  }
+  CheckHeadLength(path, head, "GIPL", 256);
   const BinaryHeader h{ head.data(), true };
   const std::uint64_t magic = h.Unsigned(252, 4);
   if (magic != 0xefffe9b0u && magic != 0x2ae389b8u)
@@ -261,9 +310,7 @@ void CheckGipl(const std::string& path)
     CheckFinite(path, "the GIPL origin", h.Double(204 + 8 * d));
   }
   const std::uint64_t bytes = PayloadBytes(path, "the GIPL sizes", sizes, it->second);
-  const std::uint64_t available =
-    gz ? files::InflatedSize(path, 0, files::Wrapper::Gzip, 256 + bytes) : files::FileSize(path);
-  files::CheckComplete(path, "pixel data", 256 + bytes, available);
+  CheckWholeFile(path, gz, 256 + bytes);
 }
 
 } // namespace segrc::itkbridge::headers

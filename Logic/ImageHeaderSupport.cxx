@@ -165,6 +165,25 @@ void CheckTextPixels(const std::string& file, std::uint64_t offset, std::uint64_
   files::CheckComplete(file, "text pixel values", count, CountTextValues(file, offset, count));
 }
 
+void CheckWholeFile(const std::string& file, bool gz, std::uint64_t bytes)
+{
+  const std::uint64_t available =
+    gz ? files::InflatedSize(file, 0, files::Wrapper::Gzip, bytes) : files::FileSize(file);
+  files::CheckComplete(file, "pixel data", bytes, available);
+}
+
+void CheckHeadLength(const std::string& path,
+                     const std::vector<std::uint8_t>& head,
+                     const std::string& format,
+                     std::size_t needed)
+{
+  if (head.size() < needed)
+  {
+    throw Error(path + ": the file is too short to hold a " + format + " header (" +
+                std::to_string(head.size()) + " of " + std::to_string(needed) + " bytes)");
+  }
+}
+
 void CheckFinite(const std::string& path, const std::string& field, double value)
 {
   if (!std::isfinite(value))

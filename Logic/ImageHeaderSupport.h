@@ -74,6 +74,17 @@ void CheckCompressedPixels(const std::string& file,
 /// `count` text pixel values from `offset` of `file`.
 void CheckTextPixels(const std::string& file, std::uint64_t offset, std::uint64_t count);
 
+/// A header and its pixels in one file, gzip-compressed as a whole when `gz`: `bytes` in all,
+/// counted from the file's (decompressed) start.
+void CheckWholeFile(const std::string& file, bool gz, std::uint64_t bytes);
+
+/// Throws when the start of a binary file is shorter than the `needed` bytes of its format's
+/// header (`format` names it: "NIfTI", "GIPL").
+void CheckHeadLength(const std::string& path,
+                     const std::vector<std::uint8_t>& head,
+                     const std::string& format,
+                     std::size_t needed);
+
 /// Binary headers, read field by field in either byte order.
 struct BinaryHeader
 {
