@@ -66,9 +66,8 @@ bool Finite3(const json& v)
   }
   return true;
 }
-} // namespace
 
-VesselTree ReadMarkupsCurves(const std::string& path, const TubeReadOptions& options)
+json ReadMarkupsDocument(const std::string& path)
 {
   json document;
   try
@@ -83,132 +82,190 @@ VesselTree ReadMarkupsCurves(const std::string& path, const TubeReadOptions& opt
   {
     throw Error(path + ": not a 3D Slicer Markups file (no \"markups\" list)");
   }
+  return document;
+}
+
+std::string MarkupType(const json& markup)
+{
+  return markup.contains("type") && markup["type"].is_string() ? markup["type"].get<std::string>()
+                                                               : "";
+}
+
+// The curve's coordinateSystem ("LPS" unless it says "RAS"); its units must be mm.
+std::string CurveFrame(const std::string& path, const json& markup, const std::string& what)
+{
+  std::string frame = "LPS";
+  if (markup.contains("coordinateSystem"))
+  {
+    frame =
+      markup["coordinateSystem"].is_string() ? markup["coordinateSystem"].get<std::string>() : "";
+    if (frame != "LPS" && frame != "RAS")
+    {
+      throw Error(path + ": " + what + "'s coordinateSystem must be \"LPS\" or \"RAS\"");
+    }
+  }
+  if (markup.contains("coordinateUnits") &&
+      !(markup["coordinateUnits"].is_string() && markup["coordinateUnits"] == "mm"))
+  {
+    throw Error(path + ": " + what + "'s coordinateUnits must be \"mm\"");
+  }
+  return frame;
+}
+
+// Points Slicer marks as not placed yet carry no position worth drawing.
+bool IsPlaced(const json& point)
+{
+  return !(point.contains("positionStatus") && point["positionStatus"].is_string() &&
+           point["positionStatus"] != "defined");
+}
+
+// The curves read so far, and what the warnings report.
+struct CurveReading
+{
   std::vector<Tube> tubes;
-  std::vector<std::string> skipped;
+  std::vector<std::string> skipped; // the types of the markups that are not curves
   bool defaultRadiusUsed = false;
+};
+
+// One curve's control point `p` (placed) as a tube point in LPS.
+TubePoint CurvePoint(const std::string& path,
+                     const std::string& what,
+                     const json& point,
+                     std::size_t p,
+                     const std::string& frame,
+                     const json* radii,
+                     const TubeReadOptions& options,
+                     CurveReading& reading)
+{
+  glm::dvec3 position(point["position"][0].get<double>(),
+                      point["position"][1].get<double>(),
+                      point["position"][2].get<double>());
+  if (frame == "RAS")
+  {
+    position.x = -position.x;
+    position.y = -position.y;
+  }
+  if (!radii)
+  {
+    reading.defaultRadiusUsed = true;
+    return { position, options.curveRadiusMm };
+  }
+  const json& r = (*radii)[p];
+  if (!r.is_number() || !std::isfinite(r.get<double>()))
+  {
+    throw Error(path + ": " + what + "'s Radius of control point " + std::to_string(p + 1) +
+                " is not a number");
+  }
+  return { position, r.get<double>() };
+}
+
+// Markup `index` (counted from 1), a Curve or ClosedCurve of `type`, as a tube of its placed
+// points.
+Tube ReadCurve(const std::string& path,
+               const json& markup,
+               int index,
+               const std::string& type,
+               const TubeReadOptions& options,
+               CurveReading& reading)
+{
+  const std::string what = "markup " + std::to_string(index);
+  const std::string frame = CurveFrame(path, markup, what);
+  if (!markup.contains("controlPoints") || !markup["controlPoints"].is_array())
+  {
+    throw Error(path + ": " + what + " (a " + type + ") has no controlPoints list");
+  }
+  const json& points = markup["controlPoints"];
+  const json* radii = PointRadii(markup);
+  if (radii && radii->size() != points.size())
+  {
+    throw Error(path + ": " + what + "'s Radius measurement has " + std::to_string(radii->size()) +
+                " values for " + std::to_string(points.size()) + " control points");
+  }
+  Tube tube;
+  tube.id = index;
+  tube.name = markup.contains("name") && markup["name"].is_string()
+                ? markup["name"].get<std::string>()
+                : "curve " + std::to_string(index);
+  for (std::size_t p = 0; p < points.size(); ++p)
+  {
+    const json& point = points[p];
+    if (!point.is_object() || !point.contains("position") || !Finite3(point["position"]))
+    {
+      throw Error(path + ": " + what + ", control point " + std::to_string(p + 1) +
+                  " has no position of three numbers");
+    }
+    if (IsPlaced(point))
+    {
+      tube.points.push_back(CurvePoint(path, what, point, p, frame, radii, options, reading));
+    }
+  }
+  if (type == "ClosedCurve" && tube.points.size() > 1)
+  {
+    tube.points.push_back(tube.points.front());
+  }
+  return tube;
+}
+
+void WarnAboutCurves(const std::string& path,
+                     const TubeReadOptions& options,
+                     const CurveReading& reading)
+{
+  if (reading.defaultRadiusUsed)
+  {
+    std::ostringstream w;
+    w << path << ": curves without a Radius measurement are drawn with a radius of "
+      << options.curveRadiusMm << " mm (set it with --curve-radius)";
+    options.warnings->push_back(w.str());
+  }
+  if (!reading.skipped.empty())
+  {
+    options.warnings->push_back(path + ": " + std::to_string(reading.skipped.size()) +
+                                " markups that are not curves (" + reading.skipped.front() +
+                                (reading.skipped.size() > 1 ? ", ..." : "") + ") were left out");
+  }
+}
+
+} // namespace
+
+VesselTree ReadMarkupsCurves(const std::string& path, const TubeReadOptions& options)
+{
+  const json document = ReadMarkupsDocument(path);
+  CurveReading reading;
   int index = 0;
   for (const json& markup : document["markups"])
   {
     ++index;
-    const std::string what = "markup " + std::to_string(index);
     if (!markup.is_object())
     {
-      throw Error(path + ": " + what + " is not a JSON object");
+      throw Error(path + ": markup " + std::to_string(index) + " is not a JSON object");
     }
-    const std::string type = markup.contains("type") && markup["type"].is_string()
-                               ? markup["type"].get<std::string>()
-                               : "";
+    const std::string type = MarkupType(markup);
     if (type != "Curve" && type != "ClosedCurve")
     {
-      skipped.push_back(type.empty() ? "(untyped)" : type);
+      reading.skipped.push_back(type.empty() ? "(untyped)" : type);
       continue;
     }
-    std::string frame = "LPS";
-    if (markup.contains("coordinateSystem"))
-    {
-      frame =
-        markup["coordinateSystem"].is_string() ? markup["coordinateSystem"].get<std::string>() : "";
-      if (frame != "LPS" && frame != "RAS")
-      {
-        throw Error(path + ": " + what + "'s coordinateSystem must be \"LPS\" or \"RAS\"");
-      }
-    }
-    if (markup.contains("coordinateUnits") &&
-        !(markup["coordinateUnits"].is_string() && markup["coordinateUnits"] == "mm"))
-    {
-      throw Error(path + ": " + what + "'s coordinateUnits must be \"mm\"");
-    }
-    if (!markup.contains("controlPoints") || !markup["controlPoints"].is_array())
-    {
-      throw Error(path + ": " + what + " (a " + type + ") has no controlPoints list");
-    }
-    const json& points = markup["controlPoints"];
-    const json* radii = PointRadii(markup);
-    if (radii && radii->size() != points.size())
-    {
-      throw Error(path + ": " + what + "'s Radius measurement has " +
-                  std::to_string(radii->size()) + " values for " + std::to_string(points.size()) +
-                  " control points");
-    }
-    Tube tube;
-    tube.id = index;
-    tube.name = markup.contains("name") && markup["name"].is_string()
-                  ? markup["name"].get<std::string>()
-                  : "curve " + std::to_string(index);
-    for (std::size_t p = 0; p < points.size(); ++p)
-    {
-      const json& point = points[p];
-      if (!point.is_object() || !point.contains("position") || !Finite3(point["position"]))
-      {
-        throw Error(path + ": " + what + ", control point " + std::to_string(p + 1) +
-                    " has no position of three numbers");
-      }
-      // Points Slicer marks as not placed yet carry no position worth drawing.
-      if (point.contains("positionStatus") && point["positionStatus"].is_string() &&
-          point["positionStatus"] != "defined")
-      {
-        continue;
-      }
-      glm::dvec3 position(point["position"][0].get<double>(),
-                          point["position"][1].get<double>(),
-                          point["position"][2].get<double>());
-      if (frame == "RAS")
-      {
-        position.x = -position.x;
-        position.y = -position.y;
-      }
-      double radius = options.curveRadiusMm;
-      if (radii)
-      {
-        const json& r = (*radii)[p];
-        if (!r.is_number() || !std::isfinite(r.get<double>()))
-        {
-          throw Error(path + ": " + what + "'s Radius of control point " + std::to_string(p + 1) +
-                      " is not a number");
-        }
-        radius = r.get<double>();
-      }
-      else
-      {
-        defaultRadiusUsed = true;
-      }
-      tube.points.push_back({ position, radius });
-    }
-    if (type == "ClosedCurve" && tube.points.size() > 1)
-    {
-      tube.points.push_back(tube.points.front());
-    }
+    Tube tube = ReadCurve(path, markup, index, type, options, reading);
     if (!tube.points.empty())
     {
-      tubes.push_back(std::move(tube));
+      reading.tubes.push_back(std::move(tube));
     }
   }
-  if (tubes.empty())
+  if (reading.tubes.empty())
   {
     throw Error(path + ": the Markups file holds no curve with placed points" +
-                (skipped.empty() ? std::string() : " (it holds " + skipped.front() + " markups)"));
+                (reading.skipped.empty() ? std::string()
+                                         : " (it holds " + reading.skipped.front() + " markups)"));
   }
   if (options.warnings)
   {
-    if (defaultRadiusUsed)
-    {
-      std::ostringstream w;
-      w << path << ": curves without a Radius measurement are drawn with a radius of "
-        << options.curveRadiusMm << " mm (set it with --curve-radius)";
-      options.warnings->push_back(w.str());
-    }
-    if (!skipped.empty())
-    {
-      options.warnings->push_back(path + ": " + std::to_string(skipped.size()) +
-                                  " markups that are not curves (" + skipped.front() +
-                                  (skipped.size() > 1 ? ", ..." : "") + ") were left out");
-    }
+    WarnAboutCurves(path, options, reading);
   }
   // Positions are LPS now; radii are in mm as Slicer measures them.
   TubeReadOptions lps = options;
   lps.frame = CoordinateFrame::LPS;
   lps.radiusUnit = RadiusUnit::Millimetre;
-  return FinishTree(std::move(tubes), path, lps, /*linkCenterlines=*/true);
+  return FinishTree(std::move(reading.tubes), path, lps, /*linkCenterlines=*/true);
 }
 
 } // namespace segrc
