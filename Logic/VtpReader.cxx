@@ -192,63 +192,79 @@ private:
     const auto base = static_cast<std::int64_t>(poly.points.size());
     if (points > 0)
     {
-      const XmlElement* holder = Child(piece, "Points");
-      const XmlElement* array = holder ? Child(Index(holder), "DataArray") : nullptr;
-      if (!array)
-      {
-        throw Error(path_ + ": a piece with " + std::to_string(points) + " points has no <Points>");
-      }
-      const std::vector<double> xyz = Decode(*array, "the points", points * 3);
-      for (std::size_t i = 0; i < points; ++i)
-      {
-        poly.points.push_back({ xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2] });
-      }
+      ReadPiecePoints(piece, points, poly);
     }
     if (lines > 0)
     {
-      const XmlElement* holder = Child(piece, "Lines");
-      const XmlElement* offsets =
-        holder ? Child(Index(holder), "DataArray", "Name", "offsets") : nullptr;
-      const XmlElement* connectivity =
-        holder ? Child(Index(holder), "DataArray", "Name", "connectivity") : nullptr;
-      if (!offsets || !connectivity)
-      {
-        throw Error(path_ + ": a piece with " + std::to_string(lines) +
-                    " lines lacks their connectivity or offsets array");
-      }
-      const std::vector<double> ends = Decode(*offsets, "the line offsets", lines);
-      const double total = ends.back();
-      if (!(total >= 0 && total <= 8.0 * static_cast<double>(text_.size()) + 8))
-      {
-        throw Error(path_ + ": the line offsets end at " + FormatNumber(total) +
-                    ", more point ids than the file can hold");
-      }
-      const std::vector<double> ids =
-        Decode(*connectivity, "the line connectivity", static_cast<std::size_t>(total));
-      double begin = 0;
-      for (const double end : ends)
-      {
-        if (!(end >= begin && end <= total))
-        {
-          throw Error(path_ + ": the line offsets are not increasing (" + FormatNumber(end) +
-                      " after " + FormatNumber(begin) + ")");
-        }
-        std::vector<std::int64_t> line;
-        for (auto k = static_cast<std::size_t>(begin); k < static_cast<std::size_t>(end); ++k)
-        {
-          if (!(ids[k] >= 0.0 && ids[k] < static_cast<double>(points)))
-          {
-            throw Error(path_ + ": line " + std::to_string(poly.lines.size()) + " names point " +
-                        FormatNumber(ids[k]) + ", but its piece has " + std::to_string(points) +
-                        " points");
-          }
-          line.push_back(static_cast<std::int64_t>(ids[k]) + base);
-        }
-        poly.lines.push_back(std::move(line));
-        begin = end;
-      }
+      ReadPieceLines(piece, lines, points, base, poly);
     }
     ReadPointData(piece, points, poly, first);
+  }
+
+  void ReadPiecePoints(int piece, std::size_t points, PolyLines& poly)
+  {
+    const XmlElement* holder = Child(piece, "Points");
+    const XmlElement* array = holder ? Child(Index(holder), "DataArray") : nullptr;
+    if (!array)
+    {
+      throw Error(path_ + ": a piece with " + std::to_string(points) + " points has no <Points>");
+    }
+    const std::vector<double> xyz = Decode(*array, "the points", points * 3);
+    for (std::size_t i = 0; i < points; ++i)
+    {
+      poly.points.push_back({ xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2] });
+    }
+  }
+
+  // The piece's `lines` lines, their ids (into its `points` points) moved on by `base`, the
+  // points of the pieces before it.
+  void ReadPieceLines(int piece,
+                      std::size_t lines,
+                      std::size_t points,
+                      std::int64_t base,
+                      PolyLines& poly)
+  {
+    const XmlElement* holder = Child(piece, "Lines");
+    const XmlElement* offsets =
+      holder ? Child(Index(holder), "DataArray", "Name", "offsets") : nullptr;
+    const XmlElement* connectivity =
+      holder ? Child(Index(holder), "DataArray", "Name", "connectivity") : nullptr;
+    if (!offsets || !connectivity)
+    {
+      throw Error(path_ + ": a piece with " + std::to_string(lines) +
+                  " lines lacks their connectivity or offsets array");
+    }
+    const std::vector<double> ends = Decode(*offsets, "the line offsets", lines);
+    const double total = ends.back();
+    if (!(total >= 0 && total <= 8.0 * static_cast<double>(text_.size()) + 8))
+    {
+      throw Error(path_ + ": the line offsets end at " + FormatNumber(total) +
+                  ", more point ids than the file can hold");
+    }
+    const std::vector<double> ids =
+      Decode(*connectivity, "the line connectivity", static_cast<std::size_t>(total));
+    double begin = 0;
+    for (const double end : ends)
+    {
+      if (!(end >= begin && end <= total))
+      {
+        throw Error(path_ + ": the line offsets are not increasing (" + FormatNumber(end) +
+                    " after " + FormatNumber(begin) + ")");
+      }
+      std::vector<std::int64_t> line;
+      for (auto k = static_cast<std::size_t>(begin); k < static_cast<std::size_t>(end); ++k)
+      {
+        if (!(ids[k] >= 0.0 && ids[k] < static_cast<double>(points)))
+        {
+          throw Error(path_ + ": line " + std::to_string(poly.lines.size()) + " names point " +
+                      FormatNumber(ids[k]) + ", but its piece has " + std::to_string(points) +
+                      " points");
+        }
+        line.push_back(static_cast<std::int64_t>(ids[k]) + base);
+      }
+      poly.lines.push_back(std::move(line));
+      begin = end;
+    }
   }
 
   void ReadPointData(int piece, std::size_t points, PolyLines& poly, bool first)
@@ -307,24 +323,36 @@ private:
     }
     files::CheckPayloadSize(path_, what, files::Multiply(path_, what, count, type.size));
     const std::string format = Attribute(array, "format");
-    std::vector<double> values; // reserved once the file is known to hold the values
     if (format == "ascii" || format.empty())
     {
-      const std::vector<std::string> words = files::Words(
-        std::string_view(text_).substr(array.contentBegin, array.contentEnd - array.contentBegin));
-      if (words.size() != count)
-      {
-        throw Error(path_ + ": " + what + " hold " + std::to_string(words.size()) + " values; " +
-                    std::to_string(count) + " are needed");
-      }
-      values.reserve(count);
-      for (const std::string& w : words)
-      {
-        values.push_back(files::Number(path_, what, w));
-      }
-      return values;
+      return DecodeAscii(array, what, count);
     }
-    Block block;
+    return DecodeBinary(ReadBlock(array, format, what), type, what, count);
+  }
+
+  std::vector<double> DecodeAscii(const XmlElement& array,
+                                  const std::string& what,
+                                  std::size_t count)
+  {
+    const std::vector<std::string> words = files::Words(
+      std::string_view(text_).substr(array.contentBegin, array.contentEnd - array.contentBegin));
+    if (words.size() != count)
+    {
+      throw Error(path_ + ": " + what + " hold " + std::to_string(words.size()) + " values; " +
+                  std::to_string(count) + " are needed");
+    }
+    std::vector<double> values; // reserved once the file is known to hold the values
+    values.reserve(count);
+    for (const std::string& w : words)
+    {
+      values.push_back(files::Number(path_, what, w));
+    }
+    return values;
+  }
+
+  // The array's binary block: inline base64 ("binary") or in the appended section.
+  Block ReadBlock(const XmlElement& array, const std::string& format, const std::string& what) const
+  {
     if (format == "binary")
     {
       std::string chars;
@@ -335,30 +363,35 @@ private:
           chars += text_[i];
         }
       }
-      block = FromBase64(chars.data(), chars.size(), what);
+      return FromBase64(chars.data(), chars.size(), what);
     }
-    else if (format == "appended")
-    {
-      if (appendedStart_ == 0)
-      {
-        throw Error(path_ + ": " + what + " are appended, but the file has no appended data");
-      }
-      const std::uint64_t offset = static_cast<std::uint64_t>(files::Integer(
-        path_, "offset", Attribute(array, "offset"), 0, static_cast<std::int64_t>(text_.size())));
-      if (appendedStart_ + offset > text_.size())
-      {
-        throw Error(path_ + ": " + what + " start past the end of the file");
-      }
-      const char* start = text_.data() + appendedStart_ + offset;
-      const std::size_t left = text_.size() - appendedStart_ - offset;
-      block = appendedBase64_ ? FromBase64(start, Base64Length(start, left), what)
-                              : FromRaw(start, left, what);
-    }
-    else
+    if (format != "appended")
     {
       throw Error(path_ + ": " + what + " have format \"" + format.substr(0, 20) +
                   "\" (ascii, binary or appended expected)");
     }
+    if (appendedStart_ == 0)
+    {
+      throw Error(path_ + ": " + what + " are appended, but the file has no appended data");
+    }
+    const std::uint64_t offset = static_cast<std::uint64_t>(files::Integer(
+      path_, "offset", Attribute(array, "offset"), 0, static_cast<std::int64_t>(text_.size())));
+    if (appendedStart_ + offset > text_.size())
+    {
+      throw Error(path_ + ": " + what + " start past the end of the file");
+    }
+    const char* start = text_.data() + appendedStart_ + offset;
+    const std::size_t left = text_.size() - appendedStart_ - offset;
+    return appendedBase64_ ? FromBase64(start, Base64Length(start, left), what)
+                           : FromRaw(start, left, what);
+  }
+
+  // The block's data (decompressed when the file is compressed) as `count` values of `type`.
+  std::vector<double> DecodeBinary(const Block& block,
+                                   const NumberType& type,
+                                   const std::string& what,
+                                   std::size_t count) const
+  {
     const std::uint64_t needed = static_cast<std::uint64_t>(count) * type.size;
     const std::string bytes = compressed_ ? Inflate(block, what, needed) : block.data;
     if (bytes.size() != needed)
@@ -366,6 +399,7 @@ private:
       throw Error(path_ + ": " + what + " hold " + std::to_string(bytes.size()) + " bytes; " +
                   std::to_string(needed) + " are needed (" + std::to_string(count) + " values)");
     }
+    std::vector<double> values;
     values.reserve(count);
     for (std::size_t v = 0; v < count; ++v)
     {
