@@ -47,6 +47,20 @@ public:
 
   PolyLines Read()
   {
+    const bool offsetLayout = ReadHeader() >= 5.0;
+    PolyLines poly;
+    for (std::string keyword = Word(); !keyword.empty(); keyword = Word())
+    {
+      ReadSection(keyword, offsetLayout, poly);
+    }
+    CheckLineIds(poly, path_);
+    return poly;
+  }
+
+private:
+  // The magic line (its version returned), the title, ASCII or BINARY and the dataset type.
+  double ReadHeader()
+  {
     const std::string magic = Line();
     if (magic.rfind("# vtk DataFile Version", 0) != 0)
     {
@@ -65,103 +79,123 @@ public:
     {
       throw Error(path_ + ": not a VTK legacy PolyData file (DATASET POLYDATA expected)");
     }
-    PolyLines poly;
-    std::size_t pointCount = 0;
-    for (std::string keyword = Word(); !keyword.empty(); keyword = Word())
-    {
-      if (keyword == "POINTS")
-      {
-        pointCount = Size("POINTS");
-        const std::vector<double> xyz = Values(pointCount * 3, Word(), "the points");
-        for (std::size_t i = 0; i < pointCount; ++i)
-        {
-          poly.points.push_back({ xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2] });
-        }
-      }
-      else if (keyword == "VERTICES" || keyword == "LINES" || keyword == "POLYGONS" ||
-               keyword == "TRIANGLE_STRIPS")
-      {
-        std::vector<std::vector<std::int64_t>> cells = Cells(keyword, version >= 5.0);
-        if (keyword == "LINES")
-        {
-          poly.lines = std::move(cells);
-        }
-      }
-      else if (keyword == "POINT_DATA" || keyword == "CELL_DATA")
-      {
-        const std::size_t n = Size(keyword);
-        const bool points = keyword == "POINT_DATA";
-        if (points && n != pointCount)
-        {
-          throw Error(path_ + ": POINT_DATA " + std::to_string(n) + " does not match POINTS " +
-                      std::to_string(pointCount));
-        }
-        attributes_ = points ? &poly : nullptr;
-        attributeCount_ = n;
-      }
-      else if (keyword == "SCALARS")
-      {
-        const std::string name = Word();
-        const std::string type = Word();
-        std::string next = Word();
-        std::size_t components = 1;
-        if (next != "LOOKUP_TABLE")
-        {
-          components = static_cast<std::size_t>(files::Integer(path_, "SCALARS", next, 1, 4));
-          next = Word();
-        }
-        if (next != "LOOKUP_TABLE")
-        {
-          throw Error(path_ + ": SCALARS " + name.substr(0, 40) + " lacks its LOOKUP_TABLE line");
-        }
-        Word(); // the table's name
-        Store(name,
-              components,
-              Values(attributeCount_ * components, type, "array " + name.substr(0, 40)));
-      }
-      else if (keyword == "FIELD")
-      {
-        Word(); // the field's name
-        const std::size_t arrays = Size("FIELD");
-        for (std::size_t a = 0; a < arrays; ++a)
-        {
-          const std::string name = Word();
-          const std::size_t components = Size("FIELD array " + name.substr(0, 40));
-          const std::size_t tuples = Size("FIELD array " + name.substr(0, 40));
-          if (attributes_ && tuples != attributeCount_)
-          {
-            throw Error(path_ + ": FIELD array " + name.substr(0, 40) + " has " +
-                        std::to_string(tuples) + " tuples for " + std::to_string(attributeCount_) +
-                        " points");
-          }
-          const std::string type = Word();
-          Store(name,
-                components,
-                Values(files::Multiply(path_, "FIELD array size", components, tuples),
-                       type,
-                       "array " + name.substr(0, 40)));
-        }
-      }
-      else if (keyword == "VECTORS" || keyword == "NORMALS")
-      {
-        const std::string name = Word();
-        Store(name, 3, Values(attributeCount_ * 3, Word(), "array " + name.substr(0, 40)));
-      }
-      else if (keyword == "METADATA")
-      {
-        SkipMetadata();
-      }
-      else
-      {
-        throw Error(path_ + ": unexpected keyword \"" + keyword.substr(0, 40) +
-                    "\" (POINTS, LINES, POINT_DATA, SCALARS, FIELD ... expected)");
-      }
-    }
-    CheckLineIds(poly, path_);
-    return poly;
+    return version;
   }
 
-private:
+  // The section `keyword` starts (cells in the 5.x layout when `offsetLayout`).
+  void ReadSection(const std::string& keyword, bool offsetLayout, PolyLines& poly)
+  {
+    if (keyword == "POINTS")
+    {
+      ReadPoints(poly);
+    }
+    else if (keyword == "VERTICES" || keyword == "LINES" || keyword == "POLYGONS" ||
+             keyword == "TRIANGLE_STRIPS")
+    {
+      std::vector<std::vector<std::int64_t>> cells = Cells(keyword, offsetLayout);
+      if (keyword == "LINES")
+      {
+        poly.lines = std::move(cells);
+      }
+    }
+    else if (keyword == "POINT_DATA" || keyword == "CELL_DATA")
+    {
+      StartAttributes(keyword, poly);
+    }
+    else if (keyword == "SCALARS")
+    {
+      ReadScalars();
+    }
+    else if (keyword == "FIELD")
+    {
+      ReadField();
+    }
+    else if (keyword == "VECTORS" || keyword == "NORMALS")
+    {
+      const std::string name = Word();
+      Store(name, 3, Values(attributeCount_ * 3, Word(), "array " + name.substr(0, 40)));
+    }
+    else if (keyword == "METADATA")
+    {
+      SkipMetadata();
+    }
+    else
+    {
+      throw Error(path_ + ": unexpected keyword \"" + keyword.substr(0, 40) +
+                  "\" (POINTS, LINES, POINT_DATA, SCALARS, FIELD ... expected)");
+    }
+  }
+
+  void ReadPoints(PolyLines& poly)
+  {
+    pointCount_ = Size("POINTS");
+    const std::vector<double> xyz = Values(pointCount_ * 3, Word(), "the points");
+    for (std::size_t i = 0; i < pointCount_; ++i)
+    {
+      poly.points.push_back({ xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2] });
+    }
+  }
+
+  // POINT_DATA or CELL_DATA n: the arrays after it have n tuples; only point arrays are kept.
+  void StartAttributes(const std::string& keyword, PolyLines& poly)
+  {
+    const std::size_t n = Size(keyword);
+    const bool points = keyword == "POINT_DATA";
+    if (points && n != pointCount_)
+    {
+      throw Error(path_ + ": POINT_DATA " + std::to_string(n) + " does not match POINTS " +
+                  std::to_string(pointCount_));
+    }
+    attributes_ = points ? &poly : nullptr;
+    attributeCount_ = n;
+  }
+
+  // SCALARS name type [components], LOOKUP_TABLE name, then the values.
+  void ReadScalars()
+  {
+    const std::string name = Word();
+    const std::string type = Word();
+    std::string next = Word();
+    std::size_t components = 1;
+    if (next != "LOOKUP_TABLE")
+    {
+      components = static_cast<std::size_t>(files::Integer(path_, "SCALARS", next, 1, 4));
+      next = Word();
+    }
+    if (next != "LOOKUP_TABLE")
+    {
+      throw Error(path_ + ": SCALARS " + name.substr(0, 40) + " lacks its LOOKUP_TABLE line");
+    }
+    Word(); // the table's name
+    Store(
+      name, components, Values(attributeCount_ * components, type, "array " + name.substr(0, 40)));
+  }
+
+  // FIELD name n, then n arrays, each "name components tuples type" and its values.
+  void ReadField()
+  {
+    Word(); // the field's name
+    const std::size_t arrays = Size("FIELD");
+    for (std::size_t a = 0; a < arrays; ++a)
+    {
+      const std::string name = Word();
+      const std::size_t components = Size("FIELD array " + name.substr(0, 40));
+      const std::size_t tuples = Size("FIELD array " + name.substr(0, 40));
+      if (attributes_ && tuples != attributeCount_)
+      {
+        throw Error(path_ + ": FIELD array " + name.substr(0, 40) + " has " +
+                    std::to_string(tuples) + " tuples for " + std::to_string(attributeCount_) +
+                    " points");
+      }
+      const std::string type = Word();
+      Store(name,
+            components,
+            Values(files::Multiply(path_, "FIELD array size", components, tuples),
+                   type,
+                   "array " + name.substr(0, 40)));
+    }
+  }
+
   std::string Line()
   {
     const auto end = text_.find('\n', at_);
@@ -260,69 +294,85 @@ private:
   {
     const std::size_t first = Size(keyword);
     const std::size_t second = Size(keyword);
-    std::vector<std::vector<std::int64_t>> cells;
-    auto id = [&](double v)
+    return offsetLayout ? OffsetCells(keyword, first, second)
+                        : CountedCells(keyword, first, second);
+  }
+
+  std::int64_t PointId(const std::string& keyword, double v) const
+  {
+    if (!(v >= 0.0 && v <= 9e15))
     {
-      if (!(v >= 0.0 && v <= 9e15))
-      {
-        throw Error(path_ + ": " + keyword + " holds the point id " + FormatNumber(v) +
-                    ", which is not a point");
-      }
-      return static_cast<std::int64_t>(v);
-    };
-    if (offsetLayout)
-    {
-      if (Word() != "OFFSETS")
-      {
-        throw Error(path_ + ": " + keyword + " lacks its OFFSETS array");
-      }
-      const std::vector<double> offsets = Values(first, Word(), keyword + " offsets");
-      if (Word() != "CONNECTIVITY")
-      {
-        throw Error(path_ + ": " + keyword + " lacks its CONNECTIVITY array");
-      }
-      const std::vector<double> ids = Values(second, Word(), keyword + " connectivity");
-      for (std::size_t c = 0; c + 1 < offsets.size(); ++c)
-      {
-        if (!(offsets[c] >= 0 && offsets[c] <= offsets[c + 1] &&
-              offsets[c + 1] <= static_cast<double>(ids.size())))
-        {
-          throw Error(path_ + ": the " + keyword +
-                      " offsets are not increasing within the "
-                      "connectivity array");
-        }
-        std::vector<std::int64_t> cell;
-        for (auto k = static_cast<std::size_t>(offsets[c]);
-             k < static_cast<std::size_t>(offsets[c + 1]);
-             ++k)
-        {
-          cell.push_back(id(ids[k]));
-        }
-        cells.push_back(std::move(cell));
-      }
-      return cells;
+      throw Error(path_ + ": " + keyword + " holds the point id " + FormatNumber(v) +
+                  ", which is not a point");
     }
-    const std::vector<double> runs = Values(second, binary_ ? "int" : "double", keyword + " cells");
+    return static_cast<std::int64_t>(v);
+  }
+
+  // The 5.x layout: `offsetCount` offsets into `idCount` point ids.
+  std::vector<std::vector<std::int64_t>> OffsetCells(const std::string& keyword,
+                                                     std::size_t offsetCount,
+                                                     std::size_t idCount)
+  {
+    if (Word() != "OFFSETS")
+    {
+      throw Error(path_ + ": " + keyword + " lacks its OFFSETS array");
+    }
+    const std::vector<double> offsets = Values(offsetCount, Word(), keyword + " offsets");
+    if (Word() != "CONNECTIVITY")
+    {
+      throw Error(path_ + ": " + keyword + " lacks its CONNECTIVITY array");
+    }
+    const std::vector<double> ids = Values(idCount, Word(), keyword + " connectivity");
+    std::vector<std::vector<std::int64_t>> cells;
+    for (std::size_t c = 0; c + 1 < offsets.size(); ++c)
+    {
+      if (!(offsets[c] >= 0 && offsets[c] <= offsets[c + 1] &&
+            offsets[c + 1] <= static_cast<double>(ids.size())))
+      {
+        throw Error(path_ + ": the " + keyword +
+                    " offsets are not increasing within the "
+                    "connectivity array");
+      }
+      std::vector<std::int64_t> cell;
+      for (auto k = static_cast<std::size_t>(offsets[c]);
+           k < static_cast<std::size_t>(offsets[c + 1]);
+           ++k)
+      {
+        cell.push_back(PointId(keyword, ids[k]));
+      }
+      cells.push_back(std::move(cell));
+    }
+    return cells;
+  }
+
+  // The old layout: `cellCount` runs of (count, ids) in `valueCount` values.
+  std::vector<std::vector<std::int64_t>> CountedCells(const std::string& keyword,
+                                                      std::size_t cellCount,
+                                                      std::size_t valueCount)
+  {
+    const std::vector<double> runs =
+      Values(valueCount, binary_ ? "int" : "double", keyword + " cells");
+    std::vector<std::vector<std::int64_t>> cells;
     std::size_t at = 0;
-    for (std::size_t c = 0; c < first; ++c)
+    for (std::size_t c = 0; c < cellCount; ++c)
     {
       if (at >= runs.size() ||
           !(runs[at] >= 0 && runs[at] <= static_cast<double>(runs.size() - at - 1)))
       {
         throw Error(path_ + ": " + keyword + " cell " + std::to_string(c) +
-                    " runs past the section's " + std::to_string(second) + " values");
+                    " runs past the section's " + std::to_string(valueCount) + " values");
       }
       const auto n = static_cast<std::size_t>(runs[at++]);
       std::vector<std::int64_t> cell;
       for (std::size_t k = 0; k < n; ++k)
       {
-        cell.push_back(id(runs[at++]));
+        cell.push_back(PointId(keyword, runs[at++]));
       }
       cells.push_back(std::move(cell));
     }
     if (at != runs.size())
     {
-      throw Error(path_ + ": " + keyword + " declares " + std::to_string(second) +
+      throw Error(path_ + ": " + keyword + " declares " + std::to_string(valueCount) +
                   " values but its cells use " + std::to_string(at));
     }
     return cells;
@@ -357,6 +407,7 @@ private:
   std::string text_;
   std::size_t at_ = 0;
   bool binary_ = false;
+  std::size_t pointCount_ = 0;
   PolyLines* attributes_ = nullptr;
   std::size_t attributeCount_ = 0;
 };
