@@ -159,6 +159,21 @@ private:
     const auto columns = static_cast<std::int64_t>(o.columns.size());
     const auto binary = o.fields.count("BinaryData") &&
                         (o.fields["BinaryData"] == "True" || o.fields["BinaryData"] == "true");
+    CheckPointsFit(count, columns, binary);
+    o.values.reserve(static_cast<std::size_t>(count * columns));
+    if (binary)
+    {
+      ReadBinaryPoints(o, count * columns);
+    }
+    else
+    {
+      ReadTextPoints(o, count, columns);
+    }
+  }
+
+  // The points must fit in what is left of the file before anything is reserved for them.
+  void CheckPointsFit(std::int64_t count, std::int64_t columns, bool binary) const
+  {
     const std::uint64_t left = text_.size() - std::min(at_, text_.size());
     // Each value takes at least 2 characters as text ("0 "), 4 bytes as binary float32.
     const std::uint64_t needed =
@@ -170,45 +185,48 @@ private:
            " columns, which needs at least " + std::to_string(needed) + " bytes; " +
            std::to_string(left) + " are left in the file (truncated file, or a wrong NPoints?)");
     }
-    o.values.reserve(static_cast<std::size_t>(count * columns));
-    if (binary)
+  }
+
+  // `values` little-endian float32 values right after the "Points =" line.
+  void ReadBinaryPoints(TreObject& o, std::int64_t values)
+  {
+    if (o.fields.count("ElementType") && o.fields["ElementType"] != "MET_FLOAT")
     {
-      if (o.fields.count("ElementType") && o.fields["ElementType"] != "MET_FLOAT")
-      {
-        Fail("binary points must be MET_FLOAT, not " + o.fields["ElementType"]);
-      }
-      for (std::int64_t v = 0; v < count * columns; ++v)
-      {
-        std::uint32_t bits = 0;
-        for (int b = 0; b < 4; ++b)
-        {
-          bits |= static_cast<std::uint32_t>(static_cast<unsigned char>(text_[at_++])) << (8 * b);
-        }
-        float f = 0;
-        std::memcpy(&f, &bits, 4);
-        o.values.push_back(f);
-      }
-      // The binary block ends its line.
-      const auto end = text_.find('\n', at_);
-      at_ = end == std::string::npos ? text_.size() : end + 1;
+      Fail("binary points must be MET_FLOAT, not " + o.fields["ElementType"]);
     }
-    else
+    for (std::int64_t v = 0; v < values; ++v)
     {
-      std::string line;
-      for (std::int64_t row = 0; row < count; ++row)
+      std::uint32_t bits = 0;
+      for (int b = 0; b < 4; ++b)
       {
-        if (!NextLine(line) || line.find('=') != std::string::npos)
-        {
-          throw Error(path_ + ": the object at line " + std::to_string(o.line) +
-                      " declares NPoints = " + std::to_string(count) + " but the file holds only " +
-                      std::to_string(row) + " point rows (truncated file?)");
-        }
-        ReadRow(line,
-                columns,
-                "tube " + (o.fields.count("ID") ? o.fields["ID"] : "?") + ", point " +
-                  std::to_string(row));
-        o.values.insert(o.values.end(), row_.begin(), row_.end());
+        bits |= static_cast<std::uint32_t>(static_cast<unsigned char>(text_[at_++])) << (8 * b);
       }
+      float f = 0;
+      std::memcpy(&f, &bits, 4);
+      o.values.push_back(f);
+    }
+    // The binary block ends its line.
+    const auto end = text_.find('\n', at_);
+    at_ = end == std::string::npos ? text_.size() : end + 1;
+  }
+
+  // `count` text rows of `columns` numbers each.
+  void ReadTextPoints(TreObject& o, std::int64_t count, std::int64_t columns)
+  {
+    std::string line;
+    for (std::int64_t row = 0; row < count; ++row)
+    {
+      if (!NextLine(line) || line.find('=') != std::string::npos)
+      {
+        throw Error(path_ + ": the object at line " + std::to_string(o.line) +
+                    " declares NPoints = " + std::to_string(count) + " but the file holds only " +
+                    std::to_string(row) + " point rows (truncated file?)");
+      }
+      ReadRow(line,
+              columns,
+              "tube " + (o.fields.count("ID") ? o.fields["ID"] : "?") + ", point " +
+                std::to_string(row));
+      o.values.insert(o.values.end(), row_.begin(), row_.end());
     }
   }
 
@@ -376,26 +394,35 @@ Tube MakeTube(const TreObject& o, const std::string& path)
   }
   return tube;
 }
-} // namespace
 
-VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
+// The first object must be the Scene; its NObjects is only checked as a number: writers are
+// loose with it, and MetaIO reads what is there rather than what it says (a truncated point list
+// is caught by NPoints instead).
+void CheckScene(const std::string& path, const std::vector<TreObject>& objects)
 {
-  const std::string text = files::ReadSmallFile(path, files::MaxPayloadBytes());
-  std::vector<TreObject> objects = TreParser(path, text).Parse();
   if (objects.empty() || objects.front().type != "Scene")
   {
     throw Error(path +
                 ": not a MetaIO scene (.tre) file: it should start with \"ObjectType = Scene\"");
   }
-  // NObjects is only checked as a number: writers are loose with it, and MetaIO reads what is
-  // there rather than what it says (a truncated point list is caught by NPoints instead).
   const auto declared = objects.front().fields.find("NObjects");
   if (declared != objects.front().fields.end())
   {
     Integer(path, "NObjects", declared->second, 0, std::numeric_limits<std::int32_t>::max());
   }
+}
+
+// The scene's objects by what they are to the tree.
+struct SceneIndex
+{
   std::map<int, const TreObject*> nodes; // by ID: groups and tubes that other objects can name
   std::vector<const TreObject*> tubes;
+};
+
+// Reads each object's own fields and indexes it; IDs must be unique, tubes need points.
+SceneIndex IndexObjects(const std::string& path, std::vector<TreObject>& objects)
+{
+  SceneIndex index;
   for (TreObject& object : objects)
   {
     ReadTransform(object, path);
@@ -406,84 +433,112 @@ VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
         throw Error(path + ": the tube at line " + std::to_string(object.line) +
                     " has no point list (\"Points =\")");
       }
-      tubes.push_back(&object);
+      index.tubes.push_back(&object);
     }
-    if (object.id >= 0 && &object != &objects.front() && !nodes.emplace(object.id, &object).second)
+    if (object.id >= 0 && &object != &objects.front() &&
+        !index.nodes.emplace(object.id, &object).second)
     {
       throw Error(path + ": two objects have the ID " + std::to_string(object.id));
     }
   }
-  if (tubes.empty())
+  if (index.tubes.empty())
   {
     throw Error(path + ": the file holds no Tube objects");
   }
+  return index;
+}
 
-  // Tubes without an ID (-1, as some writers leave them) get fresh ids above every real one.
+// A tube's place in the tree: its transform to the scene and its nearest Tube ancestor.
+struct Placement
+{
+  glm::dmat3 matrix{ 1.0 };
+  glm::dvec3 offset{ 0.0 };
+  int parentTube = -1;
+};
+
+// Walks up the parent chain: the nearest Tube ancestor is the tree parent; every node on the
+// way (groups included) contributes its transform.
+Placement Place(const std::string& path, const TreObject& meta, int id, const SceneIndex& index)
+{
+  Placement place{ meta.matrix, meta.offset, -1 };
+  int parent = meta.parentId;
+  std::size_t steps = 0;
+  while (parent >= 0)
+  {
+    const auto it = index.nodes.find(parent);
+    if (it == index.nodes.end())
+    {
+      throw Error(path + ": tube " + std::to_string(id) + " has ParentID " +
+                  std::to_string(parent) + ", but no object in the file has that ID");
+    }
+    if (++steps > index.nodes.size())
+    {
+      throw Error(path + ": the ParentID links above tube " + std::to_string(id) +
+                  " form a cycle, so the tubes are not a tree");
+    }
+    const TreObject& node = *it->second;
+    if (place.parentTube < 0 && IsTube(node.type))
+    {
+      place.parentTube = parent;
+    }
+    place.offset = node.matrix * place.offset + node.offset;
+    place.matrix = node.matrix * place.matrix;
+    parent = node.parentId;
+  }
+  return place;
+}
+
+// The tube of `meta` in scene space, with its tree parent; tubes without an ID (-1, as some
+// writers leave them) take `nextId`, which then moves on.
+Tube SceneTube(const std::string& path,
+               const TreObject& meta,
+               const SceneIndex& index,
+               std::int64_t& nextId)
+{
+  Tube tube = MakeTube(meta, path);
+  if (tube.id < 0)
+  {
+    if (nextId > kMaxId)
+    {
+      throw Error(path + ": no tube id is left to give the tube at line " +
+                  std::to_string(meta.line) + " (the file uses the largest ids)");
+    }
+    tube.id = static_cast<int>(nextId++);
+  }
+  const Placement place = Place(path, meta, tube.id, index);
+  tube.parentId = place.parentTube;
+  if (place.parentTube < 0) // a root, or a tube below groups only
+  {
+    tube.parentPoint = -1;
+  }
+  // ElementSpacing scales positions and radii into the object's space (as ITK's converter
+  // does); the radius then takes the transform's mean scale.
+  const glm::dvec3 spacing = meta.spacing;
+  const glm::dmat3& matrix = place.matrix;
+  const double scale =
+    (glm::length(matrix[0]) + glm::length(matrix[1]) + glm::length(matrix[2])) / 3.0;
+  for (TubePoint& p : tube.points)
+  {
+    p.positionInWorld = matrix * (p.positionInWorld * spacing) + place.offset;
+    p.radiusInMm *= spacing.x * scale;
+  }
+  return tube;
+}
+} // namespace
+
+VesselTree ReadTreFile(const std::string& path, const TubeReadOptions& options)
+{
+  const std::string text = files::ReadSmallFile(path, files::MaxPayloadBytes());
+  std::vector<TreObject> objects = TreParser(path, text).Parse();
+  CheckScene(path, objects);
+  const SceneIndex index = IndexObjects(path, objects);
+  // Fresh ids for tubes without one start above every real one.
+  const auto& nodes = index.nodes;
   std::int64_t nextId = nodes.empty() ? 1 : std::max<std::int64_t>(1, nodes.rbegin()->first + 1);
   std::vector<Tube> result;
-  for (const TreObject* meta : tubes)
+  for (const TreObject* meta : index.tubes)
   {
-    Tube tube = MakeTube(*meta, path);
-    if (tube.id < 0)
-    {
-      if (nextId > kMaxId)
-      {
-        throw Error(path + ": no tube id is left to give the tube at line " +
-                    std::to_string(meta->line) + " (the file uses the largest ids)");
-      }
-      tube.id = static_cast<int>(nextId++);
-    }
-    if (meta->parentId < 0)
-    {
-      tube.parentPoint = -1;
-    }
-
-    // Walk up the parent chain: the nearest Tube ancestor is the tree parent; every node on the
-    // way (groups included) contributes its transform.
-    glm::dmat3 matrix = meta->matrix;
-    glm::dvec3 offset = meta->offset;
-    int parent = meta->parentId;
-    int parentTube = -1;
-    std::size_t steps = 0;
-    while (parent >= 0)
-    {
-      const auto it = nodes.find(parent);
-      if (it == nodes.end())
-      {
-        throw Error(path + ": tube " + std::to_string(tube.id) + " has ParentID " +
-                    std::to_string(parent) + ", but no object in the file has that ID");
-      }
-      if (++steps > nodes.size())
-      {
-        throw Error(path + ": the ParentID links above tube " + std::to_string(tube.id) +
-                    " form a cycle, so the tubes are not a tree");
-      }
-      const TreObject& node = *it->second;
-      if (parentTube < 0 && IsTube(node.type))
-      {
-        parentTube = parent;
-      }
-      offset = node.matrix * offset + node.offset;
-      matrix = node.matrix * matrix;
-      parent = node.parentId;
-    }
-    tube.parentId = parentTube;
-    if (parentTube < 0)
-    {
-      tube.parentPoint = -1;
-    }
-
-    // ElementSpacing scales positions and radii into the object's space (as ITK's converter
-    // does); the radius then takes the transform's mean scale.
-    const glm::dvec3 spacing = meta->spacing;
-    const double scale =
-      (glm::length(matrix[0]) + glm::length(matrix[1]) + glm::length(matrix[2])) / 3.0;
-    for (TubePoint& p : tube.points)
-    {
-      p.positionInWorld = matrix * (p.positionInWorld * spacing) + offset;
-      p.radiusInMm *= spacing.x * scale;
-    }
-    result.push_back(std::move(tube));
+    result.push_back(SceneTube(path, *meta, index, nextId));
   }
   return FinishTree(std::move(result), path, options);
 }
