@@ -14,6 +14,105 @@ namespace segrc
 
 namespace
 {
+void CheckVolumeDims(const std::string& image, const glm::ivec3& dims)
+{
+  if (dims.x < 2 || dims.y < 2 || dims.z < 2)
+  {
+    throw Error(image + ": the image is " + std::to_string(dims.x) + "x" + std::to_string(dims.y) +
+                "x" + std::to_string(dims.z) +
+                " voxels; ray casting needs at least 2 voxels along each axis (a volume, not a "
+                "slice or a single voxel)");
+  }
+}
+
+// The objects come from a label map or a threshold, not both; an image to threshold needs one.
+void CheckObjectSource(const StudyFiles& files)
+{
+  if (files.threshold && !files.labels.empty())
+  {
+    throw Error("give a label map (" + files.labels + ") or --threshold, not both");
+  }
+  if (!files.thresholdImage.empty() && !files.threshold)
+  {
+    throw Error(files.thresholdImage + ": an image to threshold needs --threshold LO[:HI]");
+  }
+}
+
+// A level set or probability map: thresholded on its own values, kept on the image's grid.
+void ThresholdOtherImage(const StudyFiles& files, Study& study)
+{
+  const Volume source = ReadVolume(files.thresholdImage, &study.warnings);
+  if (!source.GetGrid().SameGeometry(study.image.GetGrid()))
+  {
+    throw Error(files.thresholdImage + ": not on the grid of " + files.image +
+                " (dimensions, spacing, origin and direction must match to threshold it)");
+  }
+  auto thresholded = std::make_shared<LabelMap>(ThresholdImage(source, *files.threshold));
+  study.labels = LabelMap(study.image.GetGrid(), thresholded, thresholded->Voxels());
+  study.labels.DiscoverObjects(thresholded->Objects());
+}
+
+// The label map file's layers (their `slices` of the image's grid `grid`).
+void ReadLabels(const StudyFiles& files, SliceRange slices, const Grid& grid, Study& study)
+{
+  LabelMapReadOptions options;
+  options.imageGrid = &grid;
+  options.descriptionPath = files.labelDescriptions;
+  options.slices = slices;
+  std::vector<LabelMap> layers = ReadLabelLayers(files.labels, options, study.warnings);
+  if (!layers.empty())
+  {
+    study.labels = std::move(layers.front());
+    study.moreLayers.assign(std::make_move_iterator(layers.begin() + 1),
+                            std::make_move_iterator(layers.end()));
+  }
+  std::error_code same;
+  if (std::filesystem::equivalent(files.labels, files.image, same))
+  {
+    study.warnings.push_back(files.labels +
+                             ": the label map is the image itself; every intensity becomes an "
+                             "object (give a label map, or --threshold LO[:HI])");
+  }
+}
+
+// The study's objects: a threshold of the image or of another image, a label map, or none.
+void LoadObjects(const StudyFiles& files, SliceRange slices, const Grid& grid, Study& study)
+{
+  if (files.threshold && !files.thresholdImage.empty())
+  {
+    ThresholdOtherImage(files, study);
+  }
+  else if (files.threshold)
+  {
+    study.labels = ThresholdImage(study.image, *files.threshold);
+  }
+  else if (!files.labels.empty())
+  {
+    ReadLabels(files, slices, grid, study);
+  }
+  else if (!files.labelDescriptions.empty())
+  {
+    study.warnings.push_back(files.labelDescriptions +
+                             ": label descriptions given without a label map; ignored");
+  }
+}
+
+void LoadTubes(const StudyFiles& files, const Grid& grid, Study& study)
+{
+  TubeReadOptions options = files.tubeOptions;
+  options.warnings = &study.warnings;
+  if (options.radiusUnit == RadiusUnit::Voxel && options.voxelSizeInMm <= 0.0)
+  {
+    options.voxelSizeInMm = grid.SmallestSpacing();
+  }
+  study.tubes = ReadTubeTree(files.tubes, options);
+  ColorTreesDistinctly(study.tubes); // one colour for all says nothing; a colour per tree does
+  for (std::string& w : CheckTubesAgainstImage(study.tubes, grid, files.tubes))
+  {
+    study.warnings.push_back(std::move(w));
+  }
+}
+
 // LoadStudy, or (slices not all) its slices of the image's grid `whole`.
 Study Load(const StudyFiles& files, SliceRange slices, const Grid* whole)
 {
@@ -25,79 +124,12 @@ Study Load(const StudyFiles& files, SliceRange slices, const Grid* whole)
   study.files = files;
   study.image = ReadVolumeSlices(files.image, slices, &study.warnings);
   const Grid& grid = whole ? *whole : study.image.GetGrid();
-  const glm::ivec3 dims = grid.dims;
-  if (dims.x < 2 || dims.y < 2 || dims.z < 2)
-  {
-    throw Error(files.image + ": the image is " + std::to_string(dims.x) + "x" +
-                std::to_string(dims.y) + "x" + std::to_string(dims.z) +
-                " voxels; ray casting needs at least 2 voxels along each axis (a volume, not a "
-                "slice or a single voxel)");
-  }
-  if (files.threshold && !files.labels.empty())
-  {
-    throw Error("give a label map (" + files.labels + ") or --threshold, not both");
-  }
-  if (!files.thresholdImage.empty() && !files.threshold)
-  {
-    throw Error(files.thresholdImage + ": an image to threshold needs --threshold LO[:HI]");
-  }
-  if (files.threshold && !files.thresholdImage.empty())
-  {
-    // A level set or probability map: thresholded on its own values, kept on the image's grid.
-    const Volume source = ReadVolume(files.thresholdImage, &study.warnings);
-    if (!source.GetGrid().SameGeometry(study.image.GetGrid()))
-    {
-      throw Error(files.thresholdImage + ": not on the grid of " + files.image +
-                  " (dimensions, spacing, origin and direction must match to threshold it)");
-    }
-    auto thresholded = std::make_shared<LabelMap>(ThresholdImage(source, *files.threshold));
-    study.labels = LabelMap(study.image.GetGrid(), thresholded, thresholded->Voxels());
-    study.labels.DiscoverObjects(thresholded->Objects());
-  }
-  else if (files.threshold)
-  {
-    study.labels = ThresholdImage(study.image, *files.threshold);
-  }
-  else if (!files.labels.empty())
-  {
-    LabelMapReadOptions options;
-    options.imageGrid = &grid;
-    options.descriptionPath = files.labelDescriptions;
-    options.slices = slices;
-    std::vector<LabelMap> layers = ReadLabelLayers(files.labels, options, study.warnings);
-    if (!layers.empty())
-    {
-      study.labels = std::move(layers.front());
-      study.moreLayers.assign(std::make_move_iterator(layers.begin() + 1),
-                              std::make_move_iterator(layers.end()));
-    }
-    std::error_code same;
-    if (std::filesystem::equivalent(files.labels, files.image, same))
-    {
-      study.warnings.push_back(files.labels +
-                               ": the label map is the image itself; every intensity becomes an "
-                               "object (give a label map, or --threshold LO[:HI])");
-    }
-  }
-  else if (!files.labelDescriptions.empty())
-  {
-    study.warnings.push_back(files.labelDescriptions +
-                             ": label descriptions given without a label map; ignored");
-  }
+  CheckVolumeDims(files.image, grid.dims);
+  CheckObjectSource(files);
+  LoadObjects(files, slices, grid, study);
   if (!files.tubes.empty())
   {
-    TubeReadOptions options = files.tubeOptions;
-    options.warnings = &study.warnings;
-    if (options.radiusUnit == RadiusUnit::Voxel && options.voxelSizeInMm <= 0.0)
-    {
-      options.voxelSizeInMm = grid.SmallestSpacing();
-    }
-    study.tubes = ReadTubeTree(files.tubes, options);
-    ColorTreesDistinctly(study.tubes); // one colour for all says nothing; a colour per tree does
-    for (std::string& w : CheckTubesAgainstImage(study.tubes, grid, files.tubes))
-    {
-      study.warnings.push_back(std::move(w));
-    }
+    LoadTubes(files, grid, study);
   }
   return study;
 }
