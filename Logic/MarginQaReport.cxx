@@ -120,6 +120,69 @@ void WriteQaTable(const QaReport& report, std::ostream& out)
       << " MiB at most (one object's grown box at a time)\n";
 }
 
+namespace
+{
+// One structure of object `i` as JSON, with the view of its picture when there is one.
+nlohmann::json StructureJson(const ShellStructure& st,
+                             std::size_t i,
+                             std::size_t s,
+                             const std::vector<QaPicture>& pictures)
+{
+  nlohmann::json sj{ { "voxels", st.voxels },
+                     { "volumeMm3", st.volumeMm3 },
+                     { "centroidLps", Vec(st.centroidLps) },
+                     { "centroidRas", Vec(Ras(st.centroidLps)) },
+                     { "firstMarginMm", st.firstMarginMm },
+                     { "wholeMarginMm", st.wholeMarginMm },
+                     { "nearestMm", st.nearestMm },
+                     { "peak", st.peak },
+                     { "touchesLabels", st.touchesLabels },
+                     { "touchesTubes", st.touchesTubes },
+                     { "shareInTubes", st.shareInTubes },
+                     { "flagged", st.flagged },
+                     { "reason", st.reason } };
+  for (const QaPicture& p : pictures)
+  {
+    if (p.object == i && p.structure == s)
+    {
+      sj["view"] = { { "marginMm", p.marginMm },
+                     { "position", Vec(p.camera.position) },
+                     { "focalPoint", Vec(p.camera.focalPoint) },
+                     { "viewUp", Vec(p.camera.viewUp) },
+                     { "viewAngle", p.camera.viewAngle },
+                     { "png", p.png } };
+    }
+  }
+  return sj;
+}
+
+// Object `i` of the report as JSON: its statistics, shells and structures.
+nlohmann::json ObjectJson(const ObjectQa& o, std::size_t i, const std::vector<QaPicture>& pictures)
+{
+  nlohmann::json j;
+  j["label"] = o.label;
+  j["name"] = o.name;
+  j["sceneObject"] = o.object;
+  j["inside"] = Stats(o.inside);
+  j["flagged"] = o.flagged;
+  j["reason"] = o.reason;
+  j["shells"] = nlohmann::json::array();
+  for (const ShellStats& s : o.shells)
+  {
+    nlohmann::json sj = Stats(s.stats);
+    sj["marginMm"] = s.marginMm;
+    sj["brightShare"] = s.brightShare;
+    j["shells"].push_back(sj);
+  }
+  j["structures"] = nlohmann::json::array();
+  for (std::size_t s = 0; s < o.structures.size(); ++s)
+  {
+    j["structures"].push_back(StructureJson(o.structures[s], i, s, pictures));
+  }
+  return j;
+}
+} // namespace
+
 void WriteQaJson(const QaReport& report,
                  const std::vector<QaPicture>& pictures,
                  const std::string& path)
@@ -131,54 +194,7 @@ void WriteQaJson(const QaReport& report,
   root["objects"] = nlohmann::json::array();
   for (std::size_t i = 0; i < report.objects.size(); ++i)
   {
-    const ObjectQa& o = report.objects[i];
-    nlohmann::json j;
-    j["label"] = o.label;
-    j["name"] = o.name;
-    j["sceneObject"] = o.object;
-    j["inside"] = Stats(o.inside);
-    j["flagged"] = o.flagged;
-    j["reason"] = o.reason;
-    j["shells"] = nlohmann::json::array();
-    for (const ShellStats& s : o.shells)
-    {
-      nlohmann::json sj = Stats(s.stats);
-      sj["marginMm"] = s.marginMm;
-      sj["brightShare"] = s.brightShare;
-      j["shells"].push_back(sj);
-    }
-    j["structures"] = nlohmann::json::array();
-    for (std::size_t s = 0; s < o.structures.size(); ++s)
-    {
-      const ShellStructure& st = o.structures[s];
-      nlohmann::json sj{ { "voxels", st.voxels },
-                         { "volumeMm3", st.volumeMm3 },
-                         { "centroidLps", Vec(st.centroidLps) },
-                         { "centroidRas", Vec(Ras(st.centroidLps)) },
-                         { "firstMarginMm", st.firstMarginMm },
-                         { "wholeMarginMm", st.wholeMarginMm },
-                         { "nearestMm", st.nearestMm },
-                         { "peak", st.peak },
-                         { "touchesLabels", st.touchesLabels },
-                         { "touchesTubes", st.touchesTubes },
-                         { "shareInTubes", st.shareInTubes },
-                         { "flagged", st.flagged },
-                         { "reason", st.reason } };
-      for (const QaPicture& p : pictures)
-      {
-        if (p.object == i && p.structure == s)
-        {
-          sj["view"] = { { "marginMm", p.marginMm },
-                         { "position", Vec(p.camera.position) },
-                         { "focalPoint", Vec(p.camera.focalPoint) },
-                         { "viewUp", Vec(p.camera.viewUp) },
-                         { "viewAngle", p.camera.viewAngle },
-                         { "png", p.png } };
-        }
-      }
-      j["structures"].push_back(sj);
-    }
-    root["objects"].push_back(j);
+    root["objects"].push_back(ObjectJson(report.objects[i], i, pictures));
   }
   std::ofstream file(path);
   file << root.dump(2) << "\n";
@@ -310,6 +326,81 @@ void CheckExportPath(const std::string& path)
 }
 } // namespace
 
+namespace
+{
+// The label map an export writes: its voxels, its segments, and each segment's voxel count.
+struct ExportedLabels
+{
+  std::shared_ptr<std::vector<std::uint16_t>> voxels;
+  std::vector<LabelObject> segments;
+  std::vector<std::pair<std::uint16_t, std::uint64_t>> counts;
+};
+
+// The report's flagged structures as segments of their own, labelled above every scene label.
+void AddFlaggedStructures(const Scene& scene,
+                          const SceneObject& so,
+                          const ObjectQa& report,
+                          ExportedLabels& exported)
+{
+  std::vector<std::uint16_t>& voxels = *exported.voxels;
+  std::uint16_t next = 0;
+  for (const SceneObject& other : scene.Objects())
+  {
+    next = std::max(next, other.label);
+  }
+  std::size_t n = 0;
+  for (const ShellStructure& st : report.structures)
+  {
+    if (!st.flagged || next == 65535)
+    {
+      continue;
+    }
+    ++next;
+    std::uint64_t written = 0;
+    for (std::uint32_t v : st.voxelIndices)
+    {
+      // The dilated object keeps what it covers; the structure takes the rest.
+      if (voxels[v] == 0)
+      {
+        voxels[v] = next;
+        ++written;
+      }
+    }
+    exported.segments.push_back(
+      { next, so.name + " miss " + std::to_string(++n), StructureColor(n - 1) });
+    exported.counts.emplace_back(next, written);
+  }
+}
+
+// 3D Slicer's segmentation fields (.seg.nrrd): one set per segment, all in one layer.
+void PutSlicerSegmentFields(itk::MetaDataDictionary& dict,
+                            const std::vector<LabelObject>& segments,
+                            const Grid& grid)
+{
+  auto put = [&](const std::string& key, const std::string& value)
+  { itk::EncapsulateMetaData<std::string>(dict, key, value); };
+  put("Segmentation_MasterRepresentation", "Binary labelmap");
+  put("Segmentation_ContainedRepresentationNames", "Binary labelmap|");
+  put("Segmentation_ReferenceImageExtentOffset", "0 0 0");
+  const std::string extent = "0 " + std::to_string(grid.dims.x - 1) + " 0 " +
+                             std::to_string(grid.dims.y - 1) + " 0 " +
+                             std::to_string(grid.dims.z - 1);
+  for (std::size_t i = 0; i < segments.size(); ++i)
+  {
+    const std::string key = "Segment" + std::to_string(i) + "_";
+    const glm::vec4& c = segments[i].color;
+    put(key + "ID", "Segment_" + std::to_string(segments[i].label));
+    put(key + "Name", segments[i].name);
+    put(key + "Color", Number(c.r, 6) + " " + Number(c.g, 6) + " " + Number(c.b, 6));
+    put(key + "ColorAutoGenerated", "0");
+    put(key + "LabelValue", std::to_string(segments[i].label));
+    put(key + "Layer", "0");
+    put(key + "Extent", extent);
+    put(key + "Tags", "Segmentation.Status:inprogress|");
+  }
+}
+} // namespace
+
 std::vector<std::pair<std::uint16_t, std::uint64_t>> ExportDilatedObject(const Scene& scene,
                                                                          std::size_t object,
                                                                          double marginMm,
@@ -319,80 +410,33 @@ std::vector<std::pair<std::uint16_t, std::uint64_t>> ExportDilatedObject(const S
   CheckExportPath(path);
   const SceneObject& so = scene.Object(object);
   const Grid& grid = scene.LabelGrid();
-  auto voxels = std::make_shared<std::vector<std::uint16_t>>(grid.VoxelCount(), 0);
-  std::vector<LabelObject> segments;
-  std::vector<std::pair<std::uint16_t, std::uint64_t>> counts;
+  ExportedLabels exported;
+  exported.voxels = std::make_shared<std::vector<std::uint16_t>>(grid.VoxelCount(), 0);
   const std::vector<std::uint32_t> dilated = DilatedObjectVoxels(scene, object, marginMm);
   for (std::uint32_t v : dilated)
   {
-    (*voxels)[v] = so.label;
+    (*exported.voxels)[v] = so.label;
   }
-  segments.push_back({ so.label, so.name + " +" + Number(marginMm, 1) + " mm", so.color });
-  counts.emplace_back(so.label, dilated.size());
+  exported.segments.push_back({ so.label, so.name + " +" + Number(marginMm, 1) + " mm", so.color });
+  exported.counts.emplace_back(so.label, dilated.size());
   if (report != nullptr)
   {
-    std::uint16_t next = 0;
-    for (const SceneObject& other : scene.Objects())
-    {
-      next = std::max(next, other.label);
-    }
-    std::size_t n = 0;
-    for (const ShellStructure& st : report->structures)
-    {
-      if (!st.flagged || next == 65535)
-      {
-        continue;
-      }
-      ++next;
-      std::uint64_t written = 0;
-      for (std::uint32_t v : st.voxelIndices)
-      {
-        // The dilated object keeps what it covers; the structure takes the rest.
-        if ((*voxels)[v] == 0)
-        {
-          (*voxels)[v] = next;
-          ++written;
-        }
-      }
-      segments.push_back({ next, so.name + " miss " + std::to_string(++n), StructureColor(n - 1) });
-      counts.emplace_back(next, written);
-    }
+    AddFlaggedStructures(scene, so, *report, exported);
   }
-  auto image = itkbridge::Wrap(grid, voxels->data());
+  auto image = itkbridge::Wrap(grid, exported.voxels->data());
   const std::string suffix = ".seg.nrrd";
   const bool slicer = path.size() >= suffix.size() &&
                       path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
   if (slicer)
   {
-    itk::MetaDataDictionary& dict = image->GetMetaDataDictionary();
-    auto put = [&](const std::string& key, const std::string& value)
-    { itk::EncapsulateMetaData<std::string>(dict, key, value); };
-    put("Segmentation_MasterRepresentation", "Binary labelmap");
-    put("Segmentation_ContainedRepresentationNames", "Binary labelmap|");
-    put("Segmentation_ReferenceImageExtentOffset", "0 0 0");
-    const std::string extent = "0 " + std::to_string(grid.dims.x - 1) + " 0 " +
-                               std::to_string(grid.dims.y - 1) + " 0 " +
-                               std::to_string(grid.dims.z - 1);
-    for (std::size_t i = 0; i < segments.size(); ++i)
-    {
-      const std::string key = "Segment" + std::to_string(i) + "_";
-      const glm::vec4& c = segments[i].color;
-      put(key + "ID", "Segment_" + std::to_string(segments[i].label));
-      put(key + "Name", segments[i].name);
-      put(key + "Color", Number(c.r, 6) + " " + Number(c.g, 6) + " " + Number(c.b, 6));
-      put(key + "ColorAutoGenerated", "0");
-      put(key + "LabelValue", std::to_string(segments[i].label));
-      put(key + "Layer", "0");
-      put(key + "Extent", extent);
-      put(key + "Tags", "Segmentation.Status:inprogress|");
-    }
+    PutSlicerSegmentFields(image->GetMetaDataDictionary(), exported.segments, grid);
   }
   itkbridge::Write(image.GetPointer(), path);
   if (!slicer)
   {
-    WriteLabelDescriptions(segments, path + ".txt");
+    WriteLabelDescriptions(exported.segments, path + ".txt");
   }
-  return counts;
+  return exported.counts;
 }
 
 } // namespace segrc
