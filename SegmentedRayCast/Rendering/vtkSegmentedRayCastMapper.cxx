@@ -1,9 +1,12 @@
 #include "vtkSegmentedRayCastMapper.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
+#include <vtkCommand.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
 #include <vtkMath.h>
@@ -25,6 +28,48 @@ vtkStandardNewMacro(vtkSegmentedRayCastMapper);
 
 namespace
 {
+using Clock = std::chrono::steady_clock;
+
+double MsBetween(Clock::time_point a, Clock::time_point b)
+{
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// The viewport's camera on a grid of round(W/k) x round(H/k) pixels: the same position, focal
+// point, view-up, angle (vertical) or parallel scale and clipping range, so the grid sees the
+// viewport's view. Its aspect is the grid's, within half a grid pixel of the viewport's.
+segrc::Camera GridCamera(const segrc::Camera& viewport, double k)
+{
+  segrc::Camera grid = viewport;
+  grid.width = std::max(1, static_cast<int>(std::lround(viewport.width / k)));
+  grid.height = std::max(1, static_cast<int>(std::lround(viewport.height / k)));
+  return grid;
+}
+
+bool SameCamera(const segrc::Camera& a, const segrc::Camera& b)
+{
+  return a.position == b.position && a.focalPoint == b.focalPoint && a.viewUp == b.viewUp &&
+         a.viewAngle == b.viewAngle && a.parallel == b.parallel &&
+         a.parallelScale == b.parallelScale && a.clipNear == b.clipNear && a.clipFar == b.clipFar &&
+         a.width == b.width && a.height == b.height;
+}
+
+// Whether two states' per-object overrides are the same but for their margins.
+bool SameButMargins(std::map<std::size_t, segrc::ObjectDisplay> a,
+                    std::map<std::size_t, segrc::ObjectDisplay> b)
+{
+  for (auto* objects : { &a, &b })
+  {
+    for (auto o = objects->begin(); o != objects->end();)
+    {
+      o->second.labelMarginMm.reset();
+      const bool empty = !o->second.tubeFactor && !o->second.transfer;
+      o = empty ? objects->erase(o) : std::next(o);
+    }
+  }
+  return a == b;
+}
+
 // A rectangle of viewport pixels, inclusive; empty when x1 < x0.
 struct Rect
 {
@@ -74,10 +119,52 @@ Rect ScreenRect(const segrc::Camera& camera, const segrc::Bounds& box)
 } // namespace
 
 //----------------------------------------------------------------------------
-vtkSegmentedRayCastMapper::vtkSegmentedRayCastMapper() = default;
+vtkSegmentedRayCastMapper::vtkSegmentedRayCastMapper()
+{
+  this->WindowEnd->SetCallback(&vtkSegmentedRayCastMapper::OnWindowEnd);
+  this->WindowEnd->SetClientData(this);
+}
 
 //----------------------------------------------------------------------------
-vtkSegmentedRayCastMapper::~vtkSegmentedRayCastMapper() = default;
+vtkSegmentedRayCastMapper::~vtkSegmentedRayCastMapper()
+{
+  if (this->Watched)
+  {
+    this->Watched->RemoveObserver(this->WindowEnd);
+  }
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::WatchWindow(vtkRenderWindow* window)
+{
+  if (window == this->Watched)
+  {
+    return;
+  }
+  if (this->Watched)
+  {
+    this->Watched->RemoveObserver(this->WindowEnd);
+  }
+  this->Watched = window;
+  if (window)
+  {
+    window->AddObserver(vtkCommand::EndEvent, this->WindowEnd);
+  }
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::OnWindowEnd(vtkObject*, unsigned long, void* mapper, void*)
+{
+  // OpenGL draws the frame when the window swaps (or copies out) its buffers, after Render()
+  // returned; the window's frame ends after that, so the frame's cost ends here.
+  auto* self = static_cast<vtkSegmentedRayCastMapper*>(mapper);
+  if (self->FrameOpen)
+  {
+    self->FrameOpen = false;
+    self->Cost.fixedMs =
+      std::max(0.0, MsBetween(self->FrameStart, Clock::now()) - self->FrameScaledMs);
+  }
+}
 
 //----------------------------------------------------------------------------
 void vtkSegmentedRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
@@ -86,7 +173,56 @@ void vtkSegmentedRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Scene: " << this->Scene << "\n"
      << indent << "Display: " << segrc::FormatPanelLine(this->Display) << ", window/level "
      << this->Display.window << " / " << this->Display.level << "\n"
-     << indent << "ComposeWithGeometry: " << this->ComposeWithGeometry << "\n";
+     << indent << "ComposeWithGeometry: " << this->ComposeWithGeometry << "\n"
+     << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n"
+     << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n"
+     << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n"
+     << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n"
+     << indent << "LastGridSize: " << this->LastGridSize[0] << " x " << this->LastGridSize[1]
+     << "\n";
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::Modified()
+{
+  ++this->SceneChanges;
+  this->Superclass::Modified();
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::SetBudgetValue(float& property, float value)
+{
+  // 1 to 100 viewport pixels per ray: VTK's casters' range, but for supersampling (below 1).
+  const float clamped = std::clamp(value, 1.0f, 100.0f);
+  if (property != clamped)
+  {
+    property = clamped;
+    this->Superclass::Modified(); // kept frames still show what they showed
+  }
+}
+
+void vtkSegmentedRayCastMapper::SetImageSampleDistance(float k)
+{
+  this->SetBudgetValue(this->ImageSampleDistance, k);
+}
+
+void vtkSegmentedRayCastMapper::SetMinimumImageSampleDistance(float k)
+{
+  this->SetBudgetValue(this->MinimumImageSampleDistance, k);
+}
+
+void vtkSegmentedRayCastMapper::SetMaximumImageSampleDistance(float k)
+{
+  this->SetBudgetValue(this->MaximumImageSampleDistance, k);
+}
+
+void vtkSegmentedRayCastMapper::SetAutoAdjustSampleDistances(vtkTypeBool on)
+{
+  if (this->AutoAdjustSampleDistances != on)
+  {
+    this->AutoAdjustSampleDistances = on;
+    this->Superclass::Modified();
+  }
 }
 
 //----------------------------------------------------------------------------
@@ -117,7 +253,8 @@ void vtkSegmentedRayCastMapper::SetDisplayState(const segrc::DisplayState& displ
   if (display != this->Display)
   {
     this->Display = display;
-    this->Modified();
+    // Not counted as a scene change: a kept frame knows its display state.
+    this->Superclass::Modified();
   }
 }
 
@@ -178,47 +315,210 @@ double* vtkSegmentedRayCastMapper::GetBounds()
 }
 
 //----------------------------------------------------------------------------
-bool vtkSegmentedRayCastMapper::CaptureDepth(vtkRenderer* renderer, const segrc::Camera& camera)
+double vtkSegmentedRayCastMapper::ChooseSampleDistance(vtkVolume* volume, int width, int height)
+{
+  double k = this->ImageSampleDistance;
+  if (this->AutoAdjustSampleDistances)
+  {
+    // vtkProp's own default allocation (10 s) when no volume says otherwise.
+    const double allocatedMs = 1000.0 * (volume ? volume->GetAllocatedRenderTime() : 10.0);
+    k = this->SampleDistanceFor(allocatedMs, width, height);
+  }
+  // Every rank casts the same grid (the frame is composed pixel by pixel): the coarsest any of
+  // them asked for, so no rank overruns its allocation. One collective per frame, as the
+  // frame's own reductions are.
+  if (this->Slab)
+  {
+    std::vector<double> agreed{ k };
+    this->Exchange->AllMax(agreed);
+    k = agreed[0];
+  }
+  if (this->AutoAdjustSampleDistances)
+  {
+    // As VTK's casters do, without Modified(): the value reports the k chosen, it is not a
+    // change of the mapper.
+    this->ImageSampleDistance = static_cast<float>(k);
+  }
+  return k;
+}
+
+//----------------------------------------------------------------------------
+double vtkSegmentedRayCastMapper::SampleDistanceFor(double allocatedMs, int width, int height) const
+{
+  const double lo = this->MinimumImageSampleDistance;
+  const double hi = std::max(lo, static_cast<double>(this->MaximumImageSampleDistance));
+  if (!this->Cost.measured)
+  {
+    // Nothing measured yet: a still frame measures the full cost; a moving one starts in the
+    // middle of the range and is corrected from the next frame on.
+    return allocatedMs >= 1000.0 ? lo : 0.5 * (lo + hi);
+  }
+  const double forPixels = allocatedMs - this->Cost.fixedMs;
+  if (forPixels <= 0.0)
+  {
+    return hi; // the part that does not shrink already takes the allocation
+  }
+  if (this->Cost.msPerPixel <= 0.0)
+  {
+    return lo;
+  }
+  // The frame's pixel part goes with the grid's pixels, (W/k) (H/k). While moving (an
+  // allocation under a second, VTK's own line between interactive and still renders) a frame
+  // takes at most twice the grid pixels of the one before: one frame that ran fast (the
+  // machine's noise, a view that happened to be cheap) then costs at most about twice the
+  // budget, where it could otherwise ask for the full viewport; going coarser is never held
+  // back.
+  double gridPixels = forPixels / this->Cost.msPerPixel;
+  if (allocatedMs < 1000.0)
+  {
+    gridPixels = std::min(gridPixels, 2.0 * this->Cost.gridPixels);
+  }
+  const double viewportPixels = static_cast<double>(width) * static_cast<double>(height);
+  return std::clamp(std::sqrt(viewportPixels / gridPixels), lo, hi);
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::MapGridPixels(int width, int height, const segrc::Camera& grid)
+{
+  // Viewport pixel x shows the grid pixel its centre x + 0.5 falls in, floor((x + 0.5) gw / W),
+  // in integers so that the blend, the depth and the pick agree exactly.
+  auto map = [](std::vector<int>& cells, int n, int gridN)
+  {
+    cells.resize(static_cast<std::size_t>(n));
+    for (int x = 0; x < n; ++x)
+    {
+      cells[static_cast<std::size_t>(x)] =
+        static_cast<int>((2LL * x + 1) * gridN / (2LL * static_cast<long long>(n)));
+    }
+  };
+  map(this->GridColumn, width, grid.width);
+  map(this->GridRow, height, grid.height);
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastMapper::CaptureDepth(vtkRenderer* renderer,
+                                             const segrc::Camera& viewport,
+                                             const segrc::Camera& grid)
 {
   // As vtkFixedPointVolumeRayCastMapper does: only when opaque props were drawn before us.
   if (!this->ComposeWithGeometry || renderer->GetNumberOfPropsRendered() == 0)
   {
     return false;
   }
-  // Only where something can be drawn: the viewport rectangle of the drawn objects' box (in
-  // block mode, the image block's). Elsewhere no sphere and no ray exists, so the depth there is
-  // never read and is left at +infinity; reading it back from the window would cost as much as
-  // the frame's own rays at a small margin.
+  // Only where something can be drawn: the grid rectangle of the drawn objects' box (in block
+  // mode, the image block's), read on every viewport pixel those grid pixels are shown on.
+  // Elsewhere no sphere and no ray exists, so the depth there is never read and is left at
+  // +infinity; reading it back from the window would cost as much as the frame's own rays at a
+  // small margin.
   const segrc::Bounds box = this->Display.mode == segrc::RenderMode::Block
                               ? segrc::GridBounds(this->Scene->Image().GetGrid())
                               : this->Scene->DrawnBounds(this->Display);
-  const Rect rect = ScreenRect(camera, box);
-  const std::size_t count =
-    static_cast<std::size_t>(camera.width) * static_cast<std::size_t>(camera.height);
-  this->OpaqueDepth.assign(count, std::numeric_limits<float>::infinity());
-  if (rect.Empty())
+  const Rect cells = ScreenRect(grid, box);
+  const bool full = grid.width == viewport.width && grid.height == viewport.height;
+  std::vector<float>& depth = full ? this->OpaqueDepth : this->GridDepth;
+  depth.assign(static_cast<std::size_t>(grid.width) * static_cast<std::size_t>(grid.height),
+               std::numeric_limits<float>::infinity());
+  this->DepthRect = { 0, 0, -1, -1 }; // nothing read yet
+  if (cells.Empty())
   {
     return true;
   }
-  const int w = rect.x1 - rect.x0 + 1;
-  const int h = rect.y1 - rect.y0 + 1;
-  this->ZBuffer.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-  const int x0 = this->LastOrigin[0] + rect.x0;
-  const int y0 = this->LastOrigin[1] + rect.y0;
-  if (!renderer->GetRenderWindow()->GetZbufferData(
-        x0, y0, x0 + w - 1, y0 + h - 1, this->ZBuffer.data()))
+  // The first and last viewport columns (rows) that show the rectangle's grid pixels.
+  auto first = [](const std::vector<int>& cellOf, int cell) {
+    return static_cast<int>(std::lower_bound(cellOf.begin(), cellOf.end(), cell) - cellOf.begin());
+  };
+  auto last = [](const std::vector<int>& cellOf, int cell)
+  {
+    return static_cast<int>(std::upper_bound(cellOf.begin(), cellOf.end(), cell) - cellOf.begin()) -
+           1;
+  };
+  const Rect read{ first(this->GridColumn, cells.x0),
+                   first(this->GridRow, cells.y0),
+                   last(this->GridColumn, cells.x1),
+                   last(this->GridRow, cells.y1) };
+  if (!this->ReadDepth(renderer, viewport, read.x0, read.y0, read.x1, read.y1))
   {
     return false;
   }
-  segrc::ViewDepthFromZBuffer(camera, this->ZBuffer.data(), this->ZBuffer.size(), this->RectDepth);
-  for (int y = 0; y < h; ++y)
+  if (full)
   {
-    std::copy_n(this->RectDepth.data() + static_cast<std::size_t>(y) * w,
-                w,
-                this->OpaqueDepth.data() + static_cast<std::size_t>(rect.y0 + y) * camera.width +
-                  rect.x0);
+    this->ViewportDepth(depth);
+  }
+  else
+  {
+    this->DownsampleDepth(grid);
   }
   return true;
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastMapper::ReadDepth(vtkRenderer* renderer,
+                                          const segrc::Camera& viewport,
+                                          int x0,
+                                          int y0,
+                                          int x1,
+                                          int y1)
+{
+  const int w = x1 - x0 + 1;
+  const int h = y1 - y0 + 1;
+  this->ZBuffer.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  const int wx = this->LastOrigin[0] + x0;
+  const int wy = this->LastOrigin[1] + y0;
+  if (!renderer->GetRenderWindow()->GetZbufferData(
+        wx, wy, wx + w - 1, wy + h - 1, this->ZBuffer.data()))
+  {
+    return false;
+  }
+  segrc::ViewDepthFromZBuffer(
+    viewport, this->ZBuffer.data(), this->ZBuffer.size(), this->RectDepth);
+  this->DepthRect = { x0, y0, x1, y1 };
+  return true;
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::ViewportDepth(std::vector<float>& depth) const
+{
+  const Rect rect{ this->DepthRect[0], this->DepthRect[1], this->DepthRect[2], this->DepthRect[3] };
+  depth.assign(static_cast<std::size_t>(this->LastCamera.width) *
+                 static_cast<std::size_t>(this->LastCamera.height),
+               std::numeric_limits<float>::infinity());
+  if (rect.Empty())
+  {
+    return;
+  }
+  const int w = rect.x1 - rect.x0 + 1;
+  for (int y = rect.y0; y <= rect.y1; ++y)
+  {
+    std::copy_n(this->RectDepth.data() + static_cast<std::size_t>(y - rect.y0) * w,
+                w,
+                depth.data() + static_cast<std::size_t>(y) * this->LastCamera.width + rect.x0);
+  }
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::DownsampleDepth(const segrc::Camera& grid)
+{
+  // A grid pixel's colour is shown on every viewport pixel it covers, so it takes the nearest
+  // opaque depth among them: its ray then stops at the nearest surface anywhere under it, and
+  // the volume is never drawn over a surface that hides it at any viewport pixel. The cost is
+  // on the other side of a silhouette of a surface in front: a grid pixel the silhouette
+  // crosses is cut for all its viewport pixels, so the volume there may stop up to one grid
+  // pixel short of the surface's edge. The farthest depth would instead draw the volume over
+  // the front surface there, and a mean would stop rays at a depth where nothing is.
+  const Rect rect{ this->DepthRect[0], this->DepthRect[1], this->DepthRect[2], this->DepthRect[3] };
+  const int w = rect.x1 - rect.x0 + 1;
+  for (int y = rect.y0; y <= rect.y1; ++y)
+  {
+    const float* row = this->RectDepth.data() + static_cast<std::size_t>(y - rect.y0) * w;
+    float* cells = this->GridDepth.data() +
+                   static_cast<std::size_t>(this->GridRow[static_cast<std::size_t>(y)]) *
+                     static_cast<std::size_t>(grid.width);
+    for (int x = rect.x0; x <= rect.x1; ++x)
+    {
+      float& cell = cells[this->GridColumn[static_cast<std::size_t>(x)]];
+      cell = std::min(cell, row[x - rect.x0]);
+    }
+  }
 }
 
 //----------------------------------------------------------------------------
@@ -228,9 +528,11 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   {
     return;
   }
+  const Clock::time_point start = Clock::now();
   vtkRenderWindow* window = renderer->GetRenderWindow();
 
-  // Phase 1: the camera and viewport as VTK has them now.
+  // Phase 1: the camera and viewport as VTK has them now, and the grid of this frame's k (in
+  // pieces mode agreed on by every rank, before anything could make one rank stop early).
   int width = 0;
   int height = 0;
   renderer->GetTiledSizeAndOrigin(&width, &height, &this->LastOrigin[0], &this->LastOrigin[1]);
@@ -238,58 +540,145 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   {
     return;
   }
-  const segrc::Camera camera = segrc::CameraFromVtk(renderer->GetActiveCamera(), width, height);
-  this->LastCamera = camera;
+  const segrc::Camera viewport = segrc::CameraFromVtk(renderer->GetActiveCamera(), width, height);
+  const segrc::Camera grid =
+    GridCamera(viewport, this->ChooseSampleDistance(volume, width, height));
+  const bool full = grid.width == width && grid.height == height;
+  this->LastCamera = viewport;
+  this->LastGridCamera = grid;
+  this->MapGridPixels(width, height, grid);
   if (window && window->CheckAbortStatus())
   {
     return;
   }
 
-  // Phase 2: the depth of the opaque geometry drawn so far.
+  // Phase 2: the depth of the opaque geometry drawn so far, on the grid.
+  this->HasOpaqueDepth = !this->Slab && this->CaptureDepth(renderer, viewport, grid);
   const std::vector<float>* opaque =
-    !this->Slab && this->CaptureDepth(renderer, camera) ? &this->OpaqueDepth : nullptr;
+    this->HasOpaqueDepth ? (full ? &this->OpaqueDepth : &this->GridDepth) : nullptr;
   if (window && window->CheckAbortStatus())
   {
     return;
   }
 
-  // Phase 3: the core renders.
+  // Phase 3: the core renders, on the grid.
+  double scaledMs = 0.0;
+  if (!this->RenderCore(grid, full, opaque, scaledMs) || (window && window->CheckAbortStatus()))
+  {
+    return;
+  }
+
+  // Phase 4: over the frame (occlusion was resolved per pixel above), stretched to the viewport.
+  this->ShowOnlyBand(full ? this->Rgba : this->GridRgba, grid.width, grid.height);
+  if (!full)
+  {
+    this->StretchToViewport(width, height, grid.width);
+  }
+  this->BlendOver(window, width, height);
+
+  // Phase 5: what this frame cost, for the next frame's k (and, as VTK's mappers report it,
+  // for VTK: TimeToDraw, in seconds). The rest of the window's frame is added when it ends.
+  const double totalMs = MsBetween(start, Clock::now());
+  this->TimeToDraw = 1e-3 * totalMs;
+  this->Cost.measured = true;
+  this->Cost.gridPixels = static_cast<double>(grid.width) * static_cast<double>(grid.height);
+  this->Cost.msPerPixel = scaledMs / this->Cost.gridPixels;
+  this->Cost.fixedMs = std::max(0.0, totalMs - scaledMs);
+  this->WatchWindow(window);
+  this->FrameOpen = window != nullptr;
+  this->FrameStart = start;
+  this->FrameScaledMs = scaledMs;
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastMapper::RenderCore(const segrc::Camera& grid,
+                                           bool full,
+                                           const std::vector<float>* opaque,
+                                           double& scaledMs)
+{
+  Slot& slot = full ? this->Full : this->Coarse;
+  ++this->Renders;
+  slot.valid = false;
   try
   {
-    this->Last =
+    const Clock::time_point start = Clock::now();
+    slot.frame =
       this->Slab
-        ? &this->Pieces.Render(*this->Scene, *this->Slab, camera, this->Display, *this->Exchange)
-        : &this->Renderer.Render(*this->Scene, camera, this->Display, opaque);
-    segrc::ToRgba8(
-      *this->Last, *this->Scene, this->Display.window, this->Display.level, this->Rgba);
+        ? &slot.pieces.Render(*this->Scene, *this->Slab, grid, this->Display, *this->Exchange)
+        : &slot.renderer.Render(*this->Scene, grid, this->Display, opaque);
+    const Clock::time_point cast = Clock::now();
+    segrc::ToRgba8(*slot.frame,
+                   *this->Scene,
+                   this->Display.window,
+                   this->Display.level,
+                   full ? this->Rgba : this->GridRgba);
+    // What shrinks with the grid: all but the gathering of the spheres (which depends on the
+    // objects and margins alone).
+    scaledMs = MsBetween(start, cast) - slot.frame->stats.gatherMs + MsBetween(cast, Clock::now());
   }
   catch (const std::exception& e)
   {
     vtkErrorMacro(<< "rendering failed: " << e.what());
-    return;
+    return false;
   }
-  if (window && window->CheckAbortStatus())
-  {
-    return;
-  }
+  slot.key = this->KeyFor(grid, opaque != nullptr);
+  slot.render = this->Renders;
+  slot.valid = true;
+  this->Last = &slot;
+  this->LastGridSize[0] = grid.width;
+  this->LastGridSize[1] = grid.height;
+  return true;
+}
 
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::ShowOnlyBand(std::vector<std::uint8_t>& rgba,
+                                             int gridWidth,
+                                             int gridHeight)
+{
   // A rank of a split study shows only its band of rows (the others transparent): every rank
   // holds the whole frame, and a parallel view composites the ranks' windows in order, each
-  // pixel then coming from one rank alone.
-  if (this->Slab && this->Exchange->Ranks() > 1)
+  // pixel then coming from one rank alone. The bands split the grid's rows, so once stretched
+  // they still split the viewport's.
+  if (!this->Slab || this->Exchange->Ranks() <= 1)
   {
-    const int ranks = this->Exchange->Ranks();
-    const int rank = this->Exchange->Rank();
-    const auto band0 = static_cast<std::size_t>(static_cast<long>(height) * rank / ranks);
-    const auto band1 = static_cast<std::size_t>(static_cast<long>(height) * (rank + 1) / ranks);
-    const auto row = static_cast<std::size_t>(width) * 4;
-    std::fill(this->Rgba.begin(), this->Rgba.begin() + band0 * row, std::uint8_t(0));
-    std::fill(this->Rgba.begin() + band1 * row, this->Rgba.end(), std::uint8_t(0));
+    return;
   }
+  const int ranks = this->Exchange->Ranks();
+  const int rank = this->Exchange->Rank();
+  const auto band0 = static_cast<std::size_t>(static_cast<long>(gridHeight) * rank / ranks);
+  const auto band1 = static_cast<std::size_t>(static_cast<long>(gridHeight) * (rank + 1) / ranks);
+  const auto row = static_cast<std::size_t>(gridWidth) * 4;
+  std::fill(rgba.begin(), rgba.begin() + band0 * row, std::uint8_t(0));
+  std::fill(rgba.begin() + band1 * row, rgba.end(), std::uint8_t(0));
+}
 
-  // Phase 4: over the frame (occlusion was resolved per pixel above).
-  (void)volume;
-  this->BlendOver(window, width, height);
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::StretchToViewport(int width, int height, int gridWidth)
+{
+  // Nearest: each viewport pixel takes its grid pixel's colour whole (no blur across an
+  // object's edge, and what a pixel shows is what its pick returns). Rows that show the same
+  // grid row are copies of the one before.
+  const std::size_t row = static_cast<std::size_t>(width) * 4;
+  this->Rgba.resize(row * static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y)
+  {
+    std::uint8_t* out = this->Rgba.data() + static_cast<std::size_t>(y) * row;
+    const int cellRow = this->GridRow[static_cast<std::size_t>(y)];
+    if (y > 0 && cellRow == this->GridRow[static_cast<std::size_t>(y) - 1])
+    {
+      std::memcpy(out, out - row, row);
+      continue;
+    }
+    const std::uint8_t* cells =
+      this->GridRgba.data() + static_cast<std::size_t>(cellRow) * gridWidth * 4;
+    for (int x = 0; x < width; ++x)
+    {
+      std::memcpy(out + 4 * static_cast<std::size_t>(x),
+                  cells +
+                    4 * static_cast<std::size_t>(this->GridColumn[static_cast<std::size_t>(x)]),
+                  4);
+    }
+  }
 }
 
 //----------------------------------------------------------------------------
@@ -306,8 +695,10 @@ void vtkSegmentedRayCastMapper::BlendOver(vtkRenderWindow* window, int width, in
   // premultiplied "over", out = src + (1 - src.a) dst: no read-back of the window's pixels,
   // which cost more than the blend. The whole viewport goes, so the texture keeps its size from
   // frame to frame (a rectangle that changed size each frame made the driver reallocate, and
-  // memory crept up). vtkRayCastImageDisplayHelper is not used: its texture's texel centres
-  // drift by up to half a pixel across the viewport.
+  // memory crept up); a grid frame was stretched to it above, for the same reason and because
+  // OpenGL's own stretch of a texture (vtkTextureObject::CopyToFrameBuffer) maps texel centres
+  // to the viewport's edges, half a grid pixel off the grid's camera there. The same goes for
+  // vtkRayCastImageDisplayHelper, which is not used.
   if (auto* gl = vtkOpenGLRenderWindow::SafeDownCast(window))
   {
     vtkOpenGLState* state = gl->GetState();
@@ -343,16 +734,100 @@ void vtkSegmentedRayCastMapper::BlendOver(vtkRenderWindow* window, int width, in
 }
 
 //----------------------------------------------------------------------------
+vtkSegmentedRayCastMapper::FrameKey vtkSegmentedRayCastMapper::KeyFor(const segrc::Camera& camera,
+                                                                      bool opaque) const
+{
+  return FrameKey{ camera, this->Display, this->SceneChanges, opaque };
+}
+
+//----------------------------------------------------------------------------
+vtkSegmentedRayCastMapper::FrameChange vtkSegmentedRayCastMapper::Compare(const FrameKey& kept,
+                                                                          const FrameKey& next)
+{
+  if (!SameCamera(kept.camera, next.camera) || kept.sceneChanges != next.sceneChanges ||
+      kept.opaque || next.opaque)
+  {
+    return FrameChange::Other;
+  }
+  const unsigned changes = kept.display.Changes(next.display);
+  if (changes == 0)
+  {
+    return FrameChange::None;
+  }
+  if ((changes & ~unsigned(segrc::kMarginField | segrc::kOverridesField)) != 0)
+  {
+    return FrameChange::Other;
+  }
+  return SameButMargins(kept.display.objects, next.display.objects) ? FrameChange::MarginOnly
+                                                                    : FrameChange::Other;
+}
+
+//----------------------------------------------------------------------------
+const segrc::Frame* vtkSegmentedRayCastMapper::FullFrameForPick() const
+{
+  // The kept full frame, when it is the last render's (or a pick's since) or shows what a full
+  // render would now.
+  const bool current =
+    this->Full.valid &&
+    (this->Full.render == this->Renders ||
+     Compare(this->Full.key, this->KeyFor(this->LastCamera, this->HasOpaqueDepth)) ==
+       FrameChange::None);
+  if (current)
+  {
+    return this->Full.frame;
+  }
+  // Otherwise it is rendered now, with the opaque depth of the last render. A piece's frame
+  // takes every rank, which one rank's pick cannot ask for.
+  if (this->Slab || !this->Scene || this->Scene->Image().Empty() || this->Renders == 0)
+  {
+    return nullptr;
+  }
+  std::vector<float> opaque;
+  if (this->HasOpaqueDepth)
+  {
+    this->ViewportDepth(opaque);
+  }
+  try
+  {
+    this->Full.frame = &this->Full.renderer.Render(
+      *this->Scene, this->LastCamera, this->Display, this->HasOpaqueDepth ? &opaque : nullptr);
+  }
+  catch (const std::exception&)
+  {
+    this->Full.valid = false;
+    return nullptr;
+  }
+  this->Full.key = this->KeyFor(this->LastCamera, this->HasOpaqueDepth);
+  this->Full.render = this->Renders;
+  this->Full.valid = true;
+  return this->Full.frame;
+}
+
+//----------------------------------------------------------------------------
 segrc::PickResult vtkSegmentedRayCastMapper::PickDisplay(int x, int y) const
 {
-  return segrc::Pick(
-    this->GetLastFrame(), this->LastCamera, x - this->LastOrigin[0], y - this->LastOrigin[1]);
+  const int px = x - this->LastOrigin[0];
+  const int py = y - this->LastOrigin[1];
+  if (const segrc::Frame* full = this->FullFrameForPick())
+  {
+    return segrc::Pick(*full, this->LastCamera, px, py);
+  }
+  // Pieces mode at k > 1: the grid pixel shown there.
+  if (!this->Last || px < 0 || py < 0 || px >= static_cast<int>(this->GridColumn.size()) ||
+      py >= static_cast<int>(this->GridRow.size()))
+  {
+    return segrc::PickResult{};
+  }
+  return segrc::Pick(*this->Last->frame,
+                     this->LastGridCamera,
+                     this->GridColumn[static_cast<std::size_t>(px)],
+                     this->GridRow[static_cast<std::size_t>(py)]);
 }
 
 //----------------------------------------------------------------------------
 const segrc::Frame& vtkSegmentedRayCastMapper::GetLastFrame() const
 {
-  return this->Last ? *this->Last : this->Renderer.LastFrame();
+  return this->Last && this->Last->valid ? *this->Last->frame : this->Full.renderer.LastFrame();
 }
 
 //----------------------------------------------------------------------------

@@ -1,12 +1,16 @@
 #pragma once
 /// @file vtkSegmentedRayCastMapper.h
 
+#include <array>
+#include <chrono>
 #include <memory>
 #include <vector>
 
+#include <vtkCallbackCommand.h>
 #include <vtkNew.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkVolumeMapper.h>
+#include <vtkWeakPointer.h>
 
 // VTK's Python wrapper sees only the VTK-facing part: parsing the core's headers (GLM's above
 // all) would take it minutes, and it cannot wrap their types anyway.
@@ -33,6 +37,16 @@ class vtkRenderWindow;
  * The scene is not owned and is read at each render; call Modified() after changing it. The
  * volume's own matrix is not applied (the scene is in world coordinates). MIP/MinIP pixels are
  * grey through the window/level, tinted with the object's colour, at the object colour's alpha.
+ *
+ * A frame budget, as VTK's ray casters keep one: with AutoAdjustSampleDistances on, each render
+ * reads the volume's allocated render time (what vtkRenderer hands it from the window's
+ * DesiredUpdateRate: VTK's interactor asks for 15 frames a second while the user moves and
+ * 0.0001 at rest) and casts one ray per k x k pixels, k (the image sample distance) chosen from
+ * what the frames before it cost. The frame is cast through a camera of round(W/k) x round(H/k)
+ * pixels with the same view (the z-buffer and the rays run on that grid) and shown stretched
+ * over the viewport, each viewport pixel taking the grid pixel its centre falls in (nearest, so
+ * every pixel shows one ray's colour, and picks what it shows). At rest the allocation is huge,
+ * k is the minimum (1), and the frame is the core's own, bit for bit.
  *
  * @sa segrc::FrameRenderer, vtkFixedPointVolumeRayCastMapper
  */
@@ -78,18 +92,68 @@ public:
   vtkBooleanMacro(ComposeWithGeometry, bool);
   ///@}
 
-  /// What the last frame shows at a display position (window pixels, origin bottom-left).
+  ///@{
+  /// Choose the image sample distance from the allocated render time at each render (on by
+  /// default), as vtkFixedPointVolumeRayCastMapper does: k = sqrt(P / G), P the viewport's
+  /// pixels and G the grid pixels the allocation pays for, after the part of a frame that does
+  /// not shrink with the grid (gathering the spheres, reading the depth buffer, showing the
+  /// frame, and what the window does after the mapper until its frame ends, OpenGL drawing the
+  /// frame at the swap among it), both measured on the frame before; clamped to
+  /// [Minimum, Maximum]ImageSampleDistance.
+  /// While moving (an allocation under a second) a frame casts at most twice the grid pixels of
+  /// the frame before. Before any frame was measured: the minimum for an allocation of a second
+  /// or more, else the middle of the range. In pieces mode the ranks cast the largest k any of
+  /// them chose.
+  void SetAutoAdjustSampleDistances(vtkTypeBool on);
+  vtkGetMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// Viewport pixels per ray along each axis: 1 casts every pixel, 2 one ray per 2 x 2 pixels; it
+  /// may be fractional. Used as set when AutoAdjustSampleDistances is off; while it is on, each
+  /// render sets it to the k it chose (as VTK's casters do).
+  void SetImageSampleDistance(float k);
+  vtkGetMacro(ImageSampleDistance, float);
+  ///@}
+
+  ///@{
+  /// The range AutoAdjustSampleDistances chooses in: 1 and 10 by default, as VTK's (each 1 to
+  /// 100; a minimum above the maximum wins).
+  void SetMinimumImageSampleDistance(float k);
+  vtkGetMacro(MinimumImageSampleDistance, float);
+  void SetMaximumImageSampleDistance(float k);
+  vtkGetMacro(MaximumImageSampleDistance, float);
+  ///@}
+
+  /// The grid the last frame was cast on (pixels; the viewport's size when k = 1), 0 x 0 before
+  /// the first frame.
+  vtkGetVector2Macro(LastGridSize, int);
+
+  /// What the last frame shows at a display position (window pixels, origin bottom-left): the
+  /// viewport's full-resolution frame at that pixel, whatever k the last frame had. That is the
+  /// last full frame when it was rendered from the same camera and state (and, with opaque
+  /// geometry, is the last frame); otherwise the full frame is rendered once, here, and kept. In
+  /// pieces mode (where a frame takes every rank) it is the last frame's grid pixel instead.
 #ifndef __VTK_WRAP__
   segrc::PickResult PickDisplay(int x, int y) const;
-  /// The last frame and its camera (valid after a render).
+  /// The last frame and the camera it was cast through (its grid's size; valid after a render).
   const segrc::Frame& GetLastFrame() const;
   const segrc::Camera& GetLastCamera() const
+  {
+    return this->LastGridCamera;
+  }
+  /// The viewport's camera at the last render (the grid's at k = 1).
+  const segrc::Camera& GetLastViewportCamera() const
   {
     return this->LastCamera;
   }
 #endif
 
   void Render(vtkRenderer* renderer, vtkVolume* volume) override;
+  /// Counts the change (see FrameKey): anything but SetDisplayState and the budget's setters may
+  /// have changed the scene.
+  void Modified() override;
   double* GetBounds() override;
   void GetBounds(double bounds[6]) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;
@@ -105,22 +169,117 @@ private:
   void operator=(const vtkSegmentedRayCastMapper&) = delete;
 
   bool ComposeWithGeometry = true;
+  vtkTypeBool AutoAdjustSampleDistances = 1;
+  float ImageSampleDistance = 1.0f;
+  float MinimumImageSampleDistance = 1.0f;
+  float MaximumImageSampleDistance = 10.0f;
+  int LastGridSize[2] = { 0, 0 };
 #ifndef __VTK_WRAP__
-  bool CaptureDepth(vtkRenderer* renderer, const segrc::Camera& camera);
+  /// What a kept frame was rendered from, to tell whether it still shows what a render would:
+  /// the grid's camera, the display state, the count of other changes (Modified() calls not
+  /// from SetDisplayState) and whether opaque geometry was composed (its depth may change with
+  /// no call here, so such a frame stands only until the next render).
+  struct FrameKey
+  {
+    segrc::Camera camera;
+    segrc::DisplayState display;
+    std::uint64_t sceneChanges = 0;
+    bool opaque = false;
+  };
+  /// How a frame to render differs from a kept one. MarginOnly: the same camera (grid), scene
+  /// and state but for the margins (DisplayState::labelMarginMm and per-object ones), where
+  /// an incremental cast could reuse the kept frame.
+  enum class FrameChange
+  {
+    None,
+    MarginOnly,
+    Other
+  };
+  static FrameChange Compare(const FrameKey& kept, const FrameKey& next);
+  /// Sets a budget property: a change of the mapper, not of what a frame shows.
+  void SetBudgetValue(float& property, float value);
+
+  /// A renderer with its last frame: one for full frames (k = 1: still frames and picks), one
+  /// for grids (k > 1), so moving frames never overwrite the full frame a pick reads.
+  struct Slot
+  {
+    segrc::FrameRenderer renderer;
+    segrc::PieceRenderer pieces;
+    const segrc::Frame* frame = nullptr;
+    FrameKey key;
+    std::uint64_t render = 0; ///< the Render() count at which it was made
+    bool valid = false;       ///< false until a frame, and after a failed one
+  };
+
+  /// What the last frame cost, split as the budget needs it: the part that shrinks with the
+  /// grid (the z-buffer, the cast and the colour conversion), per grid pixel, and the rest (ms);
+  /// and its grid's pixel count.
+  struct FrameCost
+  {
+    bool measured = false;
+    double msPerPixel = 0.0;
+    double fixedMs = 0.0;
+    double gridPixels = 0.0;
+  };
+
+  double ChooseSampleDistance(vtkVolume* volume, int width, int height);
+  double SampleDistanceFor(double allocatedMs, int width, int height) const;
+  void MapGridPixels(int width, int height, const segrc::Camera& grid);
+  bool CaptureDepth(vtkRenderer* renderer,
+                    const segrc::Camera& viewport,
+                    const segrc::Camera& grid);
+  bool ReadDepth(vtkRenderer* renderer,
+                 const segrc::Camera& viewport,
+                 int x0,
+                 int y0,
+                 int x1,
+                 int y1);
+  void ViewportDepth(std::vector<float>& depth) const;
+  void DownsampleDepth(const segrc::Camera& grid);
+  bool RenderCore(const segrc::Camera& grid,
+                  bool full,
+                  const std::vector<float>* opaque,
+                  double& scaledMs);
+  void ShowOnlyBand(std::vector<std::uint8_t>& rgba, int gridWidth, int gridHeight);
+  void StretchToViewport(int width, int height, int gridWidth);
   void BlendOver(vtkRenderWindow* window, int width, int height);
+  FrameKey KeyFor(const segrc::Camera& camera, bool opaque) const;
+  const segrc::Frame* FullFrameForPick() const;
+  /// The window's EndEvent (after its swap) ends the measured cost of the frame rendered in it.
+  void WatchWindow(vtkRenderWindow* window);
+  static void OnWindowEnd(vtkObject* caller, unsigned long event, void* mapper, void* data);
 
   const segrc::Scene* Scene = nullptr;
   segrc::DisplayState Display;
-  segrc::FrameRenderer Renderer;
   const segrc::Slab* Slab = nullptr;
   segrc::PixelExchange* Exchange = nullptr;
-  segrc::PieceRenderer Pieces;
-  const segrc::Frame* Last = nullptr;
+  // Mutable: a pick renders the full frame when the kept one does not show the last render.
+  mutable Slot Full;
+  Slot Coarse;
+  const Slot* Last = nullptr;
+  std::uint64_t SceneChanges = 0;
+  std::uint64_t Renders = 0;
+  FrameCost Cost;
+  vtkNew<vtkCallbackCommand> WindowEnd;
+  vtkWeakPointer<vtkRenderWindow> Watched;
+  bool FrameOpen = false; ///< a frame was rendered and its window's frame has not ended yet
+  std::chrono::steady_clock::time_point FrameStart;
+  double FrameScaledMs = 0.0;
   segrc::Camera LastCamera;
+  segrc::Camera LastGridCamera;
   int LastOrigin[2] = { 0, 0 };
+  /// Per viewport column (row): the grid column (row) its pixel centre falls in.
+  std::vector<int> GridColumn;
+  std::vector<int> GridRow;
   std::vector<float> ZBuffer;
+  /// The view depth of the viewport pixels last read, in DepthRect (x0, y0, x1, y1, inclusive).
   std::vector<float> RectDepth;
+  std::array<int, 4> DepthRect{ 0, 0, -1, -1 };
+  /// The opaque geometry's view depth per viewport pixel (as last captured) and per grid pixel.
   std::vector<float> OpaqueDepth;
+  std::vector<float> GridDepth;
+  bool HasOpaqueDepth = false;
+  std::vector<std::uint8_t> GridRgba;
   std::vector<std::uint8_t> Rgba;
   vtkNew<vtkUnsignedCharArray> Under;
 #endif

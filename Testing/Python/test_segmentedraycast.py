@@ -29,13 +29,13 @@ def window_pixels(window):
     return [scalars.GetValue(i) for i in range(scalars.GetNumberOfValues())]
 
 
-def frame_pixels(study, camera):
+def frame_pixels(study, camera, size=SIZE):
     image = vtk.vtkImageData()
-    check(study.RenderImage(camera, SIZE, SIZE, image), "RenderImage: " + study.GetErrorMessage())
+    check(study.RenderImage(camera, size, size, image), "RenderImage: " + study.GetErrorMessage())
     scalars = image.GetPointData().GetScalars()
     rgba = [scalars.GetValue(i) for i in range(scalars.GetNumberOfValues())]
     # Premultiplied over the black background: the colour channels are the picture.
-    return [rgba[4 * p + k] for p in range(SIZE * SIZE) for k in range(3)]
+    return [rgba[4 * p + k] for p in range(size * size) for k in range(3)]
 
 
 def same_picture(window, study, camera, what):
@@ -122,4 +122,33 @@ check(study.SetDepthCue(False), "depth cue off")
 check(study.SetCompositing("alpha") and study.SetTransferPreset("bright"), "alpha, bright preset")
 same_picture(window, study, camera, "alpha compositing")
 check(study.UndoVisibility() and study.GetObjectVisible(trunk), "undo brings the tree back")
+
+# The frame budget, with VTK's names: at the interactive rate the mapper casts one ray per k x k
+# pixels, at rest every pixel.
+check(study.SetCompositing("mip"), "MIP again")
+mapper = study.GetMapper()
+check(mapper.GetAutoAdjustSampleDistances() == 1 and mapper.GetImageSampleDistance() == 1.0
+      and mapper.GetMinimumImageSampleDistance() == 1.0
+      and mapper.GetMaximumImageSampleDistance() == 10.0, "the budget's defaults are VTK's")
+mapper.AutoAdjustSampleDistancesOff()
+mapper.SetImageSampleDistance(2.0)
+window.SetDesiredUpdateRate(15.0)
+window.Render()
+check(mapper.GetLastGridSize() == (SIZE // 2, SIZE // 2), "a set distance of 2 casts a half-size grid")
+seen = window_pixels(window)
+half = frame_pixels(study, camera, SIZE // 2)
+worst = max(abs(seen[3 * (y * SIZE + x) + k] - half[3 * ((y // 2) * (SIZE // 2) + x // 2) + k])
+            for y in range(SIZE) for x in range(SIZE) for k in range(3))
+check(worst <= 1, "each pixel shows its grid pixel of the C++ frame (largest difference %d)" % worst)
+mapper.AutoAdjustSampleDistancesOn()
+mapper.SetMaximumImageSampleDistance(4.0)
+window.SetDesiredUpdateRate(1e6)  # no frame can meet a microsecond
+window.Render()
+window.Render()
+check(mapper.GetImageSampleDistance() == 4.0 and mapper.GetLastGridSize() == (SIZE // 4, SIZE // 4),
+      "an allocation no frame meets casts the coarsest grid allowed")
+window.SetDesiredUpdateRate(0.0001)
+same_picture(window, study, camera, "the still frame after moving")
+check(mapper.GetImageSampleDistance() == 1.0 and mapper.GetLastGridSize() == (SIZE, SIZE),
+      "a still frame casts every pixel")
 print("all Python checks passed")
