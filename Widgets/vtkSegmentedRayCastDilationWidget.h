@@ -11,7 +11,11 @@
  * @class vtkSegmentedRayCastDilationWidget
  * @brief A slider in the render window for a dilation: the label margin in mm or the tube
  * radius factor. It fires vtkCommand::InteractionEvent while it is dragged (live) and
- * EndInteractionEvent when released; GetValue() is the value.
+ * EndInteractionEvent when released; GetValue() is the value. As every vtkSliderWidget, it puts
+ * the render window at the interactor's DesiredUpdateRate when grabbed and back at its
+ * StillUpdateRate when released, and renders then: the frames of a drag are the mapper's
+ * interactive ones (vtkSegmentedRayCastMapper's frame budget) and the release renders the still,
+ * full frame.
  *
  * Built on vtkSliderWidget with a 2-D representation placed along the bottom (margin) or just
  * above it (factor), in normalized viewport coordinates.

@@ -294,3 +294,24 @@ vtkIdType vtkSegmentedRayCastRepresentation::GetLastMarkedPixels()
   const segrc::Frame& frame = this->Internal->Mapper->GetLastFrame();
   return frame.width > 0 ? static_cast<vtkIdType>(frame.stats.markedPixels) : -1;
 }
+
+void vtkSegmentedRayCastRepresentation::SetAutoAdjustSampleDistances(int on)
+{
+  // Read by the mapper at the next render; the data are not touched.
+  this->Internal->Mapper->SetAutoAdjustSampleDistances(on != 0);
+}
+void vtkSegmentedRayCastRepresentation::SetMinimumImageSampleDistance(double k)
+{
+  this->Internal->Mapper->SetMinimumImageSampleDistance(static_cast<float>(k));
+}
+void vtkSegmentedRayCastRepresentation::SetMaximumImageSampleDistance(double k)
+{
+  this->Internal->Mapper->SetMaximumImageSampleDistance(static_cast<float>(k));
+}
+
+double vtkSegmentedRayCastRepresentation::GetLastImageSampleDistance()
+{
+  vtkSegmentedRayCastMapper* mapper = this->Internal->Mapper;
+  const int* grid = mapper->GetLastGridSize();
+  return grid[0] > 0 ? static_cast<double>(mapper->GetLastViewportCamera().width) / grid[0] : 0.0;
+}

@@ -17,6 +17,13 @@
  * (IceT), which agree. The data never move to the client: the representation asks for
  * distributed rendering. One process (the builtin session) renders its whole study the same way.
  *
+ * Interactive and still renders: ParaView's render view asks every rank for 5 frames a second
+ * while the user moves (vtkPVRenderView::InteractiveRender) and for 0.002 at rest (StillRender).
+ * The volume's allocated render time follows, so the mapper's frame budget casts a coarser grid
+ * while the user moves and the full frame at rest, every rank the same grid (the ranks agree on
+ * the image sample distance through the same exchange as the frame's pixels; see
+ * vtkSegmentedRayCastMapper).
+ *
  * Properties, as segrc_render's options: Mode (0 superficial, 1 deep, 2 block), Compositing
  * (0 MIP, 1 MinIP, 2 alpha: one process only), Sampling (0 stepped, 1 exact), LabelMargin (mm),
  * TubeFactor, Window and Level, DepthCue, and the hidden label values and vessel subtrees.
@@ -51,6 +58,15 @@ public:
   ///@}
   /// Objects drawn in the last frame's pixels (for tests): marked pixels, or -1 before a frame.
   vtkIdType GetLastMarkedPixels();
+  ///@{
+  /// The mapper's frame budget (vtkSegmentedRayCastMapper's properties of these names): on by
+  /// default, from 1 to 10 viewport pixels a ray.
+  void SetAutoAdjustSampleDistances(int on);
+  void SetMinimumImageSampleDistance(double k);
+  void SetMaximumImageSampleDistance(double k);
+  /// Viewport pixels a ray in the last frame (for tests): 1 after a still render, 0 before any.
+  double GetLastImageSampleDistance();
+  ///@}
 
 protected:
   vtkSegmentedRayCastRepresentation();
