@@ -143,20 +143,13 @@ void SetUpBlockMip(vtkFixedPointVolumeRayCastMapper* mapper, double step)
   mapper->SetNumberOfThreads(static_cast<int>(GetThreadCount()));
 }
 
-VtkBlockMip::VtkBlockMip(const Volume& image, double step)
-  : data_(ImageDataOverVolume(image))
-  , mapper_(vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New())
-  , property_(vtkSmartPointer<vtkVolumeProperty>::New())
-  , volume_(vtkSmartPointer<vtkVolume>::New())
-  , renderer_(vtkSmartPointer<vtkRenderer>::New())
-  , window_(vtkSmartPointer<vtkRenderWindow>::New())
+void PlaceForFixedPoint(const Grid& g, vtkImageData* data, vtkVolume* volume)
 {
-  const Grid& g = image.GetGrid();
   // The fixed-point mapper ignores an image's own direction: the image goes in without it and
   // the volume's matrix carries it, world = origin + direction (p - origin), p being where VTK
   // puts a voxel.
   const double identity[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
-  data_->SetDirectionMatrix(identity);
+  data->SetDirectionMatrix(identity);
   vtkNew<vtkMatrix4x4> matrix;
   for (int r = 0; r < 3; ++r)
   {
@@ -168,15 +161,31 @@ VtkBlockMip::VtkBlockMip(const Volume& image, double step)
     }
     matrix->SetElement(r, 3, shift);
   }
-  volume_->SetUserMatrix(matrix);
-  mapper_->SetInputData(data_);
-  SetUpBlockMip(mapper_, step);
+  volume->SetUserMatrix(matrix);
+}
+
+void SetUpRampOpacity(const Volume& image, vtkVolumeProperty* property)
+{
   const Volume::Range range = image.ComputeRange();
   vtkNew<vtkPiecewiseFunction> opacity;
   opacity->AddPoint(range.min, 0.0);
   opacity->AddPoint(range.max, 1.0);
-  property_->SetScalarOpacity(opacity);
-  property_->SetInterpolationTypeToLinear();
+  property->SetScalarOpacity(opacity);
+  property->SetInterpolationTypeToLinear();
+}
+
+VtkBlockMip::VtkBlockMip(const Volume& image, double step)
+  : data_(ImageDataOverVolume(image))
+  , mapper_(vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New())
+  , property_(vtkSmartPointer<vtkVolumeProperty>::New())
+  , volume_(vtkSmartPointer<vtkVolume>::New())
+  , renderer_(vtkSmartPointer<vtkRenderer>::New())
+  , window_(vtkSmartPointer<vtkRenderWindow>::New())
+{
+  PlaceForFixedPoint(image.GetGrid(), data_, volume_);
+  mapper_->SetInputData(data_);
+  SetUpBlockMip(mapper_, step);
+  SetUpRampOpacity(image, property_);
   volume_->SetMapper(mapper_);
   volume_->SetProperty(property_);
   renderer_->AddVolume(volume_);

@@ -88,6 +88,14 @@ private:
 /// VTK side of every comparison.
 void SetUpBlockMip(vtkFixedPointVolumeRayCastMapper* mapper, double step);
 
+/// Puts an image over a volume (ImageDataOverVolume's) where the fixed-point mapper draws it
+/// where the core does: the image without its direction, the volume's matrix with it.
+void PlaceForFixedPoint(const segrc::Grid& grid, vtkImageData* data, vtkVolume* volume);
+
+/// Opacity 0 at the image's smallest value to 1 at its largest, trilinear: what VTK's block MIP
+/// needs to draw anything.
+void SetUpRampOpacity(const segrc::Volume& image, vtkVolumeProperty* property);
+
 /// Ratios to VTK by mode ("superficial", "deep"), for the summary lines.
 using Ratios = std::map<std::string, std::vector<double>>;
 

@@ -22,16 +22,6 @@ namespace bench
 
 namespace
 {
-// A study's scene together with what it refers to.
-struct RealData
-{
-  std::string name;
-  StandardView view = StandardView::Anterior;
-  bool tubes = false;
-  std::shared_ptr<Study> study;
-  std::shared_ptr<Scene> scene;
-};
-
 RealData Aorta(const std::string& folder)
 {
   // The CT with VMTK's final level set as its label: inside where the level set is <= 0.
@@ -46,6 +36,8 @@ RealData Aorta(const std::string& folder)
   r.scene->SetLabels(r.study->labels, ExtractBoundaryVoxels(r.study->labels));
   return r;
 }
+
+} // namespace
 
 RealData MrCrop(const std::string& folder)
 {
@@ -82,6 +74,8 @@ RealData Unc(const std::string& folder, const std::string& id)
   return r;
 }
 
+namespace
+{
 void TimeOne(const RealData& data, const Options& options, Ratios& ratios)
 {
   const Scene& scene = *data.scene;

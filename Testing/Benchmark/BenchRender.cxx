@@ -3,8 +3,8 @@
 // from far away (main), zoomed until one object fills about 60% of the viewport at each margin
 // (zoomed), real data from ../shared/data (real), exact against stepped MIP (sampling), growth
 // with viewport and margin (growth), gated deep rays and the depth cue (gated), the VTK mapper in
-// a window (window), and a 1024^3 study (scale, only on request). Needs a display: run it under
-// xvfb-run -a.
+// a window (window), the mapper's frame budget under VTK's interactive rates (interactive), and a
+// 1024^3 study (scale, only on request). Needs a display: run it under xvfb-run -a.
 //
 //   xvfb-run -a build/bin/segrc_bench_render [--quick] [--frames N] [--shared DIR]
 //                                            [--only SECTION]... [--scale] [--no-brick-skipping]
@@ -31,7 +31,7 @@ namespace
 const char* kUsage =
   "usage: segrc_bench_render [--quick] [--frames N] [--shared DIR] [--only SECTION]...\n"
   "                          [--scale] [--no-brick-skipping] [--no-cap-culling]\n"
-  "sections: main zoomed real sampling growth window scale\n";
+  "sections: main zoomed real sampling growth gated window interactive scale\n";
 
 bool ParseOptions(int argc, char** argv, Options& options)
 {
@@ -373,6 +373,9 @@ int main(int argc, char** argv)
     gated = TimeGated(phantom, scene, options);
   if (options.Runs("window"))
     window = TimeWindow(options);
+  InteractiveSummary interactive;
+  if (options.Runs("interactive"))
+    interactive = TimeInteractive(options);
   if (options.Runs("scale"))
     TimeScale(options);
 
@@ -401,6 +404,19 @@ int main(int argc, char** argv)
     auto cost = [&](const char* mode) { return organ[mode][6.0] / organ[mode][0.0]; };
     std::printf(
       "dilation_cost +6mm/+0mm superficial=%.2f deep=%.2f\n", cost("superficial"), cost("deep"));
+  }
+  if (interactive.ran)
+  {
+    std::printf("interactive_ms budget=%.1f median=%.1f worst=%.1f\n",
+                interactive.budgetMs,
+                interactive.worstMedianMs,
+                interactive.worstFrameMs);
+    std::printf(
+      "interactive_isd worst=%.2f vtk=%.2f\n", interactive.worstMedianK, interactive.vtkMedianK);
+    std::printf("interactive_still_identical %s\n", interactive.stillIdentical ? "yes" : "no");
+    std::printf("margin_drag_vs_fresh deep=%.2f superficial=%.2f\n",
+                interactive.dragDeep,
+                interactive.dragSuperficial);
   }
   return 0;
 }

@@ -4,7 +4,7 @@ target_link_libraries(segrc_bench_boundary PRIVATE segrc_core benchmark::benchma
 
 if(SEGRC_WITH_VTK AND SEGRC_WITH_ITK)
   add_executable(segrc_bench_render BenchRender.cxx BenchCommon.cxx BenchCommon.h BenchSections.h
-    BenchRealData.cxx BenchWindow.cxx BenchScale.cxx)
+    BenchRealData.cxx BenchWindow.cxx BenchScale.cxx BenchInteractive.cxx)
   target_link_libraries(segrc_bench_render PRIVATE segrc_core segrc_logic segrc_rendering VTK::CommonSystem VTK::FiltersSources VTK::RenderingCore
     VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 segrc_vtk_warnings)
   target_compile_definitions(segrc_bench_render PRIVATE SEGRC_SHARED_DATA_DIR="${SEGRC_SHARED_DATA_DIR}")
