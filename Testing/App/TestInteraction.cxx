@@ -162,10 +162,17 @@ TEST(Interaction, ClickingAnObjectOrItsNameHidesIt)
   EXPECT_TRUE(scene.Object(static_cast<std::size_t>(organ)).visible);
 }
 
+// The share of a frame's pixels that are drawn: a moving frame may be cast on a coarser grid
+// (the mapper's frame budget), so drawn pixels are compared as shares of their frames.
+double DrawnShare(const Frame& f)
+{
+  return static_cast<double>(f.stats.markedPixels) / (static_cast<double>(f.width) * f.height);
+}
+
 TEST(Interaction, DraggingTheSliderDilatesLive)
 {
   Viewer v;
-  const std::size_t before = v.LastFrame().stats.markedPixels;
+  const double before = DrawnShare(v.LastFrame());
   vtkSegmentedRayCastDilationWidget* slider = v.margin;
   // Grab the knob (at 0 mm), drag it to 6 mm and on to 3 mm, release.
   int knob[2], at6[2], at3[2];
@@ -178,7 +185,7 @@ TEST(Interaction, DraggingTheSliderDilatesLive)
   const double pressed = v.Logic().Display().labelMarginMm;
   v.Send(vtkCommand::MouseMoveEvent, (at6[0] + at3[0]) / 2, at3[1]);
   const double dragging = v.Logic().Display().labelMarginMm; // live, before the release
-  const std::size_t whileDragging = v.LastFrame().stats.markedPixels;
+  const double whileDragging = DrawnShare(v.LastFrame());
   v.Send(vtkCommand::MouseMoveEvent, at3[0], at3[1]);
   v.Send(vtkCommand::LeftButtonReleaseEvent, at3[0], at3[1]);
   EXPECT_NEAR(pressed, 6.0, 0.4);
@@ -186,7 +193,7 @@ TEST(Interaction, DraggingTheSliderDilatesLive)
   EXPECT_LT(dragging, 5.8);
   EXPECT_GT(whileDragging, before); // the frame followed the drag
   EXPECT_NEAR(v.Logic().Display().labelMarginMm, 3.0, 0.4);
-  EXPECT_GT(v.LastFrame().stats.markedPixels, before);
+  EXPECT_GT(DrawnShare(v.LastFrame()), before);
   v.Key('-');
   EXPECT_NEAR(v.Logic().Display().labelMarginMm, slider->GetValue(), 1e-9);
 }
