@@ -38,6 +38,13 @@ double MsBetween(Clock::time_point a, Clock::time_point b)
 // The viewport's camera on a grid of round(W/k) x round(H/k) pixels: the same position, focal
 // point, view-up, angle (vertical) or parallel scale and clipping range, so the grid sees the
 // viewport's view. Its aspect is the grid's, within half a grid pixel of the viewport's.
+// A moving frame: an allocation under a second, VTK's own line between interactive and still
+// renders (its interactor asks for 15 frames a second while moving, 0.0001 at rest).
+bool Moving(vtkVolume* volume)
+{
+  return volume && volume->GetAllocatedRenderTime() < 1.0;
+}
+
 segrc::Camera GridCamera(const segrc::Camera& viewport, double k)
 {
   segrc::Camera grid = viewport;
@@ -123,6 +130,7 @@ vtkSegmentedRayCastMapper::vtkSegmentedRayCastMapper()
 {
   this->WindowEnd->SetCallback(&vtkSegmentedRayCastMapper::OnWindowEnd);
   this->WindowEnd->SetClientData(this);
+  this->Coarse.renderer.SetMarginReuse(true);
 }
 
 //----------------------------------------------------------------------------
@@ -315,14 +323,18 @@ double* vtkSegmentedRayCastMapper::GetBounds()
 }
 
 //----------------------------------------------------------------------------
-double vtkSegmentedRayCastMapper::ChooseSampleDistance(vtkVolume* volume, int width, int height)
+double vtkSegmentedRayCastMapper::ChooseSampleDistance(vtkVolume* volume,
+                                                       const segrc::Camera& viewport)
 {
   double k = this->ImageSampleDistance;
   if (this->AutoAdjustSampleDistances)
   {
     // vtkProp's own default allocation (10 s) when no volume says otherwise.
     const double allocatedMs = 1000.0 * (volume ? volume->GetAllocatedRenderTime() : 10.0);
-    k = this->SampleDistanceFor(allocatedMs, width, height);
+    if (!this->HoldsSampleDistance(allocatedMs, viewport))
+    {
+      k = this->SampleDistanceFor(allocatedMs, viewport.width, viewport.height);
+    }
   }
   // Every rank casts the same grid (the frame is composed pixel by pixel): the coarsest any of
   // them asked for, so no rank overruns its allocation. One collective per frame, as the
@@ -340,6 +352,23 @@ double vtkSegmentedRayCastMapper::ChooseSampleDistance(vtkVolume* volume, int wi
     this->ImageSampleDistance = static_cast<float>(k);
   }
   return k;
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastMapper::HoldsSampleDistance(double allocatedMs,
+                                                    const segrc::Camera& viewport) const
+{
+  // While only the margin moves, the last moving frame's grid is kept as long as that frame
+  // kept to its allocation (a quarter over is noise): the same grid is what lets the next frame
+  // reuse the last one and cast only the spans' new ends.
+  if (allocatedMs >= 1000.0 || !this->Coarse.valid || this->Slab ||
+      1000.0 * this->TimeToDraw > 1.25 * allocatedMs)
+  {
+    return false;
+  }
+  const segrc::Camera grid = GridCamera(viewport, this->ImageSampleDistance);
+  return Compare(this->Coarse.key, this->KeyFor(grid, this->HasOpaqueDepth)) ==
+         FrameChange::MarginOnly;
 }
 
 //----------------------------------------------------------------------------
@@ -542,7 +571,7 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   }
   const segrc::Camera viewport = segrc::CameraFromVtk(renderer->GetActiveCamera(), width, height);
   const segrc::Camera grid =
-    GridCamera(viewport, this->ChooseSampleDistance(volume, width, height));
+    GridCamera(viewport, this->ChooseSampleDistance(volume, viewport));
   const bool full = grid.width == width && grid.height == height;
   this->LastCamera = viewport;
   this->LastGridCamera = grid;
@@ -563,7 +592,7 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 
   // Phase 3: the core renders, on the grid.
   double scaledMs = 0.0;
-  if (!this->RenderCore(grid, full, opaque, scaledMs) || (window && window->CheckAbortStatus()))
+  if (!this->RenderCore(grid, full, Moving(volume), opaque, scaledMs) || (window && window->CheckAbortStatus()))
   {
     return;
   }
@@ -593,10 +622,11 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 //----------------------------------------------------------------------------
 bool vtkSegmentedRayCastMapper::RenderCore(const segrc::Camera& grid,
                                            bool full,
+                                           bool moving,
                                            const std::vector<float>* opaque,
                                            double& scaledMs)
 {
-  Slot& slot = full ? this->Full : this->Coarse;
+  Slot& slot = full && !moving ? this->Full : this->Coarse;
   ++this->Renders;
   slot.valid = false;
   try

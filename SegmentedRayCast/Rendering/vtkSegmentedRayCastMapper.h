@@ -199,8 +199,10 @@ private:
   /// Sets a budget property: a change of the mapper, not of what a frame shows.
   void SetBudgetValue(float& property, float value);
 
-  /// A renderer with its last frame: one for full frames (k = 1: still frames and picks), one
-  /// for grids (k > 1), so moving frames never overwrite the full frame a pick reads.
+  /// A renderer with its last frame: one for still frames and picks (every pixel, cast
+  /// afresh), one for moving frames (any k), so moving frames never overwrite the full frame a
+  /// pick reads. The moving one reuses its last frame when only the margins grew
+  /// (segrc::FrameRenderer::SetMarginReuse): a margin drag casts only the spans' new ends.
   struct Slot
   {
     segrc::FrameRenderer renderer;
@@ -222,7 +224,8 @@ private:
     double gridPixels = 0.0;
   };
 
-  double ChooseSampleDistance(vtkVolume* volume, int width, int height);
+  double ChooseSampleDistance(vtkVolume* volume, const segrc::Camera& viewport);
+  bool HoldsSampleDistance(double allocatedMs, const segrc::Camera& viewport) const;
   double SampleDistanceFor(double allocatedMs, int width, int height) const;
   void MapGridPixels(int width, int height, const segrc::Camera& grid);
   bool CaptureDepth(vtkRenderer* renderer,
@@ -238,6 +241,7 @@ private:
   void DownsampleDepth(const segrc::Camera& grid);
   bool RenderCore(const segrc::Camera& grid,
                   bool full,
+                  bool moving,
                   const std::vector<float>* opaque,
                   double& scaledMs);
   void ShowOnlyBand(std::vector<std::uint8_t>& rgba, int gridWidth, int gridHeight);

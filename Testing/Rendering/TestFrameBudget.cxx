@@ -510,3 +510,45 @@ TEST(FrameBudget, RanksCastTheLargestDistanceAnyOfThemChose)
   view.Render(kMoving);
   EXPECT_EQ(view.GridWidth(), 60);
 }
+
+TEST(FrameBudget, AMarginDragReusesTheLastMovingFrameAndLettingGoIsStill)
+{
+  // While the margin grows at a fixed k (1 here, so every frame can be held to the core's full
+  // frame), moving frames cast only the spans' new ends, and each equals a fresh frame: the
+  // same ids and view depths, values within 1e-5 relative. Letting go renders still, afresh,
+  // bit for bit the core's frame.
+  auto t = MakeBalls();
+  View view(t->scene);
+  view.mapper->AutoAdjustSampleDistancesOff();
+  view.mapper->SetImageSampleDistance(1.0f);
+  DisplayState d = DeepMip();
+  std::size_t reused = 0;
+  for (int step = 0; step <= 8; ++step)
+  {
+    d.labelMarginMm = 0.25 * step;
+    view.mapper->SetDisplayState(d);
+    view.Render(kMoving);
+    const Frame& got = view.mapper->GetLastFrame();
+    const Frame want = view.Core(kWidth, kHeight);
+    ASSERT_EQ(got.object.size(), want.object.size());
+    EXPECT_TRUE(SameBits(got.object, want.object)) << "margin " << d.labelMarginMm;
+    EXPECT_TRUE(SameBits(got.point, want.point)) << "margin " << d.labelMarginMm;
+    EXPECT_TRUE(SameBits(got.viewDepth, want.viewDepth)) << "margin " << d.labelMarginMm;
+    std::size_t off = 0;
+    for (std::size_t i = 0; i < want.value.size(); ++i)
+    {
+      off += std::abs(got.value[i] - want.value[i]) > 1e-5f * std::abs(want.value[i]) + 1e-30f;
+    }
+    EXPECT_EQ(off, 0u) << "margin " << d.labelMarginMm;
+    if (step > 0)
+    {
+      EXPECT_GT(got.stats.reusedPixels, Drawn(want) / 2) << "margin " << d.labelMarginMm;
+      EXPECT_LT(got.stats.samples, want.stats.samples) << "margin " << d.labelMarginMm;
+    }
+    reused += got.stats.reusedPixels;
+  }
+  EXPECT_GT(reused, 0u);
+  view.Render(kStill);
+  EXPECT_EQ(view.mapper->GetLastFrame().stats.reusedPixels, 0u);
+  ExpectSameFrame(view.mapper->GetLastFrame(), view.Core(kWidth, kHeight), "the still frame");
+}
