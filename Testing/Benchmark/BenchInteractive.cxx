@@ -546,7 +546,10 @@ void RunDrags(Stage& stage,
     const View* view = FindView(views, viewName);
     if (!view)
       continue;
-    const DisplayState display = Display(*view, mode, 0.0, 1.0);
+    // Drags sample exactly (MIP's default): the extreme over a span is then the extreme over its
+    // pieces, which is what lets a growing margin cast only the spans' new ends.
+    DisplayState display = Display(*view, mode, 0.0, 1.0);
+    display.sampling = Sampling::Exact;
     const Motion m = Drag(stage, *view, display);
     const DragCost c = DragAgainstFresh(stage, *view, display);
     const bool deep = mode == RenderMode::Deep;
