@@ -570,8 +570,7 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     return;
   }
   const segrc::Camera viewport = segrc::CameraFromVtk(renderer->GetActiveCamera(), width, height);
-  const segrc::Camera grid =
-    GridCamera(viewport, this->ChooseSampleDistance(volume, viewport));
+  const segrc::Camera grid = GridCamera(viewport, this->ChooseSampleDistance(volume, viewport));
   const bool full = grid.width == width && grid.height == height;
   this->LastCamera = viewport;
   this->LastGridCamera = grid;
@@ -592,7 +591,8 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 
   // Phase 3: the core renders, on the grid.
   double scaledMs = 0.0;
-  if (!this->RenderCore(grid, full, Moving(volume), opaque, scaledMs) || (window && window->CheckAbortStatus()))
+  if (!this->RenderCore(grid, full, Moving(volume), opaque, scaledMs) ||
+      (window && window->CheckAbortStatus()))
   {
     return;
   }

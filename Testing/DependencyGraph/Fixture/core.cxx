@@ -1,1 +1,4 @@
-int core_unused() { return 0; }
+int core_unused()
+{
+  return 0;
+}

@@ -1,1 +1,4 @@
-int extra_unused() { return 0; }
+int extra_unused()
+{
+  return 0;
+}
