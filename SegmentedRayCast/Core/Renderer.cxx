@@ -295,10 +295,13 @@ inline void CastAlpha(const T* data,
   frame.value[pixel.p] = 0.0f;       // MIP/MinIP only
 }
 
-// Casts the rays of one band of rows through its marked pixels, and clears the others; returns
-// the samples taken.
-template<typename T>
-std::size_t CastBand(const T* data, const FrameCast& cast, const phase::RowBand& band, Frame& frame)
+// The one walk over a band of rows that every cast takes: a marked pixel gets its ray, its front's
+// view depth and `castPixel(pixel, scratch)`; the others are cleared. Returns the samples taken.
+template<typename CastPixel>
+SEGRC_ALWAYS_INLINE std::size_t VisitBand(const FrameCast& cast,
+                                          const phase::RowBand& band,
+                                          Frame& frame,
+                                          CastPixel&& castPixel)
 {
   BandScratch scratch;
   PixelRay pixel;
@@ -313,21 +316,35 @@ std::size_t CastBand(const T* data, const FrameCast& cast, const phase::RowBand&
         continue;
       }
       frame.viewDepth[p] = static_cast<float>(cast.buffers.frontT[p] * pixel.depthPerT);
-      switch (cast.compositing)
-      {
-        case Compositing::MaximumIntensity:
-          CastExtreme<raycast::MaximumPolicy>(data, cast, pixel, scratch, frame);
-          break;
-        case Compositing::MinimumIntensity:
-          CastExtreme<raycast::MinimumPolicy>(data, cast, pixel, scratch, frame);
-          break;
-        case Compositing::Alpha:
-          CastAlpha(data, cast, pixel, scratch, frame);
-          break;
-      }
+      castPixel(pixel, scratch);
     }
   }
   return scratch.samples;
+}
+
+// Casts the rays of one band of rows through its marked pixels, and clears the others; returns
+// the samples taken.
+template<typename T>
+std::size_t CastBand(const T* data, const FrameCast& cast, const phase::RowBand& band, Frame& frame)
+{
+  return VisitBand(cast,
+                   band,
+                   frame,
+                   [&](const PixelRay& pixel, BandScratch& scratch)
+                   {
+                     switch (cast.compositing)
+                     {
+                       case Compositing::MaximumIntensity:
+                         CastExtreme<raycast::MaximumPolicy>(data, cast, pixel, scratch, frame);
+                         break;
+                       case Compositing::MinimumIntensity:
+                         CastExtreme<raycast::MinimumPolicy>(data, cast, pixel, scratch, frame);
+                         break;
+                       case Compositing::Alpha:
+                         CastAlpha(data, cast, pixel, scratch, frame);
+                         break;
+                     }
+                   });
 }
 
 // Margin reuse: the previous frame's fronts and backs (ray t, before clipping) and, per pixel,
@@ -484,24 +501,15 @@ std::size_t CastBandReusing(const T* data,
                             std::size_t& reused)
 {
   const bool maximum = cast.compositing == Compositing::MaximumIntensity;
-  BandScratch scratch;
-  PixelRay pixel;
-  for (int y = band.y0; y < band.y1; ++y)
-  {
-    for (int x = 0; x < frame.width; ++x)
-    {
-      const std::size_t p = frame.Index(x, y);
-      if (!FindPixelRay(cast, x, y, p, pixel))
-      {
-        ClearPixel(cast.compositing, p, frame);
-        continue;
-      }
-      frame.viewDepth[p] = static_cast<float>(cast.buffers.frontT[p] * pixel.depthPerT);
-      reused += maximum ? CastReusingPixel<true>(data, cast, pixel, scratch, kept, frame)
-                        : CastReusingPixel<false>(data, cast, pixel, scratch, kept, frame);
-    }
-  }
-  return scratch.samples;
+  return VisitBand(cast,
+                   band,
+                   frame,
+                   [&](const PixelRay& pixel, BandScratch& scratch)
+                   {
+                     reused += maximum
+                                 ? CastReusingPixel<true>(data, cast, pixel, scratch, kept, frame)
+                                 : CastReusingPixel<false>(data, cast, pixel, scratch, kept, frame);
+                   });
 }
 } // namespace
 
