@@ -85,6 +85,8 @@ endforeach()
 
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 include(GNUInstallDirs)
+# Its tests that draw run under X servers of their own, as the main project's do.
+include("${CMAKE_CURRENT_SOURCE_DIR}/../../cmake/SegrcOwnXvfb.cmake")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")

@@ -26,8 +26,7 @@ vtk_module_autoinit(TARGETS segrc_interaction_tests MODULES VTK::RenderingOpenGL
 target_compile_definitions(segrc_interaction_tests PRIVATE SEGRC_MODULE_DIR="${SEGRC_MODULE_DIR}"
   SEGRC_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(segrc_interaction_tests segrc_module)
-find_program(XVFB_RUN xvfb-run)
-if(XVFB_RUN)
-  add_test(NAME interaction COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:segrc_interaction_tests>)
-  set_tests_properties(interaction PROPERTIES RESOURCE_LOCK xvfb LABELS OpenGL)
+if(SEGRC_XVFB)
+  add_test(NAME interaction COMMAND ${SEGRC_WITH_OWN_XVFB} $<TARGET_FILE:segrc_interaction_tests>)
+  set_tests_properties(interaction PROPERTIES LABELS OpenGL)
 endif()

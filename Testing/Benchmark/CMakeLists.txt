@@ -15,10 +15,9 @@ endif()
 # The benchmark runs in the tests as a short smoke run (a small phantom, one frame, the main and
 # window sections): it must print its summary lines. Its figures come from a full run alone on
 # the machine (docs/Benchmarks.md), never from a test.
-find_program(XVFB_RUN xvfb-run)
-if(SEGRC_WITH_VTK AND SEGRC_WITH_ITK AND XVFB_RUN)
-  add_test(NAME bench_render_smoke COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+if(SEGRC_WITH_VTK AND SEGRC_WITH_ITK AND SEGRC_XVFB)
+  add_test(NAME bench_render_smoke COMMAND ${SEGRC_WITH_OWN_XVFB}
     $<TARGET_FILE:segrc_bench_render> --quick --frames 1 --only main --only window)
-  set_tests_properties(bench_render_smoke PROPERTIES RESOURCE_LOCK xvfb LABELS "OpenGL;Benchmark"
+  set_tests_properties(bench_render_smoke PROPERTIES LABELS "OpenGL;Benchmark"
     PASS_REGULAR_EXPRESSION "window_ratio_vs_vtk superficial=[0-9.]+ deep=[0-9.]+.*ratio_vs_vtk_min superficial=[0-9.]+ deep=[0-9.]+")
 endif()

@@ -5,10 +5,9 @@ add_executable(segrc_soak SoakRender.cxx)
 target_link_libraries(segrc_soak PRIVATE segrc_logic segrc_rendering VTK::RenderingCore
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 segrc_vtk_warnings segrc_sanitizers)
 vtk_module_autoinit(TARGETS segrc_soak MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
-find_program(XVFB_RUN xvfb-run)
-if(XVFB_RUN)
-  add_test(NAME soak COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:segrc_soak>
+if(SEGRC_XVFB)
+  add_test(NAME soak COMMAND ${SEGRC_WITH_OWN_XVFB} $<TARGET_FILE:segrc_soak>
     --frames 1000 --size 192x192 --phantom 128x128x50)
   # Alone: its frame times are compared, so no other test may load the machine meanwhile.
-  set_tests_properties(soak PROPERTIES RESOURCE_LOCK xvfb LABELS "OpenGL;Soak" TIMEOUT 600 RUN_SERIAL TRUE)
+  set_tests_properties(soak PROPERTIES LABELS "OpenGL;Soak" TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
