@@ -1323,9 +1323,11 @@ Neighbourhood MakeNeighbourhood(const Grid& grid)
 // Each label object's cap planes (its spheres share one radius; objects may share planes).
 // Scene::GatherSpheres puts label spheres before tube spheres, so the search stops at the first
 // tube sphere; a label sphere after it (spheres in another order) is left without caps, which
-// only costs time.
+// only costs time. Caps are bounded from neighbours of the sphere's own radius, so an object
+// whose spheres were given more than one radius (not by GatherSpheres) gets none.
 void FindCapPlanes(RasterInputs& in)
 {
+  constexpr int kMixedRadii = -2;
   for (const Sphere& s : in.spheres)
   {
     if (in.isTube[s.object])
@@ -1333,7 +1335,11 @@ void FindCapPlanes(RasterInputs& in)
       break;
     }
     int& index = in.planesOf[s.object];
-    if (index >= 0)
+    if (index >= 0 && in.capPlanes[static_cast<std::size_t>(index)].radius != s.radius)
+    {
+      index = kMixedRadii;
+    }
+    if (index >= 0 || index == kMixedRadii)
     {
       continue;
     }
