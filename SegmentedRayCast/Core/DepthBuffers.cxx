@@ -194,15 +194,22 @@ struct CapPlanes
   double radius = 0.0;
   double g[26] = {};
   Pair pair[26][26];
+  // About how much of a footprint its caps keep, at most: a cap lies within g[k] of its
+  // neighbours' planes, so a sphere much larger than the distances to its neighbours (a
+  // dilated one) keeps a thin rim. On the phantom's organ at +6 mm the caps held 5-7% of the
+  // footprints; here the largest g, 0.06.
+  double keeps = 1.0;
 };
 
 CapPlanes MakeCapPlanes(const Neighbourhood& n, double radius)
 {
   CapPlanes planes;
   planes.radius = radius;
+  planes.keeps = 0.0;
   for (int k = 0; k < 26; ++k)
   {
     planes.g[k] = n.length[k] / (2.0 * radius);
+    planes.keeps = std::max(planes.keeps, std::min(1.0, planes.g[k]));
   }
   for (int i = 0; i < 26; ++i)
   {
@@ -1080,48 +1087,65 @@ void FindTubeObjects(const Scene& scene, RasterInputs& in)
   }
 }
 
-// Phase 2: every sphere's pixel rectangle and centre depth; a large label sphere's rectangle
-// shrinks to its caps' (CapRects), which leaves the buffers as they are.
+// Whether bounding a label sphere's caps costs less than scanning the pixels they leave out.
+// Bounding costs about 1.5 us a sphere, some 400 pixel tests (measured on the phantom), so a
+// footprint of more than kCapArea pixels pays whatever its caps keep. A smaller one pays when
+// its caps leave out kCapSaving pixels or more: a dilated sphere on the coarse grid of a moving
+// frame (the frame budget's), where the footprints are a few hundred pixels and the caps a rim
+// of them. Before, spheres below kCapArea were scanned whole, and the zoomed organ's z-buffer
+// at +6 mm on a 10x coarser grid scanned 22 M pixels instead of 1.2 M.
+inline bool CapsPay(const PixelRect& full, const CapPlanes& planes)
+{
+  constexpr double kCapArea = 500.0;
+  constexpr double kCapSaving = 100.0;
+  const double area = static_cast<double>(full.x1 - full.x0 + 1) * (full.y1 - full.y0 + 1);
+  return area > kCapArea || area * (1.0 - planes.keeps) > kCapSaving;
+}
+
+// One sphere's rectangle, centre depth and, where culling pays, its caps' rectangles.
+inline void FindFootprint(RasterInputs& in, std::size_t s)
+{
+  const Sphere& sphere = in.spheres[s];
+  const PixelRect full = Footprint(in.view, in.camera, sphere);
+  in.fronts[s] = { { full, PixelRect{} } };
+  SphereRects back = in.fronts[s];
+  in.centreDepth[s] = glm::dot(sphere.center - in.view.position, in.view.forward);
+  const int planes = in.capCulling ? in.planesOf[sphere.object] : -1;
+  if (planes >= 0 && CapsPay(full, in.capPlanes[static_cast<std::size_t>(planes)]))
+  {
+    CapRects(in.view,
+             in.camera,
+             sphere,
+             in.centreDepth[s],
+             in.neighbourhood,
+             in.capPlanes[static_cast<std::size_t>(planes)],
+             full,
+             in.fronts[s],
+             back);
+  }
+  if (in.deep)
+  {
+    in.backs[s] = back;
+  }
+}
+
+// Phase 2: every sphere's pixel rectangle and centre depth; a label sphere's rectangle shrinks
+// to its caps' (CapRects) where that pays, which leaves the buffers as they are.
 void FindFootprints(RasterInputs& in)
 {
-  // Below this many pixels a footprint costs less to scan than its cap costs to bound (about
-  // 1.5 us a sphere, some 400 pixel tests, measured on the phantom).
-  constexpr double kCapArea = 500.0;
-  const std::vector<Sphere>& spheres = in.spheres;
-  in.fronts.resize(spheres.size());
-  in.backs.resize(in.deep ? spheres.size() : 0);
-  in.centreDepth.resize(spheres.size());
-  ParallelFor(
-    (spheres.size() + 4095) / 4096,
-    [&](std::size_t chunk)
-    {
-      const std::size_t end = std::min(spheres.size(), (chunk + 1) * 4096);
-      SphereRects back;
-      for (std::size_t s = chunk * 4096; s < end; ++s)
-      {
-        const PixelRect full = Footprint(in.view, in.camera, spheres[s]);
-        in.fronts[s] = { { full, PixelRect{} } };
-        back = in.fronts[s];
-        in.centreDepth[s] = glm::dot(spheres[s].center - in.view.position, in.view.forward);
-        if (in.capCulling && in.planesOf[spheres[s].object] >= 0 &&
-            static_cast<double>(full.x1 - full.x0 + 1) * (full.y1 - full.y0 + 1) > kCapArea)
-        {
-          CapRects(in.view,
-                   in.camera,
-                   spheres[s],
-                   in.centreDepth[s],
-                   in.neighbourhood,
-                   in.capPlanes[static_cast<std::size_t>(in.planesOf[spheres[s].object])],
-                   full,
-                   in.fronts[s],
-                   back);
-        }
-        if (in.deep)
-        {
-          in.backs[s] = back;
-        }
-      }
-    });
+  const std::size_t count = in.spheres.size();
+  in.fronts.resize(count);
+  in.backs.resize(in.deep ? count : 0);
+  in.centreDepth.resize(count);
+  ParallelFor((count + 4095) / 4096,
+              [&](std::size_t chunk)
+              {
+                const std::size_t end = std::min(count, (chunk + 1) * 4096);
+                for (std::size_t s = chunk * 4096; s < end; ++s)
+                {
+                  FindFootprint(in, s);
+                }
+              });
 }
 
 // How far, in view depth and in units of its radius r, a tube sphere's span can reach from its

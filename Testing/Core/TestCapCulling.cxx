@@ -130,6 +130,35 @@ TEST(CapCulling, PhantomFramesAreBitIdentical)
   }
 }
 
+// Dilated spheres whose footprints are a few hundred pixels, as on the coarse grid of a moving
+// frame (the frame budget's): under the size where bounding caps pays whatever they keep, but
+// their caps are a thin rim of them, so they are culled too.
+TEST(CapCulling, DilatedSpheresOnACoarseGridAreCulledToo)
+{
+  const Phantom phantom = MakePhantom({ 128, 128, 50 });
+  Scene scene(phantom.image);
+  scene.SetLabels(phantom.labels, ExtractBoundaryVoxels(phantom.labels));
+  Camera camera =
+    Azimuth(MakeStandardView(phantom.image.GetGrid(), StandardView::Anterior, 160, 140), 23.0);
+  camera.viewAngle /= 3.0;
+  for (const RenderMode mode : { RenderMode::Superficial, RenderMode::Deep })
+    for (const double margin : { 4.0, 6.0 })
+    {
+      DisplayState display;
+      display.mode = mode;
+      display.labelMarginMm = margin;
+      const FramePair p = test::RenderOnAndOff(kShortcut, scene, camera, display);
+      const std::string where = std::string(ModeName(mode)) + ", margin " + std::to_string(margin);
+      EXPECT_TRUE(SameFrame(p.on, p.off)) << where;
+      const std::size_t passes = mode == RenderMode::Deep ? 2 : 1;
+      const double average = static_cast<double>(p.off.stats.footprintPixels) /
+                             static_cast<double>(passes * p.off.stats.spheres);
+      EXPECT_LT(average, 500.0) << where << ": the footprints are not a few hundred pixels";
+      EXPECT_GT(average, 100.0) << where << ": the footprints are not a few hundred pixels";
+      ExpectLessWork({ p.on.stats.footprintPixels, p.off.stats.footprintPixels }, 0.3, where);
+    }
+}
+
 TEST(CapCulling, RotatedAnisotropicGridsAreBitIdentical)
 {
   const glm::dmat3 rotated =

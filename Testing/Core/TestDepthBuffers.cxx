@@ -100,14 +100,15 @@ void ExpectBuffersAsBruteForce(const Scene& scene,
                                bool deep,
                                const std::string& what,
                                Agreement& agreement,
-                               std::optional<bool> culled = std::nullopt)
+                               std::optional<bool> culled = std::nullopt,
+                               bool capCulling = true)
 {
   const ViewFrame view(camera);
   std::vector<char> isTube;
   for (const SceneObject& o : scene.Objects())
     isTube.push_back(o.kind == ObjectKind::Tube ? 1 : 0);
   DepthBuffers buffers;
-  RasterizeSpheres(camera, scene, spheres, deep, nullptr, buffers);
+  RasterizeSpheres(camera, scene, spheres, deep, nullptr, buffers, capCulling);
   EXPECT_GT(buffers.footprintPixels, 0u) << what;
   if (culled)
   {
@@ -162,29 +163,33 @@ Scene PhantomLabels()
 }
 } // namespace
 
-// Large margins: the rasterizer sorts the spheres and leaves out what is hidden.
+// Large margins: the rasterizer sorts the spheres and leaves out what is hidden. With cap
+// culling the dilated spheres' rectangles shrink to their caps, below the area where it sorts;
+// without, they are large enough that it does.
 TEST(DepthBuffers, EveryPixelAgreesWithEverySphereAtLargeMargins)
 {
   const Scene scene = PhantomLabels();
   const Camera camera = CloseView(scene);
   Agreement agreement;
-  for (const bool deep : { false, true })
-    for (const double margin : { 0.0, 4.0, 8.0, 12.0 })
-    {
-      DisplayState display;
-      display.mode = deep ? RenderMode::Deep : RenderMode::Superficial;
-      display.labelMarginMm = margin;
-      std::vector<Sphere> spheres;
-      scene.GatherSpheres(display, spheres);
-      ExpectBuffersAsBruteForce(scene,
-                                camera,
-                                spheres,
-                                deep,
-                                std::string(deep ? "deep" : "superficial") + " margin " +
-                                  std::to_string(margin),
-                                agreement,
-                                margin >= 8.0 ? std::optional<bool>(true) : std::nullopt);
-    }
+  for (const bool caps : { true, false })
+    for (const bool deep : { false, true })
+      for (const double margin : { 0.0, 4.0, 8.0, 12.0 })
+      {
+        DisplayState display;
+        display.mode = deep ? RenderMode::Deep : RenderMode::Superficial;
+        display.labelMarginMm = margin;
+        std::vector<Sphere> spheres;
+        scene.GatherSpheres(display, spheres);
+        ExpectBuffersAsBruteForce(scene,
+                                  camera,
+                                  spheres,
+                                  deep,
+                                  std::string(deep ? "deep" : "superficial") + " margin " +
+                                    std::to_string(margin) + (caps ? ", caps" : ""),
+                                  agreement,
+                                  margin >= 8.0 && !caps ? std::optional<bool>(true) : std::nullopt,
+                                  caps);
+      }
   EXPECT_GT(agreement.owned, agreement.compared / 5);
   EXPECT_LE(agreement.differ, agreement.owned / 1000);
 }
