@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -183,9 +184,25 @@ nlohmann::json ObjectJson(const ObjectQa& o, std::size_t i, const std::vector<Qa
 }
 } // namespace
 
-void WriteQaJson(const QaReport& report,
-                 const std::vector<QaPicture>& pictures,
-                 const std::string& path)
+std::vector<double> ParseQaMargins(const std::string& text)
+{
+  std::vector<double> margins;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ','))
+  {
+    char* end = nullptr;
+    const double m = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0')
+    {
+      throw Error("--margins: '" + item + "' is not a number (give e.g. 1,2,3,5)");
+    }
+    margins.push_back(m);
+  }
+  return margins;
+}
+
+std::string QaJson(const QaReport& report, const std::vector<QaPicture>& pictures)
 {
   nlohmann::json root;
   root["marginsMm"] = report.marginsMm;
@@ -196,12 +213,31 @@ void WriteQaJson(const QaReport& report,
   {
     root["objects"].push_back(ObjectJson(report.objects[i], i, pictures));
   }
+  return root.dump(2);
+}
+
+void WriteQaJson(const QaReport& report,
+                 const std::vector<QaPicture>& pictures,
+                 const std::string& path)
+{
   std::ofstream file(path);
-  file << root.dump(2) << "\n";
+  file << QaJson(report, pictures) << "\n";
   if (!file)
   {
     throw Error(path + ": cannot write the QA report (no permission, or a full disk?)");
   }
+}
+
+const ObjectQa& LabelObjectQa(const QaReport& report, std::size_t object, const std::string& name)
+{
+  for (const ObjectQa& o : report.objects)
+  {
+    if (o.object == object)
+    {
+      return o;
+    }
+  }
+  throw Error(name + " is a tube, not a label object");
 }
 
 std::vector<QaPicture> QaViews(const QaReport& report, const Scene& scene, int width, int height)

@@ -32,8 +32,18 @@ struct QaPicture
   std::string png;
 };
 
-/// The report as JSON (with each flag's suggested camera and picture). Throws segrc::Error
-/// naming the file when it cannot be written.
+/// The margins as segrc_qa's --margins spells them ("1,2,3,5"), in mm, as given (MarginQa checks
+/// their order and range); an empty text gives no margin. Throws segrc::Error naming the item
+/// that is not a number.
+SEGRC_LOGIC_EXPORT std::vector<double> ParseQaMargins(const std::string& text);
+
+/// The report as JSON text (with each flag's suggested camera and picture): what WriteQaJson
+/// writes, without its last newline.
+SEGRC_LOGIC_EXPORT std::string QaJson(const QaReport& report,
+                                      const std::vector<QaPicture>& pictures);
+
+/// The report as JSON (QaJson) in a file. Throws segrc::Error naming the file when it cannot be
+/// written.
 SEGRC_LOGIC_EXPORT void WriteQaJson(const QaReport& report,
                                     const std::vector<QaPicture>& pictures,
                                     const std::string& path);
@@ -59,6 +69,12 @@ SEGRC_LOGIC_EXPORT void RenderQaPictures(SegmentedRayCastLogic& logic,
                                          const QaReport& report,
                                          std::vector<QaPicture>& pictures,
                                          const std::string& folder);
+
+/// The report of scene object `object`, which the user called `name`; throws segrc::Error
+/// ("NAME is a tube, not a label object") when the report has none (tubes have no margin QA).
+SEGRC_LOGIC_EXPORT const ObjectQa& LabelObjectQa(const QaReport& report,
+                                                 std::size_t object,
+                                                 const std::string& name);
 
 /// Writes a label map on the scene's label grid (the study's image grid) that holds one object
 /// dilated by a margin (the renderer's semantics: DilatedObjectVoxels) with the object's label,

@@ -4,7 +4,6 @@
 // a margin, with what was found, written back as a segmentation.
 #include <chrono>
 #include <iostream>
-#include <sstream>
 
 #include "CommandLine.h"
 #include "Error.h"
@@ -31,24 +30,6 @@ const char* const kUsage =
   "                 largest of --margins) and its flagged structures as new labels: .seg.nrrd\n"
   "                 for 3D Slicer, or .nrrd/.nii.gz/.mha with an ITK-SNAP label file beside it\n\n";
 
-std::vector<double> ParseMargins(const std::string& text)
-{
-  std::vector<double> margins;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ','))
-  {
-    char* end = nullptr;
-    const double m = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0')
-    {
-      throw cli::UsageError("--margins: '" + item + "' is not a number (give e.g. 1,2,3,5)");
-    }
-    margins.push_back(m);
-  }
-  return margins;
-}
-
 cli::CommandLine ReadQaOptions(int argc, char** argv)
 {
   std::set<std::string> valued = cli::StudyOptionNames();
@@ -62,7 +43,14 @@ QaOptions QaOptionsFrom(const cli::CommandLine& args)
   QaOptions options;
   if (args.Has("margins"))
   {
-    options.marginsMm = ParseMargins(args.Get("margins"));
+    try
+    {
+      options.marginsMm = ParseQaMargins(args.Get("margins"));
+    }
+    catch (const Error& e)
+    {
+      throw cli::UsageError(e.what()); // the option's text alone is read here
+    }
   }
   options.minStructureMm3 = args.GetNumber("min-volume", options.minStructureMm3);
   if (!(options.minStructureMm3 >= 0.0) || options.minStructureMm3 > 1e9)
@@ -135,13 +123,13 @@ void ExportObject(const cli::CommandLine& args,
   const std::size_t object = logic.FindObject(args.Get("object"));
   const double margin = args.GetNumber("margin", options.marginsMm.back());
   const ObjectQa* found = nullptr;
-  for (const ObjectQa& o : report.objects)
+  try
   {
-    found = o.object == object ? &o : found;
+    found = &LabelObjectQa(report, object, args.Get("object"));
   }
-  if (found == nullptr)
+  catch (const Error& e)
   {
-    throw cli::UsageError("--object " + args.Get("object") + " is a tube, not a label object");
+    throw cli::UsageError(std::string("--object ") + e.what());
   }
   const auto counts = ExportDilatedObject(logic.GetScene(),
                                           object,

@@ -222,16 +222,18 @@ void ApplyLens(const cli::CommandLine& args, Camera& camera)
 Camera CameraFromOptions(const cli::CommandLine& args, const SegmentedRayCastLogic& logic)
 {
   const auto [width, height] = cli::ParseViewportSize(args.Get("size", "512x512"), "size");
-  const std::string viewName = args.Get("view", "anterior");
-  const std::optional<StandardView> view = ParseStandardView(viewName);
-  if (!view)
+  StandardView view = StandardView::Anterior;
+  try
   {
-    throw cli::UsageError("--view: unknown view \"" + viewName +
-                          "\" (anterior, posterior, left, right, superior, inferior)");
+    view = StandardViewNamed(args.Get("view", "anterior"));
+  }
+  catch (const Error& e)
+  {
+    throw cli::UsageError(std::string("--view: ") + e.what());
   }
   const int focus = FocusObject(args, logic);
   const int turntable = std::max(0, args.GetWholeNumber("turntable", 0));
-  Camera camera = logic.FramedView(*view, width, height, args.Has("parallel"), focus, turntable);
+  Camera camera = logic.FramedView(view, width, height, args.Has("parallel"), focus, turntable);
   if (args.Has("position") || args.Has("focal"))
   {
     PlaceExplicitCamera(args, logic.GetScene().Image().GetGrid(), camera);

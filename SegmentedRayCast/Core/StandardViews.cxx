@@ -5,6 +5,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "Error.h"
+
 namespace segrc
 {
 
@@ -28,6 +30,37 @@ std::optional<StandardView> ParseStandardView(const std::string& name)
   if (n == "inferior" || n == "i")
     return StandardView::Inferior;
   return std::nullopt;
+}
+
+StandardView StandardViewNamed(const std::string& name)
+{
+  const std::optional<StandardView> view = ParseStandardView(name);
+  if (!view)
+  {
+    throw Error("unknown view \"" + name +
+                "\" (anterior, posterior, left, right, superior, inferior)");
+  }
+  return *view;
+}
+
+const char* StandardViewName(StandardView view)
+{
+  switch (view)
+  {
+    case StandardView::Anterior:
+      return "anterior";
+    case StandardView::Posterior:
+      return "posterior";
+    case StandardView::Left:
+      return "left";
+    case StandardView::Right:
+      return "right";
+    case StandardView::Superior:
+      return "superior";
+    case StandardView::Inferior:
+      return "inferior";
+  }
+  return "anterior";
 }
 
 Bounds GridBounds(const Grid& grid)

@@ -29,6 +29,13 @@ enum class StandardView
 /// "anterior", "posterior", "left", "right", "superior", "inferior" (or their first letters).
 SEGRC_CORE_EXPORT std::optional<StandardView> ParseStandardView(const std::string& name);
 
+/// ParseStandardView, or a segrc::Error ("unknown view \"NAME\" (anterior, ...)") for a name
+/// it does not know: what --view and the study's SetView say.
+SEGRC_CORE_EXPORT StandardView StandardViewNamed(const std::string& name);
+
+/// The view's full name ("anterior", ...).
+SEGRC_CORE_EXPORT const char* StandardViewName(StandardView view);
+
 /// A perspective camera (30 degree view angle) looking at the centre of the grid's block from the
 /// named side, far enough that the whole block fits, with the clipping range around the block.
 SEGRC_CORE_EXPORT Camera MakeStandardView(const Grid& grid,
