@@ -17,7 +17,7 @@ gtest_discover_tests(segrc_host_tests DISCOVERY_TIMEOUT 60)
 # The interaction test opens the module with dlopen like any host and reaches its study and
 # widgets through the module's own test interface (SegmentedRayCastModuleTesting.h), which is not
 # part of the plugin API; it links the libraries the module links, so the types are the same.
-add_executable(segrc_interaction_tests TestInteraction.cxx)
+add_executable(segrc_interaction_tests TestInteraction.cxx TestStudy.cxx)
 target_link_libraries(segrc_interaction_tests PRIVATE segrc_host SegmentedRayCast::VTK segrc_logic segrc_widgets segrc_rendering
   GTest::gtest_main VTK::RenderingCore VTK::InteractionStyle VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
   VTK::RenderingFreeType segrc_sanitizers)

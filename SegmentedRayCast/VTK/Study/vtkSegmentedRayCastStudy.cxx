@@ -1,15 +1,23 @@
 #include "vtkSegmentedRayCastStudy.h"
 
+#include <cmath>
+#include <cstdio>
 #include <functional>
+#include <map>
+#include <memory>
 
 #include <vtkCamera.h>
+#include <vtkDoubleArray.h>
 #include <vtkImageData.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
+#include <vtkTable.h>
 #include <vtkUnsignedCharArray.h>
 
 #include "Error.h"
+#include "MarginQaReport.h"
 #include "SegmentedRayCastLogic.h"
+#include "StudyOptions.h"
 #include "vtkSegmentedRayCastConversions.h"
 #include "vtkSegmentedRayCastMapper.h"
 
@@ -21,6 +29,25 @@ struct vtkSegmentedRayCastStudy::Internals
   vtkSmartPointer<vtkSegmentedRayCastMapper> Mapper =
     vtkSmartPointer<vtkSegmentedRayCastMapper>::New();
   int Observer = 0;
+  // The programs' camera: --view and --focus (-1: everything drawn).
+  segrc::StandardView View = segrc::StandardView::Anterior;
+  int Focus = -1;
+  // --threshold, --threshold-keep and --threshold-of, by the options' names, for the next load.
+  std::map<std::string, std::string> Threshold;
+  // The last margin QA (of the current study), its flags' views, JSON and shell tables.
+  std::unique_ptr<segrc::QaReport> Report;
+  std::vector<segrc::QaPicture> Views;
+  std::string Json;
+  std::map<std::size_t, vtkSmartPointer<vtkTable>> Shells;
+  std::vector<std::pair<std::uint16_t, std::uint64_t>> Exported;
+
+  void ForgetQa()
+  {
+    this->Report.reset();
+    this->Views.clear();
+    this->Json.clear();
+    this->Shells.clear();
+  }
 };
 
 namespace
@@ -40,6 +67,65 @@ bool Try(std::string& message, const std::function<void()>& call)
     return false;
   }
 }
+
+// The side segrc_qa's pictures have by default (--size 512x512): the flags' suggested cameras
+// are framed for it, in the JSON as in the program's.
+constexpr int kQaPictureSide = 512;
+
+// A number as an option's text, read back to the same double.
+std::string OptionNumber(double value)
+{
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.17g", value);
+  return text;
+}
+
+// Checks threshold options the way the programs read them (no file is opened).
+void CheckThresholdOptions(const std::map<std::string, std::string>& threshold)
+{
+  std::map<std::string, std::string> options = threshold;
+  options["image"] = "image";
+  segrc::StudyFromOptions(options);
+}
+
+// Puts a core camera into a vtkCamera: the same view, lens and clipping range.
+void SetVtkCamera(const segrc::Camera& c, vtkCamera* camera)
+{
+  camera->SetFocalPoint(c.focalPoint.x, c.focalPoint.y, c.focalPoint.z);
+  camera->SetPosition(c.position.x, c.position.y, c.position.z);
+  camera->SetViewUp(c.viewUp.x, c.viewUp.y, c.viewUp.z);
+  camera->SetViewAngle(c.viewAngle);
+  camera->SetParallelProjection(c.parallel ? 1 : 0);
+  camera->SetParallelScale(c.parallelScale);
+  camera->SetClippingRange(c.clipNear, c.clipFar);
+}
+
+// One object's shells as a table: a row per margin.
+vtkSmartPointer<vtkTable> ShellTable(const segrc::ObjectQa& o)
+{
+  auto table = vtkSmartPointer<vtkTable>::New();
+  const char* names[] = { "MarginMm", "Voxels", "Median", "P95", "Max", "BrightShare" };
+  for (const char* name : names)
+  {
+    auto column = vtkSmartPointer<vtkDoubleArray>::New();
+    column->SetName(name);
+    column->SetNumberOfValues(static_cast<vtkIdType>(o.shells.size()));
+    table->AddColumn(column);
+  }
+  for (std::size_t r = 0; r < o.shells.size(); ++r)
+  {
+    const segrc::ShellStats& s = o.shells[r];
+    const double row[] = { s.marginMm,     static_cast<double>(s.stats.voxels),
+                           s.stats.median, s.stats.p95,
+                           s.stats.max,    s.brightShare };
+    for (int c = 0; c < 6; ++c)
+    {
+      vtkDoubleArray::SafeDownCast(table->GetColumn(c))
+        ->SetValue(static_cast<vtkIdType>(r), row[c]);
+    }
+  }
+  return table;
+}
 } // namespace
 
 //----------------------------------------------------------------------------
@@ -55,6 +141,8 @@ vtkSegmentedRayCastStudy::vtkSegmentedRayCastStudy()
       if (change.Study())
       {
         in->Mapper->SetScene(&in->Logic.GetScene());
+        in->Focus = -1; // it named an object of the last study
+        in->ForgetQa(); // the report was of the last study
       }
       if (change.Display() != 0)
       {
@@ -95,11 +183,66 @@ vtkSegmentedRayCastMapper* vtkSegmentedRayCastStudy::GetMapper()
 //----------------------------------------------------------------------------
 bool vtkSegmentedRayCastStudy::Load(const char* image, const char* labels, const char* tubes)
 {
-  segrc::StudyFiles files;
-  files.image = image ? image : "";
-  files.labels = labels ? labels : "";
-  files.tubes = tubes ? tubes : "";
-  return Try(this->ErrorMessage, [&] { this->Internal->Logic.LoadStudy(files); });
+  return Try(this->ErrorMessage,
+             [&]
+             {
+               // The files and the threshold by the options' names, read as the programs read
+               // them.
+               std::map<std::string, std::string> options = this->Internal->Threshold;
+               options["image"] = image ? image : "";
+               if (labels && *labels)
+               {
+                 options["labels"] = labels;
+               }
+               if (tubes && *tubes)
+               {
+                 options["tubes"] = tubes;
+               }
+               this->Internal->Logic.LoadStudy(segrc::StudyFromOptions(options));
+             });
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::SetThreshold(double low, double high, const char* keep)
+{
+  return Try(this->ErrorMessage,
+             [&]
+             {
+               std::map<std::string, std::string> threshold = this->Internal->Threshold;
+               threshold["threshold"] = std::isinf(high) && high > 0
+                                          ? OptionNumber(low)
+                                          : OptionNumber(low) + ":" + OptionNumber(high);
+               threshold.erase("threshold-keep");
+               if (keep && *keep)
+               {
+                 threshold["threshold-keep"] = keep;
+               }
+               CheckThresholdOptions(threshold);
+               this->Internal->Threshold = threshold;
+             });
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::SetThresholdOf(const char* path)
+{
+  return Try(this->ErrorMessage,
+             [&]
+             {
+               std::map<std::string, std::string> threshold = this->Internal->Threshold;
+               threshold.erase("threshold-of");
+               if (path && *path)
+               {
+                 threshold["threshold-of"] = path;
+               }
+               CheckThresholdOptions(threshold);
+               this->Internal->Threshold = threshold;
+             });
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastStudy::ClearThreshold()
+{
+  this->Internal->Threshold.clear();
 }
 
 //----------------------------------------------------------------------------
@@ -363,4 +506,204 @@ bool vtkSegmentedRayCastStudy::RenderImage(vtkCamera* camera,
                auto* out = static_cast<unsigned char*>(rgba->GetScalarPointer());
                std::copy(pixels.begin(), pixels.end(), out);
              });
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::ResetWindowLevel()
+{
+  return Try(this->ErrorMessage, [&] { this->Internal->Logic.ResetWindowLevel(); });
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::SetView(const char* view)
+{
+  return Try(this->ErrorMessage,
+             [&] { this->Internal->View = segrc::StandardViewNamed(view ? view : ""); });
+}
+
+//----------------------------------------------------------------------------
+std::string vtkSegmentedRayCastStudy::GetView()
+{
+  return segrc::StandardViewName(this->Internal->View);
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::Focus(const char* name)
+{
+  return Try(this->ErrorMessage,
+             [&]
+             {
+               const std::string n = name ? name : "";
+               this->Internal->Focus =
+                 n.empty() ? -1 : static_cast<int>(this->Internal->Logic.FindObject(n));
+             });
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::FrameCamera(vtkCamera* camera, double aspect)
+{
+  return Try(this->ErrorMessage,
+             [&]
+             {
+               if (!camera)
+               {
+                 throw segrc::Error("FrameCamera needs a camera");
+               }
+               if (!(aspect >= 1e-3 && aspect <= 1e3))
+               {
+                 throw segrc::Error("FrameCamera: the aspect (width / height) must be 0.001 to "
+                                    "1000, not " +
+                                    OptionNumber(aspect));
+               }
+               // Framing reads the aspect alone: a tall virtual viewport carries it to 1e-6.
+               const int height = 1 << 20;
+               const int width = static_cast<int>(std::lround(aspect * height));
+               const Internals* in = this->Internal;
+               SetVtkCamera(
+                 in->Logic.FramedView(
+                   in->View, width, height, camera->GetParallelProjection() != 0, in->Focus),
+                 camera);
+             });
+}
+
+//----------------------------------------------------------------------------
+std::string vtkSegmentedRayCastStudy::RunMarginQa(const char* margins)
+{
+  const bool ok = Try(this->ErrorMessage,
+                      [&]
+                      {
+                        Internals* in = this->Internal;
+                        segrc::QaOptions options;
+                        const std::string text = margins ? margins : "";
+                        if (!text.empty())
+                        {
+                          options.marginsMm = segrc::ParseQaMargins(text);
+                        }
+                        const segrc::Scene& scene = in->Logic.GetScene();
+                        auto report =
+                          std::make_unique<segrc::QaReport>(segrc::MarginQa(scene, options));
+                        in->ForgetQa();
+                        in->Views = segrc::QaViews(*report, scene, kQaPictureSide, kQaPictureSide);
+                        in->Json = segrc::QaJson(*report, in->Views);
+                        for (const segrc::ObjectQa& o : report->objects)
+                        {
+                          in->Shells[o.object] = ShellTable(o);
+                        }
+                        in->Report = std::move(report);
+                      });
+  return ok ? this->Internal->Json : std::string();
+}
+
+//----------------------------------------------------------------------------
+std::string vtkSegmentedRayCastStudy::GetQaJson()
+{
+  return this->Internal->Json;
+}
+
+//----------------------------------------------------------------------------
+vtkTable* vtkSegmentedRayCastStudy::GetQaShellTable(int object)
+{
+  const auto it = this->Internal->Shells.find(static_cast<std::size_t>(object));
+  return object >= 0 && it != this->Internal->Shells.end() ? it->second.Get() : nullptr;
+}
+
+//----------------------------------------------------------------------------
+int vtkSegmentedRayCastStudy::GetNumberOfQaFlags(int object)
+{
+  int flags = 0;
+  if (this->Internal->Report)
+  {
+    for (const segrc::QaPicture& p : this->Internal->Views)
+    {
+      flags += static_cast<int>(this->Internal->Report->objects[p.object].object) == object;
+    }
+  }
+  return flags;
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::ApplyQaView(int object, int flag, vtkCamera* camera)
+{
+  return Try(
+    this->ErrorMessage,
+    [&]
+    {
+      Internals* in = this->Internal;
+      if (!camera || !in->Report)
+      {
+        throw segrc::Error("ApplyQaView needs a camera and a report (RunMarginQa)");
+      }
+      int seen = 0;
+      for (const segrc::QaPicture& p : in->Views)
+      {
+        if (static_cast<int>(in->Report->objects[p.object].object) == object && seen++ == flag)
+        {
+          SetVtkCamera(segrc::ShowQaFinding(in->Logic, *in->Report, p), camera);
+          return;
+        }
+      }
+      throw segrc::Error("ApplyQaView: object " + std::to_string(object) + " has " +
+                         std::to_string(seen) + " flags; there is no flag " + std::to_string(flag));
+    });
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::ExportDilatedObject(const char* path,
+                                                   const char* object,
+                                                   double margin)
+{
+  return this->Export(path, object, &margin);
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::ExportDilatedObject(const char* path, const char* object)
+{
+  return this->Export(path, object, nullptr);
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::Export(const char* path, const char* object, const double* margin)
+{
+  if (!this->Internal->Report && this->RunMarginQa("").empty())
+  {
+    return false;
+  }
+  return Try(this->ErrorMessage,
+             [&]
+             {
+               // What segrc_qa --export --object does, by the same calls.
+               Internals* in = this->Internal;
+               const std::string name = object ? object : "";
+               const std::size_t o = in->Logic.FindObject(name);
+               const segrc::ObjectQa& qa = segrc::LabelObjectQa(*in->Report, o, name);
+               in->Exported.clear();
+               in->Exported =
+                 segrc::ExportDilatedObject(in->Logic.GetScene(),
+                                            o,
+                                            margin ? *margin : in->Report->marginsMm.back(),
+                                            &qa,
+                                            path ? path : "");
+             });
+}
+
+//----------------------------------------------------------------------------
+int vtkSegmentedRayCastStudy::GetNumberOfExportedLabels()
+{
+  return static_cast<int>(this->Internal->Exported.size());
+}
+
+//----------------------------------------------------------------------------
+int vtkSegmentedRayCastStudy::GetExportedLabel(int i)
+{
+  return i >= 0 && i < this->GetNumberOfExportedLabels()
+           ? this->Internal->Exported[static_cast<std::size_t>(i)].first
+           : 0;
+}
+
+//----------------------------------------------------------------------------
+double vtkSegmentedRayCastStudy::GetExportedVoxels(int i)
+{
+  return i >= 0 && i < this->GetNumberOfExportedLabels()
+           ? static_cast<double>(this->Internal->Exported[static_cast<std::size_t>(i)].second)
+           : 0.0;
 }

@@ -11,6 +11,7 @@
 class vtkCamera;
 class vtkImageData;
 class vtkSegmentedRayCastMapper;
+class vtkTable;
 
 #ifndef __VTK_WRAP__
 namespace segrc
@@ -44,6 +45,7 @@ public:
 
   ///@{
   /// Loads a study from files (labels and tubes may be empty strings), or the built-in phantom.
+  /// A threshold set with SetThreshold stands in for the label map, as --threshold does.
   bool Load(const char* image, const char* labels, const char* tubes);
   bool LoadPhantom(int nx, int ny, int nz);
   bool HasStudy();
@@ -51,6 +53,17 @@ public:
   const char* GetErrorMessage() { return this->ErrorMessage.c_str(); }
   /// Warnings of the last load, one per line.
   std::string GetWarnings();
+  ///@}
+
+  ///@{
+  /// segrc_render's --threshold LO:HI and --threshold-keep ("all" or "largest"; "" for all), for
+  /// the next Load: one object of the voxels from `low` to `high` (inclusive; +inf for "LO and
+  /// above") instead of the label map. SetThresholdOf is --threshold-of: the image the threshold
+  /// reads (a level set, a probability map on the image's grid); "" for the image itself.
+  /// ClearThreshold goes back to label maps. Refused values keep the previous setting.
+  bool SetThreshold(double low, double high, const char* keep);
+  bool SetThresholdOf(const char* path);
+  void ClearThreshold();
   ///@}
 
   /// The mapper that draws the study (owned; put it in a vtkVolume).
@@ -93,6 +106,50 @@ public:
   double GetWindow();
   double GetLevel();
   bool SetTransferPreset(const char* name);
+  /// Back to the data's window (the 1st..99th percentile of the drawn objects' intensities),
+  /// following what is shown, as the programs' default.
+  bool ResetWindowLevel();
+  ///@}
+
+  ///@{
+  /// segrc_render's camera: --view (anterior, posterior, left, right, superior, inferior, or
+  /// their first letters; default anterior) and --focus (a label value, a label name or
+  /// "tube:ID"; "" for everything drawn). FrameCamera sets `camera` to that view framing what is
+  /// drawn now (the margin included), exactly as the programs frame a picture of that aspect
+  /// (width / height); a camera with parallel projection on is framed as --parallel.
+  bool SetView(const char* view);
+  std::string GetView();
+  bool Focus(const char* name);
+  bool FrameCamera(vtkCamera* camera, double aspect);
+  ///@}
+
+  ///@{
+  /// segrc_qa from a script. RunMarginQa takes the margins as --margins spells them ("1,2,3,5";
+  /// "" for that default) and returns the report as the JSON of segrc_qa --json (each flag's
+  /// suggested camera for 512x512, no pictures), or "" when refused (GetErrorMessage says why).
+  /// The report stays until the next run or load.
+  std::string RunMarginQa(const char* margins);
+  std::string GetQaJson();
+  /// A label object's shells (index as FindObject gives; nullptr for a tube or with no report):
+  /// one row per margin, columns MarginMm, Voxels, Median, P95, Max, BrightShare. Owned by the
+  /// study until the next run.
+  vtkTable* GetQaShellTable(int object);
+  /// How many structures the report flags next to an object.
+  int GetNumberOfQaFlags(int object);
+  /// Shows flag `flag` (0 = the first) of an object as segrc_qa's picture of it (the object
+  /// alone, deep MIP at the flag's margin, grey from its surroundings to the structure's peak)
+  /// and sets `camera` to the flag's suggested view.
+  bool ApplyQaView(int object, int flag, vtkCamera* camera);
+  /// segrc_qa --export FILE --object NAME [--margin MM]: the object dilated by the margin
+  /// (default: the largest of the report's margins) with its flagged structures as new labels;
+  /// .seg.nrrd for 3D Slicer, or .nrrd/.nii.gz/.mha with an ITK-SNAP label file beside it. Runs
+  /// the default QA first when there is no report. The voxels written: GetExportedLabel(i) and
+  /// GetExportedVoxels(i), i < GetNumberOfExportedLabels().
+  bool ExportDilatedObject(const char* path, const char* object, double margin);
+  bool ExportDilatedObject(const char* path, const char* object);
+  int GetNumberOfExportedLabels();
+  int GetExportedLabel(int i);
+  double GetExportedVoxels(int i);
   ///@}
 
   ///@{
@@ -124,5 +181,6 @@ private:
 
   struct Internals;
   Internals* Internal;
+  bool Export(const char* path, const char* object, const double* margin);
   std::string ErrorMessage;
 };
