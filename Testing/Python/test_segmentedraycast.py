@@ -1,12 +1,22 @@
 """The Python module as a user scripts it: the phantom through a vtkRenderWindow with a vtkVolume
 using the mapper; hide a subtree, change the margin, pick a pixel; the window's pixels must be
 the C++ frame's (vtkSegmentedRayCastStudy.RenderImage renders it headless through the logic).
+Then what the programs do, from Python, against the programs themselves (segrc_render, segrc_qa
+from the bin folder beside the package's prefix, or SEGRC_BIN): framed views, the margin QA,
+exports and thresholds on the phantom and on ../shared/data (SEGRC_SHARED_DATA; skipped where
+absent), and the README's "segment, then verify" script as written.
 
 Run with Debian's /usr/bin/python3 (python3-vtk9), PYTHONPATH naming the package's folder, under
 xvfb-run. Exits non-zero on the first failure."""
+import json
+import os
+import subprocess
 import sys
+import tempfile
 
+import numpy
 import vtk
+from vtk.util.numpy_support import vtk_to_numpy
 import segmentedraycast
 
 SIZE = 160
@@ -151,4 +161,253 @@ window.SetDesiredUpdateRate(0.0001)
 same_picture(window, study, camera, "the still frame after moving")
 check(mapper.GetImageSampleDistance() == 1.0 and mapper.GetLastGridSize() == (SIZE, SIZE),
       "a still frame casts every pixel")
+
+
+# ---- What the programs do, from Python ----
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+# The package lies in PREFIX/lib/python3/dist-packages/segmentedraycast, the programs in PREFIX/bin.
+PREFIX = os.path.abspath(os.path.join(os.path.dirname(segmentedraycast.__file__), "..", "..", "..", ".."))
+BIN = os.environ.get("SEGRC_BIN") or os.path.join(PREFIX, "bin")
+DATA = os.environ.get("SEGRC_SHARED_DATA") or os.path.join(REPO, "..", "shared", "data")
+WORK = tempfile.mkdtemp(prefix="segrc-python-")
+
+
+def program(name, *args, status=0):
+    run = subprocess.run([os.path.join(BIN, name)] + [str(a) for a in args],
+                         capture_output=True, text=True)
+    check(run.returncode == status, "%s %s exits %d (%s)" % (name, " ".join(map(str, args[:4])),
+                                                           status, run.stderr.strip()[-300:]))
+    return run
+
+
+def drawn_fraction(alpha):
+    return float(numpy.count_nonzero(alpha)) / alpha.size
+
+
+def image_array(image):
+    dims = image.GetDimensions()
+    return vtk_to_numpy(image.GetPointData().GetScalars()).reshape(dims[1], dims[0], -1)
+
+
+def png_array(path):
+    reader = vtk.vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    return image_array(reader.GetOutput())
+
+
+def framed_picture(study, width, height, parallel=False):
+    camera = vtk.vtkCamera()
+    camera.SetParallelProjection(1 if parallel else 0)
+    check(study.FrameCamera(camera, width / height), "FrameCamera: " + study.GetErrorMessage())
+    picture = vtk.vtkImageData()
+    check(study.RenderImage(camera, width, height, picture), "RenderImage: " + study.GetErrorMessage())
+    return image_array(picture), camera
+
+
+def same_framing(study, options, what, view="anterior", focus="", size=(160, 128)):
+    """The study's framed picture and segrc_render's of the same view draw the same share of
+    the picture (the framing is the programs')."""
+    check(study.SetView(view) and study.Focus(focus), what + ": view " + view)
+    mine, camera = framed_picture(study, *size)
+    png = os.path.join(WORK, "render.png")
+    focus_option = ["--focus", focus] if focus else []
+    program("segrc_render", *options, "--view", view, *focus_option, "--margin",
+            repr(study.GetLabelMargin()), "--size", "%dx%d" % size, "--transparent", "--output", png)
+    theirs = png_array(png)
+    a, b = drawn_fraction(mine[:, :, 3]), drawn_fraction(theirs[:, :, 3])
+    check(abs(a - b) <= 0.002, "%s: %s drawn fraction %.4f, segrc_render's %.4f" % (what, view, a, b))
+    return a, camera
+
+
+def same_report(study, margins, options, what):
+    """RunMarginQa's JSON is segrc_qa --json's, and each shell table holds the JSON's shells."""
+    mine = study.RunMarginQa(margins)
+    check(mine != "", what + ": RunMarginQa: " + study.GetErrorMessage())
+    path = os.path.join(WORK, "qa.json")
+    program("segrc_qa", *options, *(["--margins", margins] if margins else []), "--json", path)
+    with open(path) as f:
+        theirs = json.load(f)
+    check(json.loads(mine) == theirs, what + ": the report is segrc_qa --json's")
+    for o in theirs["objects"]:
+        table = study.GetQaShellTable(o["sceneObject"])
+        rows = [(table.GetValueByName(r, "MarginMm").ToDouble(), table.GetValueByName(r, "Voxels").ToDouble())
+                for r in range(table.GetNumberOfRows())]
+        check(rows == [(s["marginMm"], s["voxels"]) for s in o["shells"]],
+              what + ": the shells of %s as a vtkTable" % o["name"])
+    return theirs
+
+
+def exported_counts(study):
+    return [(study.GetExportedLabel(i), int(study.GetExportedVoxels(i)))
+            for i in range(study.GetNumberOfExportedLabels())]
+
+
+def same_export(study, options, name, margin, what):
+    """ExportDilatedObject writes what segrc_qa --export writes; read back, the file holds the
+    voxels it reports."""
+    path = os.path.join(WORK, "export.mha")
+    check(study.ExportDilatedObject(path, name, margin), what + ": export: " + study.GetErrorMessage())
+    mine = exported_counts(study)
+    out = program("segrc_qa", *options, "--export", os.path.join(WORK, "program.mha"), "--object", name,
+                  "--margin", repr(margin)).stdout
+    line = next(l for l in out.splitlines() if l.startswith("exported "))
+    theirs = [(int(p.split()[1]), int(p.split()[2])) for p in line.split(":", 1)[1].split(";") if p.strip()]
+    check(mine == theirs, what + ": the voxels segrc_qa --export reports %s" % theirs)
+    reader = vtk.vtkMetaImageReader()
+    reader.SetFileName(path)
+    reader.Update()
+    labels, counts = numpy.unique(vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars()),
+                                  return_counts=True)
+    read = [(int(l), int(c)) for l, c in zip(labels, counts) if l != 0]
+    check(read == mine, what + ": the file read back holds those voxels %s" % read)
+
+
+def same_flag_picture(study, report, options, what):
+    """ApplyQaView shows each object's first flag as segrc_qa --pictures draws it."""
+    folder = os.path.join(WORK, "pictures")
+    program("segrc_qa", *options, "--pictures", folder)
+    flagged = [o for o in report["objects"] if any(s["flagged"] for s in o["structures"])]
+    check(len(flagged) > 0, what + ": the report flags something")
+    for o in flagged:
+        check(study.GetNumberOfQaFlags(o["sceneObject"]) == sum(s["flagged"] for s in o["structures"]),
+              what + ": %s's flags" % o["name"])
+        camera = vtk.vtkCamera()
+        check(study.ApplyQaView(o["sceneObject"], 0, camera),
+              what + ": ApplyQaView " + study.GetErrorMessage())
+        picture = vtk.vtkImageData()
+        check(study.RenderImage(camera, 512, 512, picture), what + ": the flag's picture")
+        mine = image_array(picture)[:, :, :3].astype(int)
+        theirs = png_array(os.path.join(folder, "qa-%d-1.png" % o["label"]))[:, :, :3].astype(int)
+        worst = numpy.abs(mine - theirs).max()
+        check(worst <= 1, what + ": %s's first flag is segrc_qa's picture (largest difference %d)"
+              % (o["name"], worst))
+        study.ShowAll()
+
+
+def same_refusals(study, phantom):
+    """The calls refuse what the options refuse, in the options' words."""
+    check(not study.SetView("sideways"), "an unknown view is refused")
+    said = program("segrc_render", "--phantom", phantom, "--view", "sideways", "--output",
+                   os.path.join(WORK, "x.png"), status=2).stderr
+    check(study.GetErrorMessage() in said, "in segrc_render's words: " + study.GetErrorMessage())
+    check(not study.RunMarginQa("1,two") and "--margins: 'two' is not a number" in study.GetErrorMessage(),
+          "bad margins are refused as --margins refuses them")
+    check(not study.ExportDilatedObject(os.path.join(WORK, "t.mha"), "tube:1", 2.0)
+          and "tube:1 is a tube, not a label object" in study.GetErrorMessage(), "a tube has no export")
+    check(not study.SetThreshold(600, 900, "most") and "--threshold-keep must be all or largest"
+          in study.GetErrorMessage(), "a bad --threshold-keep is refused")
+    check(not study.Focus("spleen") and "spleen" in study.GetErrorMessage(), "an unknown --focus is refused")
+
+
+def phantom_checks():
+    folder = os.path.join(WORK, "phantom")
+    program("segrc_phantom", "--output", folder, "--size", "96x96x48", "--seed", "3")
+    files = [os.path.join(folder, "phantom-" + f)
+             for f in ("image.mha", "labels.nrrd", "vessels.tre")]
+    options = ["--image", files[0], "--labels", files[1], "--tubes", files[2]]
+    study = segmentedraycast.vtkSegmentedRayCastStudy()
+    check(study.Load(*files), "the phantom's files load: " + study.GetErrorMessage())
+    check(study.SetLabelMargin(3.0), "a 3 mm margin")
+    for view, focus in (("anterior", ""), ("left", "2"), ("superior", "tube:1"), ("p", "")):
+        same_framing(study, options, "phantom", view, focus)
+    check(study.SetView("anterior") and study.Focus(""), "anterior, everything")
+    parallel, _ = framed_picture(study, 128, 128, parallel=True)
+    png = os.path.join(WORK, "parallel.png")
+    program("segrc_render", *options, "--margin", "3", "--parallel", "--size", "128x128",
+            "--transparent", "--output", png)
+    a, b = drawn_fraction(parallel[:, :, 3]), drawn_fraction(png_array(png)[:, :, 3])
+    check(abs(a - b) <= 0.002, "a parallel camera is framed as --parallel (%.4f, %.4f)" % (a, b))
+    window = study.GetWindow()
+    check(study.SetWindowLevel(50, 25) and study.ResetWindowLevel() and study.GetWindow() == window,
+          "ResetWindowLevel goes back to the data's window")
+    same_report(study, "1,2,4", options, "phantom, 1,2,4 mm")
+    report = same_report(study, "", options, "phantom, default margins")
+    same_flag_picture(study, report, options, "phantom")
+    same_export(study, options, "2", 3.0, "phantom kidney")
+    same_refusals(study, folder)
+    # A threshold stands in for the label map, as --threshold and --threshold-keep do.
+    check(study.SetThreshold(600, float("inf"), "largest"), "threshold 600 and above, largest")
+    check(study.Load(files[0], "", ""), "the thresholded phantom loads: " + study.GetErrorMessage())
+    check(study.GetNumberOfObjects() == 1, "one object from the threshold")
+    study.SetLabelMargin(0.0)
+    same_framing(study, ["--image", files[0], "--threshold", "600", "--threshold-keep", "largest"],
+                 "phantom threshold")
+    study.ClearThreshold()
+
+
+phantom_checks()
+
+
+def shared(folder):
+    path = os.path.join(DATA, folder)
+    if not os.path.isdir(path):
+        print("SKIP %s: %s is not there" % (folder, path))
+        return None
+    return path
+
+
+def mr_crop_checks():
+    """ITK-SNAP's MR crop (8 labels): framing, the QA report, its flags' pictures and an export."""
+    folder = shared("itksnap_mricrop")
+    if not folder:
+        return
+    files = [os.path.join(folder, "MRIcrop-orig.gipl.gz"), os.path.join(folder, "MRIcrop-seg.gipl.gz")]
+    options = ["--image", files[0], "--labels", files[1]]
+    study = segmentedraycast.vtkSegmentedRayCastStudy()
+    check(study.Load(files[0], files[1], ""), "the MR crop loads: " + study.GetErrorMessage())
+    for view, focus in (("anterior", ""), ("right", "1"), ("inferior", "")):
+        same_framing(study, options, "MR crop", view, focus, size=(160, 160))
+    check(study.SetLabelMargin(2.0), "a 2 mm margin")
+    same_framing(study, options, "MR crop, 2 mm", "left", "", size=(160, 160))
+    report = same_report(study, "", options, "MR crop")
+    if any(s["flagged"] for o in report["objects"] for s in o["structures"]):
+        same_flag_picture(study, report, options, "MR crop")
+    same_export(study, options, str(report["objects"][0]["label"]), 2.0, "MR crop")
+
+
+def aorta_checks():
+    """VMTK's aorta, segmented by thresholds: the image's intensities, and its level set's."""
+    folder = shared("vmtk_aorta")
+    if not folder:
+        return
+    image = os.path.join(folder, "aorta.mha")
+    levelset = os.path.join(folder, "aorta-final-levelset.mha")
+    study = segmentedraycast.vtkSegmentedRayCastStudy()
+    check(study.SetThreshold(1300, float("inf"), "largest") and study.Load(image, "", ""),
+          "the aorta above 1300, largest component: " + study.GetErrorMessage())
+    same_framing(study, ["--image", image, "--threshold", "1300", "--threshold-keep", "largest"],
+                 "aorta threshold", "left")
+    check(study.SetThreshold(-1e9, 0, "") and study.SetThresholdOf(levelset) and study.Load(image, "", ""),
+          "the aorta's level set at or below 0: " + study.GetErrorMessage())
+    options = ["--image", image, "--threshold-of", levelset, "--threshold", "-1e9:0"]
+    same_framing(study, options, "aorta level set", "anterior")
+    same_report(study, "1,2,3", options, "aorta level set")
+
+
+def readme_script():
+    """The README's "segment, then verify" script runs as written."""
+    with open(os.path.join(REPO, "README.md")) as f:
+        text = f.read()
+    marker = "<!-- python: segment, then verify -->\n```python\n"
+    check(marker in text, "the README has the segment-then-verify script")
+    script = text.split(marker, 1)[1].split("\n```", 1)[0]
+    check(len(script.splitlines()) <= 12, "the script is about ten lines")
+    folder = os.path.join(WORK, "readme")
+    os.makedirs(folder)
+    here = os.getcwd()
+    os.chdir(folder)
+    try:
+        exec(compile(script, "README.md", "exec"), {})
+    finally:
+        os.chdir(here)
+    picture = png_array(os.path.join(folder, "flag.png"))
+    check(drawn_fraction(picture[:, :, 3]) > 0.05, "the script saved the flag's picture")
+    check(os.path.getsize(os.path.join(folder, "dilated.seg.nrrd")) > 0, "and exported the object")
+
+
+mr_crop_checks()
+aorta_checks()
+readme_script()
 print("all Python checks passed")
