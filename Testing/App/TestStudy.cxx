@@ -138,6 +138,18 @@ TEST(Study, ExportsTheDilatedObjectAsSegrcQaDoes)
   }
   EXPECT_EQ(std::filesystem::file_size(path), std::filesystem::file_size(dir / "again.seg.nrrd"));
 
+  // With no margin, the largest of the report's, as --margin defaults to.
+  ASSERT_FALSE(study->RunMarginQa("1,2,4").empty());
+  ASSERT_TRUE(study->ExportDilatedObject(path.c_str(), "2")) << study->GetErrorMessage();
+  QaOptions options;
+  options.marginsMm = { 1.0, 2.0, 4.0 };
+  const QaReport widest = MarginQa(scene, options);
+  const auto at4 = ExportDilatedObject(
+    scene, kidney, 4.0, &LabelObjectQa(widest, kidney, "2"), (dir / "again.seg.nrrd").string());
+  ASSERT_EQ(study->GetNumberOfExportedLabels(), static_cast<int>(at4.size()));
+  EXPECT_EQ(study->GetExportedVoxels(0), static_cast<double>(at4[0].second));
+  EXPECT_GT(at4[0].second, counts[0].second);
+
   EXPECT_FALSE(study->ExportDilatedObject(path.c_str(), "tube:1"));
   EXPECT_EQ(std::string(study->GetErrorMessage()), "tube:1 is a tube, not a label object");
 }
