@@ -53,18 +53,51 @@ void CheckPayloadSize(const std::string& path, const std::string& what, std::uin
   }
 }
 
-std::uint64_t FileSize(const std::string& path)
+namespace
 {
+// What a path that is not a regular file is, in the words of a refusal.
+std::string Kind(std::filesystem::file_type type)
+{
+  using std::filesystem::file_type;
+  switch (type)
+  {
+    case file_type::directory:
+      return "a folder";
+    case file_type::fifo:
+      return "a named pipe";
+    case file_type::block:
+    case file_type::character:
+      return "a device";
+    case file_type::socket:
+      return "a socket";
+    default:
+      return "not a regular file";
+  }
+}
+} // namespace
+
+void CheckRegularFile(const std::string& path, const std::string& role)
+{
+  const std::string what = role.empty() ? "" : " (" + role + ")";
+  // status() follows links and never opens the file: opening a named pipe would block.
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status))
   {
-    throw Error(path + ": no such file");
+    throw Error(path + ": no such file" + what);
   }
   if (!std::filesystem::is_regular_file(status))
   {
-    throw Error(path + ": not a regular file (a folder?)");
+    const std::string kind = Kind(status.type());
+    throw Error(path + ": " + kind + (kind == "not a regular file" ? "" : ", not a regular file") +
+                what);
   }
+}
+
+std::uint64_t FileSize(const std::string& path)
+{
+  CheckRegularFile(path);
+  std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   if (ec)
   {

@@ -19,7 +19,13 @@ std::uint64_t MaxPayloadBytes();
 /// Throws unless `bytes` is within MaxPayloadBytes(); `what` names the field ("DimSize").
 void CheckPayloadSize(const std::string& path, const std::string& what, std::uint64_t bytes);
 
-/// The size of a regular file; throws for a missing file or a folder.
+/// Throws unless `path` names a regular file (or a link to one): a folder, a named pipe (which
+/// would block a reader until something writes to it), a device or a socket is refused with its
+/// name and what it is. `role` ("vessel tree") is added to the message when given. Every reader
+/// calls this before it opens a file.
+void CheckRegularFile(const std::string& path, const std::string& role = "");
+
+/// The size of a regular file; throws as CheckRegularFile does.
 std::uint64_t FileSize(const std::string& path);
 
 /// Reads a whole (small) file; throws when it holds more than `limit` bytes.

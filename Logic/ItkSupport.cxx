@@ -25,6 +25,7 @@
 #include <itkVTKImageIOFactory.h>
 
 #include "Error.h"
+#include "FileChecks.h"
 #include "ImageFileChecks.h"
 
 namespace segrc::itkbridge
@@ -219,6 +220,7 @@ OpenedImage OpenScalarImage(const std::string& path, const char* role, bool allo
   }
   else
   {
+    files::CheckRegularFile(path, role); // before opening: a named pipe would block
     if (!std::ifstream(path).good())
     {
       throw Error(path + ": the file cannot be opened for reading (permissions?)");

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "Error.h"
+#include "FileChecks.h"
 #include "OptionValues.h"
 
 namespace segrc
@@ -44,6 +45,8 @@ std::set<std::string> StudyOptionNames()
 
 namespace
 {
+constexpr std::uint64_t kMaxStudyBytes = 64 * 1024;
+
 // The options given, by name.
 struct OptionMap
 {
@@ -143,30 +146,23 @@ void SetThreshold(const OptionMap& given, StudyFiles& files)
   }
 }
 
-// The whole text of a study file, which names a few files: refused when it is missing, over
-// 64 KiB or unreadable.
+// The whole text of a study file, which names a few files: refused when it is missing, not a
+// regular file (a named pipe would block), over 64 KiB or unreadable.
 std::string ReadStudyText(const std::string& path)
 {
-  constexpr std::uintmax_t kMaxBytes = 64 * 1024;
   std::error_code ec;
-  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (ec)
+  if (!std::filesystem::exists(path, ec))
   {
     throw Error(path + ": no such study file");
   }
-  if (bytes > kMaxBytes)
+  files::CheckRegularFile(path, "study file"); // before opening: a named pipe would block
+  const std::uint64_t bytes = files::FileSize(path);
+  if (bytes > kMaxStudyBytes)
   {
     throw Error(path + ": a study file names a few files; this one is " + std::to_string(bytes) +
                 " bytes (at most 65536)");
   }
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in)
-  {
-    throw Error(path + ": could not be read");
-  }
-  return text.str();
+  return files::ReadSmallFile(path, kMaxStudyBytes);
 }
 
 // One line of the study file `path` as its option's name and value, or nothing for a blank or

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "Error.h"
+#include "FileChecks.h"
 #include "TubeTreeIOPrivate.h"
 
 namespace segrc
@@ -146,12 +147,7 @@ void LinkCenterlines(std::vector<Tube>& tubes, double toleranceInMm)
 
 VesselTree ReadTubeTree(const std::string& path, const TubeReadOptions& options)
 {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec) || fs::is_directory(path, ec))
-  {
-    throw Error(path + ": no such file (vessel tree)");
-  }
+  files::CheckRegularFile(path, "vessel tree"); // before opening: a named pipe would block
   if (!std::ifstream(path).good())
   {
     throw Error(path + ": the file cannot be opened for reading (permissions?)");

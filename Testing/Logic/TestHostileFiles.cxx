@@ -1,7 +1,10 @@
 // Damaged and hostile files, each as a user met it: the reader must answer with an error that
 // names the file and the problem, quickly and without a large allocation, never a crash, a hang
 // or a wrong picture.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -10,6 +13,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <future>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -23,6 +28,7 @@
 #include "LabelDescriptionIO.h"
 #include "Renderer.h"
 #include "Study.h"
+#include "StudyOptions.h"
 #include "TestSupport.h"
 #include "TubeTreeIO.h"
 
@@ -659,4 +665,82 @@ TEST(HostileFiles, PolyDataCountsThatLie)
                      "format=\"binary\">" + Base64Of(table) + Base64Of(std::string(8, 'x')) + "<");
   EXPECT_HAS(TubeError(WriteBytes(dir + "/table.vtp", compressed)),
              "decompress to 2147483647 bytes");
+}
+
+namespace
+{
+// The refusal `read` throws for a named pipe, within seconds. Opening a pipe for reading blocks
+// until something writes to it: if the reader ever opens it again, the pipe is opened for
+// writing here and closed, which lets the reader go on, and the test fails instead of hanging.
+std::string PipeRefusal(const std::string& fifo, const std::function<void()>& read)
+{
+  auto refusal = std::async(std::launch::async, [&] { return test::ErrorOf(read); });
+  if (refusal.wait_for(std::chrono::seconds(10)) == std::future_status::timeout)
+  {
+    const int writer = open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+    if (writer >= 0)
+    {
+      close(writer);
+    }
+    ADD_FAILURE() << "reading " << fifo << " blocked";
+  }
+  return refusal.get();
+}
+} // namespace
+
+// A named pipe never ends: every reader must look at what a path is before it opens it, and
+// say what it found (a named pipe, a folder, a device) with the file's name.
+TEST(HostileFiles, PipesFoldersAndDevicesAreRefusedByName)
+{
+  const std::string dir = test::ScratchDir("hostile-pipes");
+  std::string out;
+  ASSERT_EQ(test::Run(kPhantom + " --size 32x32x16 --output " + dir, out), 0) << out;
+  const std::string phantom = " --phantom " + dir;
+  const std::string pipes = dir + "/pipes";
+  std::filesystem::create_directory(pipes);
+  for (const std::string name : { "image.mha",
+                                  "labels.seg.nrrd",
+                                  "tubes.mrk.json",
+                                  "tubes.vtp",
+                                  "tubes.tre",
+                                  "names.ctbl",
+                                  "study.segrc" })
+  {
+    ASSERT_EQ(mkfifo((pipes + "/" + name).c_str(), 0600), 0) << name;
+  }
+  // The programs: `timeout` ends one that blocks (exit 124).
+  auto refusal = [&](const std::string& options)
+  {
+    EXPECT_EQ(test::Run("timeout 20 " + kInfo + options, out), 1) << options << "\n" << out;
+    return out;
+  };
+  EXPECT_HAS(refusal(" --image " + pipes + "/image.mha"),
+             "image.mha: a named pipe, not a regular file");
+  EXPECT_HAS(refusal(phantom + " --labels " + pipes + "/labels.seg.nrrd"),
+             "labels.seg.nrrd: a named pipe, not a regular file");
+  EXPECT_HAS(refusal(phantom + " --label-names " + pipes + "/names.ctbl"),
+             "names.ctbl: a named pipe, not a regular file");
+  for (const std::string tubes : { "tubes.mrk.json", "tubes.vtp", "tubes.tre" })
+  {
+    EXPECT_HAS(PipeRefusal(pipes + "/" + tubes, [&] { ReadTubeTree(pipes + "/" + tubes); }),
+               tubes + ": a named pipe, not a regular file (vessel tree)");
+  }
+  EXPECT_HAS(refusal(phantom + " --tubes " + pipes + "/tubes.mrk.json"),
+             "tubes.mrk.json: a named pipe");
+  EXPECT_HAS(PipeRefusal(pipes + "/study.segrc", [&] { ReadStudyFile(pipes + "/study.segrc"); }),
+             "study.segrc: a named pipe, not a regular file (study file)");
+  // A folder and a device where a file belongs.
+  EXPECT_HAS(test::ErrorOf([&] { ReadTubeTree(dir); }),
+             ": a folder, not a regular file (vessel tree)");
+  EXPECT_HAS(test::ErrorOf([&] { ReadStudyFile(dir); }),
+             ": a folder, not a regular file (study file)");
+  EXPECT_HAS(test::ErrorOf([&] { ReadTubeTree("/dev/null"); }),
+             "/dev/null: a device, not a regular file (vessel tree)");
+  EXPECT_HAS(refusal(phantom + " --labels /dev/zero"), "/dev/zero: a device, not a regular file");
+  // A study file's tubes that are a folder: said so, not "no such file".
+  std::filesystem::create_directory(dir + "/afolder.tre");
+  const std::string study =
+    test::WriteText(dir + "/folder.segrc", "phantom .\ntubes afolder.tre\n");
+  EXPECT_HAS(test::ErrorOf([&] { LoadStudy(ReadStudyFile(study)); }),
+             "afolder.tre: a folder, not a regular file (vessel tree)");
 }
