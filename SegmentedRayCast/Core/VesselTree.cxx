@@ -1,6 +1,7 @@
 #include "VesselTree.h"
 
 #include <cmath>
+#include <vector>
 
 #include "Error.h"
 
@@ -78,19 +79,40 @@ VesselTree VesselTree::Build(std::vector<Tube> tubes,
     }
     tree.children_[parent->second].push_back(tube.id);
   }
-  // A cycle shows up as a walk up the parent links that takes more steps than there are tubes.
+  // A cycle shows up as a walk up the parent links that comes back to a tube of the same walk.
+  // Each tube is walked over once (a tube already known to reach a root ends the walk), so a
+  // chain of 100,000 tubes costs 100,000 steps, not 5 billion.
+  enum : char
+  {
+    kUnseen,
+    kOnThisWalk,
+    kReachesARoot
+  };
+  std::vector<char> state(n, kUnseen);
+  std::vector<std::size_t> walk;
   for (std::size_t t = 0; t < n; ++t)
   {
-    std::size_t steps = 0;
-    int id = tree.tubes_[t].id;
-    while (tree.tubes_[tree.IndexOf(id)].parentId != -1)
+    walk.clear();
+    std::size_t at = t;
+    while (state[at] == kUnseen)
     {
-      id = tree.tubes_[tree.IndexOf(id)].parentId;
-      if (++steps > n)
+      state[at] = kOnThisWalk;
+      walk.push_back(at);
+      const int parentId = tree.tubes_[at].parentId;
+      if (parentId == -1)
       {
-        throw Error(source + ": the parent links of " + TubeLabel(tree.tubes_[t]) +
-                    " form a cycle, so the tubes are not a tree");
+        break;
       }
+      at = tree.IndexOf(parentId);
+    }
+    if (state[at] == kOnThisWalk && tree.tubes_[at].parentId != -1)
+    {
+      throw Error(source + ": the parent links of " + TubeLabel(tree.tubes_[t]) +
+                  " form a cycle, so the tubes are not a tree");
+    }
+    for (const std::size_t w : walk)
+    {
+      state[w] = kReachesARoot;
     }
   }
   tree.visible_.assign(n, 1);
