@@ -78,71 +78,13 @@ VesselTree FinishTree(std::vector<Tube> tubes,
   }
   if (linkCenterlines)
   {
-    LinkCenterlines(tubes, options.linkToleranceInMm);
+    const std::size_t work = LinkCenterlines(tubes, options.linkToleranceInMm);
+    if (options.linkWork)
+    {
+      *options.linkWork = work;
+    }
   }
   return VesselTree::Build(std::move(tubes), path, options.validation);
-}
-
-void LinkCenterlines(std::vector<Tube>& tubes, double toleranceInMm)
-{
-  const std::size_t n = tubes.size();
-  auto isAncestor = [&](std::size_t candidate, std::size_t of)
-  {
-    // Walks up from `candidate`; true when `of` is on the way (linking would close a cycle).
-    int id = tubes[candidate].id;
-    for (std::size_t steps = 0; steps <= n && id != -1; ++steps)
-    {
-      if (id == tubes[of].id)
-      {
-        return true;
-      }
-      const auto it =
-        std::find_if(tubes.begin(), tubes.end(), [&](const Tube& t) { return t.id == id; });
-      id = it->parentId;
-    }
-    return false;
-  };
-  for (std::size_t t = 0; t < n; ++t)
-  {
-    if (tubes[t].points.empty())
-    {
-      continue;
-    }
-    const glm::dvec3 start = tubes[t].points.front().positionInWorld;
-    double best = std::numeric_limits<double>::infinity();
-    std::size_t bestTube = n;
-    std::size_t bestPoint = 0;
-    for (std::size_t u = 0; u < n; ++u)
-    {
-      if (u == t)
-      {
-        continue;
-      }
-      for (std::size_t p = 0; p < tubes[u].points.size(); ++p)
-      {
-        const TubePoint& q = tubes[u].points[p];
-        const double d = glm::distance(start, q.positionInWorld);
-        if (d <= std::max(toleranceInMm, q.radiusInMm) && d < best)
-        {
-          best = d;
-          bestTube = u;
-          bestPoint = p;
-        }
-      }
-    }
-    if (bestTube == n)
-    {
-      continue;
-    }
-    // Two lines that start together: the earlier one is the parent.
-    const bool sameStart = bestPoint == 0 && bestTube > t;
-    if (sameStart || isAncestor(bestTube, t))
-    {
-      continue;
-    }
-    tubes[t].parentId = tubes[bestTube].id;
-    tubes[t].parentPoint = static_cast<int>(bestPoint);
-  }
 }
 
 VesselTree ReadTubeTree(const std::string& path, const TubeReadOptions& options)

@@ -2,6 +2,7 @@
 /// @file TubeTreeIO.h
 /// @brief Reading vessel trees: TubeTK/ITK .tre files and VTK PolyData centrelines.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ struct TubeReadOptions
   TreeValidation validation;
   /// Where a reader notes what the user should know (a default radius used); may be null.
   std::vector<std::string>* warnings = nullptr;
+  /// When set, gets the number of points the linking of centrelines and curves measured: how a
+  /// test checks that the work grows as n log n, not n squared.
+  std::size_t* linkWork = nullptr;
 };
 
 /// Reads a vessel tree, choosing the reader by extension: .tre (MetaIO scene of Group and Tube

@@ -27,7 +27,10 @@ VesselTree ReadMarkupsCurves(const std::string& path, const TubeReadOptions& opt
 
 /// Parent links for lines that lost them: a line whose first point lies on or next to another
 /// line (within max(tolerance, that line's radius there)) becomes its child at the nearest point.
-/// Ties between two lines that start at the same place go to the earlier one as the parent.
-void LinkCenterlines(std::vector<Tube>& tubes, double toleranceInMm);
+/// Ties between two lines that start at the same place go to the earlier one as the parent;
+/// between points at the same distance, to the earlier line and point. A link that would close
+/// a cycle is left out. The points are found through a grid, so the work grows about linearly
+/// with the number of points; returns that work (the candidate points measured).
+std::size_t LinkCenterlines(std::vector<Tube>& tubes, double toleranceInMm);
 
 } // namespace segrc

@@ -3,12 +3,15 @@
 // Markups curves (.mrk.json), and what a user sees when one is damaged.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <glm/geometric.hpp>
 
 #include "ImageIO.h"
 #include "LabelDescriptionIO.h"
@@ -447,4 +450,154 @@ TEST(SlicerFiles, AFloatLayerWithValuesNoSegmentNames)
     << all;
   for (int j = 0; j < 5; ++j)
     EXPECT_EQ(study.moreLayers.at(0).At(0, j, 0), 0) << j; // left out, not a label
+}
+
+namespace
+{
+// Two-point curves in a compact Markups file: `chained` curves each start where the one before
+// ends; otherwise they lie apart.
+std::string TwoPointCurves(int n, bool chained)
+{
+  std::ostringstream m;
+  m << "{\"markups\": [";
+  for (int c = 0; c < n; ++c)
+  {
+    const double x = chained ? c : 10.0 * c;
+    m << (c ? "," : "") << "{\"type\": \"Curve\", \"controlPoints\": [{\"position\": [" << x
+      << ", 0, 0]}, {\"position\": [" << x + 1 << ", 0, 0]}]}";
+  }
+  m << "]}";
+  return m.str();
+}
+
+std::size_t LinkWork(const std::string& path, VesselTree* tree = nullptr)
+{
+  std::size_t work = 0;
+  TubeReadOptions options;
+  options.linkWork = &work;
+  VesselTree read = ReadTubeTree(path, options);
+  if (tree)
+  {
+    *tree = std::move(read);
+  }
+  return work;
+}
+
+// The linking rule stated the direct way (every start against every point), as a reference.
+std::vector<std::pair<int, int>> DirectLinks(std::vector<Tube> tubes, double tolerance)
+{
+  for (Tube& t : tubes)
+  {
+    t.parentId = -1;
+  }
+  auto root = [&](std::size_t t)
+  {
+    while (tubes[t].parentId != -1)
+    {
+      t = static_cast<std::size_t>(tubes[t].parentId - 1); // ids are 1..n in order
+    }
+    return t;
+  };
+  for (std::size_t t = 0; t < tubes.size(); ++t)
+  {
+    double best = INFINITY;
+    std::size_t bestTube = tubes.size(), bestPoint = 0;
+    for (std::size_t u = 0; u < tubes.size(); ++u)
+      for (std::size_t p = 0; u != t && p < tubes[u].points.size(); ++p)
+      {
+        const TubePoint& q = tubes[u].points[p];
+        const double d = glm::distance(tubes[t].points.front().positionInWorld, q.positionInWorld);
+        if (d <= std::max(tolerance, q.radiusInMm) && d < best)
+        {
+          best = d;
+          bestTube = u;
+          bestPoint = p;
+        }
+      }
+    if (bestTube == tubes.size() || (bestPoint == 0 && bestTube > t) || root(bestTube) == t)
+    {
+      continue;
+    }
+    tubes[t].parentId = tubes[bestTube].id;
+    tubes[t].parentPoint = static_cast<int>(bestPoint);
+  }
+  std::vector<std::pair<int, int>> links;
+  for (const Tube& t : tubes)
+  {
+    links.emplace_back(t.parentId, t.parentPoint);
+  }
+  return links;
+}
+} // namespace
+
+// 100,000 curves took 91 s when every start was compared with every point: the work must grow
+// about as n (n log n at most), for chained curves and for curves apart.
+TEST(SlicerFiles, MarkupsLinkingGrowsAboutLinearly)
+{
+  const std::string dir = test::ScratchDir("slicer-markups-scaling");
+  for (const bool chained : { false, true })
+  {
+    const std::string name = chained ? "/chained" : "/apart";
+    VesselTree small, large;
+    const std::size_t n = LinkWork(
+      test::WriteText(dir + name + "-2000.mrk.json", TwoPointCurves(2000, chained)), &small);
+    const std::size_t n4 = LinkWork(
+      test::WriteText(dir + name + "-8000.mrk.json", TwoPointCurves(8000, chained)), &large);
+    EXPECT_GT(n, 0u);
+    EXPECT_LT(n4, 6 * n) << (chained ? "chained" : "apart") << ": " << n << " then " << n4;
+    ASSERT_EQ(large.Tubes().size(), 8000u);
+    for (const Tube& t : large.Tubes())
+    {
+      EXPECT_EQ(t.parentId, chained && t.id > 1 ? t.id - 1 : -1) << t.id;
+      if (chained && t.id > 1)
+      {
+        EXPECT_EQ(t.parentPoint, 1) << t.id;
+      }
+    }
+  }
+}
+
+// The grid finds the same parents as comparing every start with every point: crowded curves,
+// shared starts, points at the same place, radii from tiny to huge, cycles left out.
+TEST(SlicerFiles, MarkupsLinkingMatchesTheDirectComparison)
+{
+  const std::string dir = test::ScratchDir("slicer-markups-links");
+  std::uint32_t seed = 12345;
+  auto next = [&](int range)
+  {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<int>((seed >> 8) % static_cast<std::uint32_t>(range));
+  };
+  for (int round = 0; round < 6; ++round)
+  {
+    std::vector<std::string> curves;
+    for (int c = 0; c < 150; ++c)
+    {
+      std::vector<glm::dvec3> points;
+      std::vector<double> radii;
+      const int count = 1 + next(4);
+      for (int p = 0; p < count; ++p)
+      {
+        // A coarse lattice, so that starts often meet points exactly and at equal distances.
+        points.push_back(glm::dvec3(next(12), next(6), next(3)) * 0.5);
+        const int r = next(20);
+        radii.push_back(r == 0 ? 1e5 : r < 3 ? 1e-3 : 0.25 * r);
+      }
+      curves.push_back(Curve("Curve", "LPS", points, round % 2 ? radii : std::vector<double>{}));
+    }
+    VesselTree tree;
+    LinkWork(test::WriteText(dir + "/round.mrk.json", Markups(curves)), &tree);
+    std::vector<Tube> tubes = tree.Tubes();
+    std::sort(tubes.begin(), tubes.end(), [](const Tube& a, const Tube& b) { return a.id < b.id; });
+    const std::vector<std::pair<int, int>> expected = DirectLinks(tubes, 1.0);
+    for (std::size_t t = 0; t < tubes.size(); ++t)
+    {
+      EXPECT_EQ(tubes[t].parentId, expected[t].first) << "round " << round << ", curve " << t + 1;
+      if (tubes[t].parentId != -1)
+      {
+        EXPECT_EQ(tubes[t].parentPoint, expected[t].second)
+          << "round " << round << ", curve " << t + 1;
+      }
+    }
+  }
 }
