@@ -2,6 +2,7 @@
 // nlohmann::json (which throws on malformed input, never crashes); the file is size-checked
 // before it is read and every value is type-checked before it is used.
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -67,12 +68,67 @@ bool Finite3(const json& v)
   return true;
 }
 
+// A parsed JSON value costs far more memory than its text: 18 MB of nested brackets took
+// 700 MB. So the text is measured before it is parsed: how deep it nests (Slicer's Markups nest
+// six deep) and how many values it holds at most, each of which costs up to about 128 bytes
+// parsed. docs/UserGuide.md states both limits.
+constexpr std::size_t kMaxJsonDepth = 64;
+constexpr std::uint64_t kMaxJsonValues = 8'000'000;
+constexpr std::uint64_t kMaxJsonBytes = 256u << 20;
+
+void CheckJsonShape(const std::string& path, const std::string& text)
+{
+  std::size_t depth = 0;
+  std::uint64_t values = 1;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i)
+  {
+    const char c = text[i];
+    if (inString)
+    {
+      i += c == '\\' ? 1 : 0;
+      inString = c != '"';
+      continue;
+    }
+    if (c == '"')
+    {
+      inString = true;
+    }
+    else if (c == '[' || c == '{')
+    {
+      values += 2; // the container and its first element
+      if (++depth > kMaxJsonDepth)
+      {
+        throw Error(path + ": the JSON nests deeper than " + std::to_string(kMaxJsonDepth) +
+                    " levels (a Markups file nests 6); refused before parsing");
+      }
+    }
+    else if (c == ']' || c == '}')
+    {
+      depth -= depth > 0 ? 1 : 0;
+    }
+    else if (c == ',')
+    {
+      ++values;
+    }
+  }
+  if (values > kMaxJsonValues)
+  {
+    throw Error(path + ": the JSON holds up to " + std::to_string(values) +
+                " values, which would need up to " + std::to_string(values * 128 >> 20) +
+                " MiB parsed; the limit is " + std::to_string(kMaxJsonValues) +
+                " values (about 1 GiB)");
+  }
+}
+
 json ReadMarkupsDocument(const std::string& path)
 {
   json document;
   try
   {
-    document = json::parse(files::ReadSmallFile(path, 256u << 20));
+    const std::string text = files::ReadSmallFile(path, kMaxJsonBytes);
+    CheckJsonShape(path, text);
+    document = json::parse(text);
   }
   catch (const json::exception& e)
   {

@@ -601,3 +601,27 @@ TEST(SlicerFiles, MarkupsLinkingMatchesTheDirectComparison)
     }
   }
 }
+
+// Parsed JSON costs far more than its text: deep nesting and a flood of values are refused
+// before parsing, with the limit named.
+TEST(SlicerFiles, MarkupsJsonThatWouldBalloonIsRefusedBeforeParsing)
+{
+  const std::string dir = test::ScratchDir("slicer-markups-balloon");
+  const std::string deep =
+    test::WriteText(dir + "/deep.mrk.json",
+                    "{\"markups\": " + std::string(1000, '[') + std::string(1000, ']') + "}");
+  const std::string deepError = test::ErrorOf([&] { ReadTubeTree(deep); });
+  EXPECT_NE(deepError.find("deep.mrk.json: the JSON nests deeper than 64 levels"),
+            std::string::npos)
+    << deepError;
+  std::string flood = "{\"markups\": [{\"type\": \"Curve\", \"x\": [0";
+  for (int v = 0; v < 8'100'000; ++v)
+  {
+    flood += ",0";
+  }
+  flood += "]}]}";
+  const std::string many = test::WriteText(dir + "/many.mrk.json", flood);
+  const std::string manyError = test::ErrorOf([&] { ReadTubeTree(many); });
+  EXPECT_NE(manyError.find("many.mrk.json: the JSON holds up to"), std::string::npos) << manyError;
+  EXPECT_NE(manyError.find("the limit is 8000000 values"), std::string::npos) << manyError;
+}
