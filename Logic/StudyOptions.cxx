@@ -165,6 +165,20 @@ std::string ReadStudyText(const std::string& path)
   return files::ReadSmallFile(path, kMaxStudyBytes);
 }
 
+// The line without its comment: '#' starts one at the start of the line or after a blank, so
+// that a path like scan#1.mha keeps its '#'.
+std::string WithoutComment(const std::string& line)
+{
+  for (std::size_t i = 0; i < line.size(); ++i)
+  {
+    if (line[i] == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t'))
+    {
+      return line.substr(0, i);
+    }
+  }
+  return line;
+}
+
 // One line of the study file `path` as its option's name and value, or nothing for a blank or
 // comment line; `where` names the file and the line in a refusal.
 std::optional<std::pair<std::string, std::string>> ReadStudyLine(std::string line,
@@ -175,7 +189,7 @@ std::optional<std::pair<std::string, std::string>> ReadStudyLine(std::string lin
   {
     throw Error(path + ": not a text file");
   }
-  line = line.substr(0, line.find('#'));
+  line = WithoutComment(line);
   const auto first = line.find_first_not_of(" \t\r");
   if (first == std::string::npos)
   {
@@ -189,6 +203,12 @@ std::optional<std::pair<std::string, std::string>> ReadStudyLine(std::string lin
   }
   const auto valueStart =
     nameEnd == std::string::npos ? std::string::npos : line.find_first_not_of(" \t\r", nameEnd);
+  if (name == "threads")
+  {
+    // A study file describes data; how many threads a program uses is the program's choice.
+    throw Error(where + "\"threads\" is not an option of a study file (it would be ignored): "
+                        "give --threads to the program instead");
+  }
   if (StudyOptionNames().count(name) == 0)
   {
     throw Error(where + "\"" + name +
@@ -203,6 +223,27 @@ std::optional<std::pair<std::string, std::string>> ReadStudyLine(std::string lin
   value = value.substr(0, value.find_last_not_of(" \t\r") + 1);
   return std::make_pair(name, value);
 }
+// A path named in a study file, taken relative to the file's folder. A study file is a
+// document others send: a path that is absolute or leaves the folder (through "..") could make
+// the reader open any file on this machine, so it is refused unless the user allows it.
+std::string StudyPath(const std::filesystem::path& folder,
+                      const std::string& name,
+                      const std::string& value,
+                      const std::string& where,
+                      const StudyReadOptions& options)
+{
+  const std::filesystem::path given(value);
+  const std::filesystem::path inside = given.lexically_normal();
+  const bool leaves = !inside.empty() && *inside.begin() == "..";
+  if (!options.allowOutsidePaths && (given.is_absolute() || leaves))
+  {
+    throw Error(where + name + " \"" + value + "\" " +
+                (given.is_absolute() ? "is an absolute path" : "leaves the study file's folder") +
+                "; a study file may name only files in its folder and below (allow others with "
+                "--allow-outside-paths, or the reader's AllowOutsidePaths)");
+  }
+  return given.is_absolute() ? value : (folder / given).lexically_normal().string();
+}
 } // namespace
 
 StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
@@ -214,14 +255,14 @@ StudyFiles StudyFromOptions(const std::map<std::string, std::string>& options)
   return files;
 }
 
-StudyFiles ReadStudyFile(const std::string& path)
+StudyFiles ReadStudyFile(const std::string& path, const StudyReadOptions& options)
 {
   std::istringstream text(ReadStudyText(path));
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   // The options whose values are files or folders, taken relative to the study file.
   const std::set<std::string> paths = { "image", "labels",  "label-names",
                                         "tubes", "phantom", "threshold-of" };
-  std::map<std::string, std::string> options;
+  std::map<std::string, std::string> given;
   std::string line;
   int number = 0;
   while (std::getline(text, line))
@@ -234,20 +275,20 @@ StudyFiles ReadStudyFile(const std::string& path)
       continue;
     }
     auto& [name, value] = *option;
-    if (paths.count(name) != 0 && std::filesystem::path(value).is_relative())
+    if (paths.count(name) != 0)
     {
-      value = (folder / value).lexically_normal().string();
+      value = StudyPath(folder, name, value, where, options);
     }
-    if (!options.emplace(name, value).second)
+    if (!given.emplace(name, value).second)
     {
       throw Error(where + name + " is given twice");
     }
   }
-  if (options.empty())
+  if (given.empty())
   {
     throw Error(path + ": the study file names no files");
   }
-  return StudyFromOptions(options);
+  return StudyFromOptions(given);
 }
 
 } // namespace segrc

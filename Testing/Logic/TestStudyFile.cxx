@@ -30,7 +30,9 @@ TEST(StudyFile, NamesFilesRelativeToItsFolder)
                                            "\n"
                                            "tubes /data/vessels.tre\n"
                                            "tube-frame RAS\n");
-  const StudyFiles files = ReadStudyFile(path);
+  StudyReadOptions allow; // the absolute path to the tubes
+  allow.allowOutsidePaths = true;
+  const StudyFiles files = ReadStudyFile(path, allow);
   EXPECT_EQ(files.image, (std::filesystem::path(dir) / "scan.mha").lexically_normal().string());
   EXPECT_EQ(files.labels,
             (std::filesystem::path(dir) / "sub/labels.nrrd").lexically_normal().string());
@@ -71,4 +73,49 @@ TEST(StudyFile, BadFilesNameTheFileAndLine)
   const std::string badValue =
     test::WriteText(dir + "/frame.segrc", "image a.mha\ntube-frame XYZ\n");
   EXPECT_NE(Refusal(badValue).find("--tube-frame must be LPS or RAS"), std::string::npos);
+}
+
+// A study file is a document others send: it may name only files in its folder and below,
+// unless the user allows more.
+TEST(StudyFile, PathsOutsideItsFolderAreRefusedUnlessAllowed)
+{
+  const std::string dir = test::ScratchDir("study-file-outside");
+  const std::string absolute =
+    test::WriteText(dir + "/absolute.segrc", "image scan.mha\ntubes /etc/vessels.tre\n");
+  EXPECT_NE(Refusal(absolute).find("absolute.segrc line 2: tubes \"/etc/vessels.tre\" is an "
+                                   "absolute path"),
+            std::string::npos)
+    << Refusal(absolute);
+  EXPECT_NE(Refusal(absolute).find("--allow-outside-paths"), std::string::npos);
+  const std::string up =
+    test::WriteText(dir + "/up.segrc", "image sub/../../scan.mha\nlabels sub/../l.nrrd\n");
+  EXPECT_NE(Refusal(up).find("up.segrc line 1: image \"sub/../../scan.mha\" leaves the study "
+                             "file's folder"),
+            std::string::npos)
+    << Refusal(up);
+  StudyReadOptions allow;
+  allow.allowOutsidePaths = true;
+  const StudyFiles files = ReadStudyFile(up, allow);
+  EXPECT_EQ(files.image, (std::filesystem::path(dir) / "../scan.mha").lexically_normal().string());
+  EXPECT_EQ(ReadStudyFile(absolute, allow).tubes, "/etc/vessels.tre");
+  // Inside the folder, through a subfolder and back: allowed.
+  const StudyFiles inside =
+    ReadStudyFile(test::WriteText(dir + "/inside.segrc", "image sub/../scan.mha\n"));
+  EXPECT_EQ(inside.image, (std::filesystem::path(dir) / "scan.mha").lexically_normal().string());
+}
+
+TEST(StudyFile, CommentsStartOnlyAfterABlankAndThreadsIsNoStudyOption)
+{
+  const std::string dir = test::ScratchDir("study-file-comments");
+  const StudyFiles files = ReadStudyFile(test::WriteText(
+    dir + "/hash.segrc", "image scan#1.mha  # the first scan\n#labels x.nrrd\ntubes\tv.tre\t#x\n"));
+  EXPECT_EQ(files.image, (std::filesystem::path(dir) / "scan#1.mha").lexically_normal().string());
+  EXPECT_TRUE(files.labels.empty());
+  EXPECT_EQ(files.tubes, (std::filesystem::path(dir) / "v.tre").lexically_normal().string());
+  const std::string threads =
+    test::WriteText(dir + "/threads.segrc", "image scan.mha\nthreads 4\n");
+  EXPECT_NE(Refusal(threads).find("threads.segrc line 2: \"threads\" is not an option of a "
+                                  "study file"),
+            std::string::npos)
+    << Refusal(threads);
 }

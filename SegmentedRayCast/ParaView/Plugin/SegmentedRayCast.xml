@@ -31,6 +31,12 @@
         <FileListDomain name="files" />
         <Documentation>Vessel tubes (.tre, .vtp, .vtk, .mrk.json), optional.</Documentation>
       </StringVectorProperty>
+      <IntVectorProperty name="AllowOutsidePaths" command="SetAllowOutsidePaths"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>Let a study file name files outside its own folder (absolute paths or
+        paths through ".."), which are refused by default.</Documentation>
+      </IntVectorProperty>
       <Hints>
         <ReaderFactory extensions="segrc" file_description="SegmentedRayCast study" />
         <RepresentationType view="RenderView" type="Segmented Ray Cast" port="0" />

@@ -76,6 +76,7 @@ void vtkSegmentedRayCastStudyReader::PrintSelf(ostream& os, vtkIndent indent)
      << "LabelNamesFileName: " << (this->LabelNamesFileName ? this->LabelNamesFileName : "(none)")
      << "\n";
   os << indent << "TubeFileName: " << (this->TubeFileName ? this->TubeFileName : "(none)") << "\n";
+  os << indent << "AllowOutsidePaths: " << (this->AllowOutsidePaths ? "on" : "off") << "\n";
 }
 
 vtkPolyData* vtkSegmentedRayCastStudyReader::GetTubesOutput()
@@ -122,7 +123,9 @@ bool vtkSegmentedRayCastStudyReader::Load()
     // A study file names them all; the other file names, when given, override it.
     try
     {
-      files = segrc::ReadStudyFile(name);
+      segrc::StudyReadOptions options;
+      options.allowOutsidePaths = this->AllowOutsidePaths;
+      files = segrc::ReadStudyFile(name, options);
     }
     catch (const std::exception& e)
     {

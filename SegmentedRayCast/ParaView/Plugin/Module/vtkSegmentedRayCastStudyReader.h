@@ -51,6 +51,14 @@ public:
   vtkGetStringMacro(TubeFileName);
   ///@}
 
+  ///@{
+  /// Whether a study file may name files outside its own folder (absolute paths, or paths
+  /// through ".."); off by default, since a study file is a document others send.
+  vtkSetMacro(AllowOutsidePaths, bool);
+  vtkGetMacro(AllowOutsidePaths, bool);
+  vtkBooleanMacro(AllowOutsidePaths, bool);
+  ///@}
+
   /// The tubes' output (port 1).
   vtkPolyData* GetTubesOutput();
 
@@ -71,6 +79,7 @@ private:
   char* LabelFileName = nullptr;
   char* LabelNamesFileName = nullptr;
   char* TubeFileName = nullptr;
+  bool AllowOutsidePaths = false;
   struct Loaded;
   std::unique_ptr<Loaded> Study;
 };
