@@ -168,9 +168,19 @@ void WriteInfoReport(const Study& study, std::ostream& out)
   const Scene scene = MakeScene(study);
   const DataWindow data = ComputeDataWindow(scene, LabelLayers(study));
   out << "\nDefault grey mapping: window " << data.window << " level " << data.level << " ("
-      << data.low << ".." << data.high << ", the 1st..99th percentile of " << data.samples
-      << (data.fromObjects ? " intensities inside the objects)\n"
-                           : " image voxels: there are no objects; block mode)\n");
+      << data.low << ".." << data.high;
+  if (data.objectsAlike)
+  {
+    out << ": the " << data.alikeSamples << " intensities inside the objects are all about "
+        << data.alikeValue << ", too alike to set a window; the width of the 1st..99th "
+        << "percentile of " << data.samples << " image voxels, centred on them)\n";
+  }
+  else
+  {
+    out << ", the 1st..99th percentile of " << data.samples
+        << (data.fromObjects ? " intensities inside the objects)\n"
+                             : " image voxels: there are no objects; block mode)\n");
+  }
   if (!study.warnings.empty())
   {
     out << "\nWarnings:\n";

@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <vector>
+
+#include <glm/geometric.hpp>
 
 #include "CommandLine.h"
 #include "Error.h"
@@ -299,10 +302,20 @@ void ReportChoices(const cli::CommandLine& args,
   line << "window " << d.window << " level " << d.level;
   if (!logic.WindowLevelIsUsers())
   {
-    line << " (" << data.low << ".." << data.high << ", the 1st..99th percentile of "
-         << data.samples
-         << (data.fromObjects ? " intensities inside the drawn objects)"
-                              : " image voxels: no object is drawn)");
+    if (data.objectsAlike)
+    {
+      line << " (" << data.low << ".." << data.high << ": the " << data.alikeSamples
+           << " intensities inside the drawn objects are all about " << data.alikeValue
+           << ", too alike to set a window; the width of the 1st..99th percentile of "
+           << data.samples << " image voxels, centred on them)";
+    }
+    else
+    {
+      line << " (" << data.low << ".." << data.high << ", the 1st..99th percentile of "
+           << data.samples
+           << (data.fromObjects ? " intensities inside the drawn objects)"
+                                : " image voxels: no object is drawn)");
+    }
   }
   args.Note("segrc_render", line.str());
   std::ostringstream frame;
@@ -417,15 +430,57 @@ void CheckDisplayNames(const cli::CommandLine& args)
 }
 
 // The picture, or `turntable` pictures around the framed centre, with their raw buffers.
+// Why a picture came out empty. A black picture does not say that a drawn tube is wider than
+// the whole image (its surface, where rays start, lies outside it), nor that all is hidden.
+std::string EmptyPictureReason(const SegmentedRayCastLogic& logic)
+{
+  const Scene& scene = logic.GetScene();
+  const Grid& grid = scene.Image().GetGrid();
+  const double diagonal = glm::length(grid.spacing * glm::dvec3(grid.dims));
+  bool anyDrawn = false;
+  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+  {
+    if (!scene.IsDrawn(o))
+    {
+      continue;
+    }
+    anyDrawn = true;
+    const SceneObject& object = scene.Objects()[o];
+    const Tube* tube =
+      object.kind == ObjectKind::Label ? nullptr : scene.Tubes().FindTube(object.tubeId);
+    double smallest = tube && !tube->points.empty() ? INFINITY : 0.0;
+    for (const TubePoint& p : tube ? tube->points : std::vector<TubePoint>{})
+    {
+      smallest = std::min(smallest, p.radiusInMm);
+    }
+    if (smallest > diagonal)
+    {
+      std::ostringstream why;
+      why << "tube " << tube->id << "'s radius is at least " << smallest
+          << " mm, more than the image's diagonal (" << diagonal
+          << " mm): its surface lies outside the image, so nothing of it is drawn";
+      return why.str();
+    }
+  }
+  return anyDrawn ? "no drawn object's surface lies inside the image and the view"
+                  : "every object is hidden";
+}
+
 void RenderFrames(const cli::CommandLine& args,
                   SegmentedRayCastLogic& logic,
                   const Camera& camera,
                   int turntable)
 {
   const int frames = std::max(1, turntable);
+  bool emptySaid = false;
   for (int f = 0; f < frames; ++f)
   {
     const Frame& frame = logic.Render(turntable ? Azimuth(camera, 360.0 * f / frames) : camera);
+    if (frame.stats.markedPixels == 0 && !emptySaid)
+    {
+      args.Note("segrc_render", "warning: the picture is empty: " + EmptyPictureReason(logic));
+      emptySaid = true;
+    }
     WriteOutputs(args, logic, frame, turntable ? f : -1, frames);
   }
 }

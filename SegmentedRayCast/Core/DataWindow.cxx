@@ -56,6 +56,15 @@ private:
   std::array<std::size_t, kBins> counts_;
   std::size_t total_ = 0;
 };
+// The window and level of the histogram's lowPercent..highPercent span.
+void SetSpan(const Histogram& histogram, double lowPercent, double highPercent, DataWindow& result)
+{
+  result.samples = histogram.Total();
+  result.low = histogram.Percentile(lowPercent);
+  result.high = std::max(result.low, histogram.Percentile(highPercent));
+  result.window = std::max(DisplayLimits::kMinWindow, result.high - result.low);
+  result.level = 0.5 * (result.low + result.high);
+}
 } // namespace
 
 DataWindow ComputeDataWindow(const Scene& scene,
@@ -114,22 +123,41 @@ DataWindow ComputeDataWindow(const Scene& scene,
   }
   DataWindow result;
   result.fromObjects = histogram.Total() > 0;
+  if (result.fromObjects)
+  {
+    SetSpan(histogram, lowPercent, highPercent, result);
+    // A window of two bins or less is one intensity: every ray's maximum falls outside it and
+    // the picture is black or white. The whole image's width gives a picture the user can read.
+    const double bin = (range.max - range.min) / static_cast<double>(kBins);
+    if (range.max > range.min && result.high - result.low < 2.5 * bin)
+    {
+      result.objectsAlike = true;
+      result.alikeSamples = result.samples;
+      result.alikeValue = result.level;
+      result.fromObjects = false;
+    }
+  }
   if (!result.fromObjects)
   {
+    Histogram whole(range.min, range.max);
     image.Visit(
       [&](const auto* data)
       {
         for (std::size_t v = 0; v < count; ++v)
         {
-          histogram.Add(static_cast<double>(data[v]));
+          whole.Add(static_cast<double>(data[v]));
         }
       });
+    SetSpan(whole, lowPercent, highPercent, result);
+    if (result.objectsAlike)
+    {
+      // Centred on the objects' intensity: the image's own span may not reach it (a point in
+      // a bright organ), and the rays' maxima lie around it.
+      result.level = result.alikeValue;
+      result.low = result.level - 0.5 * result.window;
+      result.high = result.level + 0.5 * result.window;
+    }
   }
-  result.samples = histogram.Total();
-  result.low = histogram.Percentile(lowPercent);
-  result.high = std::max(result.low, histogram.Percentile(highPercent));
-  result.window = std::max(DisplayLimits::kMinWindow, result.high - result.low);
-  result.level = 0.5 * (result.low + result.high);
   return result;
 }
 

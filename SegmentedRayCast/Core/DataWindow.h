@@ -24,14 +24,24 @@ struct DataWindow
   /// True when the samples were the drawn objects' (label voxels and tube points); false when
   /// there were none and the whole image was used.
   bool fromObjects = false;
+  /// True when the drawn objects' intensities were too alike to set a window (a one-point
+  /// curve, a thousand copies of one point: they span two histogram bins or less), so the window
+  /// is the whole image's percentile span, centred on them; `fromObjects` is then false, and
+  /// `alikeSamples` and `alikeValue` (the level) say how many intensities there were and about
+  /// what they were.
+  bool objectsAlike = false;
+  std::size_t alikeSamples = 0;
+  double alikeValue = 0.0;
 };
 
 /// The lowPercent..highPercent span of the intensities of the drawn label objects' voxels (all
 /// of them, interior too) and the drawn tubes' centreline points (interpolated), or of the whole
 /// image when nothing is drawn. One pass over the label map (or the image) and a 4096-bin
 /// histogram over the image's range: the percentiles are exact to 1/4096 of that range.
-/// `labels` holds the label map's layers (none, one, or a layered segmentation's several). The
-/// window is at least DisplayLimits::kMinWindow.
+/// `labels` holds the label map's layers (none, one, or a layered segmentation's several). When
+/// the objects' intensities span two bins or less, the whole image's span, centred on them, is
+/// used instead (a window of one intensity draws the picture black or white). The window is at
+/// least DisplayLimits::kMinWindow.
 SEGRC_CORE_EXPORT DataWindow ComputeDataWindow(const Scene& scene,
                                                const std::vector<const LabelMap*>& labels,
                                                double lowPercent = 1.0,

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include <itkObjectFactoryBase.h>
+#include <itkPNGImageIO.h>
 
 #include "BoundaryVoxels.h"
 #include "FrameIO.h"
@@ -743,4 +744,71 @@ TEST(HostileFiles, PipesFoldersAndDevicesAreRefusedByName)
     test::WriteText(dir + "/folder.segrc", "phantom .\ntubes afolder.tre\n");
   EXPECT_HAS(test::ErrorOf([&] { LoadStudy(ReadStudyFile(study)); }),
              "afolder.tre: a folder, not a regular file (vessel tree)");
+}
+
+namespace
+{
+// How many grey levels a grey PNG that segrc_render wrote shows: a window one intensity wide
+// draws each pixel black or white.
+std::size_t GreyLevels(const std::string& png)
+{
+  auto io = itk::PNGImageIO::New();
+  io->SetFileName(png);
+  io->ReadImageInformation();
+  std::vector<std::uint8_t> pixels(io->GetImageSizeInBytes());
+  io->Read(pixels.data());
+  std::vector<bool> seen(256, false);
+  for (const std::uint8_t g : pixels)
+  {
+    seen[g] = true;
+  }
+  return static_cast<std::size_t>(std::count(seen.begin(), seen.end(), true));
+}
+} // namespace
+
+// A curve of one point, or of a thousand copies of one, gave a window one intensity wide and a
+// black picture; a radius wider than the image gave an empty one with no word.
+TEST(HostileFiles, DegenerateCurvesGetAReadablePictureOrANote)
+{
+  const std::string dir = test::ScratchDir("hostile-degenerate");
+  std::string out;
+  ASSERT_EQ(test::Run(kPhantom + " --size 32x32x16 --output " + dir, out), 0) << out;
+  const std::string image = dir + "/phantom-image.mha";
+  const glm::dvec3 c = ReadImageGrid(image).WorldFromIndex(glm::dvec3(16, 16, 8));
+  std::ostringstream point;
+  point << "{\"position\": [" << c.x << ", " << c.y << ", " << c.z << "]}";
+  auto curve = [&](const std::string& name, int copies, const std::string& radius)
+  {
+    std::string points = point.str();
+    for (int p = 1; p < copies; ++p)
+    {
+      points += ", " + point.str();
+    }
+    return test::WriteText(dir + "/" + name,
+                           "{\"markups\": [{\"type\": \"Curve\", \"controlPoints\": [" + points +
+                             "]" + radius + "}]}");
+  };
+  auto render = [&](const std::string& tubes, const std::string& png)
+  {
+    EXPECT_EQ(test::Run(kRender + " --image " + image + " --tubes " + tubes + " --size 64x64 " +
+                          "--grey --output " + dir + "/" + png,
+                        out),
+              0)
+      << out;
+    return out;
+  };
+  for (const auto& [name, copies] : { std::pair<std::string, int>{ "one.mrk.json", 1 },
+                                      std::pair<std::string, int>{ "same.mrk.json", 1000 } })
+  {
+    EXPECT_HAS(render(curve(name, copies, ""), name + ".png"),
+               "intensities inside the drawn objects are all about");
+    EXPECT_GE(GreyLevels(dir + "/" + name + ".png"), 16u) << name << ": black and white only";
+  }
+  const std::string huge =
+    curve("huge.mrk.json",
+          2,
+          ", \"measurements\": [{\"name\": \"Radius\", \"controlPointValues\": [1e5, 1e5]}]");
+  EXPECT_HAS(render(huge, "huge.png"),
+             "the picture is empty: tube 1's radius is at least 100000 mm, more than the image's "
+             "diagonal");
 }
