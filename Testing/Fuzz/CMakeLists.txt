@@ -11,7 +11,7 @@ set(segrc_fuzz_targets
   "image_mha:.mha:Image" "image_nrrd:.nrrd:Image" "image_nifti:.nii:Image" "image_gipl:.gipl:Image"
   "image_vtk:.vtk:Image" "labels_nrrd:.nrrd:Labels" "descriptions:.txt:Descriptions"
   "tubes_tre:.tre:Tubes" "tubes_vtp:.vtp:Tubes" "tubes_vtk:.vtk:Tubes" "labels_seg:.seg.nrrd:Labels"
-  "tubes_markups:.mrk.json:Tubes")
+  "tubes_markups:.mrk.json:Tubes" "colours_ctbl:.ctbl:Descriptions" "study_segrc:.segrc:Study")
 foreach(entry ${segrc_fuzz_targets})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)

@@ -12,6 +12,7 @@
 #include "Error.h"
 #include "ImageIO.h"
 #include "LabelDescriptionIO.h"
+#include "StudyOptions.h"
 #include "TubeTreeIO.h"
 
 namespace segrc::fuzz
@@ -55,6 +56,9 @@ int ReadInput(Reader reader, const char* extension, const std::uint8_t* data, st
         break;
       case Reader::Tubes:
         ReadTubeTree(path);
+        break;
+      case Reader::Study:
+        ReadStudyFile(path);
         break;
     }
   }

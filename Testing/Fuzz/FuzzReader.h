@@ -14,7 +14,8 @@ enum class Reader
   Image,        ///< segrc::ReadVolume
   Labels,       ///< segrc::ReadLabelLayers: a single or a layered label map (.seg.nrrd)
   Descriptions, ///< segrc::ReadLabelDescriptions
-  Tubes         ///< segrc::ReadTubeTree
+  Tubes,        ///< segrc::ReadTubeTree
+  Study         ///< segrc::ReadStudyFile (the study file alone, not the files it names)
 };
 
 /// Writes the bytes to a file whose name ends in `extension` (".mha"; the same on every call of
