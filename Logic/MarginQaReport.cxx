@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include <itkMetaDataObject.h>
+#include <itkVectorImage.h>
 #include <nlohmann/json.hpp>
 
 #include "Error.h"
@@ -364,21 +365,34 @@ void CheckExportPath(const std::string& path)
 
 namespace
 {
-// The label map an export writes: its voxels, its segments, and each segment's voxel count.
+// The label map an export writes: its layers' voxels (a second layer only for a .seg.nrrd whose
+// finds overlap the dilated object), its segments with their layers, and each segment's voxel
+// count, counted in the written voxels.
 struct ExportedLabels
 {
-  std::shared_ptr<std::vector<std::uint16_t>> voxels;
+  std::vector<std::shared_ptr<std::vector<std::uint16_t>>> layers;
   std::vector<LabelObject> segments;
+  std::vector<int> segmentLayers;
   std::vector<std::pair<std::uint16_t, std::uint64_t>> counts;
 };
 
-// The report's flagged structures as segments of their own, labelled above every scene label.
+// Whether any voxel of the structure is already the dilated object's.
+bool OverlapsObject(const ShellStructure& st, const std::vector<std::uint16_t>& voxels)
+{
+  return std::any_of(st.voxelIndices.begin(),
+                     st.voxelIndices.end(),
+                     [&](std::uint32_t v) { return voxels[v] != 0; });
+}
+
+// The report's flagged structures as segments of their own, labelled above every scene label,
+// every voxel of each kept: where a structure overlaps the dilated object it goes to a second
+// layer of a layered file (`layered`), or, in a plain label map, wins over the dilation there.
 void AddFlaggedStructures(const Scene& scene,
                           const SceneObject& so,
                           const ObjectQa& report,
+                          bool layered,
                           ExportedLabels& exported)
 {
-  std::vector<std::uint16_t>& voxels = *exported.voxels;
   std::uint16_t next = 0;
   for (const SceneObject& other : scene.Objects())
   {
@@ -387,30 +401,52 @@ void AddFlaggedStructures(const Scene& scene,
   std::size_t n = 0;
   for (const ShellStructure& st : report.structures)
   {
-    if (!st.flagged || next == 65535)
+    if (!st.flagged || next == 65535 || st.voxelIndices.empty())
     {
       continue;
     }
     ++next;
-    std::uint64_t written = 0;
+    const bool overlaps = layered && OverlapsObject(st, *exported.layers.front());
+    if (overlaps && exported.layers.size() == 1)
+    {
+      exported.layers.push_back(
+        std::make_shared<std::vector<std::uint16_t>>(exported.layers.front()->size(), 0));
+    }
+    std::vector<std::uint16_t>& voxels = *exported.layers[overlaps ? 1 : 0];
     for (std::uint32_t v : st.voxelIndices)
     {
-      // The dilated object keeps what it covers; the structure takes the rest.
-      if (voxels[v] == 0)
-      {
-        voxels[v] = next;
-        ++written;
-      }
+      voxels[v] = next;
     }
     exported.segments.push_back(
       { next, so.name + " miss " + std::to_string(++n), StructureColor(n - 1) });
-    exported.counts.emplace_back(next, written);
+    exported.segmentLayers.push_back(overlaps ? 1 : 0);
   }
 }
 
-// 3D Slicer's segmentation fields (.seg.nrrd): one set per segment, all in one layer.
+// Each segment's voxels as written (a find that won over the dilation took the object's there).
+void CountSegments(ExportedLabels& exported)
+{
+  std::vector<std::vector<std::uint64_t>> histograms;
+  for (const auto& layer : exported.layers)
+  {
+    std::vector<std::uint64_t> h(65536, 0);
+    for (std::uint16_t v : *layer)
+    {
+      ++h[v];
+    }
+    histograms.push_back(std::move(h));
+  }
+  exported.counts.clear();
+  for (std::size_t s = 0; s < exported.segments.size(); ++s)
+  {
+    const std::uint16_t label = exported.segments[s].label;
+    exported.counts.emplace_back(label, histograms[exported.segmentLayers[s]][label]);
+  }
+}
+
+// 3D Slicer's segmentation fields (.seg.nrrd): one set per segment, each in its layer.
 void PutSlicerSegmentFields(itk::MetaDataDictionary& dict,
-                            const std::vector<LabelObject>& segments,
+                            const ExportedLabels& exported,
                             const Grid& grid)
 {
   auto put = [&](const std::string& key, const std::string& value)
@@ -421,19 +457,68 @@ void PutSlicerSegmentFields(itk::MetaDataDictionary& dict,
   const std::string extent = "0 " + std::to_string(grid.dims.x - 1) + " 0 " +
                              std::to_string(grid.dims.y - 1) + " 0 " +
                              std::to_string(grid.dims.z - 1);
-  for (std::size_t i = 0; i < segments.size(); ++i)
+  for (std::size_t i = 0; i < exported.segments.size(); ++i)
   {
+    const LabelObject& segment = exported.segments[i];
     const std::string key = "Segment" + std::to_string(i) + "_";
-    const glm::vec4& c = segments[i].color;
-    put(key + "ID", "Segment_" + std::to_string(segments[i].label));
-    put(key + "Name", segments[i].name);
+    const glm::vec4& c = segment.color;
+    put(key + "ID", "Segment_" + std::to_string(segment.label));
+    put(key + "Name", segment.name);
     put(key + "Color", Number(c.r, 6) + " " + Number(c.g, 6) + " " + Number(c.b, 6));
     put(key + "ColorAutoGenerated", "0");
-    put(key + "LabelValue", std::to_string(segments[i].label));
-    put(key + "Layer", "0");
+    put(key + "LabelValue", std::to_string(segment.label));
+    put(key + "Layer", std::to_string(exported.segmentLayers[i]));
     put(key + "Extent", extent);
     put(key + "Tags", "Segmentation.Status:inprogress|");
   }
+}
+
+// Two layers as one image of two components a voxel (the layer axis first, as Slicer writes
+// overlapping segments), with the label grid's geometry.
+void WriteLayered(const ExportedLabels& exported, const Grid& grid, const std::string& path)
+{
+  auto geometry = itkbridge::Wrap(grid, exported.layers.front()->data());
+  using LayeredImage = itk::VectorImage<std::uint16_t, 3>;
+  auto image = LayeredImage::New();
+  image->SetRegions(geometry->GetLargestPossibleRegion());
+  image->SetSpacing(geometry->GetSpacing());
+  image->SetOrigin(geometry->GetOrigin());
+  image->SetDirection(geometry->GetDirection());
+  const unsigned layers = static_cast<unsigned>(exported.layers.size());
+  image->SetNumberOfComponentsPerPixel(layers);
+  image->Allocate();
+  std::uint16_t* out = image->GetBufferPointer();
+  const std::size_t count = grid.VoxelCount();
+  for (std::size_t v = 0; v < count; ++v)
+  {
+    for (unsigned l = 0; l < layers; ++l)
+    {
+      out[v * layers + l] = (*exported.layers[l])[v];
+    }
+  }
+  PutSlicerSegmentFields(image->GetMetaDataDictionary(), exported, grid);
+  itkbridge::Write(image.GetPointer(), path);
+}
+
+// Writes the export: a .seg.nrrd with Slicer's fields (layered when finds overlap the object),
+// or a plain label map with an ITK-SNAP label description file beside it.
+void WriteExport(const ExportedLabels& exported, const Grid& grid, const std::string& path)
+{
+  if (!EndsWith(path, ".seg.nrrd"))
+  {
+    auto image = itkbridge::Wrap(grid, exported.layers.front()->data());
+    itkbridge::Write(image.GetPointer(), path);
+    WriteLabelDescriptions(exported.segments, path + ".txt");
+    return;
+  }
+  if (exported.layers.size() > 1)
+  {
+    WriteLayered(exported, grid, path);
+    return;
+  }
+  auto image = itkbridge::Wrap(grid, exported.layers.front()->data());
+  PutSlicerSegmentFields(image->GetMetaDataDictionary(), exported, grid);
+  itkbridge::Write(image.GetPointer(), path);
 }
 } // namespace
 
@@ -447,31 +532,28 @@ std::vector<std::pair<std::uint16_t, std::uint64_t>> ExportDilatedObject(const S
   const SceneObject& so = scene.Object(object);
   const Grid& grid = scene.LabelGrid();
   ExportedLabels exported;
-  exported.voxels = std::make_shared<std::vector<std::uint16_t>>(grid.VoxelCount(), 0);
-  const std::vector<std::uint32_t> dilated = DilatedObjectVoxels(scene, object, marginMm);
-  for (std::uint32_t v : dilated)
+  exported.layers.push_back(std::make_shared<std::vector<std::uint16_t>>(grid.VoxelCount(), 0));
+  for (std::uint32_t v : DilatedObjectVoxels(scene, object, marginMm))
   {
-    (*exported.voxels)[v] = so.label;
+    (*exported.layers.front())[v] = so.label;
   }
   exported.segments.push_back({ so.label, so.name + " +" + Number(marginMm, 1) + " mm", so.color });
-  exported.counts.emplace_back(so.label, dilated.size());
+  exported.segmentLayers.push_back(0);
   if (report != nullptr)
   {
-    AddFlaggedStructures(scene, so, *report, exported);
+    AddFlaggedStructures(scene, so, *report, EndsWith(path, ".seg.nrrd"), exported);
   }
-  auto image = itkbridge::Wrap(grid, exported.voxels->data());
-  const std::string suffix = ".seg.nrrd";
-  const bool slicer = path.size() >= suffix.size() &&
-                      path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
-  if (slicer)
+  CountSegments(exported);
+  // An empty segment would be listed in the file with nothing in it: left out, and said.
+  for (std::size_t s = exported.segments.size(); s-- > 0;)
   {
-    PutSlicerSegmentFields(image->GetMetaDataDictionary(), exported.segments, grid);
+    if (exported.counts[s].second == 0)
+    {
+      exported.segments.erase(exported.segments.begin() + static_cast<std::ptrdiff_t>(s));
+      exported.segmentLayers.erase(exported.segmentLayers.begin() + static_cast<std::ptrdiff_t>(s));
+    }
   }
-  itkbridge::Write(image.GetPointer(), path);
-  if (!slicer)
-  {
-    WriteLabelDescriptions(exported.segments, path + ".txt");
-  }
+  WriteExport(exported, grid, path);
   return exported.counts;
 }
 

@@ -79,10 +79,13 @@ SEGRC_LOGIC_EXPORT const ObjectQa& LabelObjectQa(const QaReport& report,
 /// Writes a label map on the scene's label grid (the study's image grid) that holds one object
 /// dilated by a margin (the renderer's semantics: DilatedObjectVoxels) with the object's label,
 /// name and colour, and, when `report` is given, that object's flagged structures as new labels
-/// after the largest label of the scene, named "<object> miss <n>". A path ending in .seg.nrrd gets
-/// 3D Slicer's segment fields (ID, name, colour, label value, layer, extent); any other image path
-/// (.nrrd, .nii.gz, .mha) the plain label map, with an ITK-SNAP label description file beside it
-/// (path + ".txt"). Returns the voxel count of each label written, in label order.
+/// after the largest label of the scene, named "<object> miss <n>", every voxel of each kept
+/// whatever the margin. A path ending in .seg.nrrd gets 3D Slicer's segment fields (ID, name,
+/// colour, label value, layer, extent), and the structures that overlap the dilated object go to
+/// a second layer (Slicer's overlapping segments); any other image path (.nrrd, .nii.gz, .mha)
+/// the plain label map, where the structures win over the dilation, with an ITK-SNAP label
+/// description file beside it (path + ".txt"). Returns the voxel count of each label as written,
+/// in label order; a label with 0 voxels is left out of the file (the caller says so).
 SEGRC_LOGIC_EXPORT std::vector<std::pair<std::uint16_t, std::uint64_t>> ExportDilatedObject(
   const Scene& scene,
   std::size_t object,

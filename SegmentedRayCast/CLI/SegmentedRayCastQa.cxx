@@ -27,8 +27,9 @@ const char* const kUsage =
   "  --pictures DIR a PNG per flag: the object alone, deep MIP, at the flag's margin, seen\n"
   "                 from its suggested camera (--size, default 512x512)\n"
   "  --export FILE  the object (--object: label value, name) dilated by --margin (default the\n"
-  "                 largest of --margins) and its flagged structures as new labels: .seg.nrrd\n"
-  "                 for 3D Slicer, or .nrrd/.nii.gz/.mha with an ITK-SNAP label file beside it\n\n";
+  "                 largest of --margins) and its flagged structures as new labels, each whole:\n"
+  "                 .seg.nrrd for 3D Slicer (finds that overlap the object in a second layer),\n"
+  "                 or .nrrd/.nii.gz/.mha with an ITK-SNAP label file beside it (finds win)\n\n";
 
 cli::CommandLine ReadQaOptions(int argc, char** argv)
 {
@@ -142,6 +143,15 @@ void ExportObject(const cli::CommandLine& args,
     std::cout << " label " << label << " " << n << " voxels;";
   }
   std::cout << "\n";
+  for (const auto& [label, n] : counts)
+  {
+    if (n == 0)
+    {
+      args.Note("segrc_qa",
+                "warning: label " + std::to_string(label) +
+                  " would be empty in the export; it was left out of " + args.Get("export"));
+    }
+  }
 }
 
 int RunQa(int argc, char** argv)

@@ -38,6 +38,16 @@ struct Loaded
   std::size_t organ = 0; // index in report.objects
 };
 
+// The voxels of each segment of an export as read back, by name, over all its layers.
+std::map<std::string, std::uint64_t> CountByName(const std::vector<LabelMap>& layers)
+{
+  std::map<std::string, std::uint64_t> counts;
+  for (const LabelMap& layer : layers)
+    for (const auto& [label, n] : Count(layer))
+      counts[layer.FindObject(label) ? layer.FindObject(label)->name : "?"] += n;
+  return counts;
+}
+
 std::unique_ptr<Loaded> LoadPhantom()
 {
   auto l = std::make_unique<Loaded>();
@@ -60,31 +70,37 @@ TEST(MarginQaReport, ExportsReloadWithTheReportsVoxelCounts)
     const std::string path = dir + "/" + name;
     const auto written = ExportDilatedObject(l->logic.GetScene(), organ.object, 3.0, &organ, path);
     ASSERT_EQ(written.size(), 2u) << "the organ and its one flagged structure";
-    // The dilated organ is the report's: the organ's voxels plus its 3 mm shell.
+    const bool slicer = name == "organ.seg.nrrd";
+    // The dilated organ is the report's: the organ's voxels plus its 3 mm shell (in a plain
+    // label map less the find's voxels there, which win).
+    const std::uint64_t dilated = organ.inside.voxels + organ.shells[2].stats.voxels;
     EXPECT_EQ(written[0].first, 1);
-    EXPECT_EQ(written[0].second, organ.inside.voxels + organ.shells[2].stats.voxels);
+    if (slicer)
+      EXPECT_EQ(written[0].second, dilated);
+    else
+      EXPECT_GE(written[0].second + written[1].second, dilated);
     EXPECT_GT(written[1].first, 3) << "a new label after the study's";
     EXPECT_GT(written[1].second, 100u);
 
     LabelMapReadOptions options;
     options.imageGrid = &study.image.GetGrid();
-    if (name != "organ.seg.nrrd")
+    if (!slicer)
       options.descriptionPath = path + ".txt";
     std::vector<std::string> warnings;
     const std::vector<LabelMap> layers = ReadLabelLayers(path, options, warnings);
-    ASSERT_EQ(layers.size(), 1u) << name;
+    // The find reaches into the 3 mm shell: Slicer's file holds it in a layer of its own.
+    ASSERT_EQ(layers.size(), slicer ? 2u : 1u) << name;
     EXPECT_TRUE(warnings.empty()) << name << ": " << warnings.front();
-    const auto counts = Count(layers.front());
+    const auto counts = CountByName(layers);
     ASSERT_EQ(counts.size(), 2u) << name;
-    EXPECT_EQ(counts.at(written[0].first), written[0].second) << name;
-    EXPECT_EQ(counts.at(written[1].first), written[1].second) << name;
+    EXPECT_EQ(counts.at("organ +3.0 mm"), written[0].second) << name;
+    EXPECT_EQ(counts.at("organ miss 1"), written[1].second) << name;
     const LabelObject* object = layers.front().FindObject(1);
     ASSERT_NE(object, nullptr);
     EXPECT_EQ(object->name, "organ +3.0 mm") << name;
     const glm::vec4 colour = l->logic.GetScene().Object(organ.object).color;
     EXPECT_NEAR(object->color.r, colour.r, 1e-2) << name;
     EXPECT_NEAR(object->color.g, colour.g, 1e-2) << name;
-    EXPECT_EQ(layers.front().FindObject(written[1].first)->name, "organ miss 1") << name;
   }
   // Without the report: the dilated object alone.
   const auto alone =
@@ -103,6 +119,60 @@ TEST(MarginQaReport, ExportsReloadWithTheReportsVoxelCounts)
     [&] { ExportDilatedObject(l->logic.GetScene(), organ.object, 1.0, nullptr, dir + "/a.png"); });
   EXPECT_NE(png.find("a.png: a label map is written as"), std::string::npos) << png;
   EXPECT_FALSE(std::filesystem::exists(dir + "/a.png"));
+}
+
+// At a margin larger than the report's, the dilated object covers its finds: every find is still
+// written whole (a second layer of a .seg.nrrd; over the dilation in a plain label map).
+TEST(MarginQaReport, ExportsKeepEveryFindWhateverTheMargin)
+{
+  const auto l = LoadPhantom();
+  const std::string dir = test::ScratchDir("qa-export-finds");
+  const Study& study = l->logic.GetStudy();
+  for (const ObjectQa& o : l->report.objects)
+  {
+    std::vector<const ShellStructure*> flagged;
+    for (const ShellStructure& st : o.structures)
+      if (st.flagged)
+        flagged.push_back(&st);
+    if (flagged.empty())
+      continue;
+    const std::uint64_t dilated = DilatedObjectVoxels(l->logic.GetScene(), o.object, 8.0).size();
+    for (const std::string ext : { ".seg.nrrd", ".nrrd", ".nii.gz", ".mha" })
+    {
+      const std::string path = dir + "/" + o.name + ext;
+      const auto written = ExportDilatedObject(l->logic.GetScene(), o.object, 8.0, &o, path);
+      ASSERT_EQ(written.size(), 1 + flagged.size()) << path;
+      LabelMapReadOptions options;
+      options.imageGrid = &study.image.GetGrid();
+      if (ext != ".seg.nrrd")
+        options.descriptionPath = path + ".txt";
+      std::vector<std::string> warnings;
+      const std::vector<LabelMap> layers = ReadLabelLayers(path, options, warnings);
+      EXPECT_TRUE(warnings.empty()) << path << ": " << warnings.front();
+      const auto counts = CountByName(layers);
+      EXPECT_EQ(counts.size(), 1 + flagged.size()) << path << ": no segment is empty";
+      std::uint64_t finds = 0;
+      for (std::size_t f = 0; f < flagged.size(); ++f)
+      {
+        const std::string name = o.name + " miss " + std::to_string(f + 1);
+        ASSERT_EQ(counts.count(name), 1u) << path << ": " << name;
+        EXPECT_EQ(counts.at(name), flagged[f]->voxels) << path << ": " << name;
+        EXPECT_EQ(written[f + 1].second, flagged[f]->voxels) << path << ": " << name;
+        finds += flagged[f]->voxels;
+      }
+      const std::uint64_t object = counts.at(o.name + " +8.0 mm");
+      if (ext == ".seg.nrrd")
+      {
+        EXPECT_EQ(layers.size(), 2u) << path << ": the finds overlap the dilated object";
+        EXPECT_EQ(object, dilated) << path << ": the dilated object stays whole";
+      }
+      else
+      {
+        EXPECT_LT(object, dilated) << path << ": the finds win over the dilation";
+        EXPECT_GE(object + finds, dilated) << path;
+      }
+    }
+  }
 }
 
 TEST(MarginQaReport, JsonHoldsTheFlagsAndTheirViewsAndPicturesLeaveVisibilityAlone)
