@@ -66,8 +66,27 @@ std::string ItkMessage(const itk::ExceptionObject& e)
 
 namespace
 {
+// ITK's own warnings off while one object works (ITK has only the global switch), so that a
+// folder with no series is said once, in the project's words, not first by ITK on stderr.
+class QuietItk
+{
+public:
+  QuietItk()
+    : was_(itk::Object::GetGlobalWarningDisplay())
+  {
+    itk::Object::SetGlobalWarningDisplay(false);
+  }
+  ~QuietItk() { itk::Object::SetGlobalWarningDisplay(was_); }
+  QuietItk(const QuietItk&) = delete;
+  QuietItk& operator=(const QuietItk&) = delete;
+
+private:
+  bool was_;
+};
+
 std::vector<std::string> DicomSeries(const std::string& folder)
 {
+  const QuietItk quiet;
   auto names = itk::GDCMSeriesFileNames::New();
   names->SetUseSeriesDetails(true);
   names->SetDirectory(folder);

@@ -12,6 +12,26 @@
 namespace segrc
 {
 
+namespace
+{
+// Why a study has no object to draw, in words that agree with the warnings of its files: none
+// was given, or those given (a label map placed elsewhere, an empty threshold) hold none.
+std::string NoObjectsWarning(const StudyFiles& files)
+{
+  const std::string block = "drawing the whole image block (block mode)";
+  if (files.labels.empty() && files.tubes.empty() && !files.threshold)
+  {
+    return files.image + ": no label map, threshold or tubes given: " + block +
+           "; give --labels, --tubes or --threshold LO[:HI] to render through objects";
+  }
+  return files.image + ": what was given (" +
+         (files.labels.empty() ? std::string() : "the label map " + files.labels + ", ") +
+         (files.tubes.empty() ? std::string() : "the tubes " + files.tubes + ", ") +
+         (files.threshold ? "the threshold, " : "") + "see the warnings above) holds no object " +
+         "on the image: " + block;
+}
+} // namespace
+
 SegmentedRayCastLogic::SegmentedRayCastLogic() = default;
 SegmentedRayCastLogic::~SegmentedRayCastLogic() = default;
 
@@ -27,10 +47,7 @@ void SegmentedRayCastLogic::AdoptStudy(std::unique_ptr<Study> study)
   {
     // An image alone would draw nothing at all; the whole block is what the user can see.
     display.mode = RenderMode::Block;
-    study->warnings.push_back(study->files.image +
-                              ": no label map, threshold or tubes given: drawing the whole image "
-                              "block (block mode); give --labels, --tubes or --threshold LO[:HI] "
-                              "to render through objects");
+    study->warnings.push_back(NoObjectsWarning(study->files));
   }
   if (display.sampleStepMm > 0.0)
   {

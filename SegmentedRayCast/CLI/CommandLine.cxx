@@ -13,10 +13,9 @@ namespace segrc::cli
 
 namespace
 {
-// The programs' words: a refusal points at --help, and "--" alone is an option no one takes.
-const options::Wording kProgramWording{ " (options start with --; see --help)",
-                                        " (see --help)",
-                                        2 };
+// The programs' words: "--" alone is an option no one takes. The pointer to --help is added
+// once, by ReportUsageError, to every usage error.
+const options::Wording kProgramWording{ " (options start with --)", "", 2 };
 
 options::Values ReadProgramOptions(int argc,
                                    char** argv,

@@ -127,6 +127,26 @@ void Hide(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
   }
 }
 
+// A picture of nothing is written (the user may want the frame), but not without a word.
+void WarnIfAllHidden(const cli::CommandLine& args, const SegmentedRayCastLogic& logic)
+{
+  const Scene& scene = logic.GetScene();
+  if (scene.Objects().empty() || logic.Display().mode == RenderMode::Block)
+  {
+    return; // the block is drawn whatever is hidden
+  }
+  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+  {
+    if (scene.IsDrawn(o))
+    {
+      return;
+    }
+  }
+  args.Note("segrc_render",
+            "warning: nothing is drawn: every object is hidden (by --hide or --hide-subtree); "
+            "the picture is empty");
+}
+
 // The display state the options ask for, over the logic's (which holds the image's window/level);
 // checked by the logic's one validation, a refusal being a usage error.
 void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
@@ -517,6 +537,7 @@ int RunRender(int argc, char** argv)
   }
   Hide(logic, args);
   SetDisplay(logic, args);
+  WarnIfAllHidden(args, logic);
   const Camera camera = CameraFromOptions(args, logic);
   ReportChoices(args, logic, camera);
   RenderFrames(args, logic, camera, turntable);

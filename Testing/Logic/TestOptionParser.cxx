@@ -113,11 +113,11 @@ TEST(Options, RefusesWhatItCannotTakeInTheWordsItAlwaysUsed)
   EXPECT_EQ(Refusal({ "--frob" }), "unknown option --frob");
   EXPECT_EQ(Refusal({ "--frob=3" }), "unknown option --frob");
   EXPECT_EQ(Refusal({ "--" }), "unexpected argument \"--\" (options start with --)");
-  const Wording programs{ " (options start with --; see --help)", " (see --help)", 2 };
-  EXPECT_EQ(Refusal({ "-x" }, programs),
-            "unexpected argument \"-x\" (options start with --; see --help)");
-  EXPECT_EQ(Refusal({ "--frob" }, programs), "unknown option --frob (see --help)");
-  EXPECT_EQ(Refusal({ "--" }, programs), "unknown option -- (see --help)");
+  // The programs' (ReportUsageError adds "(see --help)" once, after the refusal).
+  const Wording programs{ " (options start with --)", "", 2 };
+  EXPECT_EQ(Refusal({ "-x" }, programs), "unexpected argument \"-x\" (options start with --)");
+  EXPECT_EQ(Refusal({ "--frob" }, programs), "unknown option --frob");
+  EXPECT_EQ(Refusal({ "--" }, programs), "unknown option --");
 }
 
 TEST(Options, FindsAValueBeforeTheRestCanBeRead)

@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 #include <itkImageFileReader.h>
 
+#include "ImageIO.h"
 #include "Renderer.h"
 #include "Study.h"
 #include "TestSupport.h"
@@ -328,4 +329,90 @@ TEST(Programs, RenderSamplesExactlyOrByStep)
   EXPECT_EQ(
     segrc::test::Run(kRender + " --phantom " + dir + " --sampling fast --output x.png", out), 2);
   EXPECT_NE(out.find("--sampling must be exact or step"), std::string::npos) << out;
+}
+
+namespace
+{
+std::size_t Occurrences(const std::string& text, const std::string& what)
+{
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+    ++n;
+  return n;
+}
+
+// A 20 mm cube of grey at `originX`, and a label map of a ball, 20 mm along x from it less
+// 0.4 mm: the two grids touch in a slab thinner than a voxel, far from the ball.
+void WriteBarelyTouching(const std::string& dir)
+{
+  segrc::Grid grid;
+  grid.dims = { 20, 20, 20 };
+  auto grey = std::make_shared<std::vector<float>>(grid.VoxelCount(), 100.0f);
+  segrc::WriteVolume(segrc::Volume::FromVector(grid, grey), dir + "/image.nrrd");
+  auto ball = std::make_shared<std::vector<std::uint16_t>>(grid.VoxelCount(), 0);
+  for (int k = 0; k < 20; ++k)
+    for (int j = 0; j < 20; ++j)
+      for (int i = 0; i < 20; ++i)
+        if ((i - 10) * (i - 10) + (j - 10) * (j - 10) + (k - 10) * (k - 10) < 25)
+          (*ball)[grid.LinearIndex(i, j, k)] = 1;
+  grid.origin.x = 19.6;
+  segrc::WriteLabelMap(segrc::LabelMap::FromVector(grid, ball), dir + "/labels.nrrd");
+}
+} // namespace
+
+// The rough edges a first user met (issue 25): each is said once, in the project's words.
+TEST(Programs, RoughEdgesAreSaidOnceAndConsistently)
+{
+  const std::string dir = segrc::test::ScratchDir("programs-rough-edges");
+  std::string out;
+  ASSERT_EQ(segrc::test::Run(kPhantom + " --size 64x64x32 --output " + dir, out), 0) << out;
+  // A folder with no DICOM series: the project's message alone, not ITK's warning first.
+  std::filesystem::create_directories(dir + "/empty");
+  EXPECT_EQ(
+    segrc::test::Run(kRender + " --image " + dir + "/empty --output " + dir + "/a.png", out), 1);
+  EXPECT_NE(out.find(dir + "/empty: the folder holds no DICOM series"), std::string::npos) << out;
+  EXPECT_EQ(out.find("No Series"), std::string::npos) << out;
+  EXPECT_EQ(out.find("WARNING"), std::string::npos) << out;
+  // A usage error points at --help once.
+  EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --output a.png --bogus", out), 2);
+  EXPECT_NE(out.find("unknown option --bogus"), std::string::npos) << out;
+  EXPECT_EQ(Occurrences(out, "(see --help)"), 1u) << out;
+  EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --output a.png -x", out), 2);
+  EXPECT_EQ(Occurrences(out, "(see --help)"), 1u) << out;
+  EXPECT_EQ(segrc::test::Run(kInfo + " --phantom " + dir + " --frob", out), 2);
+  EXPECT_EQ(Occurrences(out, "(see --help)"), 1u) << out;
+  // GNU style, --name=FILE, as users type it.
+  EXPECT_EQ(segrc::test::Run(kRender + " --image=" + dir + "/phantom-image.mha --size=32x32" +
+                               " --output=" + dir + "/gnu.png",
+                             out),
+            0)
+    << out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/gnu.png")) << out;
+  // Every object hidden: the (black) picture is written, and the user is told why.
+  EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir +
+                               " --hide organ,kidney,tumour --hide-subtree 1 --size 32x32" +
+                               " --output " + dir + "/none.png",
+                             out),
+            0)
+    << out;
+  EXPECT_NE(out.find("nothing is drawn: every object is hidden"), std::string::npos) << out;
+  EXPECT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --hide organ --size 32x32" +
+                               " --output " + dir + "/some.png",
+                             out),
+            0);
+  EXPECT_EQ(out.find("nothing is drawn"), std::string::npos) << out;
+  // An image and a label map that barely touch: the warnings agree that a label map was given.
+  WriteBarelyTouching(dir);
+  EXPECT_EQ(segrc::test::Run(kRender + " --image " + dir + "/image.nrrd --labels " + dir +
+                               "/labels.nrrd --size 32x32 --output " + dir + "/touch.png",
+                             out),
+            0)
+    << out;
+  EXPECT_NE(out.find("labels.nrrd: none of the label map's"), std::string::npos) << out;
+  EXPECT_EQ(out.find("no label map, threshold or tubes given"), std::string::npos) << out;
+  EXPECT_NE(out.find("the label map " + dir +
+                     "/labels.nrrd, see the warnings above) holds no "
+                     "object on the image: drawing the whole image block"),
+            std::string::npos)
+    << out;
 }
