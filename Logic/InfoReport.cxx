@@ -164,12 +164,21 @@ void WriteInfoReport(const Study& study, std::ostream& out)
   {
     WriteTubes(study, out);
   }
-  // What a first picture will use: the grey mapping from the objects' intensities.
+  // What a first picture will use: the grey mapping from the objects' intensities, or, for an
+  // image alone (drawn in block mode), from the block MIP's rays.
   const Scene scene = MakeScene(study);
-  const DataWindow data = ComputeDataWindow(scene, LabelLayers(study));
+  const bool block = scene.Objects().empty();
+  const DataWindow data = block ? ComputeBlockWindow(scene, Compositing::MaximumIntensity)
+                                : ComputeDataWindow(scene, LabelLayers(study));
   out << "\nDefault grey mapping: window " << data.window << " level " << data.level << " ("
       << data.low << ".." << data.high;
-  if (data.objectsAlike)
+  if (block)
+  {
+    out << ", the 1st..99th percentile of " << data.samples
+        << " MIP values of the block's rays along the three axes: there are no objects; block "
+           "mode)\n";
+  }
+  else if (data.objectsAlike)
   {
     out << ": the " << data.alikeSamples << " intensities inside the objects are all about "
         << data.alikeValue << ", too alike to set a window; the width of the 1st..99th "
@@ -179,7 +188,7 @@ void WriteInfoReport(const Study& study, std::ostream& out)
   {
     out << ", the 1st..99th percentile of " << data.samples
         << (data.fromObjects ? " intensities inside the objects)\n"
-                             : " image voxels: there are no objects; block mode)\n");
+                             : " image voxels: the objects hold no voxels of the image)\n");
   }
   if (!study.warnings.empty())
   {

@@ -30,6 +30,18 @@ std::string NoObjectsWarning(const StudyFiles& files)
          (files.threshold ? "the threshold, " : "") + "see the warnings above) holds no object " +
          "on the image: " + block;
 }
+
+// The window the data suggests for what the display draws: in block mode, from the block's
+// rays (what the picture shows, and what the objects left out too); otherwise from the drawn
+// objects' intensities.
+DataWindow WindowOfTheData(const Scene& scene, const Study& study, const DisplayState& display)
+{
+  if (display.mode == RenderMode::Block)
+  {
+    return ComputeBlockWindow(scene, display.compositing);
+  }
+  return ComputeDataWindow(scene, LabelLayers(study));
+}
 } // namespace
 
 SegmentedRayCastLogic::SegmentedRayCastLogic() = default;
@@ -39,9 +51,6 @@ void SegmentedRayCastLogic::AdoptStudy(std::unique_ptr<Study> study)
 {
   auto scene = std::make_unique<Scene>(MakeScene(*study));
   DisplayState display = display_;
-  const DataWindow data = ComputeDataWindow(*scene, LabelLayers(*study));
-  display.window = data.window;
-  display.level = data.level;
   display.objects.clear();
   if (scene->Objects().empty())
   {
@@ -49,6 +58,9 @@ void SegmentedRayCastLogic::AdoptStudy(std::unique_ptr<Study> study)
     display.mode = RenderMode::Block;
     study->warnings.push_back(NoObjectsWarning(study->files));
   }
+  const DataWindow data = WindowOfTheData(*scene, *study, display);
+  display.window = data.window;
+  display.level = data.level;
   if (display.sampleStepMm > 0.0)
   {
     try
@@ -152,7 +164,7 @@ unsigned SegmentedRayCastLogic::FollowDataWindow()
   {
     return 0;
   }
-  dataWindow_ = ComputeDataWindow(*scene_, LabelLayers(*study_));
+  dataWindow_ = WindowOfTheData(*scene_, *study_, display_);
   if (display_.window == dataWindow_.window && display_.level == dataWindow_.level)
   {
     return 0;
@@ -480,9 +492,9 @@ void SegmentedRayCastLogic::RemoveObserver(int id)
 
 void SegmentedRayCastLogic::Notify(unsigned bits)
 {
-  if (bits & kVisibilityChanged)
+  if ((bits & kVisibilityChanged) || (bits & (kModeField | kCompositingField)))
   {
-    bits |= FollowDataWindow(); // the data's window follows what is drawn
+    bits |= FollowDataWindow(); // the data's window follows what is drawn, and how
   }
   // Copy first: an observer may add or remove observers.
   const auto observers = observers_;

@@ -44,7 +44,8 @@ Scene:
   --deep RAYS     deep mode: span (from the object's front to its back; default) or gated (only
                   inside the object grown by its margin, not in the gaps of a concave object)
   --window W --level L   grey mapping (default: the 1st..99th percentile of the intensities
-                  inside the drawn objects; printed)
+                  inside the drawn objects; in block mode, of the MIP values of the whole
+                  block's rays along its axes; printed)
   --grey          grey PNG instead of grey tinted by each object's colour
   --transparent   leave the background transparent (default: opaque black)
 Camera (a named view framing the drawn objects, or an explicit camera):
@@ -320,7 +321,14 @@ void ReportChoices(const cli::CommandLine& args,
   const DataWindow& data = logic.GetDataWindow();
   std::ostringstream line;
   line << "window " << d.window << " level " << d.level;
-  if (!logic.WindowLevelIsUsers())
+  if (!logic.WindowLevelIsUsers() && data.fromBlockRays)
+  {
+    line << " (" << data.low << ".." << data.high << ", block mode: from the whole block, what "
+         << "the picture shows: the 1st..99th percentile of the " << data.samples << " "
+         << (d.compositing == Compositing::MinimumIntensity ? "MinIP" : "MIP")
+         << " values of its rays along the three axes)";
+  }
+  else if (!logic.WindowLevelIsUsers())
   {
     if (data.objectsAlike)
     {

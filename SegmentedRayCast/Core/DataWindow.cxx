@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace segrc
@@ -56,6 +57,66 @@ private:
   std::array<std::size_t, kBins> counts_;
   std::size_t total_ = 0;
 };
+
+// The extreme along each axis-aligned row of the block: the values the block's rays from the
+// six standard views show (NaN for a row of non-finite voxels only).
+class AxisRays
+{
+public:
+  AxisRays(const glm::ivec3& dims, bool minimum)
+    : dims_(dims)
+    , minimum_(minimum)
+    , alongX_(static_cast<std::size_t>(dims.y) * dims.z, kNan)
+    , alongY_(static_cast<std::size_t>(dims.x) * dims.z, kNan)
+    , alongZ_(static_cast<std::size_t>(dims.x) * dims.y, kNan)
+  {
+  }
+  template<typename T>
+  void Visit(const T* data)
+  {
+    std::size_t v = 0;
+    for (int k = 0; k < dims_.z; ++k)
+      for (int j = 0; j < dims_.y; ++j)
+        for (int i = 0; i < dims_.x; ++i, ++v)
+        {
+          const float value = static_cast<float>(data[v]);
+          if (!std::isfinite(value))
+          {
+            continue;
+          }
+          Keep(alongX_[static_cast<std::size_t>(k) * dims_.y + j], value);
+          Keep(alongY_[static_cast<std::size_t>(k) * dims_.x + i], value);
+          Keep(alongZ_[static_cast<std::size_t>(j) * dims_.x + i], value);
+        }
+  }
+  void AddTo(Histogram& histogram) const
+  {
+    for (const std::vector<float>* rays : { &alongX_, &alongY_, &alongZ_ })
+    {
+      for (float r : *rays)
+      {
+        histogram.Add(static_cast<double>(r)); // NaN rows are skipped there
+      }
+    }
+  }
+
+private:
+  static constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+  void Keep(float& ray, float value) const
+  {
+    // A NaN ray (nothing yet) takes the first value: the comparisons are false for NaN.
+    if (minimum_ ? !(ray <= value) : !(ray >= value))
+    {
+      ray = value;
+    }
+  }
+  glm::ivec3 dims_;
+  bool minimum_;
+  std::vector<float> alongX_;
+  std::vector<float> alongY_;
+  std::vector<float> alongZ_;
+};
+
 // The window and level of the histogram's lowPercent..highPercent span.
 void SetSpan(const Histogram& histogram, double lowPercent, double highPercent, DataWindow& result)
 {
@@ -66,6 +127,23 @@ void SetSpan(const Histogram& histogram, double lowPercent, double highPercent, 
   result.level = 0.5 * (result.low + result.high);
 }
 } // namespace
+
+DataWindow ComputeBlockWindow(const Scene& scene,
+                              Compositing compositing,
+                              double lowPercent,
+                              double highPercent)
+{
+  const Volume& image = scene.Image();
+  const Volume::Range range = scene.ImageRange();
+  Histogram histogram(range.min, range.max);
+  AxisRays rays(image.GetGrid().dims, compositing == Compositing::MinimumIntensity);
+  image.Visit([&](const auto* data) { rays.Visit(data); });
+  rays.AddTo(histogram);
+  DataWindow result;
+  result.fromBlockRays = true;
+  SetSpan(histogram, lowPercent, highPercent, result);
+  return result;
+}
 
 DataWindow ComputeDataWindow(const Scene& scene,
                              const std::vector<const LabelMap*>& labels,

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "DisplayState.h"
 #include "LabelMap.h"
 #include "Scene.h"
 #include "segrc_core_export.h"
@@ -32,6 +33,9 @@ struct DataWindow
   bool objectsAlike = false;
   std::size_t alikeSamples = 0;
   double alikeValue = 0.0;
+  /// True when the samples were the block's rays (ComputeBlockWindow): what a block picture
+  /// shows, not the voxels.
+  bool fromBlockRays = false;
 };
 
 /// The lowPercent..highPercent span of the intensities of the drawn label objects' voxels (all
@@ -46,5 +50,17 @@ SEGRC_CORE_EXPORT DataWindow ComputeDataWindow(const Scene& scene,
                                                const std::vector<const LabelMap*>& labels,
                                                double lowPercent = 1.0,
                                                double highPercent = 99.0);
+
+/// The window of a block-mode picture, from what it shows: the lowPercent..highPercent span of
+/// the values of the rays through the scene's whole image block along its three axes (each row's
+/// maximum for MIP and alpha compositing, its minimum for MinIP), objects or not. A MIP shows the
+/// brightest sample of each ray, so the voxels' own percentiles (mostly background in a head) would
+/// put much of it at white. One pass over the image; the rays' values take 4 bytes each (nx*ny +
+/// ny*nz + nx*nz of them). Non-finite voxels are skipped. The window is at least
+/// DisplayLimits::kMinWindow.
+SEGRC_CORE_EXPORT DataWindow ComputeBlockWindow(const Scene& scene,
+                                                Compositing compositing,
+                                                double lowPercent = 1.0,
+                                                double highPercent = 99.0);
 
 } // namespace segrc

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "Error.h"
@@ -203,4 +205,90 @@ TEST(SegmentedRayCastLogic, TheDataWindowFollowsVisibilityUntilTheUserSetsOne)
   logic.ResetWindowLevel();
   EXPECT_FALSE(logic.WindowLevelIsUsers());
   EXPECT_EQ(logic.Display().level, all);
+}
+
+namespace
+{
+// The shares of the drawn pixels at the top of the window (white) and at its bottom (black).
+struct Ends
+{
+  double top = 0.0;
+  double bottom = 0.0;
+  std::size_t drawn = 0;
+};
+
+Ends WindowEnds(SegmentedRayCastLogic& logic, StandardView view)
+{
+  const Frame& frame = logic.Render(logic.FramedView(view, 128, 128, false));
+  const double high = logic.Display().level + 0.5 * logic.Display().window;
+  const double low = logic.Display().level - 0.5 * logic.Display().window;
+  Ends ends;
+  for (std::size_t p = 0; p < frame.value.size(); ++p)
+  {
+    if (!std::isfinite(frame.viewDepth[p]))
+      continue;
+    ++ends.drawn;
+    ends.top += frame.value[p] >= high ? 1.0 : 0.0;
+    ends.bottom += frame.value[p] <= low ? 1.0 : 0.0;
+  }
+  ends.top /= static_cast<double>(std::max<std::size_t>(1, ends.drawn));
+  ends.bottom /= static_cast<double>(std::max<std::size_t>(1, ends.drawn));
+  return ends;
+}
+} // namespace
+
+// An image alone is drawn as a block MIP: its window comes from what the MIP shows, so that the
+// picture is not mostly white (the voxels' percentiles, mostly background, would saturate it).
+TEST(SegmentedRayCastLogic, TheBlockWindowComesFromWhatTheBlockShows)
+{
+  const std::string dir = test::SharedData("itksnap_mricrop");
+  SEGRC_REQUIRE_SHARED(dir);
+  SegmentedRayCastLogic logic;
+  StudyFiles files;
+  files.image = dir + "/MRIcrop-orig.gipl.gz";
+  logic.LoadStudy(files);
+  ASSERT_EQ(logic.Display().mode, RenderMode::Block);
+  EXPECT_TRUE(logic.GetDataWindow().fromBlockRays);
+  for (StandardView view : { StandardView::Anterior, StandardView::Left, StandardView::Superior })
+  {
+    const Ends ends = WindowEnds(logic, view);
+    ASSERT_GT(ends.drawn, 1000u);
+    EXPECT_LT(ends.top, 0.10) << "view " << static_cast<int>(view);
+    EXPECT_GT(ends.top, 0.0) << "the brightest reach white";
+  }
+  // The voxels' 1st..99th percentile (the window before) put a fifth of the head at white.
+  const DataWindow voxels = ComputeDataWindow(logic.GetScene(), {});
+  logic.SetWindowLevel(voxels.window, voxels.level);
+  EXPECT_GT(WindowEnds(logic, StandardView::Anterior).top, 0.15);
+}
+
+// With labels (the phantom) in block mode the window is the whole block's, so the tissue the
+// labels left out shows in grey; back in deep mode it is the objects' again.
+TEST(SegmentedRayCastLogic, TheBlockWindowShowsWhatTheLabelsLeftOut)
+{
+  SegmentedRayCastLogic logic;
+  logic.LoadPhantom({ 96, 96, 48 });
+  const DataWindow objects = logic.GetDataWindow();
+  EXPECT_TRUE(objects.fromObjects);
+  DisplayState d = logic.Display();
+  d.mode = RenderMode::Block;
+  logic.SetDisplay(d);
+  EXPECT_TRUE(logic.GetDataWindow().fromBlockRays);
+  EXPECT_FALSE(logic.WindowLevelIsUsers());
+  EXPECT_LT(logic.GetDataWindow().low, objects.low);
+  const Ends ends = WindowEnds(logic, StandardView::Anterior);
+  ASSERT_GT(ends.drawn, 1000u);
+  EXPECT_LT(ends.top, 0.10);
+  // The objects' window (before) left most of the block black: only the objects' bright range
+  // showed. The block's leaves black little more than the air around the body.
+  logic.SetWindowLevel(objects.window, objects.level);
+  const Ends before = WindowEnds(logic, StandardView::Anterior);
+  EXPECT_GT(before.bottom, 0.7);
+  EXPECT_LT(ends.bottom, 0.5 * before.bottom) << "what the labels left out shows";
+  logic.ResetWindowLevel();
+  d = logic.Display();
+  d.mode = RenderMode::Deep;
+  logic.SetDisplay(d);
+  EXPECT_EQ(logic.Display().window, objects.window);
+  EXPECT_EQ(logic.Display().level, objects.level);
 }
