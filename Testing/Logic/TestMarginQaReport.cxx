@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -171,6 +172,51 @@ TEST(MarginQaReport, ExportsKeepEveryFindWhateverTheMargin)
         EXPECT_LT(object, dilated) << path << ": the finds win over the dilation";
         EXPECT_GE(object + finds, dilated) << path;
       }
+    }
+  }
+}
+
+// A segment that would be empty is left out of the file (and its count of 0 returned, for the
+// caller to say so); a flagged structure with no voxels is no segment at all.
+TEST(MarginQaReport, AnExportListsNoEmptySegment)
+{
+  const auto l = LoadPhantom();
+  const Scene& scene = l->logic.GetScene();
+  ObjectQa covering = l->report.objects[l->organ];
+  covering.structures.assign(2, ShellStructure{});
+  covering.structures[0].flagged = true; // no voxels
+  covering.structures[1].flagged = true; // every voxel of the dilated organ
+  covering.structures[1].voxelIndices = DilatedObjectVoxels(scene, covering.object, 2.0);
+  covering.structures[1].voxels = covering.structures[1].voxelIndices.size();
+  const std::string dir = test::ScratchDir("qa-export-empty");
+  const Grid& grid = l->logic.GetStudy().image.GetGrid();
+  for (const std::string name : { "all.nrrd", "all.seg.nrrd" })
+  {
+    const std::string path = dir + "/" + name;
+    const auto written = ExportDilatedObject(scene, covering.object, 2.0, &covering, path);
+    ASSERT_EQ(written.size(), 2u) << name << ": the structure with no voxels is no segment";
+    EXPECT_EQ(written[1].second, covering.structures[1].voxels) << name;
+    LabelMapReadOptions options;
+    options.imageGrid = &grid;
+    if (name == "all.nrrd")
+      options.descriptionPath = path + ".txt";
+    std::vector<std::string> warnings;
+    const auto counts = CountByName(ReadLabelLayers(path, options, warnings));
+    if (name == "all.nrrd")
+    {
+      // The find won over every voxel of the organ: the organ's segment is left out.
+      EXPECT_EQ(written[0].second, 0u);
+      EXPECT_EQ(counts.size(), 1u);
+      EXPECT_EQ(counts.count("organ +2.0 mm"), 0u);
+      std::ifstream in(path + ".txt");
+      const std::string text((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      EXPECT_EQ(text.find("organ +2.0 mm"), std::string::npos) << text;
+    }
+    else
+    {
+      EXPECT_EQ(written[0].second, covering.structures[1].voxels); // layered: both whole
+      EXPECT_EQ(counts.size(), 2u);
     }
   }
 }
