@@ -92,16 +92,23 @@ void WriteQaTable(const QaReport& report, std::ostream& out)
     std::size_t n = 0;
     for (const ShellStructure& st : o.structures)
     {
-      if (!st.flagged && n >= 3)
+      if (!st.flagged && !st.passing && n >= 3)
       {
         continue; // noise: the first few are enough to show what was left out
       }
       ++n;
-      out << "  " << (st.flagged ? "FLAG " : "     ") << Number(st.volumeMm3, 1) << " mm3 ("
-          << st.voxels << " voxels) at LPS " << Point(st.centroidLps) << " RAS "
-          << Point(Ras(st.centroidLps)) << ", from " << Number(st.firstMarginMm, 1)
-          << " mm (all by " << Number(st.wholeMarginMm, 1) << "), mean " << st.mean << ", peak "
-          << st.peak;
+      out << "  "
+          << (st.flagged   ? "FLAG "
+              : st.passing ? "PASS "
+                           : "     ")
+          << Number(st.volumeMm3, 1) << " mm3 (" << st.voxels << " voxels) at LPS "
+          << Point(st.centroidLps) << " RAS " << Point(Ras(st.centroidLps)) << ", from "
+          << Number(st.firstMarginMm, 1) << " mm (all by " << Number(st.wholeMarginMm, 1)
+          << "), mean " << st.mean << ", peak " << st.peak << ", " << st.shape;
+      if (st.passing)
+      {
+        out << " passing (traced to " << Number(st.reachMm, 1) << " mm)";
+      }
       if (!st.touchesLabels.empty() || !st.touchesTubes.empty())
       {
         out << ", touches";
@@ -141,6 +148,10 @@ nlohmann::json StructureJson(const ShellStructure& st,
                      { "touchesLabels", st.touchesLabels },
                      { "touchesTubes", st.touchesTubes },
                      { "shareInTubes", st.shareInTubes },
+                     { "passing", st.passing },
+                     { "shape", st.shape },
+                     { "axesMm", Vec(st.axesMm) },
+                     { "reachMm", st.reachMm },
                      { "flagged", st.flagged },
                      { "reason", st.reason } };
   for (const QaPicture& p : pictures)

@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include <glm/matrix.hpp>
+
 #include "DisplayState.h"
 #include "Error.h"
 #include "ObjectDistance.h"
@@ -49,6 +51,15 @@ std::string Mm(double v)
   return out.str();
 }
 
+// The margin the object's distance map covers: the largest reported one, the trace past it that
+// tells a passing structure, and a voxel's diagonal so a traced path cannot step over the
+// trace's far edge.
+double MapMarginMm(const Scene& scene, const QaOptions& options)
+{
+  return options.marginsMm.back() + std::max(0.0, options.passingTraceMm) +
+         glm::length(scene.LabelGrid().spacing);
+}
+
 // Refuses an object whose report would need more than QaOptions::maxWorkingBytes, before any
 // buffer is allocated. At most, per box voxel: the distance (4 bytes), the component (4), the
 // tube mask (1), a shell entry (8) and its value in one margin's list (4); per object voxel its
@@ -56,7 +67,8 @@ std::string Mm(double v)
 void CheckWorkingBytes(const Scene& scene, const SceneObject& so, const QaOptions& options)
 {
   const double largest = options.marginsMm.back();
-  const std::size_t boxVoxels = ObjectDistance::GrownBox(scene, so.label, largest).Count();
+  const std::size_t boxVoxels =
+    ObjectDistance::GrownBox(scene, so.label, MapMarginMm(scene, options)).Count();
   const BoundaryObject* own = scene.Boundary().FindObject(so.label);
   const double need = 21.0 * static_cast<double>(boxVoxels) +
                       4.0 * static_cast<double>(own != nullptr ? own->voxelCount : 0);
@@ -106,6 +118,8 @@ struct Inspection
     , box(d.Box())
     , r0(s.VoxelSphereRadius())
     , reach2(ReachSquared(r0, o.marginsMm))
+    , passMm(o.marginsMm.back() + std::max(0.0, o.passingTraceMm))
+    , traceReach2((r0 + MapMarginMm(s, o)) * (r0 + MapMarginMm(s, o)))
   {
   }
   const T* image;
@@ -118,6 +132,8 @@ struct Inspection
   const BoxIndex& box;
   double r0; // a boundary voxel's sphere radius before dilation (mm)
   std::vector<double> reach2;
+  double passMm;      // how far beyond the spheres a passing structure's traced region reaches
+  double traceReach2; // the squared distance (mm^2) the trace stops at: passMm plus a diagonal
 
   // The smallest reported margin whose shell holds a voxel at squared distance d2 (the largest
   // for one beyond them all).
@@ -311,6 +327,7 @@ ShellStructure GrowStructure(const Inspection<T>& in,
   st.nearestMm = std::sqrt(best2) - in.r0;
   st.firstMarginMm = in.MarginHolding(best2);
   st.wholeMarginMm = in.MarginHolding(worst2);
+  st.reachMm = std::sqrt(worst2) - in.r0;
   st.touchesLabels.assign(touches.begin(), touches.end());
   std::sort(st.voxelIndices.begin(), st.voxelIndices.end());
   return st;
@@ -381,12 +398,174 @@ std::size_t FindTubesReaching(const Inspection<T>& in,
   return component.size();
 }
 
+// Running first and second moments of voxel centres (world, mm): their principal axes.
+struct Moments
+{
+  double n = 0.0;
+  glm::dvec3 sum{ 0.0 };
+  glm::dmat3 outer{ 0.0 };
+  void Add(const glm::dvec3& p)
+  {
+    n += 1.0;
+    sum += p;
+    outer += glm::outerProduct(p, p);
+  }
+  glm::dmat3 Covariance() const
+  {
+    const glm::dvec3 mean = sum / n;
+    return outer / n - glm::outerProduct(mean, mean);
+  }
+};
+
+// The eigenvalues of a symmetric 3x3 matrix, largest first, in closed form (the trigonometric
+// solution of its characteristic cubic): no iteration, so no convergence to check.
+glm::dvec3 SymmetricEigenvalues(const glm::dmat3& a)
+{
+  const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+  const double q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
+  const double p2 = (a[0][0] - q) * (a[0][0] - q) + (a[1][1] - q) * (a[1][1] - q) +
+                    (a[2][2] - q) * (a[2][2] - q) + 2.0 * off;
+  if (!(p2 > 1e-18))
+  {
+    return glm::dvec3(q); // a multiple of the identity
+  }
+  const double p = std::sqrt(p2 / 6.0);
+  const glm::dmat3 b = (a - q * glm::dmat3(1.0)) / p;
+  const double r = std::clamp(glm::determinant(b) / 2.0, -1.0, 1.0);
+  const double phi = std::acos(r) / 3.0;
+  const double largest = q + 2.0 * p * std::cos(phi);
+  const double smallest = q + 2.0 * p * std::cos(phi + 2.0 * 3.14159265358979323846 / 3.0);
+  return { largest, 3.0 * q - largest - smallest, smallest };
+}
+
+// The principal axes' spreads and the shape they give (see ShellStructure::shape).
+void SetShape(const Moments& moments, ShellStructure& st)
+{
+  const glm::dvec3 l = glm::max(SymmetricEigenvalues(moments.Covariance()), glm::dvec3(0.0));
+  st.axesMm = glm::sqrt(l);
+  if (l.x > 0.0 && l.x >= 4.0 * l.y)
+    st.shape = "tube";
+  else if (l.y > 0.0 && l.y >= 4.0 * l.z)
+    st.shape = "sheet";
+  else
+    st.shape = "blob";
+}
+
+// A voxel the trace past the shell may enter: beyond the largest margin's shell, within the
+// trace's reach, in no object, brighter than `threshold` and not yet traced for this structure.
+template<typename T>
+bool Traceable(const Inspection<T>& in,
+               float threshold,
+               std::int32_t stamp,
+               const std::vector<std::int32_t>& component,
+               std::size_t b)
+{
+  const double d2 = in.distance.Squared(b);
+  if (component[b] > 0 || component[b] == stamp || d2 <= in.reach2.back() || d2 > in.traceReach2)
+  {
+    return false;
+  }
+  const std::size_t v = in.box.Linear(b);
+  return static_cast<float>(in.image[v]) > threshold && !in.labels.Has(v, in.label) &&
+         !in.labels.Any(v);
+}
+
+// Queues the traceable 26-neighbours of grid voxel p, stamped as traced.
+template<typename T>
+void QueueTraceable(const Inspection<T>& in,
+                    float threshold,
+                    std::int32_t stamp,
+                    const glm::ivec3& p,
+                    std::vector<std::int32_t>& component,
+                    std::vector<std::size_t>& queue)
+{
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+      {
+        const glm::ivec3 q = p + glm::ivec3(dx, dy, dz);
+        if (in.box.Contains(q) && Traceable(in, threshold, stamp, component, in.box.FromIndex(q)))
+        {
+          component[in.box.FromIndex(q)] = stamp;
+          queue.push_back(in.box.FromIndex(q));
+        }
+      }
+}
+
+// Follows structure `id`'s bright region out of the largest margin's shell, as far as the trace
+// reaches, adding the traced voxels to `moments`; sets whether it passes through (reaches the
+// trace's far edge or the image's edge) and how far it reaches. Traced voxels are stamped
+// -(id + 1) in `component`, so each structure traces on its own.
+template<typename T>
+void TraceBeyondShell(const Inspection<T>& in,
+                      float threshold,
+                      std::int32_t id,
+                      std::vector<std::int32_t>& component,
+                      std::vector<std::size_t>& queue,
+                      Moments& moments,
+                      ShellStructure& st)
+{
+  const std::int32_t stamp = -(id + 1);
+  queue.clear();
+  for (std::uint32_t v : st.voxelIndices)
+  {
+    QueueTraceable(in, threshold, stamp, in.grid.IndexFromLinear(v), component, queue);
+  }
+  double far2 = 0.0;
+  bool leavesImage = false;
+  while (!queue.empty())
+  {
+    const std::size_t b = queue.back();
+    queue.pop_back();
+    const glm::ivec3 p = in.box.Index(b);
+    far2 = std::max(far2, in.distance.Squared(b));
+    leavesImage = leavesImage || glm::any(glm::equal(p, glm::ivec3(0))) ||
+                  glm::any(glm::equal(p, in.grid.dims - 1));
+    moments.Add(in.grid.WorldFromIndex(glm::dvec3(p)));
+    QueueTraceable(in, threshold, stamp, p, component, queue);
+  }
+  if (far2 > 0.0)
+  {
+    st.reachMm = std::sqrt(far2) - in.r0;
+  }
+  st.passing = leavesImage || st.reachMm >= in.passMm;
+}
+
+// Each structure's shape, and for those big and bright enough to be flagged (at least
+// minStructureMm3, mean at least `clear`) whether it passes through the margin.
+template<typename T>
+void MeasurePassing(const Inspection<T>& in,
+                    float threshold,
+                    float clear,
+                    std::vector<std::int32_t>& component,
+                    std::vector<ShellStructure>& structures)
+{
+  std::vector<std::size_t> queue;
+  for (std::size_t s = 0; s < structures.size(); ++s)
+  {
+    ShellStructure& st = structures[s];
+    Moments moments;
+    for (std::uint32_t v : st.voxelIndices)
+    {
+      moments.Add(in.grid.WorldFromIndex(glm::dvec3(in.grid.IndexFromLinear(v))));
+    }
+    if (st.volumeMm3 >= in.options.minStructureMm3 && st.mean >= clear)
+    {
+      TraceBeyondShell(
+        in, threshold, static_cast<std::int32_t>(s) + 1, component, queue, moments, st);
+    }
+    SetShape(moments, st);
+  }
+}
+
 // Pass 2: the bright left-out shell voxels (brighter than `threshold`), joined into
-// 26-connected structures with the tubes that reach them, largest first. Returns the bytes of
-// the buffers it used.
+// 26-connected structures with the tubes that reach them, their shapes and whether those at least
+// `clear` on average pass through the margin, largest first. Returns the bytes of the buffers it
+// used.
 template<typename T>
 std::size_t FindStructures(const Inspection<T>& in,
                            float threshold,
+                           float clear,
                            std::vector<ShellStructure>& structures)
 {
   std::vector<std::int32_t> component = MarkBrightVoxels(in, threshold);
@@ -403,6 +582,7 @@ std::size_t FindStructures(const Inspection<T>& in,
   if (!structures.empty())
   {
     bytes += FindTubesReaching(in, component, structures);
+    MeasurePassing(in, threshold, clear, component, structures);
   }
   std::stable_sort(structures.begin(),
                    structures.end(),
@@ -440,6 +620,7 @@ struct VerdictCounts
   std::size_t flagged = 0;
   std::size_t noise = 0;
   std::size_t explained = 0;
+  std::size_t passing = 0;
 };
 
 // Why a flagged structure is a likely miss, in plain words.
@@ -461,6 +642,10 @@ void DescribeMiss(const ShellStructure& st,
       why << " where tube " << st.touchesTubes.front() << " enters";
     }
     why << ": the label may leave out a hilum or neck";
+    if (st.passing)
+    {
+      why << " (it runs on past the margin, as a " << st.shape << ")";
+    }
   }
   else if (!st.touchesTubes.empty())
   {
@@ -508,6 +693,14 @@ void JudgeStructure(ShellStructure& st,
         << "% of it: a segmented vessel passing the " << qa.name;
     ++counts.explained;
   }
+  else if (st.passing && !notch)
+  {
+    why << "a " << st.shape << " that runs on past the " << Mm(options.marginsMm.back())
+        << " mm margin (traced to " << Mm(st.reachMm)
+        << " mm or the image's edge): anatomy passing the " << qa.name
+        << " (a vessel, a sinus, a membrane), not part of it";
+    ++counts.passing;
+  }
   else
   {
     st.flagged = true;
@@ -520,6 +713,27 @@ void JudgeStructure(ShellStructure& st,
     st.voxelIndices.shrink_to_fit();
   }
   st.reason = why.str();
+}
+
+// "2 segmented vessels, 1 passing structure and 3 noise-sized bright spots": the unflagged
+// verdicts that occurred.
+std::string ListVerdicts(const VerdictCounts& n)
+{
+  std::vector<std::string> parts;
+  auto add = [&](std::size_t count, const char* one, const char* many)
+  {
+    if (count > 0)
+      parts.push_back(std::to_string(count) + " " + (count > 1 ? many : one));
+  };
+  add(n.explained, "segmented vessel", "segmented vessels");
+  add(n.passing, "passing structure", "passing structures");
+  add(n.noise, "noise-sized bright spot", "noise-sized bright spots");
+  std::string text;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+  {
+    text += (i == 0 ? "" : i + 1 == parts.size() ? " and " : ", ") + parts[i];
+  }
+  return text;
 }
 
 // The object's summary in plain words, once its structures are judged.
@@ -546,20 +760,16 @@ std::string ObjectSummary(const ObjectQa& qa, const VerdictCounts& n, const QaOp
   {
     summary << n.flagged << " bright structure" << (n.flagged > 1 ? "s" : "") << " in its "
             << Mm(largest) << " mm margin that no object holds";
+    if (n.passing > 0)
+      summary << " (and " << n.passing << " passing through it, not counted)";
   }
   else if (qa.edgeOutside)
   {
     // The edge is the whole finding.
   }
-  else if (n.noise + n.explained > 0)
+  else if (n.noise + n.explained + n.passing > 0)
   {
-    summary << "complete: in its margin only";
-    if (n.explained > 0)
-      summary << " " << n.explained << " segmented vessel" << (n.explained > 1 ? "s" : "");
-    if (n.explained > 0 && n.noise > 0)
-      summary << " and";
-    if (n.noise > 0)
-      summary << " " << n.noise << " noise-sized bright spot" << (n.noise > 1 ? "s" : "");
+    summary << "complete: in its margin only " << ListVerdicts(n);
   }
   else
   {
@@ -586,7 +796,7 @@ ObjectQa InspectObject(const T* image,
   qa.label = so.label;
   qa.name = so.name;
   CheckWorkingBytes(scene, so, options);
-  const ObjectDistance distance(scene, so.label, options.marginsMm.back());
+  const ObjectDistance distance(scene, so.label, MapMarginMm(scene, options));
   const Inspection<T> in(image, scene, labels, options, so.label, distance);
   std::vector<float> inside;
   std::vector<std::pair<std::uint8_t, float>> shell;
@@ -606,7 +816,8 @@ ObjectQa InspectObject(const T* image,
     return qa;
   }
   qa.edgeOutside = EdgeLiesOutside(qa);
-  workingBytes += FindStructures(in, qa.inside.p95, qa.structures);
+  const float clear = qa.inside.p95 + (qa.inside.p95 - qa.inside.median);
+  workingBytes += FindStructures(in, qa.inside.p95, clear, qa.structures);
   const BoundaryObject* bounds = scene.Boundary().FindObject(so.label);
   VerdictCounts counts;
   for (ShellStructure& st : qa.structures)

@@ -25,6 +25,11 @@ struct QaOptions
   std::vector<double> marginsMm{ 1.0, 2.0, 3.0, 5.0 };
   /// A bright structure smaller than this (mm^3) is listed as noise, never flagged.
   double minStructureMm3 = 5.0;
+  /// How far (mm) past the largest margin's shell a bright structure is traced: one whose
+  /// connected bright voxels (in no object) reach this far beyond the shell, or the image's
+  /// edge, runs on through the margin (a vessel, a sinus, a membrane) and is not part of the
+  /// object.
+  double passingTraceMm = 3.0;
   /// An object whose working buffers would need more than this is refused with an error that
   /// says so (a margin of hundreds of mm on a big volume), before anything is allocated.
   std::size_t maxWorkingBytes = std::size_t(4) << 30;
@@ -55,7 +60,9 @@ struct ShellStats
 /// QaOptions::minStructureMm3, clearly bright (its mean above the object's 95th percentile by
 /// the object's own spread, p95 - median: a noise cluster just over the p95 is not), and either no
 /// tube explains it (under half its voxels lie in tubes) or it lies in a notch of the object (where
-/// a vessel enters a hilum the label left out).
+/// a vessel enters a hilum the label left out), and it does not pass through the margin (its bright
+/// region, traced QaOptions::passingTraceMm past the largest margin's shell, ends there) unless it
+/// lies in a notch.
 struct ShellStructure
 {
   std::uint64_t voxels = 0;
@@ -75,6 +82,19 @@ struct ShellStructure
   /// On how many of the 6 axis directions from its centroid the object lies (within the
   /// object's box): 4 or more means it sits in a notch or hollow of the object.
   int enclosedSides = 0;
+  /// Its bright region, traced past the largest margin's shell, goes on at least
+  /// QaOptions::passingTraceMm further (or to the image's edge): it passes through the margin.
+  /// Traced only for structures big and bright enough to be flagged otherwise.
+  bool passing = false;
+  /// How far (mm) beyond the object's spheres the traced region reaches (at most the largest
+  /// margin plus the trace and a voxel); for an untraced structure, its own farthest voxel's.
+  double reachMm = 0.0;
+  /// The standard deviations (mm) of its voxel centres (and of the voxels traced past the shell)
+  /// along their principal axes, largest first, and the shape they give (the eigenvalues of the
+  /// covariance, l1 >= l2 >= l3): "tube" when l1 >= 4 l2 (one axis at least twice the next),
+  /// else "sheet" when l2 >= 4 l3 (two axes at least twice the third), else "blob".
+  glm::dvec3 axesMm{ 0.0 };
+  std::string shape;
   bool flagged = false;
   std::string reason; ///< plain words: why it is flagged, or why not
   /// Its voxels (linear indices, ascending), kept for export only when it is flagged.

@@ -377,3 +377,103 @@ TEST(MarginQa, NanVoxelsAreLeftOutOfTheStatistics)
     EXPECT_TRUE(std::isfinite(s.stats.median) && std::isfinite(s.stats.max));
   EXPECT_EQ(Flagged(o).size(), 1u) << "the rod is still found: " << o.reason;
 }
+
+namespace
+{
+
+// The passing scene: a bright blob (radius 8 mm, labelled to 8.5 mm) in noisy background, with
+// a missed bump on its surface at +z (a ball of radius 3 mm centred 1 mm outside the label), a
+// bright tube (radius 1.5 mm) along z whose wall lies 2 mm from the label at +x and that runs
+// the grid's whole length, and a bright sheet (1.5 mm thick) in the plane y = -11.25 mm, 2 mm
+// from the label at -y, spanning the grid.
+struct PassingLayout
+{
+  double blob = 8.0;
+  double label = 8.5;
+  glm::dvec3 bump{ 0.0, 0.0, 9.5 };
+  double bumpRadius = 3.0;
+  double tubeAxisX = 8.5 + 2.0 + 1.5;
+  double tubeRadius = 1.5;
+  double sheetY = -(8.5 + 2.0 + 0.75);
+  double sheetHalfThickness = 0.75;
+};
+
+std::unique_ptr<BallScene> MakePassingScene(const PassingLayout& l)
+{
+  Grid g;
+  g.dims = { 56, 56, 56 };
+  g.spacing = glm::dvec3(1.0);
+  g.origin = -(glm::dvec3(g.dims) * 0.5);
+  auto grey = std::make_shared<std::vector<float>>(g.VoxelCount());
+  auto labels = std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 0);
+  std::mt19937 random(11);
+  std::normal_distribution<float> noise(0.0f, 10.0f);
+  for (std::size_t v = 0; v < g.VoxelCount(); ++v)
+  {
+    const glm::dvec3 p = g.WorldFromIndex(glm::dvec3(g.IndexFromLinear(v)));
+    const double cover = std::clamp(l.blob + 0.5 - glm::length(p), 0.0, 1.0);
+    float value = static_cast<float>(60.0 + cover * 340.0);
+    const bool bump = glm::distance(p, l.bump) < l.bumpRadius;
+    const bool tube = std::hypot(p.x - l.tubeAxisX, p.y) < l.tubeRadius;
+    const bool sheet = std::abs(p.y - l.sheetY) < l.sheetHalfThickness;
+    if (bump || tube || sheet)
+      value = 700.0f;
+    (*grey)[v] = value + noise(random);
+    (*labels)[v] = glm::length(p) <= l.label ? 1 : 0;
+  }
+  auto s = std::make_unique<BallScene>();
+  s->labels = LabelMap::FromVector(g, labels);
+  s->labels.DiscoverObjects();
+  s->scene = Scene(Volume::FromVector(g, grey));
+  s->scene.SetLabels(s->labels, ExtractBoundaryVoxels(s->labels));
+  return s;
+}
+
+// The unflagged structure nearest `where`, or null.
+const ShellStructure* Passing(const ObjectQa& o, const glm::dvec3& where, double within)
+{
+  for (const ShellStructure& st : o.structures)
+    if (!st.flagged && st.passing && glm::distance(st.centroidLps, where) < within)
+      return &st;
+  return nullptr;
+}
+
+} // namespace
+
+TEST(MarginQa, StructuresPassingThroughTheMarginAreListedNotFlagged)
+{
+  const PassingLayout l;
+  const auto s = MakePassingScene(l);
+  const QaReport report = MarginQa(s->scene);
+  const ObjectQa& o = Find(report, 1);
+  // The bump ends within the margin: a miss, and not passing.
+  const auto flags = Flagged(o);
+  ASSERT_EQ(flags.size(), 1u) << o.reason;
+  EXPECT_LT(glm::distance(flags.front()->centroidLps, l.bump), 3.0) << flags.front()->reason;
+  EXPECT_FALSE(flags.front()->passing) << flags.front()->reason;
+  EXPECT_LT(flags.front()->reachMm, 5.0);
+  // The tube and the sheet run on past the 5 mm margin: listed as passing, with their shapes.
+  const ShellStructure* tube = Passing(o, { l.tubeAxisX, 0.0, 0.0 }, 3.0);
+  ASSERT_NE(tube, nullptr) << o.reason;
+  EXPECT_EQ(tube->shape, "tube") << tube->axesMm.x << " " << tube->axesMm.y;
+  EXPECT_GE(tube->reachMm, 8.0);
+  EXPECT_NE(tube->reason.find("runs on past the 5.0 mm margin"), std::string::npos) << tube->reason;
+  const ShellStructure* sheet = Passing(o, { 0.0, l.sheetY, 0.0 }, 3.0);
+  ASSERT_NE(sheet, nullptr) << o.reason;
+  EXPECT_EQ(sheet->shape, "sheet") << sheet->axesMm.y << " " << sheet->axesMm.z;
+  EXPECT_NE(o.reason.find("2 passing through it"), std::string::npos) << o.reason;
+}
+
+TEST(MarginQa, AStructureLongerThanTheShellButInsideItIsNotPassing)
+{
+  // The phantom's missed vessel runs 2 mm outside the organ, along it, within the 5 mm shell:
+  // however long, it ends within the margin and stays a miss.
+  const auto s = MakePhantomScene();
+  const QaReport report = MarginQa(s->scene);
+  const auto organFlags = Flagged(Find(report, 1));
+  ASSERT_EQ(organFlags.size(), 1u);
+  EXPECT_FALSE(organFlags.front()->passing) << organFlags.front()->reason;
+  EXPECT_EQ(organFlags.front()->shape, "tube") << organFlags.front()->axesMm.x;
+  // The hilum stays flagged by its notch, whether or not its vessel runs on.
+  EXPECT_EQ(Flagged(Find(report, 2)).size(), 1u);
+}

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -268,6 +269,12 @@ TEST(MarginQaReport, JsonHoldsTheFlagsAndTheirViewsAndPicturesLeaveVisibilityAlo
         EXPECT_EQ(s["view"]["position"].size(), 3u);
         EXPECT_FALSE(s["view"]["png"].get<std::string>().empty());
       }
+      // Every structure says whether it passes through the margin, and its shape.
+      EXPECT_TRUE(s["passing"].is_boolean());
+      EXPECT_NE(std::string("tube sheet blob").find(s["shape"].get<std::string>()),
+                std::string::npos)
+        << s["shape"];
+      EXPECT_EQ(s["axesMm"].size(), 3u);
       // RAS is LPS with x and y negated.
       EXPECT_DOUBLE_EQ(s["centroidRas"][0].get<double>(), -s["centroidLps"][0].get<double>());
     }
@@ -277,6 +284,40 @@ TEST(MarginQaReport, JsonHoldsTheFlagsAndTheirViewsAndPicturesLeaveVisibilityAlo
   EXPECT_NE(test::ErrorOf([&] { WriteQaJson(l->report, views, dir + "/none/qa.json"); })
               .find("none/qa.json"),
             std::string::npos);
+}
+
+TEST(MarginQaReport, APassingStructureIsListedWithItsShape)
+{
+  // A report with one structure that passes through the margin: the table marks it PASS with
+  // its shape and how far it was traced, and the JSON carries the same.
+  QaReport report;
+  report.marginsMm = { 5.0 };
+  ObjectQa o;
+  o.label = 4;
+  o.name = "edema";
+  o.shells.resize(1);
+  ShellStructure st;
+  st.voxels = 40;
+  st.volumeMm3 = 40.0;
+  st.passing = true;
+  st.shape = "sheet";
+  st.axesMm = { 4.0, 3.0, 0.5 };
+  st.reachMm = 8.4;
+  st.reason = "a sheet that runs on past the 5.0 mm margin";
+  o.structures.push_back(st);
+  o.reason = "complete: in its margin only 1 passing structure";
+  report.objects.push_back(o);
+  std::ostringstream table;
+  WriteQaTable(report, table);
+  EXPECT_NE(table.str().find("  PASS 40.0 mm3"), std::string::npos) << table.str();
+  EXPECT_NE(table.str().find("sheet passing (traced to 8.4 mm)"), std::string::npos) << table.str();
+  const nlohmann::json j = nlohmann::json::parse(QaJson(report, {}));
+  const auto& s = j["objects"][0]["structures"][0];
+  EXPECT_TRUE(s["passing"].get<bool>());
+  EXPECT_EQ(s["shape"], "sheet");
+  EXPECT_DOUBLE_EQ(s["reachMm"].get<double>(), 8.4);
+  EXPECT_DOUBLE_EQ(s["axesMm"][2].get<double>(), 0.5);
+  EXPECT_FALSE(s["flagged"].get<bool>());
 }
 
 TEST(MarginQaReport, ProgramReportsExportsAndRefusesBadOptions)
