@@ -329,6 +329,17 @@ void PlaceLayer(LabelMap& labels,
   }
 }
 
+template<typename T>
+std::size_t LabelledVoxels(const itkbridge::Pixels<T>& pixels, unsigned layer)
+{
+  std::size_t labelled = 0;
+  for (std::size_t v = 0; v < pixels.grid.VoxelCount(); ++v)
+  {
+    labelled += pixels.data[v * pixels.components + layer] != T(0) ? 1 : 0;
+  }
+  return labelled;
+}
+
 // A layered Slicer segmentation: one uint16 map per layer that holds segments, each segment's
 // voxels carrying its number in the table plus one, so that labels are unique across layers
 // and overlapping segments stay whole. Values no segment names are dropped, with a warning.
@@ -342,6 +353,8 @@ std::vector<LabelMap> SplitLayers(const OpenedImage& opened,
   const unsigned components = pixels.components;
   std::vector<LabelMap> layers;
   std::size_t unnamed = 0;
+  std::string orphans; // layers no segment is in that hold labelled voxels
+  std::size_t orphanVoxels = 0, before = 0;
   for (unsigned layer = 0; layer < components; ++layer)
   {
     // The layer's value -> the segment's number + 1 (0: no segment), one table lookup a voxel.
@@ -357,6 +370,9 @@ std::vector<LabelMap> SplitLayers(const OpenedImage& opened,
     }
     if (!any)
     {
+      orphanVoxels += LabelledVoxels(pixels, layer);
+      orphans += orphanVoxels > before ? (orphans.empty() ? "" : ", ") + std::to_string(layer) : "";
+      before = orphanVoxels;
       continue;
     }
     auto voxels = std::make_shared<std::vector<std::uint16_t>>(n, 0);
@@ -387,6 +403,14 @@ std::vector<LabelMap> SplitLayers(const OpenedImage& opened,
                        " voxels hold values that no segment of the file names; they were left "
                        "out");
   }
+  if (orphanVoxels > 0)
+  {
+    const bool one = orphans.find(',') == std::string::npos;
+    warnings.push_back(opened.path + ": " + (one ? "layer " : "layers ") + orphans +
+                       (one ? " holds " : " hold ") + std::to_string(orphanVoxels) +
+                       " labelled voxels, but no entry of the segment table is in " +
+                       (one ? "it" : "them") + "; they were left out");
+  }
   return layers;
 }
 } // namespace
@@ -405,7 +429,7 @@ std::vector<LabelMap> ReadLabelLayers(const std::string& path,
   warnings.insert(warnings.end(), opened.warnings.begin(), opened.warnings.end());
   const unsigned components = std::max(1u, opened.io->GetNumberOfComponents());
   const std::vector<SlicerSegment> segments =
-    ParseSlicerSegments(itkbridge::HeaderKeyValues(opened), components, path);
+    ParseSlicerSegments(itkbridge::HeaderKeyValues(opened), components, path, warnings);
   if (components > 1 && segments.empty())
   {
     throw Error(path + ": the label map has " + std::to_string(components) +

@@ -24,9 +24,11 @@ struct SlicerSegment
 /// segmentation. Files from Slicer before 4.11 give no _LabelValue and no _Layer: each segment
 /// is then its own layer with the value 1, as Slicer wrote them. Throws segrc::Error naming the
 /// file and the field for a malformed or out-of-range value (a layer beyond `layers`, a label
-/// value outside 1..65535, a colour outside 0..1).
+/// value outside 1..65535, a colour outside 0..1, a number past its range). Every
+/// Segment<N>_ entry there is read, in the order of N; a gap in the numbering adds one warning.
 std::vector<SlicerSegment> ParseSlicerSegments(const std::map<std::string, std::string>& header,
                                                unsigned layers,
-                                               const std::string& path);
+                                               const std::string& path,
+                                               std::vector<std::string>& warnings);
 
 } // namespace segrc
