@@ -244,15 +244,16 @@ void CheckNiftiPixels(const std::string& path, bool nifti2, double voxOffset, st
 
 } // namespace
 
-void CheckNifti(const std::string& path)
+void CheckNifti(const std::string& path, const DecodingCost& decoding)
 {
   const std::vector<std::uint8_t> head = Head(path, 544);
   const NiftiHeader n = ReadNiftiVersion(path, head);
   const std::vector<std::int64_t> sizes = NiftiSizes(path, n);
   const auto datatype = static_cast<std::int64_t>(n.h.Unsigned(n.nifti2 ? 12 : 70, 2));
   const auto bitpix = static_cast<std::int64_t>(n.h.Unsigned(n.nifti2 ? 14 : 72, 2));
-  const std::uint64_t bytes =
-    PayloadBytes(path, "the NIfTI dim field", sizes, NiftiTypeSize(path, datatype, bitpix));
+  const std::uint64_t typeSize = NiftiTypeSize(path, datatype, bitpix);
+  const std::uint64_t bytes = PayloadBytes(path, "the NIfTI dim field", sizes, typeSize);
+  CheckDecoding(path, decoding, { sizes, 1, typeSize, datatype == 512 });
   const double voxOffset = n.VoxOffset();
   CheckFinite(path, "vox_offset", voxOffset);
   CheckNiftiScaling(path, n, datatype);
@@ -263,7 +264,7 @@ void CheckNifti(const std::string& path)
 }
 
 // GIPL (.gipl, .gipl.gz): a 256-byte big-endian header.
-void CheckGipl(const std::string& path)
+void CheckGipl(const std::string& path, const DecodingCost& decoding)
 {
   const bool gz = files::EndsWith(path, ".gz");
   const std::vector<std::uint8_t> head = Head(path, 256);
@@ -310,6 +311,7 @@ void CheckGipl(const std::string& path)
     CheckFinite(path, "the GIPL origin", h.Double(204 + 8 * d));
   }
   const std::uint64_t bytes = PayloadBytes(path, "the GIPL sizes", sizes, it->second);
+  CheckDecoding(path, decoding, { sizes, 1, it->second, type == 15 });
   CheckWholeFile(path, gz, 256 + bytes);
 }
 

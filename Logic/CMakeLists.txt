@@ -3,7 +3,7 @@
 # project's own PolyData parsers).
 segrc_add_library(segrc_logic NAME Logic INSTALL
   SOURCES BinaryImageHeaders.cxx CenterlineIO.cxx FileChecks.cxx FileChecks.h FrameIO.cxx
-    ImageFileChecks.cxx ImageFileChecks.h ImageHeaderSupport.cxx ImageHeaderSupport.h ImageIO.cxx
+    DecodingBudget.cxx DecodingBudget.h ImageFileChecks.cxx ImageFileChecks.h ImageHeaderSupport.cxx ImageHeaderSupport.h ImageIO.cxx
     InfoReport.cxx ItkSupport.cxx MarginQaReport.cxx ItkSupport.h LabelDescriptionIO.cxx LegacyPolyDataReader.cxx MarkupsCurveIO.cxx
     PolyLines.h SegmentedRayCastLogic.cxx SlicerSegmentation.cxx SlicerSegmentation.h Study.cxx StudyOptions.cxx TextImageHeaders.cxx TreFileIO.cxx
     TubeTreeIO.cxx TubeTreeIOPrivate.h VtpReader.cxx XmlElements.cxx XmlElements.h

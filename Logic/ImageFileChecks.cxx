@@ -53,25 +53,25 @@ ImageFormat Sniff(const std::string& path)
 }
 } // namespace
 
-ImageFormat CheckImageFile(const std::string& path)
+ImageFormat CheckImageFile(const std::string& path, const DecodingCost& decoding)
 {
   const ImageFormat format = Sniff(path);
   switch (format)
   {
     case ImageFormat::MetaImage:
-      CheckMetaImage(path);
+      CheckMetaImage(path, decoding);
       break;
     case ImageFormat::Nrrd:
-      CheckNrrd(path);
+      CheckNrrd(path, decoding);
       break;
     case ImageFormat::Nifti:
-      CheckNifti(path);
+      CheckNifti(path, decoding);
       break;
     case ImageFormat::Gipl:
-      CheckGipl(path);
+      CheckGipl(path, decoding);
       break;
     case ImageFormat::VtkLegacy:
-      CheckVtkImage(path);
+      CheckVtkImage(path, decoding);
       break;
     case ImageFormat::Other:
       break;

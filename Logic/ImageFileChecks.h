@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "DecodingBudget.h"
+
 namespace segrc::itkbridge
 {
 
@@ -26,8 +28,9 @@ enum class ImageFormat
 
 /// Decides the format of a file from its magic bytes (its name for MetaImage, which has none),
 /// and checks its header and pixel byte count. Throws segrc::Error naming the file, the field
-/// and the numbers involved.
-ImageFormat CheckImageFile(const std::string& path);
+/// and the numbers involved. `decoding` is what the reader will allocate beyond the file's pixel
+/// bytes: the sum is checked against the memory limit before the pixel data are looked at.
+ImageFormat CheckImageFile(const std::string& path, const DecodingCost& decoding = {});
 
 /// The name ITK's reader for the format has (as GetNameOfClass returns it); "" for Other.
 const char* ItkReaderName(ImageFormat format);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "DecodingBudget.h"
 #include "FileChecks.h"
 
 namespace segrc::itkbridge::headers
@@ -126,11 +127,12 @@ void CheckFinite(const std::string& path, const std::string& field, double value
 /// The start of a file, decompressed when it is gzip-compressed.
 std::vector<std::uint8_t> Head(const std::string& path, std::size_t bytes);
 
-// One check per format: the header's fields and the pixel bytes it claims.
-void CheckMetaImage(const std::string& path);
-void CheckNrrd(const std::string& path);
-void CheckVtkImage(const std::string& path);
-void CheckNifti(const std::string& path);
-void CheckGipl(const std::string& path);
+// One check per format: the header's fields, what decoding the pixels will cost, and the pixel
+// bytes it claims.
+void CheckMetaImage(const std::string& path, const DecodingCost& decoding);
+void CheckNrrd(const std::string& path, const DecodingCost& decoding);
+void CheckVtkImage(const std::string& path, const DecodingCost& decoding);
+void CheckNifti(const std::string& path, const DecodingCost& decoding);
+void CheckGipl(const std::string& path, const DecodingCost& decoding);
 
 } // namespace segrc::itkbridge::headers

@@ -329,89 +329,283 @@ void PlaceLayer(LabelMap& labels,
   }
 }
 
-template<typename T>
-std::size_t LabelledVoxels(const itkbridge::Pixels<T>& pixels, unsigned layer)
-{
-  std::size_t labelled = 0;
-  for (std::size_t v = 0; v < pixels.grid.VoxelCount(); ++v)
-  {
-    labelled += pixels.data[v * pixels.components + layer] != T(0) ? 1 : 0;
-  }
-  return labelled;
-}
+// A layered Slicer segmentation as uint16 maps, each segment's voxels carrying its number in the
+// table plus one, so that labels are unique across layers. A layer goes whole into the first of
+// the last few maps where none of its voxels is taken yet, so layers that do not overlap share one
+// map; overlapping segments stay whole in maps of their own. Values no segment names, and layers
+// no segment is in, are left out with a warning.
+constexpr std::size_t kMergeTries = 4; // bounds the work at a few passes a layer
 
-// A layered Slicer segmentation: one uint16 map per layer that holds segments, each segment's
-// voxels carrying its number in the table plus one, so that labels are unique across layers
-// and overlapping segments stay whole. Values no segment names are dropped, with a warning.
+template<typename T>
+class LayerSplitter
+{
+public:
+  LayerSplitter(const itkbridge::Pixels<T>& pixels, const std::vector<SlicerSegment>& segments)
+    : pixels_(pixels)
+    , segments_(segments)
+    , n_(pixels.grid.VoxelCount())
+  {
+  }
+
+  void Add(unsigned layer)
+  {
+    if (!Table(layer))
+    {
+      OrphanLayer(layer);
+      return;
+    }
+    std::vector<std::uint16_t>* map = FreeMap(layer);
+    for (std::size_t v = 0; v < n_; ++v)
+    {
+      const std::uint16_t object = ObjectAt(v, layer);
+      if (object == kUnnamed)
+      {
+        ++unnamed_;
+      }
+      else if (object != 0)
+      {
+        if (!map)
+        {
+          maps_.push_back(std::make_shared<std::vector<std::uint16_t>>(n_, 0));
+          map = maps_.back().get();
+        }
+        (*map)[v] = object;
+      }
+    }
+  }
+
+  std::vector<LabelMap> Finish(const std::string& path, std::vector<std::string>& warnings)
+  {
+    if (unnamed_ > 0)
+    {
+      warnings.push_back(path + ": " + std::to_string(unnamed_) +
+                         " voxels hold values that no segment of the file names; they were left "
+                         "out");
+    }
+    if (!orphans_.empty())
+    {
+      warnings.push_back(path + ": " + OrphanText() + " " + std::to_string(orphanVoxels_) +
+                         " labelled voxels, but no entry of the segment table is in " +
+                         (orphans_.size() == 1 ? "it" : "them") + "; they were left out");
+    }
+    std::vector<LabelMap> layers;
+    if (maps_.empty()) // every layer empty: one empty map says so
+    {
+      maps_.push_back(std::make_shared<std::vector<std::uint16_t>>(n_, 0));
+    }
+    for (auto& map : maps_)
+    {
+      layers.push_back(LabelMap::FromVector(pixels_.grid, std::move(map)));
+    }
+    return layers;
+  }
+
+private:
+  static constexpr std::uint16_t kUnnamed = 0xffff; // segment numbers stop at 65534
+
+  // The layer's value -> the segment's number + 1 (0: no segment); false when no segment is in it.
+  bool Table(unsigned layer)
+  {
+    scene_.assign(65536, kUnnamed);
+    scene_[0] = 0;
+    bool any = false;
+    for (std::size_t i = 0; i < segments_.size(); ++i)
+    {
+      if (static_cast<unsigned>(segments_[i].layer) == layer)
+      {
+        scene_[static_cast<std::size_t>(segments_[i].labelValue)] =
+          static_cast<std::uint16_t>(i + 1);
+        any = true;
+      }
+    }
+    return any;
+  }
+
+  // Voxel v of the layer as a segment number + 1, 0 for background, kUnnamed for a value no
+  // segment names. Range-checked before the cast: a float layer may hold anything, NaN included.
+  std::uint16_t ObjectAt(std::size_t v, unsigned layer) const
+  {
+    const auto value = static_cast<double>(pixels_.data[v * pixels_.components + layer]);
+    if (value == 0.0)
+    {
+      return 0;
+    }
+    const bool whole = value >= 1.0 && value <= 65535.0 && std::floor(value) == value;
+    return whole ? scene_[static_cast<std::size_t>(value)] : kUnnamed;
+  }
+
+  // The newest of the last few maps that none of the layer's labelled voxels is taken in, if any.
+  std::vector<std::uint16_t>* FreeMap(unsigned layer) const
+  {
+    for (std::size_t tried = 0; tried < std::min(kMergeTries, maps_.size()); ++tried)
+    {
+      std::vector<std::uint16_t>& map = *maps_[maps_.size() - 1 - tried];
+      bool free = true;
+      for (std::size_t v = 0; v < n_ && free; ++v)
+      {
+        const std::uint16_t object = ObjectAt(v, layer);
+        free = object == 0 || object == kUnnamed || map[v] == 0;
+      }
+      if (free)
+      {
+        return &map;
+      }
+    }
+    return nullptr;
+  }
+
+  void OrphanLayer(unsigned layer)
+  {
+    std::size_t labelled = 0;
+    for (std::size_t v = 0; v < n_; ++v)
+    {
+      labelled += pixels_.data[v * pixels_.components + layer] != T(0) ? 1 : 0;
+    }
+    if (labelled > 0)
+    {
+      orphans_.push_back(layer);
+      orphanVoxels_ += labelled;
+    }
+  }
+
+  std::string OrphanText() const
+  {
+    std::string text = orphans_.size() == 1 ? "layer " : "layers ";
+    for (std::size_t i = 0; i < std::min<std::size_t>(orphans_.size(), 5); ++i)
+    {
+      text += (i ? ", " : "") + std::to_string(orphans_[i]);
+    }
+    if (orphans_.size() > 5)
+    {
+      text += " and " + std::to_string(orphans_.size() - 5) + " more";
+    }
+    return text + (orphans_.size() == 1 ? " holds" : " hold");
+  }
+
+  const itkbridge::Pixels<T>& pixels_;
+  const std::vector<SlicerSegment>& segments_;
+  const std::size_t n_;
+  std::vector<std::uint16_t> scene_;
+  std::vector<std::shared_ptr<std::vector<std::uint16_t>>> maps_;
+  std::size_t unnamed_ = 0;
+  std::vector<unsigned> orphans_;
+  std::size_t orphanVoxels_ = 0;
+};
+
 template<typename T>
 std::vector<LabelMap> SplitLayers(const OpenedImage& opened,
                                   const std::vector<SlicerSegment>& segments,
                                   std::vector<std::string>& warnings)
 {
   const itkbridge::Pixels<T> pixels = itkbridge::ReadPixels<T>(opened);
-  const std::size_t n = pixels.grid.VoxelCount();
-  const unsigned components = pixels.components;
-  std::vector<LabelMap> layers;
-  std::size_t unnamed = 0;
-  std::string orphans; // layers no segment is in that hold labelled voxels
-  std::size_t orphanVoxels = 0, before = 0;
-  for (unsigned layer = 0; layer < components; ++layer)
+  LayerSplitter<T> splitter(pixels, segments);
+  for (unsigned layer = 0; layer < pixels.components; ++layer)
   {
-    // The layer's value -> the segment's number + 1 (0: no segment), one table lookup a voxel.
-    std::vector<std::uint16_t> scene(65536, 0);
-    bool any = false;
-    for (std::size_t i = 0; i < segments.size(); ++i)
+    splitter.Add(layer);
+  }
+  return splitter.Finish(opened.path, warnings);
+}
+
+// The file's layout as ITK opened it.
+itkbridge::PixelLayout LayoutOf(const OpenedImage& opened)
+{
+  const itk::ImageIOBase& io = *opened.io;
+  itkbridge::PixelLayout layout;
+  for (unsigned a = 0; a < io.GetNumberOfDimensions(); ++a)
+  {
+    layout.grid.push_back(static_cast<std::int64_t>(io.GetDimensions(a)));
+  }
+  layout.components = std::max(1u, io.GetNumberOfComponents());
+  layout.typeSize = io.GetComponentSize();
+  layout.uint16 = io.GetComponentType() == itk::IOComponentEnum::USHORT;
+  return layout;
+}
+
+// What placing the maps costs once the segment table is known: 2 bytes a voxel for each layer
+// that holds a segment (at most one map each), and as much again on the image grid when the
+// maps are resampled onto it. Checked before the pixels are read.
+void CheckLayersFit(const OpenedImage& opened,
+                    const std::vector<SlicerSegment>& segments,
+                    const Grid* imageGrid)
+{
+  const itkbridge::PixelLayout layout = LayoutOf(opened);
+  std::uint64_t maps = 1;
+  if (layout.components > 1)
+  {
+    std::vector<bool> used(layout.components, false);
+    for (const SlicerSegment& s : segments)
     {
-      if (static_cast<unsigned>(segments[i].layer) == layer)
+      used[static_cast<std::size_t>(s.layer)] = true;
+    }
+    maps = static_cast<std::uint64_t>(std::count(used.begin(), used.end(), true));
+  }
+  std::uint64_t extra = layout.components == 1 && layout.uint16 ? 0 : maps * 2 * layout.Voxels();
+  std::string why = "to decode them";
+  if (imageGrid && !itkbridge::HeaderGrid(opened).SameGeometry(*imageGrid))
+  {
+    extra += maps * 2 * imageGrid->VoxelCount();
+    const glm::ivec3 d = imageGrid->dims;
+    why += " and resample them onto the image's " + std::to_string(d.x) + "x" +
+           std::to_string(d.y) + "x" + std::to_string(d.z) + " grid";
+  }
+  itkbridge::CheckDecodingFits(opened.path, layout, extra, why);
+}
+
+// The pixels as maps, one layer or several; an allocation that fails names the file.
+std::vector<LabelMap> ReadMaps(const OpenedImage& opened,
+                               const std::vector<SlicerSegment>& segments,
+                               SliceRange slices,
+                               std::vector<std::string>& warnings)
+{
+  const itkbridge::PixelLayout layout = LayoutOf(opened);
+  try
+  {
+    std::vector<LabelMap> layers;
+    if (layout.components == 1)
+    {
+      layers.push_back(ReadLabelVoxels(opened, Bridge(slices)));
+      return layers;
+    }
+    return itkbridge::DispatchComponent(
+      opened.io->GetComponentType(),
+      [&](auto tag) { return SplitLayers<decltype(tag)>(opened, segments, warnings); });
+  }
+  catch (const std::bad_alloc&)
+  {
+    throw Error(opened.path + ": out of memory while decoding the label map (" +
+                std::to_string(layout.components) + " layer" + (layout.components == 1 ? "" : "s") +
+                " of " + std::to_string(layout.Voxels()) +
+                " voxels; the file's voxels alone take " +
+                itkbridge::ReadableBytes(layout.FileBytes()) + ")");
+  }
+}
+
+// Puts every map on the image grid; a warning that each layer would repeat (the resampling) is
+// given once.
+void PlaceLayers(std::vector<LabelMap>& layers,
+                 const std::string& path,
+                 const LabelMapReadOptions& placed,
+                 const LabelMapReadOptions& options,
+                 bool sliced,
+                 const std::vector<LabelObject>& described,
+                 std::vector<std::string>& warnings)
+{
+  for (LabelMap& layer : layers)
+  {
+    std::vector<std::string> said;
+    PlaceLayer(layer, path, placed, described, said);
+    for (std::string& w : said)
+    {
+      if (std::find(warnings.begin(), warnings.end(), w) == warnings.end())
       {
-        scene[static_cast<std::size_t>(segments[i].labelValue)] = static_cast<std::uint16_t>(i + 1);
-        any = true;
+        warnings.push_back(std::move(w));
       }
     }
-    if (!any)
+    if (!options.slices.All() && !sliced)
     {
-      orphanVoxels += LabelledVoxels(pixels, layer);
-      orphans += orphanVoxels > before ? (orphans.empty() ? "" : ", ") + std::to_string(layer) : "";
-      before = orphanVoxels;
-      continue;
+      layer = CutSlices(layer, options.slices);
     }
-    auto voxels = std::make_shared<std::vector<std::uint16_t>>(n, 0);
-    for (std::size_t v = 0; v < n; ++v)
-    {
-      const auto value = static_cast<double>(pixels.data[v * components + layer]);
-      if (value == 0.0)
-      {
-        continue;
-      }
-      // Range-checked before the cast: a float layer may hold anything, NaN included.
-      const bool whole = value >= 1.0 && value <= 65535.0 && std::floor(value) == value;
-      const std::uint16_t object = whole ? scene[static_cast<std::size_t>(value)] : 0;
-      if (object != 0)
-      {
-        (*voxels)[v] = object;
-      }
-      else
-      {
-        ++unnamed;
-      }
-    }
-    layers.push_back(LabelMap::FromVector(pixels.grid, std::move(voxels)));
   }
-  if (unnamed > 0)
-  {
-    warnings.push_back(opened.path + ": " + std::to_string(unnamed) +
-                       " voxels hold values that no segment of the file names; they were left "
-                       "out");
-  }
-  if (orphanVoxels > 0)
-  {
-    const bool one = orphans.find(',') == std::string::npos;
-    warnings.push_back(opened.path + ": " + (one ? "layer " : "layers ") + orphans +
-                       (one ? " holds " : " hold ") + std::to_string(orphanVoxels) +
-                       " labelled voxels, but no entry of the segment table is in " +
-                       (one ? "it" : "them") + "; they were left out");
-  }
-  return layers;
 }
 } // namespace
 
@@ -425,7 +619,8 @@ std::vector<LabelMap> ReadLabelLayers(const std::string& path,
   {
     described = ReadLabelDescriptions(options.descriptionPath);
   }
-  const OpenedImage opened = itkbridge::OpenScalarImage(path, "label map", true);
+  const OpenedImage opened =
+    itkbridge::OpenScalarImage(path, "label map", true, itkbridge::LabelDecodingBytes);
   warnings.insert(warnings.end(), opened.warnings.begin(), opened.warnings.end());
   const unsigned components = std::max(1u, opened.io->GetNumberOfComponents());
   const std::vector<SlicerSegment> segments =
@@ -442,25 +637,16 @@ std::vector<LabelMap> ReadLabelLayers(const std::string& path,
   {
     throw Error(path + ": reading some slices of a label map needs the image grid");
   }
-  std::vector<LabelMap> layers;
   // Some slices of a single-layer map on the image grid: read those alone. Otherwise the whole,
   // placed on the image grid, is cut below.
   const bool sliced = !options.slices.All() && components == 1 &&
                       itkbridge::HeaderGrid(opened).SameGeometry(*options.imageGrid);
-  if (sliced)
+  if (!sliced)
   {
-    layers.push_back(ReadLabelVoxels(opened, Bridge(options.slices)));
+    CheckLayersFit(opened, segments, options.imageGrid);
   }
-  else if (components == 1)
-  {
-    layers.push_back(ReadLabelVoxels(opened));
-  }
-  else
-  {
-    layers = itkbridge::DispatchComponent(
-      opened.io->GetComponentType(),
-      [&](auto tag) { return SplitLayers<decltype(tag)>(opened, segments, warnings); });
-  }
+  std::vector<LabelMap> layers =
+    ReadMaps(opened, segments, sliced ? options.slices : SliceRange{}, warnings);
   // The segment table names and colours the objects, unless a description file was given.
   if (described.empty())
   {
@@ -483,14 +669,7 @@ std::vector<LabelMap> ReadLabelLayers(const std::string& path,
       options.imageGrid->WorldFromIndex(glm::dvec3(0.0, 0.0, options.slices.begin));
     placed.imageGrid = &sliceGrid;
   }
-  for (LabelMap& layer : layers)
-  {
-    PlaceLayer(layer, path, placed, described, warnings);
-    if (!options.slices.All() && !sliced)
-    {
-      layer = CutSlices(layer, options.slices);
-    }
-  }
+  PlaceLayers(layers, path, placed, options, sliced, described, warnings);
   return layers;
 }
 

@@ -218,7 +218,10 @@ ImageIOPointer ReaderFor(ImageFormat format, const std::string& path)
 }
 } // namespace
 
-OpenedImage OpenScalarImage(const std::string& path, const char* role, bool allowComponents)
+OpenedImage OpenScalarImage(const std::string& path,
+                            const char* role,
+                            bool allowComponents,
+                            const DecodingCost& decoding)
 {
   RegisterImageFormats();
   namespace fs = std::filesystem;
@@ -246,7 +249,7 @@ OpenedImage OpenScalarImage(const std::string& path, const char* role, bool allo
     }
     // The project checks the header and the pixel byte count itself, then hands the file to
     // the ITK reader of the format it found (never to ITK's guess).
-    opened.io = ReaderFor(CheckImageFile(path), path);
+    opened.io = ReaderFor(CheckImageFile(path, decoding), path);
     if (!opened.io)
     {
       throw Error(path + ": unknown or unsupported image format (expected MetaImage, NRRD, NIfTI, "

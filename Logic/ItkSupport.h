@@ -12,6 +12,7 @@
 #include <itkImageFileWriter.h>
 #include <itkImageIOBase.h>
 
+#include "DecodingBudget.h"
 #include "Error.h"
 #include "Grid.h"
 
@@ -35,10 +36,13 @@ struct OpenedImage
   std::vector<std::string> warnings;
 };
 /// With `allowComponents` a file of several components per voxel is taken too (a layered Slicer
-/// segmentation: one label layer per component); the caller reads them.
+/// segmentation: one label layer per component); the caller reads them. `decoding` is what the
+/// caller will allocate to decode the pixels, checked with the file's own bytes against the
+/// memory limit before the pixel data are read (or inflated, for a gzip-compressed file).
 OpenedImage OpenScalarImage(const std::string& path,
                             const char* role,
-                            bool allowComponents = false);
+                            bool allowComponents = false,
+                            const DecodingCost& decoding = {});
 
 /// The header's free-text key/value pairs (NRRD "key:=value"), as ITK's reader kept them.
 std::map<std::string, std::string> HeaderKeyValues(const OpenedImage& opened);

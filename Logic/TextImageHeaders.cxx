@@ -280,7 +280,7 @@ void CheckMetaPixels(const std::string& path,
 
 } // namespace
 
-void CheckMetaImage(const std::string& path)
+void CheckMetaImage(const std::string& path, const DecodingCost& decoding)
 {
   const TextHeader header = ReadTextHeader(
     path,
@@ -292,8 +292,11 @@ void CheckMetaImage(const std::string& path)
   const std::uint64_t channels = MetaChannels(path, fields);
   CheckMetaGeometry(path, fields, sizes.size());
   CheckMetaBinaryData(path, fields);
-  const std::uint64_t bytes = PayloadBytes(
-    path, "DimSize", sizes, MetaTypeSize(path, *Find(fields, "ElementType")) * channels);
+  const std::string& type = *Find(fields, "ElementType");
+  const std::uint64_t bytes =
+    PayloadBytes(path, "DimSize", sizes, MetaTypeSize(path, type) * channels);
+  CheckDecoding(
+    path, decoding, { sizes, channels, MetaTypeSize(path, type), type == "MET_USHORT" });
   const MetaStorage storage = ReadMetaStorage(path, fields);
   CheckMetaPixels(path, MetaDataStart(path, fields, header, storage), storage, bytes);
 }
@@ -659,9 +662,26 @@ std::uint64_t BytesPerFile(const std::string& path, std::uint64_t bytes, std::si
   return bytes / fileCount;
 }
 
+// A 4-D NRRD is read as a 3-D image with the first axis as its components (a .seg.nrrd's layers).
+PixelLayout NrrdLayout(const std::vector<std::int64_t>& sizes,
+                       const std::string& type,
+                       std::uint64_t typeSize)
+{
+  PixelLayout layout;
+  layout.grid = sizes;
+  if (sizes.size() == 4)
+  {
+    layout.components = static_cast<std::uint64_t>(sizes[0]);
+    layout.grid.erase(layout.grid.begin());
+  }
+  layout.typeSize = typeSize;
+  layout.uint16 = typeSize == 2 && (type.rfind("u", 0) == 0);
+  return layout;
+}
+
 } // namespace
 
-void CheckNrrd(const std::string& path)
+void CheckNrrd(const std::string& path, const DecodingCost& decoding)
 {
   const TextHeader header = ReadTextHeader(
     path, [](const std::string&) { return false; }, true);
@@ -678,6 +698,7 @@ void CheckNrrd(const std::string& path)
   NrrdPayload payload;
   payload.typeSize = NrrdTypeSize(path, fields.at("type"));
   const std::uint64_t bytes = PayloadBytes(path, "sizes", sizes, payload.typeSize);
+  CheckDecoding(path, decoding, NrrdLayout(sizes, fields.at("type"), payload.typeSize));
   CheckNrrdEndian(path, fields, payload.typeSize);
   payload.skips = ReadNrrdSkips(path, fields);
   const std::vector<DataStart> data = NrrdDataStarts(path, nrrd, header.bytes);
@@ -799,7 +820,7 @@ VtkImageFields ReadVtkImageFields(const std::string& path, const TextHeader& hea
 
 } // namespace
 
-void CheckVtkImage(const std::string& path)
+void CheckVtkImage(const std::string& path, const DecodingCost& decoding)
 {
   const TextHeader header = ReadTextHeader(
     path, [](const std::string& line) { return line.rfind("LOOKUP_TABLE", 0) == 0; }, false);
@@ -807,6 +828,7 @@ void CheckVtkImage(const std::string& path)
   const std::string format = ReadVtkImageFormat(path, header);
   const VtkImageFields f = ReadVtkImageFields(path, header);
   const std::uint64_t bytes = PayloadBytes(path, "DIMENSIONS", f.dims, f.typeSize * f.components);
+  CheckDecoding(path, decoding, { f.dims, f.components, f.typeSize, false });
   if (static_cast<std::uint64_t>(f.points) * f.typeSize * f.components != bytes)
   {
     throw Error(path + ": POINT_DATA " + std::to_string(f.points) + " does not match DIMENSIONS (" +

@@ -2,6 +2,8 @@
 // met it: the reader counts what decoding will allocate before it allocates, reads numbers with
 // range checks, reads every entry that is there and says once what it left out.
 #include <gtest/gtest.h>
+#include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -75,7 +77,119 @@ std::size_t Count(const std::vector<std::string>& lines, const std::string& part
                                                 { return w.find(part) != std::string::npos; }));
 }
 
+// The memory limit the reader holds files to (docs/UserGuide.md): 16 GiB, or three quarters of
+// this machine's memory when that is less.
+std::uint64_t Limit()
+{
+  const auto memory = static_cast<std::uint64_t>(sysconf(_SC_PHYS_PAGES)) *
+                      static_cast<std::uint64_t>(sysconf(_SC_PAGE_SIZE));
+  return std::min<std::uint64_t>(16ull << 30, memory / 4 * 3);
+}
+
+// A gzip stream of 1000 zero bytes: a bomb's header may claim any size over it.
+std::string TinyGzip()
+{
+  std::string out(2000, '\0');
+  z_stream z{};
+  deflateInit2(&z, 9, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
+  std::string zeros(1000, '\0');
+  z.next_in = reinterpret_cast<Bytef*>(zeros.data());
+  z.avail_in = static_cast<uInt>(zeros.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  deflate(&z, Z_FINISH);
+  out.resize(z.total_out);
+  deflateEnd(&z);
+  return out;
+}
 } // namespace
+
+// ---- What decoding allocates
+// ---------------------------------------------------------------------
+
+// The file's own pixel bytes fit the limit, but decoding adds 2 bytes a voxel a layer: the
+// refusal comes before anything is inflated or allocated, and says what it would need.
+TEST(HostileSlicerFiles, GzipBombsAreRefusedForWhatDecodingNeeds)
+{
+  const std::string dir = test::ScratchDir("hostile-seg-bomb");
+  const std::uint64_t layers = std::max<std::uint64_t>(1, Limit() >> 30); // 1 GiB a layer
+  std::vector<std::string> warnings;
+  const std::string path =
+    WriteBytes(dir + "/bomb.seg.nrrd",
+               SegHeader(static_cast<int>(layers), 1024, Entry(0, "a", 1, 0), "gzip") + TinyGzip());
+  const std::string e = test::ErrorOf([&] { ReadLabelLayers(path, {}, warnings); });
+  EXPECT_HAS(e, "bomb.seg.nrrd: needs ");
+  EXPECT_HAS(e, std::to_string(layers) + " layers on a 1024x1024x1024 grid");
+  EXPECT_HAS(e, "the limit is ");
+  EXPECT_EQ(e.find("ends before"), std::string::npos) << e; // not inflated first
+  // One layer, 8 bits: the file's bytes fit, their 16-bit copy does not.
+  std::ostringstream one;
+  one << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 1024 1024 "
+      << std::max<std::uint64_t>(1, Limit() >> 20) << "\nencoding: gzip\n\n";
+  const std::string single = WriteBytes(dir + "/single.nrrd", one.str() + TinyGzip());
+  const std::string s = test::ErrorOf([&] { ReadLabelLayers(single, {}, warnings); });
+  EXPECT_HAS(s, "single.nrrd: needs ");
+  EXPECT_HAS(s, "for one layer on a 1024x1024x");
+}
+
+// Small layers placed on a large image grid cost the image grid each: counted before reading.
+TEST(HostileSlicerFiles, LayersResampledOntoALargeGridAreCountedFirst)
+{
+  const std::string dir = test::ScratchDir("hostile-seg-resample-cost");
+  const int layers = 40;
+  std::string table;
+  for (int l = 0; l < layers; ++l)
+    table += Entry(l, "s" + std::to_string(l), 1, l);
+  const std::string path = WriteBytes(dir + "/many.seg.nrrd",
+                                      SegHeader(layers, 2, table, "raw") +
+                                        SegVoxels(layers, 2, [](int, int) { return 1; }));
+  Grid image;
+  image.dims = { 1024, 1024, 1024 };
+  LabelMapReadOptions options;
+  options.imageGrid = &image;
+  std::vector<std::string> warnings;
+  const std::string e = test::ErrorOf([&] { ReadLabelLayers(path, options, warnings); });
+  EXPECT_HAS(e, "many.seg.nrrd: needs ");
+  EXPECT_HAS(e, "for 40 layers on a 2x2x2 grid");
+  EXPECT_HAS(e, "resample them onto the image's 1024x1024x1024 grid");
+}
+
+// Layers that do not overlap share one map: 400 layers of one voxel each cost one grid, and the
+// resampling onto the image grid is said once, not once a layer.
+TEST(HostileSlicerFiles, LayersThatDoNotOverlapShareOneMapAndOneWarning)
+{
+  const std::string dir = test::ScratchDir("hostile-seg-merge");
+  const int layers = 400, n = 8; // 512 voxels: layer l labels voxel l alone
+  std::string table;
+  for (int l = 0; l < layers; ++l)
+    table += Entry(l, "s" + std::to_string(l), 1, l);
+  const std::string path = WriteBytes(dir + "/sparse.seg.nrrd",
+                                      SegHeader(layers, n, table, "raw") +
+                                        SegVoxels(layers, n, [](int v, int l) { return v == l; }));
+  Grid image;
+  image.dims = { 16, 16, 16 };
+  image.spacing = { 0.5, 0.5, 0.5 };
+  image.origin = { -0.25, -0.25, -0.25 };
+  LabelMapReadOptions options;
+  options.imageGrid = &image;
+  std::vector<std::string> warnings;
+  const std::vector<LabelMap> maps = ReadLabelLayers(path, options, warnings);
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0].Objects().size(), static_cast<std::size_t>(layers));
+  EXPECT_EQ(Count(warnings, "was resampled"), 1u) << Joined(warnings);
+  // Overlapping layers still get a map each, and the warning is still said once.
+  const std::string overlapping =
+    WriteBytes(dir + "/overlap.seg.nrrd",
+               SegHeader(6,
+                         n,
+                         Entry(0, "a", 1, 0) + Entry(1, "b", 1, 1) + Entry(2, "c", 1, 2) +
+                           Entry(3, "d", 1, 3) + Entry(4, "e", 1, 4) + Entry(5, "f", 1, 5),
+                         "raw") +
+                 SegVoxels(6, n, [](int v, int) { return v < 64; }));
+  warnings.clear();
+  EXPECT_EQ(ReadLabelLayers(overlapping, options, warnings).size(), 6u);
+  EXPECT_EQ(Count(warnings, "was resampled"), 1u) << Joined(warnings);
+}
 
 // ---- Numbers with range checks
 // -------------------------------------------------------------------
