@@ -617,7 +617,7 @@ std::vector<LabelMap> ReadLabelLayers(const std::string& path,
   std::vector<LabelObject> described;
   if (!options.descriptionPath.empty())
   {
-    described = ReadLabelDescriptions(options.descriptionPath);
+    described = ReadLabelDescriptions(options.descriptionPath, warnings);
   }
   const OpenedImage opened =
     itkbridge::OpenScalarImage(path, "label map", true, itkbridge::LabelDecodingBytes);

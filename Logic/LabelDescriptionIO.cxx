@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "Error.h"
@@ -19,16 +20,48 @@ std::string LineError(const std::string& path, int lineNumber, const char* what)
   return path + ": line " + std::to_string(lineNumber) + " is not " + what;
 }
 
-float Unit(double value, double full)
+// What a file's lines said that the reader let pass, each said once for the whole file.
+struct Problems
 {
+  std::vector<int> outOfRange;            ///< lines with a colour clamped
+  std::map<long, std::vector<int>> lines; ///< index -> the lines giving it
+};
+
+// A colour value as 0..1 of `full`. Slicer (and ITK-SNAP) clamp what lies outside; so does this
+// reader, and the line is noted so that the user is told.
+float Unit(double value, double full, int lineNumber, Problems& problems)
+{
+  if (!(value >= 0.0 && value <= full) &&
+      (problems.outOfRange.empty() || problems.outOfRange.back() != lineNumber))
+  {
+    problems.outOfRange.push_back(lineNumber);
+  }
   return static_cast<float>(std::clamp(value, 0.0, full) / full);
+}
+
+// "3, 7, 9 and 12 more": the first few of a list of numbers.
+template<typename List>
+std::string FirstFew(const List& numbers)
+{
+  std::string text;
+  std::size_t shown = 0;
+  for (const auto n : numbers)
+  {
+    if (shown == 5)
+    {
+      return text + " and " + std::to_string(numbers.size() - 5) + " more";
+    }
+    text += (shown++ ? ", " : "") + std::to_string(n);
+  }
+  return text;
 }
 
 // ITK-SNAP: IDX R G B A VIS MSH "LABEL", colours 0..255 and opacity 0..1.
 long ParseItkSnapLine(const std::string& path,
                       int lineNumber,
                       const std::string& line,
-                      LabelObject& object)
+                      LabelObject& object,
+                      Problems& problems)
 {
   std::istringstream fields(line);
   long index = 0;
@@ -46,16 +79,22 @@ long ParseItkSnapLine(const std::string& path,
   }
   object.label = static_cast<std::uint16_t>(index);
   object.name = line.substr(open + 1, close - open - 1);
-  object.color = { Unit(r, 255.0), Unit(g, 255.0), Unit(b, 255.0), Unit(a, 1.0) };
+  object.color = { Unit(r, 255.0, lineNumber, problems),
+                   Unit(g, 255.0, lineNumber, problems),
+                   Unit(b, 255.0, lineNumber, problems),
+                   Unit(a, 1.0, lineNumber, problems) };
   return index;
 }
+
+constexpr const char* kChannel[4] = { "red", "green", "blue", "alpha" };
 
 // 3D Slicer's colour tables (.ctbl, and the colour .txt files): IDX NAME R G B A, all colour
 // values 0..255 (A may be left out: opaque).
 long ParseSlicerLine(const std::string& path,
                      int lineNumber,
                      const std::string& line,
-                     LabelObject& object)
+                     LabelObject& object,
+                     Problems& problems)
 {
   std::istringstream in(line);
   std::vector<std::string> words;
@@ -63,12 +102,16 @@ long ParseSlicerLine(const std::string& path,
   {
     words.push_back(w);
   }
-  auto number = [&](const std::string& w, double& value)
+  // A word strtod takes whole, NaN and infinity included (a colour field that is not a colour
+  // must be an error, never a part of the name).
+  auto numeric = [&](const std::string& w, double& value)
   {
     char* end = nullptr;
     value = std::strtod(w.c_str(), &end);
-    return !w.empty() && *end == '\0' && std::isfinite(value);
+    return !w.empty() && *end == '\0';
   };
+  auto number = [&](const std::string& w, double& value)
+  { return numeric(w, value) && std::isfinite(value); };
   double index = 0;
   double rgba[4] = { 0, 0, 0, 255 };
   bool ok = words.size() >= 5 && number(words[0], index) && std::floor(index) == index &&
@@ -77,10 +120,16 @@ long ParseSlicerLine(const std::string& path,
   std::size_t colours = 0;
   if (ok)
   {
-    colours = words.size() >= 6 && number(words[words.size() - 4], rgba[0]) ? 4 : 3;
-    for (std::size_t k = 0; k < colours && ok; ++k)
+    colours = words.size() >= 6 && numeric(words[words.size() - 4], rgba[0]) ? 4 : 3;
+    for (std::size_t k = 0; k < colours; ++k)
     {
-      ok = number(words[words.size() - colours + k], rgba[k]);
+      const std::string& w = words[words.size() - colours + k];
+      if (numeric(w, rgba[k]) && !std::isfinite(rgba[k]))
+      {
+        throw Error(path + ": line " + std::to_string(lineNumber) + ": the " + kChannel[k] +
+                    " value \"" + w.substr(0, 40) + "\" is not a number from 0 to 255");
+      }
+      ok = ok && number(w, rgba[k]);
     }
     ok = ok && words.size() >= 2 + colours;
   }
@@ -98,18 +147,76 @@ long ParseSlicerLine(const std::string& path,
   }
   object.label = static_cast<std::uint16_t>(index);
   object.name = name;
-  object.color = {
-    Unit(rgba[0], 255.0), Unit(rgba[1], 255.0), Unit(rgba[2], 255.0), Unit(rgba[3], 255.0)
-  };
+  object.color = { Unit(rgba[0], 255.0, lineNumber, problems),
+                   Unit(rgba[1], 255.0, lineNumber, problems),
+                   Unit(rgba[2], 255.0, lineNumber, problems),
+                   Unit(rgba[3], 255.0, lineNumber, problems) };
   return static_cast<long>(index);
+}
+} // namespace
+
+namespace
+{
+// One warning per kind of problem, naming its lines (or indices).
+void Warn(const std::string& path, const Problems& problems, std::vector<std::string>& warnings)
+{
+  if (!problems.outOfRange.empty())
+  {
+    warnings.push_back(path +
+                       ": colour values outside 0..255 (alpha 0..1 in an ITK-SNAP file) on " +
+                       (problems.outOfRange.size() == 1 ? "line " : "lines ") +
+                       FirstFew(problems.outOfRange) + " were clamped to that range");
+  }
+  for (const auto& [index, lines] : problems.lines)
+  {
+    if (lines.size() > 1)
+    {
+      warnings.push_back(path + ": label " + std::to_string(index) + " is given " +
+                         std::to_string(lines.size()) + " times (lines " + FirstFew(lines) +
+                         "); the last one is used");
+    }
+  }
+}
+
+// The last entry for each label wins, as it did; the list keeps the order of first mention.
+std::vector<LabelObject> LastOfEach(const std::vector<LabelObject>& read)
+{
+  std::map<std::uint16_t, std::size_t> at;
+  std::vector<LabelObject> objects;
+  for (const LabelObject& o : read)
+  {
+    const auto [it, fresh] = at.emplace(o.label, objects.size());
+    if (fresh)
+    {
+      objects.push_back(o);
+    }
+    else
+    {
+      objects[it->second] = o;
+    }
+  }
+  return objects;
 }
 } // namespace
 
 std::vector<LabelObject> ReadLabelDescriptions(const std::string& path)
 {
+  std::vector<std::string> ignored;
+  return ReadLabelDescriptions(path, ignored);
+}
+
+std::vector<LabelObject> ReadLabelDescriptions(const std::string& path,
+                                               std::vector<std::string>& warnings)
+{
   // A folder or a device opens as an empty stream; the size check says what it is instead.
-  std::istringstream in(files::ReadSmallFile(path, 16u << 20));
+  std::string text = files::ReadSmallFile(path, 16u << 20);
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0)
+  {
+    text.erase(0, 3); // a UTF-8 byte-order mark, as some editors write
+  }
+  std::istringstream in(text);
   std::vector<LabelObject> objects;
+  Problems problems;
   std::string line;
   int lineNumber = 0;
   while (std::getline(in, line))
@@ -122,15 +229,17 @@ std::vector<LabelObject> ReadLabelDescriptions(const std::string& path)
     }
     LabelObject object;
     const long index = line.find('"') != std::string::npos
-                         ? ParseItkSnapLine(path, lineNumber, line, object)
-                         : ParseSlicerLine(path, lineNumber, line, object);
+                         ? ParseItkSnapLine(path, lineNumber, line, object, problems)
+                         : ParseSlicerLine(path, lineNumber, line, object, problems);
+    problems.lines[index].push_back(lineNumber);
     if (index == 0)
     {
       continue; // the background ("Clear Label", "Background")
     }
     objects.push_back(object);
   }
-  return objects;
+  Warn(path, problems, warnings);
+  return LastOfEach(objects);
 }
 
 void WriteLabelDescriptions(const std::vector<LabelObject>& objects, const std::string& path)

@@ -242,3 +242,43 @@ TEST(HostileSlicerFiles, AGapInTheSegmentTableLosesNothingUnsaid)
              "table is in it; they were left out");
   EXPECT_EQ(Count(warnings, "Segment1"), 1u) << all;
 }
+
+// ---- Colour tables ----------------------------------------------------------------------------
+
+TEST(HostileSlicerFiles, ColourTablesSayWhatTheyClampRefuseAndRepeat)
+{
+  const std::string dir = test::ScratchDir("hostile-ctbl");
+  // A colour field that is not a number is an error naming the line and the field, not a name.
+  const std::string nan =
+    test::WriteText(dir + "/nan.ctbl", "0 Background 0 0 0 0\n1 liver nan 0 0 255\n");
+  EXPECT_HAS(test::ErrorOf([&] { ReadLabelDescriptions(nan); }),
+             "nan.ctbl: line 2: the red value \"nan\" is not a number from 0 to 255");
+  // Out of range: clamped, as Slicer does, and said once with the lines.
+  const std::string range = test::WriteText(
+    dir + "/range.ctbl", "1 a 300 0 0 255\n2 b -5 0 0 255\n3 c 1e300 0 0 255\n4 d 1 2 3 255\n");
+  std::vector<std::string> warnings;
+  std::vector<LabelObject> objects = ReadLabelDescriptions(range, warnings);
+  ASSERT_EQ(objects.size(), 4u);
+  EXPECT_FLOAT_EQ(objects[0].color.r, 1.0f);
+  EXPECT_FLOAT_EQ(objects[1].color.r, 0.0f);
+  ASSERT_EQ(warnings.size(), 1u) << Joined(warnings);
+  EXPECT_HAS(warnings[0], "range.ctbl: colour values outside 0..255");
+  EXPECT_HAS(warnings[0], "lines 1, 2, 3 were clamped");
+  // A label given twice: the last one is used, and the user is told which label.
+  const std::string twice = test::WriteText(
+    dir + "/twice.txt", "1 liver 1 2 3 255\n2 spleen 1 2 3 255\n1 lung 4 5 6 255\n");
+  warnings.clear();
+  objects = ReadLabelDescriptions(twice, warnings);
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_EQ(objects[0].name, "lung");
+  ASSERT_EQ(warnings.size(), 1u) << Joined(warnings);
+  EXPECT_HAS(warnings[0], "twice.txt: label 1 is given 2 times (lines 1, 3); the last one is used");
+  // A UTF-8 byte-order mark (as Windows editors write) is not a damaged first line.
+  const std::string bom =
+    test::WriteText(dir + "/bom.ctbl", "\xEF\xBB\xBF# Color table\n1 liver 221 130 101 255\n");
+  warnings.clear();
+  objects = ReadLabelDescriptions(bom, warnings);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_EQ(objects[0].name, "liver");
+  EXPECT_TRUE(warnings.empty()) << Joined(warnings);
+}
