@@ -8,6 +8,7 @@
 
 #include "BoundaryVoxels.h"
 #include "DataWindow.h"
+#include "PrintableText.h"
 
 namespace segrc
 {
@@ -80,11 +81,11 @@ void WriteLabels(const Study& study, const LabelMap& labels, std::size_t layer, 
     const glm::dvec3 lo = glm::min(w0, w1);
     const glm::dvec3 hi = glm::max(w0, w1);
     out << "  " << std::setw(6) << b.label << "  " << std::left << std::setw(20)
-        << labels.Objects()[o].name << std::right << std::setw(10) << b.voxelCount << std::setw(10)
-        << b.count << "  [" << b.boundsMin.x << ".." << b.boundsMax.x << ", " << b.boundsMin.y
-        << ".." << b.boundsMax.y << ", " << b.boundsMin.z << ".." << b.boundsMax.z << "]  (" << lo.x
-        << ", " << lo.y << ", " << lo.z << ") .. (" << hi.x << ", " << hi.y << ", " << hi.z
-        << ")\n";
+        << PrintableText(labels.Objects()[o].name) << std::right << std::setw(10) << b.voxelCount
+        << std::setw(10) << b.count << "  [" << b.boundsMin.x << ".." << b.boundsMax.x << ", "
+        << b.boundsMin.y << ".." << b.boundsMax.y << ", " << b.boundsMin.z << ".." << b.boundsMax.z
+        << "]  (" << lo.x << ", " << lo.y << ", " << lo.z << ") .. (" << hi.x << ", " << hi.y
+        << ", " << hi.z << ")\n";
   }
 }
 
@@ -137,9 +138,10 @@ void WriteTubes(const Study& study, std::ostream& out)
       s.Add(*tree.FindTube(id));
     }
     const Tube& r = *tree.FindTube(root);
-    out << "  tree at tube " << root << (r.name.empty() ? "" : " (\"" + r.name + "\")") << ": "
-        << s.tubes << " tubes, " << s.points << " points, radius " << s.minRadius << " .. "
-        << s.maxRadius << " mm\n";
+    out << "  tree at tube " << root
+        << (r.name.empty() ? "" : " (\"" + PrintableText(r.name) + "\")") << ": " << s.tubes
+        << " tubes, " << s.points << " points, radius " << s.minRadius << " .. " << s.maxRadius
+        << " mm\n";
   }
 }
 } // namespace
@@ -195,7 +197,7 @@ void WriteInfoReport(const Study& study, std::ostream& out)
     out << "\nWarnings:\n";
     for (const std::string& w : study.warnings)
     {
-      out << "  warning: " << w << "\n";
+      out << "  warning: " << PrintableText(w) << "\n";
     }
   }
 }

@@ -18,6 +18,7 @@
 #include "FrameIO.h"
 #include "ItkSupport.h"
 #include "LabelDescriptionIO.h"
+#include "PrintableText.h"
 #include "SegmentedRayCastLogic.h"
 
 namespace segrc
@@ -79,8 +80,9 @@ void WriteQaTable(const QaReport& report, std::ostream& out)
   for (const ObjectQa& o : report.objects)
   {
     out << "\n"
-        << o.name << " (label " << o.label << "): " << o.inside.voxels << " voxels, median "
-        << o.inside.median << ", p95 " << o.inside.p95 << ", max " << o.inside.max << "\n";
+        << PrintableText(o.name) << " (label " << o.label << "): " << o.inside.voxels
+        << " voxels, median " << o.inside.median << ", p95 " << o.inside.p95 << ", max "
+        << o.inside.max << "\n";
     out << "  margin   voxels    median    p95       max       bright\n";
     for (const ShellStats& s : o.shells)
     {
@@ -117,13 +119,13 @@ void WriteQaTable(const QaReport& report, std::ostream& out)
         for (int t : st.touchesTubes)
           out << " tube " << t;
       }
-      out << "\n         " << st.reason << "\n";
+      out << "\n         " << PrintableText(st.reason) << "\n";
     }
     if (o.structures.size() > n)
     {
       out << "       (" << o.structures.size() - n << " more noise-sized spots)\n";
     }
-    out << "  => " << o.reason << "\n";
+    out << "  => " << PrintableText(o.reason) << "\n";
   }
   out << "\nworking memory: " << Number(static_cast<double>(report.peakWorkingBytes) / 1048576.0, 1)
       << " MiB at most (one object's grown box at a time)\n";
@@ -225,7 +227,9 @@ std::string QaJson(const QaReport& report, const std::vector<QaPicture>& picture
   {
     root["objects"].push_back(ObjectJson(report.objects[i], i, pictures));
   }
-  return root.dump(2);
+  // Control characters are escaped by the JSON writer (\u001b); bytes that are not UTF-8 (a
+  // Latin-1 name) become U+FFFD rather than an exception, so the report stays valid JSON.
+  return root.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 void WriteQaJson(const QaReport& report,

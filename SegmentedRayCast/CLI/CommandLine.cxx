@@ -7,6 +7,7 @@
 #include "Camera.h"
 #include "Error.h"
 #include "OptionValues.h"
+#include "PrintableText.h"
 
 namespace segrc::cli
 {
@@ -70,7 +71,7 @@ void CommandLine::Note(const char* program, const std::string& text) const
 {
   if (!Quiet())
   {
-    std::cerr << program << ": " << text << "\n";
+    std::cerr << program << ": " << PrintableText(text) << "\n";
   }
 }
 
@@ -78,7 +79,7 @@ void CommandLine::Detail(const char* program, const std::string& text) const
 {
   if (Verbose())
   {
-    std::cerr << program << ": " << text << "\n";
+    std::cerr << program << ": " << PrintableText(text) << "\n";
   }
 }
 
@@ -117,7 +118,7 @@ int RunProgram(const char* name, const std::function<int()>& body)
   }
   catch (const Error& e)
   {
-    std::cerr << name << ": error: " << e.what() << "\n";
+    std::cerr << name << ": error: " << PrintableText(e.what()) << "\n";
     return 1;
   }
   catch (const std::bad_alloc&)

@@ -20,6 +20,7 @@
 #include "Error.h"
 #include "OptionValues.h"
 #include "Parallel.h"
+#include "PrintableText.h"
 #include "StandardViews.h"
 #include "StudyOptions.h"
 #include "vtkSegmentedRayCastConversions.h"
@@ -219,7 +220,13 @@ int SegmentedRayCastModule::LoadExample(int nx, int ny, int nz, std::string& mes
 
 std::vector<std::string> SegmentedRayCastModule::Warnings() const
 {
-  return logic_.HasStudy() ? logic_.Warnings() : std::vector<std::string>{};
+  // The host prints them on its terminal: names from the files, escaped.
+  std::vector<std::string> shown;
+  for (const std::string& w : logic_.HasStudy() ? logic_.Warnings() : std::vector<std::string>{})
+  {
+    shown.push_back(PrintableText(w));
+  }
+  return shown;
 }
 
 std::string SegmentedRayCastModule::CheckViewportSize(int width, int height) const
@@ -446,7 +453,8 @@ void SegmentedRayCastModule::HandleViewEvent(unsigned long event, const int* pos
       break;
     case Panel::HoverEvent:
     {
-      const std::string text = logic_.Describe(mapper_->PickDisplay(position[0], position[1]));
+      const std::string text =
+        PrintableText(logic_.Describe(mapper_->PickDisplay(position[0], position[1])));
       if (text != panel_->GetReadout())
       {
         panel_->SetReadout(text);
@@ -483,7 +491,7 @@ void SegmentedRayCastModule::OnLogicChange(const SegmentedRayCastLogic::Change& 
     // The load's warnings (block mode for an image alone, a resampled label map) in the panel
     // too, not only on the host's stderr; the readout shows them until the mouse moves.
     const std::vector<std::string>& warnings = logic_.Warnings();
-    std::string first = warnings.empty() ? "" : warnings.front();
+    std::string first = warnings.empty() ? "" : PrintableText(warnings.front());
     // The panel is narrow: the file is named without its folder (stderr has the whole path).
     const std::size_t colon = first.find(": ");
     const std::size_t slash = first.rfind('/', colon);
@@ -558,14 +566,15 @@ void SegmentedRayCastModule::ShowEntries()
     const SceneObject& so = scene.Objects()[o];
     if (so.kind != ObjectKind::Label)
       continue;
-    entries.push_back({ so.name, { so.color.r, so.color.g, so.color.b }, so.visible });
+    entries.push_back(
+      { PrintableText(so.name), { so.color.r, so.color.g, so.color.b }, so.visible });
     entries_.push_back({ static_cast<int>(o), -1 });
   }
   for (const int root : scene.Tubes().Roots())
   {
     const SceneObject& so = scene.Object(static_cast<std::size_t>(scene.FindTubeObject(root)));
     const std::size_t size = scene.Tubes().Subtree(root).size();
-    entries.push_back({ so.name + " (tree, " + std::to_string(size) + " tubes)",
+    entries.push_back({ PrintableText(so.name) + " (tree, " + std::to_string(size) + " tubes)",
                         { so.color.r, so.color.g, so.color.b },
                         scene.Tubes().IsSubtreeVisible(root) });
     entries_.push_back({ -1, root });

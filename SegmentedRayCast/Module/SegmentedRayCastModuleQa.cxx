@@ -7,6 +7,7 @@
 #include <vtkCamera.h>
 #include <vtkRenderer.h>
 
+#include "PrintableText.h"
 #include "SegmentedRayCastModule.h"
 #include "vtkSegmentedRayCastPanelWidget.h"
 #include "vtkSegmentedRayCastQaListWidget.h"
@@ -50,7 +51,7 @@ void SegmentedRayCastModule::ToggleQaList()
         why = "in a notch";
       if (st.enclosedSides >= 4 && !st.touchesTubes.empty())
         why = "notch, tube " + std::to_string(st.touchesTubes.front()) + " enters";
-      lines.push_back(o.name + ": " + Fixed(st.volumeMm3) + " mm3 bright, from " +
+      lines.push_back(PrintableText(o.name) + ": " + Fixed(st.volumeMm3) + " mm3 bright, from " +
                       Fixed(st.firstMarginMm) + " mm (" + why + ")");
       qaLines_.push_back({ static_cast<int>(v), qaViews_[v].object });
     }
@@ -58,7 +59,8 @@ void SegmentedRayCastModule::ToggleQaList()
     {
       if (qaReport_->objects[i].edgeOutside)
       {
-        lines.push_back(qaReport_->objects[i].name + ": its edge lies outside its label");
+        lines.push_back(PrintableText(qaReport_->objects[i].name) +
+                        ": its edge lies outside its label");
         qaLines_.push_back({ -1, i });
       }
     }
@@ -92,7 +94,8 @@ void SegmentedRayCastModule::SelectFinding(int line)
       camera->SetViewUp(c.viewUp.x, c.viewUp.y, c.viewUp.z);
       renderer_->ResetCameraClippingRange();
     }
-    panel_->SetReadout(o.structures[qaViews_[static_cast<std::size_t>(l.view)].structure].reason);
+    panel_->SetReadout(
+      PrintableText(o.structures[qaViews_[static_cast<std::size_t>(l.view)].structure].reason));
     return;
   }
   // An edge outside the label: the object alone at the first margin, framed.
@@ -102,7 +105,7 @@ void SegmentedRayCastModule::SelectFinding(int line)
   }
   logic_.SetLabelMargin(qaReport_->marginsMm.front());
   FrameObjects(static_cast<int>(o.object));
-  panel_->SetReadout(o.reason);
+  panel_->SetReadout(PrintableText(o.reason));
 }
 
 std::string SegmentedRayCastModule::ExportPath(std::size_t object, double marginMm) const

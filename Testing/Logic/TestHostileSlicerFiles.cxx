@@ -282,3 +282,59 @@ TEST(HostileSlicerFiles, ColourTablesSayWhatTheyClampRefuseAndRepeat)
   EXPECT_EQ(objects[0].name, "liver");
   EXPECT_TRUE(warnings.empty()) << Joined(warnings);
 }
+
+// ---- Text from files on the terminal
+// -------------------------------------------------------------
+
+namespace
+{
+const std::string kInfo = SEGRC_INFO_PROGRAM;
+const std::string kQa = SEGRC_QA_PROGRAM;
+const std::string kPhantom = SEGRC_PHANTOM_PROGRAM;
+} // namespace
+
+// A name can neither forge a report line nor drive the terminal: its control characters are
+// written out, in the report, in warnings and in errors.
+TEST(HostileSlicerFiles, NamesFromFilesAreShownWithControlCharactersEscaped)
+{
+  const std::string dir = test::ScratchDir("hostile-names");
+  std::string out;
+  ASSERT_EQ(test::Run(kPhantom + " --size 32x32x16 --output " + dir, out), 0) << out;
+  const std::string names = WriteBytes(
+    dir + "/names.ctbl",
+    "1 liver\x1b[2J 221 130 101 255\n2 kidney 1 2 3 255\n2 kidney\x1b]0;x\x07 1 2 3 255\n");
+  ASSERT_EQ(test::Run(kInfo + " --phantom " + dir + " --label-names " + names, out), 0) << out;
+  EXPECT_HAS(out, "liver\\x1b[2J");
+  EXPECT_HAS(out, "kidney\\x1b]0;x\\x07");
+  EXPECT_EQ(out.find('\x1b'), std::string::npos) << out;
+  // A segment name's "\n" (NRRD's escape for a newline) cannot start a "warning:" line.
+  const std::string seg =
+    WriteBytes(dir + "/forged.seg.nrrd",
+               SegHeader(2, 4, Entry(0, "a\\nwarning: forged", 1, 0) + Entry(1, "b", 1, 0), "raw") +
+                 SegVoxels(2, 4, [](int v, int) { return v < 8; }));
+  EXPECT_EQ(test::Run(kInfo + " --phantom " + dir + " --labels " + seg, out), 1) << out;
+  EXPECT_HAS(out, "both have the label value 1");
+  EXPECT_EQ(out.find('\x1b'), std::string::npos) << out;
+  EXPECT_EQ(out.find("\nwarning: forged"), std::string::npos) << out;
+}
+
+// The JSON report keeps such names as JSON escapes, and stays valid JSON when a name is not
+// UTF-8 (a Latin-1 colour table).
+TEST(HostileSlicerFiles, TheJsonReportStaysValidWithHostileNames)
+{
+  const std::string dir = test::ScratchDir("hostile-names-json");
+  std::string out;
+  ASSERT_EQ(test::Run(kPhantom + " --size 32x32x16 --output " + dir, out), 0) << out;
+  const std::string names =
+    WriteBytes(dir + "/names.ctbl", "1 liver\x1b[2J 221 130 101 255\n2 Nieren\xe4 1 2 3 255\n");
+  const std::string json = dir + "/qa.json";
+  ASSERT_EQ(
+    test::Run(kQa + " --phantom " + dir + " --label-names " + names + " --json " + json, out), 0)
+    << out;
+  EXPECT_EQ(out.find('\x1b'), std::string::npos) << out;
+  std::ifstream in(json);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_HAS(text, "liver\\u001b[2J");
+  EXPECT_EQ(text.find('\x1b'), std::string::npos);
+  EXPECT_HAS(text, "Nieren\xef\xbf\xbd"); // U+FFFD for the Latin-1 byte
+}
