@@ -211,6 +211,48 @@ LabelMap ResampleOnto(const LabelMap& labels, const Grid& target)
   out->DisconnectPipeline();
   return AdoptLabels(out);
 }
+// The file's layout as ITK opened it.
+itkbridge::PixelLayout LayoutOf(const OpenedImage& opened)
+{
+  const itk::ImageIOBase& io = *opened.io;
+  itkbridge::PixelLayout layout;
+  for (unsigned a = 0; a < io.GetNumberOfDimensions(); ++a)
+  {
+    layout.grid.push_back(static_cast<std::int64_t>(io.GetDimensions(a)));
+  }
+  layout.components = std::max(1u, io.GetNumberOfComponents());
+  layout.typeSize = io.GetComponentSize();
+  layout.uint16 = io.GetComponentType() == itk::IOComponentEnum::USHORT;
+  return layout;
+}
+
+// The pixels in the file's type, as the core keeps them (some types become float).
+Volume ReadVolumePixels(const OpenedImage& opened,
+                        SliceRange slices,
+                        std::vector<std::string>* warnings)
+{
+  const std::string& path = opened.path;
+  return itkbridge::DispatchComponent(
+    opened.io->GetComponentType(),
+    [&](auto tag) -> Volume
+    {
+      using T = decltype(tag);
+      const itkbridge::Pixels<T> pixels = itkbridge::ReadPixels<T>(opened, Bridge(slices));
+      if constexpr (kKeptAsIs<T>)
+      {
+        if constexpr (std::is_same_v<T, float>)
+        {
+          // The buffer is the one this read allocated: marking it in place copies nothing.
+          MarkNonFinite(const_cast<float*>(pixels.data), pixels.grid.VoxelCount(), path, warnings);
+        }
+        return Volume(pixels.grid, ScalarTypeOf<T>::value, pixels.owner, pixels.data);
+      }
+      else
+      {
+        return ToFloatVolume(pixels, path, warnings);
+      }
+    });
+}
 } // namespace
 
 void RegisterImageFormats()
@@ -242,26 +284,18 @@ Volume ReadVolumeSlices(const std::string& path,
   {
     warnings->insert(warnings->end(), opened.warnings.begin(), opened.warnings.end());
   }
-  return itkbridge::DispatchComponent(
-    opened.io->GetComponentType(),
-    [&](auto tag) -> Volume
-    {
-      using T = decltype(tag);
-      const itkbridge::Pixels<T> pixels = itkbridge::ReadPixels<T>(opened, Bridge(slices));
-      if constexpr (kKeptAsIs<T>)
-      {
-        if constexpr (std::is_same_v<T, float>)
-        {
-          // The buffer is the one this read allocated: marking it in place copies nothing.
-          MarkNonFinite(const_cast<float*>(pixels.data), pixels.grid.VoxelCount(), path, warnings);
-        }
-        return Volume(pixels.grid, ScalarTypeOf<T>::value, pixels.owner, pixels.data);
-      }
-      else
-      {
-        return ToFloatVolume(pixels, path, warnings);
-      }
-    });
+  try
+  {
+    return ReadVolumePixels(opened, slices, warnings);
+  }
+  catch (const std::bad_alloc&)
+  {
+    // Only a real failure comes here: the header check refused what exceeds the limit.
+    const itkbridge::PixelLayout layout = LayoutOf(opened);
+    throw Error(path + ": out of memory while reading the image (" +
+                std::to_string(layout.Voxels()) + " voxels, " +
+                itkbridge::ReadableBytes(layout.FileBytes()) + " in the file)");
+  }
 }
 
 namespace
@@ -504,21 +538,6 @@ std::vector<LabelMap> SplitLayers(const OpenedImage& opened,
     splitter.Add(layer);
   }
   return splitter.Finish(opened.path, warnings);
-}
-
-// The file's layout as ITK opened it.
-itkbridge::PixelLayout LayoutOf(const OpenedImage& opened)
-{
-  const itk::ImageIOBase& io = *opened.io;
-  itkbridge::PixelLayout layout;
-  for (unsigned a = 0; a < io.GetNumberOfDimensions(); ++a)
-  {
-    layout.grid.push_back(static_cast<std::int64_t>(io.GetDimensions(a)));
-  }
-  layout.components = std::max(1u, io.GetNumberOfComponents());
-  layout.typeSize = io.GetComponentSize();
-  layout.uint16 = io.GetComponentType() == itk::IOComponentEnum::USHORT;
-  return layout;
 }
 
 // What placing the maps costs once the segment table is known: 2 bytes a voxel for each layer

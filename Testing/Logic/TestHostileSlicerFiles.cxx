@@ -338,3 +338,44 @@ TEST(HostileSlicerFiles, TheJsonReportStaysValidWithHostileNames)
   EXPECT_EQ(text.find('\x1b'), std::string::npos);
   EXPECT_HAS(text, "Nieren\xef\xbf\xbd"); // U+FFFD for the Latin-1 byte
 }
+
+// ---- An allocation that really fails ------------------------------------------------------------
+
+// Under a 300 MB address-space limit a 256 MiB image (a 255 KB gzip file) cannot be decoded: the
+// error names the file and what it holds, not "a smaller --size helps".
+TEST(HostileSlicerFiles, OutOfMemoryNamesTheFile)
+{
+  const std::string dir = test::ScratchDir("hostile-out-of-memory");
+  std::string zeros(1 << 20, '\0'), stream;
+  {
+    z_stream z{};
+    deflateInit2(&z, 9, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
+    std::string out(1 << 16, '\0');
+    for (int mb = 0; mb < 256; ++mb)
+    {
+      z.next_in = reinterpret_cast<Bytef*>(zeros.data());
+      z.avail_in = static_cast<uInt>(zeros.size());
+      do
+      {
+        z.next_out = reinterpret_cast<Bytef*>(out.data());
+        z.avail_out = static_cast<uInt>(out.size());
+        deflate(&z, mb == 255 ? Z_FINISH : Z_NO_FLUSH);
+        stream.append(out.data(), out.size() - z.avail_out);
+      } while (z.avail_out == 0);
+    }
+    deflateEnd(&z);
+  }
+  const std::string big = WriteBytes(
+    dir + "/big.nrrd",
+    "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 1024 1024 256\nencoding: gzip\n\n" + stream);
+  std::string out;
+  ASSERT_EQ(test::Run(kPhantom + " --size 32x32x16 --output " + dir, out), 0) << out;
+  for (const std::string& role : { " --image " + big, " --phantom " + dir + " --labels " + big })
+  {
+    test::Run("ulimit -v 300000; " + kInfo + role, out);
+    if (out.find("Sanitizer") != std::string::npos)
+      GTEST_SKIP() << "a sanitizer build cannot run under an address-space limit";
+    EXPECT_HAS(out, "big.nrrd: out of memory while ");
+    EXPECT_HAS(out, "256 MiB");
+  }
+}
