@@ -70,7 +70,8 @@ SEGRC_LOGIC_EXPORT LabelMap ReadLabelMap(const std::string& path,
 /// table (Segment<N>_Name, _Color, _LabelValue, _Layer) names and colours the objects. A
 /// single-layer file keeps its label values; a layered one (several components, segments that
 /// may overlap) gives one map per layer, with each segment's label its position in the table
-/// plus one, unique across layers. Memory: 2 bytes a voxel per layer.
+/// plus one, unique across layers. Memory: 2 bytes a voxel per map; layers that do not overlap
+/// share one map. What decoding needs is checked against the memory limit before reading.
 SEGRC_LOGIC_EXPORT std::vector<LabelMap> ReadLabelLayers(const std::string& path,
                                                          const LabelMapReadOptions& options,
                                                          std::vector<std::string>& warnings);
