@@ -179,7 +179,7 @@ int SegmentedRayCastModule::Load(const plugin::Options& options, std::string& me
   }
   catch (const std::exception& e)
   {
-    message = e.what();
+    message = PrintableText(e.what()); // the host prints it on its terminal
     return 2;
   }
   if (files.image.empty())
@@ -197,7 +197,7 @@ int SegmentedRayCastModule::Load(const plugin::Options& options, std::string& me
   }
   catch (const std::exception& e)
   {
-    message = e.what();
+    message = PrintableText(e.what()); // the host prints it on its terminal
     return 1;
   }
   return 0;

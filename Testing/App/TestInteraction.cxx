@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 
@@ -452,4 +453,23 @@ TEST(Interaction, TheQaListLooksAtAFindingAndWritesTheObject)
   EXPECT_NE(v.panel->GetModeText().find("deep gated"), std::string::npos) << v.panel->GetModeText();
   v.Key('v');
   EXPECT_FALSE(qa->GetListVisible());
+}
+
+// A load error quoting a name from the file reaches the host escaped: a segment name's "\n"
+// (NRRD's newline) cannot start a forged "warning:" line on the viewer's terminal.
+TEST(Interaction, ALoadErrorQuotingANameIsEscaped)
+{
+  Viewer v;
+  const std::string dir = std::string(SEGRC_TEST_TMP_DIR) + "/forged-name";
+  const StudyFiles phantom = WritePhantom(MakePhantom({ 24, 24, 16 }), dir);
+  const std::string seg = dir + "/forged.seg.nrrd";
+  std::ofstream(seg, std::ios::binary)
+    << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
+       "Segment0_Name:=a\\nwarning: forged\nSegment0_LabelValue:=1\nSegment0_Layer:=0\n"
+       "Segment1_Name:=b\nSegment1_LabelValue:=1\nSegment1_Layer:=0\n\n"
+    << std::string(8, '\1');
+  std::string message;
+  EXPECT_EQ(v.module->Load({ { "image", phantom.image }, { "labels", seg } }, message), 1);
+  EXPECT_NE(message.find("a\\nwarning: forged"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
 }
