@@ -1,9 +1,9 @@
 #include "DataWindow.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <vector>
 
 namespace segrc
@@ -11,16 +11,16 @@ namespace segrc
 
 namespace
 {
-constexpr std::size_t kBins = 4096;
+constexpr std::size_t kBins = kDataWindowBins;
 
 class Histogram
 {
 public:
-  Histogram(double lo, double hi)
-    : lo_(lo)
-    , scale_(hi > lo ? kBins / (hi - lo) : 0.0)
+  explicit Histogram(Volume::Range range)
+    : lo_(range.min)
+    , scale_(range.max > range.min ? kBins / (double(range.max) - range.min) : 0.0)
+    , counts_(kBins, 0)
   {
-    counts_.fill(0);
   }
   void Add(double v)
   {
@@ -30,33 +30,102 @@ public:
     }
     const double b = std::floor((v - lo_) * scale_);
     counts_[static_cast<std::size_t>(std::clamp(b, 0.0, static_cast<double>(kBins - 1)))] += 1;
-    ++total_;
   }
-  std::size_t Total() const { return total_; }
-  // The lower edge of the bin where the cumulative count passes `percent` (the first bin's lower
-  // edge for 0, the last bin's upper edge for 100).
-  double Percentile(double percent) const
-  {
-    const double want = percent / 100.0 * static_cast<double>(total_);
-    std::size_t seen = 0;
-    for (std::size_t b = 0; b < kBins; ++b)
-    {
-      seen += counts_[b];
-      if (static_cast<double>(seen) >= want && seen > 0)
-      {
-        const double edge = static_cast<double>(b) + (percent >= 50.0 ? 1.0 : 0.0);
-        return scale_ > 0.0 ? lo_ + edge / scale_ : lo_;
-      }
-    }
-    return scale_ > 0.0 ? lo_ + kBins / scale_ : lo_;
-  }
+  std::vector<std::uint64_t>& Counts() { return counts_; }
 
 private:
   double lo_;
   double scale_;
-  std::array<std::size_t, kBins> counts_;
-  std::size_t total_ = 0;
+  std::vector<std::uint64_t> counts_;
 };
+
+// The lower edge of the bin where the cumulative count passes `percent` (the first bin's lower
+// edge for 0, the last bin's upper edge for 100).
+double Percentile(const std::vector<std::uint64_t>& counts,
+                  std::uint64_t total,
+                  Volume::Range range,
+                  double percent)
+{
+  const double lo = range.min;
+  const double scale = range.max > range.min ? kBins / (double(range.max) - range.min) : 0.0;
+  const double want = percent / 100.0 * static_cast<double>(total);
+  std::uint64_t seen = 0;
+  for (std::size_t b = 0; b < counts.size(); ++b)
+  {
+    seen += counts[b];
+    if (static_cast<double>(seen) >= want && seen > 0)
+    {
+      const double edge = static_cast<double>(b) + (percent >= 50.0 ? 1.0 : 0.0);
+      return scale > 0.0 ? lo + edge / scale : lo;
+    }
+  }
+  return scale > 0.0 ? lo + kBins / scale : lo;
+}
+
+// The window and level of the counts' lowPercent..highPercent span.
+void SetSpan(const std::vector<std::uint64_t>& counts,
+             Volume::Range range,
+             double lowPercent,
+             double highPercent,
+             DataWindow& result)
+{
+  const std::uint64_t total = std::accumulate(counts.begin(), counts.end(), std::uint64_t{ 0 });
+  result.samples = static_cast<std::size_t>(total);
+  result.low = Percentile(counts, total, range, lowPercent);
+  result.high = std::max(result.low, Percentile(counts, total, range, highPercent));
+  result.window = std::max(DisplayLimits::kMinWindow, result.high - result.low);
+  result.level = 0.5 * (result.low + result.high);
+}
+
+// A window of two bins or less is one intensity: every ray's maximum falls outside it and the
+// picture is black or white. The whole image's width gives a picture the user can read.
+bool ObjectsAlike(const DataWindow& span, Volume::Range range)
+{
+  const double bin = (range.max - range.min) / static_cast<double>(kBins);
+  return range.max > range.min && span.high - span.low < 2.5 * bin;
+}
+
+// The drawn tubes' centreline points whose nearest slice is in [begin, end): each point of a
+// split study is counted by exactly one rank (the one owning that slice).
+void AddTubePoints(const Scene& scene, int begin, int end, std::size_t o, Histogram& histogram)
+{
+  const Volume& image = scene.Image();
+  const Grid& grid = image.GetGrid();
+  for (const TubePoint& p : scene.Tubes().FindTube(scene.Objects()[o].tubeId)->points)
+  {
+    if (!grid.ContainsWorld(p.positionInWorld))
+    {
+      continue;
+    }
+    int slice = static_cast<int>(std::floor(grid.IndexFromWorld(p.positionInWorld).z + 0.5));
+    slice = std::min(slice, grid.dims.z - 1); // the last face belongs to the last slice
+    if (slice >= begin && slice < end)
+    {
+      histogram.Add(image.SampleAtWorld(p.positionInWorld));
+    }
+  }
+}
+
+// Every voxel of slices [begin, end) for which `take(v)` holds.
+template<typename Take>
+void AddVoxels(const Volume& image, int begin, int end, Take take, Histogram& histogram)
+{
+  const std::size_t slice = image.GetGrid().LinearIndex(0, 0, 1);
+  const std::size_t first = slice * static_cast<std::size_t>(std::max(begin, 0));
+  const std::size_t last =
+    slice * static_cast<std::size_t>(std::clamp(end, begin, image.GetGrid().dims.z));
+  image.Visit(
+    [&](const auto* data)
+    {
+      for (std::size_t v = first; v < last; ++v)
+      {
+        if (take(v))
+        {
+          histogram.Add(static_cast<double>(data[v]));
+        }
+      }
+    });
+}
 
 // The extreme along each axis-aligned row of the block: the values the block's rays from the
 // six standard views show (NaN for a row of non-finite voxels only).
@@ -116,43 +185,23 @@ private:
   std::vector<float> alongY_;
   std::vector<float> alongZ_;
 };
-
-// The window and level of the histogram's lowPercent..highPercent span.
-void SetSpan(const Histogram& histogram, double lowPercent, double highPercent, DataWindow& result)
-{
-  result.samples = histogram.Total();
-  result.low = histogram.Percentile(lowPercent);
-  result.high = std::max(result.low, histogram.Percentile(highPercent));
-  result.window = std::max(DisplayLimits::kMinWindow, result.high - result.low);
-  result.level = 0.5 * (result.low + result.high);
-}
 } // namespace
 
-DataWindow ComputeBlockWindow(const Scene& scene,
-                              Compositing compositing,
-                              double lowPercent,
-                              double highPercent)
+std::vector<std::uint64_t> CountDataWindowSamples(const Scene& scene,
+                                                  const std::vector<const LabelMap*>& labels,
+                                                  Volume::Range range,
+                                                  int begin,
+                                                  int end,
+                                                  bool objects)
 {
   const Volume& image = scene.Image();
-  const Volume::Range range = scene.ImageRange();
-  Histogram histogram(range.min, range.max);
-  AxisRays rays(image.GetGrid().dims, compositing == Compositing::MinimumIntensity);
-  image.Visit([&](const auto* data) { rays.Visit(data); });
-  rays.AddTo(histogram);
-  DataWindow result;
-  result.fromBlockRays = true;
-  SetSpan(histogram, lowPercent, highPercent, result);
-  return result;
-}
-
-DataWindow ComputeDataWindow(const Scene& scene,
-                             const std::vector<const LabelMap*>& labels,
-                             double lowPercent,
-                             double highPercent)
-{
-  const Volume& image = scene.Image();
-  const Volume::Range range = scene.ImageRange();
-  Histogram histogram(range.min, range.max);
+  Histogram histogram(range);
+  if (!objects)
+  {
+    AddVoxels(
+      image, begin, end, [](std::size_t) { return true; }, histogram);
+    return std::move(histogram.Counts());
+  }
   // Which label values are drawn, and which tubes.
   std::vector<char> drawnLabel(65536, 0);
   bool anyLabel = false;
@@ -170,16 +219,9 @@ DataWindow ComputeDataWindow(const Scene& scene,
     }
     else
     {
-      for (const TubePoint& p : scene.Tubes().FindTube(object.tubeId)->points)
-      {
-        if (image.GetGrid().ContainsWorld(p.positionInWorld))
-        {
-          histogram.Add(image.SampleAtWorld(p.positionInWorld));
-        }
-      }
+      AddTubePoints(scene, begin, end, o, histogram);
     }
   }
-  const std::size_t count = image.GetGrid().VoxelCount();
   for (const LabelMap* layer : labels)
   {
     if (!anyLabel || !layer || layer->Empty() || !layer->GetGrid().SameGeometry(image.GetGrid()))
@@ -187,46 +229,41 @@ DataWindow ComputeDataWindow(const Scene& scene,
       continue;
     }
     const std::uint16_t* l = layer->Voxels();
-    image.Visit(
-      [&](const auto* data)
-      {
-        for (std::size_t v = 0; v < count; ++v)
-        {
-          if (drawnLabel[l[v]])
-          {
-            histogram.Add(static_cast<double>(data[v]));
-          }
-        }
-      });
+    AddVoxels(
+      image, begin, end, [&](std::size_t v) { return drawnLabel[l[v]] != 0; }, histogram);
   }
+  return std::move(histogram.Counts());
+}
+
+bool DataWindowNeedsImageCounts(const std::vector<std::uint64_t>& objects,
+                                Volume::Range range,
+                                double lowPercent,
+                                double highPercent)
+{
+  DataWindow span;
+  SetSpan(objects, range, lowPercent, highPercent, span);
+  return span.samples == 0 || ObjectsAlike(span, range);
+}
+
+DataWindow DataWindowFromCounts(const std::vector<std::uint64_t>& objects,
+                                const std::vector<std::uint64_t>& image,
+                                Volume::Range range,
+                                double lowPercent,
+                                double highPercent)
+{
   DataWindow result;
-  result.fromObjects = histogram.Total() > 0;
-  if (result.fromObjects)
+  SetSpan(objects, range, lowPercent, highPercent, result);
+  result.fromObjects = result.samples > 0;
+  if (result.fromObjects && ObjectsAlike(result, range))
   {
-    SetSpan(histogram, lowPercent, highPercent, result);
-    // A window of two bins or less is one intensity: every ray's maximum falls outside it and
-    // the picture is black or white. The whole image's width gives a picture the user can read.
-    const double bin = (range.max - range.min) / static_cast<double>(kBins);
-    if (range.max > range.min && result.high - result.low < 2.5 * bin)
-    {
-      result.objectsAlike = true;
-      result.alikeSamples = result.samples;
-      result.alikeValue = result.level;
-      result.fromObjects = false;
-    }
+    result.objectsAlike = true;
+    result.alikeSamples = result.samples;
+    result.alikeValue = result.level;
+    result.fromObjects = false;
   }
   if (!result.fromObjects)
   {
-    Histogram whole(range.min, range.max);
-    image.Visit(
-      [&](const auto* data)
-      {
-        for (std::size_t v = 0; v < count; ++v)
-        {
-          whole.Add(static_cast<double>(data[v]));
-        }
-      });
-    SetSpan(whole, lowPercent, highPercent, result);
+    SetSpan(image, range, lowPercent, highPercent, result);
     if (result.objectsAlike)
     {
       // Centred on the objects' intensity: the image's own span may not reach it (a point in
@@ -237,6 +274,40 @@ DataWindow ComputeDataWindow(const Scene& scene,
     }
   }
   return result;
+}
+
+DataWindow ComputeBlockWindow(const Scene& scene,
+                              Compositing compositing,
+                              double lowPercent,
+                              double highPercent)
+{
+  const Volume& image = scene.Image();
+  const Volume::Range range = scene.ImageRange();
+  Histogram histogram(range);
+  AxisRays rays(image.GetGrid().dims, compositing == Compositing::MinimumIntensity);
+  image.Visit([&](const auto* data) { rays.Visit(data); });
+  rays.AddTo(histogram);
+  DataWindow result;
+  result.fromBlockRays = true;
+  SetSpan(histogram.Counts(), range, lowPercent, highPercent, result);
+  return result;
+}
+
+DataWindow ComputeDataWindow(const Scene& scene,
+                             const std::vector<const LabelMap*>& labels,
+                             double lowPercent,
+                             double highPercent)
+{
+  const Volume::Range range = scene.ImageRange();
+  const int slices = scene.Image().GetGrid().dims.z;
+  const std::vector<std::uint64_t> objects =
+    CountDataWindowSamples(scene, labels, range, 0, slices, true);
+  std::vector<std::uint64_t> image;
+  if (DataWindowNeedsImageCounts(objects, range, lowPercent, highPercent))
+  {
+    image = CountDataWindowSamples(scene, labels, range, 0, slices, false);
+  }
+  return DataWindowFromCounts(objects, image, range, lowPercent, highPercent);
 }
 
 } // namespace segrc

@@ -4,6 +4,7 @@
 /// objects, so that a first picture of a new scan is neither dim nor washed out.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "DisplayState.h"
@@ -62,5 +63,31 @@ SEGRC_CORE_EXPORT DataWindow ComputeBlockWindow(const Scene& scene,
                                                 Compositing compositing,
                                                 double lowPercent = 1.0,
                                                 double highPercent = 99.0);
+
+/// The histograms ComputeDataWindow takes its percentiles from, in kDataWindowBins bins over
+/// `range`, for a study split into slabs: each rank counts the samples of its owned slices
+/// [begin, end) of the scene's image (a tube point in the slice nearest to it) over the whole
+/// image's range, and the ranks sum their counts. `objects` true counts the drawn objects'
+/// samples, false every voxel of those slices. DataWindowFromCounts on the sums gives what
+/// ComputeDataWindow gives one process holding the whole; the image's counts are needed only
+/// when DataWindowNeedsImageCounts says so of the objects' sum (no object sample, or
+/// intensities too alike), and may be empty otherwise.
+constexpr std::size_t kDataWindowBins = 4096;
+SEGRC_CORE_EXPORT std::vector<std::uint64_t> CountDataWindowSamples(
+  const Scene& scene,
+  const std::vector<const LabelMap*>& labels,
+  Volume::Range range,
+  int begin,
+  int end,
+  bool objects);
+SEGRC_CORE_EXPORT bool DataWindowNeedsImageCounts(const std::vector<std::uint64_t>& objects,
+                                                  Volume::Range range,
+                                                  double lowPercent = 1.0,
+                                                  double highPercent = 99.0);
+SEGRC_CORE_EXPORT DataWindow DataWindowFromCounts(const std::vector<std::uint64_t>& objects,
+                                                  const std::vector<std::uint64_t>& image,
+                                                  Volume::Range range,
+                                                  double lowPercent = 1.0,
+                                                  double highPercent = 99.0);
 
 } // namespace segrc

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "BoundaryVoxels.h"
+#include "DataWindow.h"
 #include "Error.h"
 #include "Phantom.h"
 #include "PieceRendering.h"
@@ -351,4 +352,63 @@ TEST(PieceRendering, BothRenderersRefuseAStepBelowAHundredthOfTheSpacing)
 
   display.sampleStepMm = 0.02 * p.image.GetGrid().SmallestSpacing(); // within the limit
   EXPECT_NO_THROW(pieces.Render(piece, slab, camera, display, exchange));
+}
+
+// The data window of a study split into slabs: each rank's counts of its owned slices, over
+// the whole image's range, summed, give what one process gets from the whole (label voxels and
+// tube points each counted once), with a subtree hidden, and with everything hidden (the whole
+// image's counts then).
+void HideForCase(Scene& scene, int hidden)
+{
+  if (hidden > 0)
+  {
+    scene.Tubes().SetSubtreeVisible(hidden, false);
+  }
+  for (std::size_t o = 0; hidden < 0 && o < scene.Objects().size(); ++o)
+  {
+    scene.Object(o).visible = false;
+  }
+}
+
+TEST(PieceRendering, SlabsCountsSumToTheWholeDataWindow)
+{
+  const Phantom& p = SmallPhantom();
+  for (const int hidden : { 0, PhantomTube::RightBranch, -1 })
+  {
+    Scene whole = WholeScene(p);
+    HideForCase(whole, hidden);
+    const DataWindow expected = ComputeDataWindow(whole, { &p.labels });
+    const Volume::Range range = whole.ImageRange();
+    for (const int ranks : { 2, 3, 5 })
+    {
+      std::vector<std::uint64_t> objects(kDataWindowBins, 0);
+      std::vector<std::uint64_t> image(kDataWindowBins, 0);
+      for (int r = 0; r < ranks; ++r)
+      {
+        const Slab slab = Slab::Split(p.image.GetGrid(), r, ranks);
+        const LabelMap labels = PieceOf(p.labels, slab);
+        Scene piece =
+          MakePieceScene(slab, PieceOf(p.image, slab), labels, p.labels.Objects(), p.tubes);
+        HideForCase(piece, hidden);
+        const int begin = slab.ownedBegin - slab.pieceBegin;
+        const int end = slab.ownedEnd - slab.pieceBegin;
+        for (const bool fromObjects : { true, false })
+        {
+          const std::vector<std::uint64_t> counts =
+            CountDataWindowSamples(piece, { &labels }, range, begin, end, fromObjects);
+          std::vector<std::uint64_t>& sum = fromObjects ? objects : image;
+          for (std::size_t b = 0; b < sum.size(); ++b)
+          {
+            sum[b] += counts[b];
+          }
+        }
+      }
+      EXPECT_EQ(DataWindowNeedsImageCounts(objects, range), hidden < 0);
+      const DataWindow split = DataWindowFromCounts(objects, image, range);
+      EXPECT_EQ(split.fromObjects, expected.fromObjects) << ranks << " ranks";
+      EXPECT_EQ(split.samples, expected.samples) << ranks << " ranks";
+      EXPECT_EQ(split.window, expected.window) << ranks << " ranks";
+      EXPECT_EQ(split.level, expected.level) << ranks << " ranks";
+    }
+  }
 }
