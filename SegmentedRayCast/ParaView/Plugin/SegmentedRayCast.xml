@@ -97,9 +97,22 @@
         <Documentation>Dilation: multiplies every tube radius.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="SegmentedWindow" label="Segmented Window" command="SetWindow"
-                            number_of_elements="1" default_values="1000" />
+                            number_of_elements="1" default_values="0">
+        <Documentation>0 (the default): the data's window and level, as segrc_render computes
+        them (the 1st..99th percentile of the intensities inside the drawn objects, over every
+        rank's slices). Above 0: this window, with Segmented Level.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="SegmentedLevel" label="Segmented Level" command="SetLevel"
-                            number_of_elements="1" default_values="500" />
+                            number_of_elements="1" default_values="0">
+        <Documentation>The level, used when Segmented Window is above 0.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="DataWindow" command="GetDataWindow" information_only="1">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The data's window (what a Segmented Window of 0 uses).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="DataLevel" command="GetDataLevel" information_only="1">
+        <SimpleDoubleInformationHelper />
+      </DoubleVectorProperty>
       <IntVectorProperty name="DepthCue" command="SetDepthCue" number_of_elements="1"
                          default_values="0">
         <BooleanDomain name="bool" />

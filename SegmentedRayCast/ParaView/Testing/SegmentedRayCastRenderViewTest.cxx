@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <vtkCamera.h>
+#include <vtkCommunicator.h>
 #include <vtkImageData.h>
 #include <vtkInitializationHelper.h>
 #include <vtkMultiProcessController.h>
@@ -31,12 +32,14 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 
+#include <segrc/DataWindow.h>
 #include <segrc/Phantom.h>
 #include <segrc/Renderer.h>
 #include <segrc/StandardViews.h>
 #include <segrc/Study.h>
 
 #include "vtkSegmentedRayCastConversions.h"
+#include "vtkSegmentedRayCastRepresentation.h"
 
 namespace
 {
@@ -48,6 +51,7 @@ struct Case
   double margin;
   double factor;
   int hiddenSubtree;
+  bool dataWindow = false; // the representation's default: the data's window and level
 };
 
 vtkSmartPointer<vtkSMProxy> NewProxy(vtkSMSessionProxyManager* proxies,
@@ -62,6 +66,43 @@ vtkSmartPointer<vtkSMProxy> NewProxy(vtkSMSessionProxyManager* proxies,
     std::exit(1);
   }
   return proxy;
+}
+// The representation's data window on every rank against the programs' for the whole study
+// (segrc::ComputeDataWindow over the study's label layers, what segrc_render prints; rank 0
+// holds the study). 1 when any rank's differs.
+int CheckDataWindow(vtkSMProxy* representation,
+                    const segrc::Study* study,
+                    const segrc::Scene& whole,
+                    int ranks)
+{
+  double expected[2] = { 0.0, 0.0 };
+  if (study)
+  {
+    const segrc::DataWindow data = segrc::ComputeDataWindow(whole, segrc::LabelLayers(*study));
+    expected[0] = data.window;
+    expected[1] = data.level;
+  }
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  controller->Broadcast(expected, 2, 0);
+  auto* object =
+    vtkSegmentedRayCastRepresentation::SafeDownCast(representation->GetClientSideObject());
+  const double got[2] = { object->GetDataWindow(), object->GetDataLevel() };
+  const int rank = controller->GetLocalProcessId();
+  const bool ok = std::abs(got[0] - expected[0]) <= 1e-9 * std::abs(expected[0]) &&
+                  std::abs(got[1] - expected[1]) <= 1e-9 * std::abs(expected[1]) + 1e-9;
+  std::printf("%s %d rank%s, rank %d: data window %g level %g, the programs' %g level %g\n",
+              ok ? "ok:" : "FAILED:",
+              ranks,
+              ranks == 1 ? "" : "s",
+              rank,
+              got[0],
+              got[1],
+              expected[0],
+              expected[1]);
+  int bad = ok ? 0 : 1;
+  int any = 0;
+  controller->AllReduce(&bad, &any, 1, vtkCommunicator::MAX_OP);
+  return rank == 0 ? any : 0;
 }
 } // namespace
 
@@ -133,8 +174,6 @@ int main(int argc, char* argv[])
     view->UpdateVTKObjects();
     auto representation = NewProxy(proxies, "representations", "SegmentedRayCastRepresentation");
     vtkSMPropertyHelper(representation, "Input").Set(reader, 0);
-    vtkSMPropertyHelper(representation, "SegmentedWindow").Set(700.0);
-    vtkSMPropertyHelper(representation, "SegmentedLevel").Set(350.0);
     representation->UpdateVTKObjects();
     vtkSMPropertyHelper(view, "Representations").Add(representation);
     view->UpdateVTKObjects();
@@ -152,7 +191,9 @@ int main(int argc, char* argv[])
                               segrc::StandardView::Anterior,
                               size[0],
                               size[1]);
+    // The data's window first (the properties' defaults), then the user's 700/350 over it.
     const std::vector<Case> cases = {
+      { "deep-data-window", 1, 1, 0.0, 1.0, 0, true },
       { "superficial", 0, 0, 0.0, 1.0, 0 },
       { "superficial-3mm", 0, 0, 3.0, 2.0, 0 },
       { "deep", 1, 1, 0.0, 1.0, 0 },
@@ -223,10 +264,16 @@ int main(int argc, char* argv[])
       {
         hidden.Set(0, c.hiddenSubtree);
       }
+      vtkSMPropertyHelper(representation, "SegmentedWindow").Set(c.dataWindow ? 0.0 : 700.0);
+      vtkSMPropertyHelper(representation, "SegmentedLevel").Set(c.dataWindow ? 0.0 : 350.0);
       representation->UpdateVTKObjects();
       vtkSMViewProxy::SafeDownCast(view)->StillRender();
       vtkSmartPointer<vtkImageData> picture;
       picture.TakeReference(vtkSMViewProxy::SafeDownCast(view)->CaptureWindow(1));
+      if (c.dataWindow)
+      {
+        failures += CheckDataWindow(representation, rank == 0 ? &study : nullptr, whole, ranks);
+      }
       if (rank != 0)
       {
         continue;
@@ -240,6 +287,12 @@ int main(int argc, char* argv[])
       display.tubeFactor = c.factor;
       display.window = 700.0;
       display.level = 350.0;
+      if (c.dataWindow)
+      {
+        const segrc::DataWindow data = segrc::ComputeDataWindow(whole, segrc::LabelLayers(study));
+        display.window = data.window;
+        display.level = data.level;
+      }
       whole.Tubes().ShowAll();
       if (c.hiddenSubtree > 0)
       {

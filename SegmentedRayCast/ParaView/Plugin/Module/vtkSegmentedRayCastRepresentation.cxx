@@ -15,6 +15,8 @@
 #include <vtkRenderer.h>
 #include <vtkVolume.h>
 
+#include <segrc/DataWindow.h>
+
 #include "vtkSegmentedRayCastMapper.h"
 #include "vtkSegmentedRayCastPieces.h"
 
@@ -29,6 +31,10 @@ struct vtkSegmentedRayCastRepresentation::Internals
   segrc::DisplayState Display;
   std::set<int> HiddenLabels;
   std::set<int> HiddenSubtrees;
+  double UserWindow = 0.0; // above 0: the user's window (with UserLevel) over the data's
+  double UserLevel = 0.0;
+  segrc::DataWindow Data;
+  bool HasData = false;
   double Bounds[6] = { 0, -1, 0, -1, 0, -1 };
   double OwnedBounds[6] = { 0, -1, 0, -1, 0, -1 }; // this rank's slices' box
 };
@@ -37,8 +43,6 @@ vtkSegmentedRayCastRepresentation::vtkSegmentedRayCastRepresentation()
   : Internal(new Internals)
 {
   this->Internal->Volume->SetMapper(this->Internal->Mapper);
-  this->Internal->Display.window = 1000.0;
-  this->Internal->Display.level = 500.0;
 }
 
 vtkSegmentedRayCastRepresentation::~vtkSegmentedRayCastRepresentation() = default;
@@ -65,6 +69,7 @@ int vtkSegmentedRayCastRepresentation::RequestData(vtkInformation* request,
   in.Mapper->SetPieces(nullptr, nullptr);
   in.Piece.reset();
   in.Exchange.reset();
+  in.HasData = false;
   vtkImageData* image =
     inputs[0]->GetNumberOfInformationObjects() > 0 ? vtkImageData::GetData(inputs[0], 0) : nullptr;
   // The client of a pvserver holds no data; neither does a rank whose reader failed. Every rank
@@ -126,6 +131,9 @@ int vtkSegmentedRayCastRepresentation::RequestData(vtkInformation* request,
     }
     in.Mapper->GetBounds(in.Bounds);
     image->GetBounds(in.OwnedBounds);
+    this->ApplyVisibility();
+    // Collective: every rank has its piece here (the reductions above agreed on it).
+    this->ComputeDataWindow(controller);
     this->ApplyDisplay();
   }
   return this->Superclass::RequestData(request, inputs, outputs);
@@ -192,7 +200,53 @@ void vtkSegmentedRayCastRepresentation::SetVisibility(bool visible)
   this->Internal->Volume->SetVisibility(visible);
 }
 
-void vtkSegmentedRayCastRepresentation::ApplyDisplay()
+void vtkSegmentedRayCastRepresentation::ComputeDataWindow(vtkMultiProcessController* controller)
+{
+  Internals& in = *this->Internal;
+  const segrc::Scene& scene = in.Piece->scene;
+  const segrc::Slab& slab = in.Piece->slab;
+  std::vector<const segrc::LabelMap*> layers;
+  for (const segrc::LabelMap& layer : scene.LabelLayers())
+  {
+    layers.push_back(&layer);
+  }
+  // The whole image's range: the histogram's bins must be the same on every rank.
+  segrc::Volume::Range range = scene.ImageRange();
+  const bool split = controller && controller->GetNumberOfProcesses() > 1;
+  if (split)
+  {
+    float mine[2] = { -range.min, range.max };
+    float all[2] = { 0.0f, 0.0f };
+    controller->AllReduce(mine, all, 2, vtkCommunicator::MAX_OP);
+    range = { -all[0], all[1] };
+  }
+  // Each rank counts its owned slices only (the ghost slices are another rank's).
+  const int begin = slab.ownedBegin - slab.pieceBegin;
+  const int end = slab.ownedEnd - slab.pieceBegin;
+  const auto sum = [&](std::vector<std::uint64_t> counts)
+  {
+    std::vector<std::uint64_t> total(counts.size(), 0);
+    if (!split)
+    {
+      return counts;
+    }
+    controller->AllReduce(
+      counts.data(), total.data(), static_cast<vtkIdType>(counts.size()), vtkCommunicator::SUM_OP);
+    return total;
+  };
+  const std::vector<std::uint64_t> objects =
+    sum(segrc::CountDataWindowSamples(scene, layers, range, begin, end, true));
+  // The same sums on every rank, so every rank takes the same branch (a collective inside).
+  std::vector<std::uint64_t> image;
+  if (segrc::DataWindowNeedsImageCounts(objects, range))
+  {
+    image = sum(segrc::CountDataWindowSamples(scene, layers, range, begin, end, false));
+  }
+  in.Data = segrc::DataWindowFromCounts(objects, image, range);
+  in.HasData = true;
+}
+
+void vtkSegmentedRayCastRepresentation::ApplyVisibility()
 {
   Internals& in = *this->Internal;
   if (in.Piece)
@@ -215,9 +269,26 @@ void vtkSegmentedRayCastRepresentation::ApplyDisplay()
       }
     }
   }
+}
+
+void vtkSegmentedRayCastRepresentation::ApplyDisplay()
+{
+  Internals& in = *this->Internal;
+  this->ApplyVisibility();
+  segrc::DisplayState display = in.Display;
+  if (in.UserWindow > 0.0)
+  {
+    display.window = in.UserWindow;
+    display.level = in.UserLevel;
+  }
+  else if (in.HasData)
+  {
+    display.window = in.Data.window;
+    display.level = in.Data.level;
+  }
   try
   {
-    in.Mapper->SetDisplayState(in.Display);
+    in.Mapper->SetDisplayState(display);
   }
   catch (const std::exception& e)
   {
@@ -255,12 +326,12 @@ void vtkSegmentedRayCastRepresentation::SetTubeFactor(double factor)
 }
 void vtkSegmentedRayCastRepresentation::SetWindow(double window)
 {
-  this->Internal->Display.window = window;
+  this->Internal->UserWindow = window;
   this->ApplyDisplay();
 }
 void vtkSegmentedRayCastRepresentation::SetLevel(double level)
 {
-  this->Internal->Display.level = level;
+  this->Internal->UserLevel = level;
   this->ApplyDisplay();
 }
 void vtkSegmentedRayCastRepresentation::SetDepthCue(int on)
@@ -287,6 +358,15 @@ void vtkSegmentedRayCastRepresentation::ClearHiddenSubtrees()
 {
   this->Internal->HiddenSubtrees.clear();
   this->ApplyDisplay();
+}
+
+double vtkSegmentedRayCastRepresentation::GetDataWindow()
+{
+  return this->Internal->HasData ? this->Internal->Data.window : 0.0;
+}
+double vtkSegmentedRayCastRepresentation::GetDataLevel()
+{
+  return this->Internal->HasData ? this->Internal->Data.level : 0.0;
 }
 
 vtkIdType vtkSegmentedRayCastRepresentation::GetLastMarkedPixels()

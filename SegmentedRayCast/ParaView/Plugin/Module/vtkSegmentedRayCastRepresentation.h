@@ -6,6 +6,8 @@
 #include "SegmentedRayCastParaViewModule.h" // for the export macro
 #include <vtkPVDataRepresentation.h>
 
+class vtkMultiProcessController;
+
 /**
  * @class vtkSegmentedRayCastRepresentation
  * @brief ParaView's representation of a SegmentedRayCast study: ray casting only through the
@@ -27,6 +29,12 @@
  * Properties, as segrc_render's options: Mode (0 superficial, 1 deep, 2 block), Compositing
  * (0 MIP, 1 MinIP, 2 alpha: one process only), Sampling (0 stepped, 1 exact), LabelMargin (mm),
  * TubeFactor, Window and Level, DepthCue, and the hidden label values and vessel subtrees.
+ *
+ * Window and level: while Window is 0 or less (the default), the data's window and level, as
+ * the programs compute them (segrc::ComputeDataWindow: the 1st..99th percentile of the
+ * intensities inside the drawn objects), over every rank's slices: each rank counts its owned
+ * slices' samples, the counts are summed over the ranks, so every rank gets the window one
+ * process would. A Window above 0 overrides it, with Level.
  */
 class SEGMENTEDRAYCASTPARAVIEW_EXPORT vtkSegmentedRayCastRepresentation
   : public vtkPVDataRepresentation
@@ -56,6 +64,12 @@ public:
   void AddHiddenSubtree(int tubeId);
   void ClearHiddenSubtrees();
   ///@}
+  ///@{
+  /// The data's window and level (reduced over the ranks) when the data last arrived; 0 and 0
+  /// before that or when this rank has no piece.
+  double GetDataWindow();
+  double GetDataLevel();
+  ///@}
   /// Objects drawn in the last frame's pixels (for tests): marked pixels, or -1 before a frame.
   vtkIdType GetLastMarkedPixels();
   ///@{
@@ -79,7 +93,9 @@ protected:
 private:
   vtkSegmentedRayCastRepresentation(const vtkSegmentedRayCastRepresentation&) = delete;
   void operator=(const vtkSegmentedRayCastRepresentation&) = delete;
+  void ApplyVisibility();
   void ApplyDisplay();
+  void ComputeDataWindow(vtkMultiProcessController* controller);
 
   struct Internals;
   std::unique_ptr<Internals> Internal;
