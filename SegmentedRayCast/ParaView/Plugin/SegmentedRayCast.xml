@@ -145,6 +145,8 @@
             <Property name="TubeFactor" />
             <Property name="SegmentedWindow" />
             <Property name="SegmentedLevel" />
+            <Property name="DataWindow" />
+            <Property name="DataLevel" />
             <Property name="DepthCue" />
             <Property name="HiddenLabels" />
             <Property name="HiddenSubtrees" />
