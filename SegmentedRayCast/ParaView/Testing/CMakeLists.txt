@@ -55,3 +55,56 @@ add_test(NAME plugin.shows_the_study_as_segmented_ray_cast
     ${pieces_dir}/phantom.pvsm)
 set_tests_properties(plugin.shows_the_study_as_segmented_ray_cast PROPERTIES
   FIXTURES_REQUIRED one_rank_frames FAIL_REGULAR_EXPRESSION "FAILED")
+
+# ParaView's Python (pvpython, pvbatch): Debian's python3-paraview unpacked into the build, not
+# installed (installing it removes python3-vtk9 and libvtk9-dev). The scripts put its
+# dist-packages first on the module path; a test that finds no unpacked folder fails.
+execute_process(COMMAND dpkg-query -W -f=\${Version} paraview
+  OUTPUT_VARIABLE SEGRC_PARAVIEW_PACKAGE_VERSION RESULT_VARIABLE _result ERROR_QUIET)
+if(NOT _result EQUAL 0 OR NOT SEGRC_PARAVIEW_PACKAGE_VERSION)
+  message(FATAL_ERROR "dpkg-query found no installed paraview package: the pvpython and pvbatch "
+    "tests need its version to download the matching python3-paraview")
+endif()
+set(SEGRC_PYTHON3_PARAVIEW_DEB "" CACHE FILEPATH
+  "python3-paraview .deb to unpack instead of downloading it (apt-get download)")
+set(paraview_python_root "${CMAKE_BINARY_DIR}/python3-paraview")
+set(paraview_python "${paraview_python_root}/usr/lib/python3/dist-packages")
+set(paraview_python_stamp "${CMAKE_BINARY_DIR}/python3-paraview.stamp")
+add_custom_command(OUTPUT "${paraview_python_stamp}"
+  COMMAND ${CMAKE_COMMAND} -DDEST=${paraview_python_root}
+    -DVERSION=${SEGRC_PARAVIEW_PACKAGE_VERSION} -DDEB=${SEGRC_PYTHON3_PARAVIEW_DEB}
+    -DSTAMP=${paraview_python_stamp} -P "${CMAKE_CURRENT_SOURCE_DIR}/UnpackParaViewPython.cmake"
+  DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/UnpackParaViewPython.cmake"
+  COMMENT "Unpacking Debian's python3-paraview ${SEGRC_PARAVIEW_PACKAGE_VERSION} (not installing it)")
+add_custom_target(segrc_python3_paraview ALL DEPENDS "${paraview_python_stamp}")
+
+# segrc_render, the installed program, renders each script's reference frame.
+find_program(SEGRC_RENDER segrc_render HINTS "${SegmentedRayCast_DIR}/../../../bin" NO_DEFAULT_PATH)
+if(NOT SEGRC_RENDER)
+  message(FATAL_ERROR "segrc_render not found beside the installed package (${SegmentedRayCast_DIR}/../../../bin): the pvpython and pvbatch tests compare with its frames")
+endif()
+find_program(SEGRC_PVBATCH NAMES pvbatch3.11 pvbatch REQUIRED)
+find_program(SEGRC_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+# The study file, in the folder of the phantom the pieces tests write (a study file names only
+# files in its folder and below), written once that folder is there.
+set(python_dir "${CMAKE_CURRENT_BINARY_DIR}/python")
+set(study "${pieces_dir}/phantom/phantom.segrc")
+add_test(NAME python.phantom_study_file
+  COMMAND ${SEGRC_SYSTEM_PYTHON} -c "open('${study}', 'w').write('phantom .\\n')")
+set_tests_properties(python.phantom_study_file PROPERTIES FIXTURES_REQUIRED one_rank_frames
+  FIXTURES_SETUP phantom_study)
+set(script "${CMAKE_CURRENT_SOURCE_DIR}/Python/segmented_ray_cast.py")
+set(script_args --paraview-python ${paraview_python} --plugin $<TARGET_FILE:SegmentedRayCast>
+  --study ${study} --segrc-render ${SEGRC_RENDER})
+add_test(NAME python.pvpython_matches_segrc_render
+  COMMAND ${SEGRC_WITH_OWN_XVFB} ${CMAKE_COMMAND} -E env PYTHONPATH=${paraview_python}
+    ${SEGRC_SYSTEM_PYTHON} ${script} ${script_args} --out ${python_dir}/pvpython)
+foreach(ranks 1 2 3)
+  add_test(NAME python.pvbatch_${ranks}_ranks_match_segrc_render
+    COMMAND ${mpirun} -np ${ranks} ${SEGRC_PVBATCH} --symmetric ${script} ${script_args}
+      --out ${python_dir}/pvbatch-${ranks})
+endforeach()
+set_tests_properties(python.pvpython_matches_segrc_render python.pvbatch_1_ranks_match_segrc_render
+  python.pvbatch_2_ranks_match_segrc_render python.pvbatch_3_ranks_match_segrc_render PROPERTIES
+  FIXTURES_REQUIRED "one_rank_frames;phantom_study" TIMEOUT 300
+  FAIL_REGULAR_EXPRESSION "FAILED|Traceback")
