@@ -108,3 +108,11 @@ set_tests_properties(python.pvpython_matches_segrc_render python.pvbatch_1_ranks
   python.pvbatch_2_ranks_match_segrc_render python.pvbatch_3_ranks_match_segrc_render PROPERTIES
   FIXTURES_REQUIRED "one_rank_frames;phantom_study" TIMEOUT 300
   FAIL_REGULAR_EXPRESSION "FAILED|Traceback")
+# The user guide's ParaView Python example, run as written (Python/run_docs_example.py).
+add_test(NAME python.the_guides_example_runs_as_written
+  COMMAND ${SEGRC_WITH_OWN_XVFB} ${SEGRC_SYSTEM_PYTHON}
+    ${CMAKE_CURRENT_SOURCE_DIR}/Python/run_docs_example.py
+    ${CMAKE_CURRENT_SOURCE_DIR}/../../../docs/UserGuide.md ${CMAKE_BINARY_DIR} ${pieces_dir}/phantom
+    ${python_dir}/docs-example ${SEGRC_PVBATCH})
+set_tests_properties(python.the_guides_example_runs_as_written PROPERTIES
+  FIXTURES_REQUIRED one_rank_frames TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAILED|Traceback")
