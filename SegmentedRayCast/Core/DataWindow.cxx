@@ -127,64 +127,6 @@ void AddVoxels(const Volume& image, int begin, int end, Take take, Histogram& hi
     });
 }
 
-// The extreme along each axis-aligned row of the block: the values the block's rays from the
-// six standard views show (NaN for a row of non-finite voxels only).
-class AxisRays
-{
-public:
-  AxisRays(const glm::ivec3& dims, bool minimum)
-    : dims_(dims)
-    , minimum_(minimum)
-    , alongX_(static_cast<std::size_t>(dims.y) * dims.z, kNan)
-    , alongY_(static_cast<std::size_t>(dims.x) * dims.z, kNan)
-    , alongZ_(static_cast<std::size_t>(dims.x) * dims.y, kNan)
-  {
-  }
-  template<typename T>
-  void Visit(const T* data)
-  {
-    std::size_t v = 0;
-    for (int k = 0; k < dims_.z; ++k)
-      for (int j = 0; j < dims_.y; ++j)
-        for (int i = 0; i < dims_.x; ++i, ++v)
-        {
-          const float value = static_cast<float>(data[v]);
-          if (!std::isfinite(value))
-          {
-            continue;
-          }
-          Keep(alongX_[static_cast<std::size_t>(k) * dims_.y + j], value);
-          Keep(alongY_[static_cast<std::size_t>(k) * dims_.x + i], value);
-          Keep(alongZ_[static_cast<std::size_t>(j) * dims_.x + i], value);
-        }
-  }
-  void AddTo(Histogram& histogram) const
-  {
-    for (const std::vector<float>* rays : { &alongX_, &alongY_, &alongZ_ })
-    {
-      for (float r : *rays)
-      {
-        histogram.Add(static_cast<double>(r)); // NaN rows are skipped there
-      }
-    }
-  }
-
-private:
-  static constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
-  void Keep(float& ray, float value) const
-  {
-    // A NaN ray (nothing yet) takes the first value: the comparisons are false for NaN.
-    if (minimum_ ? !(ray <= value) : !(ray >= value))
-    {
-      ray = value;
-    }
-  }
-  glm::ivec3 dims_;
-  bool minimum_;
-  std::vector<float> alongX_;
-  std::vector<float> alongY_;
-  std::vector<float> alongZ_;
-};
 } // namespace
 
 std::vector<std::uint64_t> CountDataWindowSamples(const Scene& scene,
@@ -276,21 +218,99 @@ DataWindow DataWindowFromCounts(const std::vector<std::uint64_t>& objects,
   return result;
 }
 
+std::vector<std::uint64_t> CountBlockRows(const Scene& scene,
+                                          Compositing compositing,
+                                          Volume::Range range,
+                                          int begin,
+                                          int end,
+                                          std::vector<float>& columns)
+{
+  const Volume& image = scene.Image();
+  const glm::ivec3 dims = image.GetGrid().dims;
+  const bool minimum = compositing == Compositing::MinimumIntensity;
+  const float none =
+    minimum ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
+  const auto keep = [minimum](float& ray, float value)
+  { ray = minimum ? std::min(ray, value) : std::max(ray, value); };
+  begin = std::max(begin, 0);
+  end = std::clamp(end, begin, dims.z);
+  columns.assign(static_cast<std::size_t>(dims.x) * dims.y, none);
+  Histogram histogram(range);
+  std::vector<float> alongX(static_cast<std::size_t>(dims.y));
+  std::vector<float> alongY(static_cast<std::size_t>(dims.x));
+  image.Visit(
+    [&](const auto* data)
+    {
+      for (int k = begin; k < end; ++k)
+      {
+        std::fill(alongX.begin(), alongX.end(), none);
+        std::fill(alongY.begin(), alongY.end(), none);
+        std::size_t v = image.GetGrid().LinearIndex(0, 0, k);
+        for (int j = 0; j < dims.y; ++j)
+        {
+          for (int i = 0; i < dims.x; ++i, ++v)
+          {
+            const float value = static_cast<float>(data[v]);
+            if (std::isfinite(value))
+            {
+              keep(alongX[static_cast<std::size_t>(j)], value);
+              keep(alongY[static_cast<std::size_t>(i)], value);
+              keep(columns[static_cast<std::size_t>(j) * dims.x + i], value);
+            }
+          }
+        }
+        // A row of non-finite voxels only stays infinite, and Add skips it.
+        for (const float r : alongX)
+        {
+          histogram.Add(static_cast<double>(r));
+        }
+        for (const float r : alongY)
+        {
+          histogram.Add(static_cast<double>(r));
+        }
+      }
+    });
+  return std::move(histogram.Counts());
+}
+
+void CountBlockColumns(const std::vector<float>& columns,
+                       Volume::Range range,
+                       std::vector<std::uint64_t>& counts)
+{
+  Histogram histogram(range);
+  for (const float r : columns)
+  {
+    histogram.Add(static_cast<double>(r));
+  }
+  counts.resize(kBins, 0);
+  for (std::size_t b = 0; b < kBins; ++b)
+  {
+    counts[b] += histogram.Counts()[b];
+  }
+}
+
+DataWindow BlockWindowFromCounts(const std::vector<std::uint64_t>& counts,
+                                 Volume::Range range,
+                                 double lowPercent,
+                                 double highPercent)
+{
+  DataWindow result;
+  result.fromBlockRays = true;
+  SetSpan(counts, range, lowPercent, highPercent, result);
+  return result;
+}
+
 DataWindow ComputeBlockWindow(const Scene& scene,
                               Compositing compositing,
                               double lowPercent,
                               double highPercent)
 {
-  const Volume& image = scene.Image();
   const Volume::Range range = scene.ImageRange();
-  Histogram histogram(range);
-  AxisRays rays(image.GetGrid().dims, compositing == Compositing::MinimumIntensity);
-  image.Visit([&](const auto* data) { rays.Visit(data); });
-  rays.AddTo(histogram);
-  DataWindow result;
-  result.fromBlockRays = true;
-  SetSpan(histogram.Counts(), range, lowPercent, highPercent, result);
-  return result;
+  std::vector<float> columns;
+  std::vector<std::uint64_t> counts =
+    CountBlockRows(scene, compositing, range, 0, scene.Image().GetGrid().dims.z, columns);
+  CountBlockColumns(columns, range, counts);
+  return BlockWindowFromCounts(counts, range, lowPercent, highPercent);
 }
 
 DataWindow ComputeDataWindow(const Scene& scene,

@@ -90,4 +90,25 @@ SEGRC_CORE_EXPORT DataWindow DataWindowFromCounts(const std::vector<std::uint64_
                                                   double lowPercent = 1.0,
                                                   double highPercent = 99.0);
 
+/// ComputeBlockWindow for a study split into slabs. A rank's rows along x and y lie in its own
+/// slices [begin, end) of the scene's image: CountBlockRows counts their extremes (over `range`,
+/// the whole image's) and leaves in `columns` the extremes of its part of each row along z
+/// (nx*ny; -inf where there is none for MIP and alpha, +inf for MinIP). The ranks reduce
+/// `columns` elementwise (max, or min for MinIP), one rank adds them with CountBlockColumns,
+/// the ranks sum their counts, and BlockWindowFromCounts gives what ComputeBlockWindow gives one
+/// process holding the whole.
+SEGRC_CORE_EXPORT std::vector<std::uint64_t> CountBlockRows(const Scene& scene,
+                                                            Compositing compositing,
+                                                            Volume::Range range,
+                                                            int begin,
+                                                            int end,
+                                                            std::vector<float>& columns);
+SEGRC_CORE_EXPORT void CountBlockColumns(const std::vector<float>& columns,
+                                         Volume::Range range,
+                                         std::vector<std::uint64_t>& counts);
+SEGRC_CORE_EXPORT DataWindow BlockWindowFromCounts(const std::vector<std::uint64_t>& counts,
+                                                   Volume::Range range,
+                                                   double lowPercent = 1.0,
+                                                   double highPercent = 99.0);
+
 } // namespace segrc

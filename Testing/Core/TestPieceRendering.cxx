@@ -412,3 +412,56 @@ TEST(PieceRendering, SlabsCountsSumToTheWholeDataWindow)
     }
   }
 }
+
+// The block window of a study split into slabs: rows along x and y counted by the rank owning
+// their slice, rows along z reduced over the ranks and counted once, as ComputeBlockWindow on
+// the whole, for MIP and MinIP.
+TEST(PieceRendering, SlabsBlockRowsGiveTheWholeBlockWindow)
+{
+  const Phantom& p = SmallPhantom();
+  const Scene whole = WholeScene(p);
+  const Volume::Range range = whole.ImageRange();
+  for (const Compositing compositing :
+       { Compositing::MaximumIntensity, Compositing::MinimumIntensity })
+  {
+    const DataWindow expected = ComputeBlockWindow(whole, compositing);
+    for (const int ranks : { 2, 3 })
+    {
+      std::vector<std::uint64_t> sum(kDataWindowBins, 0);
+      std::vector<float> columns;
+      for (int r = 0; r < ranks; ++r)
+      {
+        const Slab slab = Slab::Split(p.image.GetGrid(), r, ranks);
+        const Scene piece = MakePieceScene(
+          slab, PieceOf(p.image, slab), PieceOf(p.labels, slab), p.labels.Objects(), p.tubes);
+        std::vector<float> mine;
+        const std::vector<std::uint64_t> counts = CountBlockRows(piece,
+                                                                 compositing,
+                                                                 range,
+                                                                 slab.ownedBegin - slab.pieceBegin,
+                                                                 slab.ownedEnd - slab.pieceBegin,
+                                                                 mine);
+        for (std::size_t b = 0; b < sum.size(); ++b)
+        {
+          sum[b] += counts[b];
+        }
+        columns.resize(mine.size(), mine.front());
+        for (std::size_t c = 0; c < mine.size(); ++c)
+        {
+          columns[c] = compositing == Compositing::MinimumIntensity ? std::min(columns[c], mine[c])
+                                                                    : std::max(columns[c], mine[c]);
+        }
+        if (r == 0)
+        {
+          columns = mine;
+        }
+      }
+      CountBlockColumns(columns, range, sum);
+      const DataWindow split = BlockWindowFromCounts(sum, range);
+      EXPECT_TRUE(split.fromBlockRays);
+      EXPECT_EQ(split.samples, expected.samples) << ranks << " ranks";
+      EXPECT_EQ(split.window, expected.window) << ranks << " ranks";
+      EXPECT_EQ(split.level, expected.level) << ranks << " ranks";
+    }
+  }
+}
