@@ -20,6 +20,47 @@
 #include "vtkSegmentedRayCastMapper.h"
 #include "vtkSegmentedRayCastPieces.h"
 
+namespace
+{
+// segrc::ComputeBlockWindow over every rank's slices [begin, end) of `scene`: the rows along z
+// cross the slabs, so their extremes are reduced over the ranks and counted once (rank 0); the
+// rows along x and y are each rank's own. Collective when `controller` has several processes.
+segrc::DataWindow BlockWindowOverRanks(const segrc::Scene& scene,
+                                       segrc::Compositing compositing,
+                                       segrc::Volume::Range range,
+                                       int begin,
+                                       int end,
+                                       vtkMultiProcessController* controller)
+{
+  std::vector<float> columns;
+  std::vector<std::uint64_t> rows =
+    segrc::CountBlockRows(scene, compositing, range, begin, end, columns);
+  const bool split = controller && controller->GetNumberOfProcesses() > 1;
+  if (split)
+  {
+    const bool minimum = compositing == segrc::Compositing::MinimumIntensity;
+    std::vector<float> all(columns.size(), 0.0f);
+    controller->AllReduce(columns.data(),
+                          all.data(),
+                          static_cast<vtkIdType>(columns.size()),
+                          minimum ? vtkCommunicator::MIN_OP : vtkCommunicator::MAX_OP);
+    columns.swap(all);
+  }
+  if (!split || controller->GetLocalProcessId() == 0)
+  {
+    segrc::CountBlockColumns(columns, range, rows);
+  }
+  if (split)
+  {
+    std::vector<std::uint64_t> total(rows.size(), 0);
+    controller->AllReduce(
+      rows.data(), total.data(), static_cast<vtkIdType>(rows.size()), vtkCommunicator::SUM_OP);
+    rows.swap(total);
+  }
+  return segrc::BlockWindowFromCounts(rows, range);
+}
+} // namespace
+
 vtkStandardNewMacro(vtkSegmentedRayCastRepresentation);
 
 struct vtkSegmentedRayCastRepresentation::Internals
@@ -234,6 +275,13 @@ void vtkSegmentedRayCastRepresentation::ComputeDataWindow(vtkMultiProcessControl
       counts.data(), total.data(), static_cast<vtkIdType>(counts.size()), vtkCommunicator::SUM_OP);
     return total;
   };
+  if (in.Display.mode == segrc::RenderMode::Block)
+  {
+    // As the programs do: the block picture's window comes from what its rays show.
+    in.Data = BlockWindowOverRanks(scene, in.Display.compositing, range, begin, end, controller);
+    in.HasData = true;
+    return;
+  }
   const std::vector<std::uint64_t> objects =
     sum(segrc::CountDataWindowSamples(scene, layers, range, begin, end, true));
   // The same sums on every rank, so every rank takes the same branch (a collective inside).

@@ -44,6 +44,7 @@ CASES = [
     ("deep-data-window", "Deep", "deep", 0.0, [], [], None),
     ("superficial-3mm-hidden-kidney", "Superficial", "superficial", 3.0, [2], [], None),
     ("deep-3mm-hidden-label-and-subtree", "Deep", "deep", 3.0, [3], [3], None),
+    ("block-data-window", "Block", "block", 0.0, [], [], None),
     ("block-window-700-350", "Block", "block", 0.0, [], [], (700.0, 350.0)),
 ]
 
