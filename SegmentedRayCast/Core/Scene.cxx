@@ -193,8 +193,12 @@ TouchingObjects BoundaryNeighboursOfOtherObjects(const Grid& grid, const Boundar
   for (std::size_t o = 0; o < boundary.objects.size(); ++o)
   {
     const BoundaryObject& object = boundary.objects[o];
-    // The other objects each chunk met, merged after.
-    std::vector<std::vector<std::uint32_t>> found((object.count + 4095) / 4096);
+    // The other objects each chunk met, merged after; each once a chunk, since where layers
+    // overlap every neighbour voxel holds many objects and a list of every meeting would grow
+    // with the square of the layers.
+    const std::size_t chunks = (object.count + 4095) / 4096;
+    std::vector<std::vector<std::uint32_t>> found(chunks);
+    std::vector<std::vector<bool>> met(chunks);
     NeighbourMasks(grid,
                    boundary,
                    object,
@@ -209,7 +213,13 @@ TouchingObjects BoundaryNeighboursOfOtherObjects(const Grid& grid, const Boundar
                        if (at->second != o)
                        {
                          other = true;
-                         found[chunk].push_back(at->second);
+                         std::vector<bool>& seen = met[chunk];
+                         seen.resize(boundary.objects.size(), false);
+                         if (!seen[at->second])
+                         {
+                           seen[at->second] = true;
+                           found[chunk].push_back(at->second);
+                         }
                        }
                      }
                      return other;
