@@ -259,6 +259,18 @@ void SegmentedRayCastLogic::SetDepthCue(bool on)
   SetDisplay(d);
 }
 
+void SegmentedRayCastLogic::SetTint(double tint)
+{
+  DisplayState d = display_;
+  d.tint = tint;
+  SetDisplay(d);
+}
+
+void SegmentedRayCastLogic::CycleTint()
+{
+  SetTint(display_.tint > 0.75 ? 0.5 : display_.tint > 0.25 ? 0.0 : 1.0);
+}
+
 void SegmentedRayCastLogic::ToggleDeepRays()
 {
   SetDeepRays(display_.deepRays == DeepRays::Gated ? DeepRays::Span : DeepRays::Gated);

@@ -96,6 +96,10 @@ public:
   void SetDeepRays(DeepRays rays);
   void ToggleDeepRays(); ///< span <-> gated
   void SetDepthCue(bool on);
+  /// DisplayState::tint, 0 (grey) to 1; throws segrc::Error outside.
+  void SetTint(double tint);
+  /// The viewer's key: tint 1 -> 0.5 -> 0 (grey) -> 1.
+  void CycleTint();
   void SetLabelMargin(double mm);
   void SetTubeFactor(double factor);
   void SetWindowLevel(double window, double level);

@@ -473,6 +473,9 @@ void vtkSegmentedRayCastPanelWidget::OnKey()
     case 'z':
       this->InvokeEvent(ToggleDepthCueEvent, nullptr);
       break;
+    case 't':
+      this->InvokeEvent(CycleTintEvent, nullptr);
+      break;
     case 'a':
       this->InvokeEvent(ShowAllEvent, nullptr);
       break;

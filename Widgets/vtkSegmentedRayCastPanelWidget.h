@@ -25,6 +25,7 @@ class vtkTextActor;
  * - ToggleSamplingEvent (key x): exact or stepped MIP/MinIP;
  * - ToggleDeepRaysEvent (key g): span or gated deep rays;
  * - ToggleDepthCueEvent (key z): MIP/MinIP dimmed by the depth of the sample, or not;
+ * - CycleTintEvent (key t): the tint of the grey, full -> half -> none;
  * - ShowAllEvent (key a), UndoEvent (key u), MarginStepEvent (double* step, keys + and -);
  * - PickEvent (int* display position [2]): a click (press and release without moving) on the
  *   picture, which the module turns into "hide that vessel's subtree / that object";
@@ -58,7 +59,8 @@ public:
     ResetViewEvent,
     ToggleSamplingEvent,
     ToggleDeepRaysEvent,
-    ToggleDepthCueEvent
+    ToggleDepthCueEvent,
+    CycleTintEvent
   };
   static constexpr int kEntriesPerPage = 20;
 

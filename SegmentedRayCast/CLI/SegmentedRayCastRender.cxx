@@ -46,7 +46,10 @@ Scene:
   --window W --level L   grey mapping (default: the 1st..99th percentile of the intensities
                   inside the drawn objects; in block mode, of the MIP values of the whole
                   block's rays along its axes; printed)
-  --grey          grey PNG instead of grey tinted by each object's colour
+  --tint T        MIP/MinIP: how strongly the grey takes each object's colour, 0 (grey) to 1
+                  (default 1: the object's colour where the grey is as light as it); the grey's
+                  lightness is kept, so the top of the window is white in every colour
+  --grey          grey PNG (one channel) instead of a tinted one: --tint 0
   --transparent   leave the background transparent (default: opaque black)
 Camera (a named view framing the drawn objects, or an explicit camera):
   --view NAME     anterior | posterior | left | right | superior | inferior (default anterior)
@@ -164,6 +167,7 @@ void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
     d.sampling = ParseSampling(args.Get("sampling", SamplingName(d.sampling)), "--sampling");
     d.deepRays = ParseDeepRays(args.Get("deep", DeepRaysName(d.deepRays)), "--deep");
     d.depthCue = d.depthCue || args.Has("depth-cue");
+    d.tint = args.Has("grey") ? 0.0 : args.GetNumber("tint", d.tint);
     d.window = args.GetNumber("window", d.window);
     d.level = args.GetNumber("level", d.level);
     d.transferPreset = args.Get("preset", d.transferPreset);
@@ -178,7 +182,7 @@ void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
     throw cli::UsageError(
       std::string(e.what()) +
       " (from --mode, --compositing, --sampling, --deep, --margin, --tube-factor, "
-      "--step, --window, --level or --preset)");
+      "--step, --window, --level, --tint or --preset)");
   }
 }
 
@@ -374,7 +378,7 @@ void WriteOutputs(const cli::CommandLine& args,
     }
     else
     {
-      std::vector<std::uint8_t> rgba = ToRgba8(frame, logic.GetScene(), d.window, d.level);
+      std::vector<std::uint8_t> rgba = ToRgba8(frame, logic.GetScene(), d.window, d.level, d.tint);
       if (args.Has("transparent"))
       {
         StraightenAlpha(rgba); // PNG's alpha is straight
@@ -411,12 +415,13 @@ void WriteOutputs(const cli::CommandLine& args,
 cli::CommandLine ReadRenderOptions(int argc, char** argv)
 {
   std::set<std::string> valued = cli::StudyOptionNames();
-  for (const char* o :
-       { "output",       "mode",  "compositing", "margin",         "tube-factor", "hide",
-         "hide-subtree", "step",  "window",      "level",          "view",        "position",
-         "focal",        "up",    "view-angle",  "parallel-scale", "size",        "turntable",
-         "values",       "depth", "ids",         "zoom",           "preset",      "focus",
-         "sampling",     "deep",  "sample-depth" })
+  for (const char* o : { "output",      "mode",      "compositing",  "margin",
+                         "tube-factor", "hide",      "hide-subtree", "step",
+                         "window",      "level",     "view",         "position",
+                         "focal",       "up",        "view-angle",   "parallel-scale",
+                         "size",        "turntable", "values",       "depth",
+                         "ids",         "zoom",      "preset",       "focus",
+                         "sampling",    "deep",      "sample-depth", "tint" })
   {
     valued.insert(o);
   }

@@ -55,6 +55,10 @@ void DisplayState::Validate(const Grid* grid) const
 {
   CheckMargin(labelMarginMm, "the label margin");
   CheckFactor(tubeFactor, "the tube factor");
+  if (!(tint >= 0.0 && tint <= 1.0))
+  {
+    throw Error("the tint must be 0 (grey) to 1, not " + FormatNumber(tint));
+  }
   if (!(sampleStepMm >= 0.0 && sampleStepMm <= Limits::kMaxSampleStepMm))
   {
     throw Error("the sample step must be 0 (automatic) to " +
@@ -126,6 +130,7 @@ unsigned DisplayState::Changes(const DisplayState& o) const
   changed |= objects != o.objects ? kOverridesField : 0u;
   changed |= deepRays != o.deepRays ? kDeepRaysField : 0u;
   changed |= depthCue != o.depthCue ? kDepthCueField : 0u;
+  changed |= tint != o.tint ? kTintField : 0u;
   return changed;
 }
 
@@ -264,6 +269,10 @@ std::string FormatPanelLine(const DisplayState& state)
     if (state.depthCue)
     {
       line << " depth-cued";
+    }
+    if (state.tint != 1.0) // the default says nothing, as before tints could be set
+    {
+      line << (state.tint == 0.0 ? " grey" : " tint " + FormatNumber(state.tint));
     }
   }
   line << " | margin " << state.labelMarginMm << " mm | tubes x" << state.tubeFactor;

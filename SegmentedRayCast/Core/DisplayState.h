@@ -96,6 +96,7 @@ enum DisplayField : unsigned
   kOverridesField = 1u << 7, ///< any object's own values
   kDeepRaysField = 1u << 8,
   kDepthCueField = 1u << 9,
+  kTintField = 1u << 10,
 };
 
 /// @brief How a study is drawn: mode, compositing, sampling, dilation, grey mapping and transfer
@@ -120,6 +121,10 @@ struct SEGRC_CORE_EXPORT DisplayState
   /// Grey mapping of MIP/MinIP values: level - window/2 is black, level + window/2 white.
   double window = 1.0;
   double level = 0.5;
+  /// MIP/MinIP: how strongly the grey takes each object's colour, 0 (grey) to 1 (the colour
+  /// itself where the grey is as light as it), keeping the grey's lightness (TintGrey;
+  /// kTintField).
+  double tint = 1.0;
   /// The transfer function preset (TransferFunctionPresetNames) of objects without their own,
   /// spread over the window (level - window/2 .. level + window/2).
   std::string transferPreset = "ramp";

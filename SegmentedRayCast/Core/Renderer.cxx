@@ -1,11 +1,13 @@
 #include "Renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <map>
 #include <string>
 #include <type_traits>
 #include <unordered_map>
@@ -1027,20 +1029,73 @@ std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double leve
 std::vector<std::uint8_t> ToRgba8(const Frame& frame,
                                   const Scene& scene,
                                   double window,
-                                  double level)
+                                  double level,
+                                  double tint)
 {
   std::vector<std::uint8_t> rgba;
-  ToRgba8(frame, scene, window, level, rgba);
+  ToRgba8(frame, scene, window, level, rgba, tint);
   return rgba;
 }
+
+namespace
+{
+// One tint table per distinct colour (objects mostly share a few), and each object's (the last
+// entry is the block's, white): tinting through OKLab per pixel would cost more than the blend.
+struct TintTables
+{
+  std::vector<TintTable> tables;
+  std::vector<std::size_t> ofObject;
+};
+
+TintTables MakeTintTables(const Scene& scene, double tint)
+{
+  TintTables t;
+  std::map<std::array<float, 3>, std::size_t> byColour;
+  const std::size_t count = scene.Objects().size();
+  t.ofObject.resize(count + 1);
+  for (std::size_t i = 0; i <= count; ++i)
+  {
+    const glm::vec3 colour = i < count ? glm::vec3(scene.Object(i).color) : glm::vec3(1.0f);
+    const auto [it, added] =
+      byColour.emplace(std::array<float, 3>{ colour.r, colour.g, colour.b }, t.tables.size());
+    if (added)
+    {
+      t.tables.push_back(MakeTintTable(colour, tint));
+    }
+    t.ofObject[i] = it->second;
+  }
+  return t;
+}
+
+// A MIP/MinIP pixel's premultiplied colour: its grey (through the window and any depth cue)
+// looked up in its object's tint table, at the colour's alpha.
+glm::dvec4 TintedPixel(const Frame& frame,
+                       const Scene& scene,
+                       const TintTables& tints,
+                       std::size_t p,
+                       double window,
+                       double level)
+{
+  const bool block = frame.object[p] == kBlockObject;
+  const std::size_t object =
+    block ? tints.ofObject.size() - 1 : static_cast<std::size_t>(frame.object[p]);
+  const double alpha = block ? 1.0 : static_cast<double>(scene.Object(object).color.a);
+  const double grey =
+    std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) * DepthCueFactor(frame, p);
+  const std::size_t level8 = Byte(grey);
+  return glm::dvec4(tints.tables[tints.ofObject[object]][level8] * alpha, alpha);
+}
+} // namespace
 
 void ToRgba8(const Frame& frame,
              const Scene& scene,
              double window,
              double level,
-             std::vector<std::uint8_t>& rgba)
+             std::vector<std::uint8_t>& rgba,
+             double tint)
 {
   rgba.resize(frame.value.size() * 4);
+  const TintTables tints = frame.rgba.empty() ? MakeTintTables(scene, tint) : TintTables{};
   // In parallel over fixed bands of rows, each writing only its own pixels: a window's frame
   // is converted at every render, and one thread would take longer than blending it.
   const std::size_t pixels = frame.value.size();
@@ -1059,22 +1114,9 @@ void ToRgba8(const Frame& frame,
                   {
                     continue;
                   }
-                  glm::dvec4 c;
-                  if (!frame.rgba.empty())
-                  {
-                    c = glm::dvec4(frame.rgba[p]); // already premultiplied
-                  }
-                  else
-                  {
-                    const glm::vec4 tint =
-                      frame.object[p] == kBlockObject
-                        ? glm::vec4(1.0f)
-                        : scene.Object(static_cast<std::size_t>(frame.object[p])).color;
-                    const double grey =
-                      std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) *
-                      DepthCueFactor(frame, p);
-                    c = glm::dvec4(glm::dvec3(tint) * grey * static_cast<double>(tint.a), tint.a);
-                  }
+                  const glm::dvec4 c = !frame.rgba.empty()
+                                         ? glm::dvec4(frame.rgba[p]) // already premultiplied
+                                         : TintedPixel(frame, scene, tints, p, window, level);
                   for (int k = 0; k < 4; ++k)
                   {
                     rgba[4 * p + static_cast<std::size_t>(k)] = Byte(c[k]);

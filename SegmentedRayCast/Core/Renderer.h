@@ -14,6 +14,7 @@
 #include "DepthBuffers.h"
 #include "DisplayState.h"
 #include "Scene.h"
+#include "Tint.h"
 #include "segrc_core_export.h"
 
 namespace segrc
@@ -234,18 +235,21 @@ SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToGrey8(const Frame& frame,
                                                     double window,
                                                     double level);
 /// Window/level to 8-bit RGBA with premultiplied alpha, ready to lay over anything with
-/// "src + (1 - src.a) dst": MIP/MinIP grey tinted with the owning object's colour at that
-/// colour's alpha (white for the block); alpha compositing's colour and opacity. Undrawn pixels
-/// are (0, 0, 0, 0).
+/// "src + (1 - src.a) dst": MIP/MinIP grey tinted (TintGrey, at `tint`, DisplayState::tint) with
+/// the owning object's colour at that colour's alpha (grey for the block); alpha compositing's
+/// colour and opacity. Undrawn pixels are (0, 0, 0, 0). At tint 0 an opaque object's RGB is
+/// exactly ToGrey8's grey.
 SEGRC_CORE_EXPORT std::vector<std::uint8_t> ToRgba8(const Frame& frame,
                                                     const Scene& scene,
                                                     double window,
-                                                    double level);
+                                                    double level,
+                                                    double tint = kDefaultTint);
 /// The same into `rgba`, which keeps its capacity: an interactive view allocates nothing per frame.
 SEGRC_CORE_EXPORT void ToRgba8(const Frame& frame,
                                const Scene& scene,
                                double window,
                                double level,
-                               std::vector<std::uint8_t>& rgba);
+                               std::vector<std::uint8_t>& rgba,
+                               double tint = kDefaultTint);
 
 } // namespace segrc

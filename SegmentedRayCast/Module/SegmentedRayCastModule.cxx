@@ -76,7 +76,8 @@ SegmentedRayCastModule::SegmentedRayCastModule()
                                  vtkSegmentedRayCastPanelWidget::ResetViewEvent,
                                  vtkSegmentedRayCastPanelWidget::ToggleSamplingEvent,
                                  vtkSegmentedRayCastPanelWidget::ToggleDeepRaysEvent,
-                                 vtkSegmentedRayCastPanelWidget::ToggleDepthCueEvent })
+                                 vtkSegmentedRayCastPanelWidget::ToggleDepthCueEvent,
+                                 vtkSegmentedRayCastPanelWidget::CycleTintEvent })
   {
     panel_->AddObserver(e, callback_);
   }
@@ -134,6 +135,7 @@ const char* SegmentedRayCastModule::Shortcuts() const
          "  x                 exact / stepped MIP and MinIP\n"
          "  g                 deep rays: span / gated (only inside the object)\n"
          "  z                 depth cue: MIP / MinIP dimmed with the depth of its sample\n"
+         "  t                 tint: full -> half -> grey (the grey's lightness is kept)\n"
          "  + / -             label margin +/- 0.5 mm\n"
          "  a                 show all\n"
          "  u                 undo the last hide / show\n"
@@ -391,6 +393,9 @@ bool SegmentedRayCastModule::ChangeDisplay(unsigned long event, void* callData)
     case Panel::ToggleDepthCueEvent:
       logic_.SetDepthCue(!logic_.Display().depthCue);
       return true;
+    case Panel::CycleTintEvent:
+      logic_.CycleTint();
+      return true;
     case Panel::MarginStepEvent:
       logic_.SetLabelMargin(
         std::clamp(logic_.Display().labelMarginMm + *static_cast<double*>(callData),
@@ -591,7 +596,7 @@ void SegmentedRayCastModule::ShowDisplay(unsigned changed)
   if ((changed & kTubeFactorField) && sender_ != factor_.GetPointer())
     factor_->SetValue(d.tubeFactor);
   if (changed & (kModeField | kCompositingField | kSamplingField | kMarginField | kTubeFactorField |
-                 kWindowLevelField | kDeepRaysField | kDepthCueField))
+                 kWindowLevelField | kDeepRaysField | kDepthCueField | kTintField))
   {
     std::ostringstream wl;
     wl.precision(4);

@@ -641,7 +641,8 @@ bool vtkSegmentedRayCastMapper::RenderCore(const segrc::Camera& grid,
                    *this->Scene,
                    this->Display.window,
                    this->Display.level,
-                   full ? this->Rgba : this->GridRgba);
+                   full ? this->Rgba : this->GridRgba,
+                   this->Display.tint);
     // What shrinks with the grid: all but the gathering of the spheres (which depends on the
     // objects and margins alone).
     scaledMs = MsBetween(start, cast) - slot.frame->stats.gatherMs + MsBetween(cast, Clock::now());

@@ -473,3 +473,20 @@ TEST(Interaction, ALoadErrorQuotingANameIsEscaped)
   EXPECT_NE(message.find("a\\nwarning: forged"), std::string::npos) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
 }
+
+// t cycles the tint, full -> half -> grey -> full, and the mode line says which.
+TEST(Interaction, TheTintKeyCyclesFullHalfGrey)
+{
+  Viewer v;
+  EXPECT_EQ(v.Logic().Display().tint, 1.0);
+  v.Key('t');
+  EXPECT_EQ(v.Logic().Display().tint, 0.5);
+  EXPECT_NE(v.panel->GetModeText().find("tint 0.5"), std::string::npos) << v.panel->GetModeText();
+  v.Key('t');
+  EXPECT_EQ(v.Logic().Display().tint, 0.0);
+  EXPECT_NE(v.panel->GetModeText().find("MIP exact grey"), std::string::npos)
+    << v.panel->GetModeText();
+  v.Key('t');
+  EXPECT_EQ(v.Logic().Display().tint, 1.0);
+  EXPECT_EQ(v.panel->GetModeText().find("tint"), std::string::npos) << v.panel->GetModeText();
+}

@@ -123,8 +123,12 @@ TEST(DepthCue, TheFarRodIsDimmerOnlyWithTheCue)
   // The farthest sample of the object is dimmed the most, to 1 - kDepthCueStrength.
   EXPECT_NEAR(DepthCueFactor(cued, back), 1.0 - kDepthCueStrength, 0.05);
   EXPECT_GT(DepthCueFactor(cued, front), 0.7);
+  // The tinted picture keeps the grey's lightness, so the far rod reads darker in colour too
+  // (a channel need not: a red object's red stays high while its lightness falls).
   const auto rgba = ToRgba8(cued, r->scene, 900.0, 450.0);
-  EXPECT_GT(rgba[4 * front], rgba[4 * back] + 60);
+  auto lightness = [&](std::size_t p)
+  { return OkLabLightness(glm::dvec3(rgba[4 * p], rgba[4 * p + 1], rgba[4 * p + 2]) / 255.0); };
+  EXPECT_GT(lightness(front), lightness(back) + 0.1);
 }
 
 TEST(DepthCue, AlphaCompositingHasNoSampleDepth)

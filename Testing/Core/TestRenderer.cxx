@@ -485,11 +485,13 @@ TEST(Renderer, WindowLevelMapsToEightBits)
   t.points = { { { 0, 0, 0 }, 1.0 } };
   scene.SetTubes(VesselTree::Build({ t }, "t"));
   const std::vector<std::uint8_t> rgba = ToRgba8(f, scene, 100.0, 150.0);
+  // The top of the window is white whatever the colour (the tint keeps the grey's lightness).
   EXPECT_EQ(rgba[4 * 3 + 0], 255);
-  EXPECT_EQ(rgba[4 * 3 + 1], 128);
-  EXPECT_EQ(rgba[4 * 3 + 2], 0);
+  EXPECT_EQ(rgba[4 * 3 + 1], 255);
+  EXPECT_EQ(rgba[4 * 3 + 2], 255);
   EXPECT_EQ(rgba[4 * 3 + 3], 255);
-  EXPECT_EQ(rgba[3], 0); // nothing drawn: transparent
+  EXPECT_GT(rgba[4 * 2 + 0], rgba[4 * 2 + 2]); // mid-grey takes the orange's hue
+  EXPECT_EQ(rgba[3], 0);                       // nothing drawn: transparent
 }
 
 TEST(Renderer, OpaqueDepthActsAsAFarClipPerPixel)

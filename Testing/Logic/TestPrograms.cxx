@@ -8,6 +8,8 @@
 
 #include <glm/geometric.hpp>
 #include <itkImageFileReader.h>
+#include <itkPNGImageIOFactory.h>
+#include <itkRGBAPixel.h>
 
 #include "ImageIO.h"
 #include "Renderer.h"
@@ -415,4 +417,59 @@ TEST(Programs, RoughEdgesAreSaidOnceAndConsistently)
                      "object on the image: drawing the whole image block"),
             std::string::npos)
     << out;
+}
+
+namespace
+{
+// An 8-bit PNG written by segrc_render, `channels` bytes per pixel, in file order.
+std::vector<unsigned char> ReadPng(const std::string& path, unsigned channels, int& w, int& h)
+{
+  static const bool registered = []
+  {
+    itk::PNGImageIOFactory::RegisterOneFactory();
+    return true;
+  }();
+  (void)registered;
+  if (channels == 1)
+  {
+    return ReadBuffer<unsigned char>(path, w, h);
+  }
+  const auto rgba = ReadBuffer<itk::RGBAPixel<unsigned char>>(path, w, h);
+  std::vector<unsigned char> bytes;
+  for (const auto& p : rgba)
+    for (unsigned k = 0; k < channels; ++k)
+      bytes.push_back(p[k]);
+  return bytes;
+}
+} // namespace
+
+// --tint 0 is --grey: the tinted picture's channels are the grey picture's values, exactly;
+// a tint outside 0..1 is a usage error naming the range.
+TEST(Programs, RenderTintZeroIsTheGreyPicture)
+{
+  const std::string dir = segrc::test::ScratchDir("programs-tint");
+  std::string out;
+  ASSERT_EQ(segrc::test::Run(kPhantom + " --size 48x48x24 --output " + dir, out), 0) << out;
+  const std::string common = kRender + " --phantom " + dir + " --size 64x64 --output " + dir;
+  ASSERT_EQ(segrc::test::Run(common + "/grey.png --grey", out), 0) << out;
+  ASSERT_EQ(segrc::test::Run(common + "/tint0.png --tint 0", out), 0) << out;
+  ASSERT_EQ(segrc::test::Run(common + "/tint1.png", out), 0) << out;
+  int w = 0, h = 0;
+  const auto grey = ReadPng(dir + "/grey.png", 1, w, h);
+  const auto tint0 = ReadPng(dir + "/tint0.png", 4, w, h);
+  const auto tint1 = ReadPng(dir + "/tint1.png", 4, w, h);
+  std::size_t coloured = 0;
+  unsigned brightest = 0;
+  for (std::size_t p = 0; p < grey.size(); ++p)
+  {
+    for (unsigned k = 0; k < 3; ++k)
+      ASSERT_EQ(tint0[4 * p + k], grey[p]) << p;
+    coloured += tint1[4 * p] != tint1[4 * p + 1] ? 1 : 0;
+    brightest =
+      std::max<unsigned>(brightest, std::min({ tint1[4 * p], tint1[4 * p + 1], tint1[4 * p + 2] }));
+  }
+  EXPECT_GT(coloured, 100u);  // the default tints
+  EXPECT_GE(brightest, 230u); // and its brightest pixel is near-white in every channel
+  EXPECT_EQ(segrc::test::Run(common + "/x.png --tint 1.5", out), 2);
+  EXPECT_NE(out.find("the tint must be 0 (grey) to 1, not 1.5"), std::string::npos) << out;
 }

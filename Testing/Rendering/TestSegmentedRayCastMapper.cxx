@@ -116,9 +116,12 @@ glm::dvec3 Expected(const Frame& f, const Scene& scene, int x, int y, const glm:
   const std::size_t p = f.Index(x, y);
   if (f.object[p] < 0)
     return under;
-  const glm::vec4 tint = scene.Object(static_cast<std::size_t>(f.object[p])).color;
+  const glm::vec4 colour = scene.Object(static_cast<std::size_t>(f.object[p])).color;
   const double grey = std::clamp((f.value[p] - (100.0 - 150.0)) / 300.0, 0.0, 1.0);
-  return glm::dvec3(tint) * grey * static_cast<double>(tint.a) + (1.0 - tint.a) * under;
+  // The grey at the 8-bit level the picture tints, in the object's colour at the default tint.
+  const glm::dvec3 tinted =
+    TintGrey(std::round(grey * 255.0) / 255.0, glm::vec3(colour), kDefaultTint);
+  return tinted * static_cast<double>(colour.a) + (1.0 - colour.a) * under;
 }
 
 glm::dvec3 At(const std::vector<unsigned char>& rgb, int x, int y)

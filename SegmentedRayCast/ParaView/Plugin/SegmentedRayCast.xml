@@ -117,6 +117,13 @@
                          default_values="0">
         <BooleanDomain name="bool" />
       </IntVectorProperty>
+      <DoubleVectorProperty name="Tint" command="SetTint" number_of_elements="1"
+                            default_values="1">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>How strongly the grey takes each object's colour: 0 is grey, 1 the
+          object's colour where the grey is as light as it; the grey's lightness is kept, so
+          the brightest values are white.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="HiddenLabels" label="Hidden Labels" command="AddHiddenLabel"
                          clean_command="ClearHiddenLabels" repeat_command="1"
                          number_of_elements_per_command="1" number_of_elements="0"
@@ -148,6 +155,7 @@
             <Property name="DataWindow" />
             <Property name="DataLevel" />
             <Property name="DepthCue" />
+            <Property name="Tint" />
             <Property name="HiddenLabels" />
             <Property name="HiddenSubtrees" />
           </PropertyGroup>

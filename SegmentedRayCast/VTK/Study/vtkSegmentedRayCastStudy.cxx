@@ -417,6 +417,18 @@ bool vtkSegmentedRayCastStudy::GetDepthCue()
 }
 
 //----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::SetTint(double tint)
+{
+  return Try(this->ErrorMessage, [&] { this->Internal->Logic.SetTint(tint); });
+}
+
+//----------------------------------------------------------------------------
+double vtkSegmentedRayCastStudy::GetTint()
+{
+  return this->Internal->Logic.Display().tint;
+}
+
+//----------------------------------------------------------------------------
 bool vtkSegmentedRayCastStudy::SetLabelMargin(double mm)
 {
   return Try(this->ErrorMessage, [&] { this->Internal->Logic.SetLabelMargin(mm); });
@@ -499,8 +511,11 @@ bool vtkSegmentedRayCastStudy::RenderImage(vtkCamera* camera,
                segrc::SegmentedRayCastLogic& logic = this->Internal->Logic;
                const segrc::Frame& frame =
                  logic.Render(segrc::CameraFromVtk(camera, width, height));
-               const std::vector<std::uint8_t> pixels = segrc::ToRgba8(
-                 frame, logic.GetScene(), logic.Display().window, logic.Display().level);
+               const std::vector<std::uint8_t> pixels = segrc::ToRgba8(frame,
+                                                                       logic.GetScene(),
+                                                                       logic.Display().window,
+                                                                       logic.Display().level,
+                                                                       logic.Display().tint);
                rgba->SetDimensions(width, height, 1);
                rgba->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
                auto* out = static_cast<unsigned char*>(rgba->GetScalarPointer());

@@ -98,6 +98,10 @@ public:
   /// MIP/MinIP dimmed by the depth of each pixel's sample within its object.
   bool SetDepthCue(bool on);
   bool GetDepthCue();
+  /// How strongly MIP/MinIP grey takes each object's colour: 0 (grey, as segrc_render --grey)
+  /// to 1 (the default), keeping the grey's lightness. False (with the reason) outside 0..1.
+  bool SetTint(double tint);
+  double GetTint();
   bool SetLabelMargin(double mm);
   double GetLabelMargin();
   bool SetTubeFactor(double factor);

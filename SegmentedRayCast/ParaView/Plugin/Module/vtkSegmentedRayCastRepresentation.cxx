@@ -387,6 +387,11 @@ void vtkSegmentedRayCastRepresentation::SetDepthCue(int on)
   this->Internal->Display.depthCue = on != 0;
   this->ApplyDisplay();
 }
+void vtkSegmentedRayCastRepresentation::SetTint(double tint)
+{
+  this->Internal->Display.tint = std::clamp(tint, 0.0, 1.0);
+  this->ApplyDisplay();
+}
 void vtkSegmentedRayCastRepresentation::AddHiddenLabel(int label)
 {
   this->Internal->HiddenLabels.insert(label);

@@ -57,6 +57,8 @@ public:
   void SetWindow(double window);
   void SetLevel(double level);
   void SetDepthCue(int on);
+  /// DisplayState::tint (0 grey .. 1).
+  void SetTint(double tint);
   ///@{
   /// Label values whose objects are hidden, and tube ids whose subtrees are hidden.
   void AddHiddenLabel(int label);
