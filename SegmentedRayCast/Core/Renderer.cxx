@@ -48,13 +48,15 @@ std::vector<TransferFunction> TransferFunctions(const Scene& scene, const Displa
   for (std::size_t o = 0; o < scene.Objects().size(); ++o)
   {
     const TransferFunction* own = display.TransferOf(o);
-    result.push_back(
-      own ? *own
-          : *MakeTransferFunctionPreset(
-              display.transferPreset, range.min, range.max, glm::vec3(scene.Objects()[o].color)));
+    result.push_back(own ? *own
+                         : *MakeTransferFunctionPreset(display.transferPreset,
+                                                       range.min,
+                                                       range.max,
+                                                       glm::vec3(scene.Objects()[o].color),
+                                                       display.tint));
   }
-  result.push_back(
-    *MakeTransferFunctionPreset(display.transferPreset, range.min, range.max, glm::vec3(1.0f)));
+  result.push_back(*MakeTransferFunctionPreset(
+    display.transferPreset, range.min, range.max, glm::vec3(1.0f), display.tint));
   return result;
 }
 

@@ -21,8 +21,14 @@ namespace segrc
 SEGRC_CORE_EXPORT std::vector<std::string> TransferFunctionPresetNames();
 
 /// The preset for an image whose intensities span [low, high], in `color`; nothing when the name
-/// is not a preset.
-SEGRC_CORE_EXPORT std::optional<TransferFunction>
-MakeTransferFunctionPreset(const std::string& name, float low, float high, const glm::vec3& color);
+/// is not a preset. The ramp's colour follows the intensity as a MIP's tint does (TintGrey at
+/// `tint`): dark at its foot, the colour midway, white at the top, so that the brightest parts
+/// of an object read as bright, not as its (often dark) colour.
+SEGRC_CORE_EXPORT std::optional<TransferFunction> MakeTransferFunctionPreset(
+  const std::string& name,
+  float low,
+  float high,
+  const glm::vec3& color,
+  double tint = 1.0);
 
 } // namespace segrc

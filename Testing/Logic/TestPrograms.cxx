@@ -473,3 +473,32 @@ TEST(Programs, RenderTintZeroIsTheGreyPicture)
   EXPECT_EQ(segrc::test::Run(common + "/x.png --tint 1.5", out), 2);
   EXPECT_NE(out.find("the tint must be 0 (grey) to 1, not 1.5"), std::string::npos) << out;
 }
+
+// Alpha compositing's default ramp follows the drawn objects' intensities in their tinted grey:
+// the phantom's drawn pixels average well above the 45/255 of the ramp in the flat colour.
+TEST(Programs, RenderAlphaByDefaultIsNotDark)
+{
+  const std::string dir = segrc::test::ScratchDir("programs-alpha");
+  std::string out;
+  ASSERT_EQ(segrc::test::Run(kPhantom + " --output " + dir, out), 0) << out;
+  ASSERT_EQ(segrc::test::Run(kRender + " --phantom " + dir + " --compositing alpha --output " +
+                               dir + "/a.png --ids " + dir + "/i.nrrd",
+                             out),
+            0)
+    << out;
+  int w = 0, h = 0;
+  const auto rgba = ReadPng(dir + "/a.png", 4, w, h);
+  const auto ids = ReadBuffer<std::int32_t>(dir + "/i.nrrd", w, h);
+  double sum = 0.0;
+  std::size_t drawn = 0;
+  for (std::size_t p = 0; p < ids.size(); ++p)
+  {
+    if (ids[p] >= 0)
+    {
+      sum += 0.299 * rgba[4 * p] + 0.587 * rgba[4 * p + 1] + 0.114 * rgba[4 * p + 2];
+      ++drawn;
+    }
+  }
+  ASSERT_GT(drawn, 1000u);
+  EXPECT_GT(sum / static_cast<double>(drawn), 90.0) << "mean over " << drawn;
+}
