@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "CommandLine.h"
+#include "CoveredObjects.h"
 #include "Error.h"
 #include "FrameIO.h"
 #include "Parallel.h"
@@ -499,6 +500,25 @@ std::string EmptyPictureReason(const SegmentedRayCastLogic& logic)
                   : "every object is hidden";
 }
 
+// Objects inside others own (almost) no pixel in superficial and deep mode: that is the method,
+// so the first frame says which, and what to hide to see them.
+void ReportCoveredObjects(const cli::CommandLine& args,
+                          const SegmentedRayCastLogic& logic,
+                          const Frame& frame,
+                          const Camera& camera)
+{
+  if (logic.Display().mode == RenderMode::Block)
+  {
+    return;
+  }
+  const std::size_t drawn = static_cast<std::size_t>(
+    std::count_if(frame.object.begin(), frame.object.end(), [](int o) { return o >= 0; }));
+  for (const CoveredObject& c : FindCoveredObjects(frame, logic.GetScene(), camera))
+  {
+    args.Note("segrc_render", "note: " + DescribeCoveredObject(c, logic.GetScene(), drawn));
+  }
+}
+
 void RenderFrames(const cli::CommandLine& args,
                   SegmentedRayCastLogic& logic,
                   const Camera& camera,
@@ -513,6 +533,10 @@ void RenderFrames(const cli::CommandLine& args,
     {
       args.Note("segrc_render", "warning: the picture is empty: " + EmptyPictureReason(logic));
       emptySaid = true;
+    }
+    if (f == 0)
+    {
+      ReportCoveredObjects(args, logic, frame, camera);
     }
     WriteOutputs(args, logic, frame, turntable ? f : -1, frames);
   }

@@ -17,6 +17,7 @@
 #include <vtkVolume.h>
 
 #include "Camera.h"
+#include "CoveredObjects.h"
 #include "Error.h"
 #include "OptionValues.h"
 #include "Parallel.h"
@@ -440,6 +441,36 @@ bool SegmentedRayCastModule::ChangeVisibility(unsigned long event, void* callDat
   }
 }
 
+namespace
+{
+// What the readout says over the background: which shown labels the last frame hides inside
+// others (the first, and how many more), so the user knows why one is missing; "" when none.
+std::string CoveredReadout(const vtkSegmentedRayCastMapper& mapper,
+                           const Scene& scene,
+                           const DisplayState& display)
+{
+  const Frame& frame = mapper.GetLastFrame();
+  if (display.mode == RenderMode::Block || frame.object.empty())
+  {
+    return "";
+  }
+  const std::vector<CoveredObject> covered =
+    FindCoveredObjects(frame, scene, mapper.GetLastCamera());
+  if (covered.empty())
+  {
+    return "";
+  }
+  const std::size_t drawn = static_cast<std::size_t>(
+    std::count_if(frame.object.begin(), frame.object.end(), [](int o) { return o >= 0; }));
+  std::string text = DescribeCoveredObject(covered.front(), scene, drawn);
+  if (covered.size() > 1)
+  {
+    text += " (and " + std::to_string(covered.size() - 1) + " more)";
+  }
+  return text;
+}
+} // namespace
+
 void SegmentedRayCastModule::HandleViewEvent(unsigned long event, const int* position)
 {
   using Panel = vtkSegmentedRayCastPanelWidget;
@@ -458,8 +489,11 @@ void SegmentedRayCastModule::HandleViewEvent(unsigned long event, const int* pos
       break;
     case Panel::HoverEvent:
     {
+      const PickResult pick = mapper_->PickDisplay(position[0], position[1]);
       const std::string text =
-        PrintableText(logic_.Describe(mapper_->PickDisplay(position[0], position[1])));
+        PrintableText(pick.hit || !logic_.HasStudy()
+                        ? logic_.Describe(pick)
+                        : CoveredReadout(*mapper_, logic_.GetScene(), logic_.Display()));
       if (text != panel_->GetReadout())
       {
         panel_->SetReadout(text);

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
+#include <string>
+
+#include <unistd.h>
 
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
@@ -489,4 +493,56 @@ TEST(Interaction, TheTintKeyCyclesFullHalfGrey)
   v.Key('t');
   EXPECT_EQ(v.Logic().Display().tint, 1.0);
   EXPECT_EQ(v.panel->GetModeText().find("tint"), std::string::npos) << v.panel->GetModeText();
+}
+
+namespace
+{
+// A MetaImage of 32^3 voxels (1 mm) from a function of the voxel index; returns its path.
+template<typename T, typename F>
+std::string WriteMeta(const std::string& path, const char* type, F value)
+{
+  std::ofstream header(path);
+  header << "ObjectType = Image\nNDims = 3\nDimSize = 32 32 32\nElementSpacing = 1 1 1\n"
+         << "ElementType = " << type
+         << "\nElementDataFile = " << std::filesystem::path(path).filename().string() << ".raw\n";
+  std::ofstream raw(path + ".raw", std::ios::binary);
+  for (int k = 0; k < 32; ++k)
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i)
+      {
+        const T v = value(i, j, k);
+        raw.write(reinterpret_cast<const char*>(&v), sizeof v);
+      }
+  return path;
+}
+} // namespace
+
+// Over the background the readout says which labels the frame hides inside others.
+TEST(Interaction, TheReadoutNamesNestedLabelsThatOwnNoPixel)
+{
+  Viewer v;
+  const std::filesystem::path dir =
+    std::filesystem::temp_directory_path() / ("segrc-nested-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string grey =
+    WriteMeta<float>((dir / "grey.mhd").string(),
+                     "MET_FLOAT",
+                     [](int i, int, int) { return 100.0f + 10.0f * (i % 5); });
+  const std::string labels = WriteMeta<unsigned short>(
+    (dir / "labels.mhd").string(),
+    "MET_USHORT",
+    [](int i, int j, int k)
+    {
+      const int r = std::max({ std::abs(i - 16), std::abs(j - 16), std::abs(k - 16) });
+      return static_cast<unsigned short>(r < 3 ? 3 : r < 6 ? 2 : r < 12 ? 1 : 0);
+    });
+  std::string message;
+  ASSERT_EQ(v.module->Load({ { "image", grey }, { "labels", labels } }, message), 0) << message;
+  v.Key('r'); // frame what is drawn
+  v.window->Render();
+  v.Send(vtkCommand::MouseMoveEvent, 2, 2);
+  const std::string text = v.panel->GetReadout();
+  EXPECT_NE(text.find("owns 0 of "), std::string::npos) << text;
+  EXPECT_NE(text.find("hide label 1 to see it (and 1 more)"), std::string::npos) << text;
+  std::filesystem::remove_all(dir);
 }

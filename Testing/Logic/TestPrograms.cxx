@@ -2,12 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
 #include <itkImageFileReader.h>
+#include <itkImageFileWriter.h>
 #include <itkPNGImageIOFactory.h>
 #include <itkRGBAPixel.h>
 
@@ -501,4 +503,69 @@ TEST(Programs, RenderAlphaByDefaultIsNotDark)
   }
   ASSERT_GT(drawn, 1000u);
   EXPECT_GT(sum / static_cast<double>(drawn), 90.0) << "mean over " << drawn;
+}
+
+namespace
+{
+// A 32^3 study of cubes nested around the centre: label 1 (half-width 12 voxels) holds label 2
+// (6) which holds label 3 (3). Returns the study's folder.
+std::string WriteNestedStudy()
+{
+  const std::string dir = segrc::test::ScratchDir("programs-nested");
+  using Grey = itk::Image<float, 3>;
+  using Labels = itk::Image<unsigned short, 3>;
+  const Grey::RegionType region(Grey::SizeType{ { 32, 32, 32 } });
+  auto grey = Grey::New();
+  auto labels = Labels::New();
+  grey->SetRegions(region);
+  grey->Allocate();
+  labels->SetRegions(region);
+  labels->Allocate();
+  for (int k = 0; k < 32; ++k)
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i)
+      {
+        const Grey::IndexType index{ { i, j, k } };
+        const int r = std::max({ std::abs(i - 16), std::abs(j - 16), std::abs(k - 16) });
+        labels->SetPixel(index,
+                         static_cast<unsigned short>(r < 3    ? 3
+                                                     : r < 6  ? 2
+                                                     : r < 12 ? 1
+                                                              : 0));
+        grey->SetPixel(index, static_cast<float>(100 + 10 * (i % 5)));
+      }
+  auto gw = itk::ImageFileWriter<Grey>::New();
+  gw->SetFileName(dir + "/grey.mha");
+  gw->SetInput(grey);
+  gw->Update();
+  auto lw = itk::ImageFileWriter<Labels>::New();
+  lw->SetFileName(dir + "/labels.mha");
+  lw->SetInput(labels);
+  lw->Update();
+  return dir;
+}
+} // namespace
+
+// Nested labels own no pixel in deep mode: segrc_render names them, and what covers them.
+TEST(Programs, RenderSaysWhichNestedLabelsOwnNoPixels)
+{
+  const std::string dir = WriteNestedStudy();
+  const std::string study =
+    kRender + " --image " + dir + "/grey.mha --labels " + dir + "/labels.mha --size 64x64";
+  std::string out;
+  ASSERT_EQ(segrc::test::Run(study + " --output " + dir + "/o.png", out), 0) << out;
+  EXPECT_NE(out.find("note: label 2 owns 0 of "), std::string::npos) << out;
+  EXPECT_NE(out.find("note: label 3 owns 0 of "), std::string::npos) << out;
+  EXPECT_NE(out.find("drawn pixels: it lies inside or behind label 1; hide label 1 to see it"),
+            std::string::npos)
+    << out;
+  EXPECT_EQ(out.find("note: label 1 owns"), std::string::npos) << out;
+  // Hidden, the outer label no longer covers: label 3 is now inside label 2.
+  ASSERT_EQ(segrc::test::Run(study + " --hide 1 --output " + dir + "/o.png", out), 0) << out;
+  EXPECT_EQ(out.find("note: label 2 owns"), std::string::npos) << out;
+  EXPECT_NE(out.find("note: label 3 owns 0 of "), std::string::npos) << out;
+  EXPECT_NE(out.find("hide label 2 to see it"), std::string::npos) << out;
+  // The block view shows no object, so nothing is said.
+  ASSERT_EQ(segrc::test::Run(study + " --mode block --output " + dir + "/o.png", out), 0) << out;
+  EXPECT_EQ(out.find("owns 0 of"), std::string::npos) << out;
 }
