@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <ostream>
 #include <sstream>
 
+#include <glm/geometric.hpp>
 #include <itkMetaDataObject.h>
 #include <itkVectorImage.h>
 #include <nlohmann/json.hpp>
@@ -18,8 +20,10 @@
 #include "FrameIO.h"
 #include "ItkSupport.h"
 #include "LabelDescriptionIO.h"
+#include "ObjectDistance.h"
 #include "PrintableText.h"
 #include "SegmentedRayCastLogic.h"
+#include "StandardViews.h"
 
 namespace segrc
 {
@@ -133,6 +137,35 @@ void WriteQaTable(const QaReport& report, std::ostream& out)
 
 namespace
 {
+// One of a flag's pictures: its camera, its PNG and, once drawn, where its ring is, in the
+// PNG's pixel coordinates (origin at the top-left corner, y down; pixel (i, j) spans
+// [i, i+1) x [j, j+1)).
+nlohmann::json ViewJson(const Camera& camera,
+                        double marginMm,
+                        const std::string& png,
+                        const QaMarks& marks,
+                        const char* name)
+{
+  nlohmann::json j{ { "marginMm", marginMm },
+                    { "position", Vec(camera.position) },
+                    { "focalPoint", Vec(camera.focalPoint) },
+                    { "viewUp", Vec(camera.viewUp) },
+                    { "viewAngle", camera.viewAngle },
+                    { "png", png } };
+  if (!png.empty())
+  {
+    j["marker"] = { { "view", name },
+                    { "png", png },
+                    { "px", { marks.centre.x, marks.height - marks.centre.y } },
+                    { "origin", "top-left, y down" },
+                    { "radiusPx", marks.radius },
+                    { "rgb", marks.rgb },
+                    { "inPicture", marks.visible },
+                    { "markedPixels", marks.pixels.size() } };
+  }
+  return j;
+}
+
 // One structure of object `i` as JSON, with the view of its picture when there is one.
 nlohmann::json StructureJson(const ShellStructure& st,
                              std::size_t i,
@@ -160,12 +193,8 @@ nlohmann::json StructureJson(const ShellStructure& st,
   {
     if (p.object == i && p.structure == s)
     {
-      sj["view"] = { { "marginMm", p.marginMm },
-                     { "position", Vec(p.camera.position) },
-                     { "focalPoint", Vec(p.camera.focalPoint) },
-                     { "viewUp", Vec(p.camera.viewUp) },
-                     { "viewAngle", p.camera.viewAngle },
-                     { "png", p.png } };
+      sj["view"] = ViewJson(p.camera, p.marginMm, p.png, p.marks, "suggested");
+      sj["sideView"] = ViewJson(p.sideCamera, p.marginMm, p.sidePng, p.sideMarks, "side");
     }
   }
   return sj;
@@ -273,13 +302,35 @@ std::vector<QaPicture> QaViews(const QaReport& report, const Scene& scene, int w
       p.structure = s;
       p.marginMm = o.structures[s].wholeMarginMm; // where all of it is drawn
       p.camera = SuggestedView(scene, o, o.structures[s], p.marginMm, width, height);
+      p.sideCamera = QaSideView(scene, report, p);
       views.push_back(p);
     }
   }
   return views;
 }
 
-Camera ShowQaFinding(SegmentedRayCastLogic& logic, const QaReport& report, const QaPicture& finding)
+Camera QaSideView(const Scene& scene, const QaReport& report, const QaPicture& finding)
+{
+  const ObjectQa& o = report.objects.at(finding.object);
+  const ShellStructure& st = o.structures.at(finding.structure);
+  // A quarter turn of the eye about the up axis through the structure: what lay along the line
+  // of sight of the first picture lies across this one.
+  Camera side = finding.camera;
+  const glm::dvec3 back = side.position - st.centroidLps;
+  const double distance = std::max(glm::length(back), 1.0);
+  side.focalPoint = st.centroidLps;
+  side.position = st.centroidLps + distance * glm::cross(finding.camera.Up(), glm::normalize(back));
+  side.viewUp = finding.camera.Up();
+  Bounds bounds = ObjectBounds(scene, o.label, finding.marginMm);
+  bounds.Add(st.bounds.lo);
+  bounds.Add(st.bounds.hi);
+  return FrameBounds(side, bounds, 0.08);
+}
+
+Camera ShowQaFinding(SegmentedRayCastLogic& logic,
+                     const QaReport& report,
+                     const QaPicture& finding,
+                     bool side)
 {
   const ObjectQa& o = report.objects.at(finding.object);
   const Scene& scene = logic.GetScene();
@@ -291,6 +342,7 @@ Camera ShowQaFinding(SegmentedRayCastLogic& logic, const QaReport& report, const
   d.mode = RenderMode::Deep;
   d.compositing = Compositing::MaximumIntensity;
   d.labelMarginMm = finding.marginMm;
+  d.tint = 0.0;              // grey: the marks' colour is then the only colour in the picture
   d.objects.erase(o.object); // the object draws at the finding's margin, not its own
   // Grey from the surroundings (black) to the structure's peak (white): the find stands out
   // from the object's own bright parts instead of saturating with them.
@@ -300,8 +352,187 @@ Camera ShowQaFinding(SegmentedRayCastLogic& logic, const QaReport& report, const
   d.window = high - low;
   d.level = 0.5 * (high + low);
   logic.SetDisplay(d);
-  return finding.camera;
+  return side ? finding.sideCamera : finding.camera;
 }
+
+std::array<std::uint8_t, 3> QaMarkColour(const Scene& scene)
+{
+  static const std::array<std::uint8_t, 3> candidates[] = { { 255, 0, 255 }, { 0, 255, 0 },
+                                                            { 255, 255, 0 }, { 0, 255, 255 },
+                                                            { 255, 0, 0 },   { 0, 0, 255 } };
+  // The first candidate far from every object colour (magenta, unless an object is near it:
+  // bright over any grey); failing that, the one whose nearest object colour is farthest.
+  std::array<std::uint8_t, 3> best = candidates[0];
+  double bestDistance = -1.0;
+  for (const auto& c : candidates)
+  {
+    double nearest = 1e300;
+    for (const SceneObject& so : scene.Objects())
+    {
+      const glm::dvec3 d = glm::dvec3(c[0], c[1], c[2]) / 255.0 - glm::dvec3(so.color);
+      nearest = std::min(nearest, glm::length(d));
+    }
+    if (nearest >= 0.5)
+    {
+      return c;
+    }
+    if (nearest > bestDistance)
+    {
+      bestDistance = nearest;
+      best = c;
+    }
+  }
+  return best;
+}
+
+namespace
+{
+// The pixels each voxel of the structure covers on the screen: its centre projected, widened
+// to half the voxel's largest side at its depth (at least the pixel it falls in).
+std::vector<char> StructureFootprint(const Scene& scene,
+                                     const ShellStructure& st,
+                                     const Camera& camera)
+{
+  const Grid& grid = scene.LabelGrid();
+  const double half = 0.5 * std::max({ grid.spacing.x, grid.spacing.y, grid.spacing.z });
+  std::vector<char> inside(static_cast<std::size_t>(camera.width) * camera.height, 0);
+  const ViewFrame view(camera);
+  for (std::uint32_t v : st.voxelIndices)
+  {
+    const glm::dvec3 at = view.Project(grid.WorldFromIndex(glm::dvec3(grid.IndexFromLinear(v))));
+    if (!camera.parallel && at.z <= 0.0)
+    {
+      continue; // behind the eye
+    }
+    // Capped: a voxel right at the eye would otherwise cover the whole screen many times over.
+    const double r = std::min(half * camera.PixelsPerMm(at.z), 0.25 * camera.height);
+    const int x0 = std::max(0, static_cast<int>(std::floor(at.x - r)));
+    const int x1 = std::min(camera.width - 1, static_cast<int>(std::floor(at.x + r)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(at.y - r)));
+    const int y1 = std::min(camera.height - 1, static_cast<int>(std::floor(at.y + r)));
+    for (int y = y0; y <= y1; ++y)
+    {
+      for (int x = x0; x <= x1; ++x)
+      {
+        inside[static_cast<std::size_t>(y) * camera.width + x] = 1;
+      }
+    }
+  }
+  return inside;
+}
+
+// The footprint's outline: its pixels with a side on a pixel outside it (or on the edge).
+void AddOutline(const std::vector<char>& inside, int width, int height, std::vector<char>& marked)
+{
+  auto in = [&](int x, int y)
+  {
+    return x >= 0 && y >= 0 && x < width && y < height &&
+           inside[static_cast<std::size_t>(y) * width + x] != 0;
+  };
+  for (int y = 0; y < height; ++y)
+  {
+    for (int x = 0; x < width; ++x)
+    {
+      if (in(x, y) && (!in(x - 1, y) || !in(x + 1, y) || !in(x, y - 1) || !in(x, y + 1)))
+      {
+        marked[static_cast<std::size_t>(y) * width + x] = 1;
+      }
+    }
+  }
+}
+
+// The ring: the pixels whose centres lie within a pixel of the circle.
+void AddRing(const QaMarks& marks, std::vector<char>& marked)
+{
+  const int x0 = std::max(0, static_cast<int>(std::floor(marks.centre.x - marks.radius - 2)));
+  const int x1 = std::min(marks.width - 1, static_cast<int>(marks.centre.x + marks.radius + 2));
+  const int y0 = std::max(0, static_cast<int>(std::floor(marks.centre.y - marks.radius - 2)));
+  const int y1 = std::min(marks.height - 1, static_cast<int>(marks.centre.y + marks.radius + 2));
+  for (int y = y0; y <= y1; ++y)
+  {
+    for (int x = x0; x <= x1; ++x)
+    {
+      const double d = glm::length(glm::dvec2(x + 0.5, y + 0.5) - marks.centre);
+      if (std::abs(d - marks.radius) <= 1.0)
+      {
+        marked[static_cast<std::size_t>(y) * marks.width + x] = 1;
+      }
+    }
+  }
+}
+} // namespace
+
+QaMarks QaFindingMarks(const Scene& scene,
+                       const QaReport& report,
+                       const QaPicture& finding,
+                       const Camera& camera)
+{
+  camera.Validate();
+  const ShellStructure& st = report.objects.at(finding.object).structures.at(finding.structure);
+  QaMarks marks;
+  marks.width = camera.width;
+  marks.height = camera.height;
+  marks.rgb = QaMarkColour(scene);
+  const glm::dvec3 at = camera.Project(st.centroidLps);
+  marks.visible = (camera.parallel || at.z > 0.0) && at.x >= 0.0 && at.y >= 0.0 &&
+                  at.x <= camera.width && at.y <= camera.height;
+  marks.centre = { at.x, at.y };
+  // Large enough to be seen beside the find at any size, small enough not to frame the object.
+  marks.radius = std::max(6.0, 0.04 * std::min(camera.width, camera.height));
+  std::vector<char> marked(static_cast<std::size_t>(camera.width) * camera.height, 0);
+  AddOutline(StructureFootprint(scene, st, camera), camera.width, camera.height, marked);
+  if (marks.visible)
+  {
+    AddRing(marks, marked);
+  }
+  for (std::size_t p = 0; p < marked.size(); ++p)
+  {
+    if (marked[p] != 0)
+    {
+      marks.pixels.push_back(static_cast<std::uint32_t>(p));
+    }
+  }
+  return marks;
+}
+
+void DrawQaMarks(const QaMarks& marks, std::vector<std::uint8_t>& rgba)
+{
+  if (rgba.size() != 4 * static_cast<std::size_t>(marks.width) * marks.height)
+  {
+    throw Error("the marks are for a " + std::to_string(marks.width) + "x" +
+                std::to_string(marks.height) + " picture; this one has " +
+                std::to_string(rgba.size() / 4) + " pixels");
+  }
+  for (std::uint32_t p : marks.pixels)
+  {
+    std::copy(marks.rgb.begin(), marks.rgb.end(), rgba.begin() + 4 * std::size_t(p));
+    rgba[4 * std::size_t(p) + 3] = 255;
+  }
+}
+
+namespace
+{
+// One of a finding's pictures: shown, rendered in its window, marked and written to `png`.
+QaMarks WriteQaPicture(SegmentedRayCastLogic& logic,
+                       const QaReport& report,
+                       const QaPicture& finding,
+                       bool side,
+                       const std::string& png)
+{
+  const Camera camera = ShowQaFinding(logic, report, finding, side);
+  const Frame& frame = logic.Render(camera);
+  const DisplayState& d = logic.Display();
+  std::vector<std::uint8_t> rgba = ToRgba8(frame, logic.GetScene(), d.window, d.level, d.tint);
+  for (std::size_t a = 3; a < rgba.size(); a += 4)
+  {
+    rgba[a] = 255; // the premultiplied colour is the picture over black
+  }
+  QaMarks marks = QaFindingMarks(logic.GetScene(), report, finding, camera);
+  DrawQaMarks(marks, rgba);
+  WritePng(rgba, frame.width, frame.height, 4, png);
+  return marks;
+}
+} // namespace
 
 void RenderQaPictures(SegmentedRayCastLogic& logic,
                       const QaReport& report,
@@ -323,19 +554,14 @@ void RenderQaPictures(SegmentedRayCastLogic& logic,
   std::map<std::uint16_t, int> counts;
   for (QaPicture& p : pictures)
   {
-    const Camera camera = ShowQaFinding(logic, report, p);
-    const Frame& frame = logic.Render(camera);
-    const DisplayState& d = logic.Display();
     const std::uint16_t label = report.objects.at(p.object).label;
-    p.png = (std::filesystem::path(folder) /
-             ("qa-" + std::to_string(label) + "-" + std::to_string(++counts[label]) + ".png"))
-              .string();
-    std::vector<std::uint8_t> rgba = ToRgba8(frame, scene, d.window, d.level);
-    for (std::size_t a = 3; a < rgba.size(); a += 4)
-    {
-      rgba[a] = 255; // the premultiplied colour is the picture over black
-    }
-    WritePng(rgba, frame.width, frame.height, 4, p.png);
+    const std::string stem = (std::filesystem::path(folder) / ("qa-" + std::to_string(label) + "-" +
+                                                               std::to_string(++counts[label])))
+                               .string();
+    p.png = stem + ".png";
+    p.sidePng = stem + "-b.png";
+    p.marks = WriteQaPicture(logic, report, p, false, p.png);
+    p.sideMarks = WriteQaPicture(logic, report, p, true, p.sidePng);
   }
   for (std::size_t k = 0; k < visible.size(); ++k)
   {

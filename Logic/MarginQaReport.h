@@ -3,9 +3,13 @@
 /// @brief The margin QA report written out (a table, JSON), its pictures, and what it found
 /// exported back as a segmentation for 3D Slicer or ITK-SNAP.
 
+#include <array>
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
+
+#include <glm/vec2.hpp>
 
 #include "Camera.h"
 #include "MarginQa.h"
@@ -21,15 +25,36 @@ class SegmentedRayCastLogic;
 /// (size, centroid in LPS and RAS, first margin, touches, verdict) and its summary.
 SEGRC_LOGIC_EXPORT void WriteQaTable(const QaReport& report, std::ostream& out);
 
-/// A flagged structure's picture: which object and structure, the camera, and the PNG's path
-/// (empty when none was written).
+/// What marks a flag's structure in a picture: the outline of its voxels' projected footprint
+/// and a ring round its projected centroid, both in one colour that no object of the scene uses.
+struct QaMarks
+{
+  int width = 0;
+  int height = 0;
+  /// Frame pixels (row 0 at the bottom) of the outline and the ring, each once.
+  std::vector<std::uint32_t> pixels;
+  /// The ring's centre in frame pixel coordinates (row 0 at the bottom, pixel centres at +0.5);
+  /// off the picture when the centroid is behind the eye.
+  glm::dvec2 centre{ 0.0 };
+  double radius = 0.0; ///< of the ring, pixels
+  std::array<std::uint8_t, 3> rgb{ 0, 0, 0 };
+  bool visible = false; ///< whether the centroid lies in front of the eye, inside the picture
+};
+
+/// A flagged structure's pictures: which object and structure, the suggested camera and the
+/// one from 90 degrees round (QaSideView), each picture's PNG path (empty when none was
+/// written) and its marks.
 struct QaPicture
 {
   std::size_t object = 0;    ///< index in QaReport::objects
   std::size_t structure = 0; ///< index in ObjectQa::structures
   double marginMm = 0.0;
   Camera camera;
+  Camera sideCamera;
   std::string png;
+  std::string sidePng;
+  QaMarks marks;
+  QaMarks sideMarks;
 };
 
 /// The margins as segrc_qa's --margins spells them ("1,2,3,5"), in mm, as given (MarginQa checks
@@ -55,15 +80,39 @@ SEGRC_LOGIC_EXPORT std::vector<QaPicture> QaViews(const QaReport& report,
                                                   int width,
                                                   int height);
 
+/// The view of a finding from the side: the suggested camera turned 90 degrees about its up
+/// axis through the structure's centroid, framing the same object and structure.
+SEGRC_LOGIC_EXPORT Camera QaSideView(const Scene& scene,
+                                     const QaReport& report,
+                                     const QaPicture& finding);
+
 /// Shows a finding in the logic's view: the object alone (every other object and tube hidden),
-/// deep MIP, at the finding's margin, grey from the object's surroundings (black) to the
-/// structure's peak (white). Returns the camera to look through.
+/// deep MIP, at the finding's margin, grey (tint 0) from the object's surroundings (black) to
+/// the structure's peak (white). Returns the camera to look through: the suggested one, or
+/// with `side` the one from 90 degrees round.
 SEGRC_LOGIC_EXPORT Camera ShowQaFinding(SegmentedRayCastLogic& logic,
                                         const QaReport& report,
-                                        const QaPicture& finding);
+                                        const QaPicture& finding,
+                                        bool side = false);
 
-/// Renders each picture (ShowQaFinding, then the frame with the data's window) to
-/// `folder`/qa-<label>-<n>.png and fills in QaPicture::png. The logic's visibility is restored
+/// The colour that marks finds in the scene's pictures: of a few saturated colours, the one
+/// farthest from every object's colour (never grey, which a grey picture holds).
+SEGRC_LOGIC_EXPORT std::array<std::uint8_t, 3> QaMarkColour(const Scene& scene);
+
+/// The marks of a finding's structure as `camera` sees it: each voxel's centre projected and
+/// widened to its voxel's size on the screen, the outline of that footprint, and a ring round
+/// the projected centroid. What the pictures, the viewer and Python draw.
+SEGRC_LOGIC_EXPORT QaMarks QaFindingMarks(const Scene& scene,
+                                          const QaReport& report,
+                                          const QaPicture& finding,
+                                          const Camera& camera);
+
+/// Paints the marks, opaque, into an RGBA8 picture of the marks' size (row 0 at the bottom).
+SEGRC_LOGIC_EXPORT void DrawQaMarks(const QaMarks& marks, std::vector<std::uint8_t>& rgba);
+
+/// Renders each finding's two pictures (ShowQaFinding, the frame in the window it sets, then
+/// its marks) to `folder`/qa-<label>-<n>.png and qa-<label>-<n>-b.png (the side view) and fills
+/// in QaPicture's png, sidePng, marks and sideMarks. The logic's visibility is restored
 /// afterwards; its display state is left at the last finding's.
 SEGRC_LOGIC_EXPORT void RenderQaPictures(SegmentedRayCastLogic& logic,
                                          const QaReport& report,

@@ -24,8 +24,9 @@ const char* const kUsage =
   "  --margins      the margins (mm) to report, ascending (default 1,2,3,5)\n"
   "  --min-volume   bright structures smaller than this (mm3) are noise (default 5)\n"
   "  --json FILE    the report as JSON, with each flag's suggested camera\n"
-  "  --pictures DIR a PNG per flag: the object alone, deep MIP, at the flag's margin, seen\n"
-  "                 from its suggested camera (--size, default 512x512)\n"
+  "  --pictures DIR two PNGs per flag: the object alone, grey deep MIP at the flag's margin,\n"
+  "                 from its suggested camera and from 90 degrees round (-b.png), the find\n"
+  "                 outlined and ringed in a colour no object uses (--size, default 512x512)\n"
   "  --export FILE  the object (--object: label value, name) dilated by --margin (default the\n"
   "                 largest of --margins) and its flagged structures as new labels, each whole:\n"
   "                 .seg.nrrd for 3D Slicer (finds that overlap the object in a second layer),\n"
@@ -105,7 +106,7 @@ void WritePicturesAndJson(const cli::CommandLine& args,
     RenderQaPictures(logic, report, views, args.Get("pictures"));
     for (const QaPicture& p : views)
     {
-      std::cout << "picture: " << p.png << "\n";
+      std::cout << "picture: " << p.png << "\npicture: " << p.sidePng << "\n";
     }
   }
   if (args.Has("json"))
