@@ -278,16 +278,19 @@ def same_flag_picture(study, report, options, what):
     for o in flagged:
         check(study.GetNumberOfQaFlags(o["sceneObject"]) == sum(s["flagged"] for s in o["structures"]),
               what + ": %s's flags" % o["name"])
-        camera = vtk.vtkCamera()
-        check(study.ApplyQaView(o["sceneObject"], 0, camera),
-              what + ": ApplyQaView " + study.GetErrorMessage())
-        picture = vtk.vtkImageData()
-        check(study.RenderImage(camera, 512, 512, picture), what + ": the flag's picture")
-        mine = image_array(picture)[:, :, :3].astype(int)
-        theirs = png_array(os.path.join(folder, "qa-%d-1.png" % o["label"]))[:, :, :3].astype(int)
-        worst = numpy.abs(mine - theirs).max()
-        check(worst <= 1, what + ": %s's first flag is segrc_qa's picture (largest difference %d)"
-              % (o["name"], worst))
+        for side, name in ((False, "qa-%d-1.png"), (True, "qa-%d-1-b.png")):
+            camera = vtk.vtkCamera()
+            check(study.ApplyQaView(o["sceneObject"], 0, camera, side),
+                  what + ": ApplyQaView " + study.GetErrorMessage())
+            picture = vtk.vtkImageData()
+            check(study.RenderImage(camera, 512, 512, picture), what + ": the flag's picture")
+            check(study.DrawQaMarks(o["sceneObject"], 0, camera, picture),
+                  what + ": DrawQaMarks " + study.GetErrorMessage())
+            mine = image_array(picture)[:, :, :3].astype(int)
+            theirs = png_array(os.path.join(folder, name % o["label"]))[:, :, :3].astype(int)
+            worst = numpy.abs(mine - theirs).max()
+            check(worst <= 1, what + ": %s's first flag is segrc_qa's %s (largest difference %d)"
+                  % (o["name"], name % o["label"], worst))
         study.ShowAll()
 
 

@@ -637,28 +637,72 @@ int vtkSegmentedRayCastStudy::GetNumberOfQaFlags(int object)
 }
 
 //----------------------------------------------------------------------------
+const segrc::QaPicture& vtkSegmentedRayCastStudy::QaFlag(int object, int flag, const char* call)
+{
+  Internals* in = this->Internal;
+  if (!in->Report)
+  {
+    throw segrc::Error(std::string(call) + " needs a report (RunMarginQa)");
+  }
+  int seen = 0;
+  for (const segrc::QaPicture& p : in->Views)
+  {
+    if (static_cast<int>(in->Report->objects[p.object].object) == object && seen++ == flag)
+    {
+      return p;
+    }
+  }
+  throw segrc::Error(std::string(call) + ": object " + std::to_string(object) + " has " +
+                     std::to_string(seen) + " flags; there is no flag " + std::to_string(flag));
+}
+
+//----------------------------------------------------------------------------
 bool vtkSegmentedRayCastStudy::ApplyQaView(int object, int flag, vtkCamera* camera)
+{
+  return this->ApplyQaView(object, flag, camera, false);
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::ApplyQaView(int object, int flag, vtkCamera* camera, bool side)
+{
+  return Try(this->ErrorMessage,
+             [&]
+             {
+               if (!camera)
+               {
+                 throw segrc::Error("ApplyQaView needs a camera and a report (RunMarginQa)");
+               }
+               const segrc::QaPicture& p = this->QaFlag(object, flag, "ApplyQaView");
+               Internals* in = this->Internal;
+               SetVtkCamera(segrc::ShowQaFinding(in->Logic, *in->Report, p, side), camera);
+             });
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::DrawQaMarks(int object,
+                                           int flag,
+                                           vtkCamera* camera,
+                                           vtkImageData* rgba)
 {
   return Try(
     this->ErrorMessage,
     [&]
     {
+      if (!camera || !rgba || rgba->GetScalarType() != VTK_UNSIGNED_CHAR ||
+          rgba->GetNumberOfScalarComponents() != 4)
+      {
+        throw segrc::Error("DrawQaMarks needs a camera and an RGBA picture (RenderImage's)");
+      }
+      const segrc::QaPicture& p = this->QaFlag(object, flag, "DrawQaMarks");
+      int* dims = rgba->GetDimensions();
       Internals* in = this->Internal;
-      if (!camera || !in->Report)
-      {
-        throw segrc::Error("ApplyQaView needs a camera and a report (RunMarginQa)");
-      }
-      int seen = 0;
-      for (const segrc::QaPicture& p : in->Views)
-      {
-        if (static_cast<int>(in->Report->objects[p.object].object) == object && seen++ == flag)
-        {
-          SetVtkCamera(segrc::ShowQaFinding(in->Logic, *in->Report, p), camera);
-          return;
-        }
-      }
-      throw segrc::Error("ApplyQaView: object " + std::to_string(object) + " has " +
-                         std::to_string(seen) + " flags; there is no flag " + std::to_string(flag));
+      const segrc::QaMarks marks = segrc::QaFindingMarks(
+        in->Logic.GetScene(), *in->Report, p, segrc::CameraFromVtk(camera, dims[0], dims[1]));
+      auto* pixels = static_cast<unsigned char*>(rgba->GetScalarPointer());
+      std::vector<std::uint8_t> buffer(pixels, pixels + 4 * std::size_t(dims[0]) * dims[1]);
+      segrc::DrawQaMarks(marks, buffer);
+      std::copy(buffer.begin(), buffer.end(), pixels);
+      rgba->Modified();
     });
 }
 

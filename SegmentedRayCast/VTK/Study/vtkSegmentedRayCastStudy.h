@@ -17,6 +17,7 @@ class vtkTable;
 namespace segrc
 {
 class SegmentedRayCastLogic;
+struct QaPicture;
 }
 #endif
 
@@ -141,9 +142,14 @@ public:
   /// How many structures the report flags next to an object.
   int GetNumberOfQaFlags(int object);
   /// Shows flag `flag` (0 = the first) of an object as segrc_qa's picture of it (the object
-  /// alone, deep MIP at the flag's margin, grey from its surroundings to the structure's peak)
-  /// and sets `camera` to the flag's suggested view.
+  /// alone, grey deep MIP at the flag's margin, from its surroundings to the structure's peak)
+  /// and sets `camera` to the flag's suggested view, or with `side` to the view from 90 degrees
+  /// round (segrc_qa's -b.png).
   bool ApplyQaView(int object, int flag, vtkCamera* camera);
+  bool ApplyQaView(int object, int flag, vtkCamera* camera, bool side);
+  /// Draws the flag's marks (the structure's outline and the ring round its centroid, as
+  /// segrc_qa --pictures draws them) into `rgba`, RenderImage's picture through `camera`.
+  bool DrawQaMarks(int object, int flag, vtkCamera* camera, vtkImageData* rgba);
   /// segrc_qa --export FILE --object NAME [--margin MM]: the object dilated by the margin
   /// (default: the largest of the report's margins) with its flagged structures as new labels;
   /// .seg.nrrd for 3D Slicer, or .nrrd/.nii.gz/.mha with an ITK-SNAP label file beside it. Runs
@@ -186,5 +192,9 @@ private:
   struct Internals;
   Internals* Internal;
   bool Export(const char* path, const char* object, const double* margin);
+#ifndef __VTK_WRAP__
+  // The report's flag `flag` of scene object `object`; throws naming `call` when there is none.
+  const segrc::QaPicture& QaFlag(int object, int flag, const char* call);
+#endif
   std::string ErrorMessage;
 };
