@@ -298,6 +298,7 @@ void SegmentedRayCastModule::AddToViewer(vtkRenderer* renderer,
   qa_->SetCurrentRenderer(renderer_);
   qa_->SetDefaultRenderer(renderer_);
   qa_->SetEnabled(1);
+  AttachQaMarks();
   if (logic_.HasStudy())
   {
     OnLogicChange({ SegmentedRayCastLogic::kStudyChanged | 0xffffu });
@@ -314,6 +315,7 @@ void SegmentedRayCastModule::RemoveFromViewer()
   factor_->EnabledOff();
   panel_->SetEnabled(0);
   qa_->SetEnabled(0);
+  DetachQaMarks();
   renderer_->RemoveObserver(resetObserver_);
   renderer_->RemoveVolume(volume_);
   renderer_ = nullptr;
@@ -516,6 +518,7 @@ void SegmentedRayCastModule::OnLogicChange(const SegmentedRayCastLogic::Change& 
     qaLines_.clear();
     qa_->SetLines({});
     qa_->SetListVisible(false);
+    ShowQaMarks(-1);
   }
   if (change.Study() && renderer_)
   {

@@ -14,8 +14,10 @@
 #include "SegmentedRayCastPluginAPI.h"
 #include "vtkSegmentedRayCastStudy.h"
 
+class vtkActor2D;
 class vtkCallbackCommand;
 class vtkObject;
+class vtkPolyData;
 class vtkRenderer;
 class vtkRenderWindowInteractor;
 class vtkSegmentedRayCastDilationWidget;
@@ -102,6 +104,13 @@ private:
   };
   void ToggleQaList();
   void SelectFinding(int line);
+  // The selected finding's marks (MarginQaReport's QaFindingMarks, as segrc_qa draws them) over
+  // the view: an overlay remade from the camera at each render while a finding is selected.
+  void AttachQaMarks();
+  void DetachQaMarks();
+  void ShowQaMarks(int view);
+  void UpdateQaMarks();
+  static void OnRenderStart(vtkObject*, unsigned long, void* clientData, void*);
   void ExportCurrentObject();
   std::string ExportPath(std::size_t object, double marginMm) const;
 
@@ -116,6 +125,11 @@ private:
   std::unique_ptr<QaReport> qaReport_;
   std::vector<QaPicture> qaViews_;
   std::vector<QaLine> qaLines_;
+  int qaMarked_ = -1; ///< index in qaViews_ of the finding whose marks are shown, or -1
+  vtkSmartPointer<vtkPolyData> qaMarkPoints_;
+  vtkSmartPointer<vtkActor2D> qaMarks_;
+  vtkSmartPointer<vtkCallbackCommand> marksCallback_;
+  unsigned long marksObserver_ = 0;
   vtkSmartPointer<vtkCallbackCommand> callback_;
   vtkSmartPointer<vtkCallbackCommand> resetCallback_;
   unsigned long resetObserver_ = 0;

@@ -4,11 +4,21 @@
 #include <filesystem>
 #include <sstream>
 
+#include <vtkActor2D.h>
+#include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCommand.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper2D.h>
+#include <vtkProperty2D.h>
 #include <vtkRenderer.h>
 
 #include "PrintableText.h"
 #include "SegmentedRayCastModule.h"
+#include "vtkSegmentedRayCastConversions.h"
 #include "vtkSegmentedRayCastPanelWidget.h"
 #include "vtkSegmentedRayCastQaListWidget.h"
 
@@ -31,6 +41,7 @@ void SegmentedRayCastModule::ToggleQaList()
   if (qa_->GetListVisible())
   {
     qa_->SetListVisible(false);
+    ShowQaMarks(-1);
     return;
   }
   if (!qaReport_)
@@ -81,6 +92,7 @@ void SegmentedRayCastModule::SelectFinding(int line)
   const QaLine& l = qaLines_[static_cast<std::size_t>(line)];
   const ObjectQa& o = qaReport_->objects[l.object];
   qa_->SetSelected(line);
+  ShowQaMarks(l.view);
   if (l.view >= 0)
   {
     const Camera c = ShowQaFinding(logic_, *qaReport_, qaViews_[static_cast<std::size_t>(l.view)]);
@@ -106,6 +118,72 @@ void SegmentedRayCastModule::SelectFinding(int line)
   logic_.SetLabelMargin(qaReport_->marginsMm.front());
   FrameObjects(static_cast<int>(o.object));
   panel_->SetReadout(PrintableText(o.reason));
+}
+
+void SegmentedRayCastModule::AttachQaMarks()
+{
+  if (!qaMarks_)
+  {
+    qaMarkPoints_ = vtkSmartPointer<vtkPolyData>::New();
+    vtkNew<vtkPolyDataMapper2D> mapper;
+    mapper->SetInputData(qaMarkPoints_);
+    qaMarks_ = vtkSmartPointer<vtkActor2D>::New();
+    qaMarks_->SetMapper(mapper);
+    qaMarks_->GetProperty()->SetPointSize(1.0f);
+    qaMarks_->VisibilityOff();
+    marksCallback_ = vtkSmartPointer<vtkCallbackCommand>::New();
+    marksCallback_->SetCallback(&SegmentedRayCastModule::OnRenderStart);
+    marksCallback_->SetClientData(this);
+  }
+  renderer_->AddActor2D(qaMarks_);
+  marksObserver_ = renderer_->AddObserver(vtkCommand::StartEvent, marksCallback_);
+}
+
+void SegmentedRayCastModule::DetachQaMarks()
+{
+  renderer_->RemoveObserver(marksObserver_);
+  renderer_->RemoveActor2D(qaMarks_);
+}
+
+void SegmentedRayCastModule::ShowQaMarks(int view)
+{
+  qaMarked_ = view;
+  if (qaMarks_)
+  {
+    qaMarks_->SetVisibility(view >= 0);
+  }
+}
+
+void SegmentedRayCastModule::OnRenderStart(vtkObject*, unsigned long, void* clientData, void*)
+{
+  static_cast<SegmentedRayCastModule*>(clientData)->UpdateQaMarks();
+}
+
+void SegmentedRayCastModule::UpdateQaMarks()
+{
+  const int* size = renderer_ ? renderer_->GetSize() : nullptr;
+  if (!qaReport_ || qaMarked_ < 0 || !size || size[0] <= 0 || size[1] <= 0)
+  {
+    return;
+  }
+  // Made from the camera the frame is drawn through, so the marks follow a turn or a zoom.
+  const Camera camera = CameraFromVtk(renderer_->GetActiveCamera(), size[0], size[1]);
+  const QaMarks marks = QaFindingMarks(
+    logic_.GetScene(), *qaReport_, qaViews_[static_cast<std::size_t>(qaMarked_)], camera);
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> vertices;
+  for (std::uint32_t p : marks.pixels)
+  {
+    // At the pixel's centre, in the renderer's viewport: the point lights that pixel alone.
+    const double x = static_cast<double>(p % static_cast<std::uint32_t>(marks.width)) + 0.5;
+    const double y = static_cast<double>(p / static_cast<std::uint32_t>(marks.width)) + 0.5;
+    vertices->InsertNextCell(1);
+    vertices->InsertCellPoint(points->InsertNextPoint(x, y, 0.0));
+  }
+  qaMarkPoints_->SetPoints(points);
+  qaMarkPoints_->SetVerts(vertices);
+  qaMarks_->GetProperty()->SetColor(
+    marks.rgb[0] / 255.0, marks.rgb[1] / 255.0, marks.rgb[2] / 255.0);
 }
 
 std::string SegmentedRayCastModule::ExportPath(std::size_t object, double marginMm) const

@@ -20,12 +20,15 @@
 #include <vtkRenderWindow.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
+#include <vtkUnsignedCharArray.h>
 
+#include "MarginQaReport.h"
 #include "ModuleLoader.h"
 #include "SegmentedRayCastLogic.h"
 #include "SegmentedRayCastModuleTesting.h"
 #include "Study.h"
 #include "TubeTreeIO.h"
+#include "vtkSegmentedRayCastConversions.h"
 #include "vtkSegmentedRayCastDilationWidget.h"
 #include "vtkSegmentedRayCastMapper.h"
 #include "vtkSegmentedRayCastPanelWidget.h"
@@ -103,6 +106,20 @@ struct Viewer
   {
     interactor->SetKeyEventInformation(0, 0, key, 0, nullptr);
     interactor->InvokeEvent(vtkCommand::KeyPressEvent);
+  }
+  // How many of the marks' pixels the rendered window shows in the marks' colour.
+  std::size_t MarkedPixels(const QaMarks& marks)
+  {
+    window->Render();
+    vtkNew<vtkUnsignedCharArray> rgb;
+    window->GetPixelData(0, 0, marks.width - 1, marks.height - 1, 0, rgb);
+    std::size_t n = 0;
+    for (std::uint32_t p : marks.pixels)
+    {
+      const unsigned char* c = rgb->GetPointer(3 * static_cast<vtkIdType>(p));
+      n += c[0] == marks.rgb[0] && c[1] == marks.rgb[1] && c[2] == marks.rgb[2];
+    }
+    return n;
   }
   // A display position whose pixel the frame gives to `object`.
   bool Find(int object, int& x, int& y)
@@ -438,6 +455,22 @@ TEST(Interaction, TheQaListLooksAtAFindingAndWritesTheObject)
   EXPECT_LT(position[0], PhantomLayout().hilumCentre.x);
   EXPECT_GT(v.Count(kidney), 500u);
   EXPECT_NE(v.panel->GetReadout().find("notch"), std::string::npos) << v.panel->GetReadout();
+  // The window shows the finding's marks as segrc_qa draws them: the ring and the outline, in
+  // the colour of QaFindingMarks for this camera (the kidney's flag is the report's second).
+  const QaReport report = MarginQa(scene);
+  const std::vector<QaPicture> views = QaViews(report, scene, 400, 400);
+  ASSERT_EQ(views.size(), 2u);
+  const QaMarks marks =
+    QaFindingMarks(scene, report, views[1], CameraFromVtk(v.renderer->GetActiveCamera(), 400, 400));
+  ASSERT_TRUE(marks.visible);
+  ASSERT_GT(marks.pixels.size(), 30u);
+  EXPECT_EQ(v.MarkedPixels(marks), marks.pixels.size()) << "every mark is drawn";
+  // They follow the camera: turned a little, the window shows the marks of the new view.
+  v.renderer->GetActiveCamera()->Azimuth(20.0);
+  const QaMarks turned =
+    QaFindingMarks(scene, report, views[1], CameraFromVtk(v.renderer->GetActiveCamera(), 400, 400));
+  EXPECT_EQ(v.MarkedPixels(turned), turned.pixels.size());
+  v.renderer->GetActiveCamera()->Azimuth(-20.0);
 
   // n goes on to the next (wrapping round), o writes the kidney as the user sees it.
   v.Key('n');
@@ -457,6 +490,7 @@ TEST(Interaction, TheQaListLooksAtAFindingAndWritesTheObject)
   EXPECT_NE(v.panel->GetModeText().find("deep gated"), std::string::npos) << v.panel->GetModeText();
   v.Key('v');
   EXPECT_FALSE(qa->GetListVisible());
+  EXPECT_LT(v.MarkedPixels(marks), marks.pixels.size() / 4) << "hidden with the list";
 }
 
 // A load error quoting a name from the file reaches the host escaped: a segment name's "\n"
