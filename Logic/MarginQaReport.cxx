@@ -404,8 +404,9 @@ std::vector<char> StructureFootprint(const Scene& scene,
     {
       continue; // behind the eye
     }
-    // Capped: a voxel right at the eye would otherwise cover the whole screen many times over.
-    const double r = std::min(half * camera.PixelsPerMm(at.z), 0.25 * camera.height);
+    // Capped: a voxel right at the eye would otherwise cover the whole screen many times over
+    // (past the cap a close view shows the voxels' squares apart, each outlined).
+    const double r = std::min(half * camera.PixelsPerMm(at.z), 32.0);
     const int x0 = std::max(0, static_cast<int>(std::floor(at.x - r)));
     const int x1 = std::min(camera.width - 1, static_cast<int>(std::floor(at.x + r)));
     const int y0 = std::max(0, static_cast<int>(std::floor(at.y - r)));
