@@ -7,6 +7,7 @@
 #include <limits>
 
 #include <vtkCamera.h>
+#include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkTable.h>
 #include <vtkVariant.h>
@@ -108,6 +109,17 @@ TEST(Study, TheMarginQaIsTheProgramsReport)
   EXPECT_FALSE(study->GetObjectVisible(study->FindObject("organ")));
   EXPECT_FALSE(study->ApplyQaView(kidney, 99, camera));
   EXPECT_TRUE(Contains(study->GetErrorMessage(), "no flag 99")) << study->GetErrorMessage();
+  // The side view is the second picture's camera; the marks go into a picture of the right kind.
+  ASSERT_TRUE(study->ApplyQaView(kidney, 0, camera, true)) << study->GetErrorMessage();
+  ExpectSameCamera(camera, first->sideCamera);
+  vtkNew<vtkImageData> picture;
+  EXPECT_FALSE(study->DrawQaMarks(kidney, 0, camera, picture));
+  EXPECT_TRUE(Contains(study->GetErrorMessage(), "RGBA picture")) << study->GetErrorMessage();
+  ASSERT_TRUE(study->RenderImage(camera, 64, 48, picture)) << study->GetErrorMessage();
+  EXPECT_FALSE(study->DrawQaMarks(kidney, 99, camera, picture));
+  EXPECT_TRUE(Contains(study->GetErrorMessage(), "DrawQaMarks: object"))
+    << study->GetErrorMessage();
+  ASSERT_TRUE(study->DrawQaMarks(kidney, 0, camera, picture)) << study->GetErrorMessage();
 
   EXPECT_EQ(study->RunMarginQa("1,x"), "");
   EXPECT_TRUE(Contains(study->GetErrorMessage(), "--margins: 'x' is not a number"))
