@@ -156,7 +156,17 @@ void SegmentedRayCastModule::ShowQaMarks(int view)
 
 void SegmentedRayCastModule::OnRenderStart(vtkObject*, unsigned long, void* clientData, void*)
 {
-  static_cast<SegmentedRayCastModule*>(clientData)->UpdateQaMarks();
+  auto* module = static_cast<SegmentedRayCastModule*>(clientData);
+  // Nothing may leave a VTK observer: a camera the marks cannot use (degenerate while the host
+  // sets it up) shows no marks for that frame.
+  try
+  {
+    module->UpdateQaMarks();
+  }
+  catch (const std::exception&)
+  {
+    module->qaMarkPoints_->Initialize();
+  }
 }
 
 void SegmentedRayCastModule::UpdateQaMarks()

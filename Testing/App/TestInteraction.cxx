@@ -471,6 +471,13 @@ TEST(Interaction, TheQaListLooksAtAFindingAndWritesTheObject)
     QaFindingMarks(scene, report, views[1], CameraFromVtk(v.renderer->GetActiveCamera(), 400, 400));
   EXPECT_EQ(v.MarkedPixels(turned), turned.pixels.size());
   v.renderer->GetActiveCamera()->Azimuth(-20.0);
+  // A camera the marks cannot use (an angle below the core's limit) draws none, and nothing
+  // escapes the render's observer.
+  const double angle = v.renderer->GetActiveCamera()->GetViewAngle();
+  v.renderer->GetActiveCamera()->SetViewAngle(0.001);
+  EXPECT_EQ(v.MarkedPixels(marks), 0u);
+  v.renderer->GetActiveCamera()->SetViewAngle(angle);
+  EXPECT_EQ(v.MarkedPixels(marks), marks.pixels.size());
 
   // n goes on to the next (wrapping round), o writes the kidney as the user sees it.
   v.Key('n');
