@@ -15,8 +15,11 @@
 #include <itkRGBAPixel.h>
 #include <nlohmann/json.hpp>
 
+#include "LabelDescriptionIO.h"
 #include "MarginQaReport.h"
+#include "Phantom.h"
 #include "SegmentedRayCastLogic.h"
+#include "Study.h"
 #include "TestSupport.h"
 
 using namespace segrc;
@@ -180,6 +183,24 @@ TEST(QaPictures, TheMarksColourIsNoObjectsColour)
   CheckColourIsNoObjects(logic.GetScene(), rgb);
   // The phantom's objects are red, green, yellow and the like: magenta is farthest.
   EXPECT_EQ(rgb, (std::array<std::uint8_t, 3>{ 255, 0, 255 }));
+}
+
+// A study whose objects are magenta and green gets marks in neither colour.
+TEST(QaPictures, TheMarksAvoidTheObjectsColours)
+{
+  const std::string dir = test::ScratchDir("qa-marks-colours");
+  StudyFiles files = WritePhantom(MakePhantom({ 48, 48, 24 }), dir);
+  files.labelDescriptions = dir + "/colours.txt";
+  WriteLabelDescriptions({ { 1, "organ", { 1.0f, 0.0f, 1.0f, 1.0f } },
+                           { 2, "kidney", { 0.0f, 1.0f, 0.0f, 1.0f } },
+                           { 3, "tumour", { 0.9f, 0.1f, 0.9f, 1.0f } } },
+                         files.labelDescriptions);
+  SegmentedRayCastLogic logic;
+  logic.LoadStudy(files);
+  const auto rgb = QaMarkColour(logic.GetScene());
+  CheckColourIsNoObjects(logic.GetScene(), rgb);
+  EXPECT_NE(rgb, (std::array<std::uint8_t, 3>{ 255, 0, 255 }));
+  EXPECT_NE(rgb, (std::array<std::uint8_t, 3>{ 0, 255, 0 }));
 }
 
 TEST(QaPictures, TheItkSnapMrCropsFlagsArePicturedWithMarks)
