@@ -4,10 +4,10 @@
 segrc_add_library(segrc_logic NAME Logic INSTALL
   SOURCES BinaryImageHeaders.cxx CenterlineIO.cxx FileChecks.cxx FileChecks.h FrameIO.cxx
     DecodingBudget.cxx DecodingBudget.h ImageFileChecks.cxx ImageFileChecks.h ImageHeaderSupport.cxx ImageHeaderSupport.h ImageIO.cxx
-    InfoReport.cxx ItkSupport.cxx MarginQaReport.cxx ItkSupport.h LabelDescriptionIO.cxx LegacyPolyDataReader.cxx MarkupsCurveIO.cxx
+    InfoReport.cxx ItkSupport.cxx MarginQaReport.cxx QaHtmlReport.cxx ItkSupport.h LabelDescriptionIO.cxx LegacyPolyDataReader.cxx MarkupsCurveIO.cxx
     PolyLines.h SegmentedRayCastLogic.cxx SlicerSegmentation.cxx SlicerSegmentation.h Study.cxx StudyOptions.cxx TextImageHeaders.cxx TreFileIO.cxx
     TubeTreeIO.cxx TubeTreeIOPrivate.h VtpReader.cxx XmlElements.cxx XmlElements.h
-  HEADERS FrameIO.h ImageIO.h InfoReport.h MarginQaReport.h LabelDescriptionIO.h SegmentedRayCastLogic.h Study.h StudyOptions.h TubeTreeIO.h)
+  HEADERS FrameIO.h ImageIO.h InfoReport.h MarginQaReport.h QaHtmlReport.h LabelDescriptionIO.h SegmentedRayCastLogic.h Study.h StudyOptions.h TubeTreeIO.h)
 # ITK's include directories come through its targets; UseITK.cmake's directory-wide factory
 # registration is not used (ItkSupport.cxx registers the formats it needs explicitly).
 target_link_libraries(segrc_logic PUBLIC segrc_core

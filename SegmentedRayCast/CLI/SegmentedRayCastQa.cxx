@@ -3,12 +3,16 @@
 // no object holds, and, for each, a suggested view and picture; optionally an object dilated by
 // a margin, with what was found, written back as a segmentation.
 #include <chrono>
+#include <filesystem>
 #include <iostream>
+#include <memory>
+#include <random>
 
 #include "CommandLine.h"
 #include "Error.h"
 #include "MarginQaReport.h"
 #include "Parallel.h"
+#include "QaHtmlReport.h"
 #include "SegmentedRayCastLogic.h"
 #include "StudyOptions.h"
 
@@ -18,7 +22,7 @@ using namespace segrc;
 
 const char* const kUsage =
   "usage: segrc_qa --image FILE --labels FILE [study options] [--margins 1,2,3,5]\n"
-  "                [--min-volume MM3] [--json FILE] [--pictures DIR] [--size WxH]\n"
+  "                [--min-volume MM3] [--json FILE] [--pictures DIR] [--html FILE] [--size WxH]\n"
   "                [--export FILE --object NAME [--margin MM] [--no-structures]] [--threads N]\n"
   "       segrc_qa --phantom DIR ...\n\n"
   "  --margins      the margins (mm) to report, ascending (default 1,2,3,5)\n"
@@ -27,6 +31,9 @@ const char* const kUsage =
   "  --pictures DIR two PNGs per flag: the object alone, grey deep MIP at the flag's margin,\n"
   "                 from its suggested camera and from 90 degrees round (-b.png), the find\n"
   "                 outlined and ringed in a colour no object uses (--size, default 512x512)\n"
+  "  --html FILE    the report as one self-contained web page: the tables, a plot per object,\n"
+  "                 each flag with its pictures (made in --pictures DIR, or a temporary folder),\n"
+  "                 the passing structures and this command\n"
   "  --export FILE  the object (--object: label value, name) dilated by --margin (default the\n"
   "                 largest of --margins) and its flagged structures as new labels, each whole:\n"
   "                 .seg.nrrd for 3D Slicer (finds that overlap the object in a second layer),\n"
@@ -36,7 +43,7 @@ cli::CommandLine ReadQaOptions(int argc, char** argv)
 {
   std::set<std::string> valued = cli::StudyOptionNames();
   valued.insert(
-    { "margins", "min-volume", "json", "pictures", "size", "export", "object", "margin" });
+    { "margins", "min-volume", "json", "pictures", "html", "size", "export", "object", "margin" });
   return cli::CommandLine(argc, argv, valued, { "help", "no-structures" });
 }
 
@@ -95,12 +102,66 @@ QaReport ReportMargins(const cli::CommandLine& args,
   return report;
 }
 
-// --pictures and --json: a picture per flag, and the report with each flag's camera.
-void WritePicturesAndJson(const cli::CommandLine& args,
-                          SegmentedRayCastLogic& logic,
-                          const QaReport& report,
-                          std::vector<QaPicture>& views)
+// The command line as a shell would take it back: each argument quoted unless it is plain.
+std::string QuotedCommand(int argc, char** argv)
 {
+  std::string text;
+  for (int a = 0; a < argc; ++a)
+  {
+    const std::string arg = argv[a];
+    const bool plain =
+      !arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyz"
+                                            "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                            "0123456789-_./=:,+@%") == std::string::npos;
+    std::string quoted = "'";
+    for (char c : arg)
+    {
+      quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    }
+    text += (a ? " " : "") + (plain ? arg : quoted + "'");
+  }
+  return text;
+}
+
+// A new, empty folder under the system's temporary folder for pictures that only the HTML
+// report needs; removed when this goes out of scope.
+struct TemporaryFolder
+{
+  std::filesystem::path path;
+  TemporaryFolder()
+  {
+    std::random_device random;
+    for (int attempt = 0; attempt < 100 && path.empty(); ++attempt)
+    {
+      const auto candidate =
+        std::filesystem::temp_directory_path() / ("segrc_qa-" + std::to_string(random()));
+      if (std::filesystem::create_directory(candidate))
+      {
+        path = candidate;
+      }
+    }
+    if (path.empty())
+    {
+      throw Error(std::filesystem::temp_directory_path().string() +
+                  ": cannot make a temporary folder for the HTML report's pictures");
+    }
+  }
+  ~TemporaryFolder()
+  {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+};
+
+// --pictures, --html and --json: a picture per flag, the page with them embedded, and the
+// report with each flag's camera. --html without --pictures renders into a temporary folder.
+void WritePicturesAndReports(const cli::CommandLine& args,
+                             SegmentedRayCastLogic& logic,
+                             const QaReport& report,
+                             std::vector<QaPicture>& views,
+                             const std::string& command)
+{
+  std::unique_ptr<TemporaryFolder> scratch;
   if (args.Has("pictures"))
   {
     RenderQaPictures(logic, report, views, args.Get("pictures"));
@@ -109,9 +170,27 @@ void WritePicturesAndJson(const cli::CommandLine& args,
       std::cout << "picture: " << p.png << "\npicture: " << p.sidePng << "\n";
     }
   }
+  else if (args.Has("html"))
+  {
+    scratch = std::make_unique<TemporaryFolder>();
+    RenderQaPictures(logic, report, views, scratch->path.string());
+  }
+  if (args.Has("html"))
+  {
+    WriteQaHtml(report, QaHtmlPictures(views), command, args.Get("html"));
+    std::cout << "html: " << args.Get("html") << "\n";
+  }
   if (args.Has("json"))
   {
-    WriteQaJson(report, views, args.Get("json"));
+    std::vector<QaPicture> written = views;
+    for (QaPicture& p : written)
+    {
+      if (scratch)
+      {
+        p.png.clear(); // the temporary pictures are gone once the page holds them
+      }
+    }
+    WriteQaJson(report, written, args.Get("json"));
   }
 }
 
@@ -173,7 +252,7 @@ int RunQa(int argc, char** argv)
   LoadQaStudy(args, logic);
   const QaReport report = ReportMargins(args, logic, options);
   std::vector<QaPicture> views = QaViews(report, logic.GetScene(), width, height);
-  WritePicturesAndJson(args, logic, report, views);
+  WritePicturesAndReports(args, logic, report, views, QuotedCommand(argc, argv));
   if (args.Has("export"))
   {
     ExportObject(args, logic, report, options);

@@ -1,5 +1,5 @@
 add_executable(segrc_logic_tests
-  TestCenterlineIO.cxx TestHostileFiles.cxx TestImageIO.cxx TestLabelMapIO.cxx TestMarginQaReport.cxx TestQaPictures.cxx TestOptionParser.cxx TestPrograms.cxx TestSharedData.cxx TestSlicerFiles.cxx TestHostileSlicerFiles.cxx
+  TestCenterlineIO.cxx TestHostileFiles.cxx TestImageIO.cxx TestLabelMapIO.cxx TestMarginQaReport.cxx TestQaPictures.cxx TestQaHtmlReport.cxx TestOptionParser.cxx TestPrograms.cxx TestSharedData.cxx TestSlicerFiles.cxx TestHostileSlicerFiles.cxx
   TestTubeTreeIO.cxx TestSegmentedRayCastLogic.cxx TestStudyFile.cxx TestStudySlices.cxx TestSupport.cxx TestSupport.h)
 # The tests write their own bad files with ITK (vector, 4-D, truncated) and VTK (centrelines).
 target_link_libraries(segrc_logic_tests PRIVATE segrc_logic segrc_core segrc_options GTest::gtest_main ${ITK_LIBRARIES} ZLIB::ZLIB
