@@ -7,6 +7,12 @@
 #include <fstream>
 #include <iterator>
 #include <regex>
+#include <set>
+
+#include <itkImageFileReader.h>
+#include <itkImageRegionConstIterator.h>
+#include <itkPNGImageIO.h>
+#include <itkRGBPixel.h>
 
 #include <nlohmann/json.hpp>
 
@@ -255,4 +261,85 @@ TEST(QaHtmlReport, ProgramWritesThePageOnARealMr)
   EXPECT_GE(CountOf(page, "class=\"flag-box\""), 1u) << "the corpus callosum's finds";
   EXPECT_NE(page.find(">corpus-callosum (label 8)</h2>"), std::string::npos);
   EXPECT_EQ(CountOf(page, "<svg "), 8u) << "a plot per object";
+}
+
+namespace
+{
+const std::string kChromium = SEGRC_CHROMIUM_PROGRAM;
+
+// Colours in a screenshot, and the share of its pixels that are white.
+struct Shot
+{
+  std::set<std::uint32_t> colours;
+  double whiteShare = 1.0;
+};
+
+Shot ReadShot(const std::string& path)
+{
+  using Image = itk::Image<itk::RGBPixel<unsigned char>, 2>;
+  auto reader = itk::ImageFileReader<Image>::New();
+  reader->SetImageIO(itk::PNGImageIO::New());
+  reader->SetFileName(path);
+  reader->Update();
+  Shot shot;
+  std::size_t white = 0, all = 0;
+  itk::ImageRegionConstIterator<Image> it(reader->GetOutput(),
+                                          reader->GetOutput()->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it, ++all)
+  {
+    const auto p = it.Get();
+    shot.colours.insert((std::uint32_t(p[0]) << 16) | (std::uint32_t(p[1]) << 8) | p[2]);
+    white += (p[0] == 255 && p[1] == 255 && p[2] == 255) ? 1 : 0;
+  }
+  shot.whiteShare = all ? double(white) / double(all) : 1.0;
+  return shot;
+}
+
+// Opens `dir`/report.html in headless Chromium from the file, with no server: every picture of
+// the page decoded (the page's own count, read from the DOM after the load event), and its
+// screenshot is a page, not a blank.
+void CheckInChromium(const std::string& dir, const std::string& page)
+{
+  ASSERT_EQ(kChromium.find("NOTFOUND"), std::string::npos)
+    << "chromium was not found when the build was configured: install Debian's chromium "
+       "(.ci/setup does), or configure with -DSEGRC_TEST_IN_CHROMIUM=OFF to leave this test out";
+  const std::string url = "file://" + std::filesystem::absolute(dir + "/report.html").string();
+  const std::string browser = "(timeout 120 " + kChromium +
+                              " --headless --no-sandbox --disable-gpu --user-data-dir=" + dir +
+                              "/profile --window-size=1200,3000 ";
+  std::string dom;
+  ASSERT_EQ(test::Run(browser + "--dump-dom " + url + " 2>/dev/null)", dom), 0) << dom;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+    dom, m, std::regex("data-images=\"([0-9]+)\" data-images-loaded=\"([0-9]+)\"")))
+    << "the page's script did not run: " << dom.substr(0, 400);
+  EXPECT_EQ(std::stoul(m[1]), CountOf(page, "<img "));
+  EXPECT_EQ(m[2], m[1]) << "pictures that did not load";
+  std::string out;
+  ASSERT_EQ(test::Run(browser + "--screenshot=" + dir + "/shot.png " + url + ")", out), 0) << out;
+  ASSERT_TRUE(std::filesystem::exists(dir + "/shot.png")) << out;
+  const Shot shot = ReadShot(dir + "/shot.png");
+  EXPECT_GT(shot.colours.size(), 100u) << "text, tables, plots and pictures";
+  EXPECT_LT(shot.whiteShare, 0.95);
+}
+} // namespace
+
+TEST(QaHtmlReport, ThePhantomsPageOpensInABrowserWithEveryPicture)
+{
+  if (kChromium.empty())
+    GTEST_SKIP() << "configured with SEGRC_TEST_IN_CHROMIUM=OFF";
+  const std::string dir = test::ScratchDir("qa-html-chromium-phantom");
+  std::string out;
+  ASSERT_EQ(test::Run(kPhantom + " --output " + dir + "/phantom", out), 0) << out;
+  CheckInChromium(dir, QaPage("--phantom " + dir + "/phantom", dir));
+}
+
+TEST(QaHtmlReport, TheMrsPageOpensInABrowserWithEveryPicture)
+{
+  if (kChromium.empty())
+    GTEST_SKIP() << "configured with SEGRC_TEST_IN_CHROMIUM=OFF";
+  const std::string data = test::SharedData("itksnap_mricrop");
+  SEGRC_REQUIRE_SHARED(data);
+  const std::string dir = test::ScratchDir("qa-html-chromium-mr");
+  CheckInChromium(dir, QaPage(MrStudy(data), dir));
 }
