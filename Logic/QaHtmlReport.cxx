@@ -111,6 +111,7 @@ pre.command { background: #f4f4f4; padding: 0.5em; white-space: pre-wrap; word-b
 figure { margin: 0; } figure img { max-width: 100%; height: auto; border: 1px solid #888; }
 figcaption { font-size: 0.9em; max-width: 32em; }
 .verdict-flag { color: #c62828; font-weight: bold; } .verdict-ok { color: #2e7d32; font-weight: bold; }
+.verdict-other { color: #555; font-weight: bold; }
 svg text { font-family: sans-serif; font-size: 12px; }
 </style>
 )";
@@ -529,16 +530,26 @@ void OtherStructures(const ObjectQa& o, std::ostream& out)
   }
 }
 
+// The summary's colour: red for a flag, green for a complete object, grey for one the QA could
+// not judge (not searched: darker than its surroundings, or empty).
+const char* Verdict(const ObjectQa& o)
+{
+  if (o.flagged)
+  {
+    return "verdict-flag";
+  }
+  return o.reason.rfind("complete", 0) == 0 ? "verdict-ok" : "verdict-other";
+}
+
 void ObjectSection(const ObjectQa& o,
                    std::size_t i,
                    const std::vector<QaHtmlPicture>& pictures,
                    std::ostream& out)
 {
   out << "<section id=\"" << Anchor(i) << "\">\n<h2>" << HtmlEscape(o.name) << " (label " << o.label
-      << ")</h2>\n<p class=\"" << (o.flagged ? "verdict-flag" : "verdict-ok") << "\">"
-      << HtmlEscape(o.reason) << "</p>\n<p>Inside: " << o.inside.voxels << " voxels, median "
-      << Value(o.inside.median) << ", p95 " << Value(o.inside.p95) << ", max "
-      << Value(o.inside.max) << ".</p>\n";
+      << ")</h2>\n<p class=\"" << Verdict(o) << "\">" << HtmlEscape(o.reason)
+      << "</p>\n<p>Inside: " << o.inside.voxels << " voxels, median " << Value(o.inside.median)
+      << ", p95 " << Value(o.inside.p95) << ", max " << Value(o.inside.max) << ".</p>\n";
   ShellTable(o, out);
   MarginPlot(o, out);
   std::size_t n = 0;

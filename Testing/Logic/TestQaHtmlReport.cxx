@@ -147,6 +147,8 @@ TEST(QaHtmlReport, EveryFlagHasItsPicturesAndNothingIsFetched)
   EXPECT_EQ(CountOf(page, "<svg "), 2u);
   EXPECT_EQ(CountOf(page, "<polyline "), 4u);
   EXPECT_NE(page.find(">margin (mm)</text>"), std::string::npos);
+  EXPECT_NE(page.find("class=\"verdict-flag\">likely under-segmented"), std::string::npos);
+  EXPECT_NE(page.find("class=\"verdict-ok\">complete"), std::string::npos);
   // No name reaches the page unescaped, and nothing is fetched from elsewhere.
   EXPECT_EQ(page.find("<script>alert"), std::string::npos);
   EXPECT_NE(page.find("edema &lt;script&gt;alert(1)&lt;/script&gt; &amp; &quot;co&quot;"),
@@ -260,6 +262,8 @@ TEST(QaHtmlReport, ProgramWritesThePageOnARealMr)
   const std::string page = QaPage(MrStudy(data), dir);
   EXPECT_GE(CountOf(page, "class=\"flag-box\""), 1u) << "the corpus callosum's finds";
   EXPECT_NE(page.find(">corpus-callosum (label 8)</h2>"), std::string::npos);
+  // The ventricles, darker than their surroundings, are not judged: neither red nor green.
+  EXPECT_NE(page.find("class=\"verdict-other\">not searched: the vent-lat"), std::string::npos);
   EXPECT_EQ(CountOf(page, "<svg "), 8u) << "a plot per object";
 }
 
