@@ -180,26 +180,40 @@ std::string Base64(const std::vector<std::uint8_t>& bytes)
   return out;
 }
 
+namespace
+{
+// A picture's caption: its margin, where the camera looks from and the file's name.
+std::string Caption(const QaPicture& p,
+                    const Camera& camera,
+                    const std::string& png,
+                    const char* which)
+{
+  const glm::dvec3 from = camera.position - camera.focalPoint;
+  const double length = std::sqrt(from.x * from.x + from.y * from.y + from.z * from.z);
+  const glm::dvec3 direction = length > 0.0 ? from / length : from;
+  return std::string(which) + ", at the " + Number(p.marginMm, 1) + " mm margin, looking at LPS " +
+         Point(camera.focalPoint) + " from the direction LPS (" + Number(direction.x, 2) + ", " +
+         Number(direction.y, 2) + ", " + Number(direction.z, 2) + "); " +
+         std::filesystem::path(png).filename().string();
+}
+} // namespace
+
 std::vector<QaHtmlPicture> QaHtmlPictures(const std::vector<QaPicture>& pictures)
 {
+  // Each flag's suggested view, then its side view (turned 90 degrees about the up axis).
   std::vector<QaHtmlPicture> out;
   for (const QaPicture& p : pictures)
   {
-    if (p.png.empty())
+    if (!p.png.empty())
     {
-      continue;
+      out.push_back(
+        { p.object, p.structure, p.png, Caption(p, p.camera, p.png, "suggested view") });
     }
-    const glm::dvec3 from = p.camera.position - p.camera.focalPoint;
-    const double length = std::sqrt(from.x * from.x + from.y * from.y + from.z * from.z);
-    const glm::dvec3 direction = length > 0.0 ? from / length : from;
-    out.push_back({ p.object,
-                    p.structure,
-                    p.png,
-                    "at the " + Number(p.marginMm, 1) + " mm margin, looking at LPS " +
-                      Point(p.camera.focalPoint) + " from the direction LPS " + "(" +
-                      Number(direction.x, 2) + ", " + Number(direction.y, 2) + ", " +
-                      Number(direction.z, 2) + "); " +
-                      std::filesystem::path(p.png).filename().string() });
+    if (!p.sidePng.empty())
+    {
+      out.push_back(
+        { p.object, p.structure, p.sidePng, Caption(p, p.sideCamera, p.sidePng, "side view") });
+    }
   }
   return out;
 }

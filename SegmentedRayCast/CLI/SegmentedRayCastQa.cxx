@@ -188,6 +188,7 @@ void WritePicturesAndReports(const cli::CommandLine& args,
       if (scratch)
       {
         p.png.clear(); // the temporary pictures are gone once the page holds them
+        p.sidePng.clear();
       }
     }
     WriteQaJson(report, written, args.Get("json"));

@@ -211,7 +211,9 @@ std::string QaPage(const std::string& study, const std::string& dir)
     for (const auto& st : o["structures"])
       flags += st["flagged"].get<bool>() ? 1 : 0;
   EXPECT_EQ(CountOf(page, "class=\"flag-box\""), flags);
-  EXPECT_GE(CountOf(page, "<img src=\"data:image/png;base64,"), flags) << "a picture per flag";
+  EXPECT_EQ(CountOf(page, "<img src=\"data:image/png;base64,"), 2 * flags)
+    << "two pictures per flag: the suggested view and the side view";
+  EXPECT_EQ(CountOf(page, "side view, at the"), flags);
   EXPECT_EQ(CountOf(page, "No picture was made"), 0u);
   EXPECT_NE(page.find(kQa + " " + study), std::string::npos) << "the command that made it";
   return page;
@@ -246,9 +248,13 @@ TEST(QaHtmlReport, ProgramWritesThePageOnThePhantom)
     << out;
   EXPECT_TRUE(std::filesystem::exists(dir + "/pictures/qa-2-1.png"));
   const std::string png = ReadAll(dir + "/pictures/qa-2-1.png");
-  EXPECT_NE(
-    ReadAll(dir + "/kept.html").find(Base64(std::vector<std::uint8_t>(png.begin(), png.end()))),
-    std::string::npos);
+  const std::string side = ReadAll(dir + "/pictures/qa-2-1-b.png");
+  for (const std::string& picture : { png, side })
+  {
+    EXPECT_NE(ReadAll(dir + "/kept.html")
+                .find(Base64(std::vector<std::uint8_t>(picture.begin(), picture.end()))),
+              std::string::npos);
+  }
   EXPECT_EQ(test::Run(kQa + " --phantom " + dir + "/phantom --html " + dir + "/none/r.html", out),
             1);
   EXPECT_NE(out.find("none/r.html: cannot write the HTML report"), std::string::npos) << out;
