@@ -131,6 +131,7 @@ unsigned DisplayState::Changes(const DisplayState& o) const
   changed |= deepRays != o.deepRays ? kDeepRaysField : 0u;
   changed |= depthCue != o.depthCue ? kDepthCueField : 0u;
   changed |= tint != o.tint ? kTintField : 0u;
+  changed |= showMargin != o.showMargin ? kShowMarginField : 0u;
   return changed;
 }
 
@@ -275,7 +276,12 @@ std::string FormatPanelLine(const DisplayState& state)
       line << (state.tint == 0.0 ? " grey" : " tint " + FormatNumber(state.tint));
     }
   }
-  line << " | margin " << state.labelMarginMm << " mm | tubes x" << state.tubeFactor;
+  line << " | margin " << state.labelMarginMm << " mm";
+  if (state.showMargin && state.compositing != Compositing::Alpha)
+  {
+    line << " hatched"; // the shell's pixels are marked (alpha compositing marks none)
+  }
+  line << " | tubes x" << state.tubeFactor;
   return line.str();
 }
 

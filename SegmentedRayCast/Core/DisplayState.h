@@ -97,6 +97,7 @@ enum DisplayField : unsigned
   kDeepRaysField = 1u << 8,
   kDepthCueField = 1u << 9,
   kTintField = 1u << 10,
+  kShowMarginField = 1u << 11,
 };
 
 /// @brief How a study is drawn: mode, compositing, sampling, dilation, grey mapping and transfer
@@ -125,6 +126,10 @@ struct SEGRC_CORE_EXPORT DisplayState
   /// itself where the grey is as light as it), keeping the grey's lightness (TintGrey;
   /// kTintField).
   double tint = 1.0;
+  /// MIP/MinIP: mark the pixels whose sample lies in the margin shell of a dilated object
+  /// (outside its own voxels, or a tube's own radius), hatched in the grey mappings
+  /// (Frame::margin; kShowMarginField). Alpha compositing marks nothing.
+  bool showMargin = false;
   /// The transfer function preset (TransferFunctionPresetNames) of objects without their own,
   /// spread over the window (level - window/2 .. level + window/2).
   std::string transferPreset = "ramp";
@@ -168,7 +173,7 @@ SEGRC_CORE_EXPORT RenderMode NextMode(RenderMode mode);
 SEGRC_CORE_EXPORT Compositing NextCompositing(Compositing compositing);
 /// The panel's mode line: "deep | MIP exact | margin 0.0 mm | tubes x1.0" (the sampling is
 /// named for MIP and MinIP only; gated deep rays show as "deep gated", a depth cue as "MIP
-/// exact depth-cued").
+/// exact depth-cued", a marked margin shell as "margin 3.0 mm hatched").
 SEGRC_CORE_EXPORT std::string FormatPanelLine(const DisplayState& state);
 
 } // namespace segrc

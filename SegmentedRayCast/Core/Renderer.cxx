@@ -16,6 +16,7 @@
 
 #include "DepthBuffers.h"
 #include "Error.h"
+#include "MarginPixels.h"
 #include "Parallel.h"
 #include "RayCasting.h"
 #include "TransferFunctionPresets.h"
@@ -606,6 +607,7 @@ void Reset(const Camera& camera, Compositing compositing, Frame& frame)
   frame.depthCued = false;
   frame.cueRange.clear();
   frame.cueSlot.clear();
+  frame.margin.clear(); // keeps its capacity: filled only when the state asks (FindMarginPixels)
 }
 
 std::vector<RowBand> Bands(int height)
@@ -729,6 +731,8 @@ const Frame& FrameRenderer::Render(const Scene& scene,
     Cast(scene, camera, display, step, phase::Bands(frame_.height));
   }
   Finish(scene, display);
+  FindMarginPixels(scene, camera, display, frame_);
+  frame_.stats.bufferBytes += frame_.margin.capacity();
   if (keeping)
   {
     Remember(scene, camera, display, opaqueDepth);
@@ -985,6 +989,19 @@ double Windowed(float value, double window, double level)
 {
   return (static_cast<double>(value) - (level - 0.5 * window)) / std::max(window, 1e-12);
 }
+
+// Frame::margin: a marked pixel on the hatch's stripes takes the hatch's grey; every other
+// pixel keeps its own (so frames without marks map exactly as before).
+bool OnHatch(const Frame& frame, std::size_t p)
+{
+  const auto width = static_cast<std::size_t>(frame.width);
+  return !frame.margin.empty() && frame.margin[p] != 0 && OnMarginHatch(p % width, p / width);
+}
+
+double MarkedGrey(const Frame& frame, std::size_t p, double grey)
+{
+  return OnHatch(frame, p) ? MarginHatchGrey(grey) : grey;
+}
 } // namespace
 
 double DepthCueFactor(const Frame& frame, std::size_t p)
@@ -1021,8 +1038,10 @@ std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double leve
     }
     else
     {
-      grey[p] = Byte(std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) *
-                     DepthCueFactor(frame, p));
+      grey[p] = Byte(MarkedGrey(frame,
+                                p,
+                                std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) *
+                                  DepthCueFactor(frame, p)));
     }
   }
   return grey;
@@ -1085,7 +1104,15 @@ glm::dvec4 TintedPixel(const Frame& frame,
   const double grey =
     std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) * DepthCueFactor(frame, p);
   const std::size_t level8 = Byte(grey);
-  return glm::dvec4(tints.tables[tints.ofObject[object]][level8] * alpha, alpha);
+  const glm::dvec3 colour = tints.tables[tints.ofObject[object]][level8];
+  if (OnHatch(frame, p))
+  {
+    // The stripe goes halfway to white, or to black where the tinted grey is light, as the
+    // grey does (MarginHatchGrey).
+    return glm::dvec4(
+      (grey < 0.5 ? colour + 0.5 * (glm::dvec3(1.0) - colour) : 0.5 * colour) * alpha, alpha);
+  }
+  return glm::dvec4(colour * alpha, alpha);
 }
 } // namespace
 

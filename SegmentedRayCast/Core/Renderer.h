@@ -84,6 +84,10 @@ struct Frame
   std::vector<std::size_t> cueSlot;
   std::vector<std::int32_t> object;
   std::vector<std::uint32_t> point;
+  /// DisplayState::showMargin (MIP/MinIP): one byte per pixel, 1 where the pixel's sample lies
+  /// in its dilated object's margin shell (FindMarginPixels, MarginPixels.h), drawn hatched by
+  /// ToGrey8 and ToRgba8; empty otherwise.
+  std::vector<std::uint8_t> margin;
   FrameStats stats;
 
   std::size_t Index(int x, int y) const

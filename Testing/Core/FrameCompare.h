@@ -9,7 +9,8 @@
 namespace segrc::test
 {
 
-/// Every per-pixel buffer of the frames (value, rgba, view depth, sample depth, object, point),
+/// Every per-pixel buffer of the frames (value, rgba, view depth, sample depth, object, point,
+/// margin),
 /// their size and their depth cue (whether cued, each object's slot and each slot's range) equal
 /// bit for bit. The stats are not compared: they are what a shortcut changes.
 inline bool SameFrame(const Frame& a, const Frame& b)
@@ -22,7 +23,8 @@ inline bool SameFrame(const Frame& a, const Frame& b)
   return a.width == b.width && a.height == b.height && same(a.value, b.value) &&
          same(a.rgba, b.rgba) && same(a.viewDepth, b.viewDepth) &&
          same(a.sampleDepth, b.sampleDepth) && same(a.object, b.object) && same(a.point, b.point) &&
-         a.depthCued == b.depthCued && same(a.cueRange, b.cueRange) && same(a.cueSlot, b.cueSlot);
+         same(a.margin, b.margin) && a.depthCued == b.depthCued && same(a.cueRange, b.cueRange) &&
+         same(a.cueSlot, b.cueSlot);
 }
 
 /// A frame with the renderer as it comes (every shortcut on), then with one shortcut turned off

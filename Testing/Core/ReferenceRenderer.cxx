@@ -321,6 +321,7 @@ std::vector<ReferencePixel> ReferenceRender(const Scene& scene,
         SampleExact(scene.Image(), ray, lo, hi, maximum, px, accept);
       else
         Sample(scene.Image(), ray, lo, hi, step, maximum, px, accept);
+      px.sampleWorld = ray.o + px.sampleDepth * ray.d; // still a ray t here
       px.sampleDepth *= cosine;
     }
   return out;

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "Renderer.h"
 
 namespace segrc::test
@@ -18,6 +20,7 @@ struct ReferencePixel
   double depth = 0.0;       // view depth of the owner's front
   double value = 0.0;       // MIP / MinIP over the samples
   double sampleDepth = 0.0; // view depth of the sample that gave the value (the nearest of ties)
+  glm::dvec3 sampleWorld{ 0.0 }; // where that sample lies (world mm)
   // Not drawn (object -1) where the owner's span misses the block of voxel centres; a span that
   // holds no step multiple is sampled once at its middle.
   std::size_t samples = 0;

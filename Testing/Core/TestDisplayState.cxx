@@ -154,6 +154,14 @@ TEST(DisplayState, NamesParseAndFormatBothWays)
   s.sampling = Sampling::Exact;
   s.compositing = Compositing::Alpha;
   EXPECT_EQ(FormatPanelLine(s), "superficial | alpha | margin 2.5 mm | tubes x1.2");
+  // The hatched margin shell is said where it is drawn: MIP and MinIP, not alpha.
+  DisplayState hatched = s;
+  hatched.showMargin = true;
+  EXPECT_EQ(s.Changes(hatched), static_cast<unsigned>(kShowMarginField));
+  EXPECT_EQ(FormatPanelLine(hatched), "superficial | alpha | margin 2.5 mm | tubes x1.2");
+  hatched.compositing = Compositing::MaximumIntensity;
+  EXPECT_EQ(FormatPanelLine(hatched),
+            "superficial | MIP exact | margin 2.5 mm hatched | tubes x1.2");
   EXPECT_EQ(ParseSampling("exact", "--sampling"), Sampling::Exact);
   EXPECT_EQ(std::string(SamplingName(Sampling::Step)), "step");
   EXPECT_THROW(ParseSampling("fast", "--sampling"), Error);

@@ -32,6 +32,7 @@ Frame FullFrame()
     f.sampleDepth.push_back(52.0f + v);
     f.object.push_back(p == 0 ? kNoObject : static_cast<std::int32_t>(p % 2));
     f.point.push_back(static_cast<std::uint32_t>(100 + p));
+    f.margin.push_back(static_cast<std::uint8_t>(p % 2));
   }
   f.viewDepth[0] = std::numeric_limits<float>::infinity();
   f.depthCued = true;
@@ -64,6 +65,7 @@ TEST(FrameCompare, AChangeInAnyOneBufferIsSeen)
     { "sampleDepth", [](Frame& f) { f.sampleDepth[3] = 60.0f; } },
     { "object", [](Frame& f) { f.object[1] = 0; } },
     { "point", [](Frame& f) { f.point[2] = 7; } },
+    { "margin", [](Frame& f) { f.margin[2] = 1; } },
     { "depthCued", [](Frame& f) { f.depthCued = false; } },
     { "cueRange", [](Frame& f) { f.cueRange[1].hi = 57.0; } },
     { "cueSlot", [](Frame& f) { f.cueSlot[1] = 0; } },
