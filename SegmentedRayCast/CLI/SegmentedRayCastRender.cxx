@@ -14,6 +14,7 @@
 #include "CoveredObjects.h"
 #include "Error.h"
 #include "FrameIO.h"
+#include "MarginPixels.h"
 #include "Parallel.h"
 #include "Renderer.h"
 #include "SegmentedRayCastLogic.h"
@@ -42,6 +43,9 @@ Scene:
   --step MM       sample step along rays (default half the smallest spacing)
   --depth-cue     MIP/MinIP: dim each pixel by the depth of its sample within its object (the far
                   side reads as farther)
+  --show-margin   MIP/MinIP, dilated: hatch the pixels whose sample lies in the margin shell,
+                  outside the object's own voxels (a tube: outside its own radius); stripes
+                  halfway to white, or to black on light pixels
   --deep RAYS     deep mode: span (from the object's front to its back; default) or gated (only
                   inside the object grown by its margin, not in the gaps of a concave object)
   --window W --level L   grey mapping (default: the 1st..99th percentile of the intensities
@@ -132,6 +136,40 @@ void Hide(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
   }
 }
 
+// --show-margin marks where a pixel's one MIP/MinIP sample lies: alpha compositing has no such
+// sample, and block mode no object, so those are refused rather than silently unmarked.
+void CheckShowMargin(const cli::CommandLine& args, const SegmentedRayCastLogic& logic)
+{
+  if (!args.Has("show-margin"))
+  {
+    return;
+  }
+  const DisplayState& d = logic.Display();
+  if (d.compositing == Compositing::Alpha)
+  {
+    throw cli::UsageError("--show-margin marks MIP and MinIP pixels only: alpha compositing "
+                          "blends many samples into each pixel, so no one sample says whether "
+                          "it came from the margin shell");
+  }
+  if (d.mode == RenderMode::Block)
+  {
+    throw cli::UsageError(
+      "--show-margin needs the objects' rays: block mode draws the whole image block, "
+      "which has no margin shell (use --mode deep or superficial)");
+  }
+  const Scene& scene = logic.GetScene();
+  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+  {
+    if (scene.IsDrawn(o) && DrawnDilated(scene, d, o))
+    {
+      return;
+    }
+  }
+  args.Note("segrc_render",
+            "note: --show-margin: no drawn object is dilated (--margin 0, --tube-factor 1 or "
+            "less), so there is no margin shell and no pixel is marked");
+}
+
 // A picture of nothing is written (the user may want the frame), but not without a word.
 void WarnIfAllHidden(const cli::CommandLine& args, const SegmentedRayCastLogic& logic)
 {
@@ -169,6 +207,7 @@ void SetDisplay(SegmentedRayCastLogic& logic, const cli::CommandLine& args)
     d.deepRays = ParseDeepRays(args.Get("deep", DeepRaysName(d.deepRays)), "--deep");
     d.depthCue = d.depthCue || args.Has("depth-cue");
     d.tint = args.Has("grey") ? 0.0 : args.GetNumber("tint", d.tint);
+    d.showMargin = d.showMargin || args.Has("show-margin");
     d.window = args.GetNumber("window", d.window);
     d.level = args.GetNumber("level", d.level);
     d.transferPreset = args.Get("preset", d.transferPreset);
@@ -427,7 +466,7 @@ cli::CommandLine ReadRenderOptions(int argc, char** argv)
     valued.insert(o);
   }
   return cli::CommandLine(
-    argc, argv, valued, { "help", "grey", "transparent", "parallel", "depth-cue" });
+    argc, argv, valued, { "help", "grey", "transparent", "parallel", "depth-cue", "show-margin" });
 }
 
 bool HasAnOutput(const cli::CommandLine& args)
@@ -574,6 +613,7 @@ int RunRender(int argc, char** argv)
   }
   Hide(logic, args);
   SetDisplay(logic, args);
+  CheckShowMargin(args, logic);
   WarnIfAllHidden(args, logic);
   const Camera camera = CameraFromOptions(args, logic);
   ReportChoices(args, logic, camera);

@@ -476,6 +476,53 @@ TEST(Programs, RenderTintZeroIsTheGreyPicture)
   EXPECT_NE(out.find("the tint must be 0 (grey) to 1, not 1.5"), std::string::npos) << out;
 }
 
+// --show-margin hatches only the margin shell's pixels: undilated (margin 0) it changes no
+// pixel of the picture; at a 3 mm margin it changes some, and only drawn ones. Alpha
+// compositing and block mode are refused, saying why.
+TEST(Programs, RenderShowMarginChangesOnlyDilatedPictures)
+{
+  const std::string dir = segrc::test::ScratchDir("programs-show-margin");
+  std::string out;
+  ASSERT_EQ(segrc::test::Run(kPhantom + " --size 48x48x24 --output " + dir, out), 0) << out;
+  const std::string common = kRender + " --phantom " + dir + " --size 64x64 --output " + dir;
+  for (const std::string margin : { "0", "3" })
+  {
+    SCOPED_TRACE("margin " + margin);
+    const std::string plain = dir + "/plain" + margin + ".png";
+    const std::string marked = dir + "/marked" + margin + ".png";
+    ASSERT_EQ(segrc::test::Run(common + "/plain" + margin + ".png --margin " + margin, out), 0)
+      << out;
+    ASSERT_EQ(
+      segrc::test::Run(common + "/marked" + margin + ".png --show-margin --margin " + margin, out),
+      0)
+      << out;
+    EXPECT_EQ(out.find("no drawn object is dilated") == std::string::npos, margin != "0") << out;
+    int w = 0, h = 0;
+    const auto a = ReadPng(plain, 4, w, h);
+    const auto b = ReadPng(marked, 4, w, h);
+    ASSERT_EQ(a.size(), b.size());
+    std::size_t changed = 0, undrawnChanged = 0;
+    for (std::size_t p = 0; p < a.size() / 4; ++p)
+    {
+      const bool differs = !std::equal(&a[4 * p], &a[4 * p] + 4, &b[4 * p]);
+      changed += differs ? 1 : 0;
+      undrawnChanged += differs && a[4 * p] == 0 && a[4 * p + 1] == 0 && a[4 * p + 2] == 0 &&
+                            b[4 * p] == 0 && b[4 * p + 1] == 0 && b[4 * p + 2] == 0
+                          ? 1
+                          : 0;
+    }
+    if (margin == "0")
+      EXPECT_EQ(changed, 0u);
+    else
+      EXPECT_GT(changed, 50u);
+    EXPECT_EQ(undrawnChanged, 0u);
+  }
+  EXPECT_EQ(segrc::test::Run(common + "/x.png --show-margin --compositing alpha", out), 2);
+  EXPECT_NE(out.find("--show-margin marks MIP and MinIP pixels only"), std::string::npos) << out;
+  EXPECT_EQ(segrc::test::Run(common + "/x.png --show-margin --mode block", out), 2);
+  EXPECT_NE(out.find("block mode draws the whole image block"), std::string::npos) << out;
+}
+
 // Alpha compositing's default ramp follows the drawn objects' intensities in their tinted grey:
 // the phantom's drawn pixels average well above the 45/255 of the ramp in the flat colour.
 TEST(Programs, RenderAlphaByDefaultIsNotDark)
