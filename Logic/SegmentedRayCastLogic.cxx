@@ -271,6 +271,13 @@ void SegmentedRayCastLogic::CycleTint()
   SetTint(display_.tint > 0.75 ? 0.5 : display_.tint > 0.25 ? 0.0 : 1.0);
 }
 
+void SegmentedRayCastLogic::SetShowMargin(bool on)
+{
+  DisplayState d = display_;
+  d.showMargin = on;
+  SetDisplay(d);
+}
+
 void SegmentedRayCastLogic::ToggleDeepRays()
 {
   SetDeepRays(display_.deepRays == DeepRays::Gated ? DeepRays::Span : DeepRays::Gated);

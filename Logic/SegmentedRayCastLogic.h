@@ -100,6 +100,9 @@ public:
   void SetTint(double tint);
   /// The viewer's key: tint 1 -> 0.5 -> 0 (grey) -> 1.
   void CycleTint();
+  /// DisplayState::showMargin: hatch the pixels whose sample lies in a dilated object's margin
+  /// shell (MIP/MinIP).
+  void SetShowMargin(bool on);
   void SetLabelMargin(double mm);
   void SetTubeFactor(double factor);
   void SetWindowLevel(double window, double level);

@@ -476,6 +476,9 @@ void vtkSegmentedRayCastPanelWidget::OnKey()
     case 't':
       this->InvokeEvent(CycleTintEvent, nullptr);
       break;
+    case 'm':
+      this->InvokeEvent(ToggleShowMarginEvent, nullptr);
+      break;
     case 'a':
       this->InvokeEvent(ShowAllEvent, nullptr);
       break;

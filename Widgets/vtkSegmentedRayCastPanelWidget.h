@@ -26,6 +26,7 @@ class vtkTextActor;
  * - ToggleDeepRaysEvent (key g): span or gated deep rays;
  * - ToggleDepthCueEvent (key z): MIP/MinIP dimmed by the depth of the sample, or not;
  * - CycleTintEvent (key t): the tint of the grey, full -> half -> none;
+ * - ToggleShowMarginEvent (key m): the margin shell's pixels hatched, or not;
  * - ShowAllEvent (key a), UndoEvent (key u), MarginStepEvent (double* step, keys + and -);
  * - PickEvent (int* display position [2]): a click (press and release without moving) on the
  *   picture, which the module turns into "hide that vessel's subtree / that object";
@@ -60,7 +61,8 @@ public:
     ToggleSamplingEvent,
     ToggleDeepRaysEvent,
     ToggleDepthCueEvent,
-    CycleTintEvent
+    CycleTintEvent,
+    ToggleShowMarginEvent
   };
   static constexpr int kEntriesPerPage = 20;
 

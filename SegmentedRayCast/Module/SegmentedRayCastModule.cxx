@@ -78,7 +78,8 @@ SegmentedRayCastModule::SegmentedRayCastModule()
                                  vtkSegmentedRayCastPanelWidget::ToggleSamplingEvent,
                                  vtkSegmentedRayCastPanelWidget::ToggleDeepRaysEvent,
                                  vtkSegmentedRayCastPanelWidget::ToggleDepthCueEvent,
-                                 vtkSegmentedRayCastPanelWidget::CycleTintEvent })
+                                 vtkSegmentedRayCastPanelWidget::CycleTintEvent,
+                                 vtkSegmentedRayCastPanelWidget::ToggleShowMarginEvent })
   {
     panel_->AddObserver(e, callback_);
   }
@@ -137,6 +138,8 @@ const char* SegmentedRayCastModule::Shortcuts() const
          "  g                 deep rays: span / gated (only inside the object)\n"
          "  z                 depth cue: MIP / MinIP dimmed with the depth of its sample\n"
          "  t                 tint: full -> half -> grey (the grey's lightness is kept)\n"
+         "  m                 hatch the pixels whose MIP / MinIP sample lies in the margin\n"
+         "                    shell, outside the object's own voxels (dilated objects)\n"
          "  + / -             label margin +/- 0.5 mm\n"
          "  a                 show all\n"
          "  u                 undo the last hide / show\n"
@@ -399,6 +402,9 @@ bool SegmentedRayCastModule::ChangeDisplay(unsigned long event, void* callData)
     case Panel::CycleTintEvent:
       logic_.CycleTint();
       return true;
+    case Panel::ToggleShowMarginEvent:
+      logic_.SetShowMargin(!logic_.Display().showMargin);
+      return true;
     case Panel::MarginStepEvent:
       logic_.SetLabelMargin(
         std::clamp(logic_.Display().labelMarginMm + *static_cast<double*>(callData),
@@ -632,8 +638,9 @@ void SegmentedRayCastModule::ShowDisplay(unsigned changed)
     margin_->SetValue(d.labelMarginMm);
   if ((changed & kTubeFactorField) && sender_ != factor_.GetPointer())
     factor_->SetValue(d.tubeFactor);
-  if (changed & (kModeField | kCompositingField | kSamplingField | kMarginField | kTubeFactorField |
-                 kWindowLevelField | kDeepRaysField | kDepthCueField | kTintField))
+  if (changed &
+      (kModeField | kCompositingField | kSamplingField | kMarginField | kTubeFactorField |
+       kWindowLevelField | kDeepRaysField | kDepthCueField | kTintField | kShowMarginField))
   {
     std::ostringstream wl;
     wl.precision(4);

@@ -536,6 +536,31 @@ TEST(Interaction, TheTintKeyCyclesFullHalfGrey)
   EXPECT_EQ(v.panel->GetModeText().find("tint"), std::string::npos) << v.panel->GetModeText();
 }
 
+// m hatches the margin shell's pixels: the mode line says so, and the frame marks some pixels
+// once the objects are dilated (none undilated).
+TEST(Interaction, TheMarginKeyMarksTheShellsPixels)
+{
+  Viewer v;
+  auto marked = [&]
+  {
+    const Frame& f = v.LastFrame();
+    return f.margin.empty() ? -1L
+                            : static_cast<long>(std::count(f.margin.begin(), f.margin.end(), 1));
+  };
+  EXPECT_EQ(marked(), -1L);
+  v.Key('m');
+  EXPECT_TRUE(v.Logic().Display().showMargin);
+  EXPECT_NE(v.panel->GetModeText().find("hatched"), std::string::npos) << v.panel->GetModeText();
+  EXPECT_EQ(marked(), 0L);
+  v.Logic().SetLabelMargin(3.0);
+  v.window->Render();
+  EXPECT_GT(marked(), 100L);
+  v.Key('m');
+  EXPECT_FALSE(v.Logic().Display().showMargin);
+  EXPECT_EQ(v.panel->GetModeText().find("hatched"), std::string::npos) << v.panel->GetModeText();
+  EXPECT_EQ(marked(), -1L);
+}
+
 namespace
 {
 // A MetaImage of 32^3 voxels (1 mm) from a function of the voxel index; returns its path.

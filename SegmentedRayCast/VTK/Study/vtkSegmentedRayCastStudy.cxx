@@ -429,6 +429,18 @@ double vtkSegmentedRayCastStudy::GetTint()
 }
 
 //----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::SetShowMargin(bool on)
+{
+  return Try(this->ErrorMessage, [&] { this->Internal->Logic.SetShowMargin(on); });
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastStudy::GetShowMargin()
+{
+  return this->Internal->Logic.Display().showMargin;
+}
+
+//----------------------------------------------------------------------------
 bool vtkSegmentedRayCastStudy::SetLabelMargin(double mm)
 {
   return Try(this->ErrorMessage, [&] { this->Internal->Logic.SetLabelMargin(mm); });

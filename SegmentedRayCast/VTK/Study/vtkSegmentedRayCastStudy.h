@@ -103,6 +103,10 @@ public:
   /// to 1 (the default), keeping the grey's lightness. False (with the reason) outside 0..1.
   bool SetTint(double tint);
   double GetTint();
+  /// Hatch the MIP/MinIP pixels whose sample lies in a dilated object's margin shell (outside
+  /// its own voxels, or a tube's own radius), as segrc_render --show-margin.
+  bool SetShowMargin(bool on);
+  bool GetShowMargin();
   bool SetLabelMargin(double mm);
   double GetLabelMargin();
   bool SetTubeFactor(double factor);
