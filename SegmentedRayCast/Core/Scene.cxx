@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <map>
 
 #include "Error.h"
 #include "Parallel.h"
@@ -172,10 +173,22 @@ std::vector<std::uint32_t> BoundaryNeighbours(const Grid& grid, const BoundaryVo
   return masks;
 }
 
-TouchingObjects BoundaryNeighboursOfOtherObjects(const Grid& grid, const BoundaryVoxels& boundary)
+namespace
 {
-  // Every boundary voxel with its object, by voxel index: one search finds a neighbour's objects
-  // (more than one where label layers overlap).
+// The boundary voxels' owners by voxel: each voxel that is on some object's boundary, the
+// objects it is on the boundary of, and which set of objects that is (voxels with the same set
+// share an id), so that a search meets a set once however often its voxels come up.
+struct VoxelOwners
+{
+  std::vector<std::uint32_t> voxels; // sorted linear indices
+  std::vector<std::uint32_t> start;  // voxels.size() + 1 offsets into objects
+  std::vector<std::uint32_t> objects;
+  std::vector<std::uint32_t> set; // per voxel
+  std::uint32_t sets = 0;
+};
+
+VoxelOwners FindVoxelOwners(const BoundaryVoxels& boundary)
+{
   std::vector<std::pair<std::uint32_t, std::uint32_t>> owners;
   owners.reserve(boundary.indices.size());
   for (std::size_t o = 0; o < boundary.objects.size(); ++o)
@@ -187,43 +200,89 @@ TouchingObjects BoundaryNeighboursOfOtherObjects(const Grid& grid, const Boundar
     }
   }
   std::sort(owners.begin(), owners.end());
+  VoxelOwners v;
+  std::map<std::vector<std::uint32_t>, std::uint32_t> ids;
+  for (std::size_t a = 0; a < owners.size();)
+  {
+    std::size_t b = a;
+    while (b < owners.size() && owners[b].first == owners[a].first)
+    {
+      ++b;
+    }
+    v.voxels.push_back(owners[a].first);
+    v.start.push_back(static_cast<std::uint32_t>(v.objects.size()));
+    std::vector<std::uint32_t> set;
+    for (std::size_t k = a; k < b; ++k)
+    {
+      set.push_back(owners[k].second);
+    }
+    v.objects.insert(v.objects.end(), set.begin(), set.end());
+    v.set.push_back(ids.emplace(std::move(set), v.sets).first->second);
+    v.sets = static_cast<std::uint32_t>(ids.size());
+    a = b;
+  }
+  v.start.push_back(static_cast<std::uint32_t>(v.objects.size()));
+  return v;
+}
+} // namespace
+
+TouchingObjects BoundaryNeighboursOfOtherObjects(const Grid& grid, const BoundaryVoxels& boundary)
+{
+  const VoxelOwners owners = FindVoxelOwners(boundary);
   TouchingObjects result;
   result.masks.assign(boundary.indices.size(), 0);
   result.touching.resize(boundary.objects.size());
   for (std::size_t o = 0; o < boundary.objects.size(); ++o)
   {
     const BoundaryObject& object = boundary.objects[o];
-    // The other objects each chunk met, merged after; each once a chunk, since where layers
-    // overlap every neighbour voxel holds many objects and a list of every meeting would grow
-    // with the square of the layers.
+    // The other objects each chunk met, merged after. Where layers overlap every neighbour voxel
+    // holds many objects; each chunk reads a set of them once, so the work does not grow with
+    // the square of the layers.
     const std::size_t chunks = (object.count + 4095) / 4096;
     std::vector<std::vector<std::uint32_t>> found(chunks);
-    std::vector<std::vector<bool>> met(chunks);
+    std::vector<std::vector<bool>> metSet(chunks);
+    std::vector<std::size_t> work(chunks, 0);
     NeighbourMasks(grid,
                    boundary,
                    object,
                    result.masks,
                    [&](std::size_t chunk, std::uint32_t linear)
                    {
-                     bool other = false;
-                     auto at = std::lower_bound(
-                       owners.begin(), owners.end(), std::make_pair(linear, std::uint32_t{ 0 }));
-                     for (; at != owners.end() && at->first == linear; ++at)
+                     ++work[chunk];
+                     const auto at =
+                       std::lower_bound(owners.voxels.begin(), owners.voxels.end(), linear);
+                     if (at == owners.voxels.end() || *at != linear)
                      {
-                       if (at->second != o)
+                       return false;
+                     }
+                     const auto g = static_cast<std::size_t>(at - owners.voxels.begin());
+                     const std::uint32_t first = owners.start[g];
+                     const std::uint32_t count = owners.start[g + 1] - first;
+                     // (An object is on a voxel's list at most once.)
+                     if (count == 1 && owners.objects[first] == o)
+                     {
+                       return false;
+                     }
+                     std::vector<bool>& seen = metSet[chunk];
+                     seen.resize(owners.sets, false);
+                     if (!seen[owners.set[g]])
+                     {
+                       seen[owners.set[g]] = true;
+                       work[chunk] += count;
+                       for (std::uint32_t k = first; k < first + count; ++k)
                        {
-                         other = true;
-                         std::vector<bool>& seen = met[chunk];
-                         seen.resize(boundary.objects.size(), false);
-                         if (!seen[at->second])
+                         if (owners.objects[k] != o)
                          {
-                           seen[at->second] = true;
-                           found[chunk].push_back(at->second);
+                           found[chunk].push_back(owners.objects[k]);
                          }
                        }
                      }
-                     return other;
+                     return true;
                    });
+    for (const std::size_t w : work)
+    {
+      result.work += w;
+    }
     std::vector<std::uint32_t>& all = result.touching[o];
     for (const std::vector<std::uint32_t>& f : found)
     {

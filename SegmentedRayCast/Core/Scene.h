@@ -60,6 +60,9 @@ struct SEGRC_CORE_EXPORT TouchingObjects
 {
   std::vector<std::uint32_t> masks;
   std::vector<std::vector<std::uint32_t>> touching;
+  /// The search's work: neighbour voxels looked up plus owners read (for tests of how it scales
+  /// with overlapping layers).
+  std::size_t work = 0;
 };
 SEGRC_CORE_EXPORT TouchingObjects BoundaryNeighboursOfOtherObjects(const Grid& grid,
                                                                    const BoundaryVoxels& boundary);

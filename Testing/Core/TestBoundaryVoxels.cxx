@@ -11,6 +11,7 @@
 #include "Error.h"
 #include "LabelMap.h"
 #include "Parallel.h"
+#include "Scene.h"
 
 using segrc::BoundaryVoxels;
 using segrc::Grid;
@@ -191,4 +192,72 @@ TEST(BoundaryVoxels, EmptyLabelMapHasNoObjects)
   const BoundaryVoxels b = segrc::ExtractBoundaryVoxels(labels);
   EXPECT_TRUE(b.objects.empty());
   EXPECT_TRUE(b.indices.empty());
+}
+
+namespace
+{
+// `layers` objects whose boundaries are the same voxels (fully overlapping label layers, as a
+// layered segmentation holds them): the faces of a 10^3 cube in a 14^3 grid.
+BoundaryVoxels OverlappingLayers(const Grid& grid, int layers)
+{
+  std::vector<std::uint32_t> cube;
+  for (int k = 2; k < 12; ++k)
+    for (int j = 2; j < 12; ++j)
+      for (int i = 2; i < 12; ++i)
+        if (i == 2 || i == 11 || j == 2 || j == 11 || k == 2 || k == 11)
+          cube.push_back(static_cast<std::uint32_t>(grid.LinearIndex(i, j, k)));
+  BoundaryVoxels b;
+  for (int l = 0; l < layers; ++l)
+  {
+    segrc::BoundaryObject o;
+    o.label = static_cast<std::uint16_t>(l + 1);
+    o.first = static_cast<std::uint32_t>(b.indices.size());
+    o.count = static_cast<std::uint32_t>(cube.size());
+    b.indices.insert(b.indices.end(), cube.begin(), cube.end());
+    b.objects.push_back(o);
+  }
+  return b;
+}
+} // namespace
+
+// Where label layers overlap, every object touches every other, each boundary voxel's mask holds
+// its neighbours on the cube's faces (brute force), and the search's work grows with the layers,
+// not with their square: it read every owner at every neighbour before, 16x the work for 4x the
+// layers.
+TEST(TouchingObjects, OverlappingLayersCostWorkInProportionToTheLayers)
+{
+  Grid grid;
+  grid.dims = { 14, 14, 14 };
+  std::size_t work[2] = {};
+  for (const int layers : { 10, 40 })
+  {
+    const BoundaryVoxels b = OverlappingLayers(grid, layers);
+    const segrc::TouchingObjects t = segrc::BoundaryNeighboursOfOtherObjects(grid, b);
+    const std::vector<std::uint32_t> cube(b.indices.begin(),
+                                          b.indices.begin() + b.objects[0].count);
+    for (int o = 0; o < layers; ++o)
+    {
+      ASSERT_EQ(t.touching[o].size(), static_cast<std::size_t>(layers - 1)) << o;
+      for (int p = 0, n = 0; p < layers; ++p)
+        if (p != o)
+          EXPECT_EQ(t.touching[o][n++], static_cast<std::uint32_t>(p));
+    }
+    for (std::size_t k = 0; k < b.indices.size(); ++k)
+    {
+      const glm::ivec3 v = grid.IndexFromLinear(b.indices[k]);
+      std::uint32_t mask = 0;
+      for (int n = 0; n < 26; ++n)
+      {
+        const glm::ivec3 w = v + segrc::NeighbourOffset(n);
+        if (std::binary_search(cube.begin(),
+                               cube.end(),
+                               static_cast<std::uint32_t>(grid.LinearIndex(w.x, w.y, w.z))))
+          mask |= 1u << n;
+      }
+      ASSERT_EQ(t.masks[k], mask) << k;
+    }
+    work[layers == 10 ? 0 : 1] = t.work;
+  }
+  EXPECT_LT(static_cast<double>(work[1]), 6.0 * static_cast<double>(work[0]))
+    << work[0] << " for 10 layers, " << work[1] << " for 40";
 }
