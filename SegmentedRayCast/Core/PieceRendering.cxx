@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -219,6 +220,65 @@ bool HoldsSample(const Interval& span, double step)
   return std::ceil(span.lo / step) <= std::floor(span.hi / step);
 }
 
+// Alpha compositing adds every sample once, so the slabs' samples must not overlap: a sample is
+// a rank's when its whole-grid k lies in [its first slice, the next rank's first), the plane
+// between two slabs going to the upper one. The first and last slabs reach past the grid's
+// faces, where a sample on the block's face may round to just outside it.
+struct OwnedSamples
+{
+  double lo = 0.0;
+  double hi = 0.0;
+  bool first = false;
+  bool last = false;
+
+  bool Mine(double k) const { return (first || k >= lo) && (last || k < hi); }
+};
+
+// The ray t bounds of the planes that close a slab (infinite on an open side).
+Interval SlabPlanes(const OwnedSamples& own, double k0, double dk)
+{
+  const double inf = std::numeric_limits<double>::infinity();
+  const double tLo = own.first ? (dk > 0.0 ? -inf : inf) : (own.lo - k0) / dk;
+  const double tHi = own.last ? (dk > 0.0 ? inf : -inf) : (own.hi - k0) / dk;
+  return { std::min(tLo, tHi), std::max(tLo, tHi) };
+}
+
+// The rank's samples of a span that holds a multiple of the step, as step numbers [a, b]
+// (a > b: none): the span's samples near the slab's planes, a step wider each way, then each
+// end decided by Mine on the same k every rank computes, so each sample is exactly one rank's.
+// The samples in a slab are one run: a slab is convex.
+std::pair<double, double> AlphaRun(const OwnedSamples& own,
+                                   double k0,
+                                   double dk,
+                                   const Interval& span,
+                                   double step)
+{
+  double a = std::ceil(span.lo / step);
+  double b = std::floor(span.hi / step);
+  if (std::abs(dk) < 1e-15)
+  {
+    return own.Mine(k0) ? std::make_pair(a, b) : std::make_pair(1.0, 0.0);
+  }
+  const Interval planes = SlabPlanes(own, k0, dk);
+  if (std::isfinite(planes.lo))
+  {
+    a = std::max(a, std::floor(planes.lo / step) - 1.0);
+  }
+  if (std::isfinite(planes.hi))
+  {
+    b = std::min(b, std::ceil(planes.hi / step) + 1.0);
+  }
+  while (a <= b && !own.Mine(k0 + (a * step) * dk))
+  {
+    a += 1.0;
+  }
+  while (b >= a && !own.Mine(k0 + (b * step) * dk))
+  {
+    b -= 1.0;
+  }
+  return { a, b };
+}
+
 // This rank's own spheres, in the whole grid's terms: label spheres (all owned: the piece's
 // scene keeps only its owned boundary voxels) get whole-grid point ids and centres computed
 // from them exactly as one process computes them; tube spheres are kept by the rank whose
@@ -268,6 +328,8 @@ struct SlabCast
   DepthBuffers& buffers;
   std::vector<double>& depthPerT;
   std::vector<double>& extremeT;
+  const OwnedSamples& samples;
+  const std::vector<TransferFunction>& transfer;
 };
 
 // A drawn pixel's ray: its origin and direction in the piece's index space, the whole grid's
@@ -321,14 +383,10 @@ inline std::size_t SampleSlab(const T* data,
                      : raycast::March(data, dims, ray.o, ray.d, *ray.part, cast.step, policy);
 }
 
-// One marked pixel's MIP or MinIP (Policy) over the rank's slices; returns the samples taken.
-template<typename Policy, typename T>
-inline std::size_t CastSlabPixel(const T* data,
-                                 const SlabCast& cast,
-                                 int x,
-                                 int y,
-                                 std::vector<raycast::BrickRun>& runs,
-                                 Frame& frame)
+// A marked pixel's ray, its front's view depth and its span; false (the pixel loses its owner)
+// when the span lies wholly outside the block of voxel centres, as in one process (every rank
+// finds the same).
+inline bool StartSlabPixel(const SlabCast& cast, int x, int y, Frame& frame, SlabRay& slabRay)
 {
   const std::size_t p = frame.Index(x, y);
   const Ray ray = cast.view.RayThrough(x + 0.5, y + 0.5);
@@ -338,26 +396,89 @@ inline std::size_t CastSlabPixel(const T* data,
     cast.whole.Clip(oW, dW, { cast.buffers.frontT[p], cast.buffers.backT[p] });
   if (!span)
   {
-    // As in one process: a span wholly outside the block of voxel centres draws nothing
-    // (every rank finds the same).
     cast.buffers.object[p] = kNoObject;
     cast.buffers.point[p] = 0;
-    return 0;
+    return false;
   }
   const double depthPerT = glm::dot(ray.direction, cast.view.forward);
   cast.depthPerT[p] = depthPerT;
   frame.viewDepth[p] = static_cast<float>(cast.buffers.frontT[p] * depthPerT);
-  SlabRay slabRay;
   slabRay.o = cast.local.IndexOrigin(ray);
   slabRay.d = cast.local.IndexDirection(ray);
   slabRay.k0 = oW.z;
   slabRay.dk = dW.z;
   slabRay.span = *span;
   slabRay.part = cast.owned.Part(oW.z, dW.z, *span);
+  return true;
+}
+
+// One marked pixel's MIP or MinIP (Policy) over the rank's slices; returns the samples taken.
+template<typename Policy, typename T>
+inline std::size_t CastSlabPixel(const T* data,
+                                 const SlabCast& cast,
+                                 int x,
+                                 int y,
+                                 std::vector<raycast::BrickRun>& runs,
+                                 Frame& frame)
+{
+  SlabRay slabRay;
+  if (!StartSlabPixel(cast, x, y, frame, slabRay))
+  {
+    return 0;
+  }
+  const std::size_t p = frame.Index(x, y);
   Policy policy;
   const std::size_t taken = SampleSlab(data, cast, slabRay, policy, runs);
   frame.value[p] = policy.value;
   cast.extremeT[p] = policy.at;
+  return taken;
+}
+
+// One marked pixel's alpha compositing, front to back, of the rank's own samples through its
+// owner's transfer function: premultiplied RGBA and the ray t of its first sample (infinite when
+// it has none). Returns the samples taken.
+template<typename T>
+inline std::size_t CastSlabAlphaPixel(const T* data,
+                                      const SlabCast& cast,
+                                      int x,
+                                      int y,
+                                      Frame& frame)
+{
+  SlabRay ray;
+  if (!StartSlabPixel(cast, x, y, frame, ray))
+  {
+    return 0;
+  }
+  const std::size_t p = frame.Index(x, y);
+  const std::int32_t owner = cast.buffers.object[p];
+  const std::size_t tf =
+    owner == kBlockObject ? cast.transfer.size() - 1 : static_cast<std::size_t>(owner);
+  raycast::AlphaPolicy alpha(cast.transfer[tf], cast.step);
+  const glm::ivec3& dims = cast.local.dims;
+  std::size_t taken = 0;
+  double first = std::numeric_limits<double>::infinity();
+  if (!HoldsSample(ray.span, cast.step))
+  {
+    // One process samples such a span once, at its middle: so does the rank that holds it.
+    const double middle = 0.5 * (ray.span.lo + ray.span.hi);
+    if (cast.samples.Mine(ray.k0 + middle * ray.dk))
+    {
+      alpha.Add(raycast::SampleInside(data, dims, ray.o + middle * ray.d), middle);
+      taken = 1;
+      first = middle;
+    }
+  }
+  else
+  {
+    const auto [a, b] = AlphaRun(cast.samples, ray.k0, ray.dk, ray.span, cast.step);
+    if (a <= b)
+    {
+      taken = raycast::SampleSteps(data, dims, ray.o, ray.d, a, b, cast.step, alpha);
+      first = a * cast.step;
+    }
+  }
+  frame.rgba[p] = alpha.color;
+  cast.extremeT[p] = first;
   return taken;
 }
 
@@ -375,7 +496,15 @@ std::size_t CastSlabBand(const T* data,
   {
     for (int x = 0; x < frame.width; ++x)
     {
-      if (cast.buffers.object[frame.Index(x, y)] != kNoObject)
+      if (cast.buffers.object[frame.Index(x, y)] == kNoObject)
+      {
+        continue;
+      }
+      if constexpr (std::is_same_v<Policy, raycast::AlphaPolicy>)
+      {
+        taken += CastSlabAlphaPixel(data, cast, x, y, frame);
+      }
+      else
       {
         taken += CastSlabPixel<Policy>(data, cast, x, y, runs, frame);
       }
@@ -387,10 +516,6 @@ std::size_t CastSlabBand(const T* data,
 // What a split study cannot draw, refused before anything else.
 void CheckPiece(const Scene& piece, const Slab& slab, const DisplayState& display)
 {
-  if (display.compositing == Compositing::Alpha)
-  {
-    throw Error("pieces: alpha compositing is not available across ranks (use MIP or MinIP)");
-  }
   if (display.mode == RenderMode::Deep && display.deepRays == DeepRays::Gated)
   {
     throw Error("pieces: gated deep rays are not available across ranks (use span)");
@@ -521,16 +646,25 @@ void PieceRenderer::Cast(const Scene& piece,
                          const std::vector<phase::RowBand>& bands,
                          PixelExchange& exchange)
 {
-  // Pass 3: each rank's samples in its own slices, then the extreme over all ranks.
+  // Pass 3: each rank's samples in its own slices, then the extreme over all ranks (alpha: the
+  // ranks' runs composed in ray order).
   const auto start = Clock::now();
-  const bool maximum = display.compositing == Compositing::MaximumIntensity;
-  StartSamples(maximum);
+  const Compositing compositing = display.compositing;
+  const bool maximum = compositing == Compositing::MaximumIntensity;
+  StartSamples(compositing);
   const ViewFrame view(camera);
   const raycast::Block wholeBlock(slab.whole);
   const raycast::Block localBlock(piece.Image().GetGrid());
   const OwnedRange owned{ static_cast<double>(slab.ownedBegin),
                           static_cast<double>(std::min(slab.ownedEnd, slab.whole.dims.z - 1)),
                           slab.ownedEnd == slab.whole.dims.z };
+  const OwnedSamples samples{ static_cast<double>(slab.ownedBegin),
+                              static_cast<double>(slab.ownedEnd),
+                              slab.ownedBegin == 0,
+                              slab.ownedEnd == slab.whole.dims.z };
+  const std::vector<TransferFunction> transfer = compositing == Compositing::Alpha
+                                                   ? phase::TransferFunctions(piece, display)
+                                                   : std::vector<TransferFunction>{};
   const SlabCast cast{ view,
                        wholeBlock,
                        localBlock,
@@ -540,7 +674,9 @@ void PieceRenderer::Cast(const Scene& piece,
                        step,
                        buffers_,
                        depthPerT_,
-                       reduceT_ };
+                       reduceT_,
+                       samples,
+                       transfer };
   frame_.stats.samples = phase::CastBands(
     bands,
     [&](const phase::RowBand& band)
@@ -548,24 +684,44 @@ void PieceRenderer::Cast(const Scene& piece,
       return piece.Image().Visit(
         [&](const auto* data)
         {
-          return maximum ? CastSlabBand<raycast::MaximumPolicy>(data, cast, band, frame_)
-                         : CastSlabBand<raycast::MinimumPolicy>(data, cast, band, frame_);
+          switch (compositing)
+          {
+            case Compositing::Alpha:
+              return CastSlabBand<raycast::AlphaPolicy>(data, cast, band, frame_);
+            case Compositing::MaximumIntensity:
+              return CastSlabBand<raycast::MaximumPolicy>(data, cast, band, frame_);
+            default:
+              return CastSlabBand<raycast::MinimumPolicy>(data, cast, band, frame_);
+          }
         });
     });
-  ExchangeSamples(maximum, exchange);
-  TakeSamples();
+  if (compositing == Compositing::Alpha)
+  {
+    ComposeAlpha(exchange);
+  }
+  else
+  {
+    ExchangeSamples(maximum, exchange);
+  }
+  TakeSamples(compositing == Compositing::Alpha);
   frame_.stats.castMs = MsSince(start);
 }
 
-void PieceRenderer::StartSamples(bool maximum)
+void PieceRenderer::StartSamples(Compositing compositing)
 {
-  // Every pixel starts with no sample (so that another rank's extreme always wins over it),
-  // infinite view depth and no ray t.
+  // Every pixel starts with no sample (so that another rank's extreme always wins over it, and
+  // alpha adds nothing), infinite view depth and no ray t.
   const std::size_t pixels = frame_.value.size();
-  const float none =
-    maximum ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::infinity();
+  const float none = compositing == Compositing::Alpha ? 0.0f
+                     : compositing == Compositing::MaximumIntensity
+                       ? -std::numeric_limits<float>::infinity()
+                       : std::numeric_limits<float>::infinity();
   frame_.value.assign(pixels, none);
   frame_.viewDepth.assign(pixels, std::numeric_limits<float>::infinity());
+  if (compositing == Compositing::Alpha)
+  {
+    frame_.rgba.assign(pixels, glm::vec4(0.0f));
+  }
   // Per pixel, view depth per unit of ray t, kept from the cast for the sample depths.
   depthPerT_.resize(pixels);
   reduceT_.assign(pixels, std::numeric_limits<double>::infinity());
@@ -595,9 +751,66 @@ void PieceRenderer::ExchangeSamples(bool maximum, PixelExchange& exchange)
   exchange.AllMin(reduceT_);
 }
 
-void PieceRenderer::TakeSamples()
+void PieceRenderer::ComposeAlpha(PixelExchange& exchange)
 {
-  // The sample depths from the ray t where each pixel's extreme lies; undrawn pixels cleared.
+  // Every rank has the same drawn pixels (their fronts and backs were exchanged), so each sends
+  // only those, in pixel order: its first sample's t, then its premultiplied RGBA.
+  constexpr std::size_t kRun = 5;
+
+  const std::vector<std::int32_t>& object = buffers_.object;
+  runs_.clear();
+  for (std::size_t p = 0; p < object.size(); ++p)
+  {
+    if (object[p] != kNoObject)
+    {
+      const glm::vec4& c = frame_.rgba[p];
+      runs_.insert(runs_.end(), { static_cast<float>(reduceT_[p]), c.r, c.g, c.b, c.a });
+    }
+  }
+  exchange.AllGather(runs_, gathered_);
+  const std::size_t ranks = static_cast<std::size_t>(exchange.Ranks());
+  const std::size_t stride = runs_.size();
+  if (gathered_.size() != ranks * stride)
+  {
+    throw Error("pieces: the exchange gathered " + std::to_string(gathered_.size()) +
+                " values for alpha compositing, not " + std::to_string(ranks * stride));
+  }
+  std::vector<std::size_t> order(ranks);
+  for (std::size_t p = 0, at = 0; p < object.size(); ++p)
+  {
+    if (object[p] == kNoObject)
+    {
+      continue;
+    }
+    // The runs front to back (slabs never share a sample, so their first t differ), each
+    // behind what is in front of it: "over".
+    for (std::size_t r = 0; r < ranks; ++r)
+    {
+      order[r] = r * stride + at;
+    }
+    std::sort(order.begin(),
+              order.end(),
+              [&](std::size_t i, std::size_t j) { return gathered_[i] < gathered_[j]; });
+    // One process stops a ray at its policy's opacity: so does the composition, run by run.
+    glm::vec4 color(0.0f);
+    for (const std::size_t i : order)
+    {
+      if (color.a >= raycast::AlphaPolicy::kOpaque)
+      {
+        break;
+      }
+      const glm::vec4 run(gathered_[i + 1], gathered_[i + 2], gathered_[i + 3], gathered_[i + 4]);
+      color += (1.0f - color.a) * run;
+    }
+    frame_.rgba[p] = color;
+    at += kRun;
+  }
+}
+
+void PieceRenderer::TakeSamples(bool alpha)
+{
+  // The sample depths from the ray t where each pixel's extreme lies (alpha has none); undrawn
+  // pixels cleared.
   Frame& frame = frame_;
   const std::size_t pixels = frame.value.size();
   for (std::size_t p = 0; p < pixels; ++p)
@@ -606,10 +819,20 @@ void PieceRenderer::TakeSamples()
     {
       frame.value[p] = 0.0f;
       frame.viewDepth[p] = std::numeric_limits<float>::infinity();
-      frame.sampleDepth[p] = std::numeric_limits<float>::infinity();
+      if (alpha)
+      {
+        frame.rgba[p] = glm::vec4(0.0f);
+      }
+      else
+      {
+        frame.sampleDepth[p] = std::numeric_limits<float>::infinity();
+      }
       continue;
     }
-    frame.sampleDepth[p] = static_cast<float>(reduceT_[p] * depthPerT_[p]);
+    if (!alpha)
+    {
+      frame.sampleDepth[p] = static_cast<float>(reduceT_[p] * depthPerT_[p]);
+    }
   }
   frame.object.assign(buffers_.object.begin(), buffers_.object.end());
   frame.point.assign(buffers_.point.begin(), buffers_.point.end());
@@ -618,7 +841,10 @@ void PieceRenderer::TakeSamples()
 void PieceRenderer::Finish(const Scene& piece, const DisplayState& display)
 {
   const std::size_t pixels = frame_.value.size();
-  frame_.stats.bufferBytes = MemoryBytes() + pixels * (3 * sizeof(float) + 8);
+  const std::size_t outputs = display.compositing == Compositing::Alpha
+                                ? 2 * sizeof(float) + sizeof(glm::vec4)
+                                : 3 * sizeof(float);
+  frame_.stats.bufferBytes = MemoryBytes() + pixels * (outputs + 8);
   phase::Finish(piece, display, frame_);
 }
 
@@ -626,6 +852,7 @@ std::size_t PieceRenderer::MemoryBytes() const
 {
   return buffers_.MemoryBytes() + reduceT_.capacity() * sizeof(double) +
          reduceKey_.capacity() * sizeof(std::uint64_t) + reduceValue_.capacity() * sizeof(float) +
+         (runs_.capacity() + gathered_.capacity()) * sizeof(float) +
          depthPerT_.capacity() * sizeof(double) + spheres_.capacity() * sizeof(Sphere);
 }
 

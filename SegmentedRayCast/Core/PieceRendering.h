@@ -19,6 +19,12 @@
 /// 3. samples: each rank's MIP (MinIP) over the part of the owner's span inside its slices, on
 ///    the same samples (the multiples of the step along the ray); the maximum (minimum), then
 ///    the nearest t among equal values.
+///    Alpha compositing: each rank composites, front to back, the samples of pass 3 whose
+///    whole-grid k lies in its own slices (a sample on the plane between two slabs belongs to
+///    the upper one, so each sample is taken once), giving premultiplied RGBA and the ray t of
+///    its first sample per drawn pixel. A slab is convex, so a rank's samples along a ray are
+///    one run: an all-gather of those five floats, then every rank sorts the runs by t and
+///    composes them with "over".
 /// Block mode has no spheres: every rank finds the same spans, and only pass 3 is exchanged.
 
 #include <cstdint>
@@ -84,6 +90,9 @@ public:
   virtual void AllMin(std::vector<float>& values) = 0;
   virtual void AllMax(std::vector<float>& values) = 0;
   virtual void AllMin(std::vector<std::uint64_t>& values) = 0;
+  /// Every rank's `mine` (the same length on every rank) laid end to end in rank order:
+  /// `all` holds Ranks() * mine.size() values, rank r's from r * mine.size() on.
+  virtual void AllGather(const std::vector<float>& mine, std::vector<float>& all) = 0;
   /// This rank and how many there are (what a window that shows the frame splits its pixels by).
   virtual int Rank() const = 0;
   virtual int Ranks() const = 0;
@@ -92,11 +101,12 @@ public:
 /// @brief Renders one rank's part of a frame and composes it with the others' through a
 /// PixelExchange. Every rank gets the whole frame; its stats count this rank's own work.
 /// Superficial, deep and block modes with MIP or MinIP, stepped or exact, dilation, hidden
-/// objects and subtrees, depth cue and opaque depth behave as in FrameRenderer. Alpha
-/// compositing and gated deep rays are refused (segrc::Error): the first needs the samples of
-/// all ranks in ray order, the second the whole label map. So are a bad camera and a display
-/// state out of its limits, with the sample step held to the piece's spacing, as
-/// FrameRenderer holds it.
+/// objects and subtrees, depth cue and opaque depth, and alpha compositing behave as in
+/// FrameRenderer (alpha: within one 8-bit level, since a rank cannot stop its ray at the
+/// opacity that the ranks in front of it reach; see docs/Design.md). Gated deep rays are
+/// refused (segrc::Error): a rank's gate would need the label map beyond its slab by the
+/// margin. So are a bad camera and a display state out of its limits, with the sample step
+/// held to the piece's spacing, as FrameRenderer holds it.
 class SEGRC_CORE_EXPORT PieceRenderer
 {
 public:
@@ -130,9 +140,10 @@ private:
             double step,
             const std::vector<phase::RowBand>& bands,
             PixelExchange& exchange);
-  void StartSamples(bool maximum);
+  void StartSamples(Compositing compositing);
   void ExchangeSamples(bool maximum, PixelExchange& exchange);
-  void TakeSamples();
+  void TakeSamples(bool alpha);
+  void ComposeAlpha(PixelExchange& exchange);
   void Finish(const Scene& piece, const DisplayState& display);
 
   std::vector<Sphere> spheres_;
@@ -141,6 +152,8 @@ private:
   std::vector<std::uint64_t> reduceKey_;
   std::vector<float> reduceValue_;
   std::vector<double> depthPerT_; // view depth per unit of ray t, per pixel
+  std::vector<float> runs_;       // alpha: this rank's (t, rgba) per drawn pixel
+  std::vector<float> gathered_;   // alpha: every rank's runs_, in rank order
 
   Frame frame_;
 };

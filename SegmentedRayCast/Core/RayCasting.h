@@ -196,7 +196,8 @@ struct AlphaPolicy
     return 4;
   }
   // Past 99.6% opacity nothing behind changes an 8-bit pixel.
-  bool Done() const { return color.a >= 0.996f; }
+  static constexpr float kOpaque = 0.996f;
+  bool Done() const { return color.a >= kOpaque; }
   // Every sample adds colour unless the transfer function is clear there: never skipped.
   bool Unchanged(float, float, double) const { return false; }
 
@@ -996,6 +997,10 @@ std::vector<RowBand> Bands(int height);
 /// their sum.
 std::size_t CastBands(const std::vector<RowBand>& bands,
                       const std::function<std::size_t(const RowBand&)>& castBand);
+
+/// The transfer function each object composites with (alpha compositing), in object order, and
+/// one more at the end for the block.
+std::vector<TransferFunction> TransferFunctions(const Scene& scene, const DisplayState& display);
 
 /// Counts the frame's drawn pixels from its ids, and finds its depth cue's ranges when
 /// DisplayState::depthCue asks for them (MIP and MinIP).

@@ -38,29 +38,6 @@ double MsSince(Clock::time_point start)
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// The transfer function each object composites with: its own, or the state's preset in its
-// colour over the window (so a preset follows the grey mapping the data suggested or the user
-// set); one more at the end, the preset in white, for the block.
-std::vector<TransferFunction> TransferFunctions(const Scene& scene, const DisplayState& display)
-{
-  std::vector<TransferFunction> result;
-  const Volume::Range range{ static_cast<float>(display.level - 0.5 * display.window),
-                             static_cast<float>(display.level + 0.5 * display.window) };
-  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
-  {
-    const TransferFunction* own = display.TransferOf(o);
-    result.push_back(own ? *own
-                         : *MakeTransferFunctionPreset(display.transferPreset,
-                                                       range.min,
-                                                       range.max,
-                                                       glm::vec3(scene.Objects()[o].color),
-                                                       display.tint));
-  }
-  result.push_back(*MakeTransferFunctionPreset(
-    display.transferPreset, range.min, range.max, glm::vec3(1.0f), display.tint));
-  return result;
-}
-
 // The frame's pixel rays, and their origins and directions in index space, from terms computed
 // once a frame per column and per row: each ray is ViewFrame::RayThrough's, bit for bit (the
 // same terms, added in the same order, then normalized), and a perspective ray's index-space
@@ -562,6 +539,29 @@ Frame Render(const Scene& scene, const RenderSettings& settings)
 
 namespace phase
 {
+// The transfer function each object composites with: its own, or the state's preset in its
+// colour over the window (so a preset follows the grey mapping the data suggested or the user
+// set); one more at the end, the preset in white, for the block.
+std::vector<TransferFunction> TransferFunctions(const Scene& scene, const DisplayState& display)
+{
+  std::vector<TransferFunction> result;
+  const Volume::Range range{ static_cast<float>(display.level - 0.5 * display.window),
+                             static_cast<float>(display.level + 0.5 * display.window) };
+  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+  {
+    const TransferFunction* own = display.TransferOf(o);
+    result.push_back(own ? *own
+                         : *MakeTransferFunctionPreset(display.transferPreset,
+                                                       range.min,
+                                                       range.max,
+                                                       glm::vec3(scene.Objects()[o].color),
+                                                       display.tint));
+  }
+  result.push_back(*MakeTransferFunctionPreset(
+    display.transferPreset, range.min, range.max, glm::vec3(1.0f), display.tint));
+  return result;
+}
+
 double CheckInputs(const char* who,
                    const Volume& image,
                    const Camera& camera,
@@ -775,7 +775,7 @@ void FrameRenderer::Cast(const Scene& scene,
   const ViewFrame view(camera);
   const PixelRays rays(view, block);
   const std::vector<TransferFunction> transfer = display.compositing == Compositing::Alpha
-                                                   ? TransferFunctions(scene, display)
+                                                   ? phase::TransferFunctions(scene, display)
                                                    : std::vector<TransferFunction>{};
   if (GatedRays(display))
   {

@@ -60,6 +60,18 @@ public:
     {
       Reduce(v, [](std::uint64_t a, std::uint64_t b) { return std::min(a, b); });
     }
+    void AllGather(const std::vector<float>& mine, std::vector<float>& all) override
+    {
+      shared_.slots_[static_cast<std::size_t>(rank_)] = const_cast<std::vector<float>*>(&mine);
+      shared_.Wait();
+      all.clear();
+      for (void* slot : shared_.slots_)
+      {
+        const auto& other = *static_cast<const std::vector<float>*>(slot);
+        all.insert(all.end(), other.begin(), other.end());
+      }
+      shared_.Wait();
+    }
 
   private:
     template<typename T, typename Op>
@@ -192,6 +204,9 @@ void ExpectSameFrame(const Case& c, int ranks)
     std::size_t idMismatch = 0;
     std::size_t valueMismatch = 0;
     std::size_t depthMismatch = 0;
+    std::size_t colourMismatch = 0;
+    float largestColour = 0.0f;
+    ASSERT_EQ(f.rgba.size(), one.rgba.size());
     for (std::size_t i = 0; i < one.object.size(); ++i)
     {
       idMismatch += f.object[i] != one.object[i] || f.point[i] != one.point[i];
@@ -200,11 +215,22 @@ void ExpectSameFrame(const Case& c, int ranks)
       // What a pick reports: the front's depth, and (where the value is the same) where along
       // the ray it was found.
       depthMismatch += f.viewDepth[i] != one.viewDepth[i];
+      drawn += one.object[i] != kNoObject;
+      if (c.compositing == Compositing::Alpha)
+      {
+        // Premultiplied colours within one 8-bit level per channel (a rank behind cannot stop
+        // at the opacity in front of it; see PieceRenderer).
+        const glm::vec4 d = glm::abs(f.rgba[i] - one.rgba[i]);
+        const float largest = std::max(std::max(d.r, d.g), std::max(d.b, d.a));
+        colourMismatch += !(largest <= 1.0f / 255.0f);
+        largestColour = std::max(largestColour, largest);
+        continue;
+      }
       depthMismatch += f.value[i] == one.value[i] &&
                        !(std::abs(f.sampleDepth[i] - one.sampleDepth[i]) <= 1e-3f) &&
                        !(f.sampleDepth[i] == one.sampleDepth[i]);
-      drawn += one.object[i] != kNoObject;
     }
+    EXPECT_EQ(colourMismatch, 0u) << ranks << " ranks, largest difference " << largestColour;
     EXPECT_EQ(idMismatch, 0u) << ranks << " ranks";
     EXPECT_EQ(valueMismatch, 0u) << ranks << " ranks";
     EXPECT_EQ(depthMismatch, 0u) << ranks << " ranks";
@@ -269,6 +295,28 @@ TEST(PieceRendering, DeepFramesMatchOneProcess)
                   2);
 }
 
+TEST(PieceRendering, AlphaFramesMatchOneProcess)
+{
+  // Each rank composites the samples in its own slices; the runs compose front to back in the
+  // view's order of the slabs, from below (superior), from the side and front (one run per
+  // rank crossed in either order), on one, two and three ranks.
+  for (const int ranks : { 1, 2, 3 })
+  {
+    for (const StandardView view : { StandardView::Superior,
+                                     StandardView::Inferior,
+                                     StandardView::Left,
+                                     StandardView::Anterior })
+    {
+      ExpectSameFrame({ view, RenderMode::Deep, Compositing::Alpha, Sampling::Step, 2.0, 1.5, 0 },
+                      ranks);
+      ExpectSameFrame(
+        { view, RenderMode::Superficial, Compositing::Alpha, Sampling::Step, 0.0, 1.0, 0 }, ranks);
+      ExpectSameFrame({ view, RenderMode::Block, Compositing::Alpha, Sampling::Step, 0.0, 1.0, 0 },
+                      ranks);
+    }
+  }
+}
+
 TEST(PieceRendering, BlockFramesMatchOneProcess)
 {
   ExpectSameFrame({ StandardView::Superior,
@@ -319,9 +367,6 @@ TEST(PieceRendering, RefusesWhatNeedsTheWholeStudy)
   ThreadExchange::Member exchange(shared, 0);
   PieceRenderer renderer;
   const Camera camera = MakeStandardView(p.image.GetGrid(), StandardView::Anterior, 32, 32);
-  DisplayState alpha;
-  alpha.compositing = Compositing::Alpha;
-  EXPECT_THROW(renderer.Render(piece, slab, camera, alpha, exchange), Error);
   DisplayState gated;
   gated.deepRays = DeepRays::Gated;
   EXPECT_THROW(renderer.Render(piece, slab, camera, gated, exchange), Error);

@@ -473,6 +473,7 @@ public:
   void AllMin(std::vector<float>&) override {}
   void AllMax(std::vector<float>&) override {}
   void AllMin(std::vector<std::uint64_t>&) override {}
+  void AllGather(const std::vector<float>& mine, std::vector<float>& all) override { all = mine; }
   int Rank() const override { return 0; }
   int Ranks() const override { return 1; }
 };
