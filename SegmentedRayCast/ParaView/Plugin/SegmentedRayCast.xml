@@ -76,7 +76,7 @@
         <EnumerationDomain name="enum">
           <Entry value="0" text="Maximum intensity" />
           <Entry value="1" text="Minimum intensity" />
-          <Entry value="2" text="Alpha (one process only)" />
+          <Entry value="2" text="Alpha" />
         </EnumerationDomain>
       </IntVectorProperty>
       <IntVectorProperty name="SegmentedSampling" label="Segmented Sampling"

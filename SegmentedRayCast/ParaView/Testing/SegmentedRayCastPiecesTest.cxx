@@ -2,7 +2,8 @@
 // (vtkMPIController), one frame per mode, margin and hidden subtree. With --write DIR (one
 // rank) it checks each frame against the single-process FrameRenderer of the whole study and
 // keeps it; with --compare DIR (any number of ranks) it checks each rank's composed frame
-// against the kept one: the same object and point at every pixel, values within one grey level.
+// against the kept one: the same object and point at every pixel, values within one grey level
+// (alpha compositing: premultiplied colours within one 8-bit level a channel).
 // Exits 1 on any difference, 2 on bad arguments.
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include <iostream>
 #include <string>
 #include <vector>
+
+#include <glm/common.hpp>
 
 #include <vtkCommunicator.h>
 #include <vtkImageData.h>
@@ -116,6 +119,32 @@ std::vector<Case> Cases()
                       0.0,
                       1.0,
                       0 });
+    // Alpha: each rank composites its slab's run of every ray; the runs compose in the view's
+    // order of the slabs.
+    cases.push_back({ "alpha-deep-1.5mm-" + v,
+                      view,
+                      RenderMode::Deep,
+                      Compositing::Alpha,
+                      Sampling::Step,
+                      1.5,
+                      2.0,
+                      0 });
+    cases.push_back({ "alpha-superficial-" + v,
+                      view,
+                      RenderMode::Superficial,
+                      Compositing::Alpha,
+                      Sampling::Step,
+                      0.0,
+                      1.0,
+                      0 });
+    cases.push_back({ "alpha-block-" + v,
+                      view,
+                      RenderMode::Block,
+                      Compositing::Alpha,
+                      Sampling::Step,
+                      0.0,
+                      1.0,
+                      0 });
   }
   return cases;
 }
@@ -133,6 +162,7 @@ segrc::DisplayState Display(const Case& c)
   return d;
 }
 
+// A frame's ids and values, then (alpha compositing) its premultiplied colours.
 void Write(const std::string& path, const segrc::Frame& f)
 {
   std::ofstream out(path, std::ios::binary);
@@ -142,24 +172,30 @@ void Write(const std::string& path, const segrc::Frame& f)
             static_cast<std::streamsize>(f.point.size() * sizeof(f.point[0])));
   out.write(reinterpret_cast<const char*>(f.value.data()),
             static_cast<std::streamsize>(f.value.size() * sizeof(f.value[0])));
+  out.write(reinterpret_cast<const char*>(f.rgba.data()),
+            static_cast<std::streamsize>(f.rgba.size() * sizeof(f.rgba[0])));
 }
 
-bool Read(const std::string& path, segrc::Frame& f, std::size_t pixels)
+bool Read(const std::string& path, segrc::Frame& f, std::size_t pixels, bool alpha)
 {
   std::ifstream in(path, std::ios::binary);
   f.object.resize(pixels);
   f.point.resize(pixels);
   f.value.resize(pixels);
+  f.rgba.resize(alpha ? pixels : 0);
   in.read(reinterpret_cast<char*>(f.object.data()),
           static_cast<std::streamsize>(pixels * sizeof(f.object[0])));
   in.read(reinterpret_cast<char*>(f.point.data()),
           static_cast<std::streamsize>(pixels * sizeof(f.point[0])));
   in.read(reinterpret_cast<char*>(f.value.data()),
           static_cast<std::streamsize>(pixels * sizeof(f.value[0])));
+  in.read(reinterpret_cast<char*>(f.rgba.data()),
+          static_cast<std::streamsize>(f.rgba.size() * sizeof(f.rgba[0])));
   return static_cast<bool>(in);
 }
 
-// Pixels whose ids differ, and whose values differ by more than one grey level.
+// Pixels whose ids differ, whose values differ by more than one grey level, and (alpha) whose
+// premultiplied colours differ by more than one 8-bit level in a channel.
 struct Difference
 {
   std::size_t ids = 0;
@@ -171,11 +207,24 @@ struct Difference
 Difference Compare(const segrc::Frame& a, const segrc::Frame& b, double grey)
 {
   Difference d;
+  const bool alpha = !a.rgba.empty() || !b.rgba.empty();
+  if (alpha && a.rgba.size() != b.rgba.size())
+  {
+    d.values = a.object.size();
+    return d;
+  }
   for (std::size_t i = 0; i < a.object.size(); ++i)
   {
     d.ids += a.object[i] != b.object[i] || a.point[i] != b.point[i];
     d.drawn += a.object[i] != segrc::kNoObject;
-    if (a.value[i] != b.value[i])
+    if (alpha)
+    {
+      const glm::vec4 off = glm::abs(a.rgba[i] - b.rgba[i]);
+      const double most = std::max(std::max(off.r, off.g), std::max(off.b, off.a));
+      d.largest = std::max(d.largest, most);
+      d.values += !(most <= 1.0 / 255.0);
+    }
+    else if (a.value[i] != b.value[i])
     {
       const double off = std::abs(static_cast<double>(a.value[i]) - b.value[i]);
       d.largest = std::max(d.largest, off);
@@ -274,7 +323,10 @@ int main(int argc, char* argv[])
       }
       else
       {
-        if (!Read(compareDir + "/" + c.name + ".frame", reference, frame.object.size()))
+        if (!Read(compareDir + "/" + c.name + ".frame",
+                  reference,
+                  frame.object.size(),
+                  c.compositing == segrc::Compositing::Alpha))
         {
           throw segrc::Error("no one-rank frame " + compareDir + "/" + c.name +
                              ".frame (run --write first)");
@@ -286,7 +338,8 @@ int main(int argc, char* argv[])
       if (rank == 0 || bad)
       {
         std::printf("rank %d of %d, %-34s %6zu drawn pixels; against %s: ids differ at %zu, values "
-                    "beyond a grey level at %zu (largest difference %.4g); %zu samples here, %.1f "
+                    "(alpha: colours) beyond a level at %zu (largest difference %.4g); %zu samples "
+                    "here, %.1f "
                     "bytes a pixel reduced\n",
                     rank,
                     ranks,

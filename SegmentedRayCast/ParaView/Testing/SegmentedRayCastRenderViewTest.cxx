@@ -52,6 +52,7 @@ struct Case
   double factor;
   int hiddenSubtree;
   bool dataWindow = false; // the representation's default: the data's window and level
+  int compositing = 0;     // 0 MIP, 2 alpha
 };
 
 vtkSmartPointer<vtkSMProxy> NewProxy(vtkSMSessionProxyManager* proxies,
@@ -200,6 +201,9 @@ int main(int argc, char* argv[])
       { "deep-3mm", 1, 1, 3.0, 2.0, 0 },
       { "deep-3mm-hidden-right-branch", 1, 1, 3.0, 2.0, segrc::PhantomTube::RightBranch },
       { "block", 2, 1, 0.0, 1.0, 0 },
+      { "alpha-deep-1.5mm", 1, 0, 1.5, 2.0, 0, false, 2 },
+      { "alpha-superficial", 0, 0, 0.0, 1.0, 0, false, 2 },
+      { "alpha-block", 2, 0, 0.0, 1.0, 0, false, 2 },
     };
     // The camera: the anterior standard view of the whole block (rank 0 knows it; every rank
     // sets the same, as a symmetric script would).
@@ -256,6 +260,7 @@ int main(int argc, char* argv[])
     {
       vtkSMPropertyHelper(representation, "SegmentedMode").Set(c.mode);
       vtkSMPropertyHelper(representation, "SegmentedSampling").Set(c.sampling);
+      vtkSMPropertyHelper(representation, "SegmentedCompositing").Set(c.compositing);
       vtkSMPropertyHelper(representation, "LabelMargin").Set(c.margin);
       vtkSMPropertyHelper(representation, "TubeFactor").Set(c.factor);
       vtkSMPropertyHelper hidden(representation, "HiddenSubtrees");
@@ -283,6 +288,7 @@ int main(int argc, char* argv[])
       segrc::DisplayState display;
       display.mode = static_cast<segrc::RenderMode>(c.mode);
       display.sampling = c.sampling ? segrc::Sampling::Exact : segrc::Sampling::Step;
+      display.compositing = static_cast<segrc::Compositing>(c.compositing);
       display.labelMarginMm = c.margin;
       display.tubeFactor = c.factor;
       display.window = 700.0;

@@ -427,5 +427,14 @@ void ControllerExchange::AllMin(std::vector<std::uint64_t>& v)
   static_assert(sizeof(unsigned long long) == sizeof(std::uint64_t), "64-bit keys");
   Reduce<std::uint64_t, unsigned long long>(controller_, v, vtkCommunicator::MIN_OP, bytes_);
 }
+void ControllerExchange::AllGather(const std::vector<float>& mine, std::vector<float>& all)
+{
+  all.resize(mine.size() * static_cast<std::size_t>(Ranks()));
+  if (!controller_->AllGather(mine.data(), all.data(), static_cast<vtkIdType>(mine.size())))
+  {
+    throw Error("SegmentedRayCast: an all-gather between the ranks failed");
+  }
+  bytes_ += mine.size() * sizeof(float);
+}
 
 } // namespace segrc::pv

@@ -54,8 +54,9 @@ SEGMENTEDRAYCASTPARAVIEW_EXPORT Agreement Agree(const std::vector<LabelObject>& 
 SEGMENTEDRAYCASTPARAVIEW_EXPORT void AddTreeFields(const VesselTree& tree, vtkFieldData* fields);
 SEGMENTEDRAYCASTPARAVIEW_EXPORT VesselTree TreeFromFields(vtkFieldData* fields);
 
-/// segrc::PixelExchange over a controller's AllReduce (MIN_OP, MAX_OP): one collective per
-/// call, so every rank must render the same frames in the same order.
+/// segrc::PixelExchange over a controller's AllReduce (MIN_OP, MAX_OP) and AllGather (alpha
+/// compositing's runs): one collective per call, so every rank must render the same frames in
+/// the same order.
 class SEGMENTEDRAYCASTPARAVIEW_EXPORT ControllerExchange : public PixelExchange
 {
 public:
@@ -65,9 +66,10 @@ public:
   void AllMin(std::vector<float>& values) override;
   void AllMax(std::vector<float>& values) override;
   void AllMin(std::vector<std::uint64_t>& values) override;
+  void AllGather(const std::vector<float>& mine, std::vector<float>& all) override;
   int Rank() const override;
   int Ranks() const override;
-  /// Bytes reduced so far (what each rank sent).
+  /// Bytes reduced or gathered so far (what each rank sent).
   std::size_t BytesReduced() const { return bytes_; }
 
 private:
