@@ -13,6 +13,7 @@
 #include <glm/geometric.hpp>
 
 #include "BoundaryVoxels.h"
+#include "DeepGate.h"
 #include "Error.h"
 #include "Parallel.h"
 #include "RayCasting.h"
@@ -98,6 +99,43 @@ LabelMap PieceOf(const LabelMap& whole, const Slab& slab)
   return piece;
 }
 
+namespace
+{
+// The boundary voxels of `found` whose index lies in [lo, hi), object by object in the order of
+// `objects` (each with its voxel count and bounds as found), so that object indices agree with
+// the study's list.
+BoundaryVoxels OrderedBoundary(const BoundaryVoxels& found,
+                               const std::vector<LabelObject>& objects,
+                               std::size_t lo,
+                               std::size_t hi)
+{
+  BoundaryVoxels owned;
+  for (const LabelObject& object : objects)
+  {
+    BoundaryObject entry;
+    entry.label = object.label;
+    entry.first = static_cast<std::uint32_t>(owned.indices.size());
+    if (const BoundaryObject* local = found.FindObject(object.label))
+    {
+      for (std::uint32_t i = local->first; i < local->first + local->count; ++i)
+      {
+        const std::uint32_t v = found.indices[i];
+        if (v >= lo && v < hi)
+        {
+          owned.indices.push_back(v);
+        }
+      }
+      entry.voxelCount = local->voxelCount;
+      entry.boundsMin = local->boundsMin;
+      entry.boundsMax = local->boundsMax;
+    }
+    entry.count = static_cast<std::uint32_t>(owned.indices.size()) - entry.first;
+    owned.objects.push_back(entry);
+  }
+  return owned;
+}
+} // namespace
+
 Scene MakePieceScene(const Slab& slab,
                      Volume pieceImage,
                      const LabelMap& pieceLabels,
@@ -127,29 +165,7 @@ Scene MakePieceScene(const Slab& slab,
       sliceSize * static_cast<std::size_t>(slab.ownedBegin - slab.pieceBegin);
     const std::size_t ownedHi =
       sliceSize * static_cast<std::size_t>(slab.ownedEnd - slab.pieceBegin);
-    BoundaryVoxels owned;
-    for (const LabelObject& object : objects)
-    {
-      BoundaryObject entry;
-      entry.label = object.label;
-      entry.first = static_cast<std::uint32_t>(owned.indices.size());
-      if (const BoundaryObject* local = found.FindObject(object.label))
-      {
-        for (std::uint32_t i = local->first; i < local->first + local->count; ++i)
-        {
-          const std::uint32_t v = found.indices[i];
-          if (v >= ownedLo && v < ownedHi)
-          {
-            owned.indices.push_back(v);
-          }
-        }
-        entry.voxelCount = local->voxelCount;
-        entry.boundsMin = local->boundsMin;
-        entry.boundsMax = local->boundsMax;
-      }
-      entry.count = static_cast<std::uint32_t>(owned.indices.size()) - entry.first;
-      owned.objects.push_back(entry);
-    }
+    BoundaryVoxels owned = OrderedBoundary(found, objects, ownedLo, ownedHi);
     for (const LabelObject& present : labels.Objects())
     {
       if (owned.FindObject(present.label) == nullptr)
@@ -330,7 +346,67 @@ struct SlabCast
   std::vector<double>& extremeT;
   const OwnedSamples& samples;
   const std::vector<TransferFunction>& transfer;
+  const DeepGates* gates;
+  int gateOffset;
+  std::vector<double>& fallbackT;
+  std::vector<float>& fallback;
 };
+
+// Gated deep rays count only the samples inside the owner: its gate, whose scene starts
+// `offset` slices before the piece.
+struct SlabGate
+{
+  const GateMap* gate = nullptr;
+  double threshold = 0.0;
+  int offset = 0;
+  bool operator()(glm::ivec3 cell) const
+  {
+    cell.z += offset;
+    return gate->Inside(cell, threshold);
+  }
+};
+
+inline SlabGate GateOf(const SlabCast& cast, std::int32_t owner)
+{
+  if (cast.gates == nullptr || owner < 0)
+  {
+    return {};
+  }
+  const auto object = static_cast<std::size_t>(owner);
+  return { &cast.gates->Gate(object), cast.gates->Threshold(object), cast.gateOffset };
+}
+
+// The samples at t = k * step, k = a .. b, whose nearest voxel is inside the gate, in order;
+// `first` gets the first one's t. Returns how many were taken.
+template<typename T, typename Policy>
+inline std::size_t GatedSteps(const T* data,
+                              const glm::ivec3& dims,
+                              const glm::dvec3& o,
+                              const glm::dvec3& d,
+                              double a,
+                              double b,
+                              double step,
+                              const SlabGate& in,
+                              Policy& policy,
+                              double& first)
+{
+  std::size_t taken = 0;
+  for (double k = a; k <= b; k += 1.0)
+  {
+    const glm::dvec3 p = o + (k * step) * d;
+    if (!in(raycast::NearestCell(dims, p)))
+    {
+      continue;
+    }
+    policy.Add(raycast::SampleInside(data, dims, p), k * step);
+    first = taken++ == 0 ? k * step : first;
+    if (policy.Done())
+    {
+      break;
+    }
+  }
+  return taken;
+}
 
 // A drawn pixel's ray: its origin and direction in the piece's index space, the whole grid's
 // k where it starts and its k per unit of t, the owner's span inside the block (ray t), and the
@@ -383,6 +459,64 @@ inline std::size_t SampleSlab(const T* data,
                      : raycast::March(data, dims, ray.o, ray.d, *ray.part, cast.step, policy);
 }
 
+// The rank's gated MIP or MinIP over its part of the span: the exact extreme over each part
+// inside the owner, or its stepped samples there. No sample at the span's start here: that one
+// process takes only when no rank took any (ExchangeFallbacks).
+template<typename Policy, typename T>
+inline std::size_t SampleGatedSlab(const T* data,
+                                   const SlabCast& cast,
+                                   const SlabRay& ray,
+                                   const SlabGate& in,
+                                   Policy& policy,
+                                   std::vector<Interval>& inside)
+{
+  constexpr bool maximum = std::is_same_v<Policy, raycast::MaximumPolicy>;
+  const glm::ivec3& dims = cast.local.dims;
+  if (!ray.part)
+  {
+    return 0;
+  }
+  if (cast.sampling == Sampling::Exact)
+  {
+    std::size_t visited = 0;
+    raycast::GateIntervals(dims, ray.o, ray.d, *ray.part, in, inside);
+    for (const Interval& part : inside)
+    {
+      float v = policy.value;
+      double t = policy.at;
+      visited += raycast::MarchExact<maximum>(data, dims, ray.o, ray.d, part, v, t);
+      policy.Add(v, t);
+    }
+    return visited;
+  }
+  double first = 0.0;
+  return GatedSteps(data,
+                    dims,
+                    ray.o,
+                    ray.d,
+                    std::ceil(ray.part->lo / cast.step),
+                    std::floor(ray.part->hi / cast.step),
+                    cast.step,
+                    in,
+                    policy,
+                    first);
+}
+
+// A gated ray's sample at its span's start, by the rank whose samples hold it (none elsewhere):
+// what the ray shows when no rank took a sample inside the owner.
+template<typename T>
+inline void GatedFallback(const T* data,
+                          const SlabCast& cast,
+                          const SlabRay& ray,
+                          std::size_t p,
+                          float none)
+{
+  cast.fallbackT[p] = ray.span.lo;
+  cast.fallback[p] = cast.samples.Mine(ray.k0 + ray.span.lo * ray.dk)
+                       ? raycast::SampleInside(data, cast.local.dims, ray.o + ray.span.lo * ray.d)
+                       : none;
+}
+
 // A marked pixel's ray, its front's view depth and its span; false (the pixel loses its owner)
 // when the span lies wholly outside the block of voxel centres, as in one process (every rank
 // finds the same).
@@ -419,6 +553,7 @@ inline std::size_t CastSlabPixel(const T* data,
                                  int x,
                                  int y,
                                  std::vector<raycast::BrickRun>& runs,
+                                 std::vector<Interval>& inside,
                                  Frame& frame)
 {
   SlabRay slabRay;
@@ -428,15 +563,64 @@ inline std::size_t CastSlabPixel(const T* data,
   }
   const std::size_t p = frame.Index(x, y);
   Policy policy;
-  const std::size_t taken = SampleSlab(data, cast, slabRay, policy, runs);
+  const SlabGate in = GateOf(cast, cast.buffers.object[p]);
+  std::size_t taken = 0;
+  if (in.gate != nullptr)
+  {
+    taken = SampleGatedSlab(data, cast, slabRay, in, policy, inside);
+    GatedFallback(data, cast, slabRay, p, Policy().value);
+  }
+  else
+  {
+    taken = SampleSlab(data, cast, slabRay, policy, runs);
+  }
   frame.value[p] = policy.value;
   cast.extremeT[p] = policy.at;
   return taken;
 }
 
+// The rank's run of a span for alpha compositing (the samples that are its own, in order);
+// returns the samples taken and sets `first` to the t of the first (untouched when none).
+template<typename T>
+inline std::size_t AlphaSlab(const T* data,
+                             const SlabCast& cast,
+                             const SlabRay& ray,
+                             const SlabGate& in,
+                             raycast::AlphaPolicy& alpha,
+                             double& first)
+{
+  const glm::ivec3& dims = cast.local.dims;
+  if (!HoldsSample(ray.span, cast.step))
+  {
+    // One process samples such a span once, at its middle (ungated; a gated ray takes its
+    // start instead): so does the rank that holds it.
+    const double middle = 0.5 * (ray.span.lo + ray.span.hi);
+    if (in.gate != nullptr || !cast.samples.Mine(ray.k0 + middle * ray.dk))
+    {
+      return 0;
+    }
+    alpha.Add(raycast::SampleInside(data, dims, ray.o + middle * ray.d), middle);
+    first = middle;
+    return 1;
+  }
+  const auto [a, b] = AlphaRun(cast.samples, ray.k0, ray.dk, ray.span, cast.step);
+  if (a > b)
+  {
+    return 0;
+  }
+  if (in.gate != nullptr)
+  {
+    return GatedSteps(data, dims, ray.o, ray.d, a, b, cast.step, in, alpha, first);
+  }
+  first = a * cast.step;
+  return raycast::SampleSteps(data, dims, ray.o, ray.d, a, b, cast.step, alpha);
+}
+
 // One marked pixel's alpha compositing, front to back, of the rank's own samples through its
 // owner's transfer function: premultiplied RGBA and the ray t of its first sample (infinite when
-// it has none). Returns the samples taken.
+// it has none). A gated ray's rank that holds the span's start and took no sample sends that
+// sample instead, marked by a t of minus infinity: it counts only when no rank took any.
+// Returns the samples taken.
 template<typename T>
 inline std::size_t CastSlabAlphaPixel(const T* data,
                                       const SlabCast& cast,
@@ -454,28 +638,15 @@ inline std::size_t CastSlabAlphaPixel(const T* data,
   const std::size_t tf =
     owner == kBlockObject ? cast.transfer.size() - 1 : static_cast<std::size_t>(owner);
   raycast::AlphaPolicy alpha(cast.transfer[tf], cast.step);
-  const glm::ivec3& dims = cast.local.dims;
-  std::size_t taken = 0;
+  const SlabGate in = GateOf(cast, owner);
   double first = std::numeric_limits<double>::infinity();
-  if (!HoldsSample(ray.span, cast.step))
+  std::size_t taken = AlphaSlab(data, cast, ray, in, alpha, first);
+  if (in.gate != nullptr && taken == 0 && cast.samples.Mine(ray.k0 + ray.span.lo * ray.dk))
   {
-    // One process samples such a span once, at its middle: so does the rank that holds it.
-    const double middle = 0.5 * (ray.span.lo + ray.span.hi);
-    if (cast.samples.Mine(ray.k0 + middle * ray.dk))
-    {
-      alpha.Add(raycast::SampleInside(data, dims, ray.o + middle * ray.d), middle);
-      taken = 1;
-      first = middle;
-    }
-  }
-  else
-  {
-    const auto [a, b] = AlphaRun(cast.samples, ray.k0, ray.dk, ray.span, cast.step);
-    if (a <= b)
-    {
-      taken = raycast::SampleSteps(data, dims, ray.o, ray.d, a, b, cast.step, alpha);
-      first = a * cast.step;
-    }
+    alpha.Add(raycast::SampleInside(data, cast.local.dims, ray.o + ray.span.lo * ray.d),
+              ray.span.lo);
+    first = -std::numeric_limits<double>::infinity();
+    taken = 1;
   }
   frame.rgba[p] = alpha.color;
   cast.extremeT[p] = first;
@@ -491,6 +662,7 @@ std::size_t CastSlabBand(const T* data,
                          Frame& frame)
 {
   std::vector<raycast::BrickRun> runs;
+  std::vector<Interval> inside;
   std::size_t taken = 0;
   for (int y = band.y0; y < band.y1; ++y)
   {
@@ -506,20 +678,64 @@ std::size_t CastSlabBand(const T* data,
       }
       else
       {
-        taken += CastSlabPixel<Policy>(data, cast, x, y, runs, frame);
+        taken += CastSlabPixel<Policy>(data, cast, x, y, runs, inside, frame);
       }
     }
   }
   return taken;
 }
 
-// What a split study cannot draw, refused before anything else.
-void CheckPiece(const Scene& piece, const Slab& slab, const DisplayState& display)
+bool GatedRays(const DisplayState& display)
 {
-  if (display.mode == RenderMode::Deep && display.deepRays == DeepRays::Gated)
-  {
-    throw Error("pieces: gated deep rays are not available across ranks (use span)");
-  }
+  return display.mode == RenderMode::Deep && display.deepRays == DeepRays::Gated;
+}
+
+// The slices a rank samples for MIP and MinIP (OwnedRange) and for alpha (OwnedSamples).
+OwnedRange OwnedRangeOf(const Slab& slab)
+{
+  return { static_cast<double>(slab.ownedBegin),
+           static_cast<double>(std::min(slab.ownedEnd, slab.whole.dims.z - 1)),
+           slab.ownedEnd == slab.whole.dims.z };
+}
+
+OwnedSamples OwnedSamplesOf(const Slab& slab)
+{
+  return { static_cast<double>(slab.ownedBegin),
+           static_cast<double>(slab.ownedEnd),
+           slab.ownedBegin == 0,
+           slab.ownedEnd == slab.whole.dims.z };
+}
+
+// Every band of the rank's rays, compositing as the display asks; returns the samples taken.
+std::size_t CastSlabBands(const Scene& piece,
+                          const SlabCast& cast,
+                          Compositing compositing,
+                          const std::vector<phase::RowBand>& bands,
+                          Frame& frame)
+{
+  return phase::CastBands(
+    bands,
+    [&](const phase::RowBand& band)
+    {
+      return piece.Image().Visit(
+        [&](const auto* data)
+        {
+          switch (compositing)
+          {
+            case Compositing::Alpha:
+              return CastSlabBand<raycast::AlphaPolicy>(data, cast, band, frame);
+            case Compositing::MaximumIntensity:
+              return CastSlabBand<raycast::MaximumPolicy>(data, cast, band, frame);
+            default:
+              return CastSlabBand<raycast::MinimumPolicy>(data, cast, band, frame);
+          }
+        });
+    });
+}
+
+// What a split study cannot draw, refused before anything else.
+void CheckPiece(const Scene& piece, const Slab& slab)
+{
   if (piece.Image().Empty() || piece.Image().GetGrid().dims != slab.PieceGrid().dims)
   {
     throw Error("pieces: the scene does not hold this slab's piece");
@@ -534,7 +750,7 @@ const Frame& PieceRenderer::Render(const Scene& piece,
                                    PixelExchange& exchange,
                                    const std::vector<float>* opaqueDepth)
 {
-  CheckPiece(piece, slab, display);
+  CheckPiece(piece, slab);
   const double step = phase::CheckInputs("pieces", piece.Image(), camera, display, opaqueDepth);
   phase::Reset(camera, display.compositing, frame_);
   ZBuffer(piece, slab, camera, display, opaqueDepth ? opaqueDepth->data() : nullptr, exchange);
@@ -655,13 +871,13 @@ void PieceRenderer::Cast(const Scene& piece,
   const ViewFrame view(camera);
   const raycast::Block wholeBlock(slab.whole);
   const raycast::Block localBlock(piece.Image().GetGrid());
-  const OwnedRange owned{ static_cast<double>(slab.ownedBegin),
-                          static_cast<double>(std::min(slab.ownedEnd, slab.whole.dims.z - 1)),
-                          slab.ownedEnd == slab.whole.dims.z };
-  const OwnedSamples samples{ static_cast<double>(slab.ownedBegin),
-                              static_cast<double>(slab.ownedEnd),
-                              slab.ownedBegin == 0,
-                              slab.ownedEnd == slab.whole.dims.z };
+  const OwnedRange owned = OwnedRangeOf(slab);
+  const OwnedSamples samples = OwnedSamplesOf(slab);
+  const bool gated = GatedRays(display);
+  if (gated)
+  {
+    PrepareGates(piece, slab, display, exchange);
+  }
   const std::vector<TransferFunction> transfer = compositing == Compositing::Alpha
                                                    ? phase::TransferFunctions(piece, display)
                                                    : std::vector<TransferFunction>{};
@@ -676,25 +892,12 @@ void PieceRenderer::Cast(const Scene& piece,
                        depthPerT_,
                        reduceT_,
                        samples,
-                       transfer };
-  frame_.stats.samples = phase::CastBands(
-    bands,
-    [&](const phase::RowBand& band)
-    {
-      return piece.Image().Visit(
-        [&](const auto* data)
-        {
-          switch (compositing)
-          {
-            case Compositing::Alpha:
-              return CastSlabBand<raycast::AlphaPolicy>(data, cast, band, frame_);
-            case Compositing::MaximumIntensity:
-              return CastSlabBand<raycast::MaximumPolicy>(data, cast, band, frame_);
-            default:
-              return CastSlabBand<raycast::MinimumPolicy>(data, cast, band, frame_);
-          }
-        });
-    });
+                       transfer,
+                       gated ? &gates_ : nullptr,
+                       slab.pieceBegin - gateBegin_,
+                       fallbackT_,
+                       fallback_ };
+  frame_.stats.samples = CastSlabBands(piece, cast, compositing, bands, frame_);
   if (compositing == Compositing::Alpha)
   {
     ComposeAlpha(exchange);
@@ -702,6 +905,10 @@ void PieceRenderer::Cast(const Scene& piece,
   else
   {
     ExchangeSamples(maximum, exchange);
+    if (gated)
+    {
+      ExchangeFallbacks(maximum, exchange);
+    }
   }
   TakeSamples(compositing == Compositing::Alpha);
   frame_.stats.castMs = MsSince(start);
@@ -717,6 +924,8 @@ void PieceRenderer::StartSamples(Compositing compositing)
                        ? -std::numeric_limits<float>::infinity()
                        : std::numeric_limits<float>::infinity();
   frame_.value.assign(pixels, none);
+  fallback_.assign(pixels, none); // gated rays: no start sample until a rank sets one
+  fallbackT_.assign(pixels, 0.0);
   frame_.viewDepth.assign(pixels, std::numeric_limits<float>::infinity());
   if (compositing == Compositing::Alpha)
   {
@@ -792,6 +1001,9 @@ void PieceRenderer::ComposeAlpha(PixelExchange& exchange)
               order.end(),
               [&](std::size_t i, std::size_t j) { return gathered_[i] < gathered_[j]; });
     // One process stops a ray at its policy's opacity: so does the composition, run by run.
+    // A gated ray's start sample (t of minus infinity) counts only when no rank took a sample.
+    const bool taken = std::any_of(
+      order.begin(), order.end(), [&](std::size_t i) { return std::isfinite(gathered_[i]); });
     glm::vec4 color(0.0f);
     for (const std::size_t i : order)
     {
@@ -799,11 +1011,39 @@ void PieceRenderer::ComposeAlpha(PixelExchange& exchange)
       {
         break;
       }
+      if (taken && gathered_[i] < -std::numeric_limits<float>::max())
+      {
+        continue;
+      }
       const glm::vec4 run(gathered_[i + 1], gathered_[i + 2], gathered_[i + 3], gathered_[i + 4]);
       color += (1.0f - color.a) * run;
     }
     frame_.rgba[p] = color;
     at += kRun;
+  }
+}
+
+void PieceRenderer::ExchangeFallbacks(bool maximum, PixelExchange& exchange)
+{
+  // A gated ray that no rank sampled inside its owner shows the sample at its span's start, as
+  // one process's: the one rank that holds that sample gives it.
+  const float none =
+    maximum ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::infinity();
+  if (maximum)
+  {
+    exchange.AllMax(fallback_);
+  }
+  else
+  {
+    exchange.AllMin(fallback_);
+  }
+  for (std::size_t p = 0; p < frame_.value.size(); ++p)
+  {
+    if (buffers_.object[p] >= 0 && frame_.value[p] == none && fallback_[p] != none)
+    {
+      frame_.value[p] = fallback_[p];
+      reduceT_[p] = fallbackT_[p];
+    }
   }
 }
 
@@ -838,6 +1078,159 @@ void PieceRenderer::TakeSamples(bool alpha)
   frame.point.assign(buffers_.point.begin(), buffers_.point.end());
 }
 
+namespace
+{
+// Slices of labels a rank's gates need past its slab on each side: the sphere radius plus the
+// largest label margin, with the headroom the gates are built with (DeepGates), and one more;
+// 0 when there are no label objects.
+int GateSlices(const Scene& piece, const Slab& slab, const DisplayState& display)
+{
+  double margin = -1.0;
+  for (std::size_t o = 0; o < piece.Objects().size(); ++o)
+  {
+    if (piece.Object(o).kind == ObjectKind::Label)
+    {
+      margin = std::max(margin, display.LabelMarginOf(o));
+    }
+  }
+  if (margin < 0.0 || piece.LabelLayers().empty())
+  {
+    return 0;
+  }
+  const double reach = piece.VoxelSphereRadius() + std::max(margin + 2.0, 1.5 * margin);
+  return static_cast<int>(std::ceil(reach / slab.whole.spacing.z)) + 1;
+}
+
+// The slots of a rank's face slices: its first `g` owned slices, then its last `g`.
+void PackFaces(const std::uint16_t* piece, const Slab& slab, int g, std::vector<float>& out)
+{
+  const std::size_t slice =
+    static_cast<std::size_t>(slab.whole.dims.x) * static_cast<std::size_t>(slab.whole.dims.y);
+  out.assign(2 * static_cast<std::size_t>(g) * slice, 0.0f);
+  for (int s = 0; s < 2 * g; ++s)
+  {
+    const int k = s < g ? slab.ownedBegin + s : slab.ownedEnd - 2 * g + s;
+    if (k < slab.ownedBegin || k >= slab.ownedEnd)
+    {
+      continue;
+    }
+    const std::uint16_t* from = piece + static_cast<std::size_t>(k - slab.pieceBegin) * slice;
+    std::copy(from, from + slice, out.begin() + static_cast<std::ptrdiff_t>(s * slice));
+  }
+}
+
+// Where slice k lies among the gathered face slices: in its owner's first `g` or last `g`
+// (a slice within `g` of a slab is within `g` of its owner's face toward that slab).
+std::size_t FaceSlot(const Grid& whole, int ranks, int k, int g)
+{
+  for (int q = 0; q < ranks; ++q)
+  {
+    const Slab owner = Slab::Split(whole, q, ranks);
+    if (k >= owner.ownedBegin && k < owner.ownedEnd)
+    {
+      const int s = k - owner.ownedBegin < g ? k - owner.ownedBegin : k - owner.ownedEnd + 2 * g;
+      return static_cast<std::size_t>(q) * 2 * static_cast<std::size_t>(g) +
+             static_cast<std::size_t>(s);
+    }
+  }
+  throw Error("pieces: no rank owns slice " + std::to_string(k));
+}
+} // namespace
+
+void PieceRenderer::GatherGateLabels(const Scene& piece,
+                                     const Slab& slab,
+                                     int g,
+                                     PixelExchange& exchange)
+{
+  const std::uint16_t* mine = piece.LabelLayers().front().Voxels();
+  PackFaces(mine, slab, g, runs_);
+  exchange.AllGather(runs_, gathered_);
+  const int ranks = exchange.Ranks();
+  if (gathered_.size() != static_cast<std::size_t>(ranks) * runs_.size())
+  {
+    throw Error("pieces: the exchange gathered the wrong number of label slices");
+  }
+  const std::size_t slice =
+    static_cast<std::size_t>(slab.whole.dims.x) * static_cast<std::size_t>(slab.whole.dims.y);
+  const int begin = std::max(0, slab.ownedBegin - g);
+  const int end = std::min(slab.whole.dims.z, slab.ownedEnd + g);
+  auto voxels =
+    std::make_shared<std::vector<std::uint16_t>>(static_cast<std::size_t>(end - begin) * slice);
+  for (int k = begin; k < end; ++k)
+  {
+    auto to = voxels->begin() + static_cast<std::ptrdiff_t>((k - begin) * slice);
+    if (k >= slab.pieceBegin && k < slab.pieceEnd)
+    {
+      const std::uint16_t* from = mine + static_cast<std::size_t>(k - slab.pieceBegin) * slice;
+      std::copy(from, from + slice, to);
+      continue;
+    }
+    const auto from =
+      gathered_.begin() + static_cast<std::ptrdiff_t>(FaceSlot(slab.whole, ranks, k, g) * slice);
+    std::transform(from,
+                   from + static_cast<std::ptrdiff_t>(slice),
+                   to,
+                   [](float v) { return static_cast<std::uint16_t>(v); });
+  }
+  const Slab wide = Slab::Slices(slab.whole, begin, end);
+  std::vector<LabelObject> objects;
+  for (const SceneObject& o : piece.Objects())
+  {
+    if (o.kind == ObjectKind::Label)
+    {
+      objects.push_back({ o.label, o.name, o.color });
+    }
+  }
+  LabelMap labels = LabelMap::FromVector(wide.PieceGrid(), voxels);
+  labels.DiscoverObjects(objects);
+  // The gates' scene needs an image on its grid; it reads none of it (one byte a voxel).
+  auto scene = std::make_unique<Scene>(Volume::FromVector(
+    wide.PieceGrid(), std::make_shared<std::vector<std::uint8_t>>(voxels->size(), 0)));
+  scene->SetLabels(wide.PieceGrid(),
+                   objects,
+                   OrderedBoundary(ExtractBoundaryVoxels(labels), objects, 0, voxels->size()));
+  scene->SetLabelLayers({ labels });
+  scene->SetTubes(piece.Tubes());
+  gateScene_ = std::move(scene);
+  gateBegin_ = begin;
+}
+
+void PieceRenderer::PrepareGates(const Scene& piece,
+                                 const Slab& slab,
+                                 const DisplayState& display,
+                                 PixelExchange& exchange)
+{
+  // The labels around the slab are gathered again only when some rank's piece changed or needs
+  // more slices: every rank takes part in the gather, or none.
+  const int g = GateSlices(piece, slab, display);
+  const void* source = g > 0 ? piece.LabelLayers().front().Voxels() : nullptr;
+  std::vector<double> stale{ source != gateSource_ || g > gateSlices_ ? 1.0 : 0.0 };
+  exchange.AllMax(stale);
+  if (stale[0] > 0.0)
+  {
+    gateScene_.reset();
+    gateBegin_ = slab.pieceBegin;
+    if (g > 0)
+    {
+      GatherGateLabels(piece, slab, g, exchange);
+    }
+    gateSource_ = source;
+    gateSlices_ = g;
+  }
+  if (gateScene_ == nullptr)
+  {
+    gates_.Prepare(piece, display); // tubes alone: the whole tree is on every rank
+    return;
+  }
+  // What is drawn, as this frame's piece has it.
+  for (std::size_t o = 0; o < piece.Objects().size(); ++o)
+  {
+    gateScene_->Object(o).visible = piece.Object(o).visible;
+  }
+  gateScene_->Tubes() = piece.Tubes();
+  gates_.Prepare(*gateScene_, display);
+}
+
 void PieceRenderer::Finish(const Scene& piece, const DisplayState& display)
 {
   const std::size_t pixels = frame_.value.size();
@@ -845,6 +1238,12 @@ void PieceRenderer::Finish(const Scene& piece, const DisplayState& display)
                                 ? 2 * sizeof(float) + sizeof(glm::vec4)
                                 : 3 * sizeof(float);
   frame_.stats.bufferBytes = MemoryBytes() + pixels * (outputs + 8);
+  frame_.stats.gateBytes =
+    GatedRays(display)
+      ? gates_.MemoryBytes() +
+          (gateScene_ ? gateScene_->Image().GetGrid().VoxelCount() * (1 + sizeof(std::uint16_t))
+                      : 0)
+      : 0;
   phase::Finish(piece, display, frame_);
 }
 
@@ -852,8 +1251,9 @@ std::size_t PieceRenderer::MemoryBytes() const
 {
   return buffers_.MemoryBytes() + reduceT_.capacity() * sizeof(double) +
          reduceKey_.capacity() * sizeof(std::uint64_t) + reduceValue_.capacity() * sizeof(float) +
-         (runs_.capacity() + gathered_.capacity()) * sizeof(float) +
-         depthPerT_.capacity() * sizeof(double) + spheres_.capacity() * sizeof(Sphere);
+         (runs_.capacity() + gathered_.capacity() + fallback_.capacity()) * sizeof(float) +
+         fallbackT_.capacity() * sizeof(double) + depthPerT_.capacity() * sizeof(double) +
+         spheres_.capacity() * sizeof(Sphere);
 }
 
 } // namespace segrc

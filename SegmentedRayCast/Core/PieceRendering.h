@@ -28,9 +28,11 @@
 /// Block mode has no spheres: every rank finds the same spans, and only pass 3 is exchanged.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "Camera.h"
+#include "DeepGate.h"
 #include "DepthBuffers.h"
 #include "DisplayState.h"
 #include "Grid.h"
@@ -101,12 +103,17 @@ public:
 /// @brief Renders one rank's part of a frame and composes it with the others' through a
 /// PixelExchange. Every rank gets the whole frame; its stats count this rank's own work.
 /// Superficial, deep and block modes with MIP or MinIP, stepped or exact, dilation, hidden
-/// objects and subtrees, depth cue and opaque depth, and alpha compositing behave as in
-/// FrameRenderer (alpha: within one 8-bit level, since a rank cannot stop its ray at the
-/// opacity that the ranks in front of it reach; see docs/Design.md). Gated deep rays are
-/// refused (segrc::Error): a rank's gate would need the label map beyond its slab by the
-/// margin. So are a bad camera and a display state out of its limits, with the sample step
+/// objects and subtrees, depth cue and opaque depth, alpha compositing and gated deep rays
+/// behave as in FrameRenderer (alpha: within one 8-bit level, since a rank cannot stop its ray
+/// at the opacity that the ranks in front of it reach; see docs/Design.md). Refused
+/// (segrc::Error): a bad camera and a display state out of its limits, with the sample step
 /// held to the piece's spacing, as FrameRenderer holds it.
+///
+/// Gated deep rays: a rank's gate must see the labels beyond its slab by the sphere radius plus
+/// the margin (with the gates' headroom), more than its one ghost slice. The ranks all-gather
+/// the first and last slices of their slabs (4 bytes a voxel), and each keeps the labels of its
+/// slab widened by those slices (2 bytes a voxel, 1 more for an empty image the gates' scene
+/// needs), rebuilt only when the piece or the slices needed change.
 class SEGRC_CORE_EXPORT PieceRenderer
 {
 public:
@@ -144,6 +151,12 @@ private:
   void ExchangeSamples(bool maximum, PixelExchange& exchange);
   void TakeSamples(bool alpha);
   void ComposeAlpha(PixelExchange& exchange);
+  void PrepareGates(const Scene& piece,
+                    const Slab& slab,
+                    const DisplayState& display,
+                    PixelExchange& exchange);
+  void GatherGateLabels(const Scene& piece, const Slab& slab, int slices, PixelExchange& exchange);
+  void ExchangeFallbacks(bool maximum, PixelExchange& exchange);
   void Finish(const Scene& piece, const DisplayState& display);
 
   std::vector<Sphere> spheres_;
@@ -154,6 +167,17 @@ private:
   std::vector<double> depthPerT_; // view depth per unit of ray t, per pixel
   std::vector<float> runs_;       // alpha: this rank's (t, rgba) per drawn pixel
   std::vector<float> gathered_;   // alpha: every rank's runs_, in rank order
+  // Gated deep rays: the scene of the labels around the slab (nullptr: no labels), the slices
+  // it reaches past the slab each side, its first slice, the piece it was gathered for; the
+  // gates; per pixel, the ray t of the span's start and its sample, which a ray takes when no
+  // rank took a sample inside the owner.
+  std::unique_ptr<Scene> gateScene_;
+  int gateSlices_ = -1;
+  int gateBegin_ = 0;
+  const void* gateSource_ = nullptr;
+  DeepGates gates_;
+  std::vector<double> fallbackT_;
+  std::vector<float> fallback_;
 
   Frame frame_;
 };

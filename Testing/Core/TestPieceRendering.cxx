@@ -175,6 +175,7 @@ struct Case
   double margin;
   double factor;
   int hiddenSubtree;
+  DeepRays deepRays = DeepRays::Span;
 };
 
 void ExpectSameFrame(const Case& c, int ranks)
@@ -192,6 +193,7 @@ void ExpectSameFrame(const Case& c, int ranks)
   display.sampling = c.sampling;
   display.labelMarginMm = c.margin;
   display.tubeFactor = c.factor;
+  display.deepRays = c.deepRays;
   display.window = 700.0;
   display.level = 350.0;
   const Frame one = Render(whole, { camera, display });
@@ -317,6 +319,40 @@ TEST(PieceRendering, AlphaFramesMatchOneProcess)
   }
 }
 
+TEST(PieceRendering, GatedDeepRaysMatchOneProcess)
+{
+  // Each rank's gates see the labels past its slab by the margin (gathered from the ranks that
+  // own them), so a ray counts the same samples inside its owner as in one process: MIP
+  // stepped and exact, MinIP, alpha, with a margin wider than a slab's ghost slice, on one,
+  // two and three ranks.
+  for (const int ranks : { 1, 2, 3 })
+  {
+    for (const StandardView view :
+         { StandardView::Superior, StandardView::Left, StandardView::Anterior })
+    {
+      const auto gated = [&](Compositing compositing, Sampling sampling, double margin)
+      {
+        ExpectSameFrame(
+          { view, RenderMode::Deep, compositing, sampling, margin, 2.0, 0, DeepRays::Gated },
+          ranks);
+      };
+      gated(Compositing::MaximumIntensity, Sampling::Step, 3.0);
+      gated(Compositing::MaximumIntensity, Sampling::Exact, 1.5);
+      gated(Compositing::MinimumIntensity, Sampling::Step, 0.0);
+      gated(Compositing::Alpha, Sampling::Step, 2.0);
+    }
+  }
+  ExpectSameFrame({ StandardView::Anterior,
+                    RenderMode::Deep,
+                    Compositing::MaximumIntensity,
+                    Sampling::Step,
+                    3.0,
+                    2.0,
+                    PhantomTube::RightBranch,
+                    DeepRays::Gated },
+                  3);
+}
+
 TEST(PieceRendering, BlockFramesMatchOneProcess)
 {
   ExpectSameFrame({ StandardView::Superior,
@@ -367,9 +403,6 @@ TEST(PieceRendering, RefusesWhatNeedsTheWholeStudy)
   ThreadExchange::Member exchange(shared, 0);
   PieceRenderer renderer;
   const Camera camera = MakeStandardView(p.image.GetGrid(), StandardView::Anterior, 32, 32);
-  DisplayState gated;
-  gated.deepRays = DeepRays::Gated;
-  EXPECT_THROW(renderer.Render(piece, slab, camera, gated, exchange), Error);
   // A piece that is not the slab's.
   const Slab other = Slab::Split(p.image.GetGrid(), 0, 2);
   EXPECT_THROW(renderer.Render(piece, other, camera, DisplayState(), exchange), Error);
