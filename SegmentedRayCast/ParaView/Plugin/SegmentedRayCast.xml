@@ -86,6 +86,15 @@
           <Entry value="1" text="Exact" />
         </EnumerationDomain>
       </IntVectorProperty>
+      <IntVectorProperty name="SegmentedDeepRays" label="Segmented Deep Rays"
+                         command="SetDeepRays" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Span" />
+          <Entry value="1" text="Gated" />
+        </EnumerationDomain>
+        <Documentation>Deep mode: span samples the whole front-to-back span of each pixel's
+        object; gated only where the ray is inside the object grown by its margin.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="LabelMargin" label="Label Margin (mm)"
                             command="SetLabelMargin" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0" max="10" />
@@ -148,6 +157,7 @@
             <Property name="SegmentedMode" />
             <Property name="SegmentedCompositing" />
             <Property name="SegmentedSampling" />
+            <Property name="SegmentedDeepRays" />
             <Property name="LabelMargin" />
             <Property name="TubeFactor" />
             <Property name="SegmentedWindow" />

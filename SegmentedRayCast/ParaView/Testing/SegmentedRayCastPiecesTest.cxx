@@ -42,6 +42,7 @@ struct Case
   double margin;
   double factor;
   int hiddenSubtree;
+  segrc::DeepRays deepRays = segrc::DeepRays::Span;
 };
 
 std::vector<Case> Cases()
@@ -137,6 +138,34 @@ std::vector<Case> Cases()
                       0.0,
                       1.0,
                       0 });
+    // Gated deep rays: each rank's gates need the labels past its slab by the margin.
+    cases.push_back({ "gated-3mm-" + v,
+                      view,
+                      RenderMode::Deep,
+                      Compositing::MaximumIntensity,
+                      Sampling::Step,
+                      3.0,
+                      2.0,
+                      0,
+                      segrc::DeepRays::Gated });
+    cases.push_back({ "gated-exact-1.5mm-" + v,
+                      view,
+                      RenderMode::Deep,
+                      Compositing::MaximumIntensity,
+                      Sampling::Exact,
+                      1.5,
+                      2.0,
+                      0,
+                      segrc::DeepRays::Gated });
+    cases.push_back({ "gated-alpha-2mm-" + v,
+                      view,
+                      RenderMode::Deep,
+                      Compositing::Alpha,
+                      Sampling::Step,
+                      2.0,
+                      2.0,
+                      0,
+                      segrc::DeepRays::Gated });
     cases.push_back({ "alpha-block-" + v,
                       view,
                       RenderMode::Block,
@@ -157,6 +186,7 @@ segrc::DisplayState Display(const Case& c)
   d.sampling = c.sampling;
   d.labelMarginMm = c.margin;
   d.tubeFactor = c.factor;
+  d.deepRays = c.deepRays;
   d.window = 700.0;
   d.level = 350.0;
   return d;

@@ -53,6 +53,7 @@ struct Case
   int hiddenSubtree;
   bool dataWindow = false; // the representation's default: the data's window and level
   int compositing = 0;     // 0 MIP, 2 alpha
+  int deepRays = 0;        // 0 span, 1 gated
 };
 
 vtkSmartPointer<vtkSMProxy> NewProxy(vtkSMSessionProxyManager* proxies,
@@ -204,6 +205,8 @@ int main(int argc, char* argv[])
       { "alpha-deep-1.5mm", 1, 0, 1.5, 2.0, 0, false, 2 },
       { "alpha-superficial", 0, 0, 0.0, 1.0, 0, false, 2 },
       { "alpha-block", 2, 0, 0.0, 1.0, 0, false, 2 },
+      { "gated-deep-3mm", 1, 0, 3.0, 2.0, 0, false, 0, 1 },
+      { "gated-alpha-2mm", 1, 0, 2.0, 2.0, 0, false, 2, 1 },
     };
     // The camera: the anterior standard view of the whole block (rank 0 knows it; every rank
     // sets the same, as a symmetric script would).
@@ -261,6 +264,7 @@ int main(int argc, char* argv[])
       vtkSMPropertyHelper(representation, "SegmentedMode").Set(c.mode);
       vtkSMPropertyHelper(representation, "SegmentedSampling").Set(c.sampling);
       vtkSMPropertyHelper(representation, "SegmentedCompositing").Set(c.compositing);
+      vtkSMPropertyHelper(representation, "SegmentedDeepRays").Set(c.deepRays);
       vtkSMPropertyHelper(representation, "LabelMargin").Set(c.margin);
       vtkSMPropertyHelper(representation, "TubeFactor").Set(c.factor);
       vtkSMPropertyHelper hidden(representation, "HiddenSubtrees");
@@ -289,6 +293,7 @@ int main(int argc, char* argv[])
       display.mode = static_cast<segrc::RenderMode>(c.mode);
       display.sampling = c.sampling ? segrc::Sampling::Exact : segrc::Sampling::Step;
       display.compositing = static_cast<segrc::Compositing>(c.compositing);
+      display.deepRays = c.deepRays ? segrc::DeepRays::Gated : segrc::DeepRays::Span;
       display.labelMarginMm = c.margin;
       display.tubeFactor = c.factor;
       display.window = 700.0;

@@ -362,6 +362,11 @@ void vtkSegmentedRayCastRepresentation::SetSampling(int sampling)
   this->Internal->Display.sampling = sampling ? segrc::Sampling::Exact : segrc::Sampling::Step;
   this->ApplyDisplay();
 }
+void vtkSegmentedRayCastRepresentation::SetDeepRays(int rays)
+{
+  this->Internal->Display.deepRays = rays ? segrc::DeepRays::Gated : segrc::DeepRays::Span;
+  this->ApplyDisplay();
+}
 void vtkSegmentedRayCastRepresentation::SetLabelMargin(double mm)
 {
   this->Internal->Display.labelMarginMm = mm;

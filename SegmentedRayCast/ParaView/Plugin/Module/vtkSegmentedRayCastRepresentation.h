@@ -27,7 +27,8 @@ class vtkMultiProcessController;
  * vtkSegmentedRayCastMapper).
  *
  * Properties, as segrc_render's options: Mode (0 superficial, 1 deep, 2 block), Compositing
- * (0 MIP, 1 MinIP, 2 alpha), Sampling (0 stepped, 1 exact), LabelMargin (mm),
+ * (0 MIP, 1 MinIP, 2 alpha), Sampling (0 stepped, 1 exact), DeepRays (0 span, 1 gated),
+ * LabelMargin (mm),
  * TubeFactor, Window and Level, DepthCue, and the hidden label values and vessel subtrees.
  *
  * Window and level: while Window is 0 or less (the default), the data's window and level, as
@@ -52,6 +53,8 @@ public:
   void SetMode(int mode);
   void SetCompositing(int compositing);
   void SetSampling(int sampling);
+  /// Deep mode's rays: 0 span, 1 gated (DisplayState::deepRays).
+  void SetDeepRays(int rays);
   void SetLabelMargin(double mm);
   void SetTubeFactor(double factor);
   void SetWindow(double window);
