@@ -960,12 +960,42 @@ void PieceRenderer::ExchangeSamples(bool maximum, PixelExchange& exchange)
   exchange.AllMin(reduceT_);
 }
 
+namespace
+{
+// One pixel's runs, each at order[r] in `gathered` (its t, then its premultiplied RGBA), front
+// to back (slabs never share a sample, so their first t differ), each behind what is in front
+// of it: "over". One process stops a ray at its policy's opacity: so does the composition, run
+// by run. A gated ray's start sample (t of minus infinity) counts only when no rank took one.
+glm::vec4 ComposeRuns(const std::vector<float>& gathered, std::vector<std::size_t>& order)
+{
+  std::sort(order.begin(),
+            order.end(),
+            [&](std::size_t i, std::size_t j) { return gathered[i] < gathered[j]; });
+  const bool taken = std::any_of(
+    order.begin(), order.end(), [&](std::size_t i) { return std::isfinite(gathered[i]); });
+  glm::vec4 color(0.0f);
+  for (const std::size_t i : order)
+  {
+    if (color.a >= raycast::AlphaPolicy::kOpaque)
+    {
+      break;
+    }
+    if (taken && gathered[i] < -std::numeric_limits<float>::max())
+    {
+      continue;
+    }
+    const glm::vec4 run(gathered[i + 1], gathered[i + 2], gathered[i + 3], gathered[i + 4]);
+    color += (1.0f - color.a) * run;
+  }
+  return color;
+}
+} // namespace
+
 void PieceRenderer::ComposeAlpha(PixelExchange& exchange)
 {
   // Every rank has the same drawn pixels (their fronts and backs were exchanged), so each sends
   // only those, in pixel order: its first sample's t, then its premultiplied RGBA.
   constexpr std::size_t kRun = 5;
-
   const std::vector<std::int32_t>& object = buffers_.object;
   runs_.clear();
   for (std::size_t p = 0; p < object.size(); ++p)
@@ -991,33 +1021,11 @@ void PieceRenderer::ComposeAlpha(PixelExchange& exchange)
     {
       continue;
     }
-    // The runs front to back (slabs never share a sample, so their first t differ), each
-    // behind what is in front of it: "over".
     for (std::size_t r = 0; r < ranks; ++r)
     {
       order[r] = r * stride + at;
     }
-    std::sort(order.begin(),
-              order.end(),
-              [&](std::size_t i, std::size_t j) { return gathered_[i] < gathered_[j]; });
-    // One process stops a ray at its policy's opacity: so does the composition, run by run.
-    // A gated ray's start sample (t of minus infinity) counts only when no rank took a sample.
-    const bool taken = std::any_of(
-      order.begin(), order.end(), [&](std::size_t i) { return std::isfinite(gathered_[i]); });
-    glm::vec4 color(0.0f);
-    for (const std::size_t i : order)
-    {
-      if (color.a >= raycast::AlphaPolicy::kOpaque)
-      {
-        break;
-      }
-      if (taken && gathered_[i] < -std::numeric_limits<float>::max())
-      {
-        continue;
-      }
-      const glm::vec4 run(gathered_[i + 1], gathered_[i + 2], gathered_[i + 3], gathered_[i + 4]);
-      color += (1.0f - color.a) * run;
-    }
+    const glm::vec4 color = ComposeRuns(gathered_, order);
     frame_.rgba[p] = color;
     at += kRun;
   }
