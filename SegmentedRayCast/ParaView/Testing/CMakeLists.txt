@@ -116,3 +116,14 @@ add_test(NAME python.the_guides_example_runs_as_written
     ${python_dir}/docs-example ${SEGRC_PVBATCH})
 set_tests_properties(python.the_guides_example_runs_as_written PROPERTIES
   FIXTURES_REQUIRED one_rank_frames TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAILED|Traceback")
+
+# The parallel frame's benchmark (docs/Benchmarks.md): run it under mpirun by hand. The test
+# only keeps it working on a small case, on two ranks; it asserts no speed.
+add_executable(segrc_bench_parallel BenchParallel.cxx)
+target_link_libraries(segrc_bench_parallel PRIVATE SegmentedRayCast::ParaViewModule
+  SegmentedRayCast::Core SegmentedRayCast::Logic VTK::ParallelMPI VTK::CommonDataModel)
+add_test(NAME bench_parallel.runs_on_two_ranks
+  COMMAND ${mpirun} -np 2 $<TARGET_FILE:segrc_bench_parallel> --dir ${CMAKE_CURRENT_BINARY_DIR}/bench-parallel
+    --sizes 64 --viewports 96 --frames 1)
+set_tests_properties(bench_parallel.runs_on_two_ranks PROPERTIES TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "exchange > z-buffer \\+ cast from")
