@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -134,5 +135,19 @@ void CheckNrrd(const std::string& path, const DecodingCost& decoding);
 void CheckVtkImage(const std::string& path, const DecodingCost& decoding);
 void CheckNifti(const std::string& path, const DecodingCost& decoding);
 void CheckGipl(const std::string& path, const DecodingCost& decoding);
+
+/// Where a raw NRRD's pixels lie (one data file, attached or detached, after its line and byte
+/// skips), so that some slices can be read alone: ITK's NRRD reader reads every slice. Empty
+/// for another encoding, several data files or other than three axes. The file must have
+/// passed CheckNrrd.
+struct RawNrrdData
+{
+  std::string file;
+  std::uint64_t offset = 0;   ///< of the first pixel in `file`
+  std::uint64_t bytes = 0;    ///< of all the pixels
+  std::uint64_t typeSize = 0; ///< bytes a value
+  bool bigEndian = false;
+};
+std::optional<RawNrrdData> FindRawNrrdData(const std::string& path);
 
 } // namespace segrc::itkbridge::headers

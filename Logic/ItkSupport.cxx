@@ -27,6 +27,7 @@
 #include "Error.h"
 #include "FileChecks.h"
 #include "ImageFileChecks.h"
+#include "ImageHeaderSupport.h"
 
 namespace segrc::itkbridge
 {
@@ -416,6 +417,51 @@ Pixels<T> ReadSlices(const OpenedImage& opened, const Grid& file, int begin, int
 }
 } // namespace
 
+namespace
+{
+// Slices [begin, begin + count) of a raw NRRD, read alone from where they lie in its data file
+// (ITK 5.2's NRRD reader reads every slice), in this machine's byte order.
+template<typename T>
+Pixels<T> ReadRawNrrdSlices(const std::string& path,
+                            const headers::RawNrrdData& raw,
+                            const Grid& file,
+                            int begin,
+                            int count)
+{
+  if (raw.typeSize != sizeof(T))
+  {
+    throw Error(path + ": the NRRD type's size does not match its pixel type");
+  }
+  Pixels<T> pixels;
+  pixels.grid = file;
+  pixels.grid.dims.z = count;
+  pixels.grid.origin = file.WorldFromIndex(glm::dvec3(0.0, 0.0, begin));
+  const std::size_t slice =
+    static_cast<std::size_t>(file.dims.x) * static_cast<std::size_t>(file.dims.y);
+  const std::size_t values = slice * static_cast<std::size_t>(count);
+  std::shared_ptr<T[]> buffer(new T[values]);
+  std::ifstream in(raw.file, std::ios::binary);
+  in.seekg(
+    static_cast<std::streamoff>(raw.offset + slice * static_cast<std::size_t>(begin) * sizeof(T)));
+  in.read(reinterpret_cast<char*>(buffer.get()), static_cast<std::streamsize>(values * sizeof(T)));
+  if (!in || static_cast<std::size_t>(in.gcount()) != values * sizeof(T))
+  {
+    throw Error(path + ": the file ends before its pixel data does (truncated or corrupt file)");
+  }
+  if (raw.bigEndian && sizeof(T) > 1)
+  {
+    auto* bytes = reinterpret_cast<std::uint8_t*>(buffer.get());
+    for (std::size_t v = 0; v < values; ++v)
+    {
+      std::reverse(bytes + v * sizeof(T), bytes + (v + 1) * sizeof(T));
+    }
+  }
+  pixels.data = buffer.get();
+  pixels.owner = std::move(buffer);
+  return pixels;
+}
+} // namespace
+
 Grid HeaderGrid(const OpenedImage& opened)
 {
   Grid grid = GridOfHeader(*opened.io);
@@ -457,7 +503,15 @@ Pixels<T> ReadPixels(const OpenedImage& opened, SliceRange slices)
     {
       return ReadSlices<T>(opened, file, slices.begin, count);
     }
-    // The format does not stream (compressed, NRRD, NIfTI, DICOM): the whole, then the slices.
+    if (opened.dicomFiles.empty() && std::string(io.GetNameOfClass()) == "NrrdImageIO" &&
+        components == 1)
+    {
+      if (const auto raw = headers::FindRawNrrdData(opened.path))
+      {
+        return ReadRawNrrdSlices<T>(opened.path, *raw, file, slices.begin, count);
+      }
+    }
+    // The format does not stream (compressed, NIfTI, DICOM): the whole, then the slices.
     const Pixels<T> all =
       opened.dicomFiles.empty() ? ReadSlices<T>(opened, file, 0, file.dims.z) : whole;
     const std::size_t slice = static_cast<std::size_t>(grid.dims.x) *

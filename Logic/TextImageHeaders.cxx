@@ -4,6 +4,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "Error.h"
 #include "FileChecks.h"
@@ -710,6 +711,41 @@ void CheckNrrd(const std::string& path, const DecodingCost& decoding)
     const std::uint64_t offset = SkipLines(start.file, start.offset, payload.skips.lines);
     CheckNrrdData(path, start.file, fileBytes, offset, payload);
   }
+}
+
+std::optional<RawNrrdData> FindRawNrrdData(const std::string& path)
+{
+  // The header was checked when the file was opened; this reads it again for the data's place.
+  const TextHeader header = ReadTextHeader(
+    path, [](const std::string&) { return false; }, true);
+  const NrrdFields nrrd = ReadNrrdFields(path, header);
+  const Fields& fields = nrrd.fields;
+  const std::vector<std::int64_t> sizes = NrrdSizes(path, fields);
+  if (fields.at("encoding") != "raw" || sizes.size() != 3)
+  {
+    return std::nullopt;
+  }
+  const std::vector<DataStart> data = NrrdDataStarts(path, nrrd, header.bytes);
+  if (data.size() != 1)
+  {
+    return std::nullopt;
+  }
+  RawNrrdData raw;
+  raw.file = data[0].file;
+  raw.typeSize = NrrdTypeSize(path, fields.at("type"));
+  raw.bytes = PayloadBytes(path, "sizes", sizes, raw.typeSize);
+  const std::string* endian = Find(fields, "endian");
+  if (raw.typeSize > 1 && !(endian && (*endian == "big" || *endian == "little")))
+  {
+    return std::nullopt; // ITK's reader says what is wrong with it
+  }
+  raw.bigEndian = raw.typeSize > 1 && *endian == "big";
+  const NrrdSkips skips = ReadNrrdSkips(path, fields);
+  // Byte skip -1: the data are the file's last bytes.
+  raw.offset = skips.bytes < 0 ? files::FileSize(raw.file) - raw.bytes
+                               : SkipLines(raw.file, data[0].offset, skips.lines) +
+                                   static_cast<std::uint64_t>(skips.bytes);
+  return raw;
 }
 
 namespace

@@ -119,3 +119,158 @@ TEST(StudySlices, SlicesTheImageLacksAreRefused)
   EXPECT_NE(test::ErrorOf([&] { LoadStudySlices(w.files, 5, 5, grid); }), "");
   EXPECT_NE(test::ErrorOf([&] { ReadVolumeSlices(w.files.image, { -1, 3 }); }), "");
 }
+
+namespace
+{
+// A raw NRRD of the image's voxels, in either byte order, with its data attached after the
+// header or detached (after `lineSkip` text lines and `byteSkip` bytes; -1: at the file's end).
+std::string WriteRawNrrd(const Volume& image,
+                         const std::string& dir,
+                         bool bigEndian,
+                         bool detached,
+                         int lineSkip,
+                         int byteSkip)
+{
+  const Grid& g = image.GetGrid();
+  std::string bytes(reinterpret_cast<const char*>(image.Data<std::int16_t>()),
+                    g.VoxelCount() * sizeof(std::int16_t));
+  if (bigEndian)
+  {
+    for (std::size_t i = 0; i + 1 < bytes.size(); i += 2)
+    {
+      std::swap(bytes[i], bytes[i + 1]);
+    }
+  }
+  std::string header = "NRRD0004\ntype: short\ndimension: 3\nspace: left-posterior-superior\n";
+  header += "sizes: " + std::to_string(g.dims.x) + " " + std::to_string(g.dims.y) + " " +
+            std::to_string(g.dims.z) + "\n";
+  header += "space directions: (" + std::to_string(g.spacing.x) + ",0,0) (0," +
+            std::to_string(g.spacing.y) + ",0) (0,0," + std::to_string(g.spacing.z) + ")\n";
+  header += std::string("endian: ") + (bigEndian ? "big" : "little") + "\nencoding: raw\n";
+  header +=
+    "line skip: " + std::to_string(lineSkip) + "\nbyte skip: " + std::to_string(byteSkip) + "\n";
+  std::string before;
+  for (int l = 0; l < lineSkip; ++l)
+  {
+    before += "a line before the data\n";
+  }
+  before += std::string(byteSkip > 0 ? static_cast<std::size_t>(byteSkip) : 0, '\x7f');
+  if (byteSkip < 0)
+  {
+    before += "some bytes the data's place at the end of the file skips\n";
+  }
+  if (detached)
+  {
+    test::WriteText(dir + "/image.nhdr", header + "data file: image.raw\n");
+    test::WriteText(dir + "/image.raw", before + bytes);
+    return dir + "/image.nhdr";
+  }
+  test::WriteText(dir + "/image.nrrd", header + "\n" + before + bytes);
+  return dir + "/image.nrrd";
+}
+} // namespace
+
+TEST(StudySlices, ARawNrrdIsReadForThoseSlicesInEveryLayout)
+{
+  const Written w = PhantomStudy("study-slices-raw-nrrd");
+  const Grid& g = w.whole.image.GetGrid();
+  struct Layout
+  {
+    bool bigEndian, detached;
+    int lineSkip, byteSkip;
+  };
+  for (const Layout& l : { Layout{ false, false, 0, 0 },
+                           Layout{ true, false, 0, 0 },
+                           Layout{ true, true, 2, 5 },
+                           Layout{ false, true, 1, -1 } })
+  {
+    const std::string dir =
+      test::ScratchDir("study-slices-raw-nrrd-" + std::to_string(l.bigEndian) +
+                       std::to_string(l.detached) + std::to_string(l.lineSkip));
+    const std::string path =
+      WriteRawNrrd(w.whole.image, dir, l.bigEndian, l.detached, l.lineSkip, l.byteSkip);
+    for (const auto& [begin, end] : { std::pair{ 0, 1 }, std::pair{ 9, 21 }, std::pair{ 29, 30 } })
+    {
+      const Volume part = ReadVolumeSlices(path, { begin, end });
+      ASSERT_EQ(part.GetGrid().dims.z, end - begin) << path;
+      // The slices' place in the file's own grid (its header has no origin).
+      const Grid file = ReadImageGrid(path);
+      EXPECT_NEAR(part.GetGrid().origin.z, file.WorldFromIndex(glm::dvec3(0, 0, begin)).z, 1e-9);
+      EXPECT_TRUE(
+        SameSlices(w.whole.image.Data<std::int16_t>(), part.Data<std::int16_t>(), g, begin, end))
+        << path << " slices " << begin << ".." << end - 1;
+    }
+  }
+}
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SEGRC_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define SEGRC_TEST_SANITIZED 1
+#endif
+#endif
+
+#include <filesystem>
+#include <fstream>
+
+#include <sys/resource.h>
+
+namespace
+{
+// The process's address space now, in bytes (what RLIMIT_AS counts).
+std::uint64_t AddressSpaceBytes()
+{
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key)
+  {
+    if (key == "VmSize:")
+    {
+      std::uint64_t kib = 0;
+      status >> kib;
+      return kib * 1024;
+    }
+  }
+  return 0;
+}
+
+// In a child process: slices 300 and 301 under an address-space limit of 256 MiB more than the
+// process holds. 0 when they were read, 1 when reading failed (the error on stderr).
+int ReadTwoSlicesUnderALimit(const std::string& path)
+{
+  const rlim_t limit = AddressSpaceBytes() + (256ull << 20);
+  const rlimit space{ limit, limit };
+  setrlimit(RLIMIT_AS, &space);
+  try
+  {
+    const Volume part = ReadVolumeSlices(path, { 300, 302 });
+    return part.GetGrid().dims.z == 2 ? 0 : 2;
+  }
+  catch (const std::exception& e)
+  {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+}
+} // namespace
+
+TEST(StudySlices, ARawNrrdsSlicesNeedOnlyTheirOwnMemory)
+{
+#ifdef SEGRC_TEST_SANITIZED
+  GTEST_SKIP() << "a sanitizer's shadow memory does not fit an address-space limit";
+#else
+  // A 1 GiB raw NRRD (a sparse file: nothing is written), of which a rank asks for 2 slices
+  // (4 MiB). Read whole and cut, that needs the whole GiB; under a limit of 256 MiB more than
+  // the process already holds, only reading the slices alone succeeds.
+  const std::string dir = test::ScratchDir("study-slices-raw-nrrd-large");
+  const std::string path = dir + "/large.nrrd";
+  test::WriteText(path,
+                  "NRRD0004\ntype: unsigned short\ndimension: 3\nsizes: 1024 1024 512\n"
+                  "endian: little\nencoding: raw\n\n");
+  const std::uintmax_t header = std::filesystem::file_size(path);
+  std::filesystem::resize_file(path, header + 1024ull * 1024 * 512 * 2);
+  EXPECT_EXIT(std::exit(ReadTwoSlicesUnderALimit(path)), ::testing::ExitedWithCode(0), "");
+  std::filesystem::remove(path);
+#endif
+}
