@@ -136,6 +136,63 @@ BoundaryVoxels OrderedBoundary(const BoundaryVoxels& found,
 }
 } // namespace
 
+namespace
+{
+// Whether a sphere about `centre` of radius `radius` (mm) reaches slices [begin, end) of the
+// grid, with half a slice each side: the trilinear cells and the voxel spheres' reach.
+bool ReachesSlices(const Grid& grid, const glm::dvec3& centre, double radius, int begin, int end)
+{
+  const glm::dvec3 at = grid.IndexFromWorld(centre);
+  // A point off the grid's ends belongs to its nearest slice (OwnSpheres' rule).
+  const double top = grid.dims.z - 1;
+  const int slice = static_cast<int>(std::min(std::max(std::round(at.z), 0.0), top));
+  if (slice >= begin && slice < end)
+  {
+    return true;
+  }
+  // How far the third index moves per mm: the length of its row of the world-to-index map.
+  glm::dvec3 row;
+  for (int a = 0; a < 3; ++a)
+  {
+    glm::dvec3 step(0.0);
+    step[a] = 1.0;
+    row[a] = grid.IndexFromWorld(centre + step).z - at.z;
+  }
+  const double reach = radius * glm::length(row);
+  return at.z + reach >= begin - 0.5 && at.z - reach <= end - 0.5;
+}
+} // namespace
+
+VesselTree TubesOfPiece(const VesselTree& whole, const Slab& slab, double factor)
+{
+  std::vector<Tube> tubes = whole.Tubes();
+  for (Tube& tube : tubes)
+  {
+    const bool reaches = std::any_of(
+      tube.points.begin(),
+      tube.points.end(),
+      [&](const TubePoint& p)
+      {
+        return ReachesSlices(
+          slab.whole, p.positionInWorld, factor * p.radiusInMm, slab.pieceBegin, slab.pieceEnd);
+      });
+    if (!reaches)
+    {
+      tube.points.clear();
+      tube.points.shrink_to_fit();
+    }
+  }
+  TreeValidation partial;
+  partial.partial = true;
+  partial.requirePositiveRadii = false; // the whole tree was checked when it was read
+  VesselTree piece = VesselTree::Build(std::move(tubes), "the piece's tubes", partial);
+  for (const Tube& tube : whole.Tubes())
+  {
+    piece.SetTubeVisible(tube.id, whole.IsTubeVisible(tube.id));
+  }
+  return piece;
+}
+
 Scene MakePieceScene(const Slab& slab,
                      Volume pieceImage,
                      const LabelMap& pieceLabels,

@@ -81,6 +81,14 @@ SEGRC_CORE_EXPORT Scene MakePieceScene(const Slab& slab,
                                        const std::vector<LabelObject>& objects,
                                        VesselTree tree);
 
+/// The part of a vessel tree a rank needs: every tube keeps its id, parent, name and colour (the
+/// tree's structure, which hiding a subtree follows), but only a tube with a point whose sphere
+/// at `factor` times its radius reaches the piece's slices keeps its points, all of them, so that
+/// point ids stay the whole tree's. A rank draws the spheres whose centres lie in its own slices,
+/// so any factor draws the same; a gated frame's tube gate needs the points within its factor,
+/// which `factor` must cover. Build the piece's scene with TreeValidation::partial.
+SEGRC_CORE_EXPORT VesselTree TubesOfPiece(const VesselTree& whole, const Slab& slab, double factor);
+
 /// What the ranks share: elementwise all-reductions, each rank's vector replaced by the
 /// reduction over all ranks. Every rank calls them in the same order (MPI's collectives).
 class SEGRC_CORE_EXPORT PixelExchange

@@ -71,7 +71,8 @@ VesselTree VesselTree::Build(std::vector<Tube> tubes,
                   std::to_string(tube.parentId) + ", but no tube has that id");
     }
     const Tube& parentTube = tree.tubes_[parent->second];
-    if (tube.parentPoint >= static_cast<int>(parentTube.points.size()))
+    const bool pointsElsewhere = validation.partial && parentTube.points.empty();
+    if (!pointsElsewhere && tube.parentPoint >= static_cast<int>(parentTube.points.size()))
     {
       throw Error(source + ": " + TubeLabel(tube) + " attaches at point " +
                   std::to_string(tube.parentPoint) + " of its parent, which has only " +

@@ -42,6 +42,9 @@ struct TreeValidation
 {
   /// Reject radii that are zero, negative or not finite. Only format tests turn this off.
   bool requirePositiveRadii = true;
+  /// A rank's part of a tree (TubesOfPiece): tubes may have no points, another rank holding
+  /// them, and a tube attached to such a parent is not checked against its points.
+  bool partial = false;
 };
 
 /// @brief A forest of tubes with parent/child queries and visibility.

@@ -147,8 +147,12 @@ std::vector<Frame> RenderSplit(const Phantom& p,
       [&, r]
       {
         const Slab slab = Slab::Split(p.image.GetGrid(), r, ranks);
-        Scene piece = MakePieceScene(
-          slab, PieceOf(p.image, slab), PieceOf(p.labels, slab), p.labels.Objects(), p.tubes);
+        // Each rank holds only the tubes that reach its slices at the frame's factor.
+        Scene piece = MakePieceScene(slab,
+                                     PieceOf(p.image, slab),
+                                     PieceOf(p.labels, slab),
+                                     p.labels.Objects(),
+                                     TubesOfPiece(p.tubes, slab, display.tubeFactor));
         if (hiddenSubtree > 0)
         {
           piece.Tubes().SetSubtreeVisible(hiddenSubtree, false);
@@ -541,5 +545,88 @@ TEST(PieceRendering, SlabsBlockRowsGiveTheWholeBlockWindow)
       EXPECT_EQ(split.window, expected.window) << ranks << " ranks";
       EXPECT_EQ(split.level, expected.level) << ranks << " ranks";
     }
+  }
+}
+
+TEST(PieceRendering, ARankHoldsOnlyTheTubesThatReachItsSlices)
+{
+  const Phantom& p = SmallPhantom();
+  const VesselTree& whole = p.tubes;
+  const int ranks = 3;
+  for (const double factor : { 0.0, 1.0, 4.0 })
+  {
+    std::size_t held = 0;
+    for (int r = 0; r < ranks; ++r)
+    {
+      const Slab slab = Slab::Split(p.image.GetGrid(), r, ranks);
+      const VesselTree piece = TubesOfPiece(whole, slab, factor);
+      ASSERT_EQ(piece.Tubes().size(), whole.Tubes().size());
+      for (std::size_t t = 0; t < whole.Tubes().size(); ++t)
+      {
+        const Tube& a = whole.Tubes()[t];
+        const Tube& b = piece.Tubes()[t];
+        // The structure stays whole; a tube keeps all its points or none.
+        EXPECT_EQ(b.id, a.id);
+        EXPECT_EQ(b.parentId, a.parentId);
+        EXPECT_EQ(b.parentPoint, a.parentPoint);
+        EXPECT_EQ(piece.Children(b.id), whole.Children(a.id));
+        EXPECT_TRUE(b.points.empty() || b.points.size() == a.points.size());
+        // A dropped tube has no point whose sphere at the factor comes within half a slice.
+        for (const TubePoint& q : b.points.empty() ? a.points : std::vector<TubePoint>{})
+        {
+          const double k = slab.whole.IndexFromWorld(q.positionInWorld).z;
+          const double reach = factor * q.radiusInMm / slab.whole.spacing.z;
+          EXPECT_TRUE(k + reach < slab.pieceBegin - 0.5 || k - reach > slab.pieceEnd - 0.5)
+            << "tube " << a.id << " dropped on rank " << r << " at factor " << factor;
+        }
+      }
+      held += piece.PointCount();
+    }
+    // At the frame's factor the ranks together hold fewer points than 3 whole trees.
+    EXPECT_LT(held, ranks * whole.PointCount()) << "factor " << factor;
+  }
+}
+
+TEST(PieceRendering, TubesCutAtFactorZeroDrawTheSameAtAnyFactor)
+{
+  // A rank draws the spheres whose centres lie in its own slices, so the tubes that reach them
+  // at factor 0 are all it needs for span rays at any factor.
+  const Phantom& p = SmallPhantom();
+  const Scene whole = WholeScene(p);
+  const Camera camera = MakeStandardView(p.image.GetGrid(), StandardView::Anterior, 96, 80);
+  DisplayState display;
+  display.tubeFactor = 3.0;
+  display.window = 700.0;
+  display.level = 350.0;
+  const Frame one = Render(whole, { camera, display });
+  ThreadExchange shared(2);
+  std::vector<Frame> frames(2);
+  std::vector<std::thread> threads;
+  for (int r = 0; r < 2; ++r)
+  {
+    threads.emplace_back(
+      [&, r]
+      {
+        const Slab slab = Slab::Split(p.image.GetGrid(), r, 2);
+        Scene piece = MakePieceScene(slab,
+                                     PieceOf(p.image, slab),
+                                     PieceOf(p.labels, slab),
+                                     p.labels.Objects(),
+                                     TubesOfPiece(p.tubes, slab, 0.0));
+        ThreadExchange::Member exchange(shared, r);
+        PieceRenderer renderer;
+        frames[static_cast<std::size_t>(r)] =
+          renderer.Render(piece, slab, camera, display, exchange);
+      });
+  }
+  for (std::thread& t : threads)
+  {
+    t.join();
+  }
+  for (const Frame& f : frames)
+  {
+    EXPECT_EQ(f.object, one.object);
+    EXPECT_EQ(f.point, one.point);
+    EXPECT_EQ(f.viewDepth, one.viewDepth);
   }
 }

@@ -37,6 +37,13 @@
         <Documentation>Let a study file name files outside its own folder (absolute paths or
         paths through ".."), which are refused by default.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="TubeReach" command="SetTubeReach" number_of_elements="1"
+                            default_values="4">
+        <DoubleRangeDomain name="range" min="0" max="100" />
+        <Documentation>In parallel, each rank keeps only the tubes whose spheres, at this factor
+        of their radii, reach its slices. Any factor draws the same picture; gated deep rays need
+        it at least as large as the tube factor.</Documentation>
+      </DoubleVectorProperty>
       <Hints>
         <ReaderFactory extensions="segrc" file_description="SegmentedRayCast study" />
         <RepresentationType view="RenderView" type="Segmented Ray Cast" port="0" />

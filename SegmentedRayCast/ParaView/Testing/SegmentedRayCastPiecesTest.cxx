@@ -263,6 +263,43 @@ Difference Compare(const segrc::Frame& a, const segrc::Frame& b, double grey)
   }
   return d;
 }
+// On several ranks each holds only the tubes that reach its slices (all their points), every
+// tube's id and parent still there: together they hold fewer points than a whole tree each.
+int CheckTubesHeld(const segrc::pv::Piece& piece,
+                   const segrc::StudyFiles& files,
+                   vtkMultiProcessController* controller)
+{
+  const segrc::VesselTree whole = segrc::LoadStudy(files).tubes;
+  const segrc::VesselTree& held = piece.scene.Tubes();
+  int bad = held.Tubes().size() != whole.Tubes().size() ? 1 : 0;
+  for (std::size_t t = 0; t < whole.Tubes().size() && !bad; ++t)
+  {
+    const segrc::Tube& a = whole.Tubes()[t];
+    const segrc::Tube& b = held.Tubes()[t];
+    bad |= a.id != b.id || a.parentId != b.parentId ||
+           !(b.points.empty() || b.points.size() == a.points.size());
+  }
+  const double mine = static_cast<double>(held.PointCount());
+  double all = 0.0;
+  controller->AllReduce(&mine, &all, 1, vtkCommunicator::SUM_OP);
+  const int ranks = controller->GetNumberOfProcesses();
+  const double ceiling = static_cast<double>(ranks) * static_cast<double>(whole.PointCount());
+  if (ranks > 1 && !(all < ceiling))
+    bad = 1;
+  if (controller->GetLocalProcessId() == 0 || bad)
+  {
+    std::printf("rank %d of %d: holds %.0f of the tree's %zu tube points (reach %g); the ranks "
+                "together %.0f%s\n",
+                controller->GetLocalProcessId(),
+                ranks,
+                mine,
+                whole.PointCount(),
+                piece.tubeReach,
+                all,
+                bad ? ": WRONG (each rank should hold only the tubes reaching its slices)" : "");
+  }
+  return bad;
+}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -315,6 +352,7 @@ int main(int argc, char* argv[])
       segrc::pv::Agree(segrc::pv::ObjectsFromReader(reader->GetOutput()), true, controller);
     segrc::pv::Piece piece =
       segrc::pv::PieceFromReader(reader->GetOutput(), reader->GetTubesOutput(), &agreed.objects);
+    failed |= CheckTubesHeld(piece, files, controller);
     segrc::pv::ControllerExchange exchange(controller);
     segrc::PieceRenderer renderer;
     // One process's frames of the whole study, for --write.

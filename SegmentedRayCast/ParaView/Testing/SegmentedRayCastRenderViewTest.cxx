@@ -207,6 +207,9 @@ int main(int argc, char* argv[])
       { "alpha-block", 2, 0, 0.0, 1.0, 0, false, 2 },
       { "gated-deep-3mm", 1, 0, 3.0, 2.0, 0, false, 0, 1 },
       { "gated-alpha-2mm", 1, 0, 2.0, 2.0, 0, false, 2, 1 },
+      // Above the reader's TubeReach (4) a rank of several lacks tube points the gate needs:
+      // the representation says so and draws span rays, one process's span frame.
+      { "gated-beyond-tube-reach", 1, 0, 1.0, 6.0, 0, false, 0, 1 },
     };
     // The camera: the anterior standard view of the whole block (rank 0 knows it; every rank
     // sets the same, as a symmetric script would).
@@ -294,6 +297,10 @@ int main(int argc, char* argv[])
       display.sampling = c.sampling ? segrc::Sampling::Exact : segrc::Sampling::Step;
       display.compositing = static_cast<segrc::Compositing>(c.compositing);
       display.deepRays = c.deepRays ? segrc::DeepRays::Gated : segrc::DeepRays::Span;
+      if (ranks > 1 && c.deepRays && c.factor > 4.0)
+      {
+        display.deepRays = segrc::DeepRays::Span;
+      }
       display.labelMarginMm = c.margin;
       display.tubeFactor = c.factor;
       display.window = 700.0;

@@ -58,6 +58,14 @@ std::shared_ptr<const void> Keep(vtkDataArray* array)
                                      [keep = vtkSmartPointer<vtkDataArray>(array)](const void*) {});
 }
 
+// A piece's tree may have tubes without points: those another rank's slices hold.
+TreeValidation PieceTreeValidation()
+{
+  TreeValidation v;
+  v.partial = true;
+  return v;
+}
+
 VesselTree TreeFromPolylines(vtkPolyData* tubes)
 {
   std::vector<Tube> list;
@@ -97,7 +105,7 @@ VesselTree TreeFromPolylines(vtkPolyData* tubes)
     }
     list.push_back(std::move(tube));
   }
-  return VesselTree::Build(std::move(list), "the tubes' polylines");
+  return VesselTree::Build(std::move(list), "the tubes' polylines", PieceTreeValidation());
 }
 } // namespace
 
@@ -169,7 +177,7 @@ VesselTree TreeFromFields(vtkFieldData* fields)
     }
     list.push_back(std::move(tube));
   }
-  return VesselTree::Build(std::move(list), "the tubes' field data");
+  return VesselTree::Build(std::move(list), "the tubes' field data", PieceTreeValidation());
 }
 
 std::vector<LabelObject> ObjectsFromReader(vtkImageData* image)
@@ -366,6 +374,10 @@ Piece PieceFromReader(vtkImageData* image,
                                labels,
                                objects ? *objects : own,
                                tubes ? TreeFromPolylines(tubes) : TreeFromFields(fields));
+  if (vtkDataArray* reach = fields->GetArray("SegmentedRayCastTubeReach"))
+  {
+    piece.tubeReach = reach->GetNumberOfTuples() == 1 ? reach->GetTuple1(0) : 0.0;
+  }
   return piece;
 }
 

@@ -4,6 +4,8 @@
 /// the all-reductions of segrc::PieceRenderer over a vtkMultiProcessController (MPI under
 /// mpirun and pvserver). Not wrapped: the core's types are not VTK's.
 
+#include <limits>
+
 #include <segrc/PieceRendering.h>
 #include <segrc/Scene.h>
 
@@ -22,6 +24,9 @@ struct Piece
 {
   Slab slab;
   Scene scene;
+  /// The factor at which the reader kept the tubes that reach this piece (TubeReach), +infinity
+  /// when it holds the whole tree: a gated frame's tube factor must not exceed it.
+  double tubeReach = std::numeric_limits<double>::infinity();
 };
 
 /// The piece in the reader's outputs: the image and label arrays are shared, not copied (the

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <sstream>
 
 #include <vtkCommunicator.h>
 #include <vtkImageData.h>
@@ -319,6 +320,40 @@ void vtkSegmentedRayCastRepresentation::ApplyVisibility()
   }
 }
 
+namespace
+{
+// A rank holds the tubes that reach its slices at the reader's TubeReach: a tube's gate at a
+// larger factor would miss the points beyond, so such a frame casts span rays. Returns why, or
+// nothing when the display is left as it is.
+std::string HoldGatesToTheTubesHeld(const segrc::pv::Piece* piece, segrc::DisplayState& display)
+{
+  if (!piece || display.mode != segrc::RenderMode::Deep ||
+      display.deepRays != segrc::DeepRays::Gated)
+  {
+    return {};
+  }
+  double largest = 0.0;
+  for (std::size_t o = 0; o < piece->scene.Objects().size(); ++o)
+  {
+    if (piece->scene.Object(o).kind == segrc::ObjectKind::Tube)
+    {
+      largest = std::max(largest, display.TubeFactorOf(o));
+    }
+  }
+  if (!(largest > piece->tubeReach))
+  {
+    return {};
+  }
+  display.deepRays = segrc::DeepRays::Span;
+  std::ostringstream why;
+  why << "gated deep rays at tube factor " << largest
+      << " need the reader's TubeReach at least as large (this rank holds the tubes that reach "
+         "its slices at "
+      << piece->tubeReach << "); drawing span rays";
+  return why.str();
+}
+} // namespace
+
 void vtkSegmentedRayCastRepresentation::ApplyDisplay()
 {
   Internals& in = *this->Internal;
@@ -333,6 +368,11 @@ void vtkSegmentedRayCastRepresentation::ApplyDisplay()
   {
     display.window = in.Data.window;
     display.level = in.Data.level;
+  }
+  const std::string held = HoldGatesToTheTubesHeld(in.Piece.get(), display);
+  if (!held.empty())
+  {
+    vtkErrorMacro("SegmentedRayCast: " << held);
   }
   try
   {

@@ -1,5 +1,6 @@
 #include "vtkSegmentedRayCastStudyReader.h"
 
+#include <limits>
 #include <string>
 
 #include <vtkCellArray.h>
@@ -39,6 +40,7 @@ struct vtkSegmentedRayCastStudyReader::Loaded
   segrc::Grid grid;
   int begin = -1;
   int end = -1;
+  double reach = -1.0; ///< the factor study.tubes was cut at (+infinity: the whole tree)
   segrc::Study study;
 };
 
@@ -77,6 +79,7 @@ void vtkSegmentedRayCastStudyReader::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "TubeFileName: " << (this->TubeFileName ? this->TubeFileName : "(none)") << "\n";
   os << indent << "AllowOutsidePaths: " << (this->AllowOutsidePaths ? "on" : "off") << "\n";
+  os << indent << "TubeReach: " << this->TubeReach << "\n";
 }
 
 vtkPolyData* vtkSegmentedRayCastStudyReader::GetTubesOutput()
@@ -174,10 +177,13 @@ bool vtkSegmentedRayCastStudyReader::Load()
   return true;
 }
 
-bool vtkSegmentedRayCastStudyReader::LoadSlices(int begin, int end, bool whole)
+bool vtkSegmentedRayCastStudyReader::LoadSlices(const segrc::Slab& slab, bool whole)
 {
   Loaded& loaded = *this->Study;
-  if (loaded.begin == begin && loaded.end == end)
+  const int begin = slab.pieceBegin;
+  const int end = slab.pieceEnd;
+  // The tubes cut at a smaller reach than asked for now lack some: read them again.
+  if (loaded.begin == begin && loaded.end == end && loaded.reach >= this->TubeReach)
   {
     return true;
   }
@@ -187,6 +193,12 @@ bool vtkSegmentedRayCastStudyReader::LoadSlices(int begin, int end, bool whole)
     segrc::Grid grid;
     loaded.study = whole ? segrc::LoadStudy(loaded.files)
                          : segrc::LoadStudySlices(loaded.files, begin, end, grid);
+    // A piece of several keeps only the tubes that reach its slices; the whole tree read goes.
+    loaded.reach = whole ? std::numeric_limits<double>::infinity() : this->TubeReach;
+    if (!whole)
+    {
+      loaded.study.tubes = segrc::TubesOfPiece(loaded.study.tubes, slab, loaded.reach);
+    }
     if (!loaded.study.moreLayers.empty())
     {
       vtkWarningMacro("SegmentedRayCast study: "
@@ -400,7 +412,7 @@ int vtkSegmentedRayCastStudyReader::RequestData(vtkInformation*,
     return 0;
   }
   // One piece is the whole study; a rank of several reads its slices and their ghosts alone.
-  if (!this->LoadSlices(slab.pieceBegin, slab.pieceEnd, pieces == 1))
+  if (!this->LoadSlices(slab, pieces == 1))
   {
     return 0;
   }
@@ -421,6 +433,10 @@ int vtkSegmentedRayCastStudyReader::RequestData(vtkInformation*,
     AddLabelArrays(image, study.labels, count);
   }
   AddTubes(study.tubes, tubes);
+  vtkNew<vtkDoubleArray> reach;
+  reach->SetName("SegmentedRayCastTubeReach");
+  reach->InsertNextValue(this->Study->reach);
+  image->GetFieldData()->AddArray(reach);
   // The tree once more on the image, as field data: a representation has one input, and the
   // renderer needs the tree (its structure decides what a hidden subtree hides).
   segrc::pv::AddTreeFields(study.tubes, image->GetFieldData());

@@ -7,6 +7,11 @@
 #include "SegmentedRayCastParaViewModule.h" // for the export macro
 #include <vtkImageAlgorithm.h>
 
+namespace segrc
+{
+struct Slab;
+}
+
 class vtkPolyData;
 
 /**
@@ -20,9 +25,11 @@ class vtkPolyData;
  * its slab of slices (segrc::Slab::Split) plus one ghost slice each side, marked as duplicate
  * points; the field data "SegmentedRayCastSlab" holds the owned slices, the piece's slices and
  * the whole slice count, and "LabelValues", "LabelNames" and "LabelColors" list the label
- * objects of the piece's slices. Output 1 is the whole vessel tree as polylines, one per tube,
- * with point data "Radius" and cell data "TubeId" and "ParentId", on every piece: ranks draw the
- * points that lie in their own slices but must agree on the tree.
+ * objects of the piece's slices. Output 1 is the vessel tree as polylines, one per tube, with
+ * point data "Radius" and cell data "TubeId" and "ParentId": on one piece the whole tree, on a
+ * piece of several every tube but with points only for the tubes that reach its slices
+ * (TubeReach; the field "SegmentedRayCastTubeReach" on output 0 says at what factor). Ranks
+ * draw the points that lie in their own slices but must agree on the tree's structure.
  *
  * Each piece request reads its slices and ghosts alone (segrc::LoadStudySlices: an uncompressed
  * MetaImage only those slices' bytes; other formats whole, then cut), kept until a file name or
@@ -59,6 +66,16 @@ public:
   vtkBooleanMacro(AllowOutsidePaths, bool);
   ///@}
 
+  ///@{
+  /// In a piece of several, the tubes kept: those with a point whose sphere at TubeReach times
+  /// its radius reaches the piece's slices (segrc::TubesOfPiece), all their points; the others
+  /// keep their ids and parents and no points. Default 4, the top of the factor slider: gated
+  /// deep rays need it at least as large as the tube factor, and raising it reads the tubes
+  /// again. One piece always has the whole tree.
+  vtkSetClampMacro(TubeReach, double, 0.0, 100.0);
+  vtkGetMacro(TubeReach, double);
+  ///@}
+
   /// The tubes' output (port 1).
   vtkPolyData* GetTubesOutput();
 
@@ -73,13 +90,14 @@ private:
   vtkSegmentedRayCastStudyReader(const vtkSegmentedRayCastStudyReader&) = delete;
   void operator=(const vtkSegmentedRayCastStudyReader&) = delete;
   bool Load();
-  bool LoadSlices(int begin, int end, bool whole);
+  bool LoadSlices(const segrc::Slab& slab, bool whole);
 
   char* FileName = nullptr;
   char* LabelFileName = nullptr;
   char* LabelNamesFileName = nullptr;
   char* TubeFileName = nullptr;
   bool AllowOutsidePaths = false;
+  double TubeReach = 4.0;
   struct Loaded;
   std::unique_ptr<Loaded> Study;
 };
