@@ -499,7 +499,10 @@ Pixels<T> ReadPixels(const OpenedImage& opened, SliceRange slices)
                   std::to_string(grid.dims.z));
     }
     const int count = slices.end - slices.begin;
-    if (opened.dicomFiles.empty() && io.GetNumberOfDimensions() == 3 && io.CanStreamRead())
+    // ITK 5.2's NIfTI reader reads a region alone (nifti_read_subregion_image) though it says
+    // it cannot stream.
+    const bool streams = io.CanStreamRead() || std::string(io.GetNameOfClass()) == "NiftiImageIO";
+    if (opened.dicomFiles.empty() && io.GetNumberOfDimensions() == 3 && streams)
     {
       return ReadSlices<T>(opened, file, slices.begin, count);
     }

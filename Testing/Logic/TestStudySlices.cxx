@@ -274,3 +274,46 @@ TEST(StudySlices, ARawNrrdsSlicesNeedOnlyTheirOwnMemory)
   std::filesystem::remove(path);
 #endif
 }
+
+TEST(StudySlices, ANiftiIsReadForThoseSlices)
+{
+  // ITK 5.2's NIfTI reader reads a region alone; the slices equal the whole study's.
+  const Written w = PhantomStudy("study-slices-nifti");
+  const Grid& g = w.whole.image.GetGrid();
+  const std::string dir = test::ScratchDir("study-slices-nifti-files");
+  for (const std::string name : { "image.nii", "image.nii.gz" })
+  {
+    WriteVolume(w.whole.image, dir + "/" + name);
+    for (const auto& [begin, end] : { std::pair{ 0, 1 }, std::pair{ 9, 21 }, std::pair{ 29, 30 } })
+    {
+      const Volume part = ReadVolumeSlices(dir + "/" + name, { begin, end });
+      ASSERT_EQ(part.GetGrid().dims.z, end - begin) << name;
+      EXPECT_TRUE(
+        SameSlices(w.whole.image.Data<std::int16_t>(), part.Data<std::int16_t>(), g, begin, end))
+        << name << " slices " << begin << ".." << end - 1;
+    }
+  }
+}
+
+TEST(StudySlices, ANiftisSlicesNeedOnlyTheirOwnMemory)
+{
+#ifdef SEGRC_TEST_SANITIZED
+  GTEST_SKIP() << "a sanitizer's shadow memory does not fit an address-space limit";
+#else
+  // A valid NIfTI header (ITK's, for a small image) made to claim 1024x1024x512 int16 voxels,
+  // the file extended to hold them (sparse): 1 GiB, of which 2 slices are asked for.
+  const Written w = PhantomStudy("study-slices-nifti-large-phantom");
+  const std::string path = test::ScratchDir("study-slices-nifti-large") + "/large.nii";
+  WriteVolume(w.whole.image, path);
+  {
+    std::fstream header(path, std::ios::in | std::ios::out | std::ios::binary);
+    const std::int16_t dims[3] = { 1024, 1024, 512 };
+    header.seekp(42); // dim[1..3], after sizeof_hdr, the unused fields and dim[0]
+    header.write(reinterpret_cast<const char*>(dims), sizeof dims);
+  }
+  std::filesystem::resize_file(path, 352 + 1024ull * 1024 * 512 * 2);
+  ASSERT_EQ(ReadImageGrid(path).dims, glm::ivec3(1024, 1024, 512));
+  EXPECT_EXIT(std::exit(ReadTwoSlicesUnderALimit(path)), ::testing::ExitedWithCode(0), "");
+  std::filesystem::remove(path);
+#endif
+}
