@@ -171,6 +171,10 @@ void vtkSegmentedRayCastMapper::OnWindowEnd(vtkObject*, unsigned long, void* map
     self->FrameOpen = false;
     self->Cost.fixedMs =
       std::max(0.0, MsBetween(self->FrameStart, Clock::now()) - self->FrameScaledMs);
+    if (self->FrameFresh)
+    {
+      self->FreshCost = self->Cost;
+    }
   }
 }
 
@@ -368,7 +372,24 @@ bool vtkSegmentedRayCastMapper::HoldsSampleDistance(double allocatedMs,
   }
   const segrc::Camera grid = GridCamera(viewport, this->ImageSampleDistance);
   return Compare(this->Coarse.key, this->KeyFor(grid, this->HasOpaqueDepth)) ==
-         FrameChange::MarginOnly;
+           FrameChange::MarginOnly &&
+         this->MarginsGrow(this->Coarse.key.display);
+}
+
+//----------------------------------------------------------------------------
+bool vtkSegmentedRayCastMapper::MarginsGrow(const segrc::DisplayState& kept) const
+{
+  // Only growing margins let a frame reuse the kept extremes; a shrinking one is cast afresh,
+  // at a fresh frame's cost, so its grid is chosen anew.
+  for (std::size_t o = 0; o < this->Scene->Objects().size(); ++o)
+  {
+    if (this->Display.LabelMarginOf(o) < kept.LabelMarginOf(o) ||
+        this->Display.TubeFactorOf(o) < kept.TubeFactorOf(o))
+    {
+      return false;
+    }
+  }
+  return true;
 }
 
 //----------------------------------------------------------------------------
@@ -376,18 +397,21 @@ double vtkSegmentedRayCastMapper::SampleDistanceFor(double allocatedMs, int widt
 {
   const double lo = this->MinimumImageSampleDistance;
   const double hi = std::max(lo, static_cast<double>(this->MaximumImageSampleDistance));
-  if (!this->Cost.measured)
+  // A new grid is cast afresh: its cost is a fresh frame's, not that of the reusing frames of a
+  // margin drag, which cost a fraction of it.
+  const FrameCost& cost = this->FreshCost.measured ? this->FreshCost : this->Cost;
+  if (!cost.measured)
   {
     // Nothing measured yet: a still frame measures the full cost; a moving one starts in the
     // middle of the range and is corrected from the next frame on.
     return allocatedMs >= 1000.0 ? lo : 0.5 * (lo + hi);
   }
-  const double forPixels = allocatedMs - this->Cost.fixedMs;
+  const double forPixels = allocatedMs - cost.fixedMs;
   if (forPixels <= 0.0)
   {
     return hi; // the part that does not shrink already takes the allocation
   }
-  if (this->Cost.msPerPixel <= 0.0)
+  if (cost.msPerPixel <= 0.0)
   {
     return lo;
   }
@@ -397,7 +421,7 @@ double vtkSegmentedRayCastMapper::SampleDistanceFor(double allocatedMs, int widt
   // machine's noise, a view that happened to be cheap) then costs at most about twice the
   // budget, where it could otherwise ask for the full viewport; going coarser is never held
   // back.
-  double gridPixels = forPixels / this->Cost.msPerPixel;
+  double gridPixels = forPixels / cost.msPerPixel;
   if (allocatedMs < 1000.0)
   {
     gridPixels = std::min(gridPixels, 2.0 * this->Cost.gridPixels);
@@ -613,6 +637,11 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   this->Cost.gridPixels = static_cast<double>(grid.width) * static_cast<double>(grid.height);
   this->Cost.msPerPixel = scaledMs / this->Cost.gridPixels;
   this->Cost.fixedMs = std::max(0.0, totalMs - scaledMs);
+  this->FrameFresh = this->Last && this->Last->frame && this->Last->frame->stats.reusedPixels == 0;
+  if (this->FrameFresh)
+  {
+    this->FreshCost = this->Cost;
+  }
   this->WatchWindow(window);
   this->FrameOpen = window != nullptr;
   this->FrameStart = start;

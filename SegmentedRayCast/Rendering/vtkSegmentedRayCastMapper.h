@@ -227,6 +227,7 @@ private:
   double ChooseSampleDistance(vtkVolume* volume, const segrc::Camera& viewport);
   bool HoldsSampleDistance(double allocatedMs, const segrc::Camera& viewport) const;
   double SampleDistanceFor(double allocatedMs, int width, int height) const;
+  bool MarginsGrow(const segrc::DisplayState& kept) const;
   void MapGridPixels(int width, int height, const segrc::Camera& grid);
   bool CaptureDepth(vtkRenderer* renderer,
                     const segrc::Camera& viewport,
@@ -263,7 +264,9 @@ private:
   const Slot* Last = nullptr;
   std::uint64_t SceneChanges = 0;
   std::uint64_t Renders = 0;
-  FrameCost Cost;
+  FrameCost Cost;          ///< the last frame's
+  FrameCost FreshCost;     ///< the last frame cast afresh (no pixel reused): what a new grid costs
+  bool FrameFresh = false; ///< the last frame was cast afresh
   vtkNew<vtkCallbackCommand> WindowEnd;
   vtkWeakPointer<vtkRenderWindow> Watched;
   bool FrameOpen = false; ///< a frame was rendered and its window's frame has not ended yet
