@@ -131,13 +131,16 @@ Scene WholeScene(const Phantom& p)
   return scene;
 }
 
-// What one rank of `ranks` renders, composed with the others.
+// What one rank of `ranks` renders, composed with the others. Each rank holds only the tubes
+// that reach its slices at `tubeReach` (below 0: the frame's own factor).
 std::vector<Frame> RenderSplit(const Phantom& p,
                                int ranks,
                                const Camera& camera,
                                const DisplayState& display,
-                               int hiddenSubtree)
+                               int hiddenSubtree,
+                               double tubeReach = -1.0)
 {
+  const double reach = tubeReach < 0.0 ? display.tubeFactor : tubeReach;
   ThreadExchange shared(ranks);
   std::vector<Frame> frames(static_cast<std::size_t>(ranks));
   std::vector<std::thread> threads;
@@ -147,12 +150,11 @@ std::vector<Frame> RenderSplit(const Phantom& p,
       [&, r]
       {
         const Slab slab = Slab::Split(p.image.GetGrid(), r, ranks);
-        // Each rank holds only the tubes that reach its slices at the frame's factor.
         Scene piece = MakePieceScene(slab,
                                      PieceOf(p.image, slab),
                                      PieceOf(p.labels, slab),
                                      p.labels.Objects(),
-                                     TubesOfPiece(p.tubes, slab, display.tubeFactor));
+                                     TubesOfPiece(p.tubes, slab, reach));
         if (hiddenSubtree > 0)
         {
           piece.Tubes().SetSubtreeVisible(hiddenSubtree, false);
@@ -599,30 +601,7 @@ TEST(PieceRendering, TubesCutAtFactorZeroDrawTheSameAtAnyFactor)
   display.window = 700.0;
   display.level = 350.0;
   const Frame one = Render(whole, { camera, display });
-  ThreadExchange shared(2);
-  std::vector<Frame> frames(2);
-  std::vector<std::thread> threads;
-  for (int r = 0; r < 2; ++r)
-  {
-    threads.emplace_back(
-      [&, r]
-      {
-        const Slab slab = Slab::Split(p.image.GetGrid(), r, 2);
-        Scene piece = MakePieceScene(slab,
-                                     PieceOf(p.image, slab),
-                                     PieceOf(p.labels, slab),
-                                     p.labels.Objects(),
-                                     TubesOfPiece(p.tubes, slab, 0.0));
-        ThreadExchange::Member exchange(shared, r);
-        PieceRenderer renderer;
-        frames[static_cast<std::size_t>(r)] =
-          renderer.Render(piece, slab, camera, display, exchange);
-      });
-  }
-  for (std::thread& t : threads)
-  {
-    t.join();
-  }
+  const std::vector<Frame> frames = RenderSplit(p, 2, camera, display, 0, 0.0);
   for (const Frame& f : frames)
   {
     EXPECT_EQ(f.object, one.object);
