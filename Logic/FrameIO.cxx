@@ -59,6 +59,11 @@ void WritePng(const std::vector<std::uint8_t>& pixels,
   // then searches (a 3600-frame turntable slowed from 110 to 1 frame/s).
   static std::once_flag once;
   std::call_once(once, [] { itk::PNGImageIOFactory::RegisterOneFactory(); });
+  if (channels != 1 && channels != 4)
+  {
+    throw Error(path + ": a PNG is written from 1 (grey) or 4 (RGBA) channels, not " +
+                std::to_string(channels));
+  }
   if (pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
                          static_cast<std::size_t>(channels))
   {

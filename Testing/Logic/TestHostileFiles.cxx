@@ -617,6 +617,17 @@ TEST(HostileFiles, WritingManyPicturesRegistersNoFactoriesEachTime)
   EXPECT_EQ(itk::ObjectFactoryBase::GetRegisteredFactories().size(), factories);
 }
 
+TEST(HostileFiles, APngOfThreeChannelsIsRefusedNotOverrun)
+{
+  // Only grey and RGBA are written; three channels were once read as four, past the buffer.
+  const std::string dir = test::ScratchDir("hostile-png-channels");
+  const std::vector<std::uint8_t> rgb(4 * 4 * 3, 128);
+  EXPECT_NE(test::ErrorOf([&] { WritePng(rgb, 4, 4, 3, dir + "/rgb.png"); })
+              .find("rgb.png: a PNG is written from 1 (grey) or 4 (RGBA) channels, not 3"),
+            std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/rgb.png"));
+}
+
 namespace
 {
 std::string Base64Of(const std::string& bytes)

@@ -45,10 +45,13 @@ std::size_t CountOf(const std::string& text, const std::string& what)
 // A small PNG of one colour, w x h.
 std::string Png(const std::string& path, int w, int h, std::uint8_t red)
 {
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w * h * 3), 0);
-  for (std::size_t i = 0; i < rgb.size(); i += 3)
-    rgb[i] = red;
-  WritePng(rgb, w, h, 3, path);
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(w * h * 4), 0);
+  for (std::size_t i = 0; i < rgba.size(); i += 4)
+  {
+    rgba[i] = red;
+    rgba[i + 3] = 255;
+  }
+  WritePng(rgba, w, h, 4, path);
   return path;
 }
 
