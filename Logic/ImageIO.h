@@ -35,8 +35,8 @@ struct SliceRange
 
 /// ReadVolume for some slices only: the volume's grid is those slices' part of the file's.
 /// Uncompressed MetaImage (.mha/.mhd), NIfTI and raw NRRD files are read for those slices alone;
-/// other formats are read whole and cut (the whole file's pixels are held while that lasts). Throws as ReadVolume,
-/// and for slices the file does not have.
+/// other formats are read whole and cut (the whole file's pixels are held while that lasts). Throws
+/// as ReadVolume, and for slices the file does not have.
 SEGRC_LOGIC_EXPORT Volume ReadVolumeSlices(const std::string& path,
                                            SliceRange slices,
                                            std::vector<std::string>* warnings = nullptr);

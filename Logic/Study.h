@@ -47,9 +47,9 @@ struct Study
 SEGRC_LOGIC_EXPORT Study LoadStudy(const StudyFiles& files);
 
 /// LoadStudy for one rank of a split study: the image and label maps hold only slices
-/// [begin, end) of the image's third axis (ReadVolumeSlices: an uncompressed MetaImage or a raw
-/// NRRD is read for them alone), their objects are those in the slices, and the tubes are all there. A
-/// threshold, or a DICOM folder, needs the whole image: the study is loaded whole and cut.
+/// [begin, end) of the image's third axis (ReadVolumeSlices: an uncompressed MetaImage, a NIfTI or
+/// a raw NRRD is read for them alone), their objects are those in the slices, and the tubes are all
+/// there. A threshold, or a DICOM folder, needs the whole image: the study is loaded whole and cut.
 /// `grid` gets the image file's whole grid. Throws as LoadStudy, and for slices the image does
 /// not have.
 SEGRC_LOGIC_EXPORT Study LoadStudySlices(const StudyFiles& files, int begin, int end, Grid& grid);
