@@ -138,49 +138,72 @@ BoundaryVoxels OrderedBoundary(const BoundaryVoxels& found,
 
 namespace
 {
-// Whether a sphere about `centre` of radius `radius` (mm) reaches slices [begin, end) of the
-// grid, with half a slice each side: the trilinear cells and the voxel spheres' reach.
-bool ReachesSlices(const Grid& grid, const glm::dvec3& centre, double radius, int begin, int end)
+// Whether spheres reach a slab's piece: slices [begin, end) of the grid, with half a slice each
+// side (the trilinear cells and the voxel spheres' reach).
+struct PieceReach
 {
-  const glm::dvec3 at = grid.IndexFromWorld(centre);
-  // A point off the grid's ends belongs to its nearest slice (OwnSpheres' rule).
-  const double top = grid.dims.z - 1;
-  const int slice = static_cast<int>(std::min(std::max(std::round(at.z), 0.0), top));
-  if (slice >= begin && slice < end)
+  explicit PieceReach(const Slab& slab)
+    : grid(slab.whole)
+    , begin(slab.pieceBegin)
+    , end(slab.pieceEnd)
   {
-    return true;
+    // How far the third index moves per mm: the length of its row of the world-to-index map,
+    // the same everywhere on the grid.
+    const glm::dvec3 at = grid.IndexFromWorld(glm::dvec3(0.0));
+    glm::dvec3 row;
+    for (int a = 0; a < 3; ++a)
+    {
+      glm::dvec3 step(0.0);
+      step[a] = 1.0;
+      row[a] = grid.IndexFromWorld(step).z - at.z;
+    }
+    slicesPerMm = glm::length(row);
   }
-  // How far the third index moves per mm: the length of its row of the world-to-index map.
-  glm::dvec3 row;
-  for (int a = 0; a < 3; ++a)
+  bool Reaches(const glm::dvec3& centre, double radius) const
   {
-    glm::dvec3 step(0.0);
-    step[a] = 1.0;
-    row[a] = grid.IndexFromWorld(centre + step).z - at.z;
+    const double k = grid.IndexFromWorld(centre).z;
+    // A point off the grid's ends belongs to its nearest slice (OwnSpheres' rule).
+    const double top = grid.dims.z - 1;
+    const int slice = static_cast<int>(std::min(std::max(std::round(k), 0.0), top));
+    if (slice >= begin && slice < end)
+    {
+      return true;
+    }
+    const double reach = radius * slicesPerMm;
+    return k + reach >= begin - 0.5 && k - reach <= end - 0.5;
   }
-  const double reach = radius * glm::length(row);
-  return at.z + reach >= begin - 0.5 && at.z - reach <= end - 0.5;
-}
+
+  const Grid& grid;
+  int begin;
+  int end;
+  double slicesPerMm = 0.0;
+};
 } // namespace
 
 VesselTree TubesOfPiece(const VesselTree& whole, const Slab& slab, double factor)
 {
-  std::vector<Tube> tubes = whole.Tubes();
-  for (Tube& tube : tubes)
+  // Every tube's structure; points copied only for the tubes that reach the piece.
+  const PieceReach slabReach(slab);
+  std::vector<Tube> tubes;
+  tubes.reserve(whole.Tubes().size());
+  for (const Tube& tube : whole.Tubes())
   {
-    const bool reaches = std::any_of(
-      tube.points.begin(),
-      tube.points.end(),
-      [&](const TubePoint& p)
-      {
-        return ReachesSlices(
-          slab.whole, p.positionInWorld, factor * p.radiusInMm, slab.pieceBegin, slab.pieceEnd);
-      });
-    if (!reaches)
+    const bool reaches =
+      std::any_of(tube.points.begin(),
+                  tube.points.end(),
+                  [&](const TubePoint& p)
+                  { return slabReach.Reaches(p.positionInWorld, factor * p.radiusInMm); });
+    Tube kept;
+    kept.id = tube.id;
+    kept.name = tube.name;
+    kept.parentId = tube.parentId;
+    kept.parentPoint = tube.parentPoint;
+    kept.color = tube.color;
+    if (reaches)
     {
-      tube.points.clear();
-      tube.points.shrink_to_fit();
+      kept.points = tube.points;
     }
+    tubes.push_back(std::move(kept));
   }
   TreeValidation partial;
   partial.partial = true;
