@@ -1408,8 +1408,11 @@ void Rasterize(const Camera& camera,
     FindCapPlanes(in);
   }
   FindFootprints(in);
+  // Bands of at least 8 rows: a sphere is sorted, set up and tested for culling once in every
+  // band it reaches, so on the coarse grid of a moving frame (91 rows at k = 8.8) bands of one
+  // or two rows repeated that for each sphere a dozen times.
   const int height = camera.height;
-  const int bandCount = std::min(height, 64);
+  const int bandCount = std::max(1, std::min(64, height / 8));
   std::vector<std::vector<std::uint32_t>> bands = ListBands(in, bandCount);
   buffers.footprintPixels = static_cast<std::size_t>(in.footprintArea);
   FindScreenOffsets(in);
