@@ -239,8 +239,12 @@ TEST(TouchingObjects, OverlappingLayersCostWorkInProportionToTheLayers)
     {
       ASSERT_EQ(t.touching[o].size(), static_cast<std::size_t>(layers - 1)) << o;
       for (int p = 0, n = 0; p < layers; ++p)
+      {
         if (p != o)
+        {
           EXPECT_EQ(t.touching[o][n++], static_cast<std::uint32_t>(p));
+        }
+      }
     }
     for (std::size_t k = 0; k < b.indices.size(); ++k)
     {
