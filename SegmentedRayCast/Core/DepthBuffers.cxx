@@ -1391,7 +1391,8 @@ void Rasterize(const Camera& camera,
                bool deep,
                const float* opaqueDepth,
                DepthBuffers& buffers,
-               bool capCulling)
+               bool capCulling,
+               const Grid& lattice)
 {
   if (fronts)
   {
@@ -1401,7 +1402,7 @@ void Rasterize(const Camera& camera,
   FindTubeObjects(scene, in);
   in.capCulling = capCulling;
   in.deep = deep;
-  in.neighbourhood = MakeNeighbourhood(scene.LabelGrid());
+  in.neighbourhood = MakeNeighbourhood(lattice);
   in.planesOf.assign(scene.Objects().size(), -1);
   if (capCulling)
   {
@@ -1435,9 +1436,18 @@ void RasterizeSpheres(const Camera& camera,
                       bool deep,
                       const float* opaqueDepth,
                       DepthBuffers& buffers,
-                      bool capCulling)
+                      bool capCulling,
+                      const Grid* lattice)
 {
-  Rasterize(camera, scene, spheres, true, deep, opaqueDepth, buffers, capCulling);
+  Rasterize(camera,
+            scene,
+            spheres,
+            true,
+            deep,
+            opaqueDepth,
+            buffers,
+            capCulling,
+            lattice ? *lattice : scene.LabelGrid());
 }
 
 void ExtendDeepBacks(const Camera& camera,
@@ -1451,7 +1461,8 @@ void ExtendDeepBacks(const Camera& camera,
   {
     throw Error("deep backs: the buffers do not match the viewport");
   }
-  Rasterize(camera, scene, spheres, false, true, opaqueDepth, buffers, capCulling);
+  Rasterize(
+    camera, scene, spheres, false, true, opaqueDepth, buffers, capCulling, scene.LabelGrid());
 }
 
 } // namespace segrc

@@ -69,13 +69,16 @@ struct SEGRC_CORE_EXPORT DepthBuffers
 /// and set a deep back, given its own object's (Sphere::neighbours): about a voxel's worth of
 /// pixels whatever the margin, where its footprint grows with the margin squared. The
 /// buffers are the same either way; off is for the tests and the benchmark that show it.
+/// `lattice` is the grid the label spheres' neighbour masks are on: the scene's label grid by
+/// default, the cells' grid for coarse spheres (CoarseSpheres.h).
 SEGRC_CORE_EXPORT void RasterizeSpheres(const Camera& camera,
                                         const Scene& scene,
                                         const std::vector<Sphere>& spheres,
                                         bool deep,
                                         const float* opaqueDepth,
                                         DepthBuffers& buffers,
-                                        bool capCulling = true);
+                                        bool capCulling = true,
+                                        const Grid* lattice = nullptr);
 
 /// Block mode's buffers: every pixel whose ray (within the clipping range, and in front of any
 /// opaque geometry) crosses the block of the grid's voxel centres is the block's (object

@@ -753,13 +753,32 @@ void FrameRenderer::ZBuffer(const Scene& scene,
     frame_.stats.rasterMs = MsSince(start);
     return;
   }
-  // The spheres of the drawn objects, dilated, then the modified z-buffer.
-  scene.GatherSpheres(display, spheres_);
+  // The spheres of the drawn objects, dilated (or their cells'), then the modified z-buffer.
+  const bool coarse = coarseSpheres_ && display.mode == RenderMode::Deep;
+  if (coarse && (coarse_.scene != &scene || coarse_.serial != scene.Serial()))
+  {
+    coarse_ = MakeCoarseBoundary(scene);
+  }
+  if (coarse)
+  {
+    GatherCoarseSpheres(scene, coarse_, display, spheres_);
+  }
+  else
+  {
+    scene.GatherSpheres(display, spheres_);
+  }
   frame_.stats.spheres = spheres_.size();
+  frame_.stats.coarseBytes = coarse_.MemoryBytes();
   frame_.stats.gatherMs = MsSince(start);
   start = Clock::now();
-  RasterizeSpheres(
-    camera, scene, spheres_, display.mode == RenderMode::Deep, opaqueDepth, buffers_, capCulling_);
+  RasterizeSpheres(camera,
+                   scene,
+                   spheres_,
+                   display.mode == RenderMode::Deep,
+                   opaqueDepth,
+                   buffers_,
+                   capCulling_,
+                   coarse ? &coarse_.cells : nullptr);
   frame_.stats.rasterMs = MsSince(start);
   frame_.stats.footprintPixels = buffers_.footprintPixels;
 }

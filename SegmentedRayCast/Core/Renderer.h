@@ -10,6 +10,7 @@
 #include <glm/vec4.hpp>
 
 #include "Camera.h"
+#include "CoarseSpheres.h"
 #include "DeepGate.h"
 #include "DepthBuffers.h"
 #include "DisplayState.h"
@@ -49,6 +50,7 @@ struct FrameStats
   double castMs = 0.0;
   std::size_t bufferBytes = 0; ///< the z-buffers plus this frame's outputs
   std::size_t gateBytes = 0;   ///< gated deep rays: the objects' gates (DeepGates), kept
+  std::size_t coarseBytes = 0; ///< coarse spheres: the cells (CoarseBoundary), kept
   /// Margin reuse (FrameRenderer::SetMarginReuse): drawn pixels whose extreme was kept from the
   /// frame before (only their spans' new ends were cast), and drawn pixels cast afresh. Without
   /// reuse every drawn pixel is cast afresh.
@@ -158,6 +160,13 @@ public:
   /// depth (its copy), plus the previous frame's spheres. Off, frames are cast by the same code
   /// as ever.
   void SetMarginReuse(bool on) { marginReuse_ = on; }
+  /// Coarse spheres, off by default (for moving frames only): in deep mode, label objects are
+  /// drawn from the spheres of their boundary voxels' 2x2x2 cells (CoarseSpheres.h), about a
+  /// quarter as many, each holding the voxels' spheres. The frame draws every pixel the voxels
+  /// would and more, up to half a voxel diagonal beyond the objects' dilated surfaces; its ids
+  /// are the scene's (a cell's first boundary voxel). Superficial frames ignore it (a cell's
+  /// chord is not a voxel's). Memory: 12 bytes per cell, built once per scene (its Serial()).
+  void SetCoarseSpheres(bool on) { coarseSpheres_ = on; }
 
 private:
   // The phases of Render after validate and reset (RayCasting.h lists them all).
@@ -206,6 +215,8 @@ private:
   bool brickSkipping_ = true;
   bool capCulling_ = true;
   bool marginReuse_ = false;
+  bool coarseSpheres_ = false;
+  CoarseBoundary coarse_;
   bool previousValid_ = false;
   Previous previous_;
   std::vector<Sphere> spheres_;

@@ -328,54 +328,59 @@ void Scene::GatherSpheres(const DisplayState& display, std::vector<Sphere>& sphe
 {
   spheres.clear();
   const double voxelRadius = VoxelSphereRadius();
+  // Label objects come first, in the boundary voxels' own order.
   for (std::size_t i = 0; i < objects_.size(); ++i)
   {
-    if (!IsDrawn(i))
+    const SceneObject& o = objects_[i];
+    const double r = voxelRadius + display.LabelMarginOf(i);
+    if (o.kind != ObjectKind::Label || !IsDrawn(i) || !(r > 0.0))
     {
       continue;
     }
-    const SceneObject& o = objects_[i];
-    const auto object = static_cast<std::uint32_t>(i);
-    if (o.kind == ObjectKind::Label)
+    // The spheres of touching objects bound this one's fronts too, when every such object is
+    // drawn with the same radius (the cap's bounds assume one radius).
+    bool touchingAlike = true;
+    for (const std::uint32_t j : touching_.touching[i])
     {
-      // Label objects come first, in the boundary voxels' own order.
-      const BoundaryObject& b = boundary_.objects[i];
-      const double r = voxelRadius + display.LabelMarginOf(i);
-      if (!(r > 0.0))
-      {
-        continue;
-      }
-      // The spheres of touching objects bound this one's fronts too, when every such object is
-      // drawn with the same radius (the cap's bounds assume one radius).
-      bool touchingAlike = true;
-      for (const std::uint32_t j : touching_.touching[i])
-      {
-        touchingAlike = touchingAlike && IsDrawn(j) && objects_[j].kind == ObjectKind::Label &&
-                        voxelRadius + display.LabelMarginOf(j) == r;
-      }
-      for (std::uint32_t k = b.first; k < b.first + b.count; ++k)
-      {
-        const std::uint32_t v = boundary_.indices[k];
-        spheres.push_back({ labelGrid_.WorldFromIndex(glm::dvec3(labelGrid_.IndexFromLinear(v))),
-                            r,
-                            object,
-                            v,
-                            neighbours_[k],
-                            neighbours_[k] | (touchingAlike ? touching_.masks[k] : 0u) });
-      }
+      touchingAlike = touchingAlike && IsDrawn(j) && objects_[j].kind == ObjectKind::Label &&
+                      voxelRadius + display.LabelMarginOf(j) == r;
     }
-    else
+    const BoundaryObject& b = boundary_.objects[i];
+    const auto object = static_cast<std::uint32_t>(i);
+    for (std::uint32_t k = b.first; k < b.first + b.count; ++k)
     {
-      const Tube& t = *tree_.FindTube(o.tubeId);
-      const double factor = display.TubeFactorOf(i);
-      for (std::size_t p = 0; p < t.points.size(); ++p)
+      const std::uint32_t v = boundary_.indices[k];
+      spheres.push_back({ labelGrid_.WorldFromIndex(glm::dvec3(labelGrid_.IndexFromLinear(v))),
+                          r,
+                          object,
+                          v,
+                          neighbours_[k],
+                          neighbours_[k] | (touchingAlike ? touching_.masks[k] : 0u) });
+    }
+  }
+  AppendTubeSpheres(display, spheres);
+}
+
+void Scene::AppendTubeSpheres(const DisplayState& display, std::vector<Sphere>& spheres) const
+{
+  for (std::size_t i = 0; i < objects_.size(); ++i)
+  {
+    const SceneObject& o = objects_[i];
+    if (o.kind != ObjectKind::Tube || !IsDrawn(i))
+    {
+      continue;
+    }
+    const Tube& t = *tree_.FindTube(o.tubeId);
+    const double factor = display.TubeFactorOf(i);
+    for (std::size_t p = 0; p < t.points.size(); ++p)
+    {
+      const double r = t.points[p].radiusInMm * factor;
+      if (r > 0.0)
       {
-        const double r = t.points[p].radiusInMm * factor;
-        if (r > 0.0)
-        {
-          spheres.push_back(
-            { t.points[p].positionInWorld, r, object, static_cast<std::uint32_t>(p) });
-        }
+        spheres.push_back({ t.points[p].positionInWorld,
+                            r,
+                            static_cast<std::uint32_t>(i),
+                            static_cast<std::uint32_t>(p) });
       }
     }
   }

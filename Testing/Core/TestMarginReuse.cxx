@@ -127,16 +127,24 @@ Drag DragMargin(const Scene& scene,
                 const Camera& camera,
                 const DisplayState& base,
                 int ownObject,
-                const std::string& what)
+                const std::string& what,
+                bool coarse = false)
 {
   Drag drag;
   FrameRenderer renderer;
   renderer.SetMarginReuse(true);
+  renderer.SetCoarseSpheres(coarse);
+  auto freshFrame = [&](const DisplayState& display)
+  {
+    FrameRenderer fresh;
+    fresh.SetCoarseSpheres(coarse);
+    return fresh.Render(scene, camera, display);
+  };
   for (int step = 0; step <= 24; ++step)
   {
     const DisplayState display = AtMargin(base, 0.25 * step, ownObject);
     const Frame& frame = renderer.Render(scene, camera, display);
-    const Frame fresh = FrameRenderer().Render(scene, camera, display);
+    const Frame fresh = freshFrame(display);
     const std::string where = what + ", margin " + std::to_string(0.25 * step);
     ExpectMatchesFresh(frame, fresh, where);
     EXPECT_EQ(frame.stats.reusedPixels + frame.stats.freshPixels, fresh.stats.markedPixels)
@@ -154,7 +162,7 @@ Drag DragMargin(const Scene& scene,
   {
     const DisplayState display = AtMargin(base, 0.25 * step, ownObject);
     const Frame& frame = renderer.Render(scene, camera, display);
-    const Frame fresh = FrameRenderer().Render(scene, camera, display);
+    const Frame fresh = freshFrame(display);
     EXPECT_TRUE(SameFrame(frame, fresh)) << what << ", shrinking to " << 0.25 * step;
     EXPECT_EQ(frame.stats.reusedPixels, 0u) << what << ", shrinking to " << 0.25 * step;
     drag.frames.push_back(frame);
@@ -179,14 +187,15 @@ void ExpectDragOnThreads(const Scene& scene,
                          const Camera& camera,
                          const DisplayState& base,
                          double mostSamples,
-                         const std::string& what)
+                         const std::string& what,
+                         bool coarse = false)
 {
   const unsigned threads = GetThreadCount();
   std::vector<Drag> drags;
   for (const unsigned count : { 1u, 2u, 5u })
   {
     SetThreadCount(count);
-    drags.push_back(DragMargin(scene, camera, base, -1, what));
+    drags.push_back(DragMargin(scene, camera, base, -1, what, coarse));
     ExpectReuse(drags.back(), mostSamples, what + ", " + std::to_string(count) + " threads");
   }
   SetThreadCount(threads);
@@ -203,6 +212,16 @@ TEST(MarginReuse, ZoomedOrganDeep)
   DisplayState display;
   display.mode = RenderMode::Deep;
   ExpectDragOnThreads(scene, ViewOf(scene, 128), display, 0.2, "organ deep");
+}
+
+// A moving frame's coarse spheres (FrameRenderer::SetCoarseSpheres) are gathered anew at each
+// margin as the voxels' are: reuse holds on them the same way.
+TEST(MarginReuse, ZoomedOrganDeepOnCoarseSpheres)
+{
+  const Scene scene = ShowOnly("organ");
+  DisplayState display;
+  display.mode = RenderMode::Deep;
+  ExpectDragOnThreads(scene, ViewOf(scene, 96), display, 0.2, "organ deep, coarse", true);
 }
 
 TEST(MarginReuse, ZoomedKidneySuperficial)

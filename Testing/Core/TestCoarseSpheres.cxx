@@ -1,0 +1,298 @@
+// Coarse spheres (CoarseSpheres.h, FrameRenderer::SetCoarseSpheres), what moving deep frames
+// draw label objects from: each object's 2x2x2 cells must hold exactly its boundary voxels with
+// the right neighbour masks; every cell sphere must hold its voxels' spheres; a coarse frame must
+// draw every pixel the voxels' frame draws, its fronts no farther and its values no smaller where
+// the owner is the same; cap culling and the thread count must leave it bit-identical; and
+// superficial frames must not change.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "BoundaryVoxels.h"
+#include "CoarseSpheres.h"
+#include "FrameCompare.h"
+#include "Parallel.h"
+#include "Phantom.h"
+#include "Renderer.h"
+#include "StandardViews.h"
+
+using namespace segrc;
+
+namespace
+{
+using test::SameFrame;
+
+struct PhantomScene
+{
+  Phantom phantom;
+  Scene scene;
+};
+
+const PhantomScene& SharedPhantom()
+{
+  static const PhantomScene* shared = []
+  {
+    auto* s = new PhantomScene{ MakePhantom({ 96, 96, 40 }), Scene() };
+    s->scene = Scene(s->phantom.image);
+    s->scene.SetLabels(s->phantom.labels, ExtractBoundaryVoxels(s->phantom.labels));
+    return s;
+  }();
+  return *shared;
+}
+
+// A ring and a box of labels 1 and 2 (touching nothing) on a grid of odd dimensions with the
+// given spacing and direction, so cells at the far faces hold a single layer of voxels.
+struct ShapeScene
+{
+  LabelMap labels;
+  Scene scene;
+};
+
+std::unique_ptr<ShapeScene> Shapes(const glm::dvec3& spacing, const glm::dmat3& direction)
+{
+  Grid g;
+  g.dims = { 47, 43, 29 };
+  g.spacing = spacing;
+  g.direction = direction;
+  g.origin = -(direction * (spacing * (glm::dvec3(g.dims) * 0.5)));
+  auto grey = std::make_shared<std::vector<std::int16_t>>(g.VoxelCount());
+  auto labels = std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 0);
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int j = 0; j < g.dims.y; ++j)
+      for (int i = 0; i < g.dims.x; ++i)
+      {
+        const std::size_t v = g.LinearIndex(i, j, k);
+        const glm::dvec3 p(i - 16.0, j - 22.0, k - 15.0);
+        if (std::hypot(std::hypot(p.x, p.y) - 9.0, p.z) < 4.0)
+          (*labels)[v] = 1;
+        else if (i > 32 && i < 46 && j > 8 && j < 42 && k > 6 && k < 28)
+          (*labels)[v] = 2;
+        (*grey)[v] = static_cast<std::int16_t>(100 + 7 * ((i * 13 + j * 7 + k * 3) % 50));
+      }
+  auto s = std::make_unique<ShapeScene>();
+  s->labels = LabelMap::FromVector(g, labels);
+  s->labels.DiscoverObjects();
+  s->scene = Scene(Volume::FromVector(g, grey));
+  s->scene.SetLabels(s->labels, ExtractBoundaryVoxels(s->labels));
+  return s;
+}
+
+glm::dmat3 Rotated()
+{
+  return glm::dmat3(glm::rotate(glm::dmat4(1.0), 0.6, glm::normalize(glm::dvec3(1.0, 2.0, 0.5))));
+}
+
+// The cell of a label-grid voxel, as a linear index of the cells' grid.
+std::uint32_t CellOf(const Grid& labels, const Grid& cells, std::uint32_t voxel)
+{
+  const glm::ivec3 v = labels.IndexFromLinear(voxel);
+  return static_cast<std::uint32_t>(cells.LinearIndex(v.x / 2, v.y / 2, v.z / 2));
+}
+
+// Checks one object's cells against its boundary voxels by brute force.
+void ExpectCellsOfObject(const Scene& scene, const CoarseBoundary& coarse, std::size_t o)
+{
+  const Grid& labels = scene.LabelGrid();
+  const BoundaryObject& b = scene.Boundary().objects[o];
+  std::set<std::uint32_t> expected;
+  std::set<std::uint32_t> voxels;
+  for (std::uint32_t k = b.first; k < b.first + b.count; ++k)
+  {
+    expected.insert(CellOf(labels, coarse.cells, scene.Boundary().indices[k]));
+    voxels.insert(scene.Boundary().indices[k]);
+  }
+  const std::set<std::uint32_t> cells(coarse.index.begin() + coarse.first[o],
+                                      coarse.index.begin() + coarse.first[o + 1]);
+  ASSERT_EQ(cells, expected) << "object " << o;
+  ASSERT_EQ(coarse.first[o + 1] - coarse.first[o], cells.size()) << "object " << o;
+  for (std::uint32_t c = coarse.first[o]; c < coarse.first[o + 1]; ++c)
+  {
+    EXPECT_TRUE(voxels.count(coarse.point[c])) << "cell " << c << ": its point is no voxel";
+    EXPECT_EQ(CellOf(labels, coarse.cells, coarse.point[c]), coarse.index[c]) << "cell " << c;
+    const glm::ivec3 v = coarse.cells.IndexFromLinear(coarse.index[c]);
+    std::uint32_t mask = 0;
+    for (int n = 0; n < 26; ++n)
+    {
+      const glm::ivec3 w = v + NeighbourOffset(n);
+      const bool inside = glm::all(glm::greaterThanEqual(w, glm::ivec3(0))) &&
+                          glm::all(glm::lessThan(w, coarse.cells.dims));
+      if (inside &&
+          cells.count(static_cast<std::uint32_t>(coarse.cells.LinearIndex(w.x, w.y, w.z))))
+        mask |= 1u << n;
+    }
+    EXPECT_EQ(coarse.neighbours[c], mask) << "cell " << c;
+  }
+}
+
+// Every voxel sphere lies inside the sphere of its cell, at a margin.
+void ExpectCellSpheresHoldVoxelSpheres(const Scene& scene, double margin)
+{
+  const CoarseBoundary coarse = MakeCoarseBoundary(scene);
+  DisplayState display;
+  display.labelMarginMm = margin;
+  std::vector<Sphere> fine;
+  std::vector<Sphere> cells;
+  scene.GatherSpheres(display, fine);
+  GatherCoarseSpheres(scene, coarse, display, cells);
+  ASSERT_LT(cells.size(), fine.size());
+  std::map<std::pair<std::uint32_t, std::uint32_t>, const Sphere*> cellOf;
+  for (const Sphere& s : cells)
+    cellOf[{ s.object, CellOf(scene.LabelGrid(), coarse.cells, s.point) }] = &s;
+  for (const Sphere& s : fine)
+  {
+    const auto at = cellOf.find({ s.object, CellOf(scene.LabelGrid(), coarse.cells, s.point) });
+    ASSERT_NE(at, cellOf.end()) << "voxel " << s.point << " has no cell sphere";
+    const Sphere& c = *at->second;
+    EXPECT_LE(glm::length(c.center - s.center) + s.radius, c.radius * (1.0 + 1e-12))
+      << "voxel " << s.point << " at margin " << margin;
+  }
+}
+
+// The coarse frame against the voxels' frame: every drawn pixel drawn, fronts no farther, and
+// (exact MIP, the same owner: a span that holds the voxels' span) values no smaller.
+void ExpectCovers(const Frame& coarse, const Frame& fine, const std::string& what)
+{
+  ASSERT_EQ(coarse.object.size(), fine.object.size()) << what;
+  std::size_t drawn = 0;
+  std::size_t sameOwner = 0;
+  for (std::size_t p = 0; p < fine.object.size(); ++p)
+  {
+    if (fine.object[p] < 0)
+      continue;
+    ++drawn;
+    ASSERT_GE(coarse.object[p], 0) << what << ": pixel " << p << " not drawn";
+    ASSERT_LE(coarse.viewDepth[p], fine.viewDepth[p] + 1e-4f) << what << ": pixel " << p;
+    if (coarse.object[p] == fine.object[p])
+    {
+      ++sameOwner;
+      ASSERT_GE(coarse.value[p], fine.value[p] - 1e-4f * std::abs(fine.value[p]))
+        << what << ": pixel " << p;
+    }
+  }
+  EXPECT_GT(drawn, 200u) << what;
+  EXPECT_GT(sameOwner, drawn / 2) << what;
+}
+
+Frame RenderCoarse(const Scene& scene,
+                   const Camera& camera,
+                   const DisplayState& display,
+                   bool capCulling = true)
+{
+  FrameRenderer renderer;
+  renderer.SetCoarseSpheres(true);
+  renderer.SetCapCulling(capCulling);
+  return renderer.Render(scene, camera, display);
+}
+
+// A perspective and a parallel view, from above the anterior one, zoomed (as vtkCamera::Zoom).
+std::vector<Camera> Views(const Grid& grid, int size, double zoom = 1.0)
+{
+  Camera camera = Azimuth(MakeStandardView(grid, StandardView::Anterior, size, size), 23.0);
+  camera.position += 0.3 * glm::length(camera.position - camera.focalPoint) * camera.viewUp;
+  camera.viewAngle /= zoom;
+  camera.parallelScale /= zoom;
+  Camera parallel = camera;
+  parallel.parallel = true;
+  return { camera, parallel };
+}
+} // namespace
+
+TEST(CoarseSpheres, CellsAreTheBoundaryVoxelsCells)
+{
+  const Scene& phantom = SharedPhantom().scene;
+  const CoarseBoundary coarse = MakeCoarseBoundary(phantom);
+  ASSERT_EQ(coarse.first.size(), phantom.Boundary().objects.size() + 1);
+  for (std::size_t o = 0; o < phantom.Boundary().objects.size(); ++o)
+    ExpectCellsOfObject(phantom, coarse, o);
+  const auto shapes = Shapes(glm::dvec3(0.7, 0.9, 1.6), Rotated());
+  const CoarseBoundary odd = MakeCoarseBoundary(shapes->scene);
+  EXPECT_EQ(odd.cells.dims, glm::ivec3(24, 22, 15));
+  for (std::size_t o = 0; o < shapes->scene.Boundary().objects.size(); ++o)
+    ExpectCellsOfObject(shapes->scene, odd, o);
+  // A quarter as many, about, on a smooth surface.
+  EXPECT_LT(coarse.index.size(), phantom.Boundary().indices.size() / 2);
+  EXPECT_GE(coarse.MemoryBytes(), 12 * coarse.index.size());
+}
+
+TEST(CoarseSpheres, CellSpheresHoldTheVoxelSpheres)
+{
+  for (const double margin : { 0.0, 2.5 })
+  {
+    ExpectCellSpheresHoldVoxelSpheres(SharedPhantom().scene, margin);
+    ExpectCellSpheresHoldVoxelSpheres(Shapes(glm::dvec3(0.7, 0.9, 1.6), Rotated())->scene, margin);
+  }
+}
+
+TEST(CoarseSpheres, DeepFramesDrawEveryPixelTheVoxelsDraw)
+{
+  const auto shapes = Shapes(glm::dvec3(0.7, 0.9, 1.6), Rotated());
+  const std::vector<const Scene*> scenes{ &SharedPhantom().scene, &shapes->scene };
+  for (const Scene* scene : scenes)
+    for (const Camera& camera : Views(scene->Image().GetGrid(), 120))
+      for (const double margin : { 0.0, 3.0 })
+      {
+        DisplayState display;
+        display.mode = RenderMode::Deep;
+        display.labelMarginMm = margin;
+        const Frame fine = FrameRenderer().Render(*scene, camera, display);
+        const Frame coarse = RenderCoarse(*scene, camera, display);
+        const std::string what = std::string(camera.parallel ? "parallel" : "perspective") +
+                                 ", margin " + std::to_string(margin);
+        ExpectCovers(coarse, fine, what);
+        EXPECT_LT(coarse.stats.spheres, fine.stats.spheres / 2) << what;
+        EXPECT_GT(coarse.stats.coarseBytes, 0u) << what;
+      }
+}
+
+TEST(CoarseSpheres, CapCullingAndThreadsLeaveTheFrameBitIdentical)
+{
+  const auto shapes = Shapes(glm::dvec3(0.7, 0.9, 1.6), Rotated());
+  const unsigned threads = GetThreadCount();
+  const std::vector<const Scene*> scenes{ &SharedPhantom().scene, &shapes->scene };
+  for (const Scene* scene : scenes)
+    for (const Camera& camera : Views(scene->Image().GetGrid(), 100, 3.0))
+      for (const double margin : { 0.0, 3.0, 8.0 })
+      {
+        DisplayState display;
+        display.mode = RenderMode::Deep;
+        display.sampling = Sampling::Step;
+        display.labelMarginMm = margin;
+        const std::string what = std::string(camera.parallel ? "parallel" : "perspective") +
+                                 ", margin " + std::to_string(margin);
+        SetThreadCount(2);
+        const Frame culled = RenderCoarse(*scene, camera, display);
+        const Frame whole = RenderCoarse(*scene, camera, display, false);
+        EXPECT_TRUE(SameFrame(culled, whole)) << what;
+        if (margin == 8.0)
+        {
+          EXPECT_LT(culled.stats.footprintPixels, whole.stats.footprintPixels / 2) << what;
+        }
+        for (const unsigned count : { 1u, 5u })
+        {
+          SetThreadCount(count);
+          EXPECT_TRUE(SameFrame(culled, RenderCoarse(*scene, camera, display)))
+            << what << ", " << count << " threads";
+        }
+      }
+  SetThreadCount(threads);
+}
+
+TEST(CoarseSpheres, SuperficialFramesAreTheVoxels)
+{
+  const Scene& scene = SharedPhantom().scene;
+  for (const Camera& camera : Views(scene.Image().GetGrid(), 100))
+  {
+    DisplayState display;
+    display.mode = RenderMode::Superficial;
+    display.labelMarginMm = 2.0;
+    const Frame coarse = RenderCoarse(scene, camera, display);
+    EXPECT_TRUE(SameFrame(coarse, FrameRenderer().Render(scene, camera, display)));
+  }
+}
