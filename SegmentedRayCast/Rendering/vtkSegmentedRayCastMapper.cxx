@@ -190,6 +190,7 @@ void vtkSegmentedRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n"
      << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n"
      << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n"
+     << indent << "CoarseSpheresWhileMoving: " << this->CoarseSpheresWhileMoving << "\n"
      << indent << "LastGridSize: " << this->LastGridSize[0] << " x " << this->LastGridSize[1]
      << "\n";
 }
@@ -234,6 +235,15 @@ void vtkSegmentedRayCastMapper::SetAutoAdjustSampleDistances(vtkTypeBool on)
   {
     this->AutoAdjustSampleDistances = on;
     this->Superclass::Modified();
+  }
+}
+
+void vtkSegmentedRayCastMapper::SetCoarseSpheresWhileMoving(vtkTypeBool on)
+{
+  if (this->CoarseSpheresWhileMoving != on)
+  {
+    this->CoarseSpheresWhileMoving = on;
+    this->Superclass::Modified(); // the next moving frame's spheres differ: it casts afresh
   }
 }
 
@@ -658,6 +668,7 @@ bool vtkSegmentedRayCastMapper::RenderCore(const segrc::Camera& grid,
   Slot& slot = full && !moving ? this->Full : this->Coarse;
   ++this->Renders;
   slot.valid = false;
+  slot.renderer.SetCoarseSpheres(moving && this->CoarseSpheresWhileMoving);
   try
   {
     const Clock::time_point start = Clock::now();

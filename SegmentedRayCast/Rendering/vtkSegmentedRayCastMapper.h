@@ -126,6 +126,17 @@ public:
   vtkGetMacro(MaximumImageSampleDistance, float);
   ///@}
 
+  ///@{
+  /// Moving frames (an allocation under a second) in deep mode draw label objects from the
+  /// spheres of their boundary voxels' 2x2x2 cells (segrc::FrameRenderer::SetCoarseSpheres), on
+  /// by default: about a quarter as many spheres, each holding its voxels', so the z-buffer's
+  /// cost per sphere (most of a coarse grid's frame) falls fourfold. Objects then look up to half
+  /// a voxel diagonal fatter while moving; still frames, picks and pieces mode use the voxels.
+  void SetCoarseSpheresWhileMoving(vtkTypeBool on);
+  vtkGetMacro(CoarseSpheresWhileMoving, vtkTypeBool);
+  vtkBooleanMacro(CoarseSpheresWhileMoving, vtkTypeBool);
+  ///@}
+
   /// The grid the last frame was cast on (pixels; the viewport's size when k = 1), 0 x 0 before
   /// the first frame.
   vtkGetVector2Macro(LastGridSize, int);
@@ -170,6 +181,7 @@ private:
 
   bool ComposeWithGeometry = true;
   vtkTypeBool AutoAdjustSampleDistances = 1;
+  vtkTypeBool CoarseSpheresWhileMoving = 1;
   float ImageSampleDistance = 1.0f;
   float MinimumImageSampleDistance = 1.0f;
   float MaximumImageSampleDistance = 10.0f;

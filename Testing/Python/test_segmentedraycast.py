@@ -151,6 +151,10 @@ mapper = study.GetMapper()
 check(mapper.GetAutoAdjustSampleDistances() == 1 and mapper.GetImageSampleDistance() == 1.0
       and mapper.GetMinimumImageSampleDistance() == 1.0
       and mapper.GetMaximumImageSampleDistance() == 10.0, "the budget's defaults are VTK's")
+# Moving deep frames draw the label objects' 2x2x2 cells (on by default); off here, so the moving
+# frame below is the C++ frame of the voxels at half size.
+check(mapper.GetCoarseSpheresWhileMoving() == 1, "moving frames draw cells by default")
+mapper.CoarseSpheresWhileMovingOff()
 mapper.AutoAdjustSampleDistancesOff()
 mapper.SetImageSampleDistance(2.0)
 window.SetDesiredUpdateRate(15.0)
@@ -161,6 +165,7 @@ half = frame_pixels(study, camera, SIZE // 2)
 worst = max(abs(seen[3 * (y * SIZE + x) + k] - half[3 * ((y // 2) * (SIZE // 2) + x // 2) + k])
             for y in range(SIZE) for x in range(SIZE) for k in range(3))
 check(worst <= 1, "each pixel shows its grid pixel of the C++ frame (largest difference %d)" % worst)
+mapper.CoarseSpheresWhileMovingOn()
 mapper.AutoAdjustSampleDistancesOn()
 mapper.SetMaximumImageSampleDistance(4.0)
 window.SetDesiredUpdateRate(1e6)  # no frame can meet a microsecond

@@ -144,9 +144,12 @@ struct View
     return CameraFromVtk(renderer->GetActiveCamera(), width, height);
   }
   // The core's frame through this view's camera on a width x height grid.
-  Frame Core(int width, int height, const std::vector<float>* opaque = nullptr)
+  // The core's frame at a size; `moving`, as the mapper renders a moving frame (its coarse
+  // spheres in deep mode, CoarseSpheresWhileMoving).
+  Frame Core(int width, int height, const std::vector<float>* opaque = nullptr, bool moving = false)
   {
     FrameRenderer core;
+    core.SetCoarseSpheres(moving && mapper->GetCoarseSpheresWhileMoving());
     return core.Render(scene, ViewCamera(width, height), mapper->GetDisplayState(), opaque);
   }
   // RGB of the window, bottom row first.
@@ -229,7 +232,7 @@ TEST(FrameBudget, ATinyAllocationCastsACoarseGridThatIsTheCoresFrameAtThatSize)
     EXPECT_FLOAT_EQ(k, 3.0f);
     EXPECT_EQ(view.GridWidth(), 50);
     EXPECT_EQ(view.GridHeight(), 33);
-    const Frame core = view.Core(50, 33);
+    const Frame core = view.Core(50, 33, nullptr, true);
     EXPECT_GT(Drawn(core), 200u);
     ExpectSameFrame(view.mapper->GetLastFrame(), core, "a grid frame");
     ExpectStretched(view, core, "a grid frame in the window");
@@ -255,6 +258,26 @@ TEST(FrameBudget, AStillFrameIsTheCoresFullFrameBitForBit)
     ExpectSameFrame(view.mapper->GetLastFrame(), core, "a still frame");
     ExpectStretched(view, core, "a still frame in the window");
   }
+}
+
+TEST(FrameBudget, MovingDeepFramesDrawCellsAndStillFramesTheVoxels)
+{
+  auto t = MakeBalls();
+  View view(t->scene);
+  view.mapper->AutoAdjustSampleDistancesOff();
+  view.mapper->SetImageSampleDistance(2.0f);
+  EXPECT_TRUE(view.mapper->GetCoarseSpheresWhileMoving());
+  view.Render(kMoving);
+  const Frame moving = view.mapper->GetLastFrame();
+  ExpectSameFrame(moving, view.Core(75, 50, nullptr, true), "a moving frame");
+  view.Render(kStill);
+  const Frame still = view.mapper->GetLastFrame();
+  ExpectSameFrame(still, view.Core(75, 50), "a still frame at the same k");
+  EXPECT_LT(2 * moving.stats.spheres, still.stats.spheres);
+  // Off, moving frames draw the voxels too.
+  view.mapper->CoarseSpheresWhileMovingOff();
+  view.Render(kMoving);
+  ExpectSameFrame(view.mapper->GetLastFrame(), view.Core(75, 50), "moving, cells off");
 }
 
 TEST(FrameBudget, AFixedSampleDistanceIsUsedAsSetAtAnyRate)
@@ -388,9 +411,9 @@ TEST(FrameBudget, ComposesWithSurfacesAtAnyDistance)
       }
     // (The mapper reads only the grid rectangle the balls can cover: outside it no ray exists,
     // so the depth there changes nothing.)
-    const Frame core = view.Core(gw, gh, &nearest);
+    const Frame core = view.Core(gw, gh, &nearest, true);
     ExpectSameFrame(view.mapper->GetLastFrame(), core, "composed with planes");
-    const Frame free = view.Core(gw, gh);
+    const Frame free = view.Core(gw, gh, nullptr, true);
     EXPECT_LT(Drawn(core), Drawn(free)); // the planes cut the balls
   }
 }
@@ -530,7 +553,7 @@ TEST(FrameBudget, AMarginDragReusesTheLastMovingFrameAndLettingGoIsStill)
     view.mapper->SetDisplayState(d);
     view.Render(kMoving);
     const Frame& got = view.mapper->GetLastFrame();
-    const Frame want = view.Core(kWidth, kHeight);
+    const Frame want = view.Core(kWidth, kHeight, nullptr, true);
     ASSERT_EQ(got.object.size(), want.object.size());
     EXPECT_TRUE(SameBits(got.object, want.object)) << "margin " << d.labelMarginMm;
     EXPECT_TRUE(SameBits(got.point, want.point)) << "margin " << d.labelMarginMm;
