@@ -28,6 +28,7 @@ struct Options
   bool brickSkipping = true;
   bool capCulling = true;
   bool scale = false;
+  bool trace = false; ///< interactive: every moving frame's time, k and reuse, one line each
   std::vector<std::string> only; ///< sections to run; empty: all but the scale case
   std::string shared;
   bool Runs(const std::string& section) const;

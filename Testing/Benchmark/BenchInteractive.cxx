@@ -109,8 +109,10 @@ struct Motion
 {
   std::vector<double> ms;
   std::vector<double> k;
-  std::vector<double> zbufMs; // the core's z-buffer (gathering and rasterising the spheres)
-  std::vector<double> ownMs;  // the mapper's own part of the frame (its TimeToDraw)
+  std::vector<double> zbufMs;   // the core's z-buffer (gathering and rasterising the spheres)
+  std::vector<double> ownMs;    // the mapper's own part of the frame (its TimeToDraw)
+  std::vector<double> marginMm; // the drag's margin (0 in a rotation)
+  std::vector<std::size_t> reusedPixels; // pixels whose kept extreme was reused
   double stillMs = 0.0;
   double toStillMs = 0.0;
   bool identical = true;
@@ -223,6 +225,8 @@ Motion Rotate(Stage& s, const View& view, const DisplayState& display)
     m.k.push_back(s.mapper->GetImageSampleDistance());
     m.zbufMs.push_back(s.ZBufferMs());
     m.ownMs.push_back(1e3 * s.mapper->GetTimeToDraw());
+    m.marginMm.push_back(display.labelMarginMm);
+    m.reusedPixels.push_back(s.mapper->GetLastFrame().stats.reusedPixels);
   }
   FinishStill(s, *view.scene, display, m);
   return m;
@@ -242,6 +246,8 @@ Motion Drag(Stage& s, const View& view, DisplayState display)
     m.k.push_back(s.mapper->GetImageSampleDistance());
     m.zbufMs.push_back(s.ZBufferMs());
     m.ownMs.push_back(1e3 * s.mapper->GetTimeToDraw());
+    m.marginMm.push_back(mm);
+    m.reusedPixels.push_back(s.mapper->GetLastFrame().stats.reusedPixels);
   }
   FinishStill(s, *view.scene, display, m);
   return m;
@@ -324,6 +330,23 @@ std::string KRange(const std::vector<double>& k)
   const auto [lo, hi] = std::minmax_element(k.begin(), k.end());
   std::snprintf(text, sizeof text, "%.2f (%.2f-%.2f)", Median(k), *lo, *hi);
   return text;
+}
+
+// --trace: one line per moving frame.
+void PrintTrace(const Motion& m)
+{
+  for (std::size_t f = 0; f < m.ms.size(); ++f)
+  {
+    std::printf("    frame %2zu  margin %5.2f mm  %7.1f ms  k %5.2f  own %6.1f  zbuf %6.1f  "
+                "reused %zu\n",
+                f,
+                m.marginMm[f],
+                m.ms[f],
+                m.k[f],
+                m.ownMs[f],
+                m.zbufMs[f],
+                m.reusedPixels[f]);
+  }
 }
 
 void PrintMotion(const std::string& name, const Motion& m)
@@ -469,6 +492,7 @@ const View* FindView(const std::vector<View>& views, const std::string& prefix)
 // Returns VTK's median k by view.
 std::map<std::string, double> RunRotations(Stage& stage,
                                            const std::vector<View>& views,
+                                           bool trace,
                                            InteractiveSummary& sum)
 {
   struct Rotation
@@ -502,6 +526,8 @@ std::map<std::string, double> RunRotations(Stage& stage,
                 WorstAfterTwo(v.ms),
                 Median(v.k),
                 Median(m.k) / Median(v.k));
+    if (trace)
+      PrintTrace(m);
     std::fflush(stdout);
     Account(m, Median(v.k), sum);
   }
@@ -520,6 +546,7 @@ std::map<std::string, double> RunRotations(Stage& stage,
 void RunDrags(Stage& stage,
               const std::vector<View>& views,
               const std::map<std::string, double>& vtkK,
+              bool trace,
               InteractiveSummary& sum)
 {
   std::printf("%-30s %8s %8s %19s %6s %6s %9s %9s %5s | %8s %8s %6s %15s\n",
@@ -560,6 +587,8 @@ void RunDrags(Stage& stage,
                 c.Ratio(),
                 c.zbufTopMs,
                 c.frameTopMs);
+    if (trace)
+      PrintTrace(m);
     std::fflush(stdout);
     const auto vtk = vtkK.find(view->name);
     Account(m, vtk == vtkK.end() ? 0.0 : vtk->second, sum);
@@ -620,8 +649,8 @@ InteractiveSummary TimeInteractive(const Options& options)
   Stage stage;
   PrintHeaders();
   PrintEmptyFrame(stage);
-  const std::map<std::string, double> vtkK = RunRotations(stage, views, sum);
-  RunDrags(stage, views, vtkK, sum);
+  const std::map<std::string, double> vtkK = RunRotations(stage, views, options.trace, sum);
+  RunDrags(stage, views, vtkK, options.trace, sum);
   return sum;
 }
 

@@ -30,7 +30,7 @@ namespace
 {
 const char* kUsage =
   "usage: segrc_bench_render [--quick] [--frames N] [--shared DIR] [--only SECTION]...\n"
-  "                          [--scale] [--no-brick-skipping] [--no-cap-culling]\n"
+  "                          [--scale] [--trace] [--no-brick-skipping] [--no-cap-culling]\n"
   "sections: main zoomed real sampling growth gated window interactive scale\n";
 
 bool ParseOptions(int argc, char** argv, Options& options)
@@ -49,6 +49,8 @@ bool ParseOptions(int argc, char** argv, Options& options)
       options.only.push_back(argv[++a]);
     else if (arg == "--scale")
       options.scale = true;
+    else if (arg == "--trace")
+      options.trace = true;
     else if (arg == "--no-brick-skipping")
       options.brickSkipping = false;
     else if (arg == "--no-cap-culling")
