@@ -700,6 +700,20 @@ bool OnlyMarginsGrew(const DisplayState& before, const DisplayState& now, std::s
   return true;
 }
 
+// The drawn pixels' spans, summed (FrameStats::spanMm).
+double SpanTotal(const DepthBuffers& buffers)
+{
+  double total = 0.0;
+  for (std::size_t p = 0; p < buffers.object.size(); ++p)
+  {
+    if (buffers.object[p] >= 0)
+    {
+      total += std::max(0.0, buffers.backT[p] - buffers.frontT[p]);
+    }
+  }
+  return total;
+}
+
 // The same sphere, grown or not: what the z-buffer reads of the scene and the margins.
 bool SameSphereGrown(const Sphere& before, const Sphere& now)
 {
@@ -781,6 +795,7 @@ void FrameRenderer::ZBuffer(const Scene& scene,
                    coarse ? &coarse_.cells : nullptr);
   frame_.stats.rasterMs = MsSince(start);
   frame_.stats.footprintPixels = buffers_.footprintPixels;
+  frame_.stats.spanMm = SpanTotal(buffers_);
 }
 
 void FrameRenderer::Cast(const Scene& scene,

@@ -45,6 +45,9 @@ struct FrameStats
   std::size_t markedPixels = 0;
   std::size_t samples = 0;
   std::size_t footprintPixels = 0; ///< the z-buffer's work (DepthBuffers::footprintPixels)
+  /// The drawn pixels' spans summed (mm along their rays, before the block and opaque depth cut
+  /// them): what a fresh cast of this z-buffer would walk, reused pixels included. Block mode: 0.
+  double spanMm = 0.0;
   double gatherMs = 0.0;
   double rasterMs = 0.0;
   double castMs = 0.0;

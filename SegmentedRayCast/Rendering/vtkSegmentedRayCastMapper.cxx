@@ -410,6 +410,7 @@ double vtkSegmentedRayCastMapper::SampleDistanceFor(double allocatedMs, int widt
   // A new grid is cast afresh: its cost is a fresh frame's, not that of the reusing frames of a
   // margin drag, which cost a fraction of it.
   const FrameCost& cost = this->FreshCost.measured ? this->FreshCost : this->Cost;
+  const double msPerPixel = this->FreshMsPerPixel();
   if (!cost.measured)
   {
     // Nothing measured yet: a still frame measures the full cost; a moving one starts in the
@@ -421,7 +422,7 @@ double vtkSegmentedRayCastMapper::SampleDistanceFor(double allocatedMs, int widt
   {
     return hi; // the part that does not shrink already takes the allocation
   }
-  if (cost.msPerPixel <= 0.0)
+  if (msPerPixel <= 0.0)
   {
     return lo;
   }
@@ -431,13 +432,32 @@ double vtkSegmentedRayCastMapper::SampleDistanceFor(double allocatedMs, int widt
   // machine's noise, a view that happened to be cheap) then costs at most about twice the
   // budget, where it could otherwise ask for the full viewport; going coarser is never held
   // back.
-  double gridPixels = forPixels / cost.msPerPixel;
+  double gridPixels = forPixels / msPerPixel;
   if (allocatedMs < 1000.0)
   {
     gridPixels = std::min(gridPixels, 2.0 * this->Cost.gridPixels);
   }
   const double viewportPixels = static_cast<double>(width) * static_cast<double>(height);
   return std::clamp(std::sqrt(viewportPixels / gridPixels), lo, hi);
+}
+
+//----------------------------------------------------------------------------
+double vtkSegmentedRayCastMapper::FreshMsPerPixel() const
+{
+  // A fresh frame's cost per grid pixel now. After frames that reused the last fresh one (a
+  // growing margin) that fresh frame's cost is out of date: its margin was smaller, and the
+  // turn-back frame of a drag, cast afresh on a grid chosen from it, ran to twice the budget.
+  // So the z-buffer's part is the last frame's (every frame rebuilds it), and the rest is the
+  // fresh frame's grown with the spans a fresh cast would walk.
+  if (!this->FreshCost.measured || !this->Cost.measured)
+  {
+    return this->FreshCost.measured ? this->FreshCost.msPerPixel : this->Cost.msPerPixel;
+  }
+  const FrameCost& fresh = this->FreshCost;
+  const double growth =
+    fresh.spanPerPixel > 0.0 ? this->Cost.spanPerPixel / fresh.spanPerPixel : 1.0;
+  const double rest = std::max(0.0, fresh.msPerPixel - fresh.zbufMsPerPixel);
+  return this->Cost.zbufMsPerPixel + rest * growth;
 }
 
 //----------------------------------------------------------------------------
@@ -647,6 +667,9 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   this->Cost.gridPixels = static_cast<double>(grid.width) * static_cast<double>(grid.height);
   this->Cost.msPerPixel = scaledMs / this->Cost.gridPixels;
   this->Cost.fixedMs = std::max(0.0, totalMs - scaledMs);
+  const segrc::FrameStats& stats = this->Last->frame->stats;
+  this->Cost.zbufMsPerPixel = stats.rasterMs / this->Cost.gridPixels;
+  this->Cost.spanPerPixel = stats.spanMm / this->Cost.gridPixels;
   this->FrameFresh = this->Last && this->Last->frame && this->Last->frame->stats.reusedPixels == 0;
   if (this->FrameFresh)
   {

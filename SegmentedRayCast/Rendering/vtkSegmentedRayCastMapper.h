@@ -234,11 +234,14 @@ private:
     double msPerPixel = 0.0;
     double fixedMs = 0.0;
     double gridPixels = 0.0;
+    double zbufMsPerPixel = 0.0; // the z-buffer's part of msPerPixel
+    double spanPerPixel = 0.0;   // FrameStats::spanMm per grid pixel
   };
 
   double ChooseSampleDistance(vtkVolume* volume, const segrc::Camera& viewport);
   bool HoldsSampleDistance(double allocatedMs, const segrc::Camera& viewport) const;
   double SampleDistanceFor(double allocatedMs, int width, int height) const;
+  double FreshMsPerPixel() const;
   bool MarginsGrow(const segrc::DisplayState& kept) const;
   void MapGridPixels(int width, int height, const segrc::Camera& grid);
   bool CaptureDepth(vtkRenderer* renderer,
