@@ -85,6 +85,64 @@ void CellNeighbours(const Grid& cells,
                 }
               });
 }
+// The run of points from `first` that one sphere can stand for: each point within `reach` of
+// the run's middle point. Returns the run's end (one past its last point) and its middle.
+std::pair<std::size_t, std::size_t> PointRun(const std::vector<TubePoint>& points,
+                                             std::size_t first,
+                                             double reach)
+{
+  std::size_t end = first + 1;
+  std::size_t middle = first;
+  while (end < points.size())
+  {
+    const std::size_t m = (first + end) / 2;
+    bool holds = true;
+    for (std::size_t p = first; p <= end && holds; ++p)
+    {
+      holds = glm::length(points[p].positionInWorld - points[m].positionInWorld) <= reach;
+    }
+    if (!holds)
+    {
+      break;
+    }
+    middle = m;
+    ++end;
+  }
+  return { end, middle };
+}
+
+// One tube's spheres, each standing for a run of neighbouring points: at the run's middle point,
+// with the radius that holds every point's sphere of the run.
+void AppendTubeRuns(const Tube& tube,
+                    std::uint32_t object,
+                    double factor,
+                    double reach,
+                    std::vector<Sphere>& spheres)
+{
+  const std::vector<TubePoint>& points = tube.points;
+  for (std::size_t first = 0; first < points.size();)
+  {
+    if (!(points[first].radiusInMm * factor > 0.0))
+    {
+      ++first; // (as GatherSpheres: a point of no radius draws nothing)
+      continue;
+    }
+    auto [end, middle] = PointRun(points, first, reach);
+    double radius = 0.0;
+    for (std::size_t p = first; p < end; ++p)
+    {
+      const double r = points[p].radiusInMm * factor;
+      if (r > 0.0)
+      {
+        radius = std::max(
+          radius, glm::length(points[p].positionInWorld - points[middle].positionInWorld) + r);
+      }
+    }
+    spheres.push_back(
+      { points[middle].positionInWorld, radius, object, static_cast<std::uint32_t>(middle) });
+    first = end;
+  }
+}
 } // namespace
 
 CoarseBoundary MakeCoarseBoundary(const Scene& scene)
@@ -134,7 +192,19 @@ void GatherCoarseSpheres(const Scene& scene,
         { centre, r, object, coarse.point[c], coarse.neighbours[c], coarse.neighbours[c] });
     }
   }
-  scene.AppendTubeSpheres(display, spheres);
+  // Tubes: runs of points within half a voxel diagonal of their middle point.
+  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+  {
+    const SceneObject& object = scene.Object(o);
+    if (object.kind == ObjectKind::Tube && scene.IsDrawn(o))
+    {
+      AppendTubeRuns(*scene.Tubes().FindTube(object.tubeId),
+                     static_cast<std::uint32_t>(o),
+                     display.TubeFactorOf(o),
+                     scene.LabelGrid().HalfVoxelDiagonal(),
+                     spheres);
+    }
+  }
 }
 
 } // namespace segrc

@@ -1,7 +1,7 @@
 #pragma once
 /// @file CoarseSpheres.h
 /// @brief Fewer, larger spheres for moving frames: each label object seen as the 2x2x2 cells of
-/// its boundary voxels instead of the voxels themselves.
+/// its boundary voxels instead of the voxels themselves, each tube as runs of its points.
 ///
 /// A frame's z-buffer costs about a microsecond per sphere (its footprint and caps) before it
 /// touches a pixel, so on the coarse grid of a moving frame a dilated organ's 40,000 spheres cost
@@ -10,7 +10,10 @@
 /// the cell lies from it), so it holds the sphere of every boundary voxel in the cell: the
 /// coarse union holds the fine one, and a coarse frame draws every pixel the fine frame draws,
 /// its fronts no farther and its deep backs no nearer. Objects look up to half a voxel diagonal
-/// fatter; still frames use the voxels themselves.
+/// fatter; still frames use the voxels themselves. A tube's neighbouring points within half a
+/// voxel diagonal of a run's middle point become one sphere there, of the radius that holds each
+/// of their spheres (and so their spans, which are 2r long about the ray's point nearest the
+/// centre): the zoomed tree at x4 draws 231 spheres for its 690 points.
 #include <cstdint>
 #include <vector>
 
@@ -57,7 +60,9 @@ struct SEGRC_CORE_EXPORT CoarseBoundary
 SEGRC_CORE_EXPORT CoarseBoundary MakeCoarseBoundary(const Scene& scene);
 
 /// As Scene::GatherSpheres, with each drawn label object's spheres those of its cells (radius:
-/// the voxel sphere's plus the object's margin plus half the voxel diagonal); tubes as ever.
+/// the voxel sphere's plus the object's margin plus half the voxel diagonal) and each drawn
+/// tube's those of its runs of points (the label grid's half voxel diagonal, the image's for a
+/// scene without labels; point id: the run's middle point).
 /// A cell sphere's front bound is its own object's neighbours only (Sphere::frontNeighbours =
 /// neighbours): looser than the voxels' own, never wrong.
 SEGRC_CORE_EXPORT void GatherCoarseSpheres(const Scene& scene,

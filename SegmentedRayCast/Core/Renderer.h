@@ -165,9 +165,10 @@ public:
   void SetMarginReuse(bool on) { marginReuse_ = on; }
   /// Coarse spheres, off by default (for moving frames only): in deep mode, label objects are
   /// drawn from the spheres of their boundary voxels' 2x2x2 cells (CoarseSpheres.h), about a
-  /// quarter as many, each holding the voxels' spheres. The frame draws every pixel the voxels
-  /// would and more, up to half a voxel diagonal beyond the objects' dilated surfaces; its ids
-  /// are the scene's (a cell's first boundary voxel). Superficial frames ignore it (a cell's
+  /// quarter as many, and tubes from runs of their points, each sphere holding those it stands
+  /// for. The frame draws every pixel the voxels would and more, up to half a voxel diagonal
+  /// beyond the objects' dilated surfaces; its ids are the scene's (a cell's first boundary
+  /// voxel, a run's middle point). Superficial frames ignore it (a cell's
   /// chord is not a voxel's). Memory: 12 bytes per cell, built once per scene (its Serial()).
   void SetCoarseSpheres(bool on) { coarseSpheres_ = on; }
 

@@ -1,8 +1,9 @@
 // Coarse spheres (CoarseSpheres.h, FrameRenderer::SetCoarseSpheres), what moving deep frames
 // draw label objects from: each object's 2x2x2 cells must hold exactly its boundary voxels with
-// the right neighbour masks; every cell sphere must hold its voxels' spheres; a coarse frame must
-// draw every pixel the voxels' frame draws, its fronts no farther and its values no smaller where
-// the owner is the same; cap culling and the thread count must leave it bit-identical; and
+// the right neighbour masks; every cell sphere must hold its voxels' spheres, and every tube
+// point's sphere must lie in a sphere of its tube's runs, fewer than half as many; a coarse frame
+// must draw every pixel the voxels' frame draws, its fronts no farther and its values no smaller
+// where the owner is the same; cap culling and the thread count must leave it bit-identical; and
 // superficial frames must not change.
 #include <gtest/gtest.h>
 
@@ -42,6 +43,7 @@ const PhantomScene& SharedPhantom()
     auto* s = new PhantomScene{ MakePhantom({ 96, 96, 40 }), Scene() };
     s->scene = Scene(s->phantom.image);
     s->scene.SetLabels(s->phantom.labels, ExtractBoundaryVoxels(s->phantom.labels));
+    s->scene.SetTubes(s->phantom.tubes);
     return s;
   }();
   return *shared;
@@ -137,21 +139,46 @@ void ExpectCellSpheresHoldVoxelSpheres(const Scene& scene, double margin)
   const CoarseBoundary coarse = MakeCoarseBoundary(scene);
   DisplayState display;
   display.labelMarginMm = margin;
+  display.tubeFactor = 1.0 + margin;
   std::vector<Sphere> fine;
   std::vector<Sphere> cells;
   scene.GatherSpheres(display, fine);
   GatherCoarseSpheres(scene, coarse, display, cells);
   ASSERT_LT(cells.size(), fine.size());
+  auto isTube = [&](const Sphere& s) { return scene.Object(s.object).kind == ObjectKind::Tube; };
   std::map<std::pair<std::uint32_t, std::uint32_t>, const Sphere*> cellOf;
+  std::map<std::uint32_t, std::vector<const Sphere*>> runsOf; // a tube's spheres
   for (const Sphere& s : cells)
-    cellOf[{ s.object, CellOf(scene.LabelGrid(), coarse.cells, s.point) }] = &s;
+    if (isTube(s))
+      runsOf[s.object].push_back(&s);
+    else
+      cellOf[{ s.object, CellOf(scene.LabelGrid(), coarse.cells, s.point) }] = &s;
+  std::size_t tubePoints = 0;
   for (const Sphere& s : fine)
   {
+    if (isTube(s))
+    {
+      // Some sphere of its tube holds it.
+      ++tubePoints;
+      bool held = false;
+      for (const Sphere* r : runsOf[s.object])
+        held = held || glm::length(r->center - s.center) + s.radius <= r->radius * (1.0 + 1e-12);
+      EXPECT_TRUE(held) << "tube point " << s.point << " of object " << s.object;
+      continue;
+    }
     const auto at = cellOf.find({ s.object, CellOf(scene.LabelGrid(), coarse.cells, s.point) });
     ASSERT_NE(at, cellOf.end()) << "voxel " << s.point << " has no cell sphere";
     const Sphere& c = *at->second;
     EXPECT_LE(glm::length(c.center - s.center) + s.radius, c.radius * (1.0 + 1e-12))
       << "voxel " << s.point << " at margin " << margin;
+  }
+  if (!scene.Tubes().Tubes().empty())
+  {
+    EXPECT_GT(tubePoints, 100u);
+    std::size_t runs = 0;
+    for (const auto& [object, list] : runsOf)
+      runs += list.size();
+    EXPECT_LT(2 * runs, tubePoints) << "tubes' points are not merged";
   }
 }
 
@@ -241,6 +268,7 @@ TEST(CoarseSpheres, DeepFramesDrawEveryPixelTheVoxelsDraw)
         DisplayState display;
         display.mode = RenderMode::Deep;
         display.labelMarginMm = margin;
+        display.tubeFactor = margin > 0.0 ? 2.0 : 1.0;
         const Frame fine = FrameRenderer().Render(*scene, camera, display);
         const Frame coarse = RenderCoarse(*scene, camera, display);
         const std::string what = std::string(camera.parallel ? "parallel" : "perspective") +
