@@ -3,7 +3,7 @@ add_executable(segrc_core_tests
   TestVesselTree.cxx TestVolume.cxx TestRenderer.cxx TestPaperCases.cxx ReferenceRenderer.cxx
   ReferenceRenderer.h TestCamera.cxx TestDisplayState.cxx TestExactMip.cxx TestFirstPicture.cxx
   TestBrickSkipping.cxx TestCapCulling.cxx TestCoarseSpheres.cxx TestDepthCue.cxx TestGatedDeepRays.cxx TestMarginQa.cxx TestPieceRendering.cxx TestSampleFour.cxx TestDepthBuffers.cxx FrameCompare.h
-  TestFrameCompare.cxx TestMarginReuse.cxx TestPrintableText.cxx TestTint.cxx TestCoveredObjects.cxx TestMarginPixels.cxx)
+  TestScenes.h TestFrameCompare.cxx TestMarginReuse.cxx TestPrintableText.cxx TestTint.cxx TestCoveredObjects.cxx TestMarginPixels.cxx)
 target_link_libraries(segrc_core_tests PRIVATE segrc_core GTest::gtest_main segrc_warnings
   segrc_sanitizers)
 # The eight-wide (AVX2) path is forced where the processor has it (otherwise a machine whose

@@ -16,6 +16,7 @@
 #include "Phantom.h"
 #include "Renderer.h"
 #include "StandardViews.h"
+#include "TestScenes.h"
 
 using namespace segrc;
 
@@ -70,42 +71,7 @@ void ExpectSameAtEveryMargin(const Scene& scene,
     }
 }
 
-// A torus (concave, with a hole) and a box on a grid with the given spacing and direction.
-struct ShapeScene
-{
-  LabelMap labels;
-  Scene scene;
-};
-
-std::unique_ptr<ShapeScene> Shapes(const glm::dvec3& spacing, const glm::dmat3& direction)
-{
-  Grid g;
-  g.dims = { 48, 44, 30 };
-  g.spacing = spacing;
-  g.direction = direction;
-  g.origin = -(direction * (spacing * (glm::dvec3(g.dims) * 0.5)));
-  auto grey = std::make_shared<std::vector<std::int16_t>>(g.VoxelCount());
-  auto labels = std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 0);
-  for (int k = 0; k < g.dims.z; ++k)
-    for (int j = 0; j < g.dims.y; ++j)
-      for (int i = 0; i < g.dims.x; ++i)
-      {
-        const std::size_t v = g.LinearIndex(i, j, k);
-        const glm::dvec3 p(i - 16.0, j - 22.0, k - 15.0);
-        const double ring = std::hypot(std::hypot(p.x, p.y) - 9.0, p.z);
-        if (ring < 4.0)
-          (*labels)[v] = 1;
-        else if (i > 32 && i < 44 && j > 8 && j < 36 && k > 6 && k < 24)
-          (*labels)[v] = 2;
-        (*grey)[v] = static_cast<std::int16_t>(100 + 7 * ((i * 13 + j * 7 + k * 3) % 50));
-      }
-  auto s = std::make_unique<ShapeScene>();
-  s->labels = LabelMap::FromVector(g, labels);
-  s->labels.DiscoverObjects();
-  s->scene = Scene(Volume::FromVector(g, grey));
-  s->scene.SetLabels(s->labels, ExtractBoundaryVoxels(s->labels));
-  return s;
-}
+using test::Shapes;
 } // namespace
 
 TEST(CapCulling, PhantomFramesAreBitIdentical)

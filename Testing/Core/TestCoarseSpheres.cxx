@@ -23,6 +23,7 @@
 #include "Phantom.h"
 #include "Renderer.h"
 #include "StandardViews.h"
+#include "TestScenes.h"
 
 using namespace segrc;
 
@@ -30,60 +31,19 @@ namespace
 {
 using test::SameFrame;
 
-struct PhantomScene
-{
-  Phantom phantom;
-  Scene scene;
-};
+using test::Shapes;
 
-const PhantomScene& SharedPhantom()
+// The phantom with its tubes.
+const test::PhantomScene& SharedPhantom()
 {
-  static const PhantomScene* shared = []
-  {
-    auto* s = new PhantomScene{ MakePhantom({ 96, 96, 40 }), Scene() };
-    s->scene = Scene(s->phantom.image);
-    s->scene.SetLabels(s->phantom.labels, ExtractBoundaryVoxels(s->phantom.labels));
-    s->scene.SetTubes(s->phantom.tubes);
-    return s;
-  }();
-  return *shared;
+  return test::SharedPhantom(true);
 }
 
-// A ring and a box of labels 1 and 2 (touching nothing) on a grid of odd dimensions with the
-// given spacing and direction, so cells at the far faces hold a single layer of voxels.
-struct ShapeScene
+// Shapes on a grid of odd dimensions, the box reaching its far faces, whose cells hold a single
+// layer of voxels.
+std::unique_ptr<test::ShapeScene> OddShapes(const glm::dvec3& spacing, const glm::dmat3& direction)
 {
-  LabelMap labels;
-  Scene scene;
-};
-
-std::unique_ptr<ShapeScene> Shapes(const glm::dvec3& spacing, const glm::dmat3& direction)
-{
-  Grid g;
-  g.dims = { 47, 43, 29 };
-  g.spacing = spacing;
-  g.direction = direction;
-  g.origin = -(direction * (spacing * (glm::dvec3(g.dims) * 0.5)));
-  auto grey = std::make_shared<std::vector<std::int16_t>>(g.VoxelCount());
-  auto labels = std::make_shared<std::vector<std::uint16_t>>(g.VoxelCount(), 0);
-  for (int k = 0; k < g.dims.z; ++k)
-    for (int j = 0; j < g.dims.y; ++j)
-      for (int i = 0; i < g.dims.x; ++i)
-      {
-        const std::size_t v = g.LinearIndex(i, j, k);
-        const glm::dvec3 p(i - 16.0, j - 22.0, k - 15.0);
-        if (std::hypot(std::hypot(p.x, p.y) - 9.0, p.z) < 4.0)
-          (*labels)[v] = 1;
-        else if (i > 32 && i < 46 && j > 8 && j < 42 && k > 6 && k < 28)
-          (*labels)[v] = 2;
-        (*grey)[v] = static_cast<std::int16_t>(100 + 7 * ((i * 13 + j * 7 + k * 3) % 50));
-      }
-  auto s = std::make_unique<ShapeScene>();
-  s->labels = LabelMap::FromVector(g, labels);
-  s->labels.DiscoverObjects();
-  s->scene = Scene(Volume::FromVector(g, grey));
-  s->scene.SetLabels(s->labels, ExtractBoundaryVoxels(s->labels));
-  return s;
+  return Shapes(spacing, direction, { 47, 43, 29 }, { 46, 42, 28 });
 }
 
 glm::dmat3 Rotated()
@@ -238,7 +198,7 @@ TEST(CoarseSpheres, CellsAreTheBoundaryVoxelsCells)
   ASSERT_EQ(coarse.first.size(), phantom.Boundary().objects.size() + 1);
   for (std::size_t o = 0; o < phantom.Boundary().objects.size(); ++o)
     ExpectCellsOfObject(phantom, coarse, o);
-  const auto shapes = Shapes(glm::dvec3(0.7, 0.9, 1.6), Rotated());
+  const auto shapes = OddShapes(glm::dvec3(0.7, 0.9, 1.6), Rotated());
   const CoarseBoundary odd = MakeCoarseBoundary(shapes->scene);
   EXPECT_EQ(odd.cells.dims, glm::ivec3(24, 22, 15));
   for (std::size_t o = 0; o < shapes->scene.Boundary().objects.size(); ++o)
@@ -253,13 +213,14 @@ TEST(CoarseSpheres, CellSpheresHoldTheVoxelSpheres)
   for (const double margin : { 0.0, 2.5 })
   {
     ExpectCellSpheresHoldVoxelSpheres(SharedPhantom().scene, margin);
-    ExpectCellSpheresHoldVoxelSpheres(Shapes(glm::dvec3(0.7, 0.9, 1.6), Rotated())->scene, margin);
+    ExpectCellSpheresHoldVoxelSpheres(OddShapes(glm::dvec3(0.7, 0.9, 1.6), Rotated())->scene,
+                                      margin);
   }
 }
 
 TEST(CoarseSpheres, DeepFramesDrawEveryPixelTheVoxelsDraw)
 {
-  const auto shapes = Shapes(glm::dvec3(0.7, 0.9, 1.6), Rotated());
+  const auto shapes = OddShapes(glm::dvec3(0.7, 0.9, 1.6), Rotated());
   const std::vector<const Scene*> scenes{ &SharedPhantom().scene, &shapes->scene };
   for (const Scene* scene : scenes)
     for (const Camera& camera : Views(scene->Image().GetGrid(), 120))
@@ -281,7 +242,7 @@ TEST(CoarseSpheres, DeepFramesDrawEveryPixelTheVoxelsDraw)
 
 TEST(CoarseSpheres, CapCullingAndThreadsLeaveTheFrameBitIdentical)
 {
-  const auto shapes = Shapes(glm::dvec3(0.7, 0.9, 1.6), Rotated());
+  const auto shapes = OddShapes(glm::dvec3(0.7, 0.9, 1.6), Rotated());
   const unsigned threads = GetThreadCount();
   const std::vector<const Scene*> scenes{ &SharedPhantom().scene, &shapes->scene };
   for (const Scene* scene : scenes)

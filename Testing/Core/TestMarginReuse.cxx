@@ -19,6 +19,7 @@
 #include "Phantom.h"
 #include "Renderer.h"
 #include "StandardViews.h"
+#include "TestScenes.h"
 
 using namespace segrc;
 
@@ -26,23 +27,7 @@ namespace
 {
 using test::SameFrame;
 
-struct PhantomScene
-{
-  Phantom phantom;
-  Scene scene;
-};
-
-const PhantomScene& SharedPhantom()
-{
-  static const PhantomScene* shared = []
-  {
-    auto* s = new PhantomScene{ MakePhantom({ 96, 96, 40 }), Scene() };
-    s->scene = Scene(s->phantom.image);
-    s->scene.SetLabels(s->phantom.labels, ExtractBoundaryVoxels(s->phantom.labels));
-    return s;
-  }();
-  return *shared;
-}
+using test::SharedPhantom;
 
 // A scene of the phantom showing only `name`'s object (all of them when empty).
 Scene ShowOnly(const std::string& name)
