@@ -85,15 +85,19 @@ void CellNeighbours(const Grid& cells,
                 }
               });
 }
+
 // The run of points from `first` that one sphere can stand for: each point within `reach` of
-// the run's middle point. Returns the run's end (one past its last point) and its middle.
+// the run's middle point, at most kRunPoints of them (so that a tube of many points in one
+// place costs a bounded check per point). Returns the run's end (one past its last point) and
+// its middle.
 std::pair<std::size_t, std::size_t> PointRun(const std::vector<TubePoint>& points,
                                              std::size_t first,
                                              double reach)
 {
+  constexpr std::size_t kRunPoints = 64;
   std::size_t end = first + 1;
   std::size_t middle = first;
-  while (end < points.size())
+  while (end < points.size() && end - first < kRunPoints)
   {
     const std::size_t m = (first + end) / 2;
     bool holds = true;
