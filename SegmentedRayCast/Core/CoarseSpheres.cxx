@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <utility>
 
-#include "Parallel.h"
 #include "Scene.h"
 
 namespace segrc
@@ -47,52 +46,13 @@ void ObjectCells(const Grid& labels,
   }
 }
 
-// Each cell's mask of neighbouring cells of the same object (binary search in its ascending
-// cells), over cells [from, to).
-void CellNeighbours(const Grid& cells,
-                    const std::vector<std::uint32_t>& index,
-                    std::size_t from,
-                    std::size_t to,
-                    std::vector<std::uint32_t>& masks)
-{
-  const auto begin = index.begin() + static_cast<std::ptrdiff_t>(from);
-  const auto end = index.begin() + static_cast<std::ptrdiff_t>(to);
-  ParallelFor((to - from + 4095) / 4096,
-              [&](std::size_t chunk)
-              {
-                const std::size_t c0 = from + chunk * 4096;
-                const std::size_t c1 = std::min(to, c0 + 4096);
-                for (std::size_t c = c0; c < c1; ++c)
-                {
-                  const glm::ivec3 v = cells.IndexFromLinear(index[c]);
-                  std::uint32_t mask = 0;
-                  for (int n = 0; n < 26; ++n)
-                  {
-                    const glm::ivec3 w = v + NeighbourOffset(n);
-                    if (w.x < 0 || w.y < 0 || w.z < 0 || w.x >= cells.dims.x ||
-                        w.y >= cells.dims.y || w.z >= cells.dims.z)
-                    {
-                      continue;
-                    }
-                    const auto linear =
-                      static_cast<std::uint32_t>(cells.LinearIndex(w.x, w.y, w.z));
-                    if (std::binary_search(begin, end, linear))
-                    {
-                      mask |= 1u << n;
-                    }
-                  }
-                  masks[c] = mask;
-                }
-              });
-}
-
 // The run of points from `first` that one sphere can stand for: each point within `reach` of
 // the run's middle point, at most kRunPoints of them (so that a tube of many points in one
 // place costs a bounded check per point). Returns the run's end (one past its last point) and
 // its middle.
-std::pair<std::size_t, std::size_t> PointRun(const std::vector<TubePoint>& points,
-                                             std::size_t first,
-                                             double reach)
+std::pair<std::size_t, std::size_t> RunFrom(const std::vector<TubePoint>& points,
+                                            std::size_t first,
+                                            double reach)
 {
   constexpr std::size_t kRunPoints = 64;
   std::size_t end = first + 1;
@@ -115,37 +75,39 @@ std::pair<std::size_t, std::size_t> PointRun(const std::vector<TubePoint>& point
   return { end, middle };
 }
 
-// One tube's spheres, each standing for a run of neighbouring points: at the run's middle point,
-// with the radius that holds every point's sphere of the run.
-void AppendTubeRuns(const Tube& tube,
-                    std::uint32_t object,
-                    double factor,
-                    double reach,
-                    std::vector<Sphere>& spheres)
+// One tube's runs of neighbouring points, each to stand for one sphere at its middle point.
+void FindTubeRuns(const Tube& tube, double reach, std::vector<PointRun>& runs)
 {
   const std::vector<TubePoint>& points = tube.points;
   for (std::size_t first = 0; first < points.size();)
   {
-    if (!(points[first].radiusInMm * factor > 0.0))
+    if (!(points[first].radiusInMm > 0.0))
     {
       ++first; // (as GatherSpheres: a point of no radius draws nothing)
       continue;
     }
-    auto [end, middle] = PointRun(points, first, reach);
-    double radius = 0.0;
-    for (std::size_t p = first; p < end; ++p)
-    {
-      const double r = points[p].radiusInMm * factor;
-      if (r > 0.0)
-      {
-        radius = std::max(
-          radius, glm::length(points[p].positionInWorld - points[middle].positionInWorld) + r);
-      }
-    }
-    spheres.push_back(
-      { points[middle].positionInWorld, radius, object, static_cast<std::uint32_t>(middle) });
+    const auto [end, middle] = RunFrom(points, first, reach);
+    runs.push_back({ static_cast<std::uint32_t>(first),
+                     static_cast<std::uint32_t>(end),
+                     static_cast<std::uint32_t>(middle) });
     first = end;
   }
+}
+
+// The sphere of a run at a tube factor: the radius that holds every sphere of its points.
+Sphere RunSphere(const Tube& tube, const PointRun& run, double factor, std::uint32_t object)
+{
+  const glm::dvec3& centre = tube.points[run.middle].positionInWorld;
+  double radius = 0.0;
+  for (std::uint32_t p = run.first; p < run.end; ++p)
+  {
+    const double r = tube.points[p].radiusInMm * factor;
+    if (r > 0.0)
+    {
+      radius = std::max(radius, glm::length(tube.points[p].positionInWorld - centre) + r);
+    }
+  }
+  return { centre, radius, object, run.middle };
 }
 } // namespace
 
@@ -156,19 +118,36 @@ CoarseBoundary MakeCoarseBoundary(const Scene& scene)
   coarse.serial = scene.Serial();
   const Grid& labels = scene.LabelGrid();
   coarse.cells = CellGrid(labels);
+  // The cells, object by object, as the boundary voxels of the cells' grid: BoundaryNeighbours
+  // then finds their masks as it does the voxels'.
   const BoundaryVoxels& boundary = scene.Boundary();
+  BoundaryVoxels cells;
   coarse.first.push_back(0);
   for (const BoundaryObject& b : boundary.objects)
   {
-    ObjectCells(
-      labels, coarse.cells, boundary.indices.data() + b.first, b.count, coarse.index, coarse.point);
-    coarse.first.push_back(static_cast<std::uint32_t>(coarse.index.size()));
+    BoundaryObject& object = cells.objects.emplace_back();
+    object.label = b.label;
+    object.first = static_cast<std::uint32_t>(cells.indices.size());
+    ObjectCells(labels,
+                coarse.cells,
+                boundary.indices.data() + b.first,
+                b.count,
+                cells.indices,
+                coarse.point);
+    object.count = static_cast<std::uint32_t>(cells.indices.size()) - object.first;
+    coarse.first.push_back(static_cast<std::uint32_t>(cells.indices.size()));
   }
-  coarse.neighbours.assign(coarse.index.size(), 0);
-  for (std::size_t o = 0; o + 1 < coarse.first.size(); ++o)
+  coarse.neighbours = BoundaryNeighbours(coarse.cells, cells);
+  coarse.index = std::move(cells.indices);
+  // Tubes: runs of points within half a voxel diagonal of their middle point.
+  coarse.runStart.push_back(0);
+  for (const SceneObject& object : scene.Objects())
   {
-    CellNeighbours(
-      coarse.cells, coarse.index, coarse.first[o], coarse.first[o + 1], coarse.neighbours);
+    if (object.kind == ObjectKind::Tube)
+    {
+      FindTubeRuns(*scene.Tubes().FindTube(object.tubeId), labels.HalfVoxelDiagonal(), coarse.runs);
+    }
+    coarse.runStart.push_back(static_cast<std::uint32_t>(coarse.runs.size()));
   }
   return coarse;
 }
@@ -196,17 +175,22 @@ void GatherCoarseSpheres(const Scene& scene,
         { centre, r, object, coarse.point[c], coarse.neighbours[c], coarse.neighbours[c] });
     }
   }
-  // Tubes: runs of points within half a voxel diagonal of their middle point.
-  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+  for (std::size_t o = 0; o + 1 < coarse.runStart.size(); ++o)
   {
     const SceneObject& object = scene.Object(o);
-    if (object.kind == ObjectKind::Tube && scene.IsDrawn(o))
+    if (object.kind != ObjectKind::Tube || !scene.IsDrawn(o))
     {
-      AppendTubeRuns(*scene.Tubes().FindTube(object.tubeId),
-                     static_cast<std::uint32_t>(o),
-                     display.TubeFactorOf(o),
-                     scene.LabelGrid().HalfVoxelDiagonal(),
-                     spheres);
+      continue;
+    }
+    const Tube& tube = *scene.Tubes().FindTube(object.tubeId);
+    const double factor = display.TubeFactorOf(o);
+    for (std::uint32_t r = coarse.runStart[o]; r < coarse.runStart[o + 1]; ++r)
+    {
+      const Sphere sphere = RunSphere(tube, coarse.runs[r], factor, static_cast<std::uint32_t>(o));
+      if (sphere.radius > 0.0)
+      {
+        spheres.push_back(sphere);
+      }
     }
   }
 }

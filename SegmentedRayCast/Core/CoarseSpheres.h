@@ -27,9 +27,19 @@ namespace segrc
 
 class Scene;
 
-/// @brief The label objects' boundary cells: cell (I, J, K) holds voxels 2I..2I+1, 2J..2J+1,
-/// 2K..2K+1 of the label grid. Margin-independent: built once per scene (its Serial()).
-/// 12 bytes per cell, and a boundary surface has about a quarter as many cells as voxels.
+/// A run of a tube's points, [first, end), that one coarse sphere stands for, centred on point
+/// `middle`: every point of the run lies within half a voxel diagonal of it (at most 64 points).
+struct PointRun
+{
+  std::uint32_t first = 0;
+  std::uint32_t end = 0;
+  std::uint32_t middle = 0;
+};
+
+/// @brief The label objects' boundary cells and the tubes' runs of points: cell (I, J, K) holds
+/// voxels 2I..2I+1, 2J..2J+1, 2K..2K+1 of the label grid. Margin- and factor-independent: built
+/// once per scene (its Serial()). 12 bytes per cell, and a boundary surface has about a quarter as
+/// many cells as voxels.
 struct SEGRC_CORE_EXPORT CoarseBoundary
 {
   /// The cells as a grid: the label grid's direction, twice its spacing, origin at the first
@@ -45,18 +55,24 @@ struct SEGRC_CORE_EXPORT CoarseBoundary
   /// Per cell: bit k set when the cell at NeighbourOffset(k) is a boundary cell of the same
   /// object (Sphere::neighbours on the cells' grid).
   std::vector<std::uint32_t> neighbours;
+  /// Per tube object (runStart, one entry per scene object and one more; empty for labels): its
+  /// runs of points, [runStart[o], runStart[o + 1]) of `runs`. 12 bytes per run.
+  std::vector<PointRun> runs;
+  std::vector<std::uint32_t> runStart;
   std::uint64_t serial = 0; ///< the Scene::Serial() it was built from
   const Scene* scene = nullptr;
 
   std::size_t MemoryBytes() const
   {
-    return (index.capacity() + point.capacity() + neighbours.capacity() + first.capacity()) *
-           sizeof(std::uint32_t);
+    return (index.capacity() + point.capacity() + neighbours.capacity() + first.capacity() +
+            runStart.capacity()) *
+             sizeof(std::uint32_t) +
+           runs.capacity() * sizeof(PointRun);
   }
 };
 
-/// Builds the cells of every label object of `scene`, in parallel over objects' chunks; the
-/// result does not depend on the thread count.
+/// Builds the cells of every label object of `scene` (their masks in parallel; the result does
+/// not depend on the thread count) and the runs of every tube.
 SEGRC_CORE_EXPORT CoarseBoundary MakeCoarseBoundary(const Scene& scene);
 
 /// As Scene::GatherSpheres, with each drawn label object's spheres those of its cells (radius:

@@ -168,8 +168,8 @@ public:
   /// quarter as many, and tubes from runs of their points, each sphere holding those it stands
   /// for. The frame draws every pixel the voxels would and more, up to half a voxel diagonal
   /// beyond the objects' dilated surfaces; its ids are the scene's (a cell's first boundary
-  /// voxel, a run's middle point). Superficial frames ignore it (a cell's
-  /// chord is not a voxel's). Memory: 12 bytes per cell, built once per scene (its Serial()).
+  /// voxel, a run's middle point). Superficial frames ignore it (a cell's chord is not a
+  /// voxel's). Memory: 12 bytes per cell and per tube run, built once per scene (its Serial()).
   void SetCoarseSpheres(bool on) { coarseSpheres_ = on; }
 
 private:

@@ -285,3 +285,30 @@ TEST(CoarseSpheres, SuperficialFramesAreTheVoxels)
     EXPECT_TRUE(SameFrame(coarse, FrameRenderer().Render(scene, camera, display)));
   }
 }
+
+// A tube whose file repeats one point many times: its runs stop at 64 points, so each sphere
+// still holds its points' spheres and a frame costs a bounded check per point.
+TEST(CoarseSpheres, ARepeatedTubePointMakesBoundedRuns)
+{
+  Tube tube;
+  tube.id = 1;
+  for (int p = 0; p < 200; ++p)
+    tube.points.push_back({ glm::dvec3(0.5, 0.25, 0.0), 2.0 });
+  tube.points.push_back({ glm::dvec3(6.0, 0.25, 0.0), 1.0 });
+  Scene scene(SharedPhantom().phantom.image);
+  scene.SetTubes(VesselTree::Build({ tube }, "repeated points"));
+  const CoarseBoundary coarse = MakeCoarseBoundary(scene);
+  DisplayState display;
+  display.tubeFactor = 1.5;
+  std::vector<Sphere> spheres;
+  GatherCoarseSpheres(scene, coarse, display, spheres);
+  // 64 + 64 + 64 + 8 repeated points, then the last one alone.
+  ASSERT_EQ(spheres.size(), 5u);
+  for (std::size_t s = 0; s < 4; ++s)
+  {
+    EXPECT_DOUBLE_EQ(spheres[s].radius, 3.0) << s;
+    EXPECT_EQ(spheres[s].center, glm::dvec3(0.5, 0.25, 0.0)) << s;
+  }
+  EXPECT_EQ(spheres[4].point, 200u);
+  EXPECT_DOUBLE_EQ(spheres[4].radius, 1.5);
+}
