@@ -193,17 +193,12 @@ VesselTree TubesOfPiece(const VesselTree& whole, const Slab& slab, double factor
                   tube.points.end(),
                   [&](const TubePoint& p)
                   { return slabReach.Reaches(p.positionInWorld, factor * p.radiusInMm); });
-    Tube kept;
-    kept.id = tube.id;
-    kept.name = tube.name;
-    kept.parentId = tube.parentId;
-    kept.parentPoint = tube.parentPoint;
-    kept.color = tube.color;
-    if (reaches)
-    {
-      kept.points = tube.points;
-    }
-    tubes.push_back(std::move(kept));
+    tubes.push_back({ tube.id,
+                      tube.name,
+                      tube.parentId,
+                      tube.parentPoint,
+                      tube.color,
+                      reaches ? tube.points : std::vector<TubePoint>{} });
   }
   TreeValidation partial;
   partial.partial = true;
