@@ -128,9 +128,6 @@ public:
   /// `display`). Spheres of radius <= 0 are left out. `spheres` is cleared first and keeps its
   /// capacity, so a renderer can reuse it from frame to frame.
   void GatherSpheres(const DisplayState& display, std::vector<Sphere>& spheres) const;
-  /// The tube part of GatherSpheres, appended to `spheres` (what coarse spheres share with it:
-  /// GatherCoarseSpheres, CoarseSpheres.h).
-  void AppendTubeSpheres(const DisplayState& display, std::vector<Sphere>& spheres) const;
 
   /// The box of what would be drawn: the spheres of the drawn objects as GatherSpheres makes
   /// them (dilation included), or of one object only (`object` >= 0, drawn or not). Empty when
@@ -153,6 +150,8 @@ private:
   std::vector<LabelMap> layers_;
   std::uint64_t serial_ = 0;
   void Touch();
+  // GatherSpheres' tube part, appended to `spheres`.
+  void AppendTubeSpheres(const DisplayState& display, std::vector<Sphere>& spheres) const;
 };
 
 } // namespace segrc
