@@ -330,10 +330,10 @@ std::size_t CastBand(const T* data, const FrameCast& cast, const phase::RowBand&
 }
 
 // Margin reuse: the previous frame's fronts and backs (ray t, before clipping) and, per pixel,
-// the exact extreme as found (a double: the frame's value is it rounded to a float, and pieces
+// the extreme as found (a double: an exact frame's value is it rounded to a float, and pieces
 // must be compared as one walk compares them, or two values within a float's rounding would
-// pick another place). `valid` is false when nothing may be kept; `extreme` is written for this
-// frame's drawn pixels as they are cast.
+// pick another place; a stepped sample is a float, kept exactly). `valid` is false when nothing
+// may be kept; `extreme` is written for this frame's drawn pixels as they are cast.
 struct KeptSpans
 {
   const std::vector<double>& frontT;
@@ -343,10 +343,18 @@ struct KeptSpans
   bool valid;
 };
 
+// Whether stepped samples (t a multiple of `step`) lie in the span: when none does, March takes
+// one at the span's middle, which a longer span does not take, so such a pixel is not kept.
+inline bool HoldsStep(const Interval& span, double step)
+{
+  return std::ceil(span.lo / step) <= std::floor(span.hi / step);
+}
+
 // The part of the span (clipped) that a pixel's previous span, clipped the same way, lies inside;
 // false when nothing is kept, when its owner or (superficial) its front sphere changed, when the
-// previous span missed the block, or when the new span does not hold the old one: then the
-// pixel is cast afresh. `frame` still holds the previous frame's ids and sample depths.
+// previous span missed the block, when the new span does not hold the old one, or when a
+// stepped span held no step: then the pixel is cast afresh. `frame` still holds the previous
+// frame's ids and sample depths.
 inline bool FindKeptSpan(const FrameCast& cast,
                          const KeptSpans& kept,
                          const PixelRay& pixel,
@@ -367,7 +375,8 @@ inline bool FindKeptSpan(const FrameCast& cast,
   }
   const std::optional<Interval> span =
     cast.block.Clip(pixel.o, pixel.d, { kept.frontT[p], kept.backT[p] });
-  if (!span || span->lo < pixel.span.lo || span->hi > pixel.span.hi)
+  if (!span || span->lo < pixel.span.lo || span->hi > pixel.span.hi ||
+      (cast.sampling == Sampling::Step && !HoldsStep(*span, cast.step)))
   {
     return false;
   }
@@ -382,8 +391,29 @@ struct Extreme
   float depth;
 };
 
-// The exact extreme over [lo, hi] of the pixel's ray, none when the piece is empty or every
-// cell of it was skipped.
+// The MIP or MinIP of the stepped samples over `span` (t a multiple of the step), as
+// CastExtreme's ungated stepped cast takes them: one at the middle of a span that holds no step.
+template<bool Maximum, typename T>
+inline Extreme SteppedExtreme(const T* data,
+                              const FrameCast& cast,
+                              const PixelRay& pixel,
+                              const Interval& span,
+                              BandScratch& scratch)
+{
+  using Policy = std::conditional_t<Maximum, raycast::MaximumPolicy, raycast::MinimumPolicy>;
+  Policy policy;
+  const glm::ivec3& dims = cast.block.dims;
+  scratch.samples +=
+    cast.bricks
+      ? raycast::MarchBricks(
+          data, dims, *cast.bricks, pixel.o, pixel.d, span, cast.step, policy, scratch.runs)
+      : raycast::March(data, dims, pixel.o, pixel.d, span, cast.step, policy);
+  return { policy.value, static_cast<float>(policy.at * pixel.depthPerT) };
+}
+
+// The extreme over [lo, hi] of the pixel's ray: exact, or of the stepped samples there (none at
+// a middle); none when the piece is empty, holds no step, or every cell or sample of it was
+// skipped.
 template<bool Maximum, typename T>
 inline Extreme CastPiece(const T* data,
                          const FrameCast& cast,
@@ -395,6 +425,12 @@ inline Extreme CastPiece(const T* data,
   double value =
     Maximum ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
   double at = std::numeric_limits<double>::infinity();
+  if (cast.sampling == Sampling::Step)
+  {
+    return hi >= lo && HoldsStep({ lo, hi }, cast.step)
+             ? SteppedExtreme<Maximum>(data, cast, pixel, { lo, hi }, scratch)
+             : Extreme{ value, static_cast<float>(at * pixel.depthPerT) };
+  }
   if (hi >= lo)
   {
     scratch.samples +=
@@ -450,7 +486,7 @@ inline void CombineNewEnds(const T* data,
 }
 
 // One pixel with margin reuse: its span's new ends where FindKeptSpan allows it, else its whole
-// span afresh (as CastExtreme's ungated exact cast, bit for bit); returns whether it was reused.
+// span afresh (as CastExtreme's ungated cast, bit for bit); returns whether it was reused.
 template<bool Maximum, typename T>
 inline bool CastReusingPixel(const T* data,
                              const FrameCast& cast,
@@ -465,14 +501,16 @@ inline bool CastReusingPixel(const T* data,
     CombineNewEnds<Maximum>(data, cast, pixel, old, scratch, kept, frame);
     return true;
   }
-  StoreExtreme(CastPiece<Maximum>(data, cast, pixel, pixel.span.lo, pixel.span.hi, scratch),
+  StoreExtreme(cast.sampling == Sampling::Step
+                 ? SteppedExtreme<Maximum>(data, cast, pixel, pixel.span, scratch)
+                 : CastPiece<Maximum>(data, cast, pixel, pixel.span.lo, pixel.span.hi, scratch),
                pixel,
                kept,
                frame);
   return false;
 }
 
-// CastBand with margin reuse (exact MIP or MinIP over spans only): each drawn pixel is cast by
+// CastBand with margin reuse (MIP or MinIP over spans only): each drawn pixel is cast by
 // CastReusingPixel. Returns the samples taken and counts the pixels reused in `reused`.
 template<typename T>
 std::size_t CastBandReusing(const T* data,
@@ -665,11 +703,12 @@ bool SameCamera(const Camera& a, const Camera& b)
          a.width == b.width && a.height == b.height;
 }
 
-// What margin reuse can combine: the exact extreme over ungated spans.
+// What margin reuse can combine: the exact extreme, or that of samples anchored to the ray,
+// over ungated spans.
 bool ExtremeOverSpans(const DisplayState& display)
 {
-  return display.compositing != Compositing::Alpha && display.sampling == Sampling::Exact &&
-         display.mode != RenderMode::Block && !GatedRays(display);
+  return display.compositing != Compositing::Alpha && display.mode != RenderMode::Block &&
+         !GatedRays(display);
 }
 
 // Whether `now` differs from `before` only in label margins, the global one and each object's
@@ -738,7 +777,7 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   reuse = reuse && SpheresOnlyGrew();
   if (keeping)
   {
-    CastReusing(scene, camera, display, phase::Bands(frame_.height), reuse);
+    CastReusing(scene, camera, display, step, phase::Bands(frame_.height), reuse);
   }
   else
   {
@@ -886,6 +925,7 @@ bool FrameRenderer::SpheresOnlyGrew() const
 void FrameRenderer::CastReusing(const Scene& scene,
                                 const Camera& camera,
                                 const DisplayState& display,
+                                double step,
                                 const std::vector<phase::RowBand>& bands,
                                 bool reuse)
 {
@@ -894,9 +934,17 @@ void FrameRenderer::CastReusing(const Scene& scene,
   const ViewFrame view(camera);
   const PixelRays rays(view, block);
   const std::vector<TransferFunction> transfer;
-  // Exact sampling takes no step and steps over no bricks; gated rays are never reused.
-  const FrameCast cast{ block,    view, rays,    buffers_, display.compositing, display.sampling,
-                        transfer, 0.0,  nullptr, nullptr };
+  // Gated rays are never reused.
+  const FrameCast cast{ block,
+                        view,
+                        rays,
+                        buffers_,
+                        display.compositing,
+                        display.sampling,
+                        transfer,
+                        step,
+                        brickSkipping_ && !scene.Bricks().Empty() ? &scene.Bricks() : nullptr,
+                        nullptr };
   previous_.extreme.resize(frame_.value.size());
   KeptSpans kept{ previous_.frontT,
                   previous_.backT,

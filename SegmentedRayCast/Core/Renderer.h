@@ -152,12 +152,15 @@ public:
   /// this renderer's previous frame is that label margins grew (the global one and each
   /// object's own, none shrinking), with the same Scene object and spheres, camera (so the same
   /// grid size), opaque depth and everything else in the display state, and that frame and this
-  /// one are exact MIP or MinIP in superficial mode or deep mode with span rays, a pixel whose
-  /// owner (and in superficial mode front sphere) is unchanged and whose new span holds its old
-  /// one casts only the span's two new ends and combines them with the extreme it kept. Every
+  /// one are MIP or MinIP in superficial mode or deep mode with span rays, a pixel whose owner
+  /// (and in superficial mode front sphere) is unchanged and whose new span holds its old one
+  /// casts only the span's two new ends and combines them with the extreme it kept. Exact
+  /// sampling takes the ends' exact extremes; stepped sampling their samples, which are anchored
+  /// to the ray (a span that held no step, sampled at its middle, is cast afresh). Every
   /// other pixel, and every frame after any other change (a shrinking margin included), is cast
   /// afresh. Frames then match fresh ones in ids and view depths, with values within rounding
-  /// (1e-5 relative) and sample depths where the extreme's place is not a tie within it.
+  /// (1e-5 relative; stepped: the same samples) and sample depths where the extreme's place is
+  /// not a tie within it.
   /// Memory kept: 24 bytes per pixel (the previous fronts and backs, and each pixel's extreme
   /// as a double; the previous sample depths and ids are the frame's own), plus 4 with opaque
   /// depth (its copy), plus the previous frame's spheres. Off, frames are cast by the same code
@@ -194,6 +197,7 @@ private:
   void CastReusing(const Scene& scene,
                    const Camera& camera,
                    const DisplayState& display,
+                   double step,
                    const std::vector<phase::RowBand>& bands,
                    bool reuse);
   void Remember(const Scene& scene,

@@ -209,6 +209,30 @@ TEST(MarginReuse, ZoomedOrganDeepOnCoarseSpheres)
   ExpectDragOnThreads(scene, ViewOf(scene, 96), display, 0.2, "organ deep, coarse", true);
 }
 
+// Stepped samples lie at multiples of the step along each ray, so a longer span takes the
+// same samples and more: reuse combines them as it combines exact pieces (the mapper's moving
+// frames are stepped). A span too short to hold a step is sampled at its middle and cast
+// afresh once it grows.
+TEST(MarginReuse, ZoomedOrganDeepStepped)
+{
+  const Scene scene = ShowOnly("organ");
+  DisplayState display;
+  display.mode = RenderMode::Deep;
+  display.sampling = Sampling::Step;
+  display.sampleStepMm = 2.0 * DefaultSampleStep(scene.Image());
+  ExpectDragOnThreads(scene, ViewOf(scene, 96), display, 0.2, "organ deep, stepped", true);
+}
+
+TEST(MarginReuse, ZoomedKidneySuperficialStepped)
+{
+  const Scene scene = ShowOnly("kidney");
+  DisplayState display;
+  display.mode = RenderMode::Superficial;
+  display.sampling = Sampling::Step;
+  display.compositing = Compositing::MinimumIntensity;
+  ExpectDragOnThreads(scene, ViewOf(scene, 96), display, 0.7, "kidney superficial MinIP, stepped");
+}
+
 TEST(MarginReuse, ZoomedKidneySuperficial)
 {
   const Scene scene = ShowOnly("kidney");
