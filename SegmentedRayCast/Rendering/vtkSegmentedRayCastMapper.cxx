@@ -169,11 +169,12 @@ void vtkSegmentedRayCastMapper::OnWindowEnd(vtkObject*, unsigned long, void* map
   if (self->FrameOpen)
   {
     self->FrameOpen = false;
-    self->Cost.fixedMs =
+    FrameCosts& costs = self->Costs[self->FrameMoving ? 1 : 0];
+    costs.last.fixedMs =
       std::max(0.0, MsBetween(self->FrameStart, Clock::now()) - self->FrameScaledMs);
     if (self->FrameFresh)
     {
-      self->FreshCost = self->Cost;
+      costs.fresh = costs.last;
     }
   }
 }
@@ -190,6 +191,7 @@ void vtkSegmentedRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n"
      << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n"
      << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n"
+     << indent << "InteractiveSampleDistance: " << this->InteractiveSampleDistance << "\n"
      << indent << "CoarseSpheresWhileMoving: " << this->CoarseSpheresWhileMoving << "\n"
      << indent << "LastGridSize: " << this->LastGridSize[0] << " x " << this->LastGridSize[1]
      << "\n";
@@ -234,6 +236,16 @@ void vtkSegmentedRayCastMapper::SetAutoAdjustSampleDistances(vtkTypeBool on)
   if (this->AutoAdjustSampleDistances != on)
   {
     this->AutoAdjustSampleDistances = on;
+    this->Superclass::Modified();
+  }
+}
+
+void vtkSegmentedRayCastMapper::SetInteractiveSampleDistance(float mm)
+{
+  const float kept = std::max(mm, 0.0f);
+  if (this->InteractiveSampleDistance != kept)
+  {
+    this->InteractiveSampleDistance = kept; // a moving frame's display differs: it casts afresh
     this->Superclass::Modified();
   }
 }
@@ -338,7 +350,8 @@ double* vtkSegmentedRayCastMapper::GetBounds()
 
 //----------------------------------------------------------------------------
 double vtkSegmentedRayCastMapper::ChooseSampleDistance(vtkVolume* volume,
-                                                       const segrc::Camera& viewport)
+                                                       const segrc::Camera& viewport,
+                                                       bool& moving)
 {
   double k = this->ImageSampleDistance;
   if (this->AutoAdjustSampleDistances)
@@ -351,13 +364,15 @@ double vtkSegmentedRayCastMapper::ChooseSampleDistance(vtkVolume* volume,
     }
   }
   // Every rank casts the same grid (the frame is composed pixel by pixel): the coarsest any of
-  // them asked for, so no rank overruns its allocation. One collective per frame, as the
+  // them asked for, so no rank overruns its allocation, and moving when any of them is, so
+  // that every rank samples its rays at the same step. One collective per frame, as the
   // frame's own reductions are.
   if (this->Slab)
   {
-    std::vector<double> agreed{ k };
+    std::vector<double> agreed{ k, moving ? 1.0 : 0.0 };
     this->Exchange->AllMax(agreed);
     k = agreed[0];
+    moving = agreed[1] > 0.0;
   }
   if (this->AutoAdjustSampleDistances)
   {
@@ -369,21 +384,50 @@ double vtkSegmentedRayCastMapper::ChooseSampleDistance(vtkVolume* volume,
 }
 
 //----------------------------------------------------------------------------
+segrc::DisplayState vtkSegmentedRayCastMapper::DisplayFor(bool moving) const
+{
+  // A moving frame steps along its rays at the interactive distance, as VTK's caster does while
+  // its allocation is under a second; exact MIP/MinIP is stepped there too (its samples are
+  // anchored to the ray, so margin drags still reuse the last frame's extremes).
+  segrc::DisplayState display = this->Display;
+  if (!moving || !this->AutoAdjustSampleDistances || !this->Scene || this->Scene->Image().Empty())
+  {
+    return display;
+  }
+  const double still = display.sampleStepMm > 0.0 ? display.sampleStepMm
+                                                  : segrc::DefaultSampleStep(this->Scene->Image());
+  const double interactive =
+    this->InteractiveSampleDistance > 0.0f ? this->InteractiveSampleDistance : 2.0 * still;
+  display.sampleStepMm = std::min(interactive, segrc::DisplayLimits::kMaxSampleStepMm);
+  display.sampling = segrc::Sampling::Step;
+  return display;
+}
+
+//----------------------------------------------------------------------------
 bool vtkSegmentedRayCastMapper::HoldsSampleDistance(double allocatedMs,
                                                     const segrc::Camera& viewport) const
 {
   // While only the margin moves, the last moving frame's grid is kept as long as that frame
   // kept to its allocation (a quarter over is noise): the same grid is what lets the next frame
-  // reuse the last one and cast only the spans' new ends.
-  if (allocatedMs >= 1000.0 || !this->Coarse.valid || this->Slab ||
-      1000.0 * this->TimeToDraw > 1.25 * allocatedMs)
+  // reuse the last one and cast only the spans' new ends. A frame under 3/4 of its allocation
+  // whose grid is much coarser than a fresh frame could afford (the first frame of a drag,
+  // chosen from another kind of frame, or from before the view changed) gives way to that
+  // finer grid, cast afresh.
+  const double msDrawn = 1000.0 * this->TimeToDraw;
+  if (allocatedMs >= 1000.0 || !this->Coarse.valid || this->Slab || msDrawn > 1.25 * allocatedMs)
   {
     return false;
   }
   const segrc::Camera grid = GridCamera(viewport, this->ImageSampleDistance);
-  return Compare(this->Coarse.key, this->KeyFor(grid, this->HasOpaqueDepth)) ==
-           FrameChange::MarginOnly &&
-         this->MarginsGrow(this->Coarse.key.display);
+  if (Compare(this->Coarse.key, this->KeyFor(grid, this->HasOpaqueDepth, true)) !=
+        FrameChange::MarginOnly ||
+      !this->MarginsGrow(this->Coarse.key.display))
+  {
+    return false;
+  }
+  return msDrawn > 0.75 * allocatedMs ||
+         this->SampleDistanceFor(allocatedMs, viewport.width, viewport.height) >
+           0.8 * this->ImageSampleDistance;
 }
 
 //----------------------------------------------------------------------------
@@ -408,9 +452,11 @@ double vtkSegmentedRayCastMapper::SampleDistanceFor(double allocatedMs, int widt
   const double lo = this->MinimumImageSampleDistance;
   const double hi = std::max(lo, static_cast<double>(this->MaximumImageSampleDistance));
   // A new grid is cast afresh: its cost is a fresh frame's, not that of the reusing frames of a
-  // margin drag, which cost a fraction of it.
-  const FrameCost& cost = this->FreshCost.measured ? this->FreshCost : this->Cost;
-  const double msPerPixel = this->FreshMsPerPixel();
+  // margin drag, which cost a fraction of it; and a moving frame's (stepped at the interactive
+  // step, on cells) when one was measured, else a still one's.
+  const FrameCosts& costs = this->CostsFor(allocatedMs < 1000.0);
+  const FrameCost& cost = costs.fresh.measured ? costs.fresh : costs.last;
+  const double msPerPixel = FreshMsPerPixel(costs);
   if (!cost.measured)
   {
     // Nothing measured yet: a still frame measures the full cost; a moving one starts in the
@@ -435,29 +481,38 @@ double vtkSegmentedRayCastMapper::SampleDistanceFor(double allocatedMs, int widt
   double gridPixels = forPixels / msPerPixel;
   if (allocatedMs < 1000.0)
   {
-    gridPixels = std::min(gridPixels, 2.0 * this->Cost.gridPixels);
+    gridPixels = std::min(gridPixels,
+                          2.0 * static_cast<double>(this->LastGridSize[0]) *
+                            static_cast<double>(this->LastGridSize[1]));
   }
   const double viewportPixels = static_cast<double>(width) * static_cast<double>(height);
   return std::clamp(std::sqrt(viewportPixels / gridPixels), lo, hi);
 }
 
 //----------------------------------------------------------------------------
-double vtkSegmentedRayCastMapper::FreshMsPerPixel() const
+const vtkSegmentedRayCastMapper::FrameCosts& vtkSegmentedRayCastMapper::CostsFor(bool moving) const
+{
+  const FrameCosts& own = this->Costs[moving ? 1 : 0];
+  return own.last.measured ? own : this->Costs[moving ? 0 : 1];
+}
+
+//----------------------------------------------------------------------------
+double vtkSegmentedRayCastMapper::FreshMsPerPixel(const FrameCosts& costs)
 {
   // A fresh frame's cost per grid pixel now. After frames that reused the last fresh one (a
   // growing margin) that fresh frame's cost is out of date: its margin was smaller, and the
   // turn-back frame of a drag, cast afresh on a grid chosen from it, ran to twice the budget.
   // So the z-buffer's part is the last frame's (every frame rebuilds it), and the rest is the
   // fresh frame's grown with the spans a fresh cast would walk.
-  if (!this->FreshCost.measured || !this->Cost.measured)
+  if (!costs.fresh.measured || !costs.last.measured)
   {
-    return this->FreshCost.measured ? this->FreshCost.msPerPixel : this->Cost.msPerPixel;
+    return costs.fresh.measured ? costs.fresh.msPerPixel : costs.last.msPerPixel;
   }
-  const FrameCost& fresh = this->FreshCost;
+  const FrameCost& fresh = costs.fresh;
   const double growth =
-    fresh.spanPerPixel > 0.0 ? this->Cost.spanPerPixel / fresh.spanPerPixel : 1.0;
+    fresh.spanPerPixel > 0.0 ? costs.last.spanPerPixel / fresh.spanPerPixel : 1.0;
   const double rest = std::max(0.0, fresh.msPerPixel - fresh.zbufMsPerPixel);
-  return this->Cost.zbufMsPerPixel + rest * growth;
+  return costs.last.zbufMsPerPixel + rest * growth;
 }
 
 //----------------------------------------------------------------------------
@@ -624,7 +679,9 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     return;
   }
   const segrc::Camera viewport = segrc::CameraFromVtk(renderer->GetActiveCamera(), width, height);
-  const segrc::Camera grid = GridCamera(viewport, this->ChooseSampleDistance(volume, viewport));
+  bool moving = Moving(volume);
+  const segrc::Camera grid =
+    GridCamera(viewport, this->ChooseSampleDistance(volume, viewport, moving));
   const bool full = grid.width == width && grid.height == height;
   this->LastCamera = viewport;
   this->LastGridCamera = grid;
@@ -645,7 +702,7 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 
   // Phase 3: the core renders, on the grid.
   double scaledMs = 0.0;
-  if (!this->RenderCore(grid, full, Moving(volume), opaque, scaledMs) ||
+  if (!this->RenderCore(grid, full, moving, opaque, scaledMs) ||
       (window && window->CheckAbortStatus()))
   {
     return;
@@ -663,18 +720,21 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   // for VTK: TimeToDraw, in seconds). The rest of the window's frame is added when it ends.
   const double totalMs = MsBetween(start, Clock::now());
   this->TimeToDraw = 1e-3 * totalMs;
-  this->Cost.measured = true;
-  this->Cost.gridPixels = static_cast<double>(grid.width) * static_cast<double>(grid.height);
-  this->Cost.msPerPixel = scaledMs / this->Cost.gridPixels;
-  this->Cost.fixedMs = std::max(0.0, totalMs - scaledMs);
+  FrameCosts& costs = this->Costs[moving ? 1 : 0];
+  FrameCost& cost = costs.last;
+  cost.measured = true;
+  cost.gridPixels = static_cast<double>(grid.width) * static_cast<double>(grid.height);
+  cost.msPerPixel = scaledMs / cost.gridPixels;
+  cost.fixedMs = std::max(0.0, totalMs - scaledMs);
   const segrc::FrameStats& stats = this->Last->frame->stats;
-  this->Cost.zbufMsPerPixel = stats.rasterMs / this->Cost.gridPixels;
-  this->Cost.spanPerPixel = stats.spanMm / this->Cost.gridPixels;
+  cost.zbufMsPerPixel = stats.rasterMs / cost.gridPixels;
+  cost.spanPerPixel = stats.spanMm / cost.gridPixels;
   this->FrameFresh = this->Last && this->Last->frame && this->Last->frame->stats.reusedPixels == 0;
   if (this->FrameFresh)
   {
-    this->FreshCost = this->Cost;
+    costs.fresh = cost;
   }
+  this->FrameMoving = moving;
   this->WatchWindow(window);
   this->FrameOpen = window != nullptr;
   this->FrameStart = start;
@@ -692,13 +752,13 @@ bool vtkSegmentedRayCastMapper::RenderCore(const segrc::Camera& grid,
   ++this->Renders;
   slot.valid = false;
   slot.renderer.SetCoarseSpheres(moving && this->CoarseSpheresWhileMoving);
+  const segrc::DisplayState display = this->DisplayFor(moving);
   try
   {
     const Clock::time_point start = Clock::now();
-    slot.frame =
-      this->Slab
-        ? &slot.pieces.Render(*this->Scene, *this->Slab, grid, this->Display, *this->Exchange)
-        : &slot.renderer.Render(*this->Scene, grid, this->Display, opaque);
+    slot.frame = this->Slab
+                   ? &slot.pieces.Render(*this->Scene, *this->Slab, grid, display, *this->Exchange)
+                   : &slot.renderer.Render(*this->Scene, grid, display, opaque);
     const Clock::time_point cast = Clock::now();
     segrc::ToRgba8(*slot.frame,
                    *this->Scene,
@@ -715,7 +775,7 @@ bool vtkSegmentedRayCastMapper::RenderCore(const segrc::Camera& grid,
     vtkErrorMacro(<< "rendering failed: " << e.what());
     return false;
   }
-  slot.key = this->KeyFor(grid, opaque != nullptr);
+  slot.key = this->KeyFor(grid, opaque != nullptr, moving);
   slot.render = this->Renders;
   slot.valid = true;
   this->Last = &slot;
@@ -829,9 +889,10 @@ void vtkSegmentedRayCastMapper::BlendOver(vtkRenderWindow* window, int width, in
 
 //----------------------------------------------------------------------------
 vtkSegmentedRayCastMapper::FrameKey vtkSegmentedRayCastMapper::KeyFor(const segrc::Camera& camera,
-                                                                      bool opaque) const
+                                                                      bool opaque,
+                                                                      bool moving) const
 {
-  return FrameKey{ camera, this->Display, this->SceneChanges, opaque };
+  return FrameKey{ camera, this->DisplayFor(moving), this->SceneChanges, opaque };
 }
 
 //----------------------------------------------------------------------------
@@ -864,7 +925,7 @@ const segrc::Frame* vtkSegmentedRayCastMapper::FullFrameForPick() const
   const bool current =
     this->Full.valid &&
     (this->Full.render == this->Renders ||
-     Compare(this->Full.key, this->KeyFor(this->LastCamera, this->HasOpaqueDepth)) ==
+     Compare(this->Full.key, this->KeyFor(this->LastCamera, this->HasOpaqueDepth, false)) ==
        FrameChange::None);
   if (current)
   {
@@ -891,7 +952,7 @@ const segrc::Frame* vtkSegmentedRayCastMapper::FullFrameForPick() const
     this->Full.valid = false;
     return nullptr;
   }
-  this->Full.key = this->KeyFor(this->LastCamera, this->HasOpaqueDepth);
+  this->Full.key = this->KeyFor(this->LastCamera, this->HasOpaqueDepth, false);
   this->Full.render = this->Renders;
   this->Full.valid = true;
   return this->Full.frame;

@@ -98,8 +98,9 @@ public:
   /// pixels and G the grid pixels the allocation pays for, after the part of a frame that does
   /// not shrink with the grid (gathering the spheres, reading the depth buffer, showing the
   /// frame, and what the window does after the mapper until its frame ends, OpenGL drawing the
-  /// frame at the swap among it), both measured on the frame before; clamped to
-  /// [Minimum, Maximum]ImageSampleDistance.
+  /// frame at the swap among it), both measured on the last frame of the same kind (moving or
+  /// still, which sample and draw differently; the other kind's until one was measured);
+  /// clamped to [Minimum, Maximum]ImageSampleDistance.
   /// While moving (an allocation under a second) a frame casts at most twice the grid pixels of
   /// the frame before. Before any frame was measured: the minimum for an allocation of a second
   /// or more, else the middle of the range. In pieces mode the ranks cast the largest k any of
@@ -124,6 +125,19 @@ public:
   vtkGetMacro(MinimumImageSampleDistance, float);
   void SetMaximumImageSampleDistance(float k);
   vtkGetMacro(MaximumImageSampleDistance, float);
+  ///@}
+
+  ///@{
+  /// The step along the rays (mm) of moving frames (an allocation under a second) while
+  /// AutoAdjustSampleDistances is on, as vtkFixedPointVolumeRayCastMapper's
+  /// InteractiveSampleDistance: 0, the default, is twice the still frames' step (the display
+  /// state's, or half the image's smallest spacing), VTK's own ratio (its defaults are 1 and 2).
+  /// Exact MIP/MinIP is sampled in such steps while moving too (about a third of its cost;
+  /// margin drags still reuse the last frame's extremes); still frames sample as the display
+  /// state says. In pieces mode every rank casts a moving frame when any rank does. Negative
+  /// values are taken as 0.
+  void SetInteractiveSampleDistance(float mm);
+  vtkGetMacro(InteractiveSampleDistance, float);
   ///@}
 
   ///@{
@@ -187,6 +201,7 @@ private:
   float ImageSampleDistance = 1.0f;
   float MinimumImageSampleDistance = 1.0f;
   float MaximumImageSampleDistance = 10.0f;
+  float InteractiveSampleDistance = 0.0f;
   int LastGridSize[2] = { 0, 0 };
 #ifndef __VTK_WRAP__
   /// What a kept frame was rendered from, to tell whether it still shows what a render would:
@@ -239,11 +254,21 @@ private:
     double zbufMsPerPixel = 0.0; // the z-buffer's part of msPerPixel
     double spanPerPixel = 0.0;   // FrameStats::spanMm per grid pixel
   };
+  /// The last frame of a kind (still or moving: they sample and draw differently, so one
+  /// kind's cost does not tell the other's) and the last of that kind cast afresh (no pixel
+  /// reused): what a new grid costs.
+  struct FrameCosts
+  {
+    FrameCost last;
+    FrameCost fresh;
+  };
 
-  double ChooseSampleDistance(vtkVolume* volume, const segrc::Camera& viewport);
+  double ChooseSampleDistance(vtkVolume* volume, const segrc::Camera& viewport, bool& moving);
+  segrc::DisplayState DisplayFor(bool moving) const;
   bool HoldsSampleDistance(double allocatedMs, const segrc::Camera& viewport) const;
   double SampleDistanceFor(double allocatedMs, int width, int height) const;
-  double FreshMsPerPixel() const;
+  const FrameCosts& CostsFor(bool moving) const;
+  static double FreshMsPerPixel(const FrameCosts& costs);
   bool MarginsGrow(const segrc::DisplayState& kept) const;
   void MapGridPixels(int width, int height, const segrc::Camera& grid);
   bool CaptureDepth(vtkRenderer* renderer,
@@ -265,7 +290,7 @@ private:
   void ShowOnlyBand(std::vector<std::uint8_t>& rgba, int gridWidth, int gridHeight);
   void StretchToViewport(int width, int height, int gridWidth);
   void BlendOver(vtkRenderWindow* window, int width, int height);
-  FrameKey KeyFor(const segrc::Camera& camera, bool opaque) const;
+  FrameKey KeyFor(const segrc::Camera& camera, bool opaque, bool moving) const;
   const segrc::Frame* FullFrameForPick() const;
   /// The window's EndEvent (after its swap) ends the measured cost of the frame rendered in it.
   void WatchWindow(vtkRenderWindow* window);
@@ -281,9 +306,9 @@ private:
   const Slot* Last = nullptr;
   std::uint64_t SceneChanges = 0;
   std::uint64_t Renders = 0;
-  FrameCost Cost;          ///< the last frame's
-  FrameCost FreshCost;     ///< the last frame cast afresh (no pixel reused): what a new grid costs
-  bool FrameFresh = false; ///< the last frame was cast afresh
+  FrameCosts Costs[2];      ///< still frames' [0] and moving frames' [1]
+  bool FrameFresh = false;  ///< the last frame was cast afresh
+  bool FrameMoving = false; ///< the last frame was a moving one
   vtkNew<vtkCallbackCommand> WindowEnd;
   vtkWeakPointer<vtkRenderWindow> Watched;
   bool FrameOpen = false; ///< a frame was rendered and its window's frame has not ended yet

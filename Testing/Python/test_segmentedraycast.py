@@ -151,6 +151,11 @@ mapper = study.GetMapper()
 check(mapper.GetAutoAdjustSampleDistances() == 1 and mapper.GetImageSampleDistance() == 1.0
       and mapper.GetMinimumImageSampleDistance() == 1.0
       and mapper.GetMaximumImageSampleDistance() == 10.0, "the budget's defaults are VTK's")
+# Moving stepped rays take twice the still step (0), VTK's ratio, or the distance set.
+check(mapper.GetInteractiveSampleDistance() == 0.0, "moving rays step twice as far by default")
+mapper.SetInteractiveSampleDistance(1.5)
+check(mapper.GetInteractiveSampleDistance() == 1.5, "an interactive sample distance is kept")
+mapper.SetInteractiveSampleDistance(0.0)
 # Moving deep frames draw the label objects' 2x2x2 cells (on by default); off here, so the moving
 # frame below is the C++ frame of the voxels at half size.
 check(mapper.GetCoarseSpheresWhileMoving() == 1, "moving frames draw cells by default")

@@ -143,14 +143,28 @@ struct View
   {
     return CameraFromVtk(renderer->GetActiveCamera(), width, height);
   }
-  // The core's frame through this view's camera on a width x height grid.
-  // The core's frame at a size; `moving`, as the mapper renders a moving frame (its coarse
-  // spheres in deep mode, CoarseSpheresWhileMoving).
+  // The core's frame through this view's camera on a width x height grid; `moving`, as the
+  // mapper renders a moving frame: its coarse spheres in deep mode (CoarseSpheresWhileMoving)
+  // and, with its budget on, stepped rays at the interactive step (InteractiveSampleDistance,
+  // 0 for twice the still step), exact ones included.
   Frame Core(int width, int height, const std::vector<float>* opaque = nullptr, bool moving = false)
   {
     FrameRenderer core;
     core.SetCoarseSpheres(moving && mapper->GetCoarseSpheresWhileMoving());
-    return core.Render(scene, ViewCamera(width, height), mapper->GetDisplayState(), opaque);
+    return core.Render(scene, ViewCamera(width, height), Shown(moving), opaque);
+  }
+  DisplayState Shown(bool moving)
+  {
+    DisplayState display = mapper->GetDisplayState();
+    if (moving && mapper->GetAutoAdjustSampleDistances())
+    {
+      const double still =
+        display.sampleStepMm > 0.0 ? display.sampleStepMm : DefaultSampleStep(scene.Image());
+      const float set = mapper->GetInteractiveSampleDistance();
+      display.sampleStepMm = set > 0.0f ? set : 2.0 * still;
+      display.sampling = Sampling::Step;
+    }
+    return display;
   }
   // RGB of the window, bottom row first.
   std::vector<unsigned char> Pixels()
@@ -278,6 +292,62 @@ TEST(FrameBudget, MovingDeepFramesDrawCellsAndStillFramesTheVoxels)
   view.mapper->CoarseSpheresWhileMovingOff();
   view.Render(kMoving);
   ExpectSameFrame(view.mapper->GetLastFrame(), view.Core(75, 50), "moving, cells off");
+}
+
+TEST(FrameBudget, MovingRaysTakeTheInteractiveStepAndStillRaysTheirOwn)
+{
+  auto t = MakeBalls();
+  View view(t->scene);
+  EXPECT_FLOAT_EQ(view.mapper->GetInteractiveSampleDistance(), 0.0f); // twice the still step
+  view.mapper->CoarseSpheresWhileMovingOff(); // the same spans moving and still
+  DisplayState stepped = DeepMip();
+  stepped.sampling = Sampling::Step;
+  stepped.sampleStepMm = 0.5;
+  DisplayState alpha = Displays()[2];
+  alpha.sampleStepMm = 0.5;
+  for (const DisplayState& d : { stepped, alpha })
+  {
+    view.mapper->SetDisplayState(d);
+    view.mapper->SetInteractiveSampleDistance(0.0f);
+    view.Render(kStill);
+    const std::size_t stillSamples = view.mapper->GetLastFrame().stats.samples;
+    view.mapper->SetMaximumImageSampleDistance(1.0f);
+    view.Render(kMoving);
+    const Frame moving = view.mapper->GetLastFrame();
+    ExpectSameFrame(moving, view.Core(kWidth, kHeight, nullptr, true), "a moving frame, 1 mm");
+    // The same rays at twice the step take about half the samples.
+    EXPECT_LT(moving.stats.samples, 0.6 * static_cast<double>(stillSamples));
+    EXPECT_GT(moving.stats.samples, 0.4 * static_cast<double>(stillSamples));
+    view.mapper->SetInteractiveSampleDistance(1.5f);
+    view.Render(kMoving);
+    ExpectSameFrame(view.mapper->GetLastFrame(),
+                    view.Core(kWidth, kHeight, nullptr, true),
+                    "a moving frame, 1.5 mm");
+    // At rest the still step again: the core's full frame.
+    view.Render(kStill);
+    ExpectSameFrame(view.mapper->GetLastFrame(), view.Core(kWidth, kHeight), "a still frame");
+    view.mapper->SetMaximumImageSampleDistance(10.0f);
+  }
+  // Exact MIP is stepped while moving, at twice the default step, and exact again at rest.
+  view.mapper->SetDisplayState(DeepMip());
+  view.mapper->SetInteractiveSampleDistance(0.0f);
+  view.mapper->SetMaximumImageSampleDistance(1.0f);
+  view.Render(kMoving);
+  const Frame exactMoving = view.mapper->GetLastFrame();
+  EXPECT_EQ(view.Shown(true).sampling, Sampling::Step);
+  EXPECT_DOUBLE_EQ(view.Shown(true).sampleStepMm, 2.0 * DefaultSampleStep(t->image));
+  ExpectSameFrame(exactMoving, view.Core(kWidth, kHeight, nullptr, true), "exact, moving");
+  view.Render(kStill);
+  ExpectSameFrame(view.mapper->GetLastFrame(), view.Core(kWidth, kHeight), "exact, still");
+  EXPECT_FALSE(SameBits(exactMoving.value, view.mapper->GetLastFrame().value));
+  // With the budget off the step is the display's at any rate, as in VTK.
+  view.mapper->SetDisplayState(stepped);
+  view.mapper->AutoAdjustSampleDistancesOff();
+  view.mapper->SetImageSampleDistance(1.0f);
+  view.Render(kMoving);
+  ExpectSameFrame(view.mapper->GetLastFrame(), view.Core(kWidth, kHeight), "budget off, moving");
+  view.mapper->SetInteractiveSampleDistance(-2.0f);
+  EXPECT_FLOAT_EQ(view.mapper->GetInteractiveSampleDistance(), 0.0f);
 }
 
 TEST(FrameBudget, AFixedSampleDistanceIsUsedAsSetAtAnyRate)
@@ -481,17 +551,22 @@ TEST(FrameBudget, RotatingThroughTheInteractorIsCoarseAndLettingGoIsStill)
 namespace
 {
 // One rank of a split study, with a second rank that is only seen through the exchange: it
-// asks for an image sample distance of `other` (the only one-element reduction of a frame),
-// and adds nothing to the pixels' reductions.
+// asks for an image sample distance of `other`, moving or not (the budget's reduction of the
+// frame's k and moving flag, its only two-element one), and adds nothing to the pixels'
+// reductions.
 class OtherRank : public PixelExchange
 {
 public:
   double other = 1.0;
+  bool otherMoving = false;
   void AllMin(std::vector<double>&) override {}
   void AllMax(std::vector<double>& values) override
   {
-    if (values.size() == 1)
+    if (values.size() == 2)
+    {
       values[0] = std::max(values[0], other);
+      values[1] = std::max(values[1], otherMoving ? 1.0 : 0.0);
+    }
   }
   void AllMin(std::vector<float>&) override {}
   void AllMax(std::vector<float>&) override {}
@@ -533,18 +608,30 @@ TEST(FrameBudget, RanksCastTheLargestDistanceAnyOfThemChose)
   exchange.other = 2.5;
   view.Render(kMoving);
   EXPECT_EQ(view.GridWidth(), 60);
+  // A rank at rest casts a moving frame when another rank moves: every rank's rays take the
+  // same step.
+  DisplayState stepped = DeepMip();
+  stepped.sampling = Sampling::Step;
+  stepped.sampleStepMm = 0.5;
+  view.mapper->SetDisplayState(stepped);
+  view.mapper->AutoAdjustSampleDistancesOn();
+  exchange.other = 1.0;
+  exchange.otherMoving = true;
+  EXPECT_FLOAT_EQ(view.Render(kStill), 1.0f);
+  DisplayState moving = stepped;
+  moving.sampleStepMm = 1.0;
+  PieceRenderer atOneMm;
+  ExpectSameFrame(view.mapper->GetLastFrame(),
+                  atOneMm.Render(piece, slab, view.ViewCamera(kWidth, kHeight), moving, exchange),
+                  "a rank at rest, another moving");
 }
 
-TEST(FrameBudget, AMarginDragReusesTheLastMovingFrameAndLettingGoIsStill)
+namespace
 {
-  // While the margin grows at a fixed k (1 here, so every frame can be held to the core's full
-  // frame), moving frames cast only the spans' new ends, and each equals a fresh frame: the
-  // same ids and view depths, values within 1e-5 relative. Letting go renders still, afresh,
-  // bit for bit the core's frame.
-  auto t = MakeBalls();
-  View view(t->scene);
-  view.mapper->AutoAdjustSampleDistancesOff();
-  view.mapper->SetImageSampleDistance(1.0f);
+// A margin drag at k = 1, 0 to 2 mm, each moving frame against the core's fresh frame, then the
+// still frame.
+void DragAtOnePixel(View& view)
+{
   DisplayState d = DeepMip();
   std::size_t reused = 0;
   for (int step = 0; step <= 8; ++step)
@@ -575,4 +662,24 @@ TEST(FrameBudget, AMarginDragReusesTheLastMovingFrameAndLettingGoIsStill)
   view.Render(kStill);
   EXPECT_EQ(view.mapper->GetLastFrame().stats.reusedPixels, 0u);
   ExpectSameFrame(view.mapper->GetLastFrame(), view.Core(kWidth, kHeight), "the still frame");
+}
+} // namespace
+
+TEST(FrameBudget, AMarginDragReusesTheLastMovingFrameAndLettingGoIsStill)
+{
+  // While the margin grows at a fixed k (1 here, so every frame can be held to the core's full
+  // frame), moving frames cast only the spans' new ends, and each equals a fresh frame: the
+  // same ids and view depths, values within 1e-5 relative. Letting go renders still, afresh,
+  // bit for bit the core's frame.
+  // With the budget on (held to k = 1 here) the moving frames are stepped at the interactive
+  // step, and reuse holds on them too.
+  auto t = MakeBalls();
+  for (const bool budget : { false, true })
+  {
+    View view(t->scene);
+    view.mapper->SetAutoAdjustSampleDistances(budget);
+    view.mapper->SetImageSampleDistance(1.0f);
+    view.mapper->SetMaximumImageSampleDistance(1.0f);
+    DragAtOnePixel(view);
+  }
 }
