@@ -110,6 +110,7 @@ struct Motion
   std::vector<double> ms;
   std::vector<double> k;
   std::vector<double> zbufMs;   // the core's z-buffer (gathering and rasterising the spheres)
+  std::vector<double> castMs;   // the core's cast
   std::vector<double> ownMs;    // the mapper's own part of the frame (its TimeToDraw)
   std::vector<double> marginMm; // the drag's margin (0 in a rotation)
   std::vector<std::size_t> reusedPixels; // pixels whose kept extreme was reused
@@ -224,6 +225,7 @@ Motion Rotate(Stage& s, const View& view, const DisplayState& display)
     m.ms.push_back(s.Frame(kMovingRate));
     m.k.push_back(s.mapper->GetImageSampleDistance());
     m.zbufMs.push_back(s.ZBufferMs());
+    m.castMs.push_back(s.mapper->GetLastFrame().stats.castMs);
     m.ownMs.push_back(1e3 * s.mapper->GetTimeToDraw());
     m.marginMm.push_back(display.labelMarginMm);
     m.reusedPixels.push_back(s.mapper->GetLastFrame().stats.reusedPixels);
@@ -245,6 +247,7 @@ Motion Drag(Stage& s, const View& view, DisplayState display)
     m.ms.push_back(s.Frame(kMovingRate));
     m.k.push_back(s.mapper->GetImageSampleDistance());
     m.zbufMs.push_back(s.ZBufferMs());
+    m.castMs.push_back(s.mapper->GetLastFrame().stats.castMs);
     m.ownMs.push_back(1e3 * s.mapper->GetTimeToDraw());
     m.marginMm.push_back(mm);
     m.reusedPixels.push_back(s.mapper->GetLastFrame().stats.reusedPixels);
@@ -338,13 +341,14 @@ void PrintTrace(const Motion& m)
   for (std::size_t f = 0; f < m.ms.size(); ++f)
   {
     std::printf("    frame %2zu  margin %5.2f mm  %7.1f ms  k %5.2f  own %6.1f  zbuf %6.1f  "
-                "reused %zu\n",
+                "cast %6.1f  reused %zu\n",
                 f,
                 m.marginMm[f],
                 m.ms[f],
                 m.k[f],
                 m.ownMs[f],
                 m.zbufMs[f],
+                m.castMs[f],
                 m.reusedPixels[f]);
   }
 }
