@@ -29,6 +29,9 @@ struct Options
   bool capCulling = true;
   bool scale = false;
   bool trace = false; ///< interactive: every moving frame's time, k and reuse, one line each
+  /// interactive: the mapper's InteractiveSampleDistance (mm; 0, its default, twice the still
+  /// step)
+  double interactiveStepMm = 0.0;
   std::vector<std::string> only; ///< sections to run; empty: all but the scale case
   std::string shared;
   bool Runs(const std::string& section) const;

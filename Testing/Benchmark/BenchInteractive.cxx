@@ -201,6 +201,10 @@ struct Stage
       fixedImage = image;
     }
     SetUpBlockMip(fixed, step);
+    // While moving VTK's caster steps at its InteractiveSampleDistance: the mapper's moving
+    // step, so that both take the same samples along a ray at rest and while moving.
+    const float set = mapper->GetInteractiveSampleDistance();
+    fixed->SetInteractiveSampleDistance(set > 0.0f ? set : static_cast<float>(2.0 * step));
     fixed->AutoAdjustSampleDistancesOn();
     renderer->AddVolume(fixedVolume);
   }
@@ -651,6 +655,12 @@ InteractiveSummary TimeInteractive(const Options& options)
     }
   }
   Stage stage;
+  stage.mapper->SetInteractiveSampleDistance(static_cast<float>(options.interactiveStepMm));
+  if (options.interactiveStepMm > 0.0)
+  {
+    std::printf("moving frames step every %.2f mm (--interactive-step)\n",
+                options.interactiveStepMm);
+  }
   PrintHeaders();
   PrintEmptyFrame(stage);
   const std::map<std::string, double> vtkK = RunRotations(stage, views, options.trace, sum);

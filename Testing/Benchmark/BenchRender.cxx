@@ -31,6 +31,7 @@ namespace
 const char* kUsage =
   "usage: segrc_bench_render [--quick] [--frames N] [--shared DIR] [--only SECTION]...\n"
   "                          [--scale] [--trace] [--no-brick-skipping] [--no-cap-culling]\n"
+  "                          [--interactive-step MM]\n"
   "sections: main zoomed real sampling growth gated window interactive scale\n";
 
 bool ParseOptions(int argc, char** argv, Options& options)
@@ -51,6 +52,8 @@ bool ParseOptions(int argc, char** argv, Options& options)
       options.scale = true;
     else if (arg == "--trace")
       options.trace = true;
+    else if (arg == "--interactive-step" && a + 1 < argc)
+      options.interactiveStepMm = std::max(0.0, std::atof(argv[++a]));
     else if (arg == "--no-brick-skipping")
       options.brickSkipping = false;
     else if (arg == "--no-cap-culling")
