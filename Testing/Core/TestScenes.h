@@ -22,7 +22,8 @@ struct PhantomScene
   Scene scene;
 };
 
-// The 96x96x40 phantom's labels (and, with `tubes`, its vessel tree), built once.
+// The 96x96x40 phantom's labels (and, with `tubes`, its vessel tree), each built once, when a
+// test first asks for it.
 inline const PhantomScene& SharedPhantom(bool tubes = false)
 {
   auto make = [](bool withTubes)
@@ -34,9 +35,13 @@ inline const PhantomScene& SharedPhantom(bool tubes = false)
       s->scene.SetTubes(s->phantom.tubes);
     return s;
   };
+  if (tubes)
+  {
+    static const PhantomScene* withTubes = make(true);
+    return *withTubes;
+  }
   static const PhantomScene* labelsOnly = make(false);
-  static const PhantomScene* withTubes = make(true);
-  return tubes ? *withTubes : *labelsOnly;
+  return *labelsOnly;
 }
 
 struct ShapeScene
