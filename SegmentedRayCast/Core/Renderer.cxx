@@ -793,6 +793,22 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   return frame_;
 }
 
+const CoarseBoundary& FrameRenderer::CoarseSpheresFor(const Scene& scene,
+                                                      const DisplayState& display)
+{
+  const int size = CoarseCellSize(scene, display);
+  CoarseBoundary& cells = coarse_[size == 4 ? 1 : 0];
+  if (cells.scene != &scene || cells.serial != scene.Serial())
+  {
+    cells = MakeCoarseBoundary(scene, size);
+  }
+  if (!coarseRuns_.Fit(scene, display))
+  {
+    coarseRuns_ = MakeCoarseRuns(scene, display);
+  }
+  return cells;
+}
+
 void FrameRenderer::ZBuffer(const Scene& scene,
                             const Camera& camera,
                             const DisplayState& display,
@@ -807,21 +823,19 @@ void FrameRenderer::ZBuffer(const Scene& scene,
     return;
   }
   // The spheres of the drawn objects, dilated (or their cells'), then the modified z-buffer.
-  const bool coarse = coarseSpheres_ && display.mode == RenderMode::Deep;
-  if (coarse && (coarse_.scene != &scene || coarse_.serial != scene.Serial()))
+  const CoarseBoundary* cells = nullptr;
+  if (coarseSpheres_ && display.mode == RenderMode::Deep)
   {
-    coarse_ = MakeCoarseBoundary(scene);
-  }
-  if (coarse)
-  {
-    GatherCoarseSpheres(scene, coarse_, display, spheres_);
+    cells = &CoarseSpheresFor(scene, display);
+    GatherCoarseSpheres(scene, *cells, coarseRuns_, display, spheres_);
   }
   else
   {
     scene.GatherSpheres(display, spheres_);
   }
   frame_.stats.spheres = spheres_.size();
-  frame_.stats.coarseBytes = coarse_.MemoryBytes();
+  frame_.stats.coarseBytes =
+    coarse_[0].MemoryBytes() + coarse_[1].MemoryBytes() + coarseRuns_.MemoryBytes();
   frame_.stats.gatherMs = MsSince(start);
   start = Clock::now();
   RasterizeSpheres(camera,
@@ -831,7 +845,7 @@ void FrameRenderer::ZBuffer(const Scene& scene,
                    opaqueDepth,
                    buffers_,
                    capCulling_,
-                   coarse ? &coarse_.cells : nullptr);
+                   cells ? &cells->cells : nullptr);
   frame_.stats.rasterMs = MsSince(start);
   frame_.stats.footprintPixels = buffers_.footprintPixels;
   frame_.stats.spanMm = SpanTotal(buffers_);

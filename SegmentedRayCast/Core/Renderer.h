@@ -168,11 +168,13 @@ public:
   void SetMarginReuse(bool on) { marginReuse_ = on; }
   /// Coarse spheres, off by default (for moving frames only): in deep mode, label objects are
   /// drawn from the spheres of their boundary voxels' 2x2x2 cells (CoarseSpheres.h), about a
-  /// quarter as many, and tubes from runs of their points, each sphere holding those it stands
-  /// for. The frame draws every pixel the voxels would and more, up to half a voxel diagonal
-  /// beyond the objects' dilated surfaces; its ids are the scene's (a cell's first boundary
-  /// voxel, a run's middle point). Superficial frames ignore it (a cell's chord is not a
-  /// voxel's). Memory: 12 bytes per cell and per tube run, built once per scene (its Serial()).
+  /// quarter as many, or at large margins of 4x4x4 cells (CoarseCellSize), and tubes from runs
+  /// of their points, each sphere holding those it stands for. The frame draws every pixel the
+  /// voxels would and more: beyond the objects' dilated surfaces by half a voxel diagonal, or
+  /// by up to a quarter of the dilated radius when that is more (kCoarseReach); its ids are the
+  /// scene's (a cell's first boundary voxel, a run's middle point). Superficial frames ignore
+  /// it (a cell's chord is not a voxel's). Memory: 12 bytes per cell (of each size drawn,
+  /// built once per scene, its Serial()) and per tube run (found again when a factor changes).
   void SetCoarseSpheres(bool on) { coarseSpheres_ = on; }
 
 private:
@@ -187,6 +189,9 @@ private:
             double step,
             const std::vector<phase::RowBand>& bands);
   void Finish(const Scene& scene, const DisplayState& display);
+  // The cells of this frame's size (CoarseCellSize) and the runs of its tube factors, each
+  // built when first asked for on a scene.
+  const CoarseBoundary& CoarseSpheresFor(const Scene& scene, const DisplayState& display);
   // Margin reuse: whether this frame may reuse the previous one (before and after the z-buffer),
   // its cast, and what the next frame needs from this one.
   bool MarginsOnlyGrew(const Scene& scene,
@@ -224,7 +229,8 @@ private:
   bool capCulling_ = true;
   bool marginReuse_ = false;
   bool coarseSpheres_ = false;
-  CoarseBoundary coarse_;
+  CoarseBoundary coarse_[2]; // 2x2x2 and 4x4x4 cells, each built when first drawn
+  CoarseRuns coarseRuns_;
   bool previousValid_ = false;
   Previous previous_;
   std::vector<Sphere> spheres_;

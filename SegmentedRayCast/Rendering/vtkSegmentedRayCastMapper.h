@@ -142,11 +142,12 @@ public:
 
   ///@{
   /// Moving frames (an allocation under a second) in deep mode draw label objects from the
-  /// spheres of their boundary voxels' 2x2x2 cells and tubes from runs of their points
-  /// (segrc::FrameRenderer::SetCoarseSpheres), on by default: about a quarter as many label
-  /// spheres and a third as many tube spheres, each holding those it stands for, so the
-  /// z-buffer's cost per sphere (most of a coarse grid's frame) falls with them. Objects then look
-  /// up to half a voxel diagonal fatter while moving; still frames, picks and pieces mode use the
+  /// spheres of their boundary voxels' 2x2x2 cells (4x4x4 at large margins) and tubes from runs
+  /// of their points (segrc::FrameRenderer::SetCoarseSpheres), on by default: about a quarter
+  /// (a sixteenth) as many label spheres and a third as many tube spheres or fewer, each holding
+  /// those it stands for, so the z-buffer's cost (most of a coarse grid's frame) falls with
+  /// them. Objects then look up to half a voxel diagonal fatter while moving, or up to a quarter
+  /// of their dilated radius when that is more; still frames, picks and pieces mode use the
   /// voxels.
   void SetCoarseSpheresWhileMoving(vtkTypeBool on);
   vtkGetMacro(CoarseSpheresWhileMoving, vtkTypeBool);

@@ -1,7 +1,8 @@
 // Coarse spheres (CoarseSpheres.h, FrameRenderer::SetCoarseSpheres), what moving deep frames
-// draw label objects from: each object's 2x2x2 cells must hold exactly its boundary voxels with
-// the right neighbour masks; every cell sphere must hold its voxels' spheres, and every tube
-// point's sphere must lie in a sphere of its tube's runs, fewer than half as many; a coarse frame
+// draw label objects from: each object's 2x2x2 (4x4x4) cells must hold exactly its boundary
+// voxels with the right neighbour masks, 4x4x4 only at large margins; every cell sphere must
+// hold its voxels' spheres, and every tube point's sphere must lie in a sphere of its tube's
+// runs, fewer than half as many, each reaching little beyond its points; a coarse frame
 // must draw every pixel the voxels' frame draws, its fronts no farther and its values no smaller
 // where the owner is the same; cap culling and the thread count must leave it bit-identical; and
 // superficial frames must not change.
@@ -18,6 +19,7 @@
 
 #include "BoundaryVoxels.h"
 #include "CoarseSpheres.h"
+#include "Error.h"
 #include "FrameCompare.h"
 #include "Parallel.h"
 #include "Phantom.h"
@@ -52,10 +54,10 @@ glm::dmat3 Rotated()
 }
 
 // The cell of a label-grid voxel, as a linear index of the cells' grid.
-std::uint32_t CellOf(const Grid& labels, const Grid& cells, std::uint32_t voxel)
+std::uint32_t CellOf(const Grid& labels, const CoarseBoundary& coarse, std::uint32_t voxel)
 {
-  const glm::ivec3 v = labels.IndexFromLinear(voxel);
-  return static_cast<std::uint32_t>(cells.LinearIndex(v.x / 2, v.y / 2, v.z / 2));
+  const glm::ivec3 v = labels.IndexFromLinear(voxel) / coarse.cellSize;
+  return static_cast<std::uint32_t>(coarse.cells.LinearIndex(v.x, v.y, v.z));
 }
 
 // Checks one object's cells against its boundary voxels by brute force.
@@ -67,7 +69,7 @@ void ExpectCellsOfObject(const Scene& scene, const CoarseBoundary& coarse, std::
   std::set<std::uint32_t> voxels;
   for (std::uint32_t k = b.first; k < b.first + b.count; ++k)
   {
-    expected.insert(CellOf(labels, coarse.cells, scene.Boundary().indices[k]));
+    expected.insert(CellOf(labels, coarse, scene.Boundary().indices[k]));
     voxels.insert(scene.Boundary().indices[k]);
   }
   const std::set<std::uint32_t> cells(coarse.index.begin() + coarse.first[o],
@@ -77,7 +79,7 @@ void ExpectCellsOfObject(const Scene& scene, const CoarseBoundary& coarse, std::
   for (std::uint32_t c = coarse.first[o]; c < coarse.first[o + 1]; ++c)
   {
     EXPECT_TRUE(voxels.count(coarse.point[c])) << "cell " << c << ": its point is no voxel";
-    EXPECT_EQ(CellOf(labels, coarse.cells, coarse.point[c]), coarse.index[c]) << "cell " << c;
+    EXPECT_EQ(CellOf(labels, coarse, coarse.point[c]), coarse.index[c]) << "cell " << c;
     const glm::ivec3 v = coarse.cells.IndexFromLinear(coarse.index[c]);
     std::uint32_t mask = 0;
     for (int n = 0; n < 26; ++n)
@@ -93,17 +95,55 @@ void ExpectCellsOfObject(const Scene& scene, const CoarseBoundary& coarse, std::
   }
 }
 
-// Every voxel sphere lies inside the sphere of its cell, at a margin.
-void ExpectCellSpheresHoldVoxelSpheres(const Scene& scene, double margin)
+// Each run's points lie within its reach of the middle point, so its sphere reaches beyond
+// its largest point sphere by no more than max(half a voxel diagonal, kCoarseReach x the
+// smallest dilated radius of its points).
+void ExpectRunsReachLittleBeyondTheirPoints(const Scene& scene,
+                                            const CoarseRuns& runs,
+                                            const DisplayState& display)
 {
-  const CoarseBoundary coarse = MakeCoarseBoundary(scene);
+  const double halfDiagonal = scene.LabelGrid().HalfVoxelDiagonal();
+  for (std::size_t o = 0; o + 1 < runs.runStart.size(); ++o)
+  {
+    if (scene.Object(o).kind != ObjectKind::Tube)
+      continue;
+    const Tube& tube = *scene.Tubes().FindTube(scene.Object(o).tubeId);
+    const double factor = display.TubeFactorOf(o);
+    for (std::uint32_t r = runs.runStart[o]; r < runs.runStart[o + 1]; ++r)
+    {
+      const PointRun& run = runs.runs[r];
+      double least = 1e300;
+      for (std::uint32_t p = run.first; p < run.end; ++p)
+        if (tube.points[p].radiusInMm > 0.0)
+          least = std::min(least, factor * tube.points[p].radiusInMm);
+      const double reach = std::max(halfDiagonal, kCoarseReach * least);
+      for (std::uint32_t p = run.first; p < run.end; ++p)
+        ASSERT_LE(
+          glm::length(tube.points[p].positionInWorld - tube.points[run.middle].positionInWorld),
+          reach * (1.0 + 1e-12))
+          << "tube " << tube.id << " point " << p;
+    }
+  }
+}
+
+// Every voxel sphere lies inside the sphere of its cell, at a margin, reaching at most the
+// cells' reach beyond it; every tube point's sphere inside a sphere of its runs, which reaches
+// beyond the run's largest point sphere by at most max(half a voxel diagonal, a quarter of its
+// smallest).
+void ExpectCellSpheresHoldVoxelSpheres(const Scene& scene, double margin, int cellSize)
+{
+  const CoarseBoundary coarse = MakeCoarseBoundary(scene, cellSize);
   DisplayState display;
   display.labelMarginMm = margin;
   display.tubeFactor = 1.0 + margin;
   std::vector<Sphere> fine;
   std::vector<Sphere> cells;
   scene.GatherSpheres(display, fine);
-  GatherCoarseSpheres(scene, coarse, display, cells);
+  const CoarseRuns runs = MakeCoarseRuns(scene, display);
+  ASSERT_TRUE(runs.Fit(scene, display));
+  GatherCoarseSpheres(scene, coarse, runs, display, cells);
+  EXPECT_NEAR(coarse.Reach(), (cellSize - 1) * scene.LabelGrid().HalfVoxelDiagonal(), 1e-12);
+  ExpectRunsReachLittleBeyondTheirPoints(scene, runs, display);
   ASSERT_LT(cells.size(), fine.size());
   auto isTube = [&](const Sphere& s) { return scene.Object(s.object).kind == ObjectKind::Tube; };
   std::map<std::pair<std::uint32_t, std::uint32_t>, const Sphere*> cellOf;
@@ -112,7 +152,7 @@ void ExpectCellSpheresHoldVoxelSpheres(const Scene& scene, double margin)
     if (isTube(s))
       runsOf[s.object].push_back(&s);
     else
-      cellOf[{ s.object, CellOf(scene.LabelGrid(), coarse.cells, s.point) }] = &s;
+      cellOf[{ s.object, CellOf(scene.LabelGrid(), coarse, s.point) }] = &s;
   std::size_t tubePoints = 0;
   for (const Sphere& s : fine)
   {
@@ -126,19 +166,20 @@ void ExpectCellSpheresHoldVoxelSpheres(const Scene& scene, double margin)
       EXPECT_TRUE(held) << "tube point " << s.point << " of object " << s.object;
       continue;
     }
-    const auto at = cellOf.find({ s.object, CellOf(scene.LabelGrid(), coarse.cells, s.point) });
+    const auto at = cellOf.find({ s.object, CellOf(scene.LabelGrid(), coarse, s.point) });
     ASSERT_NE(at, cellOf.end()) << "voxel " << s.point << " has no cell sphere";
     const Sphere& c = *at->second;
     EXPECT_LE(glm::length(c.center - s.center) + s.radius, c.radius * (1.0 + 1e-12))
       << "voxel " << s.point << " at margin " << margin;
+    EXPECT_NEAR(c.radius, s.radius + coarse.Reach(), 1e-9) << "voxel " << s.point;
   }
   if (!scene.Tubes().Tubes().empty())
   {
     EXPECT_GT(tubePoints, 100u);
-    std::size_t runs = 0;
+    std::size_t merged = 0;
     for (const auto& [object, list] : runsOf)
-      runs += list.size();
-    EXPECT_LT(2 * runs, tubePoints) << "tubes' points are not merged";
+      merged += list.size();
+    EXPECT_LT(2 * merged, tubePoints) << "tubes' points are not merged";
   }
 }
 
@@ -206,38 +247,136 @@ TEST(CoarseSpheres, CellsAreTheBoundaryVoxelsCells)
   // A quarter as many, about, on a smooth surface.
   EXPECT_LT(coarse.index.size(), phantom.Boundary().indices.size() / 2);
   EXPECT_GE(coarse.MemoryBytes(), 12 * coarse.index.size());
+  // 4x4x4 cells: a sixteenth, about.
+  const CoarseBoundary large = MakeCoarseBoundary(phantom, 4);
+  EXPECT_EQ(large.cellSize, 4);
+  for (std::size_t o = 0; o < phantom.Boundary().objects.size(); ++o)
+    ExpectCellsOfObject(phantom, large, o);
+  EXPECT_LT(large.index.size(), coarse.index.size() / 3);
+  const CoarseBoundary oddLarge = MakeCoarseBoundary(shapes->scene, 4);
+  EXPECT_EQ(oddLarge.cells.dims, glm::ivec3(12, 11, 8));
+  for (std::size_t o = 0; o < shapes->scene.Boundary().objects.size(); ++o)
+    ExpectCellsOfObject(shapes->scene, oddLarge, o);
+  EXPECT_THROW(MakeCoarseBoundary(phantom, 3), Error);
+}
+
+// The cell size follows the drawn label objects' dilated radius: 4x4x4 cells only when their
+// reach (three half voxel diagonals) is at most a quarter of it, for every drawn object.
+TEST(CoarseSpheres, LargeCellsOnlyAtLargeMargins)
+{
+  const Scene& phantom = SharedPhantom().scene;
+  const double h = phantom.LabelGrid().HalfVoxelDiagonal();
+  // 3 h <= (h + margin) / 4 from margin 11 h.
+  DisplayState display;
+  display.labelMarginMm = 11.0 * h - 1e-6;
+  EXPECT_EQ(CoarseCellSize(phantom, display), 2);
+  display.labelMarginMm = 11.0 * h + 1e-6;
+  EXPECT_EQ(CoarseCellSize(phantom, display), 4);
+  // One drawn object at a small margin of its own keeps every object on 2x2x2 cells; hidden,
+  // it does not count.
+  const std::size_t organ = 0;
+  display.objects[organ].labelMarginMm = 0.5;
+  EXPECT_EQ(CoarseCellSize(phantom, display), 2);
+  auto shapes = OddShapes(glm::dvec3(0.7, 0.9, 1.6), Rotated());
+  Scene& scene = shapes->scene;
+  DisplayState far;
+  far.labelMarginMm = 30.0;
+  EXPECT_EQ(CoarseCellSize(scene, far), 4);
+  far.objects[1].labelMarginMm = 0.0;
+  EXPECT_EQ(CoarseCellSize(scene, far), 2);
+  scene.Object(1).visible = false;
+  EXPECT_EQ(CoarseCellSize(scene, far), 4);
+  for (std::size_t o = 0; o < scene.Objects().size(); ++o)
+    scene.Object(o).visible = false;
+  EXPECT_EQ(CoarseCellSize(scene, far), 2); // nothing drawn
+}
+
+// Runs are found at each tube's factor: shown thicker, a tree's thick vessels merge more points
+// per sphere; the runs are found again when a factor changes, and only then.
+TEST(CoarseSpheres, TubeRunsFollowTheFactor)
+{
+  const Scene& phantom = SharedPhantom().scene;
+  DisplayState thin;
+  DisplayState thick;
+  thick.tubeFactor = 4.0;
+  const CoarseRuns atOne = MakeCoarseRuns(phantom, thin);
+  const CoarseRuns atFour = MakeCoarseRuns(phantom, thick);
+  EXPECT_TRUE(atOne.Fit(phantom, thin));
+  EXPECT_FALSE(atOne.Fit(phantom, thick));
+  EXPECT_TRUE(atFour.Fit(phantom, thick));
+  EXPECT_LT(atFour.runs.size(), atOne.runs.size());
+  ExpectRunsReachLittleBeyondTheirPoints(phantom, atFour, thick);
+  DisplayState labelsOnly = thick;
+  labelsOnly.labelMarginMm = 3.0; // a label margin is not a tube factor
+  EXPECT_TRUE(atFour.Fit(phantom, labelsOnly));
+  std::size_t tube = 0;
+  while (phantom.Object(tube).kind != ObjectKind::Tube)
+    ++tube;
+  thick.objects[tube].tubeFactor = 2.0;
+  EXPECT_FALSE(atFour.Fit(phantom, thick));
 }
 
 TEST(CoarseSpheres, CellSpheresHoldTheVoxelSpheres)
 {
   for (const double margin : { 0.0, 2.5 })
   {
-    ExpectCellSpheresHoldVoxelSpheres(SharedPhantom().scene, margin);
-    ExpectCellSpheresHoldVoxelSpheres(OddShapes(glm::dvec3(0.7, 0.9, 1.6), Rotated())->scene,
-                                      margin);
+    for (const int size : { 2, 4 })
+    {
+      ExpectCellSpheresHoldVoxelSpheres(SharedPhantom().scene, margin, size);
+      ExpectCellSpheresHoldVoxelSpheres(
+        OddShapes(glm::dvec3(0.7, 0.9, 1.6), Rotated())->scene, margin, size);
+    }
   }
+}
+
+void ExpectCoarseFrameCovers(const Scene& scene,
+                             const Camera& camera,
+                             double margin,
+                             const std::string& what)
+{
+  DisplayState display;
+  display.mode = RenderMode::Deep;
+  display.labelMarginMm = margin;
+  display.tubeFactor = margin > 0.0 ? 1.0 + margin / 2.0 : 1.0;
+  const Frame fine = FrameRenderer().Render(scene, camera, display);
+  const Frame coarse = RenderCoarse(scene, camera, display);
+  ExpectCovers(coarse, fine, what);
+  EXPECT_LT(coarse.stats.spheres, fine.stats.spheres / 2) << what;
+  EXPECT_GT(coarse.stats.coarseBytes, 0u) << what;
 }
 
 TEST(CoarseSpheres, DeepFramesDrawEveryPixelTheVoxelsDraw)
 {
   const auto shapes = OddShapes(glm::dvec3(0.7, 0.9, 1.6), Rotated());
-  const std::vector<const Scene*> scenes{ &SharedPhantom().scene, &shapes->scene };
-  for (const Scene* scene : scenes)
+  std::vector<Scene*> scenes{ &shapes->scene };
+  auto phantom = std::make_unique<Scene>(SharedPhantom().scene);
+  scenes.push_back(phantom.get());
+  for (Scene* scene : scenes)
     for (const Camera& camera : Views(scene->Image().GetGrid(), 120))
+    {
+      const std::string view = camera.parallel ? "parallel" : "perspective";
       for (const double margin : { 0.0, 3.0 })
+        ExpectCoarseFrameCovers(
+          *scene, camera, margin, view + ", margin " + std::to_string(margin));
+      // A margin of 4x4x4 cells. It takes the objects out of the image: there a nearer coarse
+      // sphere of another object, whose span the image does not hold, can take a pixel the
+      // voxels' frame draws, so each object is shown alone.
+      const double large = 12.0 * scene->LabelGrid().HalfVoxelDiagonal();
+      DisplayState display;
+      display.labelMarginMm = large;
+      EXPECT_EQ(CoarseCellSize(*scene, display), 4);
+      display.labelMarginMm = 3.0;
+      EXPECT_EQ(CoarseCellSize(*scene, display), 2);
+      for (std::size_t shown = 0; shown < scene->Objects().size(); ++shown)
       {
-        DisplayState display;
-        display.mode = RenderMode::Deep;
-        display.labelMarginMm = margin;
-        display.tubeFactor = margin > 0.0 ? 2.0 : 1.0;
-        const Frame fine = FrameRenderer().Render(*scene, camera, display);
-        const Frame coarse = RenderCoarse(*scene, camera, display);
-        const std::string what = std::string(camera.parallel ? "parallel" : "perspective") +
-                                 ", margin " + std::to_string(margin);
-        ExpectCovers(coarse, fine, what);
-        EXPECT_LT(coarse.stats.spheres, fine.stats.spheres / 2) << what;
-        EXPECT_GT(coarse.stats.coarseBytes, 0u) << what;
+        for (std::size_t o = 0; o < scene->Objects().size(); ++o)
+          scene->Object(o).visible = o == shown;
+        ExpectCoarseFrameCovers(
+          *scene, camera, large, view + ", large margin, object " + std::to_string(shown));
       }
+      for (std::size_t o = 0; o < scene->Objects().size(); ++o)
+        scene->Object(o).visible = true;
+    }
 }
 
 TEST(CoarseSpheres, CapCullingAndThreadsLeaveTheFrameBitIdentical)
@@ -301,7 +440,7 @@ TEST(CoarseSpheres, ARepeatedTubePointMakesBoundedRuns)
   DisplayState display;
   display.tubeFactor = 1.5;
   std::vector<Sphere> spheres;
-  GatherCoarseSpheres(scene, coarse, display, spheres);
+  GatherCoarseSpheres(scene, coarse, MakeCoarseRuns(scene, display), display, spheres);
   // 64 + 64 + 64 + 8 repeated points, then the last one alone.
   ASSERT_EQ(spheres.size(), 5u);
   for (std::size_t s = 0; s < 4; ++s)
