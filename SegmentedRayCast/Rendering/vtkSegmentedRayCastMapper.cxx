@@ -12,6 +12,7 @@
 #include <vtkMath.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
+#include <vtkOpenGLFramebufferObject.h>
 #include <vtkOpenGLRenderWindow.h>
 #include <vtkOpenGLState.h>
 #include <vtkRenderWindow.h>
@@ -77,12 +78,7 @@ bool SameButMargins(std::map<std::size_t, segrc::ObjectDisplay> a,
   return a == b;
 }
 
-// A rectangle of viewport pixels, inclusive; empty when x1 < x0.
-struct Rect
-{
-  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
-  bool Empty() const { return x1 < x0 || y1 < y0; }
-};
+using Rect = vtkSegmentedRayCastMapper::Rect;
 
 // The pixels a box can cover: its 8 corners projected, one pixel to spare; the whole viewport
 // when a corner is not in front of the eye (its projection would not bound the box's).
@@ -121,6 +117,45 @@ Rect ScreenRect(const segrc::Camera& camera, const segrc::Bounds& box)
   r.x1 = std::min(camera.width - 1, clamp(std::ceil(hi[0]) + 1, camera.width));
   r.y0 = std::max(0, clamp(std::floor(lo[1]) - 1, camera.height));
   r.y1 = std::min(camera.height - 1, clamp(std::ceil(hi[1]) + 1, camera.height));
+  return r;
+}
+
+// The first and last viewport columns (rows) that show grid column (row) `cell`, from the
+// ascending map of viewport pixels to grid pixels.
+int FirstShowing(const std::vector<int>& cellOf, int cell)
+{
+  return static_cast<int>(std::lower_bound(cellOf.begin(), cellOf.end(), cell) - cellOf.begin());
+}
+
+int LastShowing(const std::vector<int>& cellOf, int cell)
+{
+  return static_cast<int>(std::upper_bound(cellOf.begin(), cellOf.end(), cell) - cellOf.begin()) -
+         1;
+}
+
+// The grid pixels a frame's colours cover (alpha above 0): all it draws over the window.
+Rect DrawnCells(const std::vector<std::uint8_t>& rgba, int width, int height)
+{
+  Rect r{ width, height, -1, -1 };
+  for (int y = 0; y < height; ++y)
+  {
+    const std::uint8_t* row = rgba.data() + 4 * static_cast<std::size_t>(y) * width;
+    int x0 = 0;
+    while (x0 < width && row[4 * x0 + 3] == 0)
+    {
+      ++x0;
+    }
+    if (x0 == width)
+    {
+      continue;
+    }
+    int x1 = width - 1;
+    while (row[4 * x1 + 3] == 0)
+    {
+      --x1;
+    }
+    r = { std::min(r.x0, x0), std::min(r.y0, y), std::max(r.x1, x1), y };
+  }
   return r;
 }
 } // namespace
@@ -561,19 +596,7 @@ bool vtkSegmentedRayCastMapper::CaptureDepth(vtkRenderer* renderer,
   {
     return true;
   }
-  // The first and last viewport columns (rows) that show the rectangle's grid pixels.
-  auto first = [](const std::vector<int>& cellOf, int cell) {
-    return static_cast<int>(std::lower_bound(cellOf.begin(), cellOf.end(), cell) - cellOf.begin());
-  };
-  auto last = [](const std::vector<int>& cellOf, int cell)
-  {
-    return static_cast<int>(std::upper_bound(cellOf.begin(), cellOf.end(), cell) - cellOf.begin()) -
-           1;
-  };
-  const Rect read{ first(this->GridColumn, cells.x0),
-                   first(this->GridRow, cells.y0),
-                   last(this->GridColumn, cells.x1),
-                   last(this->GridRow, cells.y1) };
+  const Rect read = this->ShowingCells(cells);
   if (!this->ReadDepth(renderer, viewport, read.x0, read.y0, read.x1, read.y1))
   {
     return false;
@@ -709,12 +732,15 @@ void vtkSegmentedRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   }
 
   // Phase 4: over the frame (occlusion was resolved per pixel above), stretched to the viewport.
-  this->ShowOnlyBand(full ? this->Rgba : this->GridRgba, grid.width, grid.height);
+  // Only the viewport pixels that show a drawn grid pixel are stretched and drawn.
+  std::vector<std::uint8_t>& colours = full ? this->Rgba : this->GridRgba;
+  this->ShowOnlyBand(colours, grid.width, grid.height);
+  const Rect drawn = this->ShowingCells(DrawnCells(colours, grid.width, grid.height));
   if (!full)
   {
-    this->StretchToViewport(width, height, grid.width);
+    this->StretchToViewport(width, height, grid.width, drawn);
   }
-  this->BlendOver(window, width, height);
+  this->BlendOver(window, width, height, drawn);
 
   // Phase 5: what this frame cost, for the next frame's k (and, as VTK's mappers report it,
   // for VTK: TimeToDraw, in seconds). The rest of the window's frame is added when it ends.
@@ -807,25 +833,45 @@ void vtkSegmentedRayCastMapper::ShowOnlyBand(std::vector<std::uint8_t>& rgba,
 }
 
 //----------------------------------------------------------------------------
-void vtkSegmentedRayCastMapper::StretchToViewport(int width, int height, int gridWidth)
+Rect vtkSegmentedRayCastMapper::ShowingCells(const Rect& cells) const
+{
+  if (cells.Empty())
+  {
+    return {};
+  }
+  return { FirstShowing(this->GridColumn, cells.x0),
+           FirstShowing(this->GridRow, cells.y0),
+           LastShowing(this->GridColumn, cells.x1),
+           LastShowing(this->GridRow, cells.y1) };
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::StretchToViewport(int width,
+                                                  int height,
+                                                  int gridWidth,
+                                                  const Rect& drawn)
 {
   // Nearest: each viewport pixel takes its grid pixel's colour whole (no blur across an
   // object's edge, and what a pixel shows is what its pick returns). Rows that show the same
-  // grid row are copies of the one before.
+  // grid row are copies of the one before. Only the pixels in `drawn` are written: no other
+  // pixel is drawn.
   const std::size_t row = static_cast<std::size_t>(width) * 4;
   this->Rgba.resize(row * static_cast<std::size_t>(height));
-  for (int y = 0; y < height; ++y)
+  const std::size_t x0 = 4 * static_cast<std::size_t>(std::max(drawn.x0, 0));
+  const std::size_t span =
+    drawn.Empty() ? 0 : 4 * static_cast<std::size_t>(drawn.x1 - drawn.x0 + 1);
+  for (int y = drawn.y0; y <= drawn.y1; ++y)
   {
     std::uint8_t* out = this->Rgba.data() + static_cast<std::size_t>(y) * row;
     const int cellRow = this->GridRow[static_cast<std::size_t>(y)];
-    if (y > 0 && cellRow == this->GridRow[static_cast<std::size_t>(y) - 1])
+    if (y > drawn.y0 && cellRow == this->GridRow[static_cast<std::size_t>(y) - 1])
     {
-      std::memcpy(out, out - row, row);
+      std::memcpy(out + x0, out + x0 - row, span);
       continue;
     }
     const std::uint8_t* cells =
       this->GridRgba.data() + static_cast<std::size_t>(cellRow) * gridWidth * 4;
-    for (int x = 0; x < width; ++x)
+    for (int x = drawn.x0; x <= drawn.x1; ++x)
     {
       std::memcpy(out + 4 * static_cast<std::size_t>(x),
                   cells +
@@ -836,55 +882,98 @@ void vtkSegmentedRayCastMapper::StretchToViewport(int width, int height, int gri
 }
 
 //----------------------------------------------------------------------------
-void vtkSegmentedRayCastMapper::BlendOver(vtkRenderWindow* window, int width, int height)
+void vtkSegmentedRayCastMapper::BlendOver(vtkRenderWindow* window,
+                                          int width,
+                                          int height,
+                                          const Rect& drawn)
 {
-  if (this->GetLastFrame().stats.markedPixels == 0)
+  if (drawn.Empty())
   {
     return;
   }
-  const int x0 = this->LastOrigin[0];
-  const int y0 = this->LastOrigin[1];
   // With OpenGL the frame goes to the window as a texture drawn 1:1 at pixel centres (so each
   // pixel is exactly its own ray: no filtering can smear an edge) and is blended there with
   // premultiplied "over", out = src + (1 - src.a) dst: no read-back of the window's pixels,
-  // which cost more than the blend. The whole viewport goes, so the texture keeps its size from
-  // frame to frame (a rectangle that changed size each frame made the driver reallocate, and
-  // memory crept up); a grid frame was stretched to it above, for the same reason and because
-  // OpenGL's own stretch of a texture (vtkTextureObject::CopyToFrameBuffer) maps texel centres
-  // to the viewport's edges, half a grid pixel off the grid's camera there. The same goes for
+  // which cost more than the blend. The whole viewport is uploaded, so the texture keeps its
+  // size from frame to frame (a rectangle that changed size each frame made the driver
+  // reallocate, and memory crept up), but only the drawn rectangle of it is drawn: Mesa's
+  // llvmpipe spent about 3 ms of an 800x800 window's frame blending the transparent rest. A
+  // grid frame was stretched to the viewport above, for the same reason and because OpenGL's
+  // own stretch of a texture (vtkTextureObject::CopyToFrameBuffer) maps texel centres to the
+  // viewport's edges, half a grid pixel off the grid's camera there. The same goes for
   // vtkRayCastImageDisplayHelper, which is not used.
   if (auto* gl = vtkOpenGLRenderWindow::SafeDownCast(window))
   {
-    vtkOpenGLState* state = gl->GetState();
-    vtkOpenGLState::ScopedglBlendFuncSeparate savedBlend(state);
-    vtkOpenGLState::ScopedglEnableDisable savedEnable(state, GL_BLEND);
-    state->vtkglEnable(GL_BLEND);
-    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    gl->SetRGBACharPixelData(
-      x0, y0, x0 + width - 1, y0 + height - 1, this->Rgba.data(), 0, /*blend=*/1);
+    this->DrawOver(gl, width, height, drawn);
     return;
   }
   // Any other window: read its pixels, blend here, write them back.
+  const int x0 = this->LastOrigin[0] + drawn.x0;
+  const int y0 = this->LastOrigin[1] + drawn.y0;
+  const int w = drawn.x1 - drawn.x0 + 1;
+  const int h = drawn.y1 - drawn.y0 + 1;
   this->Under->SetNumberOfComponents(4);
-  window->GetRGBACharPixelData(x0, y0, x0 + width - 1, y0 + height - 1, 0, this->Under);
+  window->GetRGBACharPixelData(x0, y0, x0 + w - 1, y0 + h - 1, 0, this->Under);
   unsigned char* under = this->Under->GetPointer(0);
-  const std::size_t count = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  for (std::size_t p = 0; p < count; ++p)
+  for (int y = 0; y < h; ++y)
   {
-    const unsigned a = this->Rgba[4 * p + 3];
-    if (a == 0)
+    const std::uint8_t* src =
+      this->Rgba.data() + 4 * (static_cast<std::size_t>(y + drawn.y0) * width + drawn.x0);
+    unsigned char* dst = under + 4 * static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x)
     {
-      continue;
-    }
-    for (std::size_t k = 0; k < 4; ++k)
-    {
-      const unsigned src = this->Rgba[4 * p + k];
-      const unsigned dst = under[4 * p + k];
-      under[4 * p + k] =
-        static_cast<unsigned char>(std::min(255u, src + (dst * (255u - a) + 127u) / 255u));
+      const unsigned a = src[4 * x + 3];
+      for (int k = 0; a != 0 && k < 4; ++k)
+      {
+        const unsigned d = dst[4 * x + k];
+        dst[4 * x + k] = static_cast<unsigned char>(
+          std::min(255u, src[4 * x + k] + (d * (255u - a) + 127u) / 255u));
+      }
     }
   }
-  window->SetRGBACharPixelData(x0, y0, x0 + width - 1, y0 + height - 1, this->Under, 0, 0);
+  window->SetRGBACharPixelData(x0, y0, x0 + w - 1, y0 + h - 1, this->Under, 0, 0);
+}
+
+//----------------------------------------------------------------------------
+void vtkSegmentedRayCastMapper::DrawOver(vtkOpenGLRenderWindow* gl,
+                                         int width,
+                                         int height,
+                                         const Rect& drawn)
+{
+  // What vtkOpenGLRenderWindow::SetRGBACharPixelData does (to the back buffer, blending), with
+  // its generic DrawPixels to draw only part of the texture; each state is restored.
+  gl->MakeCurrent();
+  vtkOpenGLState* state = gl->GetState();
+  vtkOpenGLState::ScopedglBlendFuncSeparate savedBlend(state);
+  vtkOpenGLState::ScopedglEnableDisable savedBlending(state, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable savedDepthTest(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglDepthMask savedDepthMask(state);
+  state->PushDrawFramebufferBinding();
+  if (vtkOpenGLFramebufferObject* target = gl->GetRenderFramebuffer())
+  {
+    target->Bind(GL_DRAW_FRAMEBUFFER);
+    target->ActivateDrawBuffer(0);
+  }
+  state->vtkglDepthMask(GL_FALSE);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglEnable(GL_BLEND);
+  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  const int x0 = this->LastOrigin[0];
+  const int y0 = this->LastOrigin[1];
+  gl->DrawPixels(x0 + drawn.x0,
+                 y0 + drawn.y0,
+                 x0 + drawn.x1,
+                 y0 + drawn.y1,
+                 drawn.x0,
+                 drawn.y0,
+                 drawn.x1,
+                 drawn.y1,
+                 width,
+                 height,
+                 4,
+                 VTK_UNSIGNED_CHAR,
+                 this->Rgba.data());
+  state->PopDrawFramebufferBinding();
 }
 
 //----------------------------------------------------------------------------

@@ -20,6 +20,7 @@
 #endif
 #include "segrc_rendering_export.h"
 
+class vtkOpenGLRenderWindow;
 class vtkRenderWindow;
 
 /**
@@ -83,6 +84,13 @@ public:
   /// Opaque geometry is not composed in this mode (each rank has only its own). nullptr for
   /// either goes back to whole scenes.
   void SetPieces(const segrc::Slab* slab, segrc::PixelExchange* exchange);
+
+  /// A rectangle of pixels (x0, y0, x1, y1 inclusive); empty when x1 < x0 or y1 < y0.
+  struct Rect
+  {
+    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+    bool Empty() const { return x1 < x0 || y1 < y0; }
+  };
 #endif
 
   ///@{
@@ -289,8 +297,11 @@ private:
                   const std::vector<float>* opaque,
                   double& scaledMs);
   void ShowOnlyBand(std::vector<std::uint8_t>& rgba, int gridWidth, int gridHeight);
-  void StretchToViewport(int width, int height, int gridWidth);
-  void BlendOver(vtkRenderWindow* window, int width, int height);
+  /// The viewport pixels that show the grid pixels of `cells`.
+  Rect ShowingCells(const Rect& cells) const;
+  void StretchToViewport(int width, int height, int gridWidth, const Rect& drawn);
+  void BlendOver(vtkRenderWindow* window, int width, int height, const Rect& drawn);
+  void DrawOver(vtkOpenGLRenderWindow* window, int width, int height, const Rect& drawn);
   FrameKey KeyFor(const segrc::Camera& camera, bool opaque, bool moving) const;
   const segrc::Frame* FullFrameForPick() const;
   /// The window's EndEvent (after its swap) ends the measured cost of the frame rendered in it.

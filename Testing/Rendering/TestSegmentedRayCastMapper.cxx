@@ -275,6 +275,51 @@ TEST(SegmentedRayCastMapper, BlendsTheFrameOverTheWindowPixelForPixel)
   EXPECT_GT(drawn, 100u);
 }
 
+// In the right half of a window split in two (as Slicer's and ParaView's layouts split theirs),
+// with the ball off the viewport's centre: the right half is the core's frame over the
+// background pixel for pixel, and the mapper draws nothing in the left half.
+TEST(SegmentedRayCastMapper, DrawsOnlyItsOwnPixelsInASplitWindow)
+{
+  auto t = MakeScene(0.5f);
+  View view(t->scene);
+  view.window->SetSize(2 * kSize, kSize);
+  view.renderer->SetViewport(0.5, 0.0, 1.0, 1.0);
+  const glm::dvec3 background(0.6, 0.3, 0.15);
+  view.renderer->SetBackground(background.r, background.g, background.b);
+  const glm::dvec3 green(0.1, 0.7, 0.2);
+  vtkNew<vtkRenderer> left;
+  left->SetViewport(0.0, 0.0, 0.5, 1.0);
+  left->SetBackground(green.r, green.g, green.b);
+  view.window->AddRenderer(left);
+  vtkCamera* camera = view.renderer->GetActiveCamera();
+  camera->SetPosition(9, -6, 100);
+  camera->SetFocalPoint(9, -6, 0);
+  view.window->Render();
+  vtkNew<vtkUnsignedCharArray> pixels;
+  view.window->GetPixelData(0, 0, 2 * kSize - 1, kSize - 1, 0, pixels);
+  auto at = [&](int x, int y)
+  {
+    const unsigned char* p = pixels->GetPointer(3 * (static_cast<vtkIdType>(y) * 2 * kSize + x));
+    return glm::dvec3(p[0], p[1], p[2]) / 255.0;
+  };
+  RenderSettings s;
+  s.display = view.mapper->GetDisplayState();
+  s.camera = CameraFromRenderer(view.renderer);
+  ASSERT_EQ(s.camera.width, kSize);
+  const Frame f = Render(t->scene, s);
+  std::size_t drawn = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x)
+    {
+      ExpectColor(at(x, y), green, 1.0 / 255.0, x, y);
+      ExpectColor(
+        at(kSize + x, y), Expected(f, t->scene, x, y, background), 1.5 / 255.0, kSize + x, y);
+      drawn += f.object[f.Index(x, y)] >= 0 ? 1 : 0;
+    }
+  EXPECT_GT(drawn, 100u);
+  EXPECT_LT(f.object[f.Index(kSize / 2 + 30, kSize / 2 + 30)], 0); // the ball is off-centre
+}
+
 TEST(SegmentedRayCastMapper, ComposesByDepthWithSurfaces)
 {
   for (const float alpha : { 1.0f, 0.5f })
