@@ -645,6 +645,22 @@ SEGRC_ALWAYS_INLINE std::size_t TakeBrickRuns(const T* data,
 /// only the number of samples taken (returned) drops. `runs` is scratch space, kept
 /// by the caller from ray to ray. Never inlined: in the pixel loop that calls it, its walk's
 /// state and the loop's would compete for registers (1.7% more instructions, counted).
+/// What walking the bricks did on the rays that walked them (spans of 32 samples or more):
+/// the bricks walked, the samples their spans hold and the samples taken.
+struct BrickYield
+{
+  std::size_t bricks = 0;
+  std::size_t spanned = 0;
+  std::size_t taken = 0;
+  BrickYield& operator+=(const BrickYield& o)
+  {
+    bricks += o.bricks;
+    spanned += o.spanned;
+    taken += o.taken;
+    return *this;
+  }
+};
+
 template<typename T, typename Policy>
 SEGRC_NEVER_INLINE std::size_t MarchBricks(const T* data,
                                            const glm::ivec3& dims,
@@ -654,7 +670,8 @@ SEGRC_NEVER_INLINE std::size_t MarchBricks(const T* data,
                                            const Interval& span,
                                            double step,
                                            Policy& policy,
-                                           std::vector<BrickRun>& runs)
+                                           std::vector<BrickRun>& runs,
+                                           BrickYield* yield = nullptr)
 {
   const double first = std::ceil(span.lo / step);
   const double last = std::floor(span.hi / step);
@@ -671,7 +688,12 @@ SEGRC_NEVER_INLINE std::size_t MarchBricks(const T* data,
   }
   constexpr bool maximum = std::is_same_v<Policy, MaximumPolicy>;
   const std::size_t best = FindBrickRuns<maximum>(bricks, dims, o, d, first, last, step, runs);
-  return TakeBrickRuns(data, dims, o, d, step, policy, runs, best);
+  const std::size_t taken = TakeBrickRuns(data, dims, o, d, step, policy, runs, best);
+  if (yield)
+  {
+    *yield += { runs.size(), static_cast<std::size_t>(last - first + 1.0), taken };
+  }
+  return taken;
 }
 
 /// MarchExact's walk over the cells between voxel centres along a ray (a 3-D DDA): the cell the

@@ -109,14 +109,29 @@ struct FrameCast
   double step;
   const BrickExtremes* bricks;
   const DeepGates* gates;
+  // Whether every row walks the bricks, or only every kProbeRows-th (BricksOfRow).
+  bool bricksEverywhere = true;
 };
 
-// What a band keeps from one ray to the next: scratch space, and the samples it took.
+// The rows that walk the bricks when walking them did not pay on the last frame: enough to
+// measure whether it pays on this one (FrameRenderer::JudgeBricks).
+constexpr int kProbeRows = 16;
+// About what walking one brick costs, in samples (FrameRenderer::JudgeBricks).
+constexpr double kBrickSamples = 4.0;
+
+inline const BrickExtremes* BricksOfRow(const FrameCast& cast, int y)
+{
+  return cast.bricksEverywhere || y % kProbeRows == 0 ? cast.bricks : nullptr;
+}
+
+// What a band keeps from one ray to the next: scratch space, the samples it took, and what
+// walking the bricks did.
 struct BandScratch
 {
   std::vector<raycast::BrickRun> runs;
   std::vector<Interval> inside;
   std::size_t samples = 0;
+  raycast::BrickYield yield;
 };
 
 // Gated deep rays count only the samples inside the owner: its gate at this frame's margin or
@@ -139,6 +154,7 @@ struct PixelRay
   Interval span;
   double depthPerT = 0.0;
   InsideGate in;
+  const BrickExtremes* bricks = nullptr; // stepped MIP and MinIP walk these (BricksOfRow)
 };
 
 // The frame's outputs are cleared pixel by pixel as the bands are cast, in parallel, not by a
@@ -182,6 +198,7 @@ inline bool FindPixelRay(const FrameCast& cast, int x, int y, std::size_t p, Pix
   pixel.p = p;
   pixel.span = *span;
   pixel.depthPerT = glm::dot(ray.direction, cast.view.forward);
+  pixel.bricks = BricksOfRow(cast, y);
   pixel.in = InsideGate{};
   if (cast.gates != nullptr && pixel.owner >= 0)
   {
@@ -247,10 +264,18 @@ inline void CastExtreme(const T* data,
   }
   else
   {
-    scratch.samples +=
-      cast.bricks ? raycast::MarchBricks(
-                      data, dims, *cast.bricks, o, d, pixel.span, cast.step, policy, scratch.runs)
-                  : raycast::March(data, dims, o, d, pixel.span, cast.step, policy);
+    scratch.samples += pixel.bricks
+                         ? raycast::MarchBricks(data,
+                                                dims,
+                                                *pixel.bricks,
+                                                o,
+                                                d,
+                                                pixel.span,
+                                                cast.step,
+                                                policy,
+                                                scratch.runs,
+                                                &scratch.yield)
+                         : raycast::March(data, dims, o, d, pixel.span, cast.step, policy);
   }
   frame.value[pixel.p] = policy.value;
   // The view depth of the sample that gave the value (the nearest of equal ones).
@@ -278,11 +303,13 @@ inline void CastAlpha(const T* data,
 }
 
 // The one walk over a band of rows that every cast takes: a marked pixel gets its ray, its front's
-// view depth and `castPixel(pixel, scratch)`; the others are cleared. Returns the samples taken.
+// view depth and `castPixel(pixel, scratch)`; the others are cleared. Returns the samples taken,
+// and what walking the bricks did in `yield`.
 template<typename CastPixel>
 SEGRC_ALWAYS_INLINE std::size_t VisitBand(const FrameCast& cast,
                                           const phase::RowBand& band,
                                           Frame& frame,
+                                          raycast::BrickYield& yield,
                                           CastPixel&& castPixel)
 {
   BandScratch scratch;
@@ -301,17 +328,23 @@ SEGRC_ALWAYS_INLINE std::size_t VisitBand(const FrameCast& cast,
       castPixel(pixel, scratch);
     }
   }
+  yield = scratch.yield;
   return scratch.samples;
 }
 
 // Casts the rays of one band of rows through its marked pixels, and clears the others; returns
 // the samples taken.
 template<typename T>
-std::size_t CastBand(const T* data, const FrameCast& cast, const phase::RowBand& band, Frame& frame)
+std::size_t CastBand(const T* data,
+                     const FrameCast& cast,
+                     const phase::RowBand& band,
+                     Frame& frame,
+                     raycast::BrickYield& yield)
 {
   return VisitBand(cast,
                    band,
                    frame,
+                   yield,
                    [&](const PixelRay& pixel, BandScratch& scratch)
                    {
                      switch (cast.compositing)
@@ -403,11 +436,18 @@ inline Extreme SteppedExtreme(const T* data,
   using Policy = std::conditional_t<Maximum, raycast::MaximumPolicy, raycast::MinimumPolicy>;
   Policy policy;
   const glm::ivec3& dims = cast.block.dims;
-  scratch.samples +=
-    cast.bricks
-      ? raycast::MarchBricks(
-          data, dims, *cast.bricks, pixel.o, pixel.d, span, cast.step, policy, scratch.runs)
-      : raycast::March(data, dims, pixel.o, pixel.d, span, cast.step, policy);
+  scratch.samples += pixel.bricks
+                       ? raycast::MarchBricks(data,
+                                              dims,
+                                              *pixel.bricks,
+                                              pixel.o,
+                                              pixel.d,
+                                              span,
+                                              cast.step,
+                                              policy,
+                                              scratch.runs,
+                                              &scratch.yield)
+                       : raycast::March(data, dims, pixel.o, pixel.d, span, cast.step, policy);
   return { policy.value, static_cast<float>(policy.at * pixel.depthPerT) };
 }
 
@@ -518,12 +558,14 @@ std::size_t CastBandReusing(const T* data,
                             KeptSpans& kept,
                             const phase::RowBand& band,
                             Frame& frame,
-                            std::size_t& reused)
+                            std::size_t& reused,
+                            raycast::BrickYield& yield)
 {
   const bool maximum = cast.compositing == Compositing::MaximumIntensity;
   return VisitBand(cast,
                    band,
                    frame,
+                   yield,
                    [&](const PixelRay& pixel, BandScratch& scratch)
                    {
                      reused += maximum
@@ -877,14 +919,20 @@ void FrameRenderer::Cast(const Scene& scene,
                         transfer,
                         step,
                         brickSkipping_ && !scene.Bricks().Empty() ? &scene.Bricks() : nullptr,
-                        GatedRays(display) ? &gates_ : nullptr };
-  frame_.stats.samples =
-    phase::CastBands(bands,
-                     [&](const phase::RowBand& band)
-                     {
-                       return scene.Image().Visit([&](const auto* data)
-                                                  { return CastBand(data, cast, band, frame_); });
-                     });
+                        GatedRays(display) ? &gates_ : nullptr,
+                        bricksPay_ };
+  std::vector<raycast::BrickYield> yields(bands.size());
+  frame_.stats.samples = phase::CastBands(
+    bands,
+    [&](const phase::RowBand& band)
+    {
+      raycast::BrickYield& yield = yields[static_cast<std::size_t>(&band - bands.data())];
+      return scene.Image().Visit([&](const auto* data)
+                                 { return CastBand(data, cast, band, frame_, yield); });
+    });
+  JudgeBricks(cast.bricks && cast.sampling == Sampling::Step &&
+                cast.compositing != Compositing::Alpha,
+              yields);
   frame_.stats.castMs = MsSince(start);
 }
 
@@ -958,7 +1006,8 @@ void FrameRenderer::CastReusing(const Scene& scene,
                         transfer,
                         step,
                         brickSkipping_ && !scene.Bricks().Empty() ? &scene.Bricks() : nullptr,
-                        nullptr };
+                        nullptr,
+                        bricksPay_ };
   previous_.extreme.resize(frame_.value.size());
   KeptSpans kept{ previous_.frontT,
                   previous_.backT,
@@ -966,19 +1015,46 @@ void FrameRenderer::CastReusing(const Scene& scene,
                   display.mode == RenderMode::Superficial,
                   reuse };
   std::vector<std::size_t> reused(bands.size(), 0);
+  std::vector<raycast::BrickYield> yields(bands.size());
   frame_.stats.samples = phase::CastBands(
     bands,
     [&](const phase::RowBand& band)
     {
-      std::size_t& count = reused[static_cast<std::size_t>(&band - bands.data())];
+      const auto b = static_cast<std::size_t>(&band - bands.data());
       return scene.Image().Visit(
-        [&](const auto* data) { return CastBandReusing(data, cast, kept, band, frame_, count); });
+        [&](const auto* data)
+        { return CastBandReusing(data, cast, kept, band, frame_, reused[b], yields[b]); });
     });
   for (const std::size_t count : reused)
   {
     frame_.stats.reusedPixels += count;
   }
+  JudgeBricks(cast.bricks && cast.sampling == Sampling::Step &&
+                cast.compositing != Compositing::Alpha,
+              yields);
   frame_.stats.castMs = MsSince(start);
+}
+
+void FrameRenderer::JudgeBricks(bool walks, const std::vector<raycast::BrickYield>& yields)
+{
+  // Walking a brick costs about as much as kBrickSamples samples (the phantom's organ and tree,
+  // stepped MIP on a 258x258 grid at the still step and twice it: 12.5-19 ns a brick, 3-4.4 ns
+  // a sample), so it pays where it leaves out more samples than that for each brick walked: on
+  // bright vessels over a dark background (the tree at the still step: 5.2 a brick, 7% faster
+  // with them), not in noisy tissue, where a brick's largest value is rarely below the ray's
+  // (the organ: 0.4-1.4 a brick, 30-50% slower with them). The rays that walked say which.
+  raycast::BrickYield total;
+  for (const raycast::BrickYield& y : yields)
+  {
+    total += y;
+  }
+  frame_.stats.bricksEverywhere = walks && bricksPay_;
+  frame_.stats.bricksWalked = total.bricks;
+  if (total.bricks > 0)
+  {
+    bricksPay_ = static_cast<double>(total.spanned) - static_cast<double>(total.taken) >
+                 kBrickSamples * static_cast<double>(total.bricks);
+  }
 }
 
 void FrameRenderer::Remember(const Scene& scene,

@@ -59,6 +59,11 @@ struct FrameStats
   /// reuse every drawn pixel is cast afresh.
   std::size_t reusedPixels = 0;
   std::size_t freshPixels = 0;
+  /// Stepped MIP and MinIP with brick skipping (FrameRenderer::SetBrickSkipping): whether every
+  /// row's rays walked the bricks (else every 16th: on the frame before, walking them cost more
+  /// than the samples it left out), and the bricks they walked.
+  bool bricksEverywhere = false;
+  std::size_t bricksWalked = 0;
 };
 
 /// @brief A rendered frame, row-major with row 0 at the bottom (VTK display order).
@@ -123,6 +128,10 @@ namespace phase
 {
 struct RowBand; // the cast phase's unit of work (RayCasting.h, private to the core)
 }
+namespace raycast
+{
+struct BrickYield; // what walking the bricks did (RayCasting.h)
+}
 
 /// @brief Renders frames, keeping its z-buffers and its frame from one call to the next, so an
 /// interactive view pays no allocation (and no page faults) per frame.
@@ -141,7 +150,10 @@ public:
   const Frame& LastFrame() const { return frame_; }
   /// Whether stepped MIP and MinIP rays step over bricks that cannot change them (on by
   /// default). The frame is bit-identical either way; only its sample count and time differ.
-  /// Off is for the tests and the benchmark that show this.
+  /// Off is for the tests and the benchmark that show this. On, walking the bricks is judged on
+  /// each frame: when it cost more than the samples it left out (noisy tissue, where a brick's
+  /// largest value is rarely below the ray's), the next frame walks them on every 16th row only,
+  /// which measures again whether it pays.
   void SetBrickSkipping(bool on) { brickSkipping_ = on; }
   /// Whether large label spheres are scanned only where they can be nearest (RasterizeSpheres'
   /// capCulling; on by default). The frame is bit-identical either way.
@@ -192,6 +204,10 @@ private:
   // The cells of this frame's size (CoarseCellSize) and the runs of its tube factors, each
   // built when first asked for on a scene.
   const CoarseBoundary& CoarseSpheresFor(const Scene& scene, const DisplayState& display);
+  // Whether the next frame's rays walk the bricks on every row, from what walking them did on
+  // the rays that did in this one.
+  // `walks`: this frame's stepped MIP or MinIP rays could walk them.
+  void JudgeBricks(bool walks, const std::vector<raycast::BrickYield>& yields);
   // Margin reuse: whether this frame may reuse the previous one (before and after the z-buffer),
   // its cast, and what the next frame needs from this one.
   bool MarginsOnlyGrew(const Scene& scene,
@@ -226,6 +242,7 @@ private:
   };
 
   bool brickSkipping_ = true;
+  bool bricksPay_ = true; // the last frame's rays that walked the bricks gained by it
   bool capCulling_ = true;
   bool marginReuse_ = false;
   bool coarseSpheres_ = false;

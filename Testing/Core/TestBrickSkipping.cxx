@@ -1,6 +1,7 @@
 // Stepped MIP and MinIP step over bricks that cannot change them: the bricks' bounds hold every
 // sample taken in them, and frames are bit-identical with and without skipping, in every mode,
-// on integer and float images (negative values and NaN voxels included), on any thread count.
+// on integer and float images (negative values and NaN voxels included), on any thread count;
+// rows walk the bricks only while walking them pays.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -150,6 +151,69 @@ TEST(BrickSkipping, ABrightBallOnACleanBackgroundSkipsMostSamples)
       kShortcut, scene, MakeStandardView(g, StandardView::Anterior, 64, 64), display);
     EXPECT_TRUE(SameFrame(p.on, p.off));
     EXPECT_LT(p.on.stats.samples, p.off.stats.samples / 3) << CompositingName(c);
+  }
+}
+
+// Walking the bricks is judged frame by frame on the rays that walked them. Through noisy
+// tissue (the phantom's organ, deep) it leaves out too few samples for what it costs, so after
+// the first frame only every 16th row walks them; over a bright ball on a clean background it
+// leaves out most, so every row does, and a renderer that had stopped walking them starts
+// again. Every frame is the frame without skipping, bit for bit.
+TEST(BrickSkipping, RowsWalkTheBricksOnlyWhileWalkingThemPays)
+{
+  const Phantom phantom = MakePhantom({ 128, 128, 50 });
+  Scene tissue(phantom.image);
+  tissue.SetLabels(phantom.labels, ExtractBoundaryVoxels(phantom.labels));
+  for (std::size_t o = 0; o < tissue.Objects().size(); ++o)
+    tissue.Object(o).visible = tissue.Object(o).name == "organ";
+  Camera zoomed = MakeStandardView(phantom.image.GetGrid(), StandardView::Anterior, 128, 128);
+  zoomed.viewAngle /= 2.5;
+  DisplayState deep;
+  deep.mode = RenderMode::Deep;
+  deep.sampling = Sampling::Step;
+  deep.labelMarginMm = 3.0;
+  FrameRenderer unskipped;
+  unskipped.SetBrickSkipping(false);
+  const Frame reference = unskipped.Render(tissue, zoomed, deep);
+  EXPECT_FALSE(reference.stats.bricksEverywhere);
+  EXPECT_EQ(reference.stats.bricksWalked, 0u);
+  FrameRenderer renderer;
+  const Frame first = renderer.Render(tissue, zoomed, deep);
+  EXPECT_TRUE(first.stats.bricksEverywhere);
+  EXPECT_TRUE(SameFrame(first, reference));
+  for (int f = 0; f < 2; ++f)
+  {
+    const Frame& next = renderer.Render(tissue, zoomed, deep);
+    EXPECT_FALSE(next.stats.bricksEverywhere) << "frame " << f + 2;
+    EXPECT_GT(next.stats.bricksWalked, 0u) << "frame " << f + 2;
+    EXPECT_LT(next.stats.bricksWalked, first.stats.bricksWalked / 8) << "frame " << f + 2;
+    EXPECT_TRUE(SameFrame(next, reference)) << "frame " << f + 2;
+  }
+
+  Grid g;
+  g.dims = { 64, 64, 64 };
+  auto values = std::make_shared<std::vector<std::uint8_t>>(g.VoxelCount(), 10);
+  for (int k = 0; k < 64; ++k)
+    for (int j = 0; j < 64; ++j)
+      for (int i = 0; i < 64; ++i)
+        if ((i - 32) * (i - 32) + (j - 32) * (j - 32) + (k - 32) * (k - 32) < 100)
+          (*values)[g.LinearIndex(i, j, k)] = static_cast<std::uint8_t>(200 + (i + j + k) % 50);
+  const Scene ball(Volume::FromVector(g, values));
+  DisplayState block;
+  block.mode = RenderMode::Block;
+  block.sampling = Sampling::Step;
+  const Camera front = MakeStandardView(g, StandardView::Anterior, 64, 64);
+  const Frame whole = unskipped.Render(ball, front, block);
+  // The renderer had stopped: its next frame's probes find that walking pays here.
+  const Frame probed = renderer.Render(ball, front, block);
+  EXPECT_FALSE(probed.stats.bricksEverywhere);
+  EXPECT_TRUE(SameFrame(probed, whole));
+  for (int f = 0; f < 2; ++f)
+  {
+    const Frame& next = renderer.Render(ball, front, block);
+    EXPECT_TRUE(next.stats.bricksEverywhere) << "frame " << f + 2;
+    EXPECT_LT(next.stats.samples, whole.stats.samples / 3) << "frame " << f + 2;
+    EXPECT_TRUE(SameFrame(next, whole)) << "frame " << f + 2;
   }
 }
 
