@@ -208,6 +208,30 @@ inline bool FindPixelRay(const FrameCast& cast, int x, int y, std::size_t p, Pix
   return true;
 }
 
+// Stepped MIP or MinIP over `span` of the pixel's ray: over the bricks when its row walks them.
+// Returns the samples taken.
+template<typename T, typename Policy>
+inline std::size_t MarchStepped(const T* data,
+                                const FrameCast& cast,
+                                const PixelRay& pixel,
+                                const Interval& span,
+                                Policy& policy,
+                                BandScratch& scratch)
+{
+  const glm::ivec3& dims = cast.block.dims;
+  return pixel.bricks ? raycast::MarchBricks(data,
+                                             dims,
+                                             *pixel.bricks,
+                                             pixel.o,
+                                             pixel.d,
+                                             span,
+                                             cast.step,
+                                             policy,
+                                             scratch.runs,
+                                             &scratch.yield)
+                      : raycast::March(data, dims, pixel.o, pixel.d, span, cast.step, policy);
+}
+
 // Gated exact MIP or MinIP: the exact extreme over each part of the span inside the owner, or
 // when there is none, one sample at the span's start (inside the owner's nearest sphere).
 template<bool Maximum, typename T, typename Policy>
@@ -264,18 +288,7 @@ inline void CastExtreme(const T* data,
   }
   else
   {
-    scratch.samples += pixel.bricks
-                         ? raycast::MarchBricks(data,
-                                                dims,
-                                                *pixel.bricks,
-                                                o,
-                                                d,
-                                                pixel.span,
-                                                cast.step,
-                                                policy,
-                                                scratch.runs,
-                                                &scratch.yield)
-                         : raycast::March(data, dims, o, d, pixel.span, cast.step, policy);
+    scratch.samples += MarchStepped(data, cast, pixel, pixel.span, policy, scratch);
   }
   frame.value[pixel.p] = policy.value;
   // The view depth of the sample that gave the value (the nearest of equal ones).
@@ -435,19 +448,7 @@ inline Extreme SteppedExtreme(const T* data,
 {
   using Policy = std::conditional_t<Maximum, raycast::MaximumPolicy, raycast::MinimumPolicy>;
   Policy policy;
-  const glm::ivec3& dims = cast.block.dims;
-  scratch.samples += pixel.bricks
-                       ? raycast::MarchBricks(data,
-                                              dims,
-                                              *pixel.bricks,
-                                              pixel.o,
-                                              pixel.d,
-                                              span,
-                                              cast.step,
-                                              policy,
-                                              scratch.runs,
-                                              &scratch.yield)
-                       : raycast::March(data, dims, pixel.o, pixel.d, span, cast.step, policy);
+  scratch.samples += MarchStepped(data, cast, pixel, span, policy, scratch);
   return { policy.value, static_cast<float>(policy.at * pixel.depthPerT) };
 }
 
