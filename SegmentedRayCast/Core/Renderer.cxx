@@ -836,6 +836,29 @@ const Frame& FrameRenderer::Render(const Scene& scene,
   return frame_;
 }
 
+void FrameRenderer::Reserve(int width, int height)
+{
+  const std::size_t n =
+    static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0));
+  for (std::vector<double>* v : { &buffers_.frontT,
+                                  &buffers_.backT,
+                                  &previous_.frontT,
+                                  &previous_.backT,
+                                  &previous_.extreme })
+  {
+    v->reserve(n);
+  }
+  for (std::vector<float>* v :
+       { &buffers_.radius, &frame_.value, &frame_.viewDepth, &frame_.sampleDepth })
+  {
+    v->reserve(n);
+  }
+  buffers_.object.reserve(n);
+  frame_.object.reserve(n);
+  buffers_.point.reserve(n);
+  frame_.point.reserve(n);
+}
+
 const CoarseBoundary& FrameRenderer::CoarseSpheresFor(const Scene& scene,
                                                       const DisplayState& display)
 {

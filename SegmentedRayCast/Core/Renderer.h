@@ -148,6 +148,14 @@ public:
                       const std::vector<float>* opaqueDepth = nullptr);
   /// The last frame rendered (empty before the first).
   const Frame& LastFrame() const { return frame_; }
+  /// Reserves the per-pixel buffers (the z-buffers, the frame's MIP outputs and ids, and what
+  /// margin reuse keeps) for frames of up to width x height pixels: frames whose size changes
+  /// within that (a frame budget's grids as k changes) then take no new memory. Without it
+  /// each larger frame reallocated them, and the first touch of new memory costs page faults:
+  /// on this project's 2-core virtual machine a UNC network's z-buffer took 27-61 ms instead of
+  /// 10 in the two frames after each growth. Reserved memory costs nothing until a frame that
+  /// large touches it: then 72 bytes a pixel, what such a frame takes anyway.
+  void Reserve(int width, int height);
   /// Whether stepped MIP and MinIP rays step over bricks that cannot change them (on by
   /// default). The frame is bit-identical either way; only its sample count and time differ.
   /// Off is for the tests and the benchmark that show this. On, walking the bricks is judged on

@@ -776,6 +776,13 @@ bool vtkSegmentedRayCastMapper::RenderCore(const segrc::Camera& grid,
 {
   Slot& slot = full && !moving ? this->Full : this->Coarse;
   ++this->Renders;
+  if (&slot == &this->Coarse && !this->Slab)
+  {
+    // Grids change size with k: reserved for the viewport, growing takes no new memory.
+    slot.renderer.Reserve(this->LastCamera.width, this->LastCamera.height);
+    this->GridRgba.reserve(4 * static_cast<std::size_t>(this->LastCamera.width) *
+                           static_cast<std::size_t>(this->LastCamera.height));
+  }
   slot.valid = false;
   slot.renderer.SetCoarseSpheres(moving && this->CoarseSpheresWhileMoving);
   const segrc::DisplayState display = this->DisplayFor(moving);

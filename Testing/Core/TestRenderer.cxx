@@ -5,6 +5,7 @@
 #include <cstring>
 #include <memory>
 #include <random>
+#include <set>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -12,9 +13,12 @@
 
 #include "BoundaryVoxels.h"
 #include "Error.h"
+#include "FrameCompare.h"
 #include "Parallel.h"
 #include "ReferenceRenderer.h"
 #include "Renderer.h"
+#include "StandardViews.h"
+#include "TestScenes.h"
 #include "TransferFunctionPresets.h"
 
 using namespace segrc;
@@ -627,4 +631,39 @@ TEST(Renderer, NoDrawnPixelWithoutASample)
       }
       EXPECT_GT(drawn, 150u);
     }
+}
+
+// A renderer reserved for a viewport renders grids of any size within it, growing and
+// shrinking as a frame budget's k changes, in the memory it reserved: no buffer moves. Each
+// frame is still the one a fresh renderer gives.
+TEST(Renderer, AReservedRendererGrowsItsFramesInPlace)
+{
+  const test::PhantomScene& shared = test::SharedPhantom();
+  const Scene& scene = shared.scene;
+  const Camera viewport = MakeStandardView(scene.Image().GetGrid(), StandardView::Anterior, 96, 80);
+  DisplayState display;
+  display.mode = RenderMode::Deep;
+  display.sampling = Sampling::Step;
+  display.labelMarginMm = 1.5;
+  FrameRenderer renderer;
+  renderer.SetMarginReuse(true);
+  renderer.Reserve(viewport.width, viewport.height);
+  const float* value = nullptr;
+  std::set<const std::int32_t*> objects;
+  for (const int width : { 40, 60, 96, 50, 96, 90 })
+  {
+    Camera grid = viewport;
+    grid.width = width;
+    grid.height = width * viewport.height / viewport.width;
+    const Frame& frame = renderer.Render(scene, grid, display);
+    EXPECT_TRUE(test::SameFrame(frame, FrameRenderer().Render(scene, grid, display))) << width;
+    if (value)
+    {
+      EXPECT_EQ(frame.value.data(), value) << width;
+    }
+    value = frame.value.data();
+    objects.insert(frame.object.data());
+  }
+  // The ids trade places with the z-buffer's each frame: two buffers, both reserved.
+  EXPECT_EQ(objects.size(), 2u);
 }
