@@ -45,6 +45,20 @@ Volume NoisyFloatImage(const glm::ivec3& dims, unsigned seed)
   return Volume::FromVector(g, values);
 }
 
+// A bright ball (values 200-249) of radius 10 on a flat background of 10, in a 64^3 grid.
+Volume BrightBall()
+{
+  Grid g;
+  g.dims = { 64, 64, 64 };
+  auto values = std::make_shared<std::vector<std::uint8_t>>(g.VoxelCount(), 10);
+  for (int k = 0; k < 64; ++k)
+    for (int j = 0; j < 64; ++j)
+      for (int i = 0; i < 64; ++i)
+        if ((i - 32) * (i - 32) + (j - 32) * (j - 32) + (k - 32) * (k - 32) < 100)
+          (*values)[g.LinearIndex(i, j, k)] = static_cast<std::uint8_t>(200 + (i + j + k) % 50);
+  return Volume::FromVector(g, values);
+}
+
 using test::SameFrame;
 
 using test::FramePair;
@@ -132,15 +146,9 @@ TEST(BrickSkipping, FloatImagesWithNanAndNegativeValuesAreBitIdentical)
 
 TEST(BrickSkipping, ABrightBallOnACleanBackgroundSkipsMostSamples)
 {
-  Grid g;
-  g.dims = { 64, 64, 64 };
-  auto values = std::make_shared<std::vector<std::uint8_t>>(g.VoxelCount(), 10);
-  for (int k = 0; k < 64; ++k)
-    for (int j = 0; j < 64; ++j)
-      for (int i = 0; i < 64; ++i)
-        if ((i - 32) * (i - 32) + (j - 32) * (j - 32) + (k - 32) * (k - 32) < 100)
-          (*values)[g.LinearIndex(i, j, k)] = static_cast<std::uint8_t>(200 + (i + j + k) % 50);
-  Scene scene(Volume::FromVector(g, values));
+  const Volume image = BrightBall();
+  const Grid& g = image.GetGrid();
+  Scene scene(image);
   DisplayState display;
   display.mode = RenderMode::Block;
   display.sampling = Sampling::Step;
@@ -190,15 +198,9 @@ TEST(BrickSkipping, RowsWalkTheBricksOnlyWhileWalkingThemPays)
     EXPECT_TRUE(SameFrame(next, reference)) << "frame " << f + 2;
   }
 
-  Grid g;
-  g.dims = { 64, 64, 64 };
-  auto values = std::make_shared<std::vector<std::uint8_t>>(g.VoxelCount(), 10);
-  for (int k = 0; k < 64; ++k)
-    for (int j = 0; j < 64; ++j)
-      for (int i = 0; i < 64; ++i)
-        if ((i - 32) * (i - 32) + (j - 32) * (j - 32) + (k - 32) * (k - 32) < 100)
-          (*values)[g.LinearIndex(i, j, k)] = static_cast<std::uint8_t>(200 + (i + j + k) % 50);
-  const Scene ball(Volume::FromVector(g, values));
+  const Volume image = BrightBall();
+  const Grid& g = image.GetGrid();
+  const Scene ball(image);
   DisplayState block;
   block.mode = RenderMode::Block;
   block.sampling = Sampling::Step;
