@@ -1137,11 +1137,14 @@ void FindFootprints(RasterInputs& in)
   in.fronts.resize(count);
   in.backs.resize(in.deep ? count : 0);
   in.centreDepth.resize(count);
-  ParallelFor((count + 4095) / 4096,
+  // Chunks of 512: bounding a sphere's caps takes about a microsecond, and the MR crop's 7,072
+  // coarse spheres in chunks of 4096 left one thread a fifth of the work idle.
+  constexpr std::size_t kChunk = 512;
+  ParallelFor((count + kChunk - 1) / kChunk,
               [&](std::size_t chunk)
               {
-                const std::size_t end = std::min(count, (chunk + 1) * 4096);
-                for (std::size_t s = chunk * 4096; s < end; ++s)
+                const std::size_t end = std::min(count, (chunk + 1) * kChunk);
+                for (std::size_t s = chunk * kChunk; s < end; ++s)
                 {
                   FindFootprint(in, s);
                 }
