@@ -563,16 +563,21 @@ std::size_t CastBandReusing(const T* data,
                             raycast::BrickYield& yield)
 {
   const bool maximum = cast.compositing == Compositing::MaximumIntensity;
-  return VisitBand(cast,
-                   band,
-                   frame,
-                   yield,
-                   [&](const PixelRay& pixel, BandScratch& scratch)
-                   {
-                     reused += maximum
-                                 ? CastReusingPixel<true>(data, cast, pixel, scratch, kept, frame)
+  // Counted here and stored once: the bands' counts share a cache line, and a store per pixel
+  // to it from every thread took a tenth of a moving frame's cast.
+  std::size_t count = 0;
+  const std::size_t samples =
+    VisitBand(cast,
+              band,
+              frame,
+              yield,
+              [&](const PixelRay& pixel, BandScratch& scratch)
+              {
+                count += maximum ? CastReusingPixel<true>(data, cast, pixel, scratch, kept, frame)
                                  : CastReusingPixel<false>(data, cast, pixel, scratch, kept, frame);
-                   });
+              });
+  reused = count;
+  return samples;
 }
 } // namespace
 
