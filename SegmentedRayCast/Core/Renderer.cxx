@@ -11,6 +11,7 @@
 #include <string>
 #include <type_traits>
 #include <unordered_map>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -1263,11 +1264,47 @@ namespace
 {
 // One tint table per distinct colour (objects mostly share a few), and each object's (the last
 // entry is the block's, white): tinting through OKLab per pixel would cost more than the blend.
+// Also, per distinct colour and alpha, the bytes of a pixel off the margin hatch at each grey
+// level, premultiplied and rounded as TintedPixel's colour is: such a pixel then takes one
+// rounding (its level) and a copy, not five (its level and each channel).
 struct TintTables
 {
+  using Bytes = std::array<std::array<std::uint8_t, 4>, 256>;
   std::vector<TintTable> tables;
   std::vector<std::size_t> ofObject;
+  std::vector<Bytes> bytes;
+  std::vector<std::size_t> bytesOfObject;
 };
+
+// The alpha of object i's pixels; the block (i == count) is opaque.
+double TintAlpha(const Scene& scene, std::size_t i)
+{
+  return i < scene.Objects().size() ? static_cast<double>(scene.Object(i).color.a) : 1.0;
+}
+
+void MakeTintBytes(const Scene& scene, TintTables& t)
+{
+  std::map<std::pair<std::size_t, double>, std::size_t> byTint;
+  t.bytesOfObject.resize(t.ofObject.size());
+  for (std::size_t i = 0; i < t.ofObject.size(); ++i)
+  {
+    const double alpha = TintAlpha(scene, i);
+    const auto [it, added] = byTint.emplace(std::make_pair(t.ofObject[i], alpha), t.bytes.size());
+    if (added)
+    {
+      TintTables::Bytes& bytes = t.bytes.emplace_back();
+      for (std::size_t level = 0; level < bytes.size(); ++level)
+      {
+        const glm::dvec4 c(t.tables[t.ofObject[i]][level] * alpha, alpha);
+        for (int k = 0; k < 4; ++k)
+        {
+          bytes[level][static_cast<std::size_t>(k)] = Byte(c[k]);
+        }
+      }
+    }
+    t.bytesOfObject[i] = it->second;
+  }
+}
 
 TintTables MakeTintTables(const Scene& scene, double tint)
 {
@@ -1286,11 +1323,25 @@ TintTables MakeTintTables(const Scene& scene, double tint)
     }
     t.ofObject[i] = it->second;
   }
+  MakeTintBytes(scene, t);
   return t;
 }
 
-// A MIP/MinIP pixel's premultiplied colour: its grey (through the window and any depth cue)
-// looked up in its object's tint table, at the colour's alpha.
+// A drawn pixel's entry in TintTables::ofObject and bytesOfObject (the block's is last).
+std::size_t TintSlot(const Frame& frame, const TintTables& tints, std::size_t p)
+{
+  return frame.object[p] == kBlockObject ? tints.ofObject.size() - 1
+                                         : static_cast<std::size_t>(frame.object[p]);
+}
+
+// A MIP/MinIP pixel's grey, through the window and any depth cue.
+double PixelGrey(const Frame& frame, std::size_t p, double window, double level)
+{
+  return std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) * DepthCueFactor(frame, p);
+}
+
+// A MIP/MinIP pixel's premultiplied colour: its grey looked up in its object's tint table, at
+// the colour's alpha.
 glm::dvec4 TintedPixel(const Frame& frame,
                        const Scene& scene,
                        const TintTables& tints,
@@ -1298,12 +1349,9 @@ glm::dvec4 TintedPixel(const Frame& frame,
                        double window,
                        double level)
 {
-  const bool block = frame.object[p] == kBlockObject;
-  const std::size_t object =
-    block ? tints.ofObject.size() - 1 : static_cast<std::size_t>(frame.object[p]);
-  const double alpha = block ? 1.0 : static_cast<double>(scene.Object(object).color.a);
-  const double grey =
-    std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) * DepthCueFactor(frame, p);
+  const std::size_t object = TintSlot(frame, tints, p);
+  const double alpha = TintAlpha(scene, object);
+  const double grey = PixelGrey(frame, p, window, level);
   const std::size_t level8 = Byte(grey);
   const glm::dvec3 colour = tints.tables[tints.ofObject[object]][level8];
   if (OnHatch(frame, p))
@@ -1314,6 +1362,30 @@ glm::dvec4 TintedPixel(const Frame& frame,
       (grey < 0.5 ? colour + 0.5 * (glm::dvec3(1.0) - colour) : 0.5 * colour) * alpha, alpha);
   }
   return glm::dvec4(colour * alpha, alpha);
+}
+
+// A drawn pixel's four bytes: its composited colour, or its grey tinted (from the tables off the
+// hatch).
+void PixelBytes(const Frame& frame,
+                const Scene& scene,
+                const TintTables& tints,
+                std::size_t p,
+                double window,
+                double level,
+                std::uint8_t* out)
+{
+  if (frame.rgba.empty() && !OnHatch(frame, p))
+  {
+    const TintTables::Bytes& bytes = tints.bytes[tints.bytesOfObject[TintSlot(frame, tints, p)]];
+    std::memcpy(out, bytes[Byte(PixelGrey(frame, p, window, level))].data(), 4);
+    return;
+  }
+  const glm::dvec4 c = !frame.rgba.empty() ? glm::dvec4(frame.rgba[p]) // already premultiplied
+                                           : TintedPixel(frame, scene, tints, p, window, level);
+  for (int k = 0; k < 4; ++k)
+  {
+    out[k] = Byte(c[k]);
+  }
 }
 } // namespace
 
@@ -1340,16 +1412,9 @@ void ToRgba8(const Frame& frame,
                           std::uint8_t{ 0 });
                 for (std::size_t p = begin; p < end; ++p)
                 {
-                  if (frame.object[p] == kNoObject)
+                  if (frame.object[p] != kNoObject)
                   {
-                    continue;
-                  }
-                  const glm::dvec4 c = !frame.rgba.empty()
-                                         ? glm::dvec4(frame.rgba[p]) // already premultiplied
-                                         : TintedPixel(frame, scene, tints, p, window, level);
-                  for (int k = 0; k < 4; ++k)
-                  {
-                    rgba[4 * p + static_cast<std::size_t>(k)] = Byte(c[k]);
+                    PixelBytes(frame, scene, tints, p, window, level, &rgba[4 * p]);
                   }
                 }
               });
