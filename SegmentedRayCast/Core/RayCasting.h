@@ -234,6 +234,29 @@ bool Feed(Policy& policy, const float* v, const double* t, int count, std::size_
 }
 
 #if SEGRC_HAS_AVX2_PATH
+/// Whether none of the eight samples v can change a MIP's or MinIP's extreme, tested in one
+/// compare: each strictly below the maximum (above the minimum), as AddFour tests four (a NaN
+/// fails the test, and is then added one by one, where it never wins). False for any other
+/// policy, which takes every sample.
+template<typename Policy>
+__attribute__((target("avx2"), always_inline)) inline bool EightLeaveExtreme(const Policy& policy,
+                                                                             const float* v)
+{
+  if constexpr (std::is_same_v<Policy, MaximumPolicy> || std::is_same_v<Policy, MinimumPolicy>)
+  {
+    constexpr int kBeyond =
+      std::is_same_v<Policy, MaximumPolicy> ? _CMP_LT_OQ : _CMP_GT_OQ; // ordered: NaN fails
+    const __m256 beyond = _mm256_cmp_ps(_mm256_loadu_ps(v), _mm256_set1_ps(policy.value), kBeyond);
+    return _mm256_movemask_ps(beyond) == 0xFF;
+  }
+  else
+  {
+    (void)policy;
+    (void)v;
+    return false;
+  }
+}
+
 /// SampleSteps eight at a time, handed to the policy four by four in order. The last eight may
 /// reach past `last`: the samples beyond are computed (inside the block, as every clamped
 /// sample is) and not used, which costs less than taking the rest one at a time. Out of line by
@@ -260,6 +283,12 @@ __attribute__((target("avx2"))) std::size_t SampleEightSteps(const T* data,
     float v[16];
     SampleEight(data, dims, o, d, t, v);
     SampleEight(data, dims, o, d, t + 8, v + 8);
+    // Deep in a ray most samples lie below its maximum so far: one test settles sixteen.
+    if (EightLeaveExtreme(policy, v) && EightLeaveExtreme(policy, v + 8))
+    {
+      taken += 16;
+      continue;
+    }
     if (Feed(policy, v, t, 16, taken))
     {
       return taken;
@@ -272,6 +301,11 @@ __attribute__((target("avx2"))) std::size_t SampleEightSteps(const T* data,
     float v[8];
     SampleEight(data, dims, o, d, t, v);
     const int count = last - k >= 7.0 ? 8 : static_cast<int>(last - k) + 1;
+    if (EightLeaveExtreme(policy, v)) // the lanes past `last` too: then those before it are
+    {
+      taken += static_cast<std::size_t>(count);
+      continue;
+    }
     if (Feed(policy, v, t, count, taken))
     {
       return taken;

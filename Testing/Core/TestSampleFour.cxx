@@ -258,3 +258,26 @@ TEST(SampleFour, MarchGivesTheOneAtATimeResult)
   ExpectMarchAsOneAtATime<std::int16_t>(11);
   ExpectMarchAsOneAtATime<float>(13); // NaN voxels, which never win
 }
+
+// A MIP's or MinIP's extreme kept from farther along the ray (a brick walk takes runs out of
+// order) moves to the nearest sample equal to it: a block of samples is passed over only when
+// every one of them is strictly beyond the extreme, on either path.
+TEST(SampleFour, SamplesEqualToTheExtremeMoveItNearer)
+{
+  Grid g;
+  g.dims = { 16, 16, 16 };
+  const std::vector<std::int16_t> flat(g.VoxelCount(), 7);
+  const glm::dvec3 o(1.0, 2.0, 0.5);
+  const glm::dvec3 d(0.1, 0.2, 0.9);
+  for (const double last : { 40.0, 45.0 }) // whole blocks, and a part block at the end
+  {
+    MaximumPolicy highest;
+    highest.Add(7.0f, 1e9);
+    EXPECT_EQ(SampleSteps(flat.data(), g.dims, o, d, 0.0, last, 0.25, highest), last + 1.0);
+    EXPECT_EQ(highest.at, 0.0);
+    MinimumPolicy lowest;
+    lowest.Add(7.0f, 1e9);
+    SampleSteps(flat.data(), g.dims, o, d, 0.0, last, 0.25, lowest);
+    EXPECT_EQ(lowest.at, 0.0);
+  }
+}
