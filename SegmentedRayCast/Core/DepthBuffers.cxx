@@ -944,19 +944,38 @@ public:
            static_cast<std::size_t>(view_.width) * static_cast<std::size_t>(y1_ - y0_ + 1);
   }
 
+  // Each tile's least back view depth: per row of it, the least owned back t over the row's
+  // largest t per unit of depth (at its column farthest off the axis). Rounding is monotonic,
+  // so that never exceeds any pixel's own back depth, and it takes one square root and one
+  // division per row of a tile instead of one per pixel.
   void RefreshBackTiles()
   {
     backWork_ = 0;
     std::fill(backMin_.begin(), backMin_.end(), std::numeric_limits<double>::infinity());
     for (int y = y0_; y <= y1_; ++y)
     {
-      for (int x = 0; x < view_.width; ++x)
+      for (int x0 = 0; x0 < view_.width; x0 += kTile)
       {
-        const std::size_t p = Pixel(x, y);
-        if (buffers_.object[p] >= 0)
+        const int x1 = std::min(view_.width, x0 + kTile);
+        double leastT = std::numeric_limits<double>::infinity();
+        int farthest = x0; // the column farthest off the axis
+        for (int x = x0; x < x1; ++x)
         {
-          double& m = backMin_[static_cast<std::size_t>(x / kTile)];
-          m = std::min(m, buffers_.backT[p] / Scale(x, y));
+          const std::size_t p = Pixel(x, y);
+          if (buffers_.object[p] >= 0)
+          {
+            leastT = std::min(leastT, buffers_.backT[p]);
+          }
+          if (std::abs(ax_[static_cast<std::size_t>(x)]) >
+              std::abs(ax_[static_cast<std::size_t>(farthest)]))
+          {
+            farthest = x;
+          }
+        }
+        if (leastT < std::numeric_limits<double>::infinity())
+        {
+          double& m = backMin_[static_cast<std::size_t>(x0 / kTile)];
+          m = std::min(m, leastT / Scale(farthest, y));
         }
       }
     }
