@@ -735,6 +735,7 @@ public:
     }
     backMin_.assign(tiles, std::numeric_limits<double>::infinity());
     owners_.assign(tiles, 0);
+    FindScales();
   }
 
   bool FrontCulled(const PixelRect& r, double nearestDepth) const
@@ -988,16 +989,35 @@ private:
            static_cast<std::size_t>(x);
   }
 
-  // t per unit of view depth along pixel (x, y)'s ray.
+  // t per unit of view depth along pixel (x, y)'s ray, |D| = sqrt(1 + ax^2 + by^2) (1 in
+  // parallel projection).
+  static double Scale(double u, double v) { return std::sqrt(1.0 + u * u + v * v); }
   double Scale(int x, int y) const
+  {
+    return view_.parallel
+             ? 1.0
+             : scales_[static_cast<std::size_t>(y - y0_) * static_cast<std::size_t>(view_.width) +
+                       static_cast<std::size_t>(x)];
+  }
+
+  // In perspective, each pixel's Scale once for the band: a sphere's hit pixels read it, where
+  // each took a square root of its own (the same one, so every depth is as it was).
+  void FindScales()
   {
     if (view_.parallel)
     {
-      return 1.0;
+      return;
     }
-    const double u = ax_[static_cast<std::size_t>(x)];
-    const double v = by_[static_cast<std::size_t>(y)];
-    return std::sqrt(1.0 + u * u + v * v);
+    const auto width = static_cast<std::size_t>(view_.width);
+    scales_.resize(static_cast<std::size_t>(y1_ - y0_ + 1) * width);
+    for (int y = y0_; y <= y1_; ++y)
+    {
+      double* row = scales_.data() + static_cast<std::size_t>(y - y0_) * width;
+      for (std::size_t x = 0; x < width; ++x)
+      {
+        row[x] = Scale(ax_[x], by_[static_cast<std::size_t>(y)]);
+      }
+    }
   }
 
   template<typename OnHit>
@@ -1026,6 +1046,8 @@ private:
     {
       const double v = by[y];
       const std::size_t row = static_cast<std::size_t>(y) * width;
+      const double* scales =
+        parallel ? nullptr : scales_.data() + static_cast<std::size_t>(y - y0_) * width;
       for (int x = rect.x0; x <= rect.x1; ++x)
       {
         const double u = ax[x];
@@ -1056,7 +1078,7 @@ private:
           {
             continue;
           }
-          scale = std::sqrt(dd);
+          scale = scales[x]; // Scale(x, y): the square root of dd
           tc = wd / scale;
         }
         const double half = ChordHalfLength(miss2, radius, tube);
@@ -1091,6 +1113,7 @@ private:
   std::vector<double> backMin_;
   std::vector<std::uint64_t> owners_; // per tile, FindTileOwners
   std::size_t backWork_ = 0;          // pixels the backs visited since the last refresh
+  std::vector<double> scales_;        // the band's pixels' Scale, row by row (perspective)
 };
 } // namespace
 
