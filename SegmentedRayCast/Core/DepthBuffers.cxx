@@ -735,7 +735,6 @@ public:
     }
     backMin_.assign(tiles, std::numeric_limits<double>::infinity());
     owners_.assign(tiles, 0);
-    FindScales();
   }
 
   bool FrontCulled(const PixelRect& r, double nearestDepth) const
@@ -949,6 +948,27 @@ public:
   // largest t per unit of depth (at its column farthest off the axis). Rounding is monotonic,
   // so that never exceeds any pixel's own back depth, and it takes one square root and one
   // division per row of a tile instead of one per pixel.
+  // In perspective, the Scale of the band's pixels in columns x0..x1 (those its spheres' rectangles
+  // reach), once: each pixel a sphere hits reads it, where each hit took the same square root
+  // itself, so every depth is as it was.
+  void FindScales(int x0, int x1)
+  {
+    if (view_.parallel || x1 < x0)
+    {
+      return;
+    }
+    const auto width = static_cast<std::size_t>(view_.width);
+    scales_.resize(static_cast<std::size_t>(y1_ - y0_ + 1) * width);
+    for (int y = y0_; y <= y1_; ++y)
+    {
+      double* row = scales_.data() + static_cast<std::size_t>(y - y0_) * width;
+      for (int x = x0; x <= x1; ++x)
+      {
+        row[x] = Scale(x, y);
+      }
+    }
+  }
+
   void RefreshBackTiles()
   {
     backWork_ = 0;
@@ -989,35 +1009,16 @@ private:
            static_cast<std::size_t>(x);
   }
 
-  // t per unit of view depth along pixel (x, y)'s ray, |D| = sqrt(1 + ax^2 + by^2) (1 in
-  // parallel projection).
-  static double Scale(double u, double v) { return std::sqrt(1.0 + u * u + v * v); }
+  // t per unit of view depth along pixel (x, y)'s ray, |D| = sqrt(1 + ax^2 + by^2).
   double Scale(int x, int y) const
-  {
-    return view_.parallel
-             ? 1.0
-             : scales_[static_cast<std::size_t>(y - y0_) * static_cast<std::size_t>(view_.width) +
-                       static_cast<std::size_t>(x)];
-  }
-
-  // In perspective, each pixel's Scale once for the band: a sphere's hit pixels read it, where
-  // each took a square root of its own (the same one, so every depth is as it was).
-  void FindScales()
   {
     if (view_.parallel)
     {
-      return;
+      return 1.0;
     }
-    const auto width = static_cast<std::size_t>(view_.width);
-    scales_.resize(static_cast<std::size_t>(y1_ - y0_ + 1) * width);
-    for (int y = y0_; y <= y1_; ++y)
-    {
-      double* row = scales_.data() + static_cast<std::size_t>(y - y0_) * width;
-      for (std::size_t x = 0; x < width; ++x)
-      {
-        row[x] = Scale(ax_[x], by_[static_cast<std::size_t>(y)]);
-      }
-    }
+    const double u = ax_[static_cast<std::size_t>(x)];
+    const double v = by_[static_cast<std::size_t>(y)];
+    return std::sqrt(1.0 + u * u + v * v);
   }
 
   template<typename OnHit>
@@ -1078,7 +1079,7 @@ private:
           {
             continue;
           }
-          scale = scales[x]; // Scale(x, y): the square root of dd
+          scale = scales[x]; // Scale(x, y), the square root of dd (FindScales)
           tc = wd / scale;
         }
         const double half = ChordHalfLength(miss2, radius, tube);
@@ -1362,7 +1363,22 @@ void DrawBand(const RasterInputs& in,
               int y1,
               DepthBuffers& buffers)
 {
+  if (list.empty())
+  {
+    return;
+  }
   BandRasterizer band(in, y0, y1, buffers);
+  int x0 = in.view.width;
+  int x1 = -1;
+  for (const std::uint32_t s : list)
+  {
+    const PixelRect front = in.fronts[s].Bounding();
+    const PixelRect r =
+      in.deep ? SphereRects{ { front, in.backs[s].Bounding() } }.Bounding() : front;
+    x0 = std::min(x0, std::max(r.x0, 0));
+    x1 = std::max(x1, std::min(r.x1, in.view.width - 1));
+  }
+  band.FindScales(x0, x1);
   if (in.cull)
   {
     DrawBandCulled(in, list, fronts, deep, band);
