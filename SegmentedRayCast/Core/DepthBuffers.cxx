@@ -1021,18 +1021,64 @@ private:
     return std::sqrt(1.0 + u * u + v * v);
   }
 
+  // A sphere as its pixels' rays are tested against it: its centre's offset w from the eye
+  // along the view's axes, |w|^2 and its radius.
+  struct ViewedSphere
+  {
+    double wf, wr, wu, ww, radius, r2;
+  };
+
+  // Whether the ray of column x at screen offsets (u, v) meets the sphere; if so, the t of the
+  // point of the ray nearest the centre, the squared distance of the centre from the ray, and
+  // t per unit of view depth (Scale(x, y): in perspective, scales[x] of the band's table).
+  static inline __attribute__((always_inline)) bool Meets(const ViewedSphere& s,
+                                                          bool parallel,
+                                                          double u,
+                                                          double v,
+                                                          const double* scales,
+                                                          int x,
+                                                          double& tc,
+                                                          double& miss2,
+                                                          double& scale)
+  {
+    if (parallel)
+    {
+      miss2 = (s.wr - u) * (s.wr - u) + (s.wu - v) * (s.wu - v);
+      tc = s.wf;
+      scale = 1.0;
+      return !(miss2 > s.r2);
+    }
+    const double dd = 1.0 + u * u + v * v;
+    const double wd = s.wf + u * s.wr + v * s.wu;
+    // Most pixels of a footprint's rectangle that miss are told apart without a division:
+    // miss2 > r^2 is (ww - r^2) dd > wd^2. The margin, far above the rounding of either form,
+    // leaves every close call to the exact test below, so nothing changes.
+    if ((s.ww - s.r2) * dd - wd * wd > 1e-12 * s.ww * dd)
+    {
+      return false;
+    }
+    miss2 = s.ww - wd * wd / dd;
+    if (miss2 > s.r2)
+    {
+      return false;
+    }
+    scale = scales[x]; // the square root of dd
+    tc = wd / scale;
+    return true;
+  }
+
   template<typename OnHit>
   void Visit(std::uint32_t s, const PixelRect& rect, OnHit&& onHit)
   {
     const Sphere& sphere = spheres_[s];
     const bool tube = isTube_[sphere.object] != 0;
     const glm::dvec3 w = sphere.center - view_.position;
-    const double wf = glm::dot(w, view_.forward);
-    const double wr = glm::dot(w, view_.right);
-    const double wu = glm::dot(w, view_.up);
-    const double ww = glm::dot(w, w);
-    const double radius = sphere.radius;
-    const double r2 = radius * radius;
+    const ViewedSphere seen{ glm::dot(w, view_.forward),
+                             glm::dot(w, view_.right),
+                             glm::dot(w, view_.up),
+                             glm::dot(w, w),
+                             sphere.radius,
+                             sphere.radius * sphere.radius };
     // Locals, not members: the buffer writes in onHit could otherwise alias them (all double)
     // and force a reload on every pixel.
     const double* ax = ax_.data();
@@ -1051,38 +1097,14 @@ private:
         parallel ? nullptr : scales_.data() + static_cast<std::size_t>(y - y0_) * width;
       for (int x = rect.x0; x <= rect.x1; ++x)
       {
-        const double u = ax[x];
-        double tc = wf;
+        double tc = 0.0;
         double miss2 = 0.0;
         double scale = 1.0;
-        if (parallel)
+        if (!Meets(seen, parallel, ax[x], v, scales, x, tc, miss2, scale))
         {
-          miss2 = (wr - u) * (wr - u) + (wu - v) * (wu - v);
-          if (miss2 > r2)
-          {
-            continue;
-          }
+          continue;
         }
-        else
-        {
-          const double dd = 1.0 + u * u + v * v;
-          const double wd = wf + u * wr + v * wu;
-          // Most pixels of a footprint's rectangle that miss are told apart without a division:
-          // miss2 > r^2 is (ww - r^2) dd > wd^2. The margin, far above the rounding of either
-          // form, leaves every close call to the exact test below, so nothing changes.
-          if ((ww - r2) * dd - wd * wd > 1e-12 * ww * dd)
-          {
-            continue;
-          }
-          miss2 = ww - wd * wd / dd;
-          if (miss2 > r2)
-          {
-            continue;
-          }
-          scale = scales[x]; // Scale(x, y), the square root of dd (FindScales)
-          tc = wd / scale;
-        }
-        const double half = ChordHalfLength(miss2, radius, tube);
+        const double half = ChordHalfLength(miss2, seen.radius, tube);
         const std::size_t pixel = row + static_cast<std::size_t>(x);
         const double farDepth =
           opaque ? std::min(clipFar, static_cast<double>(opaque[pixel])) : clipFar;
