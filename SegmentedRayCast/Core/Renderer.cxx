@@ -155,7 +155,8 @@ struct PixelRay
   Interval span;
   double depthPerT = 0.0;
   InsideGate in;
-  const BrickExtremes* bricks = nullptr; // stepped MIP and MinIP walk these (BricksOfRow)
+  // Stepped MIP and MinIP walk these: the row's (BricksOfRow, set by VisitBand for each row).
+  const BrickExtremes* bricks = nullptr;
 };
 
 // The frame's outputs are cleared pixel by pixel as the bands are cast, in parallel, not by a
@@ -199,7 +200,6 @@ inline bool FindPixelRay(const FrameCast& cast, int x, int y, std::size_t p, Pix
   pixel.p = p;
   pixel.span = *span;
   pixel.depthPerT = glm::dot(ray.direction, cast.view.forward);
-  pixel.bricks = BricksOfRow(cast, y);
   pixel.in = InsideGate{};
   if (cast.gates != nullptr && pixel.owner >= 0)
   {
@@ -330,6 +330,7 @@ SEGRC_ALWAYS_INLINE std::size_t VisitBand(const FrameCast& cast,
   PixelRay pixel;
   for (int y = band.y0; y < band.y1; ++y)
   {
+    pixel.bricks = BricksOfRow(cast, y);
     for (int x = 0; x < frame.width; ++x)
     {
       const std::size_t p = frame.Index(x, y);
