@@ -120,6 +120,12 @@ constexpr int kProbeRows = 16;
 // About what walking one brick costs, in samples (FrameRenderer::JudgeBricks).
 constexpr double kBrickSamples = 4.0;
 
+// Whether the cast's rays may walk the bricks: stepped MIP and MinIP, with bricks to walk.
+inline bool MayWalkBricks(const FrameCast& cast)
+{
+  return cast.bricks && cast.sampling == Sampling::Step && cast.compositing != Compositing::Alpha;
+}
+
 inline const BrickExtremes* BricksOfRow(const FrameCast& cast, int y)
 {
   return cast.bricksEverywhere || y % kProbeRows == 0 ? cast.bricks : nullptr;
@@ -961,9 +967,7 @@ void FrameRenderer::Cast(const Scene& scene,
       return scene.Image().Visit([&](const auto* data)
                                  { return CastBand(data, cast, band, frame_, yield); });
     });
-  JudgeBricks(cast.bricks && cast.sampling == Sampling::Step &&
-                cast.compositing != Compositing::Alpha,
-              yields);
+  JudgeBricks(MayWalkBricks(cast), yields);
   frame_.stats.castMs = MsSince(start);
 }
 
@@ -1060,9 +1064,7 @@ void FrameRenderer::CastReusing(const Scene& scene,
   {
     frame_.stats.reusedPixels += count;
   }
-  JudgeBricks(cast.bricks && cast.sampling == Sampling::Step &&
-                cast.compositing != Compositing::Alpha,
-              yields);
+  JudgeBricks(MayWalkBricks(cast), yields);
   frame_.stats.castMs = MsSince(start);
 }
 
