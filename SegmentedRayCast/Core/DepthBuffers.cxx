@@ -690,6 +690,7 @@ struct RasterInputs
   std::vector<int> planesOf;        // per object: its capPlanes entry (-1: none)
   std::vector<double> ax;
   std::vector<double> by;
+  std::vector<int> offAxis; // per tile of columns: its column with the largest |ax|
   bool cull = false;
   double footprintArea = 0.0;
   std::vector<double> nearest;
@@ -720,6 +721,7 @@ public:
     , isTube_(in.isTube)
     , ax_(in.ax)
     , by_(in.by)
+    , offAxis_(in.offAxis)
     , y0_(y0)
     , y1_(y1)
     , opaque_(in.opaque)
@@ -957,14 +959,15 @@ public:
     {
       return;
     }
-    const auto width = static_cast<std::size_t>(view_.width);
-    scales_.resize(static_cast<std::size_t>(y1_ - y0_ + 1) * width);
+    scalesX0_ = x0;
+    scalesWidth_ = static_cast<std::size_t>(x1 - x0 + 1);
+    scales_.resize(static_cast<std::size_t>(y1_ - y0_ + 1) * scalesWidth_);
     for (int y = y0_; y <= y1_; ++y)
     {
-      double* row = scales_.data() + static_cast<std::size_t>(y - y0_) * width;
+      double* row = scales_.data() + static_cast<std::size_t>(y - y0_) * scalesWidth_;
       for (int x = x0; x <= x1; ++x)
       {
-        row[x] = Scale(x, y);
+        row[x - x0] = Scale(x, y);
       }
     }
   }
@@ -979,7 +982,6 @@ public:
       {
         const int x1 = std::min(view_.width, x0 + kTile);
         double leastT = std::numeric_limits<double>::infinity();
-        int farthest = x0; // the column farthest off the axis
         for (int x = x0; x < x1; ++x)
         {
           const std::size_t p = Pixel(x, y);
@@ -987,16 +989,11 @@ public:
           {
             leastT = std::min(leastT, buffers_.backT[p]);
           }
-          if (std::abs(ax_[static_cast<std::size_t>(x)]) >
-              std::abs(ax_[static_cast<std::size_t>(farthest)]))
-          {
-            farthest = x;
-          }
         }
         if (leastT < std::numeric_limits<double>::infinity())
         {
-          double& m = backMin_[static_cast<std::size_t>(x0 / kTile)];
-          m = std::min(m, leastT / Scale(farthest, y));
+          const auto t = static_cast<std::size_t>(x0 / kTile);
+          backMin_[t] = std::min(backMin_[t], leastT / Scale(offAxis_[t], y));
         }
       }
     }
@@ -1028,15 +1025,15 @@ private:
     double wf, wr, wu, ww, radius, r2;
   };
 
-  // Whether the ray of column x at screen offsets (u, v) meets the sphere; if so, the t of the
-  // point of the ray nearest the centre, the squared distance of the centre from the ray, and
-  // t per unit of view depth (Scale(x, y): in perspective, scales[x] of the band's table).
+  // Whether the ray at screen offsets (u, v) meets the sphere; if so, the t of the point of the
+  // ray nearest the centre, the squared distance of the centre from the ray, and t per unit of
+  // view depth (its Scale: in perspective, scales[i], its entry in a row of the band's table).
   static inline __attribute__((always_inline)) bool Meets(const ViewedSphere& s,
                                                           bool parallel,
                                                           double u,
                                                           double v,
                                                           const double* scales,
-                                                          int x,
+                                                          int i,
                                                           double& tc,
                                                           double& miss2,
                                                           double& scale)
@@ -1062,7 +1059,7 @@ private:
     {
       return false;
     }
-    scale = scales[x]; // the square root of dd
+    scale = scales[i]; // the square root of dd
     tc = wd / scale;
     return true;
   }
@@ -1094,13 +1091,13 @@ private:
       const double v = by[y];
       const std::size_t row = static_cast<std::size_t>(y) * width;
       const double* scales =
-        parallel ? nullptr : scales_.data() + static_cast<std::size_t>(y - y0_) * width;
+        parallel ? nullptr : scales_.data() + static_cast<std::size_t>(y - y0_) * scalesWidth_;
       for (int x = rect.x0; x <= rect.x1; ++x)
       {
         double tc = 0.0;
         double miss2 = 0.0;
         double scale = 1.0;
-        if (!Meets(seen, parallel, ax[x], v, scales, x, tc, miss2, scale))
+        if (!Meets(seen, parallel, ax[x], v, scales, x - scalesX0_, tc, miss2, scale))
         {
           continue;
         }
@@ -1127,6 +1124,8 @@ private:
   const std::vector<char>& isTube_;
   const std::vector<double>& ax_;
   const std::vector<double>& by_;
+  // Per tile, its column farthest off the axis (FindScreenOffsets).
+  const std::vector<int>& offAxis_;
   int y0_;
   int y1_;
   const float* opaque_;
@@ -1136,7 +1135,10 @@ private:
   std::vector<double> backMin_;
   std::vector<std::uint64_t> owners_; // per tile, FindTileOwners
   std::size_t backWork_ = 0;          // pixels the backs visited since the last refresh
-  std::vector<double> scales_;        // the band's pixels' Scale, row by row (perspective)
+  // The Scale of the band's pixels in columns scalesX0_.. (FindScales), row by row.
+  std::vector<double> scales_;
+  int scalesX0_ = 0;
+  std::size_t scalesWidth_ = 0;
 };
 } // namespace
 
@@ -1304,6 +1306,17 @@ void FindScreenOffsets(RasterInputs& in)
   for (int y = 0; y < height; ++y)
   {
     in.by[static_cast<std::size_t>(y)] = (2.0 * (y + 0.5) / height - 1.0) * in.view.halfHeight;
+  }
+  constexpr int kTile = BandRasterizer::kTile;
+  in.offAxis.resize(static_cast<std::size_t>((width + kTile - 1) / kTile));
+  for (int x = 0; x < width; ++x)
+  {
+    int& off = in.offAxis[static_cast<std::size_t>(x / kTile)];
+    if (x % kTile == 0 || std::abs(in.ax[static_cast<std::size_t>(x)]) >
+                            std::abs(in.ax[static_cast<std::size_t>(off)]))
+    {
+      off = x;
+    }
   }
 }
 
