@@ -1227,6 +1227,15 @@ double DepthCueFactor(const Frame& frame, std::size_t p)
   return 1.0 - kDepthCueStrength * std::clamp((depth - r.lo) / (r.hi - r.lo), 0.0, 1.0);
 }
 
+namespace
+{
+// A MIP/MinIP pixel's grey, through the window and any depth cue.
+double PixelGrey(const Frame& frame, std::size_t p, double window, double level)
+{
+  return std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) * DepthCueFactor(frame, p);
+}
+} // namespace
+
 std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double level)
 {
   std::vector<std::uint8_t> grey(frame.value.size(), 0);
@@ -1243,10 +1252,7 @@ std::vector<std::uint8_t> ToGrey8(const Frame& frame, double window, double leve
     }
     else
     {
-      grey[p] = Byte(MarkedGrey(frame,
-                                p,
-                                std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) *
-                                  DepthCueFactor(frame, p)));
+      grey[p] = Byte(MarkedGrey(frame, p, PixelGrey(frame, p, window, level)));
     }
   }
   return grey;
@@ -1335,12 +1341,6 @@ std::size_t TintSlot(const Frame& frame, const TintTables& tints, std::size_t p)
 {
   return frame.object[p] == kBlockObject ? tints.ofObject.size() - 1
                                          : static_cast<std::size_t>(frame.object[p]);
-}
-
-// A MIP/MinIP pixel's grey, through the window and any depth cue.
-double PixelGrey(const Frame& frame, std::size_t p, double window, double level)
-{
-  return std::clamp(Windowed(frame.value[p], window, level), 0.0, 1.0) * DepthCueFactor(frame, p);
 }
 
 // A MIP/MinIP pixel's premultiplied colour: its grey looked up in its object's tint table, at
