@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "Error.h"
 #include "FileChecks.h"
@@ -446,6 +447,73 @@ bool ListsDataFiles(const Fields& fields)
   return !words.empty() && words[0] == "LIST";
 }
 
+// A field under its standard name: the old spellings without spaces, as NRRD readers accept them.
+std::string StandardNrrdField(const std::string& key)
+{
+  static const std::map<std::string, std::string> spellings = {
+    { "datafile", "data file" },
+    { "lineskip", "line skip" },
+    { "byteskip", "byte skip" },
+    { "blocksize", "block size" },
+    { "spacedimension", "space dimension" },
+    { "axismins", "axis mins" },
+    { "axismaxs", "axis maxs" },
+    { "spacedirections", "space directions" },
+    { "centerings", "centers" },
+    { "spaceunits", "space units" },
+    { "spaceorigin", "space origin" },
+    { "measurementframe", "measurement frame" },
+  };
+  const auto it = spellings.find(key);
+  return it == spellings.end() ? key : it->second;
+}
+
+// NRRD readers take a field only when what it depends on came before it: the per-axis fields
+// after "dimension", the space vectors and units after "space" (or "space dimension", never
+// both), a data file pattern or list after "sizes". ITK's reader refuses such a header with
+// "don't yet have a valid dimension", which names no field.
+void CheckNrrdFieldOrder(const std::string& path,
+                         const Fields& before,
+                         const std::string& key,
+                         const std::string& value)
+{
+  static const std::set<std::string> perAxis = { "sizes",     "spacings",  "thicknesses",
+                                                 "axis mins", "axis maxs", "space directions",
+                                                 "centers",   "kinds",     "labels",
+                                                 "units" };
+  static const std::set<std::string> perSpaceAxis = {
+    "space directions", "space units", "space origin", "measurement frame"
+  };
+  const bool hasSpace = before.count("space") || before.count("space dimension");
+  const auto after = [&](const char* needed)
+  {
+    return Error(path + ": the \"" + key + "\" field comes before \"" + needed +
+                 "\", which NRRD readers need first (a damaged or hand-edited header?)");
+  };
+  if (perAxis.count(key) && !before.count("dimension"))
+  {
+    throw after("dimension");
+  }
+  if (perSpaceAxis.count(key) && !hasSpace)
+  {
+    throw after("space");
+  }
+  if ((key == "space" && before.count("space dimension")) ||
+      (key == "space dimension" && before.count("space")))
+  {
+    throw Error(path + ": the header gives both \"space\" and \"space dimension\"; give one "
+                       "(a space names its dimension)");
+  }
+  const std::vector<std::string> words =
+    key == "data file" ? Words(value) : std::vector<std::string>{};
+  const bool manyFiles =
+    !words.empty() && (words[0] == "LIST" || value.find('%') != std::string::npos);
+  if (manyFiles && !before.count("sizes"))
+  {
+    throw after("sizes");
+  }
+}
+
 NrrdFields ReadNrrdFields(const std::string& path, const TextHeader& header)
 {
   NrrdFields result;
@@ -471,12 +539,10 @@ NrrdFields ReadNrrdFields(const std::string& path, const TextHeader& header)
     {
       continue; // a key/value pair: free text
     }
-    std::string key = line.substr(0, colon);
-    key = key == "datafile"   ? "data file"
-          : key == "lineskip" ? "line skip"
-          : key == "byteskip" ? "byte skip"
-                              : key;
-    if (!result.fields.emplace(key, Trim(line.substr(colon + 1))).second)
+    const std::string key = StandardNrrdField(line.substr(0, colon));
+    const std::string value = Trim(line.substr(colon + 1));
+    CheckNrrdFieldOrder(path, result.fields, key, value);
+    if (!result.fields.emplace(key, value).second)
     {
       throw Error(path + ": the header gives \"" + key + "\" twice");
     }

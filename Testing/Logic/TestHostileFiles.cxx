@@ -423,6 +423,60 @@ TEST(HostileFiles, ImagesShortByEvenOneByteAreErrors)
             static_cast<float>(*std::max_element(values->begin(), values->end())));
 }
 
+// A NRRD field before the one it depends on: refused by name, as the fuzzer met it (ITK's reader
+// says only "don't yet have a valid dimension", and its parser leaks on that path).
+TEST(HostileFiles, NrrdFieldsBeforeWhatTheyNeed)
+{
+  const std::string dir = test::ScratchDir("hostile-nrrd-order");
+  const std::string tail = "endian: little\nencoding: raw\n\n" + Payload();
+  const auto nrrd = [&](const std::string& name, const std::string& fields)
+  { return WriteBytes(dir + "/" + name + ".nrrd", "NRRD0004\n" + fields + tail); };
+  const std::string known = "type: short\ndimension: 3\nsizes: 2 2 2\n";
+  struct Case
+  {
+    const char* name;
+    std::string fields;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+    { "centers",
+      "centers: cell cell cell\n" + known,
+      "the \"centers\" field comes before \"dimension\"" },
+    { "sizes",
+      "type: short\nsizes: 2 2 2\ndimension: 3\n",
+      "the \"sizes\" field comes before \"dimension\"" },
+    { "origin",
+      known + "space origin: (0,0,0)\nspace: left-posterior-superior\n",
+      "the \"space origin\" field comes before \"space\"" },
+    { "both",
+      known + "space: RAS\nspace dimension: 3\n",
+      "the header gives both \"space\" and \"space dimension\"" },
+    { "list",
+      "type: short\ndimension: 3\ndata file: LIST\n",
+      "the \"data file\" field comes before \"sizes\"" },
+    // The old spellings are the same fields: their order and repetition are checked too.
+    { "spelling",
+      known + "spacedirections: (1,0,0) (0,1,0) (0,0,1)\n",
+      "the \"space directions\" field comes before \"space\"" },
+    { "again",
+      known + "centers: cell cell cell\ncenterings: cell cell cell\n",
+      "the header gives \"centers\" twice" },
+  };
+  for (const Case& c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    EXPECT_HAS(ImageError(nrrd(c.name, c.fields)), std::string(c.name) + ".nrrd: " + c.message);
+  }
+  // In their order, the same fields read.
+  const Volume fine =
+    ReadVolume(nrrd("fine",
+                    "type: short\ndimension: 3\nspace: left-posterior-superior\n"
+                    "sizes: 2 2 2\ncenterings: cell cell cell\n"
+                    "spacedirections: (2,0,0) (0,1,0) (0,0,1)\nspace origin: (0,0,0)\n"));
+  EXPECT_EQ(fine.GetGrid().spacing.x, 2.0);
+  EXPECT_EQ(fine.ComputeRange().max, 700.0f);
+}
+
 TEST(HostileFiles, TreRowsThatDoNotMatchPointDim)
 {
   const std::string dir = test::ScratchDir("hostile-tre-rows");
