@@ -600,6 +600,52 @@ void CheckNrrdGeometry(const std::string& path, const Fields& fields)
   }
 }
 
+// The quoted values of "labels", "units" or "space units", counted: each in double quotes (\" for
+// a quote inside one), apart by white space, nothing outside them.
+std::size_t CountQuoted(const std::string& path, const std::string& key, const std::string& value)
+{
+  std::size_t count = 0;
+  for (std::size_t i = value.find_first_not_of(" \t"); i != std::string::npos;
+       i = value.find_first_not_of(" \t", i))
+  {
+    if (value[i] != '"')
+    {
+      throw Error(path + ": the \"" + key + "\" field holds " + Quote(value.substr(i)) +
+                  " outside quotes; NRRD quotes each of its values");
+    }
+    for (++i; i < value.size() && value[i] != '"'; ++i)
+    {
+      i += value[i] == '\\' && i + 1 < value.size() && value[i + 1] == '"' ? 1 : 0;
+    }
+    if (i == value.size())
+    {
+      throw Error(path + ": a quote in the \"" + key + "\" field is not closed");
+    }
+    ++i;
+    ++count;
+  }
+  return count;
+}
+
+// One label and one unit per axis. (The space's units are one per space axis, which only the
+// space's name gives; their quoting is checked.)
+void CheckNrrdQuotedFields(const std::string& path, const Fields& fields, std::size_t axes)
+{
+  for (const char* key : { "labels", "units" })
+  {
+    const std::string* value = Find(fields, key);
+    if (const std::size_t count = value ? CountQuoted(path, key, *value) : axes; count != axes)
+    {
+      throw Error(path + ": the \"" + key + "\" field holds " + std::to_string(count) +
+                  " values, but the image has " + std::to_string(axes) + " axes");
+    }
+  }
+  if (const std::string* value = Find(fields, "space units"))
+  {
+    CountQuoted(path, "space units", *value);
+  }
+}
+
 // Multi-byte raw or gzip data is unreadable without its byte order.
 void CheckNrrdEndian(const std::string& path, const Fields& fields, std::uint64_t typeSize)
 {
@@ -762,6 +808,7 @@ void CheckNrrd(const std::string& path, const DecodingCost& decoding)
   CheckNrrdRequiredFields(path, fields);
   const std::vector<std::int64_t> sizes = NrrdSizes(path, fields);
   CheckNrrdGeometry(path, fields);
+  CheckNrrdQuotedFields(path, fields, sizes.size());
   NrrdPayload payload;
   payload.typeSize = NrrdTypeSize(path, fields.at("type"));
   const std::uint64_t bytes = PayloadBytes(path, "sizes", sizes, payload.typeSize);

@@ -423,57 +423,96 @@ TEST(HostileFiles, ImagesShortByEvenOneByteAreErrors)
             static_cast<float>(*std::max_element(values->begin(), values->end())));
 }
 
+// A NRRD header of eight int16 voxels: "NRRD0004", the fields given, then raw data.
+std::string SmallNrrd(const std::string& dir, const std::string& name, const std::string& fields)
+{
+  return WriteBytes(dir + "/" + name + ".nrrd",
+                    "NRRD0004\n" + fields + "endian: little\nencoding: raw\n\n" + Payload());
+}
+
+// Headers each refused with a message that names the file and says `message`.
+struct NrrdRefusal
+{
+  const char* name;
+  std::string fields;
+  const char* message;
+};
+
+void ExpectRefusals(const std::string& dir, const std::vector<NrrdRefusal>& refusals)
+{
+  for (const NrrdRefusal& r : refusals)
+  {
+    SCOPED_TRACE(r.name);
+    EXPECT_HAS(ImageError(SmallNrrd(dir, r.name, r.fields)),
+               std::string(r.name) + ".nrrd: " + r.message);
+  }
+}
+
+const char* const kNrrdFields = "type: short\ndimension: 3\nsizes: 2 2 2\n";
+
 // A NRRD field before the one it depends on: refused by name, as the fuzzer met it (ITK's reader
 // says only "don't yet have a valid dimension", and its parser leaks on that path).
 TEST(HostileFiles, NrrdFieldsBeforeWhatTheyNeed)
 {
   const std::string dir = test::ScratchDir("hostile-nrrd-order");
-  const std::string tail = "endian: little\nencoding: raw\n\n" + Payload();
-  const auto nrrd = [&](const std::string& name, const std::string& fields)
-  { return WriteBytes(dir + "/" + name + ".nrrd", "NRRD0004\n" + fields + tail); };
-  const std::string known = "type: short\ndimension: 3\nsizes: 2 2 2\n";
-  struct Case
-  {
-    const char* name;
-    std::string fields;
-    const char* message;
-  };
-  const std::vector<Case> cases = {
-    { "centers",
-      "centers: cell cell cell\n" + known,
-      "the \"centers\" field comes before \"dimension\"" },
-    { "sizes",
-      "type: short\nsizes: 2 2 2\ndimension: 3\n",
-      "the \"sizes\" field comes before \"dimension\"" },
-    { "origin",
-      known + "space origin: (0,0,0)\nspace: left-posterior-superior\n",
-      "the \"space origin\" field comes before \"space\"" },
-    { "both",
-      known + "space: RAS\nspace dimension: 3\n",
-      "the header gives both \"space\" and \"space dimension\"" },
-    { "list",
-      "type: short\ndimension: 3\ndata file: LIST\n",
-      "the \"data file\" field comes before \"sizes\"" },
-    // The old spellings are the same fields: their order and repetition are checked too.
-    { "spelling",
-      known + "spacedirections: (1,0,0) (0,1,0) (0,0,1)\n",
-      "the \"space directions\" field comes before \"space\"" },
-    { "again",
-      known + "centers: cell cell cell\ncenterings: cell cell cell\n",
-      "the header gives \"centers\" twice" },
-  };
-  for (const Case& c : cases)
-  {
-    SCOPED_TRACE(c.name);
-    EXPECT_HAS(ImageError(nrrd(c.name, c.fields)), std::string(c.name) + ".nrrd: " + c.message);
-  }
+  const std::string known = kNrrdFields;
+  ExpectRefusals(
+    dir,
+    { { "centers",
+        "centers: cell cell cell\n" + known,
+        "the \"centers\" field comes before \"dimension\"" },
+      { "sizes",
+        "type: short\nsizes: 2 2 2\ndimension: 3\n",
+        "the \"sizes\" field comes before \"dimension\"" },
+      { "origin",
+        known + "space origin: (0,0,0)\nspace: left-posterior-superior\n",
+        "the \"space origin\" field comes before \"space\"" },
+      { "both",
+        known + "space: RAS\nspace dimension: 3\n",
+        "the header gives both \"space\" and \"space dimension\"" },
+      { "list",
+        "type: short\ndimension: 3\ndata file: LIST\n",
+        "the \"data file\" field comes before \"sizes\"" },
+      // The old spellings are the same fields: their order and repetition are checked too.
+      { "spelling",
+        known + "spacedirections: (1,0,0) (0,1,0) (0,0,1)\n",
+        "the \"space directions\" field comes before \"space\"" },
+      { "again",
+        known + "centers: cell cell cell\ncenterings: cell cell cell\n",
+        "the header gives \"centers\" twice" } });
   // In their order, the same fields read.
   const Volume fine =
-    ReadVolume(nrrd("fine",
-                    "type: short\ndimension: 3\nspace: left-posterior-superior\n"
-                    "sizes: 2 2 2\ncenterings: cell cell cell\n"
-                    "spacedirections: (2,0,0) (0,1,0) (0,0,1)\nspace origin: (0,0,0)\n"));
+    ReadVolume(SmallNrrd(dir,
+                         "fine",
+                         "type: short\ndimension: 3\nspace: left-posterior-superior\nsizes: 2 2 2\n"
+                         "centerings: cell cell cell\nspacedirections: (2,0,0) (0,1,0) (0,0,1)\n"
+                         "space origin: (0,0,0)\n"));
   EXPECT_EQ(fine.GetGrid().spacing.x, 2.0);
+  EXPECT_EQ(fine.ComputeRange().max, 700.0f);
+}
+
+// Labels and units: one quoted value per axis, every quote closed (teem's parser leaks on an
+// unclosed one, and ITK's message names no field).
+TEST(HostileFiles, NrrdLabelsAndUnitsAreQuotedOnePerAxis)
+{
+  const std::string dir = test::ScratchDir("hostile-nrrd-quotes");
+  const std::string known = kNrrdFields;
+  ExpectRefusals(dir,
+                 { { "open",
+                     known + "labels: \"x\" \"y\" \"z\n",
+                     "a quote in the \"labels\" field is not closed" },
+                   { "four",
+                     known + "labels: \"a\" \"b\" \"c\" \"d\"\n",
+                     "the \"labels\" field holds 4 values, but the image has 3 axes" },
+                   { "bare",
+                     known + "units: mm mm mm\n",
+                     "the \"units\" field holds \"mm mm mm\" outside quotes" },
+                   { "space",
+                     known + "space: RAS\nspace units: \"mm\" \"mm\" \"mm\n",
+                     "a quote in the \"space units\" field is not closed" } });
+  // An escaped quote stays inside its value.
+  const Volume fine = ReadVolume(SmallNrrd(
+    dir, "fine", known + "labels: \"a \\\"b\\\"\" \"\" \"c\"\nunits: \"mm\" \"mm\" \"mm\"\n"));
   EXPECT_EQ(fine.ComputeRange().max, 700.0f);
 }
 
