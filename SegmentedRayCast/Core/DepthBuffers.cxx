@@ -946,10 +946,6 @@ public:
            static_cast<std::size_t>(view_.width) * static_cast<std::size_t>(y1_ - y0_ + 1);
   }
 
-  // Each tile's least back view depth: per row of it, the least owned back t over the row's
-  // largest t per unit of depth (at its column farthest off the axis). Rounding is monotonic,
-  // so that never exceeds any pixel's own back depth, and it takes one square root and one
-  // division per row of a tile instead of one per pixel.
   // In perspective, the Scale of the band's pixels in columns x0..x1 (those its spheres' rectangles
   // reach), once: each pixel a sphere hits reads it, where each hit took the same square root
   // itself, so every depth is as it was.
@@ -972,6 +968,10 @@ public:
     }
   }
 
+  // Each tile's least back view depth: per row of it, the least owned back t over the row's
+  // largest t per unit of depth (at its column farthest off the axis). Rounding is monotonic,
+  // so that never exceeds any pixel's own back depth, and it takes one square root and one
+  // division per row of a tile instead of one per pixel.
   void RefreshBackTiles()
   {
     backWork_ = 0;
