@@ -615,7 +615,10 @@ std::size_t CountQuoted(const std::string& path, const std::string& key, const s
     }
     for (++i; i < value.size() && value[i] != '"'; ++i)
     {
-      i += value[i] == '\\' && i + 1 < value.size() && value[i + 1] == '"' ? 1 : 0;
+      if (value[i] == '\\' && i + 1 < value.size() && value[i + 1] == '"')
+      {
+        ++i; // an escaped quote, inside the value
+      }
     }
     if (i == value.size())
     {
