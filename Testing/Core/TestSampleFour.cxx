@@ -277,7 +277,7 @@ TEST(SampleFour, SamplesEqualToTheExtremeMoveItNearer)
     EXPECT_EQ(highest.at, 0.0);
     MinimumPolicy lowest;
     lowest.Add(7.0f, 1e9);
-    SampleSteps(flat.data(), g.dims, o, d, 0.0, last, 0.25, lowest);
+    EXPECT_EQ(SampleSteps(flat.data(), g.dims, o, d, 0.0, last, 0.25, lowest), last + 1.0);
     EXPECT_EQ(lowest.at, 0.0);
   }
 }
